@@ -1,0 +1,160 @@
+//! The terrain model: any raster GDAL opens, read only in the tiles that the
+//! paths cross.
+
+use super::{crs, fatal, FatalError};
+use crate::grid::{GridGeometry, TiledGrid};
+use gdal::spatial_ref::SpatialRef;
+use gdal::Dataset;
+use geo::Coord;
+
+/// Cells per tile side when reading the DEM.
+const TILE: usize = 256;
+
+/// What is known of the DEM once opened; shared by all workers.
+#[derive(Debug, Clone)]
+pub struct DemInfo {
+    pub path: String,
+    pub geometry: GridGeometry,
+    pub nodata: Option<f64>,
+    scale: f64,
+    offset: f64,
+    /// The DEM's CRS as WKT (given by `--dem-crs` where the file has none).
+    pub crs_wkt: String,
+    pub crs_name: String,
+}
+
+impl DemInfo {
+    /// Opens the DEM and checks that it can serve as a terrain model in metres.
+    pub fn open(path: &str, dem_crs: Option<&str>) -> Result<DemInfo, FatalError> {
+        let ds = open_dataset(path)?;
+        let gt = ds.geo_transform().map_err(|_| {
+            fatal(format!("DEM {path} has no georeferencing: give it a geotransform (a world file or gdal_translate -a_ullr)"))
+        })?;
+        if gt[2] != 0.0 || gt[4] != 0.0 {
+            return Err(fatal(format!(
+                "DEM {path} is rotated: warp it north-up first (gdalwarp)"
+            )));
+        }
+        let (cols, rows) = ds.raster_size();
+        if cols < 2 || rows < 2 {
+            return Err(fatal(format!("DEM {path} has only {cols} x {rows} cells")));
+        }
+        let band = ds
+            .rasterband(1)
+            .map_err(|e| fatal(format!("DEM {path} has no raster band: {e}")))?;
+        let srs = match dem_crs {
+            Some(def) => crs::parse(def)?,
+            None => ds.spatial_ref().map(crs::traditional).map_err(|_| {
+                fatal(format!(
+                    "DEM {path} has no CRS (an .asc without .prj?): give it with --dem-crs EPSG:N (or dem_crs in the job file)"
+                ))
+            })?,
+        };
+        check_metric(&srs, path)?;
+        Ok(DemInfo {
+            path: path.to_string(),
+            geometry: GridGeometry {
+                origin_x: gt[0],
+                origin_y: gt[3],
+                cell_x: gt[1],
+                cell_y: gt[5],
+                cols,
+                rows,
+            },
+            nodata: band.no_data_value(),
+            scale: band.scale().unwrap_or(1.0),
+            offset: band.offset().unwrap_or(0.0),
+            crs_wkt: srs
+                .to_wkt()
+                .map_err(|e| fatal(format!("DEM {path}: cannot write its CRS as WKT: {e}")))?,
+            crs_name: crs::describe(&srs),
+        })
+    }
+
+    pub fn srs(&self) -> SpatialRef {
+        crs::traditional(SpatialRef::from_wkt(&self.crs_wkt).expect("the DEM's own CRS parses"))
+    }
+
+    /// The DEM's extent as (min x, min y, max x, max y).
+    pub fn extent(&self) -> (f64, f64, f64, f64) {
+        let g = &self.geometry;
+        let (x0, x1) = (g.origin_x, g.origin_x + g.cell_x * g.cols as f64);
+        let (y0, y1) = (g.origin_y, g.origin_y + g.cell_y * g.rows as f64);
+        (x0.min(x1), y0.min(y1), x0.max(x1), y0.max(y1))
+    }
+}
+
+fn open_dataset(path: &str) -> Result<Dataset, FatalError> {
+    Dataset::open(path).map_err(|e| {
+        fatal(format!(
+            "cannot open DEM {path}: {e}; check the path and that GDAL reads the format"
+        ))
+    })
+}
+
+fn check_metric(srs: &SpatialRef, path: &str) -> Result<(), FatalError> {
+    if srs.is_geographic() || !srs.is_projected() {
+        return Err(fatal(format!(
+            "DEM {path} is in {} with coordinates in degrees: reproject it to a projected CRS in metres (gdalwarp -t_srs EPSG:N)",
+            crs::describe(srs)
+        )));
+    }
+    let unit = srs.linear_units();
+    if (unit - 1.0).abs() > 1e-9 {
+        return Err(fatal(format!(
+            "DEM {path} is in {} whose unit is {} ({unit} m), not metres: reproject it to a CRS in metres",
+            crs::describe(srs),
+            srs.linear_units_name().unwrap_or_default()
+        )));
+    }
+    Ok(())
+}
+
+/// One worker's handle on the DEM (GDAL datasets are not shared between
+/// threads).
+pub struct DemReader {
+    info: DemInfo,
+    ds: Dataset,
+}
+
+impl DemReader {
+    pub fn open(info: &DemInfo) -> Result<DemReader, FatalError> {
+        Ok(DemReader {
+            info: info.clone(),
+            ds: open_dataset(&info.path)?,
+        })
+    }
+
+    /// Reads the tiles that interpolation at `points` needs.
+    pub fn grid_for(
+        &self,
+        points: impl IntoIterator<Item = Coord<f64>>,
+    ) -> Result<TiledGrid, String> {
+        let mut grid = TiledGrid::new(
+            self.info.geometry,
+            self.info
+                .nodata
+                .map(|nd| nd * self.info.scale + self.info.offset),
+            TILE,
+        );
+        let band = self.ds.rasterband(1).map_err(|e| e.to_string())?;
+        for key in grid.tiles_needed(points) {
+            let (c0, r0, w, h) = grid.tile_window(key);
+            let buf = band
+                .read_as::<f64>((c0 as isize, r0 as isize), (w, h), (w, h), None)
+                .map_err(|e| {
+                    format!("cannot read DEM {} at cells {c0},{r0}: {e}", self.info.path)
+                })?;
+            let (_, data) = buf.into_shape_and_vec();
+            let cells = if self.info.scale != 1.0 || self.info.offset != 0.0 {
+                data.into_iter()
+                    .map(|v| v * self.info.scale + self.info.offset)
+                    .collect()
+            } else {
+                data
+            };
+            grid.insert_tile(key, cells);
+        }
+        Ok(grid)
+    }
+}

@@ -1,0 +1,18 @@
+//! `runout`: snow-avalanche run-out mapping from a DEM and path
+//! centrelines, after McClung (1990), "A model for scaling avalanche
+//! speeds". The science modules (`profile`, `beta`, `parabola`, `runout`,
+//! `analysis`) are pure functions on plain data; `input` and `output` do
+//! the GDAL work around them; `pipeline` runs the paths in parallel.
+//! `shared/MODEL.md` of the project is the specification cited throughout.
+
+pub mod analysis;
+pub mod beta;
+pub mod grid;
+pub mod input;
+pub mod job;
+pub mod output;
+pub mod parabola;
+pub mod pipeline;
+pub mod profile;
+pub mod ranges;
+pub mod runout;

@@ -1,0 +1,126 @@
+//! The `runout` command line: a thin shell over the library.
+
+use clap::{Parser, Subcommand};
+use runout::input::FatalError;
+use runout::job::{Job, Settings};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Snow-avalanche run-out mapping from a DEM and path centrelines
+/// (McClung 1990): beta points, extreme run-out for chosen probabilities,
+/// map-ready run-out lines and points.
+#[derive(Parser)]
+#[command(name = "runout", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Runs a job: profiles, beta points and run-out for every path.
+    ///
+    /// Settings come from JOB (a runout.toml) and from flags, the flags
+    /// winning; job-file keys are the flag names with '_' for '-', and input
+    /// paths in a job file are relative to its folder. With neither a job nor
+    /// --dem/--paths, the bundled sample job runs into out/.
+    ///
+    /// Exit code: 0 when every path succeeded, 2 when some failed (see
+    /// paths.csv and stderr), 1 on a fatal error.
+    Run {
+        /// Job file (runout.toml).
+        job: Option<PathBuf>,
+        #[command(flatten)]
+        settings: Settings,
+    },
+    /// Lists the Gumbel range presets and the alpha-beta regression sets,
+    /// with their coefficients and sources.
+    Ranges,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Ranges => {
+            print!("{}", runout::ranges::describe());
+            ExitCode::SUCCESS
+        }
+        Command::Run { job, settings } => match run(job, settings) {
+            Ok(code) => code,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(1)
+            }
+        },
+    }
+}
+
+/// The sample job shipped in samples/: found beside the working directory
+/// or the source tree it was built from.
+fn sample_job() -> Result<PathBuf, FatalError> {
+    let rel = Path::new("samples/tyrol/runout.toml");
+    [
+        PathBuf::from("."),
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")),
+    ]
+    .into_iter()
+    .map(|base| base.join(rel))
+    .find(|p| p.exists())
+    .ok_or_else(|| {
+        FatalError(format!(
+            "no job given and the sample job {} is not here: give a JOB file or --dem and --paths",
+            rel.display()
+        ))
+    })
+}
+
+fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalError> {
+    let job_file = match job_file {
+        Some(j) => Some(j),
+        None if !flags.has_inputs() => {
+            let sample = sample_job()?;
+            eprintln!("no job given: running the sample job {}", sample.display());
+            Some(sample)
+        }
+        None => None,
+    };
+    let settings = match &job_file {
+        Some(path) => flags.over(Settings::from_job_file(path)?),
+        None => flags,
+    };
+    let job = Job::from_settings(settings)?;
+    let progress = std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
+    let report = runout::pipeline::compute(&job, progress)?;
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+    for r in &report.results {
+        if r.reversed {
+            eprintln!(
+                "note: {} was drawn uphill and has been turned round",
+                r.label()
+            );
+        }
+        for e in &r.errors {
+            eprintln!("error: {}: {e}", r.label());
+        }
+    }
+    let written = runout::output::write_run(&report, job.model.name(), job.line_width, &job.out)
+        .map_err(FatalError)?;
+    let failed = report.failed_paths();
+    println!(
+        "{} paths ({} ok, {failed} with errors), profile step {} m, model {}; wrote {} files to {}",
+        report.results.len(),
+        report.results.len() - failed,
+        report.ds,
+        job.model.name(),
+        written.len(),
+        job.out.display()
+    );
+    Ok(if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(2)
+    })
+}

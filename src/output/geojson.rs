@@ -1,0 +1,85 @@
+//! GeoJSON per RFC 7946: WGS84 longitude/latitude, one feature per line.
+
+use super::table::{rounded, Kind, Shape, Table, Value};
+use crate::input::crs;
+use gdal::spatial_ref::{CoordTransform, SpatialRef};
+use geo::Coord;
+use serde_json::{Map, Value as Json};
+use std::io::Write;
+use std::path::Path;
+
+/// Decimals of a degree kept: 1e-7 degrees is about 1 cm.
+const DEGREE_DECIMALS: usize = 7;
+
+pub struct Wgs84 {
+    transform: CoordTransform,
+}
+
+impl Wgs84 {
+    pub fn from(srs: &SpatialRef) -> Result<Wgs84, String> {
+        Ok(Wgs84 {
+            transform: crs::transform(srs, &crs::wgs84()).map_err(|e| e.to_string())?,
+        })
+    }
+
+    fn positions(&self, coords: &[Coord<f64>]) -> Result<Vec<geojson::Position>, String> {
+        let mut xs: Vec<f64> = coords.iter().map(|c| c.x).collect();
+        let mut ys: Vec<f64> = coords.iter().map(|c| c.y).collect();
+        crs::apply(&self.transform, &mut xs, &mut ys)?;
+        let r = |v: f64| rounded(Some(v), DEGREE_DECIMALS).unwrap();
+        Ok(xs
+            .into_iter()
+            .zip(ys)
+            .map(|(lon, lat)| vec![r(lon), r(lat)])
+            .collect())
+    }
+
+    fn geometry(&self, shape: &Shape) -> Result<geojson::Geometry, String> {
+        let value = match shape {
+            Shape::Point(c) => geojson::Value::Point(self.positions(&[*c])?.remove(0)),
+            Shape::Line(cs) => geojson::Value::LineString(self.positions(cs)?),
+            Shape::Polygon(ring) => geojson::Value::Polygon(vec![self.positions(ring)?]),
+        };
+        Ok(geojson::Geometry::new(value))
+    }
+}
+
+pub fn write(table: &Table, wgs84: &Wgs84, path: &Path) -> Result<(), String> {
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(|e| e.to_string())?);
+    let io = |e: std::io::Error| e.to_string();
+    write!(
+        out,
+        "{{\"type\":\"FeatureCollection\",\"name\":\"{}\",\"features\":[",
+        table.name
+    )
+    .map_err(io)?;
+    for (n, (values, shape)) in table.rows.iter().enumerate() {
+        let mut props = Map::new();
+        for (v, f) in values.iter().zip(&table.fields) {
+            let j = match (v, f.kind) {
+                (Value::Text(s), _) => Json::String(s.clone()),
+                (Value::Int(i), _) => Json::from(*i),
+                (Value::Bool(b), _) => Json::Bool(*b),
+                (Value::Real(r), Kind::Real(d)) => rounded(*r, d).map_or(Json::Null, Json::from),
+                (Value::Real(r), _) => r.filter(|v| v.is_finite()).map_or(Json::Null, Json::from),
+            };
+            props.insert(f.name.to_string(), j);
+        }
+        let feature = geojson::Feature {
+            bbox: None,
+            geometry: shape.as_ref().map(|s| wgs84.geometry(s)).transpose()?,
+            id: None,
+            properties: Some(props),
+            foreign_members: None,
+        };
+        let sep = if n == 0 { "\n" } else { ",\n" };
+        write!(
+            out,
+            "{sep}{}",
+            serde_json::to_string(&feature).map_err(|e| e.to_string())?
+        )
+        .map_err(io)?;
+    }
+    writeln!(out, "\n]}}").map_err(io)?;
+    out.flush().map_err(io)
+}

@@ -1,0 +1,101 @@
+//! A GeoPackage holding the map layers in the DEM's CRS.
+
+use super::table::{rounded, Kind, Shape, ShapeKind, Table, Value};
+use gdal::spatial_ref::SpatialRef;
+use gdal::vector::{
+    Feature, FieldDefn, Geometry, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType,
+};
+use gdal::DriverManager;
+use std::path::Path;
+
+/// A fixed timestamp, so that the same inputs give a byte-identical file
+/// (GeoPackage records a modification time per layer otherwise).
+const FIXED_DATE: &str = "2000-01-01T00:00:00Z";
+
+pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), String> {
+    let err = |e: gdal::errors::GdalError| e.to_string();
+    gdal::config::set_config_option("OGR_CURRENT_DATE", FIXED_DATE).map_err(err)?;
+    let driver = DriverManager::get_driver_by_name("GPKG").map_err(err)?;
+    let mut ds = driver.create_vector_only(path).map_err(err)?;
+    for table in tables {
+        let ty = match table.shape {
+            Some(ShapeKind::Point) => OGRwkbGeometryType::wkbPoint,
+            Some(ShapeKind::Line) => OGRwkbGeometryType::wkbLineString,
+            Some(ShapeKind::Polygon) => OGRwkbGeometryType::wkbPolygon,
+            None => OGRwkbGeometryType::wkbNone,
+        };
+        let mut txn = ds.start_transaction().map_err(err)?;
+        let layer = txn
+            .create_layer(LayerOptions {
+                name: table.name,
+                srs: table.shape.map(|_| srs),
+                ty,
+                options: None,
+            })
+            .map_err(err)?;
+        for f in &table.fields {
+            let t = match f.kind {
+                Kind::Text => OGRFieldType::OFTString,
+                Kind::Int | Kind::Bool => OGRFieldType::OFTInteger64,
+                Kind::Real(_) => OGRFieldType::OFTReal,
+            };
+            FieldDefn::new(f.name, t)
+                .map_err(err)?
+                .add_to_layer(&layer)
+                .map_err(err)?;
+        }
+        for (values, shape) in &table.rows {
+            let mut feature = Feature::new(layer.defn()).map_err(err)?;
+            for (i, (v, f)) in values.iter().zip(&table.fields).enumerate() {
+                match (v, f.kind) {
+                    (Value::Text(s), _) => feature.set_field_string(i, s).map_err(err)?,
+                    (Value::Int(n), _) => feature.set_field_integer64(i, *n).map_err(err)?,
+                    (Value::Bool(b), _) => {
+                        feature.set_field_integer64(i, *b as i64).map_err(err)?
+                    }
+                    (Value::Real(r), kind) => {
+                        let d = if let Kind::Real(d) = kind { d } else { 6 };
+                        match rounded(*r, d) {
+                            Some(x) => feature.set_field_double(i, x).map_err(err)?,
+                            None => feature.set_field_null(i).map_err(err)?,
+                        }
+                    }
+                }
+            }
+            if let Some(shape) = shape {
+                feature
+                    .set_geometry(geometry(shape).map_err(err)?)
+                    .map_err(err)?;
+            }
+            feature.create(&layer).map_err(err)?;
+        }
+        txn.commit().map_err(err)?;
+    }
+    ds.close().map_err(err)
+}
+
+fn geometry(shape: &Shape) -> gdal::errors::Result<Geometry> {
+    Ok(match shape {
+        Shape::Point(c) => {
+            let mut g = Geometry::empty(OGRwkbGeometryType::wkbPoint)?;
+            g.add_point_2d((c.x, c.y));
+            g
+        }
+        Shape::Line(cs) => {
+            let mut g = Geometry::empty(OGRwkbGeometryType::wkbLineString)?;
+            for c in cs {
+                g.add_point_2d((c.x, c.y));
+            }
+            g
+        }
+        Shape::Polygon(ring) => {
+            let mut r = Geometry::empty(OGRwkbGeometryType::wkbLinearRing)?;
+            for c in ring {
+                r.add_point_2d((c.x, c.y));
+            }
+            let mut g = Geometry::empty(OGRwkbGeometryType::wkbPolygon)?;
+            g.add_geometry(r)?;
+            g
+        }
+    })
+}

@@ -1,0 +1,156 @@
+//! A table of records with optional geometry: the one shape that the CSV,
+//! GeoJSON and GeoPackage writers all take, so that a layer's columns are
+//! defined once.
+
+use geo::Coord;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kind {
+    Text,
+    Int,
+    Bool,
+    /// A real number written with this many decimals.
+    Real(usize),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Field {
+    pub name: &'static str,
+    pub kind: Kind,
+}
+
+pub const fn text(name: &'static str) -> Field {
+    Field {
+        name,
+        kind: Kind::Text,
+    }
+}
+pub const fn int(name: &'static str) -> Field {
+    Field {
+        name,
+        kind: Kind::Int,
+    }
+}
+pub const fn boolean(name: &'static str) -> Field {
+    Field {
+        name,
+        kind: Kind::Bool,
+    }
+}
+pub const fn real(name: &'static str, decimals: usize) -> Field {
+    Field {
+        name,
+        kind: Kind::Real(decimals),
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Text(String),
+    Int(i64),
+    Bool(bool),
+    /// None (or a non-finite number) is written as empty / null.
+    Real(Option<f64>),
+}
+
+impl From<&str> for Value {
+    fn from(s: &str) -> Value {
+        Value::Text(s.to_string())
+    }
+}
+impl From<String> for Value {
+    fn from(s: String) -> Value {
+        Value::Text(s)
+    }
+}
+impl From<f64> for Value {
+    fn from(v: f64) -> Value {
+        Value::Real(Some(v))
+    }
+}
+impl From<Option<f64>> for Value {
+    fn from(v: Option<f64>) -> Value {
+        Value::Real(v)
+    }
+}
+impl From<usize> for Value {
+    fn from(v: usize) -> Value {
+        Value::Int(v as i64)
+    }
+}
+impl From<bool> for Value {
+    fn from(v: bool) -> Value {
+        Value::Bool(v)
+    }
+}
+
+/// Geometry in the DEM's CRS.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    Point(Coord<f64>),
+    Line(Vec<Coord<f64>>),
+    /// An outer ring, closed (first vertex repeated last).
+    Polygon(Vec<Coord<f64>>),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ShapeKind {
+    Point,
+    Line,
+    Polygon,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    pub name: &'static str,
+    pub fields: Vec<Field>,
+    /// The geometry type of the layer, when it has one.
+    pub shape: Option<ShapeKind>,
+    pub rows: Vec<(Vec<Value>, Option<Shape>)>,
+}
+
+impl Table {
+    pub fn new(name: &'static str, fields: &[Field], shape: Option<ShapeKind>) -> Table {
+        Table {
+            name,
+            fields: fields.to_vec(),
+            shape,
+            rows: Vec::new(),
+        }
+    }
+
+    pub fn push(&mut self, values: Vec<Value>, shape: Option<Shape>) {
+        assert_eq!(
+            values.len(),
+            self.fields.len(),
+            "row of {} has the wrong number of values",
+            self.name
+        );
+        self.rows.push((values, shape));
+    }
+}
+
+/// A real value as its text with the field's decimals; empty when missing.
+pub fn format_real(v: Option<f64>, decimals: usize) -> String {
+    match v {
+        Some(v) if v.is_finite() => {
+            let s = format!("{v:.decimals$}");
+            // "-0.000" reads as a sign error: write zero plainly.
+            if s.trim_start_matches('-')
+                .chars()
+                .all(|c| c == '0' || c == '.')
+            {
+                s.trim_start_matches('-').to_string()
+            } else {
+                s
+            }
+        }
+        _ => String::new(),
+    }
+}
+
+/// A real value rounded to the field's decimals, for typed outputs.
+pub fn rounded(v: Option<f64>, decimals: usize) -> Option<f64> {
+    let s = format_real(v, decimals);
+    (!s.is_empty()).then(|| s.parse().expect("formatted number parses"))
+}

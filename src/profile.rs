@@ -1,0 +1,286 @@
+//! Long profile of a path: the centreline resampled at an even horizontal
+//! step with elevations from the terrain (MODEL.md section 0).
+
+use geo::Coord;
+
+/// Why an elevation could not be had at a map position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SampleError {
+    /// The position lies outside the terrain model.
+    OffTerrain,
+    /// A cell needed for interpolation holds nodata.
+    NoData,
+}
+
+/// Terrain elevation at a map position, in the terrain's CRS (metres).
+pub trait Elevation {
+    fn elevation(&self, at: Coord<f64>) -> Result<f64, SampleError>;
+}
+
+/// Why a profile could not be built.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ProfileError {
+    TooShort {
+        length_m: f64,
+    },
+    Sample {
+        error: SampleError,
+        at: Coord<f64>,
+        x_m: f64,
+    },
+}
+
+impl std::fmt::Display for ProfileError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ProfileError::TooShort { length_m } => write!(
+                f,
+                "path is only {length_m:.1} m long: it needs at least two profile steps; draw it from the starting zone into the run-out zone"
+            ),
+            ProfileError::Sample { error: SampleError::OffTerrain, at, x_m } => write!(
+                f,
+                "path leaves the DEM at ({:.1}, {:.1}), {x_m:.0} m along the path: use a DEM that covers the whole path, or check the path's CRS",
+                at.x, at.y
+            ),
+            ProfileError::Sample { error: SampleError::NoData, at, x_m } => write!(
+                f,
+                "DEM has nodata under the path at ({:.1}, {:.1}), {x_m:.0} m along the path: fill the DEM's holes or redraw the path",
+                at.x, at.y
+            ),
+        }
+    }
+}
+
+/// Map positions at horizontal distances 0, ds, 2 ds, ... along a polyline,
+/// and its last vertex (a shorter final step) when the length is not a
+/// multiple of `ds`. Returns (x, position) pairs.
+pub fn stations(line: &[Coord<f64>], ds: f64) -> Vec<(f64, Coord<f64>)> {
+    assert!(ds > 0.0, "profile step must be positive");
+    let mut out = Vec::new();
+    if line.is_empty() {
+        return out;
+    }
+    let mut seg_start_x = 0.0;
+    let mut next = 0.0;
+    for pair in line.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let len = (b - a).x.hypot((b - a).y);
+        if len == 0.0 {
+            continue;
+        }
+        while next <= seg_start_x + len + 1e-9 {
+            let t = ((next - seg_start_x) / len).clamp(0.0, 1.0);
+            out.push((next, a + (b - a) * t));
+            next += ds;
+        }
+        seg_start_x += len;
+    }
+    let last = *line.last().unwrap();
+    let end_gap = seg_start_x - out.last().map_or(-1.0, |s| s.0);
+    // A final step shorter than 1 % of ds is dropped rather than kept as a
+    // near-zero step whose slope would be meaningless.
+    if out.is_empty() || end_gap > 0.01 * ds {
+        out.push((seg_start_x, last));
+    }
+    out
+}
+
+/// Horizontal length of a polyline.
+pub fn length(line: &[Coord<f64>]) -> f64 {
+    line.windows(2)
+        .map(|p| (p[1] - p[0]).x.hypot((p[1] - p[0]).y))
+        .sum()
+}
+
+/// A long profile: parallel arrays, index 0 at the top.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    /// Horizontal distance from the top (m).
+    pub x: Vec<f64>,
+    /// Elevation (m).
+    pub z: Vec<f64>,
+    /// Slope (along-ground) distance from the top (m).
+    pub s: Vec<f64>,
+    /// Map position in the terrain's CRS.
+    pub map: Vec<Coord<f64>>,
+}
+
+impl Profile {
+    /// Samples the terrain at the stations of `line` (already oriented
+    /// downhill) every `ds` metres.
+    pub fn extract(
+        line: &[Coord<f64>],
+        ds: f64,
+        terrain: &impl Elevation,
+    ) -> Result<Profile, ProfileError> {
+        let st = stations(line, ds);
+        if st.len() < 3 {
+            return Err(ProfileError::TooShort {
+                length_m: length(line),
+            });
+        }
+        let mut z = Vec::with_capacity(st.len());
+        for &(x_m, at) in &st {
+            z.push(
+                terrain
+                    .elevation(at)
+                    .map_err(|error| ProfileError::Sample { error, at, x_m })?,
+            );
+        }
+        let x: Vec<f64> = st.iter().map(|s| s.0).collect();
+        let map = st.iter().map(|s| s.1).collect();
+        Ok(Profile::from_parts(x, z, map))
+    }
+
+    /// Builds a profile from horizontal distances, elevations and positions;
+    /// slope distance follows from them.
+    pub fn from_parts(x: Vec<f64>, z: Vec<f64>, map: Vec<Coord<f64>>) -> Profile {
+        assert!(x.len() == z.len() && x.len() == map.len());
+        let mut s = Vec::with_capacity(x.len());
+        let mut acc = 0.0;
+        for i in 0..x.len() {
+            if i > 0 {
+                acc += (x[i] - x[i - 1]).hypot(z[i] - z[i - 1]);
+            }
+            s.push(acc);
+        }
+        Profile { x, z, s, map }
+    }
+
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    pub fn x_end(&self) -> f64 {
+        *self.x.last().unwrap()
+    }
+
+    pub fn z_top(&self) -> f64 {
+        self.z[0]
+    }
+
+    /// Local slope at point i (degrees), downhill positive:
+    /// `atan((z[i-1] - z[i]) / dx)` (MODEL.md section 1); NaN at the top.
+    pub fn slope_deg(&self, i: usize) -> f64 {
+        if i == 0 {
+            return f64::NAN;
+        }
+        ((self.z[i - 1] - self.z[i]) / (self.x[i] - self.x[i - 1]))
+            .atan()
+            .to_degrees()
+    }
+
+    /// Index of the segment [i, i+1] that holds horizontal distance `x`,
+    /// with the fraction t along it. None outside the profile.
+    fn locate(&self, x: f64) -> Option<(usize, f64)> {
+        let end = self.x_end();
+        if !(0.0..=end + 1e-9).contains(&x) {
+            return None;
+        }
+        let i = match self.x.binary_search_by(|v| v.total_cmp(&x)) {
+            Ok(i) => i.min(self.len() - 2),
+            Err(i) => i.saturating_sub(1).min(self.len() - 2),
+        };
+        let t = ((x - self.x[i]) / (self.x[i + 1] - self.x[i])).clamp(0.0, 1.0);
+        Some((i, t))
+    }
+
+    /// Elevation at horizontal distance `x`, linear between profile points.
+    pub fn z_at(&self, x: f64) -> Option<f64> {
+        self.locate(x)
+            .map(|(i, t)| self.z[i] + t * (self.z[i + 1] - self.z[i]))
+    }
+
+    /// Slope distance at horizontal distance `x`.
+    pub fn s_at(&self, x: f64) -> Option<f64> {
+        self.locate(x)
+            .map(|(i, t)| self.s[i] + t * (self.s[i + 1] - self.s[i]))
+    }
+
+    /// Map position at horizontal distance `x`.
+    pub fn map_at(&self, x: f64) -> Option<Coord<f64>> {
+        self.locate(x)
+            .map(|(i, t)| self.map[i] + (self.map[i + 1] - self.map[i]) * t)
+    }
+
+    /// Unit vector of the path's map direction at `x` (downhill).
+    pub fn direction_at(&self, x: f64) -> Option<Coord<f64>> {
+        let (i, _) = self.locate(x)?;
+        let d = self.map[i + 1] - self.map[i];
+        let n = d.x.hypot(d.y);
+        (n > 0.0).then(|| d / n)
+    }
+}
+
+/// Where along a polyline (horizontal distance from its first vertex) lies
+/// the point nearest to `p`, and how far `p` is from it.
+pub fn project_onto(line: &[Coord<f64>], p: Coord<f64>) -> (f64, f64) {
+    let mut best = (0.0, f64::INFINITY);
+    let mut start = 0.0;
+    for pair in line.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let d = b - a;
+        let len2 = d.x * d.x + d.y * d.y;
+        let t = if len2 > 0.0 {
+            (((p - a).x * d.x + (p - a).y * d.y) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let q = a + d * t;
+        let dist = (p - q).x.hypot((p - q).y);
+        if dist < best.1 {
+            best = (start + t * len2.sqrt(), dist);
+        }
+        start += len2.sqrt();
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Plane;
+    impl Elevation for Plane {
+        fn elevation(&self, at: Coord<f64>) -> Result<f64, SampleError> {
+            Ok(1000.0 - at.x)
+        }
+    }
+
+    fn c(x: f64, y: f64) -> Coord<f64> {
+        Coord { x, y }
+    }
+
+    #[test]
+    fn stations_are_evenly_spaced_along_a_bent_line() {
+        let line = [c(0.0, 0.0), c(25.0, 0.0), c(25.0, 20.0)];
+        let st = stations(&line, 10.0);
+        let xs: Vec<f64> = st.iter().map(|s| s.0).collect();
+        assert_eq!(xs, vec![0.0, 10.0, 20.0, 30.0, 40.0, 45.0]);
+        assert_eq!(st[3].1, c(25.0, 5.0));
+        assert_eq!(st[5].1, c(25.0, 20.0));
+    }
+
+    #[test]
+    fn slope_distance_on_a_45_degree_plane() {
+        let line = [c(0.0, 0.0), c(100.0, 0.0)];
+        let p = Profile::extract(&line, 10.0, &Plane).unwrap();
+        assert_eq!(p.len(), 11);
+        assert!((p.s[10] - 100.0 * 2f64.sqrt()).abs() < 1e-9);
+        assert!((p.slope_deg(5) - 45.0).abs() < 1e-9);
+        assert!((p.z_at(55.0).unwrap() - 945.0).abs() < 1e-9);
+        assert_eq!(p.map_at(55.0).unwrap(), c(55.0, 0.0));
+        assert!(p.z_at(101.0).is_none());
+    }
+
+    #[test]
+    fn projection_onto_a_line() {
+        let line = [c(0.0, 0.0), c(100.0, 0.0), c(100.0, 100.0)];
+        let (x, d) = project_onto(&line, c(105.0, 40.0));
+        assert!((x - 140.0).abs() < 1e-9 && (d - 5.0).abs() < 1e-9);
+    }
+}
