@@ -59,7 +59,7 @@ fn main() -> ExitCode {
 /// The sample job shipped in samples/: found beside the working directory
 /// or the source tree it was built from.
 fn sample_job() -> Result<PathBuf, FatalError> {
-    let rel = Path::new("samples/tyrol/runout.toml");
+    let rel = Path::new("samples/avakot/runout.toml");
     [
         PathBuf::from("."),
         PathBuf::from(env!("CARGO_MANIFEST_DIR")),

@@ -95,7 +95,7 @@ pub fn paths(report: &RunReport) -> Table {
 
 fn level_values(level: Level) -> (Value, Value) {
     match level {
-        Level::P(p) => (p.into(), Value::Text(String::new())),
+        Level::P(p) => (p.into(), Value::Real(None)),
         Level::Sd(j) => (Value::Real(None), Value::Int(j as i64)),
     }
 }

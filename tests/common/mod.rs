@@ -1,0 +1,249 @@
+//! Helpers for the end-to-end tests: DEMs and path layers made on the spot,
+//! the `runout` binary run on them, its CSV outputs read back.
+#![allow(dead_code)]
+
+use gdal::raster::Buffer;
+use gdal::spatial_ref::{AxisMappingStrategy, CoordTransform, SpatialRef};
+use gdal::vector::{
+    FieldDefn, Geometry, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType,
+};
+use gdal::DriverManager;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// UTM zone 32N: a projected CRS in metres for the made-up terrain.
+pub const EPSG: u32 = 32632;
+pub const X0: f64 = 500_000.0;
+pub const Y0: f64 = 5_200_000.0;
+
+pub fn srs(epsg: u32) -> SpatialRef {
+    let mut s = SpatialRef::from_epsg(epsg).unwrap();
+    s.set_axis_mapping_strategy(AxisMappingStrategy::TraditionalGisOrder);
+    s
+}
+
+/// A DEM of `cols` x `rows` cells of `cell` metres, origin (X0, Y0) at the
+/// top-left corner, elevation `z(u, v)` at each cell centre in local metres
+/// (u east of X0, v south of Y0).
+pub struct DemSpec {
+    pub cols: usize,
+    pub rows: usize,
+    pub cell: f64,
+    pub epsg: Option<u32>,
+    pub nodata: Option<f64>,
+}
+
+impl Default for DemSpec {
+    fn default() -> Self {
+        DemSpec {
+            cols: 500,
+            rows: 120,
+            cell: 5.0,
+            epsg: Some(EPSG),
+            nodata: Some(-9999.0),
+        }
+    }
+}
+
+pub fn write_dem(path: &Path, spec: &DemSpec, z: impl Fn(f64, f64) -> f64) {
+    let driver = DriverManager::get_driver_by_name("GTiff").unwrap();
+    let mut ds = driver
+        .create_with_band_type::<f64, _>(path, spec.cols, spec.rows, 1)
+        .unwrap();
+    ds.set_geo_transform(&[X0, spec.cell, 0.0, Y0, 0.0, -spec.cell])
+        .unwrap();
+    if let Some(e) = spec.epsg {
+        ds.set_spatial_ref(&srs(e)).unwrap();
+    }
+    let mut data = Vec::with_capacity(spec.cols * spec.rows);
+    for r in 0..spec.rows {
+        for c in 0..spec.cols {
+            data.push(z(
+                (c as f64 + 0.5) * spec.cell,
+                (r as f64 + 0.5) * spec.cell,
+            ));
+        }
+    }
+    let mut band = ds.rasterband(1).unwrap();
+    if let Some(nd) = spec.nodata {
+        band.set_no_data_value(Some(nd)).unwrap();
+    }
+    let mut buf = Buffer::new((spec.cols, spec.rows), data);
+    band.write((0, 0), (spec.cols, spec.rows), &mut buf)
+        .unwrap();
+}
+
+/// Local metres (u east, v south of the DEM's corner) to map coordinates.
+pub fn map(u: f64, v: f64) -> (f64, f64) {
+    (X0 + u, Y0 - v)
+}
+
+pub struct LineFeature {
+    pub id: String,
+    pub name: String,
+    /// Parts of the geometry (one part: a LineString; more: a MultiLineString).
+    pub parts: Vec<Vec<(f64, f64)>>,
+}
+
+pub fn line(id: &str, pts: &[(f64, f64)]) -> LineFeature {
+    LineFeature {
+        id: id.into(),
+        name: format!("path {id}"),
+        parts: vec![pts.iter().map(|&(u, v)| map(u, v)).collect()],
+    }
+}
+
+/// Writes lines (coordinates already in `epsg`, or in the DEM CRS) to a
+/// vector file of the driver the extension says. `epsg` None: no CRS.
+pub fn write_lines(path: &Path, epsg: Option<u32>, features: &[LineFeature]) {
+    write_vector(
+        path,
+        epsg,
+        features
+            .iter()
+            .map(|f| (f.id.as_str(), f.name.as_str(), lines_geometry(&f.parts)))
+            .collect(),
+    )
+}
+
+pub fn write_points(path: &Path, epsg: Option<u32>, points: &[(&str, (f64, f64))]) {
+    let feats = points
+        .iter()
+        .map(|(id, (x, y))| {
+            let mut g = Geometry::empty(OGRwkbGeometryType::wkbPoint).unwrap();
+            g.add_point_2d((*x, *y));
+            (*id, "", g)
+        })
+        .collect();
+    write_vector(path, epsg, feats)
+}
+
+fn lines_geometry(parts: &[Vec<(f64, f64)>]) -> Geometry {
+    let one = |pts: &[(f64, f64)]| {
+        let mut g = Geometry::empty(OGRwkbGeometryType::wkbLineString).unwrap();
+        for p in pts {
+            g.add_point_2d(*p);
+        }
+        g
+    };
+    if parts.len() == 1 {
+        one(&parts[0])
+    } else {
+        let mut m = Geometry::empty(OGRwkbGeometryType::wkbMultiLineString).unwrap();
+        for p in parts {
+            m.add_geometry(one(p)).unwrap();
+        }
+        m
+    }
+}
+
+fn write_vector(path: &Path, epsg: Option<u32>, feats: Vec<(&str, &str, Geometry)>) {
+    let driver = match path.extension().and_then(|e| e.to_str()) {
+        Some("geojson") => "GeoJSON",
+        Some("gpkg") => "GPKG",
+        Some("shp") => "ESRI Shapefile",
+        other => panic!("no driver for {other:?}"),
+    };
+    let _ = std::fs::remove_file(path);
+    let mut ds = DriverManager::get_driver_by_name(driver)
+        .unwrap()
+        .create_vector_only(path)
+        .unwrap();
+    let s = epsg.map(srs);
+    let layer = ds
+        .create_layer(LayerOptions {
+            name: "layer",
+            srs: s.as_ref(),
+            ty: OGRwkbGeometryType::wkbUnknown,
+            options: None,
+        })
+        .unwrap();
+    FieldDefn::new("id", OGRFieldType::OFTString)
+        .unwrap()
+        .add_to_layer(&layer)
+        .unwrap();
+    FieldDefn::new("name", OGRFieldType::OFTString)
+        .unwrap()
+        .add_to_layer(&layer)
+        .unwrap();
+    for (id, name, g) in feats {
+        let mut f = gdal::vector::Feature::new(layer.defn()).unwrap();
+        f.set_field_string(0, id).unwrap();
+        f.set_field_string(1, name).unwrap();
+        f.set_geometry(g).unwrap();
+        f.create(&layer).unwrap();
+    }
+}
+
+/// Transforms map coordinates from one EPSG CRS to another.
+pub fn reproject(pts: &[(f64, f64)], from: u32, to: u32) -> Vec<(f64, f64)> {
+    let t = CoordTransform::new(&srs(from), &srs(to)).unwrap();
+    let mut xs: Vec<f64> = pts.iter().map(|p| p.0).collect();
+    let mut ys: Vec<f64> = pts.iter().map(|p| p.1).collect();
+    t.transform_coords(&mut xs, &mut ys, &mut []).unwrap();
+    xs.into_iter().zip(ys).collect()
+}
+
+pub struct Run {
+    pub code: i32,
+    pub stdout: String,
+    pub stderr: String,
+    pub out: PathBuf,
+}
+
+impl Run {
+    pub fn csv(&self, name: &str) -> Vec<HashMap<String, String>> {
+        read_csv(&self.out.join(name))
+    }
+
+    /// paths.csv row of one path.
+    pub fn path(&self, id: &str) -> HashMap<String, String> {
+        self.csv("paths.csv")
+            .into_iter()
+            .find(|r| r["path_id"] == id)
+            .unwrap_or_else(|| panic!("no row for path {id}"))
+    }
+}
+
+/// Runs `runout run` with these arguments, writing into `out`.
+pub fn run(out: &Path, args: &[&str]) -> Run {
+    let o = Command::new(env!("CARGO_BIN_EXE_runout"))
+        .arg("run")
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .env("CI", "1")
+        .output()
+        .expect("runout runs");
+    Run {
+        code: o.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
+        out: out.to_path_buf(),
+    }
+}
+
+pub fn read_csv(path: &Path) -> Vec<HashMap<String, String>> {
+    let mut r = csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let headers = r.headers().unwrap().clone();
+    r.records()
+        .map(|rec| {
+            headers
+                .iter()
+                .map(String::from)
+                .zip(rec.unwrap().iter().map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+pub fn num(row: &HashMap<String, String>, key: &str) -> f64 {
+    row[key]
+        .parse()
+        .unwrap_or_else(|_| panic!("{key} = '{}' is not a number", row[key]))
+}
+
+pub fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
