@@ -83,3 +83,78 @@ pub fn analyse(
         failures: failed.into_iter().map(|r| r.unwrap_err()).collect(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::runout::Level;
+    use geo::Coord;
+
+    fn profile(z: impl Fn(f64) -> f64, len: f64, ds: f64) -> Profile {
+        let n = (len / ds).round() as usize + 1;
+        let x: Vec<f64> = (0..n).map(|i| i as f64 * ds).collect();
+        let zs = x.iter().map(|&x| z(x)).collect();
+        Profile::from_parts(x.clone(), zs, x.iter().map(|&x| Coord { x, y: 0.0 }).collect())
+    }
+
+    fn tan(d: f64) -> f64 {
+        d.to_radians().tan()
+    }
+
+    /// Equation (1), dx / X_beta = (tan beta - tan alpha) / (tan alpha - tan delta),
+    /// is an identity of the geometry: it holds on every run-out, above the
+    /// beta point (x_p < 0) as below it, on curved and on broken profiles.
+    #[test]
+    fn equation_1_is_an_identity() {
+        let model = RunoutModel::Gumbel {
+            name: "custom".into(),
+            distribution: Gumbel { u: 0.05, b: 0.1 },
+            probabilities: vec![0.01, 0.05, 0.2, 0.5, 0.8, 0.9, 0.95, 0.99],
+        };
+        let shapes: Vec<Box<dyn Fn(f64) -> f64>> = vec![
+            Box::new(|x| 2000.0 - 0.84 * x + 2.76e-4 * x * x),
+            Box::new(|x| 2000.0 - tan(35.0) * x.min(900.0) - tan(5.0) * (x - 900.0).max(0.0)),
+            Box::new(|x| 1800.0 - 0.7 * x + 2.0e-4 * x * x + 3.0 * (x / 40.0).sin()),
+        ];
+        let mut checked = 0;
+        for z in shapes {
+            let p = profile(z, 2600.0, 10.0);
+            let a = analyse(&p, None, &BetaParams::default(), &model).unwrap();
+            let tb = tan(a.beta.beta_deg);
+            for r in &a.runouts {
+                let (ta, td) = (tan(r.alpha_deg), tan(r.delta_deg.unwrap()));
+                let eq1 = (tb - ta) / (ta - td);
+                assert!((eq1 - r.ratio).abs() < 1e-9, "{:?}: eq. 1 gives {eq1}, ratio {}", r.level, r.ratio);
+                assert!((r.ratio - Gumbel { u: 0.05, b: 0.1 }.quantile(match r.level {
+                    Level::P(p) => p,
+                    _ => unreachable!(),
+                }))
+                .abs()
+                    < 1e-12);
+                checked += 1;
+            }
+            assert!(a.runouts.iter().any(|r| r.ratio < 0.0), "small p puts the run-out above the beta point");
+        }
+        assert_eq!(checked, 24);
+    }
+
+    /// Without a split point, a gentle top that dips below the alpha line is
+    /// not taken for the run-out: the search starts at the steepest sight line.
+    #[test]
+    fn regression_ignores_a_gentle_top() {
+        // 100 m at 5 degrees, then 35 degrees to 1000 m, then a 3 degree run-out.
+        let z = |x: f64| {
+            2000.0 - tan(5.0) * x.min(100.0) - tan(35.0) * (x.min(1000.0) - 100.0).max(0.0) - tan(3.0) * (x - 1000.0).max(0.0)
+        };
+        let p = profile(z, 2000.0, 10.0);
+        let set = crate::ranges::regression("ab-norway").unwrap();
+        let model = RunoutModel::Regression { name: set.name.into(), coefficients: set.coefficients };
+        let a = analyse(&p, None, &BetaParams::default(), &model).unwrap();
+        assert!(a.failures.is_empty(), "{:?}", a.failures);
+        for r in &a.runouts {
+            assert!(r.x_m > a.beta.x, "run-out at {} above beta {}", r.x_m, a.beta.x);
+            let tan_from_top = (p.z_top() - p.z_at(r.x_m).unwrap()) / r.x_m;
+            assert!((tan_from_top - tan(r.alpha_deg)).abs() < 1e-12);
+        }
+    }
+}
