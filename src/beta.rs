@@ -14,10 +14,7 @@ pub struct BetaParams {
 
 impl Default for BetaParams {
     fn default() -> Self {
-        BetaParams {
-            angle_deg: 10.0,
-            min_run_m: 30.0,
-        }
+        BetaParams { angle_deg: 10.0, min_run_m: 30.0 }
     }
 }
 
@@ -47,10 +44,9 @@ impl std::fmt::Display for BetaError {
                 f,
                 "slope never declines to {angle_deg} degrees for {min_run_m} m: extend the path into the run-out zone"
             ),
-            BetaError::NeverSteep { angle_deg } => write!(
-                f,
-                "path is nowhere steeper than {angle_deg} degrees: check that it starts in the starting zone"
-            ),
+            BetaError::NeverSteep { angle_deg } => {
+                write!(f, "path is nowhere steeper than {angle_deg} degrees: check that it starts in the starting zone")
+            }
         }
     }
 }
@@ -61,22 +57,14 @@ impl std::fmt::Display for BetaError {
 /// (MODEL.md section 1). `split_x`: horizontal distance of the split point
 /// from the top; candidates must lie at or below it. Without one, candidates
 /// lie below the first point steeper than the threshold.
-pub fn find_beta(
-    profile: &Profile,
-    params: &BetaParams,
-    split_x: Option<f64>,
-) -> Result<BetaPoint, BetaError> {
+pub fn find_beta(profile: &Profile, params: &BetaParams, split_x: Option<f64>) -> Result<BetaPoint, BetaError> {
     let n = profile.len();
     let is_candidate = |i: usize| profile.slope_deg(i) <= params.angle_deg;
     let first = match split_x {
         Some(sx) => (1..n).find(|&i| profile.x[i] >= sx).unwrap_or(n),
         None => match (1..n).find(|&i| !is_candidate(i)) {
             Some(steep) => steep + 1,
-            None => {
-                return Err(BetaError::NeverSteep {
-                    angle_deg: params.angle_deg,
-                })
-            }
+            None => return Err(BetaError::NeverSteep { angle_deg: params.angle_deg }),
         },
     };
     let mut i = first;
@@ -88,17 +76,11 @@ pub fn find_beta(
         // The run that follows i: candidates i+1..=k, unbroken, measured
         // from its first point to its last.
         let mut k = i;
-        while k + 1 < n
-            && is_candidate(k + 1)
-            && (k == i || profile.x[k] - profile.x[i + 1] < params.min_run_m - 1e-9)
+        while k + 1 < n && is_candidate(k + 1) && (k == i || profile.x[k] - profile.x[i + 1] < params.min_run_m - 1e-9)
         {
             k += 1;
         }
-        let run = if k > i {
-            profile.x[k] - profile.x[i + 1]
-        } else {
-            0.0
-        };
+        let run = if k > i { profile.x[k] - profile.x[i + 1] } else { 0.0 };
         if run >= params.min_run_m - 1e-9 && (k > i || params.min_run_m <= 0.0) {
             let x = profile.x[i];
             let z = profile.z[i];
@@ -112,10 +94,7 @@ pub fn find_beta(
         }
         i = k + 1;
     }
-    Err(BetaError::NeverFlattens {
-        angle_deg: params.angle_deg,
-        min_run_m: params.min_run_m,
-    })
+    Err(BetaError::NeverFlattens { angle_deg: params.angle_deg, min_run_m: params.min_run_m })
 }
 
 #[cfg(test)]
@@ -169,24 +148,13 @@ mod tests {
         // Flat bench of 100 m at 400..500 m would be taken without a split.
         let z = move |x: f64| 2000.0 - t * (x.min(400.0) + (x - 500.0).clamp(0.0, 500.0));
         let p = profile(z, 1500.0, 10.0);
-        assert_eq!(
-            find_beta(&p, &BetaParams::default(), None).unwrap().x,
-            410.0
-        );
-        assert_eq!(
-            find_beta(&p, &BetaParams::default(), Some(600.0))
-                .unwrap()
-                .x,
-            1010.0
-        );
+        assert_eq!(find_beta(&p, &BetaParams::default(), None).unwrap().x, 410.0);
+        assert_eq!(find_beta(&p, &BetaParams::default(), Some(600.0)).unwrap().x, 1010.0);
     }
 
     #[test]
     fn never_flattens_is_an_error() {
         let p = profile(|x| 1000.0 - 0.5 * x, 1000.0, 10.0);
-        assert!(matches!(
-            find_beta(&p, &BetaParams::default(), None),
-            Err(BetaError::NeverFlattens { .. })
-        ));
+        assert!(matches!(find_beta(&p, &BetaParams::default(), None), Err(BetaError::NeverFlattens { .. })));
     }
 }

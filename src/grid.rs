@@ -39,12 +39,7 @@ impl GridGeometry {
         let cr = (fr - 0.5).clamp(0.0, (self.rows - 1) as f64);
         let col = (cc.floor() as usize).min(self.cols.saturating_sub(2));
         let row = (cr.floor() as usize).min(self.rows.saturating_sub(2));
-        Some(Stencil {
-            col,
-            row,
-            tx: cc - col as f64,
-            ty: cr - row as f64,
-        })
+        Some(Stencil { col, row, tx: cc - col as f64, ty: cr - row as f64 })
     }
 
     pub fn cell_size(&self) -> f64 {
@@ -63,33 +58,17 @@ pub struct TiledGrid {
 
 impl TiledGrid {
     pub fn new(geometry: GridGeometry, nodata: Option<f64>, tile: usize) -> TiledGrid {
-        assert!(
-            geometry.cols >= 2 && geometry.rows >= 2,
-            "a terrain grid needs at least 2 x 2 cells"
-        );
-        TiledGrid {
-            geometry,
-            nodata,
-            tile,
-            tiles: HashMap::new(),
-        }
+        assert!(geometry.cols >= 2 && geometry.rows >= 2, "a terrain grid needs at least 2 x 2 cells");
+        TiledGrid { geometry, nodata, tile, tiles: HashMap::new() }
     }
 
     /// Tiles that interpolation at these positions reads; positions off the
     /// grid need none.
-    pub fn tiles_needed(
-        &self,
-        points: impl IntoIterator<Item = Coord<f64>>,
-    ) -> BTreeSet<(usize, usize)> {
+    pub fn tiles_needed(&self, points: impl IntoIterator<Item = Coord<f64>>) -> BTreeSet<(usize, usize)> {
         let mut set = BTreeSet::new();
         for p in points {
             if let Some(st) = self.geometry.stencil(p) {
-                for (c, r) in [
-                    (st.col, st.row),
-                    (st.col + 1, st.row),
-                    (st.col, st.row + 1),
-                    (st.col + 1, st.row + 1),
-                ] {
+                for (c, r) in [(st.col, st.row), (st.col + 1, st.row), (st.col, st.row + 1), (st.col + 1, st.row + 1)] {
                     set.insert((c / self.tile, r / self.tile));
                 }
             }
@@ -112,11 +91,7 @@ impl TiledGrid {
     /// Stores a tile's cells, row-major over its window.
     pub fn insert_tile(&mut self, key: (usize, usize), cells: Vec<f64>) {
         let (_, _, w, h) = self.tile_window(key);
-        assert_eq!(
-            cells.len(),
-            w * h,
-            "tile {key:?} has the wrong number of cells"
-        );
+        assert_eq!(cells.len(), w * h, "tile {key:?} has the wrong number of cells");
         self.tiles.insert(key, cells);
     }
 
@@ -132,15 +107,10 @@ impl TiledGrid {
     fn cell(&self, col: usize, row: usize) -> Result<f64, SampleError> {
         let key = (col / self.tile, row / self.tile);
         let (c0, r0, w, _) = self.tile_window(key);
-        let tile = self
-            .tiles
-            .get(&key)
-            .expect("tile was loaded before sampling");
+        let tile = self.tiles.get(&key).expect("tile was loaded before sampling");
         let v = tile[(row - r0) * w + (col - c0)];
         let is_nodata = v.is_nan()
-            || self.nodata.is_some_and(|nd| {
-                v == nd || (nd.abs() > 1e30 && (v - nd).abs() <= nd.abs() * 1e-6)
-            });
+            || self.nodata.is_some_and(|nd| v == nd || (nd.abs() > 1e30 && (v - nd).abs() <= nd.abs() * 1e-6));
         if is_nodata {
             Err(SampleError::NoData)
         } else {
@@ -167,14 +137,7 @@ mod tests {
     use super::*;
 
     fn geom() -> GridGeometry {
-        GridGeometry {
-            origin_x: 100.0,
-            origin_y: 200.0,
-            cell_x: 10.0,
-            cell_y: -10.0,
-            cols: 4,
-            rows: 3,
-        }
+        GridGeometry { origin_x: 100.0, origin_y: 200.0, cell_x: 10.0, cell_y: -10.0, cols: 4, rows: 3 }
     }
 
     #[test]
@@ -192,10 +155,7 @@ mod tests {
         let grid = TiledGrid::from_cells(g, None, &cells);
         let z = grid.elevation(Coord { x: 123.0, y: 181.0 }).unwrap();
         assert!((z - (2.0 * 123.0 + 3.0 * 181.0)).abs() < 1e-9);
-        assert_eq!(
-            grid.elevation(Coord { x: 99.0, y: 181.0 }),
-            Err(SampleError::OffTerrain)
-        );
+        assert_eq!(grid.elevation(Coord { x: 99.0, y: 181.0 }), Err(SampleError::OffTerrain));
     }
 
     #[test]
@@ -203,26 +163,16 @@ mod tests {
         let mut cells = vec![1.0; 12];
         cells[5] = -9999.0;
         let grid = TiledGrid::from_cells(geom(), Some(-9999.0), &cells);
-        assert_eq!(
-            grid.elevation(Coord { x: 118.0, y: 182.0 }),
-            Err(SampleError::NoData)
-        );
+        assert_eq!(grid.elevation(Coord { x: 118.0, y: 182.0 }), Err(SampleError::NoData));
         assert_eq!(grid.elevation(Coord { x: 136.0, y: 172.0 }).ok(), Some(1.0));
     }
 
     #[test]
     fn tiles_needed_cover_the_stencil() {
-        let g = GridGeometry {
-            cols: 10,
-            rows: 10,
-            ..geom()
-        };
+        let g = GridGeometry { cols: 10, rows: 10, ..geom() };
         let grid = TiledGrid::new(g, None, 4);
         // Cell-centre position between cols 3 and 4: tiles 0 and 1.
-        let need = grid.tiles_needed([Coord {
-            x: 100.0 + 40.0,
-            y: 200.0 - 5.0,
-        }]);
+        let need = grid.tiles_needed([Coord { x: 100.0 + 40.0, y: 200.0 - 5.0 }]);
         assert_eq!(need.into_iter().collect::<Vec<_>>(), vec![(0, 0), (1, 0)]);
     }
 }

@@ -1,7 +1,7 @@
 //! A run's settings: from a job file (`runout.toml`) and from flags, the
 //! flags winning. Every job-file key is the flag's name with `_` for `-`.
 
-use crate::analysis::RunoutModel;
+use crate::analysis::{RunoutModel, SpeedConfig};
 use crate::beta::BetaParams;
 use crate::input::{fatal, FatalError};
 use crate::ranges;
@@ -90,6 +90,55 @@ pub struct Settings {
     /// Worker threads; 0 means one per core. [default: 0]
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// Friction at the top, mu0 of eq. 16 (a path's `mu0` attribute wins). [default: 0.2, Table I]
+    #[arg(long, value_name = "MU")]
+    pub mu0: Option<f64>,
+    /// Exponent n of eq. 16, 0 to 1 (a path's `n` attribute wins). [default: Table I by beta: 1 at 20 deg or less, 0.5 at 30, 0 at 40 or more]
+    #[arg(long, value_name = "N")]
+    pub n: Option<f64>,
+    /// Air drag D_air of the maximum-drag bound (1/m). [default: 0.0003, i.e. 1/3333]
+    #[arg(long, value_name = "PER_M")]
+    pub d_air: Option<f64>,
+    /// Add centripetal drag mu_bar / r, r from the parabola fitted to the profile. [default: false]
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub centripetal: Option<bool>,
+    /// Flow depth h (m): with --density-ratio and --roughness, D_air comes from eq. 10 instead of --d-air.
+    #[arg(long, value_name = "M")]
+    pub flow_depth: Option<f64>,
+    /// Density ratio rho_t / rho of the turbulent air/dust layer to the flow, for eq. 10.
+    #[arg(long, value_name = "RATIO")]
+    pub density_ratio: Option<f64>,
+    /// Roughness height k (m), for eq. 10.
+    #[arg(long, value_name = "M")]
+    pub roughness: Option<f64>,
+    /// Length of the avalanche flow L0 (m), for eq. 10. [default: 100]
+    #[arg(long, value_name = "M")]
+    pub flow_length: Option<f64>,
+    /// Flow density rho for impact pressure P = rho u^2 (kg/m^3). [default: 300]
+    #[arg(long, value_name = "KG_M3")]
+    pub rho: Option<f64>,
+    /// Speed class breaks for speed zones (m/s), comma-separated. [default: 5,10,20,30,40]
+    #[arg(long, value_name = "U,...", value_delimiter = ',')]
+    pub speed_breaks: Option<Vec<f64>>,
+    /// Pressure class breaks for pressure zones (kPa), comma-separated. [default: 3,30, the Swiss yellow/blue/red]
+    #[arg(long, value_name = "P,...", value_delimiter = ',')]
+    pub pressure_breaks: Option<Vec<f64>>,
+    /// Width of the zone polygons (m) for paths without a `width` attribute; without either, zones are lines only.
+    #[arg(long, value_name = "M")]
+    pub zone_width: Option<f64>,
+    /// Which speed bound the zones map. [default: no-drag]
+    #[arg(long, value_enum)]
+    pub zone_bound: Option<ZoneBound>,
+}
+
+/// The speed bound that speed and pressure zones are drawn from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ZoneBound {
+    /// No air drag: the design (upper) bound.
+    NoDrag,
+    /// Maximum air drag: the lower bound.
+    MaxDrag,
 }
 
 macro_rules! overlay {
@@ -103,13 +152,9 @@ impl Settings {
     pub fn from_job_file(path: &Path) -> Result<Settings, FatalError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| fatal(format!("cannot read job file {}: {e}", path.display())))?;
-        let mut s: Settings = toml::from_str(&text)
-            .map_err(|e| fatal(format!("job file {}: {e}", path.display())))?;
+        let mut s: Settings = toml::from_str(&text).map_err(|e| fatal(format!("job file {}: {e}", path.display())))?;
         let base = path.parent().unwrap_or(Path::new(""));
-        for p in [&mut s.dem, &mut s.paths, &mut s.split_points]
-            .into_iter()
-            .flatten()
-        {
+        for p in [&mut s.dem, &mut s.paths, &mut s.split_points].into_iter().flatten() {
             if p.is_relative() && !p.to_string_lossy().starts_with("/vsi") {
                 *p = base.join(&*p);
             }
@@ -138,7 +183,20 @@ impl Settings {
             u,
             b,
             line_width,
-            threads
+            threads,
+            mu0,
+            n,
+            d_air,
+            centripetal,
+            flow_depth,
+            density_ratio,
+            roughness,
+            flow_length,
+            rho,
+            speed_breaks,
+            pressure_breaks,
+            zone_width,
+            zone_bound
         )
     }
 
@@ -163,39 +221,39 @@ pub struct Job {
     pub model: RunoutModel,
     pub line_width: f64,
     pub threads: usize,
+    pub speed: SpeedConfig,
+    pub rho: f64,
+    pub speed_breaks: Vec<f64>,
+    pub pressure_breaks: Vec<f64>,
+    pub zone_width: Option<f64>,
+    pub zone_bound: ZoneBound,
 }
 
 fn positive(name: &str, v: f64) -> Result<f64, FatalError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(fatal(format!(
-            "--{name} must be a positive number, not {v}"
-        )))
+        Err(fatal(format!("--{name} must be a positive number, not {v}")))
     }
 }
 
 impl Job {
     pub fn from_settings(s: Settings) -> Result<Job, FatalError> {
+        let d_air = d_air(&s)?;
         let path_str = |p: PathBuf| p.to_string_lossy().into_owned();
-        let dem = s
-            .dem
+        let dem =
+            s.dem.map(path_str).ok_or_else(|| fatal("no DEM: give --dem RASTER or dem = \"...\" in the job file"))?;
+        let paths = s
+            .paths
             .map(path_str)
-            .ok_or_else(|| fatal("no DEM: give --dem RASTER or dem = \"...\" in the job file"))?;
-        let paths = s.paths.map(path_str).ok_or_else(|| {
-            fatal("no paths: give --paths LAYER or paths = \"...\" in the job file")
-        })?;
+            .ok_or_else(|| fatal("no paths: give --paths LAYER or paths = \"...\" in the job file"))?;
         let beta_angle = s.beta_angle.unwrap_or(10.0);
         if !(beta_angle > 0.0 && beta_angle < 90.0) {
-            return Err(fatal(format!(
-                "--beta-angle must lie between 0 and 90 degrees, not {beta_angle}"
-            )));
+            return Err(fatal(format!("--beta-angle must lie between 0 and 90 degrees, not {beta_angle}")));
         }
         let min_run = s.beta_min_run.unwrap_or(30.0);
         if !(min_run >= 0.0 && min_run.is_finite()) {
-            return Err(fatal(format!(
-                "--beta-min-run must be 0 or more metres, not {min_run}"
-            )));
+            return Err(fatal(format!("--beta-min-run must be 0 or more metres, not {min_run}")));
         }
         let model = match s.model.unwrap_or(ModelName::Gumbel) {
             ModelName::Gumbel => {
@@ -204,24 +262,14 @@ impl Job {
                     return Err(fatal("--p needs at least one probability"));
                 }
                 if let Some(bad) = probabilities.iter().find(|p| !(**p > 0.0 && **p < 1.0)) {
-                    return Err(fatal(format!(
-                        "--p: probability {bad} must lie strictly between 0 and 1"
-                    )));
+                    return Err(fatal(format!("--p: probability {bad} must lie strictly between 0 and 1")));
                 }
                 let (name, distribution) = gumbel_parameters(s.range.as_deref(), s.u, s.b)?;
-                RunoutModel::Gumbel {
-                    name,
-                    distribution,
-                    probabilities,
-                }
+                RunoutModel::Gumbel { name, distribution, probabilities }
             }
             other => {
-                let set =
-                    ranges::regression(other.key()).expect("every regression model has a set");
-                RunoutModel::Regression {
-                    name: set.name.to_string(),
-                    coefficients: set.coefficients,
-                }
+                let set = ranges::regression(other.key()).expect("every regression model has a set");
+                RunoutModel::Regression { name: set.name.to_string(), coefficients: set.coefficients }
             }
         };
         Ok(Job {
@@ -233,22 +281,73 @@ impl Job {
             split_max_dist: positive("split-max-dist", s.split_max_dist.unwrap_or(100.0))?,
             out: s.out.unwrap_or_else(|| PathBuf::from("out")),
             ds: s.ds.map(|v| positive("ds", v)).transpose()?,
-            beta: BetaParams {
-                angle_deg: beta_angle,
-                min_run_m: min_run,
-            },
+            beta: BetaParams { angle_deg: beta_angle, min_run_m: min_run },
             model,
             line_width: positive("line-width", s.line_width.unwrap_or(200.0))?,
             threads: s.threads.unwrap_or(0),
+            speed: SpeedConfig {
+                mu0: s.mu0.map(|v| non_negative("mu0", v)).transpose()?,
+                n: s.n.map(check_n).transpose()?,
+                d_air,
+                centripetal: s.centripetal.unwrap_or(false),
+            },
+            rho: positive("rho", s.rho.unwrap_or(300.0))?,
+            speed_breaks: breaks("speed-breaks", s.speed_breaks.unwrap_or_else(|| vec![5.0, 10.0, 20.0, 30.0, 40.0]))?,
+            pressure_breaks: breaks("pressure-breaks", s.pressure_breaks.unwrap_or_else(|| vec![3.0, 30.0]))?,
+            zone_width: s.zone_width.map(|w| positive("zone-width", w)).transpose()?,
+            zone_bound: s.zone_bound.unwrap_or(ZoneBound::NoDrag),
         })
     }
 }
 
-fn gumbel_parameters(
-    range: Option<&str>,
-    u: Option<f64>,
-    b: Option<f64>,
-) -> Result<(String, Gumbel), FatalError> {
+fn non_negative(name: &str, v: f64) -> Result<f64, FatalError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(fatal(format!("--{name} must be 0 or more, not {v}")))
+    }
+}
+
+/// n of eq. 16: the paper's conditions d mu / dS >= 0 and d2 mu / dS2 <= 0
+/// give 0 <= n <= 1.
+pub fn check_n(n: f64) -> Result<f64, FatalError> {
+    if (0.0..=1.0).contains(&n) {
+        Ok(n)
+    } else {
+        Err(fatal(format!("--n must lie between 0 and 1 (McClung 1990, eq. 16), not {n}")))
+    }
+}
+
+fn breaks(name: &str, b: Vec<f64>) -> Result<Vec<f64>, FatalError> {
+    if b.is_empty() || b.iter().any(|v| !(v.is_finite() && *v > 0.0)) || b.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(fatal(format!("--{name} must be positive numbers in ascending order, not {b:?}")));
+    }
+    Ok(b)
+}
+
+/// D_air of the maximum-drag bound: eq. 10 from the flow when its inputs
+/// are given, else --d-air (default 1/3333 per m).
+fn d_air(s: &Settings) -> Result<f64, FatalError> {
+    match (s.flow_depth, s.density_ratio, s.roughness) {
+        (None, None, None) => non_negative("d-air", s.d_air.unwrap_or(crate::speed::D_AIR_MAX)),
+        (Some(h), Some(r), Some(k)) => {
+            if s.d_air.is_some() {
+                return Err(fatal(
+                    "give either --d-air or the flow (--flow-depth, --density-ratio, --roughness), not both",
+                ));
+            }
+            let (h, r, k) = (positive("flow-depth", h)?, positive("density-ratio", r)?, positive("roughness", k)?);
+            let l0 = positive("flow-length", s.flow_length.unwrap_or(100.0))?;
+            if l0 <= 4.0 * k {
+                return Err(fatal(format!("--flow-length {l0} m must exceed 4 x --roughness ({k} m) for eq. 10")));
+            }
+            Ok(crate::speed::d_air_from_flow(r, h, l0, k))
+        }
+        _ => Err(fatal("D_air from the flow (eq. 10) needs all of --flow-depth, --density-ratio and --roughness")),
+    }
+}
+
+fn gumbel_parameters(range: Option<&str>, u: Option<f64>, b: Option<f64>) -> Result<(String, Gumbel), FatalError> {
     match (u, b) {
         (Some(u), Some(b)) => {
             let b = positive("b", b)?;
@@ -257,14 +356,15 @@ fn gumbel_parameters(
             }
             Ok(("custom".into(), Gumbel { u, b }))
         }
-        (Some(_), None) | (None, Some(_)) => Err(fatal(
-            "--u and --b go together: give both, or a --range preset",
-        )),
+        (Some(_), None) | (None, Some(_)) => Err(fatal("--u and --b go together: give both, or a --range preset")),
         (None, None) => {
             let name = range.unwrap_or("western-norway");
             let preset = ranges::range(name).ok_or_else(|| {
                 let known: Vec<&str> = ranges::RANGES.iter().map(|r| r.name).collect();
-                fatal(format!("unknown range '{name}': known ranges are {} (see `runout ranges`), or give --u and --b", known.join(", ")))
+                fatal(format!(
+                    "unknown range '{name}': known ranges are {} (see `runout ranges`), or give --u and --b",
+                    known.join(", ")
+                ))
             })?;
             Ok((preset.name.into(), preset.gumbel))
         }

@@ -16,3 +16,5 @@ pub mod pipeline;
 pub mod profile;
 pub mod ranges;
 pub mod runout;
+pub mod speed;
+pub mod zones;

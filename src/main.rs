@@ -60,19 +60,16 @@ fn main() -> ExitCode {
 /// or the source tree it was built from.
 fn sample_job() -> Result<PathBuf, FatalError> {
     let rel = Path::new("samples/avakot/runout.toml");
-    [
-        PathBuf::from("."),
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")),
-    ]
-    .into_iter()
-    .map(|base| base.join(rel))
-    .find(|p| p.exists())
-    .ok_or_else(|| {
-        FatalError(format!(
-            "no job given and the sample job {} is not here: give a JOB file or --dem and --paths",
-            rel.display()
-        ))
-    })
+    [PathBuf::from("."), PathBuf::from(env!("CARGO_MANIFEST_DIR"))]
+        .into_iter()
+        .map(|base| base.join(rel))
+        .find(|p| p.exists())
+        .ok_or_else(|| {
+            FatalError(format!(
+                "no job given and the sample job {} is not here: give a JOB file or --dem and --paths",
+                rel.display()
+            ))
+        })
 }
 
 fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalError> {
@@ -97,17 +94,13 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalErro
     }
     for r in &report.results {
         if r.reversed {
-            eprintln!(
-                "note: {} was drawn uphill and has been turned round",
-                r.label()
-            );
+            eprintln!("note: {} was drawn uphill and has been turned round", r.label());
         }
         for e in &r.errors {
             eprintln!("error: {}: {e}", r.label());
         }
     }
-    let written = runout::output::write_run(&report, job.model.name(), job.line_width, &job.out)
-        .map_err(FatalError)?;
+    let written = runout::output::write_run(&report, job.model.name(), job.line_width, &job.out).map_err(FatalError)?;
     let failed = report.failed_paths();
     println!(
         "{} paths ({} ok, {failed} with errors), profile step {} m, model {}; wrote {} files to {}",
@@ -118,9 +111,5 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalErro
         written.len(),
         job.out.display()
     );
-    Ok(if failed == 0 {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(2)
-    })
+    Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(2) })
 }

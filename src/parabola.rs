@@ -100,10 +100,7 @@ mod tests {
     #[test]
     fn recovers_an_exact_parabola() {
         let x: Vec<f64> = (0..200).map(|i| i as f64 * 10.0).collect();
-        let z: Vec<f64> = x
-            .iter()
-            .map(|x| 2000.0 - 0.9 * x + 2.5e-4 * x * x)
-            .collect();
+        let z: Vec<f64> = x.iter().map(|x| 2000.0 - 0.9 * x + 2.5e-4 * x * x).collect();
         let p = Parabola::fit(&x, &z).unwrap();
         assert!((p.a - 2.5e-4).abs() < 1e-12);
         assert!((p.b + 0.9).abs() < 1e-9);

@@ -1,7 +1,7 @@
 //! The run: inputs in, every path through profile, beta point and run-out
 //! model in parallel, results in input order.
 
-use crate::analysis::{analyse, Analysis};
+use crate::analysis::{analyse, Analysis, PathOverrides};
 use crate::input::dem::{DemInfo, DemReader};
 use crate::input::paths::{read_paths, read_points, LayerReport, VectorFeature};
 use crate::input::{split, FatalError};
@@ -101,28 +101,19 @@ pub fn compute(job: &Job, progress: bool) -> Result<RunReport, FatalError> {
     let mut splits = vec![Vec::new(); features.len()];
     if let Some(sp) = &job.split_points {
         let points = read_points(sp, "id", &srs, &mut layer_report)?;
-        let lines: Vec<Option<&[Coord<f64>]>> =
-            features.iter().map(|f| f.coords.as_deref().ok()).collect();
+        let lines: Vec<Option<&[Coord<f64>]>> = features.iter().map(|f| f.coords.as_deref().ok()).collect();
         let a = split::assign(&points, &lines, job.split_max_dist, sp);
         splits = a.per_path;
         layer_report.warnings.extend(a.warnings);
     }
     let duplicate_of = duplicates(&features);
 
-    let bar = if progress {
-        ProgressBar::new(features.len() as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} paths  {elapsed} (eta {eta})").unwrap(),
-    );
+    let bar = if progress { ProgressBar::new(features.len() as u64) } else { ProgressBar::hidden() };
+    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} paths  {elapsed} (eta {eta})").unwrap());
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(job.threads)
         .build()
-        .map_err(|e| {
-            crate::input::fatal(format!("cannot start {} worker threads: {e}", job.threads))
-        })?;
+        .map_err(|e| crate::input::fatal(format!("cannot start {} worker threads: {e}", job.threads)))?;
     let results: Vec<PathResult> = pool.install(|| {
         features
             .par_iter()
@@ -133,7 +124,10 @@ pub fn compute(job: &Job, progress: bool) -> Result<RunReport, FatalError> {
                     let r = match (reader, duplicate_of.get(&f.index)) {
                         (_, Some(first)) => PathResult::failed(
                             f,
-                            format!("duplicate path id {} (feature {first} has it too): give every path its own id", f.id),
+                            format!(
+                                "duplicate path id {} (feature {first} has it too): give every path its own id",
+                                f.id
+                            ),
                         ),
                         (Ok(reader), None) => process(f, sp, reader, ds, job),
                         (Err(e), None) => PathResult::failed(f, e.to_string()),
@@ -145,12 +139,7 @@ pub fn compute(job: &Job, progress: bool) -> Result<RunReport, FatalError> {
             .collect()
     });
     bar.finish_and_clear();
-    Ok(RunReport {
-        dem,
-        ds,
-        results,
-        warnings: layer_report.warnings,
-    })
+    Ok(RunReport { dem, ds, results, warnings: layer_report.warnings })
 }
 
 /// Later features whose id an earlier one already has, with that one's index.
@@ -170,13 +159,7 @@ fn duplicates(features: &[VectorFeature]) -> HashMap<usize, usize> {
     dup
 }
 
-fn process(
-    f: &VectorFeature,
-    split_points: &[Coord<f64>],
-    reader: &DemReader,
-    ds: f64,
-    job: &Job,
-) -> PathResult {
+fn process(f: &VectorFeature, split_points: &[Coord<f64>], reader: &DemReader, ds: f64, job: &Job) -> PathResult {
     let mut line = match &f.coords {
         Ok(c) => c.clone(),
         Err(e) => return PathResult::failed(f, e.clone()),
@@ -187,18 +170,14 @@ fn process(
     }
     let mut reversed_line = line.clone();
     reversed_line.reverse();
-    let needed = stations(&line, ds)
-        .into_iter()
-        .chain(stations(&reversed_line, ds))
-        .map(|s| s.1);
+    let needed = stations(&line, ds).into_iter().chain(stations(&reversed_line, ds)).map(|s| s.1);
     let grid = match reader.grid_for(needed) {
         Ok(g) => g,
         Err(e) => return PathResult::failed(f, e),
     };
     let length = crate::profile::length(&line);
     let z_end = |at: Coord<f64>, x_m: f64| {
-        grid.elevation(at)
-            .map_err(|error| ProfileError::Sample { error, at, x_m }.to_string())
+        grid.elevation(at).map_err(|error| ProfileError::Sample { error, at, x_m }.to_string())
     };
     let (z_first, z_last) = match (z_end(line[0], 0.0), z_end(*line.last().unwrap(), length)) {
         (Ok(a), Ok(b)) => (a, b),
@@ -208,11 +187,7 @@ fn process(
     if reversed {
         line = reversed_line;
     }
-    let mut result = PathResult {
-        reversed,
-        line: Some(line.clone()),
-        ..PathResult::failed(f, String::new())
-    };
+    let mut result = PathResult { reversed, line: Some(line.clone()), ..PathResult::failed(f, String::new()) };
     result.errors.clear();
     let profile = match Profile::extract(&line, ds, &grid) {
         Ok(p) => p,
@@ -221,15 +196,20 @@ fn process(
             return result;
         }
     };
-    result.split_x = split_points
-        .iter()
-        .map(|p| project_onto(&line, *p).0)
-        .max_by(f64::total_cmp);
-    match analyse(&profile, result.split_x, &job.beta, &job.model) {
+    result.split_x = split_points.iter().map(|p| project_onto(&line, *p).0).max_by(f64::total_cmp);
+    let overrides = PathOverrides { mu0: f.attributes.mu0, n: f.attributes.n };
+    if let Some(n) = overrides.n.filter(|n| !(0.0..=1.0).contains(n)) {
+        result.errors.push(format!("attribute n = {n} must lie between 0 and 1 (McClung 1990, eq. 16)"));
+        return result;
+    }
+    match analyse(&profile, result.split_x, &job.beta, &job.model, &job.speed, overrides) {
         Ok(a) => {
-            result
-                .errors
-                .extend(a.failures.iter().map(|e| e.to_string()));
+            result.errors.extend(a.failures.iter().map(|e| e.to_string()));
+            for (r, sp) in a.runouts.iter().zip(&a.speeds) {
+                if let Err(e) = sp {
+                    result.errors.push(format!("{}: {e}", r.level));
+                }
+            }
             result.analysis = Some(a);
         }
         Err(e) => result.errors.push(e.to_string()),

@@ -20,14 +20,8 @@ pub trait Elevation {
 /// Why a profile could not be built.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ProfileError {
-    TooShort {
-        length_m: f64,
-    },
-    Sample {
-        error: SampleError,
-        at: Coord<f64>,
-        x_m: f64,
-    },
+    TooShort { length_m: f64 },
+    Sample { error: SampleError, at: Coord<f64>, x_m: f64 },
 }
 
 impl std::fmt::Display for ProfileError {
@@ -87,9 +81,7 @@ pub fn stations(line: &[Coord<f64>], ds: f64) -> Vec<(f64, Coord<f64>)> {
 
 /// Horizontal length of a polyline.
 pub fn length(line: &[Coord<f64>]) -> f64 {
-    line.windows(2)
-        .map(|p| (p[1] - p[0]).x.hypot((p[1] - p[0]).y))
-        .sum()
+    line.windows(2).map(|p| (p[1] - p[0]).x.hypot((p[1] - p[0]).y)).sum()
 }
 
 /// A long profile: parallel arrays, index 0 at the top.
@@ -108,24 +100,14 @@ pub struct Profile {
 impl Profile {
     /// Samples the terrain at the stations of `line` (already oriented
     /// downhill) every `ds` metres.
-    pub fn extract(
-        line: &[Coord<f64>],
-        ds: f64,
-        terrain: &impl Elevation,
-    ) -> Result<Profile, ProfileError> {
+    pub fn extract(line: &[Coord<f64>], ds: f64, terrain: &impl Elevation) -> Result<Profile, ProfileError> {
         let st = stations(line, ds);
         if st.len() < 3 {
-            return Err(ProfileError::TooShort {
-                length_m: length(line),
-            });
+            return Err(ProfileError::TooShort { length_m: length(line) });
         }
         let mut z = Vec::with_capacity(st.len());
         for &(x_m, at) in &st {
-            z.push(
-                terrain
-                    .elevation(at)
-                    .map_err(|error| ProfileError::Sample { error, at, x_m })?,
-            );
+            z.push(terrain.elevation(at).map_err(|error| ProfileError::Sample { error, at, x_m })?);
         }
         let x: Vec<f64> = st.iter().map(|s| s.0).collect();
         let map = st.iter().map(|s| s.1).collect();
@@ -169,9 +151,7 @@ impl Profile {
         if i == 0 {
             return f64::NAN;
         }
-        ((self.z[i - 1] - self.z[i]) / (self.x[i] - self.x[i - 1]))
-            .atan()
-            .to_degrees()
+        ((self.z[i - 1] - self.z[i]) / (self.x[i] - self.x[i - 1])).atan().to_degrees()
     }
 
     /// Index of the segment [i, i+1] that holds horizontal distance `x`,
@@ -191,20 +171,17 @@ impl Profile {
 
     /// Elevation at horizontal distance `x`, linear between profile points.
     pub fn z_at(&self, x: f64) -> Option<f64> {
-        self.locate(x)
-            .map(|(i, t)| self.z[i] + t * (self.z[i + 1] - self.z[i]))
+        self.locate(x).map(|(i, t)| self.z[i] + t * (self.z[i + 1] - self.z[i]))
     }
 
     /// Slope distance at horizontal distance `x`.
     pub fn s_at(&self, x: f64) -> Option<f64> {
-        self.locate(x)
-            .map(|(i, t)| self.s[i] + t * (self.s[i + 1] - self.s[i]))
+        self.locate(x).map(|(i, t)| self.s[i] + t * (self.s[i + 1] - self.s[i]))
     }
 
     /// Map position at horizontal distance `x`.
     pub fn map_at(&self, x: f64) -> Option<Coord<f64>> {
-        self.locate(x)
-            .map(|(i, t)| self.map[i] + (self.map[i + 1] - self.map[i]) * t)
+        self.locate(x).map(|(i, t)| self.map[i] + (self.map[i + 1] - self.map[i]) * t)
     }
 
     /// Unit vector of the path's map direction at `x` (downhill).
@@ -225,11 +202,7 @@ pub fn project_onto(line: &[Coord<f64>], p: Coord<f64>) -> (f64, f64) {
         let (a, b) = (pair[0], pair[1]);
         let d = b - a;
         let len2 = d.x * d.x + d.y * d.y;
-        let t = if len2 > 0.0 {
-            (((p - a).x * d.x + (p - a).y * d.y) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
+        let t = if len2 > 0.0 { (((p - a).x * d.x + (p - a).y * d.y) / len2).clamp(0.0, 1.0) } else { 0.0 };
         let q = a + d * t;
         let dist = (p - q).x.hypot((p - q).y);
         if dist < best.1 {

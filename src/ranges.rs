@@ -26,35 +26,17 @@ pub const RANGES: &[RangePreset] = &[RangePreset {
 pub const REGRESSIONS: &[RegressionSet] = &[
     RegressionSet {
         name: "ab-norway",
-        coefficients: Regression {
-            k1: 0.96,
-            k2: 0.0,
-            k3: 0.0,
-            k4: -1.4,
-            sd: 2.3,
-        },
+        coefficients: Regression { k1: 0.96, k2: 0.0, k3: 0.0, k4: -1.4, sd: 2.3 },
         source: "Lied and Bakkehoi (1980); Bakkehoi, Domaas and Lied (1983)",
     },
     RegressionSet {
         name: "ab-austria",
-        coefficients: Regression {
-            k1: 1.05,
-            k2: -3130.0,
-            k3: 0.0,
-            k4: -2.38,
-            sd: 1.25,
-        },
+        coefficients: Regression { k1: 1.05, k2: -3130.0, k3: 0.0, k4: -2.38, sd: 1.25 },
         source: "Austrian standard set, as used by AvaFrame com2AB",
     },
     RegressionSet {
         name: "ab-austria-small",
-        coefficients: Regression {
-            k1: 0.933,
-            k2: 0.0,
-            k3: 0.0088,
-            k4: -5.02,
-            sd: 2.36,
-        },
+        coefficients: Regression { k1: 0.933, k2: 0.0, k3: 0.0088, k4: -5.02, sd: 2.36 },
         source: "Austrian set for small avalanches, as used by AvaFrame com2AB",
     },
 ];
@@ -69,14 +51,9 @@ pub fn regression(name: &str) -> Option<&'static RegressionSet> {
 
 /// The `runout ranges` listing.
 pub fn describe() -> String {
-    let mut s = String::from(
-        "Gumbel run-out-ratio ranges (--model gumbel --range NAME), x_p = u - b ln(-ln p):\n",
-    );
+    let mut s = String::from("Gumbel run-out-ratio ranges (--model gumbel --range NAME), x_p = u - b ln(-ln p):\n");
     for r in RANGES {
-        s += &format!(
-            "  {:<18} u = {:<6} b = {:<6} {}\n",
-            r.name, r.gumbel.u, r.gumbel.b, r.source
-        );
+        s += &format!("  {:<18} u = {:<6} b = {:<6} {}\n", r.name, r.gumbel.u, r.gumbel.b, r.source);
     }
     s += "\nAlpha-beta regressions (--model NAME), alpha = k1 beta + k2 z'' + k3 H0 + k4 (+ j SD), degrees:\n";
     for r in REGRESSIONS {

@@ -26,10 +26,7 @@ fn within_one_step(what: &str, value: f64, x_true: f64, f: impl Fn(f64) -> f64) 
     // 1e-3 degrees of slack: the outputs carry four decimals, and bilinear
     // interpolation of a curved surface is off by up to a h^2 / 8.
     let (lo, hi) = (a.min(b) - 1e-3, a.max(b) + 1e-3);
-    assert!(
-        value >= lo && value <= hi,
-        "{what} = {value}, outside [{lo}, {hi}] (one step around X = {x_true})"
-    );
+    assert!(value >= lo && value <= hi, "{what} = {value}, outside [{lo}, {hi}] (one step around X = {x_true})");
 }
 
 #[test]
@@ -37,24 +34,11 @@ fn plane_meeting_a_flat_run_out() {
     let dir = tempfile::tempdir().unwrap();
     let t = tan(30.0);
     let z = move |u: f64| 2000.0 - t * u.min(1000.0);
-    write_dem(
-        &dir.path().join("dem.tif"),
-        &DemSpec::default(),
-        move |u, _| z(u),
-    );
-    write_lines(
-        &dir.path().join("paths.gpkg"),
-        Some(EPSG),
-        &[line("plane", &[(20.0, V), (2300.0, V)])],
-    );
+    write_dem(&dir.path().join("dem.tif"), &DemSpec::default(), move |u, _| z(u));
+    write_lines(&dir.path().join("paths.gpkg"), Some(EPSG), &[line("plane", &[(20.0, V), (2300.0, V)])]);
     let r = run(
         &dir.path().join("out"),
-        &[
-            "--dem",
-            s(&dir.path().join("dem.tif")),
-            "--paths",
-            s(&dir.path().join("paths.gpkg")),
-        ],
+        &["--dem", s(&dir.path().join("dem.tif")), "--paths", s(&dir.path().join("paths.gpkg"))],
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
     let p = r.path("plane");
@@ -65,30 +49,18 @@ fn plane_meeting_a_flat_run_out() {
     let z_top = z(20.0);
     let tan_from_top = |x: f64| (z_top - z(20.0 + x)) / x;
     let x_beta = num(&p, "x_beta_m");
-    assert!(
-        (x_beta - x_kink).abs() <= DS,
-        "beta point at {x_beta}, the flat starts at {x_kink}"
-    );
-    within_one_step("beta", num(&p, "beta_deg"), x_kink, |x| {
-        tan_from_top(x).atan().to_degrees()
-    });
+    assert!((x_beta - x_kink).abs() <= DS, "beta point at {x_beta}, the flat starts at {x_kink}");
+    within_one_step("beta", num(&p, "beta_deg"), x_kink, |x| tan_from_top(x).atan().to_degrees());
     let runouts = r.csv("runout.csv");
     assert_eq!(runouts.len(), 5);
     for ro in &runouts {
         let pv = num(ro, "p");
         let xp = x_p(pv);
-        within_one_step(
-            &format!("alpha at p {pv}"),
-            num(ro, "alpha_deg"),
-            x_kink,
-            |xb| tan_from_top(xb * (1.0 + xp)).atan().to_degrees(),
-        );
+        within_one_step(&format!("alpha at p {pv}"), num(ro, "alpha_deg"), x_kink, |xb| {
+            tan_from_top(xb * (1.0 + xp)).atan().to_degrees()
+        });
         // On the flat, beta point and run-out point lie level.
-        assert!(
-            num(ro, "delta_deg").abs() < 1e-3,
-            "delta {}",
-            ro["delta_deg"]
-        );
+        assert!(num(ro, "delta_deg").abs() < 1e-3, "delta {}", ro["delta_deg"]);
         assert!((num(ro, "x_p") - xp).abs() < 1e-5);
     }
 }
@@ -104,11 +76,7 @@ struct Parabola {
 impl Parabola {
     fn new() -> Parabola {
         let b = tan(40.0);
-        Parabola {
-            a: (b - tan(10.0)) / (2.0 * 1200.0),
-            b,
-            c: 2500.0,
-        }
+        Parabola { a: (b - tan(10.0)) / (2.0 * 1200.0), b, c: 2500.0 }
     }
     /// Elevation at x from the parabola's origin.
     fn z(&self, x: f64) -> f64 {
@@ -125,20 +93,10 @@ impl Parabola {
 
 fn parabola_run(dir: &std::path::Path, extra: &[&str]) -> Run {
     let par = Parabola::new();
-    write_dem(&dir.join("dem.tif"), &DemSpec::default(), move |u, _| {
-        par.at(u)
-    });
-    write_lines(
-        &dir.join("paths.gpkg"),
-        Some(EPSG),
-        &[line("par", &[(U0, V), (1000.0, V + 40.0), (2200.0, V)])],
-    );
-    let mut args: Vec<String> = vec![
-        "--dem".into(),
-        s(&dir.join("dem.tif")).into(),
-        "--paths".into(),
-        s(&dir.join("paths.gpkg")).into(),
-    ];
+    write_dem(&dir.join("dem.tif"), &DemSpec::default(), move |u, _| par.at(u));
+    write_lines(&dir.join("paths.gpkg"), Some(EPSG), &[line("par", &[(U0, V), (1000.0, V + 40.0), (2200.0, V)])]);
+    let mut args: Vec<String> =
+        vec!["--dem".into(), s(&dir.join("dem.tif")).into(), "--paths".into(), s(&dir.join("paths.gpkg")).into()];
     args.extend(extra.iter().map(|a| a.to_string()));
     let args: Vec<&str> = args.iter().map(|a| a.as_str()).collect();
     run(&dir.join("out"), &args)
@@ -149,32 +107,18 @@ fn parabola_beta_matches_the_closed_form() {
     let dir = tempfile::tempdir().unwrap();
     // A straight path, so that horizontal distance is u.
     let par = Parabola::new();
-    write_dem(&dir.path().join("dem.tif"), &DemSpec::default(), |u, _| {
-        Parabola::new().at(u)
-    });
-    write_lines(
-        &dir.path().join("paths.gpkg"),
-        Some(EPSG),
-        &[line("par", &[(U0, V), (U0 + 2400.0, V)])],
-    );
+    write_dem(&dir.path().join("dem.tif"), &DemSpec::default(), |u, _| Parabola::new().at(u));
+    write_lines(&dir.path().join("paths.gpkg"), Some(EPSG), &[line("par", &[(U0, V), (U0 + 2400.0, V)])]);
     let r = run(
         &dir.path().join("out"),
-        &[
-            "--dem",
-            s(&dir.path().join("dem.tif")),
-            "--paths",
-            s(&dir.path().join("paths.gpkg")),
-        ],
+        &["--dem", s(&dir.path().join("dem.tif")), "--paths", s(&dir.path().join("paths.gpkg"))],
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
     let p = r.path("par");
     let x10 = par.x10();
     let tan_beta = (par.b + tan(10.0)) / 2.0;
     let x_beta = num(&p, "x_beta_m");
-    assert!(
-        (x_beta - x10).abs() <= DS,
-        "beta point {x_beta}, closed form {x10}"
-    );
+    assert!((x_beta - x10).abs() <= DS, "beta point {x_beta}, closed form {x10}");
     // Closed form at x10, and within one step along the profile.
     let beta_at = |x: f64| ((par.z(0.0) - par.z(x)) / x).atan().to_degrees();
     assert!((beta_at(x10) - tan_beta.atan().to_degrees()).abs() < 1e-9);
@@ -183,9 +127,7 @@ fn parabola_beta_matches_the_closed_form() {
     assert!((num(&p, "zpp_per_m") - 2.0 * par.a).abs() < 1e-6);
     for ro in r.csv("runout.csv") {
         let xp = x_p(num(&ro, "p"));
-        within_one_step("alpha", num(&ro, "alpha_deg"), x10, |xb| {
-            beta_at(xb * (1.0 + xp))
-        });
+        within_one_step("alpha", num(&ro, "alpha_deg"), x10, |xb| beta_at(xb * (1.0 + xp)));
     }
 }
 
@@ -193,14 +135,8 @@ fn parabola_beta_matches_the_closed_form() {
 fn regression_run_out_meets_the_alpha_line_on_a_parabola() {
     let dir = tempfile::tempdir().unwrap();
     let par = Parabola::new();
-    write_dem(&dir.path().join("dem.tif"), &DemSpec::default(), |u, _| {
-        Parabola::new().at(u)
-    });
-    write_lines(
-        &dir.path().join("paths.gpkg"),
-        Some(EPSG),
-        &[line("par", &[(U0, V), (U0 + 2400.0, V)])],
-    );
+    write_dem(&dir.path().join("dem.tif"), &DemSpec::default(), |u, _| Parabola::new().at(u));
+    write_lines(&dir.path().join("paths.gpkg"), Some(EPSG), &[line("par", &[(U0, V), (U0 + 2400.0, V)])]);
     let r = run(
         &dir.path().join("out"),
         &[
@@ -220,18 +156,10 @@ fn regression_run_out_meets_the_alpha_line_on_a_parabola() {
     for ro in &rows {
         let j: f64 = ro["sd"].parse().unwrap();
         let alpha = 0.96 * beta - 1.4 + j * 2.3;
-        assert!(
-            (num(ro, "alpha_deg") - alpha).abs() < 1e-3,
-            "alpha {} for {alpha}",
-            ro["alpha_deg"]
-        );
+        assert!((num(ro, "alpha_deg") - alpha).abs() < 1e-3, "alpha {} for {alpha}", ro["alpha_deg"]);
         // (z0 - z(X)) / X = b - a X = tan alpha on the parabola.
         let x_exact = (par.b - tan(alpha)) / par.a;
-        assert!(
-            (num(ro, "x_runout_m") - x_exact).abs() < 0.5,
-            "run-out {} vs {x_exact}",
-            ro["x_runout_m"]
-        );
+        assert!((num(ro, "x_runout_m") - x_exact).abs() < 0.5, "run-out {} vs {x_exact}", ro["x_runout_m"]);
     }
 }
 
@@ -246,11 +174,7 @@ fn equation_1_holds_on_every_run_out_of_the_outputs() {
     for ro in rows {
         let (a, d) = (tan(num(&ro, "alpha_deg")), tan(num(&ro, "delta_deg")));
         let ratio = (tan(beta) - a) / (a - d);
-        assert!(
-            (ratio - num(&ro, "x_p")).abs() < 2e-3,
-            "eq. 1: {ratio} vs {}",
-            ro["x_p"]
-        );
+        assert!((ratio - num(&ro, "x_p")).abs() < 2e-3, "eq. 1: {ratio} vs {}", ro["x_p"]);
     }
 }
 
@@ -258,52 +182,28 @@ fn equation_1_holds_on_every_run_out_of_the_outputs() {
 fn a_path_drawn_uphill_is_turned_round_and_gives_the_same_profile() {
     let dir = tempfile::tempdir().unwrap();
     let par = Parabola::new();
-    write_dem(
-        &dir.path().join("dem.tif"),
-        &DemSpec::default(),
-        move |u, _| par.at(u),
-    );
+    write_dem(&dir.path().join("dem.tif"), &DemSpec::default(), move |u, _| par.at(u));
     let pts = [(U0, V), (1000.0, V + 40.0), (2200.0, V)];
     let mut up: Vec<(f64, f64)> = pts.to_vec();
     up.reverse();
-    write_lines(
-        &dir.path().join("paths.gpkg"),
-        Some(EPSG),
-        &[line("down", &pts), line("up", &up)],
-    );
+    write_lines(&dir.path().join("paths.gpkg"), Some(EPSG), &[line("down", &pts), line("up", &up)]);
     let r = run(
         &dir.path().join("out"),
-        &[
-            "--dem",
-            s(&dir.path().join("dem.tif")),
-            "--paths",
-            s(&dir.path().join("paths.gpkg")),
-        ],
+        &["--dem", s(&dir.path().join("dem.tif")), "--paths", s(&dir.path().join("paths.gpkg"))],
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert_eq!(r.path("down")["reversed"], "false");
     assert_eq!(r.path("up")["reversed"], "true");
-    assert!(
-        r.stderr
-            .contains("path up (path up) was drawn uphill and has been turned round"),
-        "{}",
-        r.stderr
-    );
+    assert!(r.stderr.contains("path up (path up) was drawn uphill and has been turned round"), "{}", r.stderr);
     let prof = r.csv("profiles.csv");
     let of = |id: &str| {
-        prof.iter()
-            .filter(|p| p["path_id"] == id)
-            .map(|p| (num(p, "x_m"), num(p, "z_m")))
-            .collect::<Vec<_>>()
+        prof.iter().filter(|p| p["path_id"] == id).map(|p| (num(p, "x_m"), num(p, "z_m"))).collect::<Vec<_>>()
     };
     let (down, up) = (of("down"), of("up"));
     assert_eq!(down.len(), up.len());
     // Both start at the same top; stations are laid from the top, so they coincide.
     for (d, u) in down.iter().zip(&up) {
-        assert!(
-            (d.0 - u.0).abs() < 1e-6 && (d.1 - u.1).abs() < 1e-6,
-            "{d:?} vs {u:?}"
-        );
+        assert!((d.0 - u.0).abs() < 1e-6 && (d.1 - u.1).abs() < 1e-6, "{d:?} vs {u:?}");
     }
     let cols = ["x_beta_m", "beta_deg", "z_beta_m"];
     for c in cols {
@@ -315,59 +215,28 @@ fn a_path_drawn_uphill_is_turned_round_and_gives_the_same_profile() {
 fn paths_in_wgs84_give_the_profile_of_paths_in_the_dem_crs() {
     let dir = tempfile::tempdir().unwrap();
     let par = Parabola::new();
-    write_dem(
-        &dir.path().join("dem.tif"),
-        &DemSpec::default(),
-        move |u, v| par.at(u) + 0.05 * v,
-    );
-    let pts: Vec<(f64, f64)> = [(U0, V), (1000.0, V + 40.0), (2200.0, V)]
-        .iter()
-        .map(|&(u, v)| map(u, v))
-        .collect();
+    write_dem(&dir.path().join("dem.tif"), &DemSpec::default(), move |u, v| par.at(u) + 0.05 * v);
+    let pts: Vec<(f64, f64)> = [(U0, V), (1000.0, V + 40.0), (2200.0, V)].iter().map(|&(u, v)| map(u, v)).collect();
     write_lines(
         &dir.path().join("utm.gpkg"),
         Some(EPSG),
-        &[LineFeature {
-            id: "p".into(),
-            name: "".into(),
-            parts: vec![pts.clone()],
-        }],
+        &[LineFeature { id: "p".into(), name: "".into(), parts: vec![pts.clone()] }],
     );
     let lonlat = reproject(&pts, EPSG, 4326);
     write_lines(
         &dir.path().join("wgs84.geojson"),
         Some(4326),
-        &[LineFeature {
-            id: "p".into(),
-            name: "".into(),
-            parts: vec![lonlat],
-        }],
+        &[LineFeature { id: "p".into(), name: "".into(), parts: vec![lonlat] }],
     );
     let dem = dir.path().join("dem.tif");
-    let a = run(
-        &dir.path().join("a"),
-        &["--dem", s(&dem), "--paths", s(&dir.path().join("utm.gpkg"))],
-    );
-    let b = run(
-        &dir.path().join("b"),
-        &[
-            "--dem",
-            s(&dem),
-            "--paths",
-            s(&dir.path().join("wgs84.geojson")),
-        ],
-    );
+    let a = run(&dir.path().join("a"), &["--dem", s(&dem), "--paths", s(&dir.path().join("utm.gpkg"))]);
+    let b = run(&dir.path().join("b"), &["--dem", s(&dem), "--paths", s(&dir.path().join("wgs84.geojson"))]);
     assert_eq!((a.code, b.code), (0, 0), "{}{}", a.stderr, b.stderr);
     let (pa, pb) = (a.csv("profiles.csv"), b.csv("profiles.csv"));
     assert_eq!(pa.len(), pb.len());
     for (ra, rb) in pa.iter().zip(&pb) {
         for c in ["x_m", "z_m", "map_x", "map_y"] {
-            assert!(
-                (num(ra, c) - num(rb, c)).abs() < 2e-3,
-                "{c}: {} vs {}",
-                ra[c],
-                rb[c]
-            );
+            assert!((num(ra, c) - num(rb, c)).abs() < 2e-3, "{c}: {} vs {}", ra[c], rb[c]);
         }
     }
     assert_eq!(a.path("p")["x_beta_m"], b.path("p")["x_beta_m"]);
@@ -377,23 +246,10 @@ fn paths_in_wgs84_give_the_profile_of_paths_in_the_dem_crs() {
 fn outputs_are_byte_identical_with_one_and_two_threads() {
     let dir = tempfile::tempdir().unwrap();
     let par = Parabola::new();
-    let spec = DemSpec {
-        rows: 400,
-        ..DemSpec::default()
-    };
-    write_dem(&dir.path().join("dem.tif"), &spec, move |u, v| {
-        par.at(u) + 0.1 * (v / 50.0).sin() * 10.0
-    });
+    let spec = DemSpec { rows: 400, ..DemSpec::default() };
+    write_dem(&dir.path().join("dem.tif"), &spec, move |u, v| par.at(u) + 0.1 * (v / 50.0).sin() * 10.0);
     let feats: Vec<LineFeature> = (0..12)
-        .map(|i| {
-            line(
-                &format!("p{i}"),
-                &[
-                    (5.0 * i as f64, 50.0 + 25.0 * i as f64),
-                    (2300.0, 60.0 + 25.0 * i as f64),
-                ],
-            )
-        })
+        .map(|i| line(&format!("p{i}"), &[(5.0 * i as f64, 50.0 + 25.0 * i as f64), (2300.0, 60.0 + 25.0 * i as f64)]))
         .collect();
     write_lines(&dir.path().join("paths.gpkg"), Some(EPSG), &feats);
     let args = |t: &'static str| {
@@ -408,26 +264,14 @@ fn outputs_are_byte_identical_with_one_and_two_threads() {
     };
     let a_args = args("1");
     let b_args = args("2");
-    let a = run(
-        &dir.path().join("one"),
-        &a_args.iter().map(|s| s.as_str()).collect::<Vec<_>>(),
-    );
-    let b = run(
-        &dir.path().join("two"),
-        &b_args.iter().map(|s| s.as_str()).collect::<Vec<_>>(),
-    );
+    let a = run(&dir.path().join("one"), &a_args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    let b = run(&dir.path().join("two"), &b_args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     assert_eq!(a.code, b.code);
-    let mut names: Vec<_> = std::fs::read_dir(&a.out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
+    let mut names: Vec<_> = std::fs::read_dir(&a.out).unwrap().map(|e| e.unwrap().file_name()).collect();
     names.sort();
     assert_eq!(names.len(), 7, "{names:?}");
     for n in names {
-        let (fa, fb) = (
-            std::fs::read(a.out.join(&n)).unwrap(),
-            std::fs::read(b.out.join(&n)).unwrap(),
-        );
+        let (fa, fb) = (std::fs::read(a.out.join(&n)).unwrap(), std::fs::read(b.out.join(&n)).unwrap());
         assert!(fa == fb, "{n:?} differs between 1 and 2 threads");
     }
     assert_eq!(a.csv("paths.csv").len(), 12);

@@ -14,11 +14,7 @@ fn shared() -> PathBuf {
 #[test]
 fn beta_and_alpha_agree_with_avaframe_com2ab() {
     let root = shared();
-    assert!(
-        root.exists(),
-        "the AvaFrame reference data is expected at {}",
-        root.display()
-    );
+    assert!(root.exists(), "the AvaFrame reference data is expected at {}", root.display());
     let reference = read_csv(&root.join("com2ab-reference.csv"));
     assert_eq!(reference.len(), 4);
     let tmp = tempfile::tempdir().unwrap();
@@ -46,18 +42,11 @@ fn beta_and_alpha_agree_with_avaframe_com2ab() {
         let paths = r.csv("paths.csv");
         let runouts = r.csv("runout.csv");
         for want in reference.iter().filter(|w| w["dataset"] == dataset) {
-            let got = paths
-                .iter()
-                .find(|p| p["name"] == want["path"])
-                .unwrap_or_else(|| panic!("no path {}", want["path"]));
+            let got =
+                paths.iter().find(|p| p["name"] == want["path"]).unwrap_or_else(|| panic!("no path {}", want["path"]));
             let name = &want["path"];
             let d_beta = num(got, "beta_deg") - num(want, "beta_deg");
-            assert!(
-                d_beta.abs() <= 0.15,
-                "{name}: beta {} vs AvaFrame {} ",
-                got["beta_deg"],
-                want["beta_deg"]
-            );
+            assert!(d_beta.abs() <= 0.15, "{name}: beta {} vs AvaFrame {} ", got["beta_deg"], want["beta_deg"]);
             let d_s = num(got, "x_beta_m") - num(want, "beta_s_m");
             assert!(
                 d_s.abs() <= 15.0,
@@ -66,12 +55,7 @@ fn beta_and_alpha_agree_with_avaframe_com2ab() {
                 want["beta_s_m"]
             );
             let d_zpp = num(got, "zpp_per_m") - num(want, "zpp_per_m");
-            assert!(
-                d_zpp.abs() < 2e-5,
-                "{name}: z'' {} vs {}",
-                got["zpp_per_m"],
-                want["zpp_per_m"]
-            );
+            assert!(d_zpp.abs() < 2e-5, "{name}: z'' {} vs {}", got["zpp_per_m"], want["zpp_per_m"]);
             let alpha = |sd: &str| {
                 runouts
                     .iter()
@@ -81,12 +65,7 @@ fn beta_and_alpha_agree_with_avaframe_com2ab() {
             };
             for (sd, col) in [("0", "alpha_deg"), ("-1", "alphaM1SD_deg")] {
                 let d = alpha(sd) - num(want, col);
-                assert!(
-                    d.abs() <= 0.15,
-                    "{name}: alpha at {sd} SD {} vs AvaFrame {}",
-                    alpha(sd),
-                    want[col]
-                );
+                assert!(d.abs() <= 0.15, "{name}: alpha at {sd} SD {} vs AvaFrame {}", alpha(sd), want[col]);
             }
             // AvaFrame places the alpha point at the profile vertex before the
             // crossing (about 10 m quantised); ours is interpolated.

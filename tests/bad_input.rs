@@ -51,10 +51,18 @@ fn each_bad_path_gets_its_own_error_and_the_others_finish() {
     assert_eq!(status(0), "ok");
     assert!(status(1).contains("path leaves the DEM at") && status(1).contains("m along the path"), "{}", status(1));
     assert!(status(2).contains("DEM has nodata under the path"), "{}", status(2));
-    assert!(status(3).contains("slope never declines to 10 degrees") && status(3).contains("extend the path"), "{}", status(3));
+    assert!(
+        status(3).contains("slope never declines to 10 degrees") && status(3).contains("extend the path"),
+        "{}",
+        status(3)
+    );
     assert!(status(4).contains("MULTILINESTRING of 2 parts"), "{}", status(4));
     // Beta point found, but the run-outs lie past the end of the short path.
-    assert!(status(5).contains("p = 0.5: run-out lies") && status(5).contains("m past the end of the path"), "{}", status(5));
+    assert!(
+        status(5).contains("p = 0.5: run-out lies") && status(5).contains("m past the end of the path"),
+        "{}",
+        status(5)
+    );
     assert!(!rows[5]["beta_deg"].is_empty(), "the short path still has its beta point");
     assert!(status(6).contains("duplicate path id good"), "{}", status(6));
     // Errors name the path on stderr too.
@@ -113,13 +121,28 @@ fn split_points_far_from_every_path_are_reported_and_ignored() {
     let dir = tempfile::tempdir().unwrap();
     setup(dir.path());
     write_lines(&dir.path().join("paths.gpkg"), Some(EPSG), &[line("a", &[(20.0, 50.0), (2300.0, 50.0)])]);
-    write_points(&dir.path().join("split.gpkg"), Some(EPSG), &[("far", map(500.0, 500.0)), ("near", map(1500.0, 60.0))]);
+    write_points(
+        &dir.path().join("split.gpkg"),
+        Some(EPSG),
+        &[("far", map(500.0, 500.0)), ("near", map(1500.0, 60.0))],
+    );
     let r = run(
         &dir.path().join("out"),
-        &["--dem", &dem(dir.path()), "--paths", s(&dir.path().join("paths.gpkg")), "--split-points", s(&dir.path().join("split.gpkg"))],
+        &[
+            "--dem",
+            &dem(dir.path()),
+            "--paths",
+            s(&dir.path().join("paths.gpkg")),
+            "--split-points",
+            s(&dir.path().join("split.gpkg")),
+        ],
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
-    assert!(r.stderr.contains("split point far") && r.stderr.contains("farther than --split-max-dist 100 m; ignored"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("split point far") && r.stderr.contains("farther than --split-max-dist 100 m; ignored"),
+        "{}",
+        r.stderr
+    );
     // The near split point at 1480 m from the top holds the beta point below it
     // (the flat from 980 m would otherwise give it).
     let p = r.path("a");
@@ -135,7 +158,8 @@ fn fatal(dir: &Path, args: &[&str], expect: &[&str]) {
         assert!(r.stderr.contains(e), "stderr lacks '{e}':\n{}", r.stderr);
     }
     // A failed run leaves no output file behind.
-    let files: Vec<_> = std::fs::read_dir(&out).map(|d| d.map(|e| e.unwrap().file_name()).collect()).unwrap_or_default();
+    let files: Vec<_> =
+        std::fs::read_dir(&out).map(|d| d.map(|e| e.unwrap().file_name()).collect()).unwrap_or_default();
     assert!(files.is_empty(), "{files:?}");
 }
 
@@ -155,7 +179,11 @@ fn fatal_errors_say_what_to_do() {
     std::fs::write(d.join("broken.tif"), b"II*\0 this is not a GeoTIFF").unwrap();
     fatal(d, &["--dem", s(&d.join("broken.tif")), "--paths", &paths], &["cannot open DEM", "broken.tif"]);
     std::fs::write(d.join("broken.geojson"), b"{\"type\": \"FeatureColl").unwrap();
-    fatal(d, &["--dem", &dem(d), "--paths", s(&d.join("broken.geojson"))], &["cannot open vector layer", "broken.geojson"]);
+    fatal(
+        d,
+        &["--dem", &dem(d), "--paths", s(&d.join("broken.geojson"))],
+        &["cannot open vector layer", "broken.geojson"],
+    );
 
     // A DEM with no CRS needs --dem-crs, and works with it.
     plane_dem(&d.join("nocrs.tif"), &DemSpec { epsg: None, rows: 200, ..DemSpec::default() });
@@ -164,9 +192,17 @@ fn fatal_errors_say_what_to_do() {
     assert_eq!(ok.code, 0, "{}", ok.stderr);
 
     // Wrong parameters.
-    fatal(d, &["--dem", &dem(d), "--paths", &paths, "--p", "0.5,1.5"], &["probability 1.5 must lie strictly between 0 and 1"]);
+    fatal(
+        d,
+        &["--dem", &dem(d), "--paths", &paths, "--p", "0.5,1.5"],
+        &["probability 1.5 must lie strictly between 0 and 1"],
+    );
     fatal(d, &["--dem", &dem(d), "--paths", &paths, "--ds", "0"], &["--ds must be a positive number"]);
-    fatal(d, &["--dem", &dem(d), "--paths", &paths, "--range", "atlantis"], &["unknown range 'atlantis'", "western-norway"]);
+    fatal(
+        d,
+        &["--dem", &dem(d), "--paths", &paths, "--range", "atlantis"],
+        &["unknown range 'atlantis'", "western-norway"],
+    );
     fatal(d, &["--dem", &dem(d), "--paths", &paths, "--u", "0.2"], &["--u and --b go together"]);
     fatal(d, &["--dem", &dem(d), "--paths", &paths, "--dem-crs", "EPSG:999999"], &["cannot understand the CRS"]);
 
@@ -182,7 +218,8 @@ fn job_file_and_flags_agree_and_flags_win() {
     setup(d);
     write_lines(&d.join("paths.gpkg"), Some(EPSG), &[line("a", &[(20.0, 50.0), (2300.0, 50.0)])]);
     // Relative paths in a job file are taken from its folder.
-    std::fs::write(d.join("job.toml"), "dem = 'dem.tif'\npaths = 'paths.gpkg'\np = [0.5, 0.9]\nmodel = 'gumbel'\n").unwrap();
+    std::fs::write(d.join("job.toml"), "dem = 'dem.tif'\npaths = 'paths.gpkg'\np = [0.5, 0.9]\nmodel = 'gumbel'\n")
+        .unwrap();
     let job = run(&d.join("job"), &[s(&d.join("job.toml"))]);
     assert_eq!(job.code, 0, "{}", job.stderr);
     assert_eq!(job.csv("runout.csv").len(), 2);

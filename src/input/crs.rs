@@ -6,11 +6,8 @@ use gdal::spatial_ref::{AxisMappingStrategy, CoordTransform, SpatialRef};
 
 /// Parses "EPSG:N", WKT, PROJ strings or anything `SetFromUserInput` takes.
 pub fn parse(definition: &str) -> Result<SpatialRef, FatalError> {
-    let srs = SpatialRef::from_definition(definition).map_err(|e| {
-        fatal(format!(
-            "cannot understand the CRS '{definition}': {e}; give it as EPSG:N"
-        ))
-    })?;
+    let srs = SpatialRef::from_definition(definition)
+        .map_err(|e| fatal(format!("cannot understand the CRS '{definition}': {e}; give it as EPSG:N")))?;
     Ok(traditional(srs))
 }
 
@@ -24,13 +21,8 @@ pub fn wgs84() -> SpatialRef {
 }
 
 pub fn transform(from: &SpatialRef, to: &SpatialRef) -> Result<CoordTransform, FatalError> {
-    CoordTransform::new(from, to).map_err(|e| {
-        fatal(format!(
-            "no transformation from {} to {}: {e}",
-            describe(from),
-            describe(to)
-        ))
-    })
+    CoordTransform::new(from, to)
+        .map_err(|e| fatal(format!("no transformation from {} to {}: {e}", describe(from), describe(to))))
 }
 
 /// A short name for messages: "EPSG:31287 (MGI / Austria Lambert)".
@@ -47,8 +39,7 @@ pub fn apply(t: &CoordTransform, xs: &mut [f64], ys: &mut [f64]) -> Result<(), S
     if xs.is_empty() {
         return Ok(());
     }
-    t.transform_coords(xs, ys, &mut [])
-        .map_err(|e| e.to_string())?;
+    t.transform_coords(xs, ys, &mut []).map_err(|e| e.to_string())?;
     if xs.iter().chain(ys.iter()).any(|v| !v.is_finite()) {
         return Err("coordinates could not be transformed".into());
     }

@@ -28,20 +28,18 @@ impl DemInfo {
     pub fn open(path: &str, dem_crs: Option<&str>) -> Result<DemInfo, FatalError> {
         let ds = open_dataset(path)?;
         let gt = ds.geo_transform().map_err(|_| {
-            fatal(format!("DEM {path} has no georeferencing: give it a geotransform (a world file or gdal_translate -a_ullr)"))
+            fatal(format!(
+                "DEM {path} has no georeferencing: give it a geotransform (a world file or gdal_translate -a_ullr)"
+            ))
         })?;
         if gt[2] != 0.0 || gt[4] != 0.0 {
-            return Err(fatal(format!(
-                "DEM {path} is rotated: warp it north-up first (gdalwarp)"
-            )));
+            return Err(fatal(format!("DEM {path} is rotated: warp it north-up first (gdalwarp)")));
         }
         let (cols, rows) = ds.raster_size();
         if cols < 2 || rows < 2 {
             return Err(fatal(format!("DEM {path} has only {cols} x {rows} cells")));
         }
-        let band = ds
-            .rasterband(1)
-            .map_err(|e| fatal(format!("DEM {path} has no raster band: {e}")))?;
+        let band = ds.rasterband(1).map_err(|e| fatal(format!("DEM {path} has no raster band: {e}")))?;
         let srs = match dem_crs {
             Some(def) => crs::parse(def)?,
             None => ds.spatial_ref().map(crs::traditional).map_err(|_| {
@@ -53,20 +51,11 @@ impl DemInfo {
         check_metric(&srs, path)?;
         Ok(DemInfo {
             path: path.to_string(),
-            geometry: GridGeometry {
-                origin_x: gt[0],
-                origin_y: gt[3],
-                cell_x: gt[1],
-                cell_y: gt[5],
-                cols,
-                rows,
-            },
+            geometry: GridGeometry { origin_x: gt[0], origin_y: gt[3], cell_x: gt[1], cell_y: gt[5], cols, rows },
             nodata: band.no_data_value(),
             scale: band.scale().unwrap_or(1.0),
             offset: band.offset().unwrap_or(0.0),
-            crs_wkt: srs
-                .to_wkt()
-                .map_err(|e| fatal(format!("DEM {path}: cannot write its CRS as WKT: {e}")))?,
+            crs_wkt: srs.to_wkt().map_err(|e| fatal(format!("DEM {path}: cannot write its CRS as WKT: {e}")))?,
             crs_name: crs::describe(&srs),
         })
     }
@@ -85,11 +74,8 @@ impl DemInfo {
 }
 
 fn open_dataset(path: &str) -> Result<Dataset, FatalError> {
-    Dataset::open(path).map_err(|e| {
-        fatal(format!(
-            "cannot open DEM {path}: {e}; check the path and that GDAL reads the format"
-        ))
-    })
+    Dataset::open(path)
+        .map_err(|e| fatal(format!("cannot open DEM {path}: {e}; check the path and that GDAL reads the format")))
 }
 
 fn check_metric(srs: &SpatialRef, path: &str) -> Result<(), FatalError> {
@@ -119,22 +105,14 @@ pub struct DemReader {
 
 impl DemReader {
     pub fn open(info: &DemInfo) -> Result<DemReader, FatalError> {
-        Ok(DemReader {
-            info: info.clone(),
-            ds: open_dataset(&info.path)?,
-        })
+        Ok(DemReader { info: info.clone(), ds: open_dataset(&info.path)? })
     }
 
     /// Reads the tiles that interpolation at `points` needs.
-    pub fn grid_for(
-        &self,
-        points: impl IntoIterator<Item = Coord<f64>>,
-    ) -> Result<TiledGrid, String> {
+    pub fn grid_for(&self, points: impl IntoIterator<Item = Coord<f64>>) -> Result<TiledGrid, String> {
         let mut grid = TiledGrid::new(
             self.info.geometry,
-            self.info
-                .nodata
-                .map(|nd| nd * self.info.scale + self.info.offset),
+            self.info.nodata.map(|nd| nd * self.info.scale + self.info.offset),
             TILE,
         );
         let band = self.ds.rasterband(1).map_err(|e| e.to_string())?;
@@ -142,14 +120,10 @@ impl DemReader {
             let (c0, r0, w, h) = grid.tile_window(key);
             let buf = band
                 .read_as::<f64>((c0 as isize, r0 as isize), (w, h), (w, h), None)
-                .map_err(|e| {
-                    format!("cannot read DEM {} at cells {c0},{r0}: {e}", self.info.path)
-                })?;
+                .map_err(|e| format!("cannot read DEM {} at cells {c0},{r0}: {e}", self.info.path))?;
             let (_, data) = buf.into_shape_and_vec();
             let cells = if self.info.scale != 1.0 || self.info.offset != 0.0 {
-                data.into_iter()
-                    .map(|v| v * self.info.scale + self.info.offset)
-                    .collect()
+                data.into_iter().map(|v| v * self.info.scale + self.info.offset).collect()
             } else {
                 data
             };

@@ -67,48 +67,30 @@ fn read_layer(
     shape: Shape,
     report: &mut LayerReport,
 ) -> Result<Vec<VectorFeature>, FatalError> {
-    let options = DatasetOptions {
-        open_flags: GdalOpenFlags::GDAL_OF_VECTOR,
-        ..Default::default()
-    };
+    let options = DatasetOptions { open_flags: GdalOpenFlags::GDAL_OF_VECTOR, ..Default::default() };
     let ds = Dataset::open_ex(path, options).map_err(|e| {
-        fatal(format!(
-            "cannot open vector layer {path}: {e}; check the path and that GDAL reads the format"
-        ))
+        fatal(format!("cannot open vector layer {path}: {e}; check the path and that GDAL reads the format"))
     })?;
     if ds.layer_count() == 0 {
         return Err(fatal(format!("{path} holds no vector layer")));
     }
     if ds.layer_count() > 1 {
-        report.warnings.push(format!(
-            "{path} holds {} layers: reading the first only",
-            ds.layer_count()
-        ));
+        report.warnings.push(format!("{path} holds {} layers: reading the first only", ds.layer_count()));
     }
-    let mut layer = ds
-        .layer(0)
-        .map_err(|e| fatal(format!("cannot read the layer of {path}: {e}")))?;
+    let mut layer = ds.layer(0).map_err(|e| fatal(format!("cannot read the layer of {path}: {e}")))?;
     let source = match layer.spatial_ref() {
         Some(s) => crs::traditional(s),
         None => {
-            report.warnings.push(format!(
-                "{path} has no CRS: taking its coordinates to be in the DEM's CRS"
-            ));
+            report.warnings.push(format!("{path} has no CRS: taking its coordinates to be in the DEM's CRS"));
             dem_srs.clone()
         }
     };
     let to_dem = crs::transform(&source, dem_srs)?;
     let field_names: Vec<String> = layer.defn().fields().map(|f| f.name()).collect();
     let find = |want: &str| field_names.iter().position(|n| n == want);
-    let find_ci = |want: &str| {
-        field_names
-            .iter()
-            .position(|n| n.eq_ignore_ascii_case(want))
-    };
+    let find_ci = |want: &str| field_names.iter().position(|n| n.eq_ignore_ascii_case(want));
     let id_idx = find(id_field);
-    let name_idx = find("name")
-        .or_else(|| find("Name"))
-        .or_else(|| find_ci("name"));
+    let name_idx = find("name").or_else(|| find("Name")).or_else(|| find_ci("name"));
     let attr_idx = [find_ci("mu0"), find_ci("n"), find_ci("width")];
     let geographic = source.is_geographic();
     let source_name = crs::describe(&source);
@@ -121,15 +103,10 @@ fn read_layer(
             .map(|s| s.trim().to_string())
             .filter(|s| !s.is_empty())
             .unwrap_or_else(|| fid.to_string());
-        let name = name_idx
-            .and_then(|i| feature.field_as_string(i).ok().flatten())
-            .unwrap_or_default();
+        let name = name_idx.and_then(|i| feature.field_as_string(i).ok().flatten()).unwrap_or_default();
         let number = |i: Option<usize>| i.and_then(|i| feature.field_as_double(i).ok().flatten());
-        let attributes = PathAttributes {
-            mu0: number(attr_idx[0]),
-            n: number(attr_idx[1]),
-            width: number(attr_idx[2]),
-        };
+        let attributes =
+            PathAttributes { mu0: number(attr_idx[0]), n: number(attr_idx[1]), width: number(attr_idx[2]) };
         let coords = geometry_coords(&feature, shape).and_then(|mut c| {
             if geographic {
                 if let Some(bad) = c.iter().find(|p| p.x.abs() > 180.0 || p.y.abs() > 90.0) {
@@ -142,13 +119,7 @@ fn read_layer(
             to_dem_crs(&to_dem, &mut c)?;
             Ok(c)
         });
-        out.push(VectorFeature {
-            index,
-            id,
-            name,
-            attributes,
-            coords,
-        });
+        out.push(VectorFeature { index, id, name, attributes, coords });
     }
     Ok(out)
 }
@@ -156,8 +127,7 @@ fn read_layer(
 fn to_dem_crs(t: &CoordTransform, c: &mut [Coord<f64>]) -> Result<(), String> {
     let mut xs: Vec<f64> = c.iter().map(|p| p.x).collect();
     let mut ys: Vec<f64> = c.iter().map(|p| p.y).collect();
-    crs::apply(t, &mut xs, &mut ys)
-        .map_err(|e| format!("cannot bring the geometry into the DEM's CRS: {e}"))?;
+    crs::apply(t, &mut xs, &mut ys).map_err(|e| format!("cannot bring the geometry into the DEM's CRS: {e}"))?;
     for (p, (x, y)) in c.iter_mut().zip(xs.into_iter().zip(ys)) {
         *p = Coord { x, y };
     }

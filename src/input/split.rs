@@ -29,29 +29,21 @@ pub fn assign(
         .enumerate()
         .filter_map(|(i, l)| l.map(|l| (i, l)))
         .flat_map(|(i, l)| {
-            l.windows(2)
-                .map(move |w| GeomWithData::new(Line::new([w[0].x, w[0].y], [w[1].x, w[1].y]), i))
+            l.windows(2).map(move |w| GeomWithData::new(Line::new([w[0].x, w[0].y], [w[1].x, w[1].y]), i))
         })
         .collect();
     let tree = RTree::bulk_load(segments);
-    let mut out = SplitAssignment {
-        per_path: vec![Vec::new(); lines.len()],
-        warnings: Vec::new(),
-    };
+    let mut out = SplitAssignment { per_path: vec![Vec::new(); lines.len()], warnings: Vec::new() };
     for p in points {
         let at = match &p.coords {
             Ok(c) => c[0],
             Err(e) => {
-                out.warnings
-                    .push(format!("split point {} in {source}: {e}; ignored", p.id));
+                out.warnings.push(format!("split point {} in {source}: {e}; ignored", p.id));
                 continue;
             }
         };
         let q = [at.x, at.y];
-        let mut near: Vec<usize> = tree
-            .locate_within_distance(q, max_dist * max_dist)
-            .map(|seg| seg.data)
-            .collect();
+        let mut near: Vec<usize> = tree.locate_within_distance(q, max_dist * max_dist).map(|seg| seg.data).collect();
         near.sort_unstable();
         near.dedup();
         if !near.is_empty() {

@@ -17,9 +17,7 @@ pub struct Wgs84 {
 
 impl Wgs84 {
     pub fn from(srs: &SpatialRef) -> Result<Wgs84, String> {
-        Ok(Wgs84 {
-            transform: crs::transform(srs, &crs::wgs84()).map_err(|e| e.to_string())?,
-        })
+        Ok(Wgs84 { transform: crs::transform(srs, &crs::wgs84()).map_err(|e| e.to_string())? })
     }
 
     fn positions(&self, coords: &[Coord<f64>]) -> Result<Vec<geojson::Position>, String> {
@@ -27,11 +25,7 @@ impl Wgs84 {
         let mut ys: Vec<f64> = coords.iter().map(|c| c.y).collect();
         crs::apply(&self.transform, &mut xs, &mut ys)?;
         let r = |v: f64| rounded(Some(v), DEGREE_DECIMALS).unwrap();
-        Ok(xs
-            .into_iter()
-            .zip(ys)
-            .map(|(lon, lat)| vec![r(lon), r(lat)])
-            .collect())
+        Ok(xs.into_iter().zip(ys).map(|(lon, lat)| vec![r(lon), r(lat)]).collect())
     }
 
     fn geometry(&self, shape: &Shape) -> Result<geojson::Geometry, String> {
@@ -47,12 +41,7 @@ impl Wgs84 {
 pub fn write(table: &Table, wgs84: &Wgs84, path: &Path) -> Result<(), String> {
     let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(|e| e.to_string())?);
     let io = |e: std::io::Error| e.to_string();
-    write!(
-        out,
-        "{{\"type\":\"FeatureCollection\",\"name\":\"{}\",\"features\":[",
-        table.name
-    )
-    .map_err(io)?;
+    write!(out, "{{\"type\":\"FeatureCollection\",\"name\":\"{}\",\"features\":[", table.name).map_err(io)?;
     for (n, (values, shape)) in table.rows.iter().enumerate() {
         let mut props = Map::new();
         for (v, f) in values.iter().zip(&table.fields) {
@@ -73,12 +62,7 @@ pub fn write(table: &Table, wgs84: &Wgs84, path: &Path) -> Result<(), String> {
             foreign_members: None,
         };
         let sep = if n == 0 { "\n" } else { ",\n" };
-        write!(
-            out,
-            "{sep}{}",
-            serde_json::to_string(&feature).map_err(|e| e.to_string())?
-        )
-        .map_err(io)?;
+        write!(out, "{sep}{}", serde_json::to_string(&feature).map_err(|e| e.to_string())?).map_err(io)?;
     }
     writeln!(out, "\n]}}").map_err(io)?;
     out.flush().map_err(io)

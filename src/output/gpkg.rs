@@ -2,9 +2,7 @@
 
 use super::table::{rounded, Kind, Shape, ShapeKind, Table, Value};
 use gdal::spatial_ref::SpatialRef;
-use gdal::vector::{
-    Feature, FieldDefn, Geometry, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType,
-};
+use gdal::vector::{Feature, FieldDefn, Geometry, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType};
 use gdal::DriverManager;
 use std::path::Path;
 
@@ -26,12 +24,7 @@ pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), Str
         };
         let mut txn = ds.start_transaction().map_err(err)?;
         let layer = txn
-            .create_layer(LayerOptions {
-                name: table.name,
-                srs: table.shape.map(|_| srs),
-                ty,
-                options: None,
-            })
+            .create_layer(LayerOptions { name: table.name, srs: table.shape.map(|_| srs), ty, options: None })
             .map_err(err)?;
         for f in &table.fields {
             let t = match f.kind {
@@ -39,10 +32,7 @@ pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), Str
                 Kind::Int | Kind::Bool => OGRFieldType::OFTInteger64,
                 Kind::Real(_) => OGRFieldType::OFTReal,
             };
-            FieldDefn::new(f.name, t)
-                .map_err(err)?
-                .add_to_layer(&layer)
-                .map_err(err)?;
+            FieldDefn::new(f.name, t).map_err(err)?.add_to_layer(&layer).map_err(err)?;
         }
         for (values, shape) in &table.rows {
             let mut feature = Feature::new(layer.defn()).map_err(err)?;
@@ -50,9 +40,7 @@ pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), Str
                 match (v, f.kind) {
                     (Value::Text(s), _) => feature.set_field_string(i, s).map_err(err)?,
                     (Value::Int(n), _) => feature.set_field_integer64(i, *n).map_err(err)?,
-                    (Value::Bool(b), _) => {
-                        feature.set_field_integer64(i, *b as i64).map_err(err)?
-                    }
+                    (Value::Bool(b), _) => feature.set_field_integer64(i, *b as i64).map_err(err)?,
                     (Value::Real(r), kind) => {
                         let d = if let Kind::Real(d) = kind { d } else { 6 };
                         match rounded(*r, d) {
@@ -63,9 +51,7 @@ pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), Str
                 }
             }
             if let Some(shape) = shape {
-                feature
-                    .set_geometry(geometry(shape).map_err(err)?)
-                    .map_err(err)?;
+                feature.set_geometry(geometry(shape).map_err(err)?).map_err(err)?;
             }
             feature.create(&layer).map_err(err)?;
         }

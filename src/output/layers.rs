@@ -116,12 +116,7 @@ fn placed(report: &RunReport) -> Vec<Placed<'_>> {
             for ro in &a.runouts {
                 let at = p.map_at(ro.x_m).expect("run-out lies on the profile");
                 let across = p.direction_at(ro.x_m).map(|d| Coord { x: -d.y, y: d.x });
-                out.push(Placed {
-                    result: r,
-                    runout: ro,
-                    at,
-                    across,
-                });
+                out.push(Placed { result: r, runout: ro, at, across });
             }
         }
     }
@@ -157,10 +152,7 @@ pub fn runouts(report: &RunReport, model: &str, line_width: f64) -> (Table, Tabl
         let values = runout_values(model, &p);
         if let Some(n) = p.across {
             let h = line_width / 2.0;
-            lines.push(
-                values.clone(),
-                Some(Shape::Line(vec![p.at - n * h, p.at + n * h])),
-            );
+            lines.push(values.clone(), Some(Shape::Line(vec![p.at - n * h, p.at + n * h])));
         }
         points.push(values, Some(Shape::Point(p.at)));
     }

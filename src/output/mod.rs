@@ -11,11 +11,7 @@ use std::path::Path;
 
 /// Writes `name` in `dir` through `write`, which gets the temporary path to
 /// fill; the file appears under its name only once complete.
-pub fn write_atomically(
-    dir: &Path,
-    name: &str,
-    write: impl FnOnce(&Path) -> Result<(), String>,
-) -> Result<(), String> {
+pub fn write_atomically(dir: &Path, name: &str, write: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), String> {
     let tmp = tempfile::Builder::new()
         .prefix(".runout-partial-")
         .tempdir_in(dir)
@@ -32,14 +28,8 @@ use crate::pipeline::RunReport;
 use std::path::PathBuf;
 
 /// Writes every output of a run into `dir`; returns the files written.
-pub fn write_run(
-    report: &RunReport,
-    model: &str,
-    line_width: f64,
-    dir: &Path,
-) -> Result<Vec<PathBuf>, String> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| format!("cannot create output directory {}: {e}", dir.display()))?;
+pub fn write_run(report: &RunReport, model: &str, line_width: f64, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create output directory {}: {e}", dir.display()))?;
     let srs = report.dem.srs();
     let wgs84 = geojson::Wgs84::from(&srs)?;
     let paths = layers::paths(report);
@@ -56,14 +46,8 @@ pub fn write_run(
     put("runout.csv", &|p| csv::write(&points, p))?;
     put("profiles.csv", &|p| csv::write(&profiles, p))?;
     put("beta_points.geojson", &|p| geojson::write(&beta, &wgs84, p))?;
-    put("runout_points.geojson", &|p| {
-        geojson::write(&points, &wgs84, p)
-    })?;
-    put("runout_lines.geojson", &|p| {
-        geojson::write(&lines, &wgs84, p)
-    })?;
-    put("runout.gpkg", &|p| {
-        gpkg::write(&[&paths, &beta, &points, &lines], &srs, p)
-    })?;
+    put("runout_points.geojson", &|p| geojson::write(&points, &wgs84, p))?;
+    put("runout_lines.geojson", &|p| geojson::write(&lines, &wgs84, p))?;
+    put("runout.gpkg", &|p| gpkg::write(&[&paths, &beta, &points, &lines], &srs, p))?;
     Ok(written)
 }

@@ -20,28 +20,16 @@ pub struct Field {
 }
 
 pub const fn text(name: &'static str) -> Field {
-    Field {
-        name,
-        kind: Kind::Text,
-    }
+    Field { name, kind: Kind::Text }
 }
 pub const fn int(name: &'static str) -> Field {
-    Field {
-        name,
-        kind: Kind::Int,
-    }
+    Field { name, kind: Kind::Int }
 }
 pub const fn boolean(name: &'static str) -> Field {
-    Field {
-        name,
-        kind: Kind::Bool,
-    }
+    Field { name, kind: Kind::Bool }
 }
 pub const fn real(name: &'static str, decimals: usize) -> Field {
-    Field {
-        name,
-        kind: Kind::Real(decimals),
-    }
+    Field { name, kind: Kind::Real(decimals) }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -111,21 +99,11 @@ pub struct Table {
 
 impl Table {
     pub fn new(name: &'static str, fields: &[Field], shape: Option<ShapeKind>) -> Table {
-        Table {
-            name,
-            fields: fields.to_vec(),
-            shape,
-            rows: Vec::new(),
-        }
+        Table { name, fields: fields.to_vec(), shape, rows: Vec::new() }
     }
 
     pub fn push(&mut self, values: Vec<Value>, shape: Option<Shape>) {
-        assert_eq!(
-            values.len(),
-            self.fields.len(),
-            "row of {} has the wrong number of values",
-            self.name
-        );
+        assert_eq!(values.len(), self.fields.len(), "row of {} has the wrong number of values", self.name);
         self.rows.push((values, shape));
     }
 }
@@ -136,10 +114,7 @@ pub fn format_real(v: Option<f64>, decimals: usize) -> String {
         Some(v) if v.is_finite() => {
             let s = format!("{v:.decimals$}");
             // "-0.000" reads as a sign error: write zero plainly.
-            if s.trim_start_matches('-')
-                .chars()
-                .all(|c| c == '0' || c == '.')
-            {
+            if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
                 s.trim_start_matches('-').to_string()
             } else {
                 s

@@ -36,18 +36,11 @@ impl Gumbel {
         let level = Level::P(p);
         let x = beta.x * (1.0 + self.quantile(p));
         if x > profile.x_end() + 1e-9 {
-            return Err(RunoutError::PastEnd {
-                level,
-                missing_m: x - profile.x_end(),
-            });
+            return Err(RunoutError::PastEnd { level, missing_m: x - profile.x_end() });
         }
         if let Some(sx) = split_x {
             if x < sx {
-                return Err(RunoutError::AboveSplit {
-                    level,
-                    x_m: x,
-                    split_x_m: sx,
-                });
+                return Err(RunoutError::AboveSplit { level, x_m: x, split_x_m: sx });
             }
         }
         Ok(Runout::at(profile, beta, level, x).expect("x lies on the profile"))

@@ -57,19 +57,9 @@ impl Runout {
 /// A run-out level that could not be placed on the profile.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RunoutError {
-    PastEnd {
-        level: Level,
-        missing_m: f64,
-    },
-    AboveSplit {
-        level: Level,
-        x_m: f64,
-        split_x_m: f64,
-    },
-    NoCrossing {
-        level: Level,
-        alpha_deg: f64,
-    },
+    PastEnd { level: Level, missing_m: f64 },
+    AboveSplit { level: Level, x_m: f64, split_x_m: f64 },
+    NoCrossing { level: Level, alpha_deg: f64 },
 }
 
 impl std::fmt::Display for Level {

@@ -39,9 +39,7 @@ impl Regression {
         let tan_a = alpha_deg.to_radians().tan();
         let excess = |i: usize| (profile.z_top() - profile.z[i]) / profile.x[i] - tan_a;
         let start = split_x.unwrap_or_else(|| {
-            let steepest = (1..profile.len())
-                .max_by(|&a, &b| excess(a).total_cmp(&excess(b)))
-                .unwrap_or(1);
+            let steepest = (1..profile.len()).max_by(|&a, &b| excess(a).total_cmp(&excess(b))).unwrap_or(1);
             profile.x[steepest]
         });
         let mut prev: Option<(f64, f64)> = None;
@@ -58,16 +56,11 @@ impl Regression {
                         let m = (profile.z[i] - profile.z[i - 1]) / (x - xp);
                         (profile.z_top() - profile.z[i - 1] + m * xp) / (tan_a + m)
                     }
-                    _ => {
-                        return Err(RunoutError::AboveSplit {
-                            level,
-                            x_m: x,
-                            split_x_m: start,
-                        })
-                    }
+                    _ => return Err(RunoutError::AboveSplit { level, x_m: x, split_x_m: start }),
                 };
-                return Ok(Runout::at(profile, beta, level, x_cross.clamp(start, x))
-                    .expect("crossing lies on the profile"));
+                return Ok(
+                    Runout::at(profile, beta, level, x_cross.clamp(start, x)).expect("crossing lies on the profile")
+                );
             }
             prev = Some((x, f));
         }

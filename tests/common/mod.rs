@@ -4,9 +4,7 @@
 
 use gdal::raster::Buffer;
 use gdal::spatial_ref::{AxisMappingStrategy, CoordTransform, SpatialRef};
-use gdal::vector::{
-    FieldDefn, Geometry, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType,
-};
+use gdal::vector::{FieldDefn, Geometry, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType};
 use gdal::DriverManager;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -36,33 +34,21 @@ pub struct DemSpec {
 
 impl Default for DemSpec {
     fn default() -> Self {
-        DemSpec {
-            cols: 500,
-            rows: 120,
-            cell: 5.0,
-            epsg: Some(EPSG),
-            nodata: Some(-9999.0),
-        }
+        DemSpec { cols: 500, rows: 120, cell: 5.0, epsg: Some(EPSG), nodata: Some(-9999.0) }
     }
 }
 
 pub fn write_dem(path: &Path, spec: &DemSpec, z: impl Fn(f64, f64) -> f64) {
     let driver = DriverManager::get_driver_by_name("GTiff").unwrap();
-    let mut ds = driver
-        .create_with_band_type::<f64, _>(path, spec.cols, spec.rows, 1)
-        .unwrap();
-    ds.set_geo_transform(&[X0, spec.cell, 0.0, Y0, 0.0, -spec.cell])
-        .unwrap();
+    let mut ds = driver.create_with_band_type::<f64, _>(path, spec.cols, spec.rows, 1).unwrap();
+    ds.set_geo_transform(&[X0, spec.cell, 0.0, Y0, 0.0, -spec.cell]).unwrap();
     if let Some(e) = spec.epsg {
         ds.set_spatial_ref(&srs(e)).unwrap();
     }
     let mut data = Vec::with_capacity(spec.cols * spec.rows);
     for r in 0..spec.rows {
         for c in 0..spec.cols {
-            data.push(z(
-                (c as f64 + 0.5) * spec.cell,
-                (r as f64 + 0.5) * spec.cell,
-            ));
+            data.push(z((c as f64 + 0.5) * spec.cell, (r as f64 + 0.5) * spec.cell));
         }
     }
     let mut band = ds.rasterband(1).unwrap();
@@ -70,8 +56,7 @@ pub fn write_dem(path: &Path, spec: &DemSpec, z: impl Fn(f64, f64) -> f64) {
         band.set_no_data_value(Some(nd)).unwrap();
     }
     let mut buf = Buffer::new((spec.cols, spec.rows), data);
-    band.write((0, 0), (spec.cols, spec.rows), &mut buf)
-        .unwrap();
+    band.write((0, 0), (spec.cols, spec.rows), &mut buf).unwrap();
 }
 
 /// Local metres (u east, v south of the DEM's corner) to map coordinates.
@@ -100,10 +85,7 @@ pub fn write_lines(path: &Path, epsg: Option<u32>, features: &[LineFeature]) {
     write_vector(
         path,
         epsg,
-        features
-            .iter()
-            .map(|f| (f.id.as_str(), f.name.as_str(), lines_geometry(&f.parts)))
-            .collect(),
+        features.iter().map(|f| (f.id.as_str(), f.name.as_str(), lines_geometry(&f.parts))).collect(),
     )
 }
 
@@ -146,10 +128,7 @@ fn write_vector(path: &Path, epsg: Option<u32>, feats: Vec<(&str, &str, Geometry
         other => panic!("no driver for {other:?}"),
     };
     let _ = std::fs::remove_file(path);
-    let mut ds = DriverManager::get_driver_by_name(driver)
-        .unwrap()
-        .create_vector_only(path)
-        .unwrap();
+    let mut ds = DriverManager::get_driver_by_name(driver).unwrap().create_vector_only(path).unwrap();
     let s = epsg.map(srs);
     let layer = ds
         .create_layer(LayerOptions {
@@ -159,14 +138,8 @@ fn write_vector(path: &Path, epsg: Option<u32>, feats: Vec<(&str, &str, Geometry
             options: None,
         })
         .unwrap();
-    FieldDefn::new("id", OGRFieldType::OFTString)
-        .unwrap()
-        .add_to_layer(&layer)
-        .unwrap();
-    FieldDefn::new("name", OGRFieldType::OFTString)
-        .unwrap()
-        .add_to_layer(&layer)
-        .unwrap();
+    FieldDefn::new("id", OGRFieldType::OFTString).unwrap().add_to_layer(&layer).unwrap();
+    FieldDefn::new("name", OGRFieldType::OFTString).unwrap().add_to_layer(&layer).unwrap();
     for (id, name, g) in feats {
         let mut f = gdal::vector::Feature::new(layer.defn()).unwrap();
         f.set_field_string(0, id).unwrap();
@@ -199,10 +172,7 @@ impl Run {
 
     /// paths.csv row of one path.
     pub fn path(&self, id: &str) -> HashMap<String, String> {
-        self.csv("paths.csv")
-            .into_iter()
-            .find(|r| r["path_id"] == id)
-            .unwrap_or_else(|| panic!("no row for path {id}"))
+        self.csv("paths.csv").into_iter().find(|r| r["path_id"] == id).unwrap_or_else(|| panic!("no row for path {id}"))
     }
 }
 
@@ -228,20 +198,12 @@ pub fn read_csv(path: &Path) -> Vec<HashMap<String, String>> {
     let mut r = csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let headers = r.headers().unwrap().clone();
     r.records()
-        .map(|rec| {
-            headers
-                .iter()
-                .map(String::from)
-                .zip(rec.unwrap().iter().map(String::from))
-                .collect()
-        })
+        .map(|rec| headers.iter().map(String::from).zip(rec.unwrap().iter().map(String::from)).collect())
         .collect()
 }
 
 pub fn num(row: &HashMap<String, String>, key: &str) -> f64 {
-    row[key]
-        .parse()
-        .unwrap_or_else(|_| panic!("{key} = '{}' is not a number", row[key]))
+    row[key].parse().unwrap_or_else(|_| panic!("{key} = '{}' is not a number", row[key]))
 }
 
 pub fn s(p: &Path) -> &str {

@@ -1,0 +1,99 @@
+//! Zones for mapping (MODEL.md section 5): the stretches of a path in which
+//! the design speed, or the impact pressure `P = rho u^2`, lies in one class.
+
+use crate::speed::{reach_length, segment_u2, Run, Track};
+
+/// Class breaks of a quantity that is a function of u^2, expressed as the
+/// u^2 at each break (ascending).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Classes {
+    /// Breaks in the quantity's own unit (m/s or kPa), ascending.
+    pub breaks: Vec<f64>,
+    /// The same breaks as u^2 (m^2/s^2).
+    pub u2_breaks: Vec<f64>,
+}
+
+impl Classes {
+    /// Speed classes from breaks in m/s.
+    pub fn speed(breaks: &[f64]) -> Classes {
+        Classes { breaks: breaks.to_vec(), u2_breaks: breaks.iter().map(|b| b * b).collect() }
+    }
+
+    /// Pressure classes from breaks in kPa, with P = rho u^2.
+    pub fn pressure(breaks_kpa: &[f64], rho: f64) -> Classes {
+        Classes { breaks: breaks_kpa.to_vec(), u2_breaks: breaks_kpa.iter().map(|b| b * 1000.0 / rho).collect() }
+    }
+
+    pub fn count(&self) -> usize {
+        self.breaks.len() + 1
+    }
+
+    /// Class of a u^2 value: how many breaks lie at or below it.
+    pub fn of(&self, u2: f64) -> usize {
+        self.u2_breaks.iter().take_while(|&&b| b <= u2).count()
+    }
+
+    /// Lower and upper bound of class k in the quantity's unit; the top class
+    /// has no upper bound.
+    pub fn bounds(&self, k: usize) -> (f64, Option<f64>) {
+        let lo = if k == 0 { 0.0 } else { self.breaks[k - 1] };
+        (lo, self.breaks.get(k).copied())
+    }
+
+    /// "5-10", or "40+" for the top class.
+    pub fn label(&self, k: usize, unit: &str) -> String {
+        match self.bounds(k) {
+            (lo, Some(hi)) => format!("{lo}-{hi} {unit}"),
+            (lo, None) => format!("{lo}+ {unit}"),
+        }
+    }
+}
+
+/// One stretch of a path in one class, by slope distance from the top.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stretch {
+    pub class: usize,
+    pub s_from: f64,
+    pub s_to: f64,
+    /// Largest u^2 on the stretch.
+    pub u2_max: f64,
+}
+
+/// Splits the run from the top to its stop into stretches of one class.
+/// Within a segment u^2 is monotone, so each break is crossed at most once
+/// and the crossing is found from the exact segment solution.
+pub fn stretches(run: &Run, track: &Track, classes: &Classes) -> Vec<Stretch> {
+    let mut out: Vec<Stretch> = Vec::new();
+    let mut push = |class: usize, s_from: f64, s_to: f64, u2_max: f64| {
+        if s_to <= s_from {
+            return;
+        }
+        match out.last_mut() {
+            Some(last) if last.class == class => {
+                last.s_to = s_to;
+                last.u2_max = last.u2_max.max(u2_max);
+            }
+            _ => out.push(Stretch { class, s_from, s_to, u2_max }),
+        }
+    };
+    for (s_top, len, gamma, u2_top) in run.segments(track) {
+        let u2_foot = segment_u2(u2_top, gamma, run.d0, len).max(0.0);
+        let (lo, hi) = (u2_top.min(u2_foot), u2_top.max(u2_foot));
+        let mut cuts: Vec<f64> = classes
+            .u2_breaks
+            .iter()
+            .filter(|&&b| b > lo && b < hi)
+            .filter_map(|&b| reach_length(u2_top, gamma, run.d0, len, b))
+            .collect();
+        cuts.sort_by(f64::total_cmp);
+        let mut a = 0.0;
+        for l in cuts.into_iter().chain(std::iter::once(len)) {
+            let (ua, ub) =
+                (segment_u2(u2_top, gamma, run.d0, a).max(0.0), segment_u2(u2_top, gamma, run.d0, l).max(0.0));
+            let mid = segment_u2(u2_top, gamma, run.d0, 0.5 * (a + l)).max(0.0);
+            push(classes.of(mid), s_top + a, s_top + l, ua.max(ub));
+            a = l;
+        }
+    }
+    out
+}
