@@ -100,7 +100,7 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalErro
             eprintln!("error: {}: {e}", r.label());
         }
     }
-    let written = runout::output::write_run(&report, job.model.name(), job.line_width, &job.out).map_err(FatalError)?;
+    let written = runout::output::write_run(&report, &job).map_err(FatalError)?;
     let failed = report.failed_paths();
     println!(
         "{} paths ({} ok, {failed} with errors), profile step {} m, model {}; wrote {} files to {}",

@@ -184,6 +184,28 @@ impl Profile {
         self.locate(x).map(|(i, t)| self.map[i] + (self.map[i + 1] - self.map[i]) * t)
     }
 
+    /// Horizontal distance at slope distance `s`, linear between points.
+    pub fn x_at_s(&self, s: f64) -> Option<f64> {
+        if !(0.0..=self.s.last().unwrap() + 1e-9).contains(&s) {
+            return None;
+        }
+        let i = match self.s.binary_search_by(|v| v.total_cmp(&s)) {
+            Ok(i) => i.min(self.len() - 2),
+            Err(i) => i.saturating_sub(1).min(self.len() - 2),
+        };
+        let t = ((s - self.s[i]) / (self.s[i + 1] - self.s[i])).clamp(0.0, 1.0);
+        Some(self.x[i] + t * (self.x[i + 1] - self.x[i]))
+    }
+
+    /// The path on the map between horizontal distances `x0` and `x1`,
+    /// with the profile points between them as vertices.
+    pub fn map_between(&self, x0: f64, x1: f64) -> Option<Vec<Coord<f64>>> {
+        let mut out = vec![self.map_at(x0)?];
+        out.extend(self.x.iter().zip(&self.map).filter(|(x, _)| **x > x0 && **x < x1).map(|(_, m)| *m));
+        out.push(self.map_at(x1)?);
+        Some(out)
+    }
+
     /// Unit vector of the path's map direction at `x` (downhill).
     pub fn direction_at(&self, x: f64) -> Option<Coord<f64>> {
         let (i, _) = self.locate(x)?;

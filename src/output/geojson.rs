@@ -32,7 +32,12 @@ impl Wgs84 {
         let value = match shape {
             Shape::Point(c) => geojson::Value::Point(self.positions(&[*c])?.remove(0)),
             Shape::Line(cs) => geojson::Value::LineString(self.positions(cs)?),
-            Shape::Polygon(ring) => geojson::Value::Polygon(vec![self.positions(ring)?]),
+            Shape::MultiPolygon(polys) => geojson::Value::MultiPolygon(
+                polys
+                    .iter()
+                    .map(|rings| rings.iter().map(|r| self.positions(r)).collect::<Result<Vec<_>, _>>())
+                    .collect::<Result<Vec<_>, _>>()?,
+            ),
         };
         Ok(geojson::Geometry::new(value))
     }

@@ -19,7 +19,7 @@ pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), Str
         let ty = match table.shape {
             Some(ShapeKind::Point) => OGRwkbGeometryType::wkbPoint,
             Some(ShapeKind::Line) => OGRwkbGeometryType::wkbLineString,
-            Some(ShapeKind::Polygon) => OGRwkbGeometryType::wkbPolygon,
+            Some(ShapeKind::MultiPolygon) => OGRwkbGeometryType::wkbMultiPolygon,
             None => OGRwkbGeometryType::wkbNone,
         };
         let mut txn = ds.start_transaction().map_err(err)?;
@@ -74,14 +74,20 @@ fn geometry(shape: &Shape) -> gdal::errors::Result<Geometry> {
             }
             g
         }
-        Shape::Polygon(ring) => {
-            let mut r = Geometry::empty(OGRwkbGeometryType::wkbLinearRing)?;
-            for c in ring {
-                r.add_point_2d((c.x, c.y));
+        Shape::MultiPolygon(polys) => {
+            let mut m = Geometry::empty(OGRwkbGeometryType::wkbMultiPolygon)?;
+            for rings in polys {
+                let mut g = Geometry::empty(OGRwkbGeometryType::wkbPolygon)?;
+                for ring in rings {
+                    let mut r = Geometry::empty(OGRwkbGeometryType::wkbLinearRing)?;
+                    for c in ring {
+                        r.add_point_2d((c.x, c.y));
+                    }
+                    g.add_geometry(r)?;
+                }
+                m.add_geometry(g)?;
             }
-            let mut g = Geometry::empty(OGRwkbGeometryType::wkbPolygon)?;
-            g.add_geometry(r)?;
-            g
+            m
         }
     })
 }

@@ -24,16 +24,21 @@ pub fn write_atomically(dir: &Path, name: &str, write: impl FnOnce(&Path) -> Res
 
 pub mod layers;
 
+use crate::job::Job;
 use crate::pipeline::RunReport;
 use std::path::PathBuf;
 
 /// Writes every output of a run into `dir`; returns the files written.
-pub fn write_run(report: &RunReport, model: &str, line_width: f64, dir: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn write_run(report: &RunReport, job: &Job) -> Result<Vec<PathBuf>, String> {
+    let dir = job.out.as_path();
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create output directory {}: {e}", dir.display()))?;
     let srs = report.dem.srs();
     let wgs84 = geojson::Wgs84::from(&srs)?;
     let paths = layers::paths(report);
-    let (points, lines) = layers::runouts(report, model, line_width);
+    let model = job.model.name();
+    let (points, lines) = layers::runouts(report, model, job.line_width, job.rho);
+    let speeds = layers::speeds(report, model, job.rho);
+    let zones = layers::zones(report, job);
     let beta = layers::beta_points(report);
     let profiles = layers::profiles(report);
     let mut written = Vec::new();
@@ -45,9 +50,19 @@ pub fn write_run(report: &RunReport, model: &str, line_width: f64, dir: &Path) -
     put("paths.csv", &|p| csv::write(&paths, p))?;
     put("runout.csv", &|p| csv::write(&points, p))?;
     put("profiles.csv", &|p| csv::write(&profiles, p))?;
+    put("speeds.csv", &|p| csv::write(&speeds, p))?;
     put("beta_points.geojson", &|p| geojson::write(&beta, &wgs84, p))?;
     put("runout_points.geojson", &|p| geojson::write(&points, &wgs84, p))?;
     put("runout_lines.geojson", &|p| geojson::write(&lines, &wgs84, p))?;
-    put("runout.gpkg", &|p| gpkg::write(&[&paths, &beta, &points, &lines], &srs, p))?;
+    let mut map_layers = vec![&zones.speed_lines, &zones.pressure_lines];
+    if !zones.speed_polygons.rows.is_empty() {
+        map_layers.extend([&zones.speed_polygons, &zones.pressure_polygons]);
+    }
+    for t in &map_layers {
+        put(&format!("{}.geojson", t.name), &|p| geojson::write(t, &wgs84, p))?;
+    }
+    let mut gpkg_layers = vec![&paths, &beta, &points, &lines];
+    gpkg_layers.extend(map_layers);
+    put("runout.gpkg", &|p| gpkg::write(&gpkg_layers, &srs, p))?;
     Ok(written)
 }

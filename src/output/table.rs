@@ -77,15 +77,15 @@ impl From<bool> for Value {
 pub enum Shape {
     Point(Coord<f64>),
     Line(Vec<Coord<f64>>),
-    /// An outer ring, closed (first vertex repeated last).
-    Polygon(Vec<Coord<f64>>),
+    /// Polygons, each a list of closed rings (outer ring first).
+    MultiPolygon(Vec<Vec<Vec<Coord<f64>>>>),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ShapeKind {
     Point,
     Line,
-    Polygon,
+    MultiPolygon,
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -1,0 +1,256 @@
+//! The speed model (MODEL.md section 4) against exact and independent
+//! solutions, and the paper's calibration checks.
+
+use geo::Coord;
+use runout::analysis::{analyse, PathOverrides, RunoutModel, SpeedConfig};
+use runout::beta::BetaParams;
+use runout::profile::Profile;
+use runout::runout::gumbel::Gumbel;
+use runout::speed::{self, Drag, Friction, Run, SpeedError, Track, G};
+use runout::zones::{stretches, Classes};
+
+fn profile(z: impl Fn(f64) -> f64, len: f64, ds: f64) -> Profile {
+    let n = (len / ds).round() as usize + 1;
+    let x: Vec<f64> = (0..n).map(|i| i as f64 * ds).collect();
+    let zs = x.iter().map(|&x| z(x)).collect();
+    Profile::from_parts(x.clone(), zs, x.iter().map(|&x| Coord { x, y: 0.0 }).collect())
+}
+
+fn tan(d: f64) -> f64 {
+    d.to_radians().tan()
+}
+
+/// A smooth concave path: z = 2000 - 0.9 x + 2.2e-4 x^2.
+fn curve(x: f64) -> f64 {
+    2000.0 - 0.9 * x + 2.2e-4 * x * x
+}
+fn curve_slope(x: f64) -> f64 {
+    -0.9 + 4.4e-4 * x
+}
+
+/// Eq. (4) integrated with classical Runge-Kutta along the exact curve, in x:
+/// d(u^2)/dx = 2 [g (-z' - mu(S)) - D0 u^2 sqrt(1 + z'^2)], dS/dx = sqrt(1 + z'^2).
+/// Returns u at slope distance `s_target`.
+fn rk4_speed_at(f: &Friction, d0: f64, s_target: f64) -> f64 {
+    let rhs = |x: f64, u2: f64, s: f64| {
+        let zp = curve_slope(x);
+        let k = (1.0 + zp * zp).sqrt();
+        (2.0 * (G * (-zp - f.at(s.max(0.0))) - d0 * u2 * k), k)
+    };
+    let h = 0.01;
+    let (mut x, mut u2, mut s) = (0.0, 0.0, 0.0);
+    loop {
+        let (a1, b1) = rhs(x, u2, s);
+        let (a2, b2) = rhs(x + h / 2.0, u2 + h / 2.0 * a1, s + h / 2.0 * b1);
+        let (a3, b3) = rhs(x + h / 2.0, u2 + h / 2.0 * a2, s + h / 2.0 * b2);
+        let (a4, b4) = rhs(x + h, u2 + h * a3, s + h * b3);
+        let (nu2, ns) = (u2 + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4), s + h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4));
+        if ns >= s_target {
+            let t = (s_target - s) / (ns - s);
+            return (u2 + t * (nu2 - u2)).max(0.0).sqrt();
+        }
+        (x, u2, s) = (x + h, nu2, ns);
+    }
+}
+
+#[test]
+fn segment_solution_converges_to_runge_kutta_as_the_step_shrinks() {
+    let f = Friction { mu0: 0.2, n: 0.5, mu_bar: 0.5, s0: 1600.0 };
+    let stations: Vec<f64> = (1..=14).map(|k| 100.0 * k as f64).collect();
+    for d0 in [0.0, 1.0 / 3333.0] {
+        let exact: Vec<f64> = stations.iter().map(|&s| rk4_speed_at(&f, d0, s)).collect();
+        // The largest error over the stations, for each step.
+        let errors: Vec<f64> = [40.0, 20.0, 10.0, 5.0, 2.5]
+            .iter()
+            .map(|&ds| {
+                let track = Track::from_profile(&profile(curve, 1500.0, ds));
+                let run = Run::simulate(&track, f, d0);
+                stations.iter().zip(&exact).map(|(&s, &u)| (run.u_at(&track, s) - u).abs()).fold(0.0, f64::max)
+            })
+            .collect();
+        for w in errors.windows(2) {
+            assert!(w[1] < w[0], "D0 {d0}: errors {errors:?} do not shrink with the step");
+        }
+        assert!(errors[4] < 0.01, "D0 {d0}: {errors:?}");
+        // Faster than first order: a quarter of the step cuts the error more
+        // than fourfold.
+        assert!(errors[2] / errors[4] > 4.0, "{errors:?}");
+    }
+}
+
+fn western_norway() -> RunoutModel {
+    RunoutModel::Gumbel {
+        name: "western-norway".into(),
+        distribution: Gumbel { u: 0.14, b: 0.08 },
+        probabilities: vec![0.5, 0.8, 0.9, 0.95, 0.99],
+    }
+}
+
+/// A parabolic path of McClung and Lied's western-Norway geometry: its
+/// beta point is at the 10 degree point x10 = 1000 m, so that
+/// tan beta = (b + tan 10) / 2, i.e. b = 2 tan beta - tan 10 (initial slope
+/// 29 degrees at beta 20, 66 degrees at beta 50, as the paper says).
+fn parabolic_path(beta_deg: f64) -> Profile {
+    let b = 2.0 * tan(beta_deg) - tan(10.0);
+    let a = (b - tan(10.0)) / 2000.0;
+    profile(move |x| 3000.0 - b * x + a * x * x, 2200.0, 5.0)
+}
+
+fn ratios(beta_deg: f64, n: Option<f64>) -> Vec<f64> {
+    let p = parabolic_path(beta_deg);
+    let cfg = SpeedConfig { n, ..SpeedConfig::default() };
+    let a = analyse(&p, None, &BetaParams::default(), &western_norway(), &cfg, PathOverrides::default()).unwrap();
+    assert!((a.beta.beta_deg - beta_deg).abs() < 0.3, "beta {} for {beta_deg}", a.beta.beta_deg);
+    assert_eq!(a.runouts.len(), 5, "{:?}", a.failures);
+    a.runouts
+        .iter()
+        .zip(&a.speeds)
+        .map(|(r, s)| {
+            let s = s.as_ref().unwrap();
+            s.design_max().1.sqrt() / r.s0_m.sqrt()
+        })
+        .collect()
+}
+
+#[test]
+fn the_papers_checks_on_parabolic_paths() {
+    // beta 20 with n = 1: u_max / sqrt(S0) near 1.12 to 1.28.
+    let gentle = ratios(20.0, Some(1.0));
+    assert!(gentle.iter().all(|r| (1.1..=1.3).contains(r)), "beta 20, n = 1: {gentle:?}");
+    // beta 50 with n = 0: near 1.98 to 2.13.
+    let steep = ratios(50.0, Some(0.0));
+    assert!(steep.iter().all(|r| (1.9..=2.3).contains(r)), "beta 50, n = 0: {steep:?}");
+    // Under Table I, u_max / sqrt(S0) grows with beta at every p.
+    let by_beta: Vec<Vec<f64>> = [20.0, 30.0, 40.0, 50.0].iter().map(|&b| ratios(b, None)).collect();
+    for w in by_beta.windows(2) {
+        for (lo, hi) in w[0].iter().zip(&w[1]) {
+            assert!(hi > lo, "{by_beta:?}");
+        }
+    }
+}
+
+#[test]
+fn every_run_stops_at_s0_and_n_0_means_constant_friction() {
+    for beta in [20.0, 30.0, 45.0] {
+        for n in [None, Some(0.0), Some(0.75)] {
+            let p = parabolic_path(beta);
+            let cfg = SpeedConfig { n, ..SpeedConfig::default() };
+            let a =
+                analyse(&p, None, &BetaParams::default(), &western_norway(), &cfg, PathOverrides::default()).unwrap();
+            for (r, s) in a.runouts.iter().zip(&a.speeds) {
+                let s = s.as_ref().unwrap();
+                let tol = (1e-4 * r.s0_m).max(0.1);
+                for run in [&s.design, &s.drag] {
+                    let stop = run.s_stop.expect("stops");
+                    assert!((stop - r.s0_m).abs() <= tol, "stop {stop} vs S0 {}", r.s0_m);
+                }
+                // The drag bound needs less friction to stop at the same place,
+                // and its highest speed lies at or below the design bound's.
+                assert!(s.drag.friction.mu_bar < s.design.friction.mu_bar);
+                assert!(s.drag_max_u2() <= s.design_max().1);
+                if n == Some(0.0) {
+                    for &st in &p.s {
+                        assert!((s.design.friction.at(st) - s.design.friction.mu_bar).abs() < 1e-12);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// From the design bound's peak down to the run-out, the drag bound lies at
+/// or below it. Above the peak it can run a little faster: stopping at the
+/// same S0 with drag takes a smaller mu_bar, and drag, growing with u^2, is
+/// still small while the avalanche gathers speed. The last metres before
+/// the stop are left out: each bound stops within its own tolerance of S0.
+#[test]
+fn the_drag_bound_lies_below_the_design_bound_from_its_peak_on() {
+    let p = parabolic_path(35.0);
+    let a =
+        analyse(&p, None, &BetaParams::default(), &western_norway(), &SpeedConfig::default(), PathOverrides::default())
+            .unwrap();
+    let track = Track::from_profile(&p);
+    for (r, s) in a.runouts.iter().zip(&a.speeds) {
+        let s = s.as_ref().unwrap();
+        let (i_peak, u2_peak) = s.design_max();
+        assert!(s.drag_max_u2() < u2_peak);
+        let mut checked = 0;
+        for (i, &st) in p.s.iter().enumerate().skip(i_peak).take_while(|(_, &st)| st < r.s0_m - 5.0) {
+            let (u, ud) = (s.design.u_at(&track, st), s.drag.u_at(&track, st));
+            assert!(ud <= u + 1e-9, "point {i}: drag {ud} above design {u}");
+            checked += 1;
+        }
+        assert!(checked > 50);
+    }
+}
+
+#[test]
+fn the_mean_friction_with_no_drag_is_near_tan_alpha() {
+    // Eq. (9): with no drag, mu_bar is tan alpha on a path whose stop the
+    // friction alone sets; on a profile of chords it agrees closely.
+    let p = parabolic_path(30.0);
+    let cfg = SpeedConfig { n: Some(0.0), ..SpeedConfig::default() };
+    let a = analyse(&p, None, &BetaParams::default(), &western_norway(), &cfg, PathOverrides::default()).unwrap();
+    for (r, s) in a.runouts.iter().zip(&a.speeds) {
+        let mu = s.as_ref().unwrap().design.friction.mu_bar;
+        assert!((mu - tan(r.alpha_deg)).abs() < 2e-3, "mu_bar {mu} vs tan alpha {}", tan(r.alpha_deg));
+    }
+}
+
+#[test]
+fn a_bench_that_stalls_the_mass_is_an_error_naming_where() {
+    // 300 m at 35 degrees, 150 m climbing at 12 degrees, 700 m at 35, then flat.
+    let z = |x: f64| {
+        let seg = |x: f64, a: f64, b: f64| x.clamp(a, b) - a;
+        2500.0 - tan(35.0) * seg(x, 0.0, 300.0) + tan(12.0) * seg(x, 300.0, 450.0) - tan(35.0) * seg(x, 450.0, 1150.0)
+    };
+    let p = profile(z, 2500.0, 10.0);
+    let track = Track::from_profile(&p);
+    // Run-out 40 m out on the flat.
+    let i0 = p.x.iter().position(|&x| x >= 1190.0).unwrap();
+    let s0 = p.s[i0];
+    let err = speed::solve(&track, s0, 0.2, 0.0, Drag { d_air: 0.0, radius_m: None }, 0.6).unwrap_err();
+    let SpeedError::Stalls { s_stall, .. } = err.clone();
+    let (s_bench_top, s_bench_foot) = (p.s_at(300.0).unwrap(), p.s_at(450.0).unwrap());
+    assert!(
+        s_stall > s_bench_top && s_stall < s_bench_foot,
+        "stalls at {s_stall}, bench {s_bench_top}..{s_bench_foot}"
+    );
+    assert!(err.to_string().contains(&format!("stalls at S = {s_stall:.0} m")), "{err}");
+}
+
+#[test]
+fn zones_tile_the_path_and_hold_their_class() {
+    let p = parabolic_path(35.0);
+    let a =
+        analyse(&p, None, &BetaParams::default(), &western_norway(), &SpeedConfig::default(), PathOverrides::default())
+            .unwrap();
+    let track = Track::from_profile(&p);
+    let speed_classes = Classes::speed(&[5.0, 10.0, 20.0, 30.0, 40.0]);
+    let pressure_classes = Classes::pressure(&[3.0, 30.0], 300.0);
+    for s in a.speeds.iter().map(|s| s.as_ref().unwrap()) {
+        for run in [&s.design, &s.drag] {
+            for classes in [&speed_classes, &pressure_classes] {
+                let st = stretches(run, &track, classes);
+                assert!(st.len() >= 3, "{st:?}");
+                assert_eq!(st[0].s_from, 0.0, "zones start at the top");
+                assert_eq!(st.last().unwrap().s_to, run.s_stop.unwrap(), "zones end at the run-out point");
+                for w in st.windows(2) {
+                    assert_eq!(w[0].s_to, w[1].s_from, "no gap, no overlap");
+                    assert_ne!(w[0].class, w[1].class, "neighbours differ in class");
+                }
+                for z in &st {
+                    let (lo, hi) = (z.s_from, z.s_to);
+                    for k in 1..20 {
+                        let u2 = run.u_at(&track, lo + (hi - lo) * k as f64 / 20.0).powi(2);
+                        let c = classes.of(u2);
+                        // Allow for rounding right at a break.
+                        let at_break = classes.u2_breaks.iter().any(|b| (b - u2).abs() < 1e-6 * b.max(1.0));
+                        assert!(c == z.class || at_break, "u^2 {u2} of class {c} in a stretch of class {}", z.class);
+                    }
+                    assert!(classes.of(z.u2_max * (1.0 - 1e-9)) <= z.class);
+                }
+            }
+        }
+    }
+}
