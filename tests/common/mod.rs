@@ -82,11 +82,20 @@ pub fn line(id: &str, pts: &[(f64, f64)]) -> LineFeature {
 /// Writes lines (coordinates already in `epsg`, or in the DEM CRS) to a
 /// vector file of the driver the extension says. `epsg` None: no CRS.
 pub fn write_lines(path: &Path, epsg: Option<u32>, features: &[LineFeature]) {
-    write_vector(
-        path,
-        epsg,
-        features.iter().map(|f| (f.id.as_str(), f.name.as_str(), lines_geometry(&f.parts))).collect(),
-    )
+    write_lines_with(path, epsg, features, &[], &[])
+}
+
+/// As `write_lines`, with numeric attributes: `fields` names them, and
+/// `values[i]` holds feature i's (None: null).
+pub fn write_lines_with(
+    path: &Path,
+    epsg: Option<u32>,
+    features: &[LineFeature],
+    fields: &[&str],
+    values: &[Vec<Option<f64>>],
+) {
+    let feats = features.iter().map(|f| (f.id.as_str(), f.name.as_str(), lines_geometry(&f.parts))).collect();
+    write_vector_with(path, epsg, feats, fields, values)
 }
 
 pub fn write_points(path: &Path, epsg: Option<u32>, points: &[(&str, (f64, f64))]) {
@@ -121,6 +130,16 @@ fn lines_geometry(parts: &[Vec<(f64, f64)>]) -> Geometry {
 }
 
 fn write_vector(path: &Path, epsg: Option<u32>, feats: Vec<(&str, &str, Geometry)>) {
+    write_vector_with(path, epsg, feats, &[], &[])
+}
+
+fn write_vector_with(
+    path: &Path,
+    epsg: Option<u32>,
+    feats: Vec<(&str, &str, Geometry)>,
+    fields: &[&str],
+    values: &[Vec<Option<f64>>],
+) {
     let driver = match path.extension().and_then(|e| e.to_str()) {
         Some("geojson") => "GeoJSON",
         Some("gpkg") => "GPKG",
@@ -140,10 +159,18 @@ fn write_vector(path: &Path, epsg: Option<u32>, feats: Vec<(&str, &str, Geometry
         .unwrap();
     FieldDefn::new("id", OGRFieldType::OFTString).unwrap().add_to_layer(&layer).unwrap();
     FieldDefn::new("name", OGRFieldType::OFTString).unwrap().add_to_layer(&layer).unwrap();
-    for (id, name, g) in feats {
+    for name in fields {
+        FieldDefn::new(name, OGRFieldType::OFTReal).unwrap().add_to_layer(&layer).unwrap();
+    }
+    for (k, (id, name, g)) in feats.into_iter().enumerate() {
         let mut f = gdal::vector::Feature::new(layer.defn()).unwrap();
         f.set_field_string(0, id).unwrap();
         f.set_field_string(1, name).unwrap();
+        for (j, v) in values.get(k).into_iter().flatten().enumerate() {
+            if let Some(v) = v {
+                f.set_field_double(2 + j, *v).unwrap();
+            }
+        }
         f.set_geometry(g).unwrap();
         f.create(&layer).unwrap();
     }

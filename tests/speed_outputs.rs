@@ -1,0 +1,186 @@
+//! End to end: speeds, pressures and zones written for every path and
+//! run-out, with per-path attributes winning over the run's settings.
+
+mod common;
+use common::*;
+use std::collections::HashMap;
+
+fn tan(d: f64) -> f64 {
+    d.to_radians().tan()
+}
+
+/// A parabolic slope with its 10 degree point 1000 m down: beta is 35 degrees.
+fn z(u: f64) -> f64 {
+    let x = u - 10.0;
+    let b = 2.0 * tan(35.0) - tan(10.0);
+    let a = (b - tan(10.0)) / 2000.0;
+    2500.0 - b * x + a * x * x
+}
+
+fn key(r: &HashMap<String, String>) -> (String, String) {
+    (r["path_id"].clone(), r["p"].clone())
+}
+
+#[test]
+fn speeds_and_zones_for_every_path_and_probability() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write_dem(&d.join("dem.tif"), &DemSpec { rows: 200, ..DemSpec::default() }, |u, _| z(u));
+    let feats = [
+        line("plain", &[(10.0, 50.0), (2000.0, 50.0)]),
+        line("wide", &[(10.0, 250.0), (2000.0, 250.0)]),
+        line("own", &[(10.0, 450.0), (2000.0, 450.0)]),
+    ];
+    let values = vec![vec![None, None, None], vec![None, None, Some(80.0)], vec![Some(0.25), Some(0.0), None]];
+    write_lines_with(&d.join("paths.gpkg"), Some(EPSG), &feats, &["mu0", "n", "width"], &values);
+    let r = run(&d.join("out"), &["--dem", s(&d.join("dem.tif")), "--paths", s(&d.join("paths.gpkg")), "--n", "0.5"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+
+    let runouts = r.csv("runout.csv");
+    assert_eq!(runouts.len(), 15);
+    for ro in &runouts {
+        for c in ["mu_bar", "mu_bar_drag", "umax_ms", "umax_drag_ms", "s_umax_m", "umax_x", "umax_y", "pmax_kpa"] {
+            assert!(!ro[c].is_empty(), "{c} empty in {ro:?}");
+        }
+        let (u, ud) = (num(ro, "umax_ms"), num(ro, "umax_drag_ms"));
+        assert!(ud <= u, "drag bound {ud} above design {u}");
+        assert!((num(ro, "umax_over_sqrt_s0") - u / num(ro, "s0_m").sqrt()).abs() < 1e-3);
+        assert!((num(ro, "pmax_kpa") - 300.0 * u * u / 1000.0).abs() < 0.05 * u);
+        assert!((num(ro, "d0_drag_per_m") - 0.0003).abs() < 1e-7);
+        let (mu0, n) = (num(ro, "mu0"), num(ro, "n"));
+        if ro["path_id"] == "own" {
+            assert_eq!((mu0, n), (0.25, 0.0), "the path's attributes win");
+        } else {
+            assert_eq!((mu0, n), (0.2, 0.5), "--n 0.5 over Table I");
+        }
+    }
+
+    // speeds.csv: from the top (u = 0) down to the run-out point (u = 0).
+    let speeds = r.csv("speeds.csv");
+    for ro in &runouts {
+        let rows: Vec<_> = speeds.iter().filter(|s| key(s) == key(ro)).collect();
+        assert!(rows.len() > 100, "{:?}", key(ro));
+        assert_eq!(num(rows[0], "s_m"), 0.0);
+        assert_eq!(num(rows[0], "u_ms"), 0.0);
+        let last = rows.last().unwrap();
+        assert_eq!(last["s_m"], ro["s0_m"]);
+        assert_eq!((num(last, "u_ms"), num(last, "u_drag_ms")), (0.0, 0.0));
+        assert!(rows.windows(2).all(|w| num(w[1], "s_m") > num(w[0], "s_m")));
+        let peak = rows.iter().map(|s| num(s, "u_ms")).fold(0.0, f64::max);
+        assert!((peak - num(ro, "umax_ms")).abs() < 0.01);
+        if ro["path_id"] == "own" {
+            // n = 0: mu is mu_bar everywhere.
+            assert!(rows.iter().all(|s| (num(s, "mu") - num(ro, "mu_bar")).abs() < 1e-5));
+        }
+    }
+
+    // Zones tile each path and run-out from the top to the run-out point.
+    let zones = |name: &str| -> Vec<serde_json::Value> {
+        let text = std::fs::read_to_string(r.out.join(name)).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["features"].as_array().unwrap().clone()
+    };
+    for layer in ["speed_zones.geojson", "pressure_zones.geojson"] {
+        let feats = zones(layer);
+        for ro in &runouts {
+            let mine: Vec<_> = feats
+                .iter()
+                .filter(|f| {
+                    f["properties"]["path_id"] == ro["path_id"].as_str()
+                        && f["properties"]["p"].as_f64() == ro["p"].parse().ok()
+                })
+                .collect();
+            assert!(mine.len() >= 2, "{layer} {:?}", key(ro));
+            assert_eq!(mine[0]["properties"]["s_from_m"].as_f64(), Some(0.0));
+            for w in mine.windows(2) {
+                assert_eq!(w[0]["properties"]["s_to_m"], w[1]["properties"]["s_from_m"]);
+            }
+            let end = mine.last().unwrap()["properties"]["s_to_m"].as_f64().unwrap();
+            assert!((end - num(ro, "s0_m")).abs() <= 0.2 + 1e-4 * num(ro, "s0_m"));
+            assert!(mine.iter().all(|f| f["geometry"]["type"] == "LineString"));
+        }
+    }
+    let names: Vec<String> =
+        zones("pressure_zones.geojson").iter().map(|f| f["properties"]["zone"].as_str().unwrap().to_string()).collect();
+    for z in ["yellow", "blue", "red"] {
+        assert!(names.iter().any(|n| n == z), "{z} missing");
+    }
+    // Polygons only for the path that has a width.
+    let polys = zones("speed_zone_polygons.geojson");
+    assert!(!polys.is_empty());
+    assert!(polys.iter().all(|f| f["properties"]["path_id"] == "wide" && f["geometry"]["type"] == "MultiPolygon"));
+
+    let ds = gdal::Dataset::open(r.out.join("runout.gpkg")).unwrap();
+    let layers: Vec<String> = ds.layers().map(|l| gdal::vector::LayerAccess::name(&l)).collect();
+    for want in ["speed_zones", "pressure_zones", "speed_zone_polygons", "pressure_zone_polygons"] {
+        assert!(layers.iter().any(|l| l == want), "{want} not in {layers:?}");
+    }
+}
+
+#[test]
+fn a_zone_width_gives_every_path_polygons_of_that_width() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write_dem(&d.join("dem.tif"), &DemSpec::default(), |u, _| z(u));
+    write_lines(&d.join("paths.gpkg"), Some(EPSG), &[line("a", &[(10.0, 50.0), (2000.0, 50.0)])]);
+    let r = run(
+        &d.join("out"),
+        &["--dem", s(&d.join("dem.tif")), "--paths", s(&d.join("paths.gpkg")), "--zone-width", "60", "--p", "0.9"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let ds = gdal::Dataset::open(r.out.join("runout.gpkg")).unwrap();
+    let mut layer = ds.layer_by_name("speed_zone_polygons").unwrap();
+    let mut area = 0.0;
+    let mut length = 0.0;
+    use gdal::vector::LayerAccess;
+    for f in layer.features() {
+        let g = f.geometry().unwrap();
+        area += g.area();
+        length += f.field_as_double(f.field_index("s_to_m").unwrap()).unwrap().unwrap()
+            - f.field_as_double(f.field_index("s_from_m").unwrap()).unwrap().unwrap();
+    }
+    // Flat ends: the bands add up to width x the (horizontal) length.
+    let ro = &r.csv("runout.csv")[0];
+    let x = num(ro, "x_runout_m");
+    assert!((area - 60.0 * x).abs() < 0.01 * area, "area {area} vs {}", 60.0 * x);
+    assert!(length > x);
+}
+
+#[test]
+fn a_mass_that_stalls_on_a_bench_is_an_error_naming_the_probability() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // 200 m at 30 degrees, 250 m climbing at 10 degrees, 900 m at 38, then flat.
+    let zb = |u: f64| {
+        let seg = |a: f64, b: f64| u.clamp(a, b) - a;
+        2500.0 - tan(30.0) * seg(10.0, 210.0) + tan(10.0) * seg(210.0, 460.0) - tan(38.0) * seg(460.0, 1360.0)
+    };
+    write_dem(&d.join("dem.tif"), &DemSpec::default(), |u, _| zb(u));
+    write_lines(&d.join("paths.gpkg"), Some(EPSG), &[line("bench", &[(10.0, 50.0), (2400.0, 50.0)])]);
+    // The split point below the bench keeps the beta point off it.
+    write_points(&d.join("split.gpkg"), Some(EPSG), &[("s", map(1200.0, 50.0))]);
+    let r = run(
+        &d.join("out"),
+        &[
+            "--dem",
+            s(&d.join("dem.tif")),
+            "--paths",
+            s(&d.join("paths.gpkg")),
+            "--split-points",
+            s(&d.join("split.gpkg")),
+            "--p",
+            "0.5",
+        ],
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let st = &r.path("bench")["status"];
+    assert!(st.starts_with("p = 0.5: no friction stops the avalanche at S0 = "), "{st}");
+    let stall: f64 =
+        st.split("stalls at S = ").nth(1).and_then(|t| t.split(' ').next()).and_then(|v| v.parse().ok()).unwrap();
+    // It stalls on the climb, between 200 and 450 m from the top.
+    assert!(stall > 230.0 && stall < 520.0, "{st}");
+    // The run-out point itself is still reported, without speeds.
+    let ro = &r.csv("runout.csv")[0];
+    assert!(!ro["alpha_deg"].is_empty() && ro["umax_ms"].is_empty());
+    assert!(r.csv("speeds.csv").is_empty());
+}
