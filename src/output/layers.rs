@@ -414,6 +414,26 @@ pub fn zones(report: &RunReport, job: &Job) -> Zones {
     z
 }
 
+/// The class names of a zone layer, in class order; empty for other layers.
+pub fn class_labels(layer: &str, job: &Job) -> Vec<String> {
+    let (classes, unit) = match layer {
+        "speed_zones" | "speed_zone_polygons" => (Classes::speed(&job.speed_breaks), "m/s"),
+        "pressure_zones" | "pressure_zone_polygons" => (Classes::pressure(&job.pressure_breaks, job.rho), "kPa"),
+        _ => return Vec::new(),
+    };
+    let swiss = unit == "kPa" && classes.count() == SWISS_ZONES.len();
+    (0..classes.count())
+        .map(|k| {
+            let label = classes.label(k, unit);
+            if swiss {
+                format!("{} ({label})", SWISS_ZONES[k])
+            } else {
+                label
+            }
+        })
+        .collect()
+}
+
 /// A stretch buffered to `width` across, with flat ends.
 fn band(line: &[Coord<f64>], width: f64) -> Vec<Vec<Vec<Coord<f64>>>> {
     use geo::algorithm::buffer::{Buffer, BufferStyle, LineCap, LineJoin};

@@ -23,6 +23,7 @@ pub fn write_atomically(dir: &Path, name: &str, write: impl FnOnce(&Path) -> Res
 }
 
 pub mod layers;
+pub mod style;
 
 use crate::job::Job;
 use crate::pipeline::RunReport;
@@ -63,6 +64,18 @@ pub fn write_run(report: &RunReport, job: &Job) -> Result<Vec<PathBuf>, String> 
     }
     let mut gpkg_layers = vec![&paths, &beta, &points, &lines];
     gpkg_layers.extend(map_layers);
+    // QGIS styles: beside each GeoJSON layer, and inside the GeoPackage.
+    let styles: Vec<(&str, String)> = gpkg_layers
+        .iter()
+        .filter_map(|t| style::qml(t.name, &layers::class_labels(t.name, job)).map(|q| (t.name, q)))
+        .collect();
+    for (name, qml) in &styles {
+        if *name != "paths" {
+            put(&format!("{name}.qml"), &|p| std::fs::write(p, qml).map_err(|e| e.to_string()))?;
+        }
+    }
+    let style_table = style::layer_styles(&styles);
+    gpkg_layers.push(&style_table);
     put("runout.gpkg", &|p| gpkg::write(&gpkg_layers, &srs, p))?;
     Ok(written)
 }

@@ -1,0 +1,43 @@
+//! The QGIS styles shipped in `styles/` are the ones `runout run` writes
+//! with the default class breaks, and every style is well-formed QML.
+//! `RUNOUT_BLESS=1 cargo test --test styles` rewrites them.
+
+use runout::job::{Job, Settings};
+use runout::output::{layers, style};
+use std::path::PathBuf;
+
+const LAYERS: [&str; 8] = [
+    "paths",
+    "beta_points",
+    "runout_points",
+    "runout_lines",
+    "speed_zones",
+    "pressure_zones",
+    "speed_zone_polygons",
+    "pressure_zone_polygons",
+];
+
+#[test]
+fn shipped_styles_match_the_default_styles() {
+    let settings = Settings { dem: Some("dem.tif".into()), paths: Some("paths.gpkg".into()), ..Settings::default() };
+    let job = Job::from_settings(settings).unwrap();
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("styles");
+    for layer in LAYERS {
+        let qml = style::qml(layer, &layers::class_labels(layer, &job)).unwrap();
+        assert!(qml.starts_with("<!DOCTYPE qgis") && qml.trim_end().ends_with("</qgis>"));
+        // Balanced elements: every opened tag is closed.
+        let opens = qml.matches("<symbol ").count() + qml.matches("<layer ").count();
+        let closes = qml.matches("</symbol>").count() + qml.matches("</layer>").count();
+        assert_eq!(opens, closes, "{layer}");
+        let path = dir.join(format!("{layer}.qml"));
+        if std::env::var_os("RUNOUT_BLESS").is_some() {
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(&path, &qml).unwrap();
+        }
+        let shipped = std::fs::read_to_string(&path).unwrap_or_else(|_| panic!("{} missing", path.display()));
+        assert_eq!(shipped, qml, "{layer}: styles/ is out of date; RUNOUT_BLESS=1 cargo test --test styles");
+    }
+    let zones = layers::class_labels("pressure_zones", &job);
+    assert_eq!(zones, ["yellow (0-3 kPa)", "blue (3-30 kPa)", "red (30+ kPa)"]);
+    assert_eq!(layers::class_labels("speed_zones", &job).len(), 6);
+}
