@@ -269,7 +269,9 @@ fn outputs_are_byte_identical_with_one_and_two_threads() {
     assert_eq!(a.code, b.code);
     let mut names: Vec<_> = std::fs::read_dir(&a.out).unwrap().map(|e| e.unwrap().file_name()).collect();
     names.sort();
-    assert_eq!(names.len(), 10, "{names:?}");
+    for want in ["paths.csv", "runout.csv", "profiles.csv", "speeds.csv", "runout.gpkg", "speed_zones.geojson", "speed_zones.qml"] {
+        assert!(names.iter().any(|n| n == want), "{want} not in {names:?}");
+    }
     for n in names {
         let (fa, fb) = (std::fs::read(a.out.join(&n)).unwrap(), std::fs::read(b.out.join(&n)).unwrap());
         assert!(fa == fb, "{n:?} differs between 1 and 2 threads");
