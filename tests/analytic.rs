@@ -269,7 +269,15 @@ fn outputs_are_byte_identical_with_one_and_two_threads() {
     assert_eq!(a.code, b.code);
     let mut names: Vec<_> = std::fs::read_dir(&a.out).unwrap().map(|e| e.unwrap().file_name()).collect();
     names.sort();
-    for want in ["paths.csv", "runout.csv", "profiles.csv", "speeds.csv", "runout.gpkg", "speed_zones.geojson", "speed_zones.qml"] {
+    for want in [
+        "paths.csv",
+        "runout.csv",
+        "profiles.csv",
+        "speeds.csv",
+        "runout.gpkg",
+        "speed_zones.geojson",
+        "speed_zones.qml",
+    ] {
         assert!(names.iter().any(|n| n == want), "{want} not in {names:?}");
     }
     for n in names {

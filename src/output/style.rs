@@ -133,6 +133,8 @@ pub fn layer_styles(styles: &[(&str, String)]) -> Table {
         text("description"),
         text("owner"),
         text("ui"),
+        // Fixed, so that the same inputs give a byte-identical GeoPackage.
+        text("update_time"),
     ];
     let mut t = Table::new("layer_styles", &fields, None);
     for (layer, qml) in styles {
@@ -149,6 +151,7 @@ pub fn layer_styles(styles: &[(&str, String)]) -> Table {
                 "runout default style".into(),
                 "".into(),
                 "".into(),
+                "2000-01-01T00:00:00Z".into(),
             ],
             None,
         );
