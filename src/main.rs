@@ -88,7 +88,9 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalErro
     };
     let job = Job::from_settings(settings)?;
     let progress = std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
+    let started = std::time::Instant::now();
     let report = runout::pipeline::compute(&job, progress)?;
+    let computed = started.elapsed().as_secs_f64();
     for w in &report.warnings {
         eprintln!("warning: {w}");
     }
@@ -103,13 +105,14 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalErro
     let written = runout::output::write_run(&report, &job).map_err(FatalError)?;
     let failed = report.failed_paths();
     println!(
-        "{} paths ({} ok, {failed} with errors), profile step {} m, model {}; wrote {} files to {}",
+        "{} paths ({} ok, {failed} with errors), profile step {} m, model {}; wrote {} files to {} (computed in {computed:.2} s, written in {:.2} s)",
         report.results.len(),
         report.results.len() - failed,
         report.ds,
         job.model.name(),
         written.len(),
-        job.out.display()
+        job.out.display(),
+        started.elapsed().as_secs_f64() - computed
     );
     Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(2) })
 }

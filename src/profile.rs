@@ -197,15 +197,6 @@ impl Profile {
         Some(self.x[i] + t * (self.x[i + 1] - self.x[i]))
     }
 
-    /// The path on the map between horizontal distances `x0` and `x1`,
-    /// with the profile points between them as vertices.
-    pub fn map_between(&self, x0: f64, x1: f64) -> Option<Vec<Coord<f64>>> {
-        let mut out = vec![self.map_at(x0)?];
-        out.extend(self.x.iter().zip(&self.map).filter(|(x, _)| **x > x0 && **x < x1).map(|(_, m)| *m));
-        out.push(self.map_at(x1)?);
-        Some(out)
-    }
-
     /// Unit vector of the path's map direction at `x` (downhill).
     pub fn direction_at(&self, x: f64) -> Option<Coord<f64>> {
         let (i, _) = self.locate(x)?;
@@ -213,6 +204,36 @@ impl Profile {
         let n = d.x.hypot(d.y);
         (n > 0.0).then(|| d / n)
     }
+}
+
+/// The part of a polyline between horizontal distances `x0` and `x1` from
+/// its first vertex, with its own vertices between them; None outside it.
+pub fn sub_line(line: &[Coord<f64>], x0: f64, x1: f64) -> Option<Vec<Coord<f64>>> {
+    let total = length(line);
+    if !(x0 >= -1e-9 && x1 <= total + 1e-6 && x0 <= x1) {
+        return None;
+    }
+    let mut out = Vec::new();
+    let mut start = 0.0;
+    for pair in line.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let len = (b - a).x.hypot((b - a).y);
+        let end = start + len;
+        let at = |x: f64| if len > 0.0 { a + (b - a) * ((x - start) / len).clamp(0.0, 1.0) } else { a };
+        if out.is_empty() && x0 <= end {
+            out.push(at(x0));
+        }
+        if !out.is_empty() {
+            if x1 <= end {
+                out.push(at(x1));
+                return Some(out);
+            }
+            out.push(b);
+        }
+        start = end;
+    }
+    out.push(*line.last()?);
+    Some(out)
 }
 
 /// Where along a polyline (horizontal distance from its first vertex) lies
@@ -270,6 +291,15 @@ mod tests {
         assert!((p.z_at(55.0).unwrap() - 945.0).abs() < 1e-9);
         assert_eq!(p.map_at(55.0).unwrap(), c(55.0, 0.0));
         assert!(p.z_at(101.0).is_none());
+    }
+
+    #[test]
+    fn sub_line_keeps_the_vertices_between() {
+        let line = [c(0.0, 0.0), c(100.0, 0.0), c(100.0, 100.0)];
+        assert_eq!(sub_line(&line, 50.0, 150.0).unwrap(), vec![c(50.0, 0.0), c(100.0, 0.0), c(100.0, 50.0)]);
+        assert_eq!(sub_line(&line, 10.0, 20.0).unwrap(), vec![c(10.0, 0.0), c(20.0, 0.0)]);
+        assert_eq!(sub_line(&line, 0.0, 200.0).unwrap(), line.to_vec());
+        assert!(sub_line(&line, 0.0, 250.0).is_none());
     }
 
     #[test]

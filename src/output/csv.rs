@@ -1,20 +1,34 @@
 //! CSV tables: a header row of field names, then one row per record.
 
-use super::table::{format_real, Kind, Table, Value};
+use super::table::{format_real, Field, Kind, Table, Value};
 use std::path::Path;
 
+/// A sink for rows, fed by a producer: large tables are written as they are
+/// made, never held whole in memory.
+pub type Emit<'e> = dyn FnMut(&[Value]) -> Result<(), String> + 'e;
+
 pub fn write(table: &Table, path: &Path) -> Result<(), String> {
+    write_rows(&table.fields, path, |emit| table.rows.iter().try_for_each(|(values, _)| emit(values)))
+}
+
+pub fn write_rows(
+    fields: &[Field],
+    path: &Path,
+    produce: impl FnOnce(&mut Emit) -> Result<(), String>,
+) -> Result<(), String> {
     let mut w = ::csv::Writer::from_path(path).map_err(|e| e.to_string())?;
-    w.write_record(table.fields.iter().map(|f| f.name)).map_err(|e| e.to_string())?;
-    for (values, _) in &table.rows {
-        let cells = values.iter().zip(&table.fields).map(|(v, f)| match (v, f.kind) {
+    w.write_record(fields.iter().map(|f| f.name)).map_err(|e| e.to_string())?;
+    let mut emit = |values: &[Value]| {
+        assert_eq!(values.len(), fields.len(), "row has the wrong number of values");
+        let cells = values.iter().zip(fields).map(|(v, f)| match (v, f.kind) {
             (Value::Text(s), _) => s.clone(),
             (Value::Int(i), _) => i.to_string(),
             (Value::Bool(b), _) => b.to_string(),
             (Value::Real(r), Kind::Real(d)) => format_real(*r, d),
             (Value::Real(r), _) => format_real(*r, 6),
         });
-        w.write_record(cells).map_err(|e| e.to_string())?;
-    }
+        w.write_record(cells).map_err(|e| e.to_string())
+    };
+    produce(&mut emit)?;
     w.flush().map_err(|e| e.to_string())
 }

@@ -1,6 +1,7 @@
 //! The run's tables and map layers, built from the path results. Columns are
 //! defined here once for CSV, GeoJSON and GeoPackage alike.
 
+use super::csv::Emit;
 use super::table::{boolean, int, real, text, Field, Shape, ShapeKind, Table, Value};
 use crate::analysis::RunoutSpeed;
 use crate::job::{Job, ZoneBound};
@@ -59,7 +60,7 @@ const RUNOUT_FIELDS: &[Field] = &[
     real("pmax_kpa", 2),
 ];
 
-const SPEED_FIELDS: &[Field] = &[
+pub const SPEED_FIELDS: &[Field] = &[
     text("path_id"),
     text("model"),
     real("p", 4),
@@ -298,39 +299,36 @@ pub fn profiles(report: &RunReport) -> Table {
 
 /// speeds.csv: for each run-out, the speeds at every profile point from the
 /// top down to the run-out point, and the run-out point itself (u = 0).
-pub fn speeds(report: &RunReport, model: &str, rho: f64) -> Table {
-    let mut t = Table::new("speeds", SPEED_FIELDS, None);
+/// Rows go straight to `emit`: this is the largest table of a run.
+pub fn speed_rows(report: &RunReport, model: &str, rho: f64, emit: &mut Emit) -> Result<(), String> {
     for p in placed(report) {
         let Some(sp) = p.speed else { continue };
         let (pv, sd) = level_values(p.runout.level);
         let prof = p.profile;
         let u2_at = |u2: &[f64], i: usize| u2.get(i).copied().unwrap_or(0.0);
         let mut row = |i: Value, x: f64, s: f64, z: f64, u2: f64, u2_drag: f64| {
-            t.push(
-                vec![
-                    p.result.id.clone().into(),
-                    model.into(),
-                    pv.clone(),
-                    sd.clone(),
-                    i,
-                    x.into(),
-                    s.into(),
-                    z.into(),
-                    sp.design.friction.at(s).into(),
-                    u2.sqrt().into(),
-                    u2_drag.sqrt().into(),
-                    kpa(rho, u2).into(),
-                    kpa(rho, u2_drag).into(),
-                ],
-                None,
-            )
+            emit(&[
+                p.result.id.clone().into(),
+                model.into(),
+                pv.clone(),
+                sd.clone(),
+                i,
+                x.into(),
+                s.into(),
+                z.into(),
+                sp.design.friction.at(s).into(),
+                u2.sqrt().into(),
+                u2_drag.sqrt().into(),
+                kpa(rho, u2).into(),
+                kpa(rho, u2_drag).into(),
+            ])
         };
         for i in (0..prof.len()).take_while(|&i| prof.s[i] < p.runout.s0_m) {
-            row(i.into(), prof.x[i], prof.s[i], prof.z[i], u2_at(&sp.design.u2, i), u2_at(&sp.drag.u2, i));
+            row(i.into(), prof.x[i], prof.s[i], prof.z[i], u2_at(&sp.design.u2, i), u2_at(&sp.drag.u2, i))?;
         }
-        row(Value::Real(None), p.runout.x_m, p.runout.s0_m, p.runout.z_m, 0.0, 0.0);
+        row(Value::Real(None), p.runout.x_m, p.runout.s0_m, p.runout.z_m, 0.0, 0.0)?;
     }
-    t
+    Ok(())
 }
 
 /// Speed and pressure zones (MODEL.md section 5): the stretches of each path
@@ -375,7 +373,11 @@ pub fn zones(report: &RunReport, job: &Job) -> Zones {
         for (classes, pressure) in [(&speed_classes, false), (&pressure_classes, true)] {
             for st in stretches(run, &track, classes) {
                 let (x0, x1) = (p.profile.x_at_s(st.s_from), p.profile.x_at_s(st.s_to));
-                let Some(line) = x0.zip(x1).and_then(|(a, b)| p.profile.map_between(a, b)) else { continue };
+                // The centreline's own vertices, not every profile station.
+                let path_line = p.result.line.as_deref().unwrap_or_default();
+                let Some(line) = x0.zip(x1).and_then(|(a, b)| crate::profile::sub_line(path_line, a, b)) else {
+                    continue;
+                };
                 let (lo, hi) = classes.bounds(st.class);
                 let mut values = Vec::new();
                 head(&mut values);
@@ -438,7 +440,7 @@ pub fn class_labels(layer: &str, job: &Job) -> Vec<String> {
 fn band(line: &[Coord<f64>], width: f64) -> Vec<Vec<Vec<Coord<f64>>>> {
     use geo::algorithm::buffer::{Buffer, BufferStyle, LineCap, LineJoin};
     let ls = geo::LineString::from(line.to_vec());
-    let style = BufferStyle::new(width / 2.0).line_cap(LineCap::Butt).line_join(LineJoin::Round(0.2));
+    let style = BufferStyle::new(width / 2.0).line_cap(LineCap::Butt).line_join(LineJoin::Miter(2.0));
     ls.buffer_with_style(style)
         .0
         .into_iter()

@@ -27,55 +27,74 @@ pub mod style;
 
 use crate::job::Job;
 use crate::pipeline::RunReport;
+use rayon::prelude::*;
 use std::path::PathBuf;
+use table::Table;
 
 /// Writes every output of a run into `dir`; returns the files written.
+/// One output file and what goes into it.
+enum Output<'a> {
+    Csv(&'a Table),
+    Speeds,
+    GeoJson(&'a Table),
+    Qml(String),
+    GeoPackage(Vec<&'a Table>),
+}
+
 pub fn write_run(report: &RunReport, job: &Job) -> Result<Vec<PathBuf>, String> {
     let dir = job.out.as_path();
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create output directory {}: {e}", dir.display()))?;
-    let srs = report.dem.srs();
-    let wgs84 = geojson::Wgs84::from(&srs)?;
-    let paths = layers::paths(report);
     let model = job.model.name();
+    let paths = layers::paths(report);
     let (points, lines) = layers::runouts(report, model, job.line_width, job.rho);
-    let speeds = layers::speeds(report, model, job.rho);
     let zones = layers::zones(report, job);
     let beta = layers::beta_points(report);
     let profiles = layers::profiles(report);
-    let mut written = Vec::new();
-    let mut put = |name: &str, f: &dyn Fn(&Path) -> Result<(), String>| -> Result<(), String> {
-        write_atomically(dir, name, f)?;
-        written.push(dir.join(name));
-        Ok(())
-    };
-    put("paths.csv", &|p| csv::write(&paths, p))?;
-    put("runout.csv", &|p| csv::write(&points, p))?;
-    put("profiles.csv", &|p| csv::write(&profiles, p))?;
-    put("speeds.csv", &|p| csv::write(&speeds, p))?;
-    put("beta_points.geojson", &|p| geojson::write(&beta, &wgs84, p))?;
-    put("runout_points.geojson", &|p| geojson::write(&points, &wgs84, p))?;
-    put("runout_lines.geojson", &|p| geojson::write(&lines, &wgs84, p))?;
+
     let mut map_layers = vec![&zones.speed_lines, &zones.pressure_lines];
     if !zones.speed_polygons.rows.is_empty() {
         map_layers.extend([&zones.speed_polygons, &zones.pressure_polygons]);
     }
-    for t in &map_layers {
-        put(&format!("{}.geojson", t.name), &|p| geojson::write(t, &wgs84, p))?;
-    }
     let mut gpkg_layers = vec![&paths, &beta, &points, &lines];
-    gpkg_layers.extend(map_layers);
+    gpkg_layers.extend(map_layers.iter().copied());
     // QGIS styles: beside each GeoJSON layer, and inside the GeoPackage.
     let styles: Vec<(&str, String)> = gpkg_layers
         .iter()
         .filter_map(|t| style::qml(t.name, &layers::class_labels(t.name, job)).map(|q| (t.name, q)))
         .collect();
-    for (name, qml) in &styles {
-        if *name != "paths" {
-            put(&format!("{name}.qml"), &|p| std::fs::write(p, qml).map_err(|e| e.to_string()))?;
-        }
-    }
     let style_table = style::layer_styles(&styles);
-    gpkg_layers.push(&style_table);
-    put("runout.gpkg", &|p| gpkg::write(&gpkg_layers, &srs, p))?;
-    Ok(written)
+
+    let mut outputs: Vec<(String, Output)> = Vec::new();
+    let mut all_gpkg = gpkg_layers.clone();
+    all_gpkg.push(&style_table);
+    // The GeoPackage first: it takes longest, and starts while the rest are written.
+    outputs.push(("runout.gpkg".into(), Output::GeoPackage(all_gpkg)));
+    for (name, t) in [("paths.csv", &paths), ("runout.csv", &points), ("profiles.csv", &profiles)] {
+        outputs.push((name.into(), Output::Csv(t)));
+    }
+    outputs.push(("speeds.csv".into(), Output::Speeds));
+    for t in [&beta, &points, &lines].into_iter().chain(map_layers.iter().copied()) {
+        outputs.push((format!("{}.geojson", t.name), Output::GeoJson(t)));
+    }
+    for (name, qml) in styles.iter().filter(|(n, _)| *n != "paths") {
+        outputs.push((format!("{name}.qml"), Output::Qml(qml.clone())));
+    }
+    // Files are independent: write them in parallel (GDAL objects are made
+    // per file, as they are not shared between threads).
+    let results: Vec<Result<PathBuf, String>> = outputs
+        .par_iter()
+        .map(|(name, out)| {
+            write_atomically(dir, name, |p| match out {
+                Output::Csv(t) => csv::write(t, p),
+                Output::Speeds => {
+                    csv::write_rows(layers::SPEED_FIELDS, p, |emit| layers::speed_rows(report, model, job.rho, emit))
+                }
+                Output::GeoJson(t) => geojson::write(t, &geojson::Wgs84::from(&report.dem.srs())?, p),
+                Output::Qml(q) => std::fs::write(p, q).map_err(|e| e.to_string()),
+                Output::GeoPackage(ts) => gpkg::write(ts, &report.dem.srs(), p),
+            })?;
+            Ok(dir.join(name))
+        })
+        .collect();
+    results.into_iter().collect()
 }

@@ -124,8 +124,12 @@ pub fn format_real(v: Option<f64>, decimals: usize) -> String {
     }
 }
 
-/// A real value rounded to the field's decimals, for typed outputs.
+/// A real value rounded to the field's decimals, for typed outputs (the
+/// same figure as the CSV's but for ties at the last decimal).
 pub fn rounded(v: Option<f64>, decimals: usize) -> Option<f64> {
-    let s = format_real(v, decimals);
-    (!s.is_empty()).then(|| s.parse().expect("formatted number parses"))
+    let v = v.filter(|v| v.is_finite())?;
+    let scale = 10f64.powi(decimals as i32);
+    let r = (v * scale).round() / scale;
+    // Huge values would overflow the scaling: keep them as they are.
+    Some(if r.is_finite() { r + 0.0 } else { v })
 }
