@@ -109,19 +109,22 @@ impl Table {
 }
 
 /// A real value as its text with the field's decimals; empty when missing.
+/// Rounds half away from zero through a scaled integer: exact float
+/// formatting is the slowest step of writing a large run otherwise.
 pub fn format_real(v: Option<f64>, decimals: usize) -> String {
-    match v {
-        Some(v) if v.is_finite() => {
-            let s = format!("{v:.decimals$}");
-            // "-0.000" reads as a sign error: write zero plainly.
-            if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
-                s.trim_start_matches('-').to_string()
-            } else {
-                s
-            }
-        }
-        _ => String::new(),
+    let Some(v) = v.filter(|v| v.is_finite()) else { return String::new() };
+    let scale = 10f64.powi(decimals as i32);
+    let scaled = (v * scale).round();
+    if scaled.abs() >= 9.0e15 {
+        return format!("{v:.decimals$}");
     }
+    let n = scaled as i64;
+    let (sign, n) = if n < 0 { ("-", n.unsigned_abs()) } else { ("", n as u64) };
+    if decimals == 0 {
+        return format!("{sign}{n}");
+    }
+    let p = 10u64.pow(decimals as u32);
+    format!("{sign}{}.{:0decimals$}", n / p, n % p)
 }
 
 /// A real value rounded to the field's decimals, for typed outputs (the
@@ -132,4 +135,24 @@ pub fn rounded(v: Option<f64>, decimals: usize) -> Option<f64> {
     let r = (v * scale).round() / scale;
     // Huge values would overflow the scaling: keep them as they are.
     Some(if r.is_finite() { r + 0.0 } else { v })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reals_are_written_with_their_decimals() {
+        assert_eq!(format_real(Some(1234.5678), 2), "1234.57");
+        assert_eq!(format_real(Some(-0.0001), 3), "0.000");
+        assert_eq!(format_real(Some(-2.5), 0), "-3");
+        assert_eq!(format_real(Some(-0.05), 1), "-0.1");
+        assert_eq!(format_real(Some(0.000123), 8), "0.00012300");
+        assert_eq!(format_real(Some(7.0), 4), "7.0000");
+        assert_eq!(format_real(None, 2), "");
+        assert_eq!(format_real(Some(f64::NAN), 2), "");
+        assert_eq!(format_real(Some(5.0e20), 2), "500000000000000000000.00");
+        assert_eq!(rounded(Some(-0.0004), 3), Some(0.0));
+        assert_eq!(rounded(Some(2.345678), 2), Some(2.35));
+    }
 }
