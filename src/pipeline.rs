@@ -108,30 +108,40 @@ pub fn compute(job: &Job, progress: bool) -> Result<RunReport, FatalError> {
     }
     let duplicate_of = duplicates(&features);
 
+    let work = |f: &VectorFeature, reader: Result<&DemReader, &FatalError>| match (reader, duplicate_of.get(&f.index)) {
+        (_, Some(first)) => PathResult::failed(
+            f,
+            format!("duplicate path id {} (feature {first} has it too): give every path its own id", f.id),
+        ),
+        (Ok(reader), None) => process(f, &splits[f.index], reader, ds, job),
+        (Err(e), None) => PathResult::failed(f, e.to_string()),
+    };
+    let results = for_each_path(&features, &dem, job.threads, progress, work)?;
+    Ok(RunReport { dem, ds, results, warnings: layer_report.warnings })
+}
+
+/// Runs `work` on every path in parallel, each worker with its own DEM
+/// handle, with a progress bar when asked; results in input order.
+pub fn for_each_path<T: Send>(
+    features: &[VectorFeature],
+    dem: &DemInfo,
+    threads: usize,
+    progress: bool,
+    work: impl Fn(&VectorFeature, Result<&DemReader, &FatalError>) -> T + Sync,
+) -> Result<Vec<T>, FatalError> {
     let bar = if progress { ProgressBar::new(features.len() as u64) } else { ProgressBar::hidden() };
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} paths  {elapsed} (eta {eta})").unwrap());
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(job.threads)
+        .num_threads(threads)
         .build()
-        .map_err(|e| crate::input::fatal(format!("cannot start {} worker threads: {e}", job.threads)))?;
-    let results: Vec<PathResult> = pool.install(|| {
+        .map_err(|e| crate::input::fatal(format!("cannot start {threads} worker threads: {e}")))?;
+    let results = pool.install(|| {
         features
             .par_iter()
-            .zip(splits.par_iter())
             .map_init(
-                || DemReader::open(&dem),
-                |reader, (f, sp)| {
-                    let r = match (reader, duplicate_of.get(&f.index)) {
-                        (_, Some(first)) => PathResult::failed(
-                            f,
-                            format!(
-                                "duplicate path id {} (feature {first} has it too): give every path its own id",
-                                f.id
-                            ),
-                        ),
-                        (Ok(reader), None) => process(f, sp, reader, ds, job),
-                        (Err(e), None) => PathResult::failed(f, e.to_string()),
-                    };
+                || DemReader::open(dem),
+                |reader, f| {
+                    let r = work(f, reader.as_ref());
                     bar.inc(1);
                     r
                 },
@@ -139,7 +149,48 @@ pub fn compute(job: &Job, progress: bool) -> Result<RunReport, FatalError> {
             .collect()
     });
     bar.finish_and_clear();
-    Ok(RunReport { dem, ds, results, warnings: layer_report.warnings })
+    Ok(results)
+}
+
+/// A path brought onto the terrain: its centreline turned to run downhill,
+/// and its long profile (MODEL.md section 0).
+pub struct OnTerrain {
+    pub line: Vec<Coord<f64>>,
+    pub reversed: bool,
+    pub profile: Profile,
+}
+
+/// Why a path could not be brought onto the terrain; the line (oriented)
+/// where it got that far.
+pub struct TerrainError {
+    pub line: Option<(Vec<Coord<f64>>, bool)>,
+    pub message: String,
+}
+
+pub fn on_terrain(f: &VectorFeature, reader: &DemReader, ds: f64) -> Result<OnTerrain, TerrainError> {
+    let fail = |message: String| TerrainError { line: None, message };
+    let mut line = f.coords.clone().map_err(fail)?;
+    line.dedup();
+    if line.len() < 2 {
+        return Err(fail("line has fewer than two distinct vertices".into()));
+    }
+    let mut reversed_line = line.clone();
+    reversed_line.reverse();
+    let needed = stations(&line, ds).into_iter().chain(stations(&reversed_line, ds)).map(|s| s.1);
+    let grid = reader.grid_for(needed).map_err(fail)?;
+    let length = crate::profile::length(&line);
+    let z_end = |at: Coord<f64>, x_m: f64| {
+        grid.elevation(at).map_err(|error| fail(ProfileError::Sample { error, at, x_m }.to_string()))
+    };
+    let (z_first, z_last) = (z_end(line[0], 0.0)?, z_end(*line.last().unwrap(), length)?);
+    let reversed = z_first < z_last;
+    if reversed {
+        line = reversed_line;
+    }
+    match Profile::extract(&line, ds, &grid) {
+        Ok(profile) => Ok(OnTerrain { line, reversed, profile }),
+        Err(e) => Err(TerrainError { line: Some((line, reversed)), message: e.to_string() }),
+    }
 }
 
 /// Later features whose id an earlier one already has, with that one's index.
@@ -160,42 +211,19 @@ fn duplicates(features: &[VectorFeature]) -> HashMap<usize, usize> {
 }
 
 fn process(f: &VectorFeature, split_points: &[Coord<f64>], reader: &DemReader, ds: f64, job: &Job) -> PathResult {
-    let mut line = match &f.coords {
-        Ok(c) => c.clone(),
-        Err(e) => return PathResult::failed(f, e.clone()),
-    };
-    line.dedup();
-    if line.len() < 2 {
-        return PathResult::failed(f, "line has fewer than two distinct vertices".into());
-    }
-    let mut reversed_line = line.clone();
-    reversed_line.reverse();
-    let needed = stations(&line, ds).into_iter().chain(stations(&reversed_line, ds)).map(|s| s.1);
-    let grid = match reader.grid_for(needed) {
-        Ok(g) => g,
-        Err(e) => return PathResult::failed(f, e),
-    };
-    let length = crate::profile::length(&line);
-    let z_end = |at: Coord<f64>, x_m: f64| {
-        grid.elevation(at).map_err(|error| ProfileError::Sample { error, at, x_m }.to_string())
-    };
-    let (z_first, z_last) = match (z_end(line[0], 0.0), z_end(*line.last().unwrap(), length)) {
-        (Ok(a), Ok(b)) => (a, b),
-        (Err(e), _) | (_, Err(e)) => return PathResult::failed(f, e),
-    };
-    let reversed = z_first < z_last;
-    if reversed {
-        line = reversed_line;
-    }
-    let mut result = PathResult { reversed, line: Some(line.clone()), ..PathResult::failed(f, String::new()) };
-    result.errors.clear();
-    let profile = match Profile::extract(&line, ds, &grid) {
-        Ok(p) => p,
-        Err(e) => {
-            result.errors.push(e.to_string());
-            return result;
+    let OnTerrain { line, reversed, profile } = match on_terrain(f, reader, ds) {
+        Ok(t) => t,
+        Err(TerrainError { line, message }) => {
+            let mut r = PathResult::failed(f, message);
+            if let Some((line, reversed)) = line {
+                r.line = Some(line);
+                r.reversed = reversed;
+            }
+            return r;
         }
     };
+    let mut result =
+        PathResult { reversed, line: Some(line.clone()), errors: Vec::new(), ..PathResult::failed(f, String::new()) };
     result.split_x = split_points.iter().map(|p| project_onto(&line, *p).0).max_by(f64::total_cmp);
     let overrides = PathOverrides { mu0: f.attributes.mu0, n: f.attributes.n };
     if let Some(n) = overrides.n.filter(|n| !(0.0..=1.0).contains(n)) {
