@@ -21,6 +21,8 @@ pub enum ModelName {
     AbAustria,
     /// Austrian regression for small avalanches.
     AbAustriaSmall,
+    /// The regression fitted by `runout fit`, from the file given with --fit.
+    AbFit,
 }
 
 impl ModelName {
@@ -30,6 +32,7 @@ impl ModelName {
             ModelName::AbNorway => "ab-norway",
             ModelName::AbAustria => "ab-austria",
             ModelName::AbAustriaSmall => "ab-austria-small",
+            ModelName::AbFit => "ab-fit",
         }
     }
 }
@@ -78,6 +81,9 @@ pub struct Settings {
     /// Gumbel range preset (see `runout ranges`). [default: western-norway]
     #[arg(long, value_name = "NAME")]
     pub range: Option<String>,
+    /// A fit.json from `runout fit`: its u and b replace --range (model gumbel); model ab-fit takes its regression.
+    #[arg(long, value_name = "FILE")]
+    pub fit: Option<PathBuf>,
     /// Gumbel location u of the run-out ratio (with --b, instead of --range).
     #[arg(long, value_name = "U", allow_negative_numbers = true)]
     pub u: Option<f64>,
@@ -154,7 +160,7 @@ impl Settings {
             .map_err(|e| fatal(format!("cannot read job file {}: {e}", path.display())))?;
         let mut s: Settings = toml::from_str(&text).map_err(|e| fatal(format!("job file {}: {e}", path.display())))?;
         let base = path.parent().unwrap_or(Path::new(""));
-        for p in [&mut s.dem, &mut s.paths, &mut s.split_points].into_iter().flatten() {
+        for p in [&mut s.dem, &mut s.paths, &mut s.split_points, &mut s.fit].into_iter().flatten() {
             if p.is_relative() && !p.to_string_lossy().starts_with("/vsi") {
                 *p = base.join(&*p);
             }
@@ -180,6 +186,7 @@ impl Settings {
             model,
             p,
             range,
+            fit,
             u,
             b,
             line_width,
@@ -264,8 +271,32 @@ impl Job {
                 if let Some(bad) = probabilities.iter().find(|p| !(**p > 0.0 && **p < 1.0)) {
                     return Err(fatal(format!("--p: probability {bad} must lie strictly between 0 and 1")));
                 }
-                let (name, distribution) = gumbel_parameters(s.range.as_deref(), s.u, s.b)?;
+                let fitted = s.fit.as_deref().map(crate::fit::FitFile::read).transpose()?;
+                let (name, distribution) = match (&fitted, s.u, s.b) {
+                    (Some(f), None, None) => (
+                        "fitted".to_string(),
+                        Gumbel { u: f.gumbel.u, b: positive("b (from the fit file)", f.gumbel.b)? },
+                    ),
+                    _ => gumbel_parameters(s.range.as_deref(), s.u, s.b)?,
+                };
                 RunoutModel::Gumbel { name, distribution, probabilities }
+            }
+            ModelName::AbFit => {
+                let path = s
+                    .fit
+                    .as_deref()
+                    .ok_or_else(|| fatal("--model ab-fit needs --fit FILE, a fit.json from `runout fit`"))?;
+                let r = crate::fit::FitFile::read(path)?.regression;
+                RunoutModel::Regression {
+                    name: "ab-fit".into(),
+                    coefficients: crate::runout::regression::Regression {
+                        k1: r.k1,
+                        k2: r.k2,
+                        k3: r.k3,
+                        k4: r.k4,
+                        sd: r.sd,
+                    },
+                }
             }
             other => {
                 let set = ranges::regression(other.key()).expect("every regression model has a set");

@@ -7,6 +7,7 @@
 
 pub mod analysis;
 pub mod beta;
+pub mod fit;
 pub mod grid;
 pub mod input;
 pub mod job;

@@ -37,6 +37,20 @@ enum Command {
     /// Lists the Gumbel range presets and the alpha-beta regression sets,
     /// with their coefficients and sources.
     Ranges,
+    /// Calibrates a mountain range from observed extreme run-outs: fits the
+    /// Gumbel run-out-ratio distribution (u, b) by least squares through
+    /// Weibull plotting positions, with the maximum-likelihood fit and
+    /// goodness of fit for comparison, and the alpha-beta regression.
+    ///
+    /// Writes fit.json (use it with `runout run --fit fit.json`),
+    /// fit_paths.csv and fit_gumbel.svg. Paths whose observed run-out lies
+    /// above their beta point or off the path are reported and left out; a
+    /// fit needs at least 5 paths. Exit code: 0, 2 when some were left out,
+    /// 1 on a fatal error.
+    Fit {
+        #[command(flatten)]
+        settings: runout::fit::FitSettings,
+    },
 }
 
 fn main() -> ExitCode {
@@ -47,6 +61,13 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Run { job, settings } => match run(job, settings) {
+            Ok(code) => code,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(1)
+            }
+        },
+        Command::Fit { settings } => match fit(settings) {
             Ok(code) => code,
             Err(e) => {
                 eprintln!("error: {e}");
@@ -115,4 +136,43 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalErro
         started.elapsed().as_secs_f64() - computed
     );
     Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(2) })
+}
+
+fn fit(settings: runout::fit::FitSettings) -> Result<ExitCode, FatalError> {
+    let progress = std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
+    let report = runout::fit::fit(&settings, progress)?;
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+    for l in &report.left_out {
+        eprintln!("left out: {l}");
+    }
+    runout::fit::write(&report, &settings.out).map_err(FatalError)?;
+    let f = &report.fit;
+    println!(
+        "fitted {} paths: Gumbel u = {:.4}, b = {:.4}, r = {:.4} (least squares, Weibull positions); maximum likelihood u = {}, b = {}",
+        f.gumbel.n,
+        f.gumbel.u,
+        f.gumbel.b,
+        f.gumbel.r,
+        f.gumbel_mle.map_or("-".into(), |g| format!("{:.4}", g.u)),
+        f.gumbel_mle.map_or("-".into(), |g| format!("{:.4}", g.b)),
+    );
+    if let Some(g) = f.goodness_of_fit {
+        println!(
+            "goodness of fit: Kolmogorov-Smirnov D = {:.4} (p ~ {:.3}), Anderson-Darling A2 = {:.4}",
+            g.ks_d, g.ks_p, g.anderson_darling
+        );
+    }
+    let r = &f.regression;
+    println!(
+        "regression: alpha = {:.4} beta{} {:+.4}, SD = {:.3} deg, R = {:.4}; wrote fit.json, fit_paths.csv, fit_gumbel.svg to {}",
+        r.k1,
+        if r.with_zpp { format!(" {:+.1} z''", r.k2) } else { String::new() },
+        r.k4,
+        r.sd,
+        r.r,
+        settings.out.display()
+    );
+    Ok(if report.left_out.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(2) })
 }

@@ -21,6 +21,8 @@ pub struct VectorFeature {
     /// Position in the layer (0-based), the order outputs keep.
     pub index: usize,
     pub id: String,
+    /// The id came from the id attribute (not the feature id).
+    pub id_from_field: bool,
     pub name: String,
     pub attributes: PathAttributes,
     /// The vertices, or why they cannot be used.
@@ -98,11 +100,12 @@ fn read_layer(
     let mut out = Vec::new();
     for (index, feature) in layer.features().enumerate() {
         let fid = feature.fid().unwrap_or(index as u64);
-        let id = id_idx
+        let field_id = id_idx
             .and_then(|i| feature.field_as_string(i).ok().flatten())
             .map(|s| s.trim().to_string())
-            .filter(|s| !s.is_empty())
-            .unwrap_or_else(|| fid.to_string());
+            .filter(|s| !s.is_empty());
+        let id_from_field = field_id.is_some();
+        let id = field_id.unwrap_or_else(|| fid.to_string());
         let name = name_idx.and_then(|i| feature.field_as_string(i).ok().flatten()).unwrap_or_default();
         let number = |i: Option<usize>| i.and_then(|i| feature.field_as_double(i).ok().flatten());
         let attributes =
@@ -119,7 +122,7 @@ fn read_layer(
             to_dem_crs(&to_dem, &mut c)?;
             Ok(c)
         });
-        out.push(VectorFeature { index, id, name, attributes, coords });
+        out.push(VectorFeature { index, id, id_from_field, name, attributes, coords });
     }
     Ok(out)
 }

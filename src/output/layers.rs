@@ -165,6 +165,7 @@ fn level_values(level: Level) -> (Value, Value) {
     match level {
         Level::P(p) => (p.into(), Value::Real(None)),
         Level::Sd(j) => (Value::Real(None), Value::Int(j as i64)),
+        Level::Observed => (Value::Real(None), Value::Real(None)),
     }
 }
 

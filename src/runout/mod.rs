@@ -14,6 +14,8 @@ pub enum Level {
     P(f64),
     /// Standard deviations off the regression line (0, -1, -2, +1).
     Sd(i32),
+    /// An extreme run-out seen in the field (for fitting a range).
+    Observed,
 }
 
 /// A run-out point on a profile.
@@ -67,6 +69,7 @@ impl std::fmt::Display for Level {
         match self {
             Level::P(p) => write!(f, "p = {p}"),
             Level::Sd(j) => write!(f, "alpha {j:+} SD"),
+            Level::Observed => write!(f, "observed run-out"),
         }
     }
 }

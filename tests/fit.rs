@@ -1,0 +1,223 @@
+//! `runout fit` on observed run-outs drawn from a known Gumbel distribution:
+//! the fit recovers the u and b it was given within its sampling error, and
+//! the fitted range runs in `runout run`.
+
+mod common;
+use common::*;
+use std::path::Path;
+
+const U: f64 = 0.14;
+const B: f64 = 0.08;
+const N: usize = 80;
+const SPACING: f64 = 15.0;
+const U0: f64 = 10.0;
+
+/// SplitMix64: a small, seeded generator, so the sample is the same every run.
+struct Rng(u64);
+impl Rng {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn tan(d: f64) -> f64 {
+    d.to_radians().tan()
+}
+
+/// Parabolic slopes whose steepness grows across the map (beta about 20 to
+/// 45 degrees), each with its 10 degree point 800 m down.
+fn terrain(u: f64, v: f64) -> f64 {
+    let b = 0.55 + 0.9 * v / (N as f64 * SPACING);
+    let a = (b - tan(10.0)) / 1600.0;
+    let x = u - U0;
+    2500.0 - b * x + a * x * x
+}
+
+fn v_of(i: usize) -> f64 {
+    10.0 + SPACING * i as f64
+}
+
+struct Sample {
+    ratios: Vec<f64>,
+}
+
+/// DEM, paths, and observed run-outs at X_beta (1 + x_i) with x_i drawn
+/// from Gumbel(U, B) by the inverse distribution function.
+fn setup(d: &Path, with_ids: bool) -> Sample {
+    let spec = DemSpec { cols: 420, rows: (N as f64 * SPACING / 5.0) as usize + 10, ..DemSpec::default() };
+    write_dem(&d.join("dem.tif"), &spec, terrain);
+    let feats: Vec<LineFeature> =
+        (0..N).map(|i| line(&format!("p{i}"), &[(U0, v_of(i)), (U0 + 1500.0, v_of(i))])).collect();
+    write_lines(&d.join("paths.gpkg"), Some(EPSG), &feats);
+    // The tool's own beta points, so that the ratios are the drawn ones.
+    let r = run(&d.join("beta"), &["--dem", s(&d.join("dem.tif")), "--paths", s(&d.join("paths.gpkg")), "--p", "0.5"]);
+    assert!(r.code == 0 || r.code == 2, "{}", r.stderr);
+    let mut rng = Rng(20261213);
+    let mut ratios = Vec::new();
+    let mut points = Vec::new();
+    for i in 0..N {
+        let x_beta = num(&r.path(&format!("p{i}")), "x_beta_m");
+        let x = U - B * (-(rng.uniform().max(1e-12)).ln()).ln();
+        ratios.push(x);
+        points.push((format!("p{i}"), map(U0 + x_beta * (1.0 + x), v_of(i))));
+    }
+    let pts: Vec<(&str, (f64, f64))> =
+        points.iter().map(|(id, p)| (if with_ids { id.as_str() } else { "" }, *p)).collect();
+    write_points(&d.join("observed.gpkg"), Some(EPSG), &pts);
+    Sample { ratios }
+}
+
+fn fit(d: &Path, extra: &[&str]) -> Run {
+    let out = d.join("fit");
+    let (dem, paths, obs) = (d.join("dem.tif"), d.join("paths.gpkg"), d.join("observed.gpkg"));
+    let mut args = vec!["fit", "--dem", s(&dem), "--paths", s(&paths)];
+    args.extend(["--runouts", s(&obs), "--out", s(&out)]);
+    args.extend(extra);
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_runout")).args(&args).env("CI", "1").output().unwrap();
+    Run {
+        code: o.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
+        out,
+    }
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn the_fit_recovers_the_gumbel_it_was_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let sample = setup(d, true);
+    let r = fit(d, &[]);
+    assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
+    println!("{}", r.stdout); // the figures, for `cargo test -- --nocapture`
+    let f = json(&r.out.join("fit.json"));
+    let (u, b) = (f["gumbel"]["u"].as_f64().unwrap(), f["gumbel"]["b"].as_f64().unwrap());
+    assert_eq!(f["gumbel"]["n"], N);
+    // Sampling error of the least-squares fit for N = 80: about 0.0095 in u
+    // and 0.008 in b (b sqrt(1.1 / N), b sqrt(0.8 / N)); three of them.
+    assert!((u - U).abs() < 0.03, "u = {u}");
+    assert!((b - B).abs() < 0.025, "b = {b}");
+    assert!(f["gumbel"]["r"].as_f64().unwrap() > 0.97);
+    let (um, bm) = (f["gumbel_mle"]["u"].as_f64().unwrap(), f["gumbel_mle"]["b"].as_f64().unwrap());
+    assert!((um - U).abs() < 0.03 && (bm - B).abs() < 0.025, "MLE u = {um}, b = {bm}");
+    let gof = &f["goodness_of_fit"];
+    assert!(gof["ks_p"].as_f64().unwrap() > 0.05, "a Gumbel sample fits a Gumbel: {gof}");
+    // The regression of alpha on beta over paths of 20 to 45 degrees.
+    let reg = &f["regression"];
+    assert!(reg["r"].as_f64().unwrap() > 0.9 && reg["k1"].as_f64().unwrap() > 0.5, "{reg}");
+
+    // fit_paths.csv: each path's ratio is the one drawn for it.
+    let rows = read_csv(&r.out.join("fit_paths.csv"));
+    assert_eq!(rows.len(), N);
+    for (row, want) in rows.iter().zip(&sample.ratios) {
+        assert!((num(row, "ratio") - want).abs() < 1e-3, "{} vs {want}", row["ratio"]);
+        let k: usize = row["rank"].parse().unwrap();
+        assert!((num(row, "plotting_position") - k as f64 / (N as f64 + 1.0)).abs() < 1e-5);
+    }
+    let svg = std::fs::read_to_string(r.out.join("fit_gumbel.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.matches("<circle").count() == N);
+
+    // The fitted range runs directly.
+    let run_fit = run(
+        &d.join("with-fit"),
+        &[
+            "--dem",
+            s(&d.join("dem.tif")),
+            "--paths",
+            s(&d.join("paths.gpkg")),
+            "--fit",
+            s(&r.out.join("fit.json")),
+            "--p",
+            "0.5",
+        ],
+    );
+    assert!(run_fit.code == 0 || run_fit.code == 2, "{}", run_fit.stderr);
+    let x50 = u - b * (-(0.5f64).ln()).ln();
+    for ro in run_fit.csv("runout.csv") {
+        assert!((num(&ro, "x_p") - x50).abs() < 1e-4, "{} vs {x50}", ro["x_p"]);
+    }
+    let run_reg = run(
+        &d.join("with-reg"),
+        &[
+            "--dem",
+            s(&d.join("dem.tif")),
+            "--paths",
+            s(&d.join("paths.gpkg")),
+            "--fit",
+            s(&r.out.join("fit.json")),
+            "--model",
+            "ab-fit",
+        ],
+    );
+    assert!(run_reg.code == 0 || run_reg.code == 2, "{}", run_reg.stderr);
+    let (k1, k4) = (reg["k1"].as_f64().unwrap(), reg["k4"].as_f64().unwrap());
+    let ros = run_reg.csv("runout.csv");
+    assert!(!ros.is_empty());
+    for ro in ros.iter().filter(|r| r["sd"] == "0") {
+        let beta = num(&run_reg.path(&ro["path_id"]), "beta_deg");
+        assert!((num(ro, "alpha_deg") - (k1 * beta + k4)).abs() < 1e-3);
+    }
+}
+
+#[test]
+fn points_without_ids_are_snapped_to_the_nearest_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(d, false);
+    let a = fit(d, &[]);
+    assert_eq!(a.code, 0, "{}", a.stderr);
+    assert_eq!(json(&a.out.join("fit.json"))["gumbel"]["n"], N);
+}
+
+#[test]
+fn bad_observations_are_reported_and_left_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(d, true);
+    // Rewrite the observations: p0 above its beta point, p1 twice, p2 far off,
+    // an id no path has, and the rest as drawn.
+    let rows = read_csv(&d.join("beta/paths.csv"));
+    let xb = |i: usize| num(&rows[i], "x_beta_m");
+    let mut pts: Vec<(String, (f64, f64))> = vec![
+        ("p0".into(), map(U0 + 0.5 * xb(0), v_of(0))),
+        ("p1".into(), map(U0 + 1.1 * xb(1), v_of(1))),
+        ("p1".into(), map(U0 + 1.2 * xb(1), v_of(1))),
+        ("p2".into(), map(U0 + 1.1 * xb(2), v_of(2) + 5000.0)),
+        ("nowhere".into(), map(U0 + 1.1 * xb(3), v_of(3))),
+    ];
+    for i in 3..N {
+        pts.push((format!("p{i}"), map(U0 + 1.15 * xb(i), v_of(i))));
+    }
+    let refs: Vec<(&str, (f64, f64))> = pts.iter().map(|(i, p)| (i.as_str(), *p)).collect();
+    write_points(&d.join("observed.gpkg"), Some(EPSG), &refs);
+    let r = fit(d, &[]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    for want in [
+        "path p0 (path p0): its observed run-out at",
+        "lies above the beta point",
+        "path p1 has 2 observed run-outs",
+        "path p2 (path p2): its observed run-out lies",
+        "m off the path; left out",
+        "observed run-out nowhere: no path has id nowhere; left out",
+    ] {
+        assert!(r.stderr.contains(want), "stderr lacks '{want}':\n{}", r.stderr);
+    }
+    assert_eq!(json(&r.out.join("fit.json"))["gumbel"]["n"], N - 3);
+
+    // Fewer than 5 paths is an error.
+    let few: Vec<(&str, (f64, f64))> = refs[5..9].to_vec();
+    write_points(&d.join("observed.gpkg"), Some(EPSG), &few);
+    std::fs::remove_dir_all(d.join("fit")).unwrap();
+    let r = fit(d, &[]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("a fit needs at least 5 paths") && r.stderr.contains("4 qualify"), "{}", r.stderr);
+    assert!(!d.join("fit").join("fit.json").exists(), "a failed fit writes no fit.json");
+}
