@@ -135,3 +135,25 @@ fn format_tick(v: f64, step: f64) -> String {
         t
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fit::stats::{least_squares, weibull_position};
+    use crate::runout::gumbel::Gumbel;
+
+    #[test]
+    fn the_plot_holds_every_point_and_the_line() {
+        let g = Gumbel { u: 0.14, b: 0.08 };
+        let x: Vec<f64> =
+            (1..=30).map(|i| g.quantile(weibull_position(i, 30)) + 0.01 * ((i * 7 % 5) as f64 - 2.0)).collect();
+        let fit = least_squares(&x).unwrap();
+        let svg = gumbel_paper(&fit);
+        assert_eq!(svg.matches("<circle").count(), 30);
+        assert_eq!(svg.matches("stroke=\"#c00\"").count(), 1);
+        assert!(svg.contains(&format!("u = {:.4}, b = {:.4}, N = 30", fit.u, fit.b)));
+        assert_eq!(svg.matches('<').count(), svg.matches('>').count());
+        // Kept for a look: target/fit_gumbel_example.svg.
+        let _ = std::fs::write(concat!(env!("CARGO_MANIFEST_DIR"), "/target/fit_gumbel_example.svg"), &svg);
+    }
+}
