@@ -2,7 +2,6 @@
 //! paths for beta 20 to 50 degrees and p 0.5 to 0.99, beside the paper's
 //! Fig. 4 limits (MODEL.md section 4). `cargo run --example paper_checks`
 
-use geo::Coord;
 use runout::analysis::{analyse, PathOverrides, RunoutModel, SpeedConfig};
 use runout::beta::BetaParams;
 use runout::profile::Profile;
@@ -25,9 +24,7 @@ fn main() {
         let t = |d: f64| f64::to_radians(d).tan();
         let b = 2.0 * t(beta) - t(10.0);
         let a = (b - t(10.0)) / 2000.0;
-        let x: Vec<f64> = (0..=440).map(|i| i as f64 * 5.0).collect();
-        let z = x.iter().map(|x| 3000.0 - b * x + a * x * x).collect();
-        let profile = Profile::from_parts(x.clone(), z, x.iter().map(|&x| Coord { x, y: 0.0 }).collect());
+        let profile = Profile::along_x(|x| 3000.0 - b * x + a * x * x, 2200.0, 5.0);
         let cfg = SpeedConfig { n, ..SpeedConfig::default() };
         let r = analyse(&profile, None, &BetaParams::default(), &model, &cfg, PathOverrides::default()).unwrap();
         let n_used = r.speeds[0].as_ref().map(|s| s.n).unwrap_or(f64::NAN);

@@ -151,13 +151,9 @@ pub fn analyse(
 mod tests {
     use super::*;
     use crate::runout::Level;
-    use geo::Coord;
 
     fn profile(z: impl Fn(f64) -> f64, len: f64, ds: f64) -> Profile {
-        let n = (len / ds).round() as usize + 1;
-        let x: Vec<f64> = (0..n).map(|i| i as f64 * ds).collect();
-        let zs = x.iter().map(|&x| z(x)).collect();
-        Profile::from_parts(x.clone(), zs, x.iter().map(|&x| Coord { x, y: 0.0 }).collect())
+        Profile::along_x(z, len, ds)
     }
 
     fn tan(d: f64) -> f64 {

@@ -100,14 +100,9 @@ pub fn find_beta(profile: &Profile, params: &BetaParams, split_x: Option<f64>) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use geo::Coord;
 
     fn profile(z: impl Fn(f64) -> f64, len: f64, ds: f64) -> Profile {
-        let n = (len / ds).round() as usize + 1;
-        let x: Vec<f64> = (0..n).map(|i| i as f64 * ds).collect();
-        let zs = x.iter().map(|&x| z(x)).collect();
-        let map = x.iter().map(|&x| Coord { x, y: 0.0 }).collect();
-        Profile::from_parts(x, zs, map)
+        Profile::along_x(z, len, ds)
     }
 
     /// A 30 degree plane for 1000 m meeting a flat run-out: the beta point

@@ -3,7 +3,7 @@
 
 use crate::analysis::{analyse, Analysis, PathOverrides};
 use crate::input::dem::{DemInfo, DemReader};
-use crate::input::paths::{read_paths, read_points, LayerReport, VectorFeature};
+use crate::input::paths::{read_paths, LayerReport, VectorFeature};
 use crate::input::{split, FatalError};
 use crate::job::Job;
 use crate::profile::{project_onto, stations, Elevation, Profile, ProfileError};
@@ -98,14 +98,8 @@ pub fn compute(job: &Job, progress: bool) -> Result<RunReport, FatalError> {
         }
         None => 10f64.max(cell),
     };
-    let mut splits = vec![Vec::new(); features.len()];
-    if let Some(sp) = &job.split_points {
-        let points = read_points(sp, "id", &srs, &mut layer_report)?;
-        let lines: Vec<Option<&[Coord<f64>]>> = features.iter().map(|f| f.coords.as_deref().ok()).collect();
-        let a = split::assign(&points, &lines, job.split_max_dist, sp);
-        splits = a.per_path;
-        layer_report.warnings.extend(a.warnings);
-    }
+    let splits =
+        split::read_and_assign(job.split_points.as_deref(), &features, job.split_max_dist, &srs, &mut layer_report)?;
     let duplicate_of = duplicates(&features);
 
     let work = |f: &VectorFeature, reader: Result<&DemReader, &FatalError>| match (reader, duplicate_of.get(&f.index)) {

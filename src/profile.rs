@@ -129,6 +129,16 @@ impl Profile {
         Profile { x, z, s, map }
     }
 
+    /// A straight profile along the map's x axis with elevations `z(x)`
+    /// every `ds` metres: analytic paths for tests and calibration checks.
+    pub fn along_x(z: impl Fn(f64) -> f64, len: f64, ds: f64) -> Profile {
+        let n = (len / ds).round() as usize + 1;
+        let x: Vec<f64> = (0..n).map(|i| i as f64 * ds).collect();
+        let zs = x.iter().map(|&x| z(x)).collect();
+        let map = x.iter().map(|&x| Coord { x, y: 0.0 }).collect();
+        Profile::from_parts(x, zs, map)
+    }
+
     pub fn len(&self) -> usize {
         self.x.len()
     }

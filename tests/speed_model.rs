@@ -1,7 +1,6 @@
 //! The speed model (MODEL.md section 4) against exact and independent
 //! solutions, and the paper's calibration checks.
 
-use geo::Coord;
 use runout::analysis::{analyse, PathOverrides, RunoutModel, SpeedConfig};
 use runout::beta::BetaParams;
 use runout::profile::Profile;
@@ -10,10 +9,7 @@ use runout::speed::{self, Drag, Friction, Run, SpeedError, Track, G};
 use runout::zones::{stretches, Classes};
 
 fn profile(z: impl Fn(f64) -> f64, len: f64, ds: f64) -> Profile {
-    let n = (len / ds).round() as usize + 1;
-    let x: Vec<f64> = (0..n).map(|i| i as f64 * ds).collect();
-    let zs = x.iter().map(|&x| z(x)).collect();
-    Profile::from_parts(x.clone(), zs, x.iter().map(|&x| Coord { x, y: 0.0 }).collect())
+    Profile::along_x(z, len, ds)
 }
 
 fn tan(d: f64) -> f64 {

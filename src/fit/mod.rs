@@ -15,8 +15,6 @@ use crate::runout::gumbel::Gumbel;
 use crate::runout::{Level, Runout};
 use clap::Args;
 use geo::Coord;
-use rstar::primitives::{GeomWithData, Line};
-use rstar::{PointDistance, RTree};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -139,16 +137,7 @@ fn match_points(
     let mut per_path: Vec<Vec<(String, Coord<f64>)>> = vec![Vec::new(); paths.len()];
     let mut notes = Vec::new();
     let by_id = paths.iter().any(|p| p.id_from_field) && points.iter().any(|p| p.id_from_field);
-    let lines: Vec<Option<&[Coord<f64>]>> = paths.iter().map(|f| f.coords.as_deref().ok()).collect();
-    let segments: Vec<GeomWithData<Line<[f64; 2]>, usize>> = lines
-        .iter()
-        .enumerate()
-        .filter_map(|(i, l)| l.map(|l| (i, l)))
-        .flat_map(|(i, l)| {
-            l.windows(2).map(move |w| GeomWithData::new(Line::new([w[0].x, w[0].y], [w[1].x, w[1].y]), i))
-        })
-        .collect();
-    let tree = RTree::bulk_load(segments);
+    let segments = split::SegmentIndex::new(paths);
     let index: BTreeMap<&str, usize> = paths.iter().enumerate().map(|(i, p)| (p.id.as_str(), i)).collect();
     for pt in points {
         let at = match &pt.coords {
@@ -167,14 +156,12 @@ fn match_points(
                 }
             }
         } else {
-            let q = [at.x, at.y];
-            match tree.nearest_neighbor(&q) {
-                Some(seg) if seg.distance_2(&q).sqrt() <= max_dist => Some(seg.data),
-                Some(seg) => {
+            match segments.nearest(at) {
+                Some((i, d)) if d <= max_dist => Some(i),
+                Some((_, d)) => {
                     notes.push(format!(
-                        "observed run-out {} lies {:.0} m from the nearest path, farther than --match-max-dist {max_dist} m; left out",
-                        pt.id,
-                        seg.distance_2(&q).sqrt()
+                        "observed run-out {} lies {d:.0} m from the nearest path, farther than --match-max-dist {max_dist} m; left out",
+                        pt.id
                     ));
                     None
                 }
@@ -222,14 +209,8 @@ pub fn fit(settings: &FitSettings, progress: bool) -> Result<FitReport, FatalErr
         None => 10f64.max(dem.geometry.cell_size()),
     };
     let (matched, mut left_out) = match_points(&paths, &points, settings.match_max_dist);
-    let mut splits = vec![Vec::new(); paths.len()];
-    if let Some(sp) = &settings.split_points {
-        let pts = read_points(sp, "id", &srs, &mut report)?;
-        let lines: Vec<Option<&[Coord<f64>]>> = paths.iter().map(|f| f.coords.as_deref().ok()).collect();
-        let a = split::assign(&pts, &lines, settings.split_max_dist, sp);
-        splits = a.per_path;
-        report.warnings.extend(a.warnings);
-    }
+    let splits =
+        split::read_and_assign(settings.split_points.as_deref(), &paths, settings.split_max_dist, &srs, &mut report)?;
     let beta = BetaParams { angle_deg: settings.beta_angle, min_run_m: settings.beta_min_run };
     let label = |f: &VectorFeature| {
         if f.name.is_empty() {
