@@ -37,10 +37,11 @@ enum Command {
     /// Lists the Gumbel range presets and the alpha-beta regression sets,
     /// with their coefficients and sources.
     Ranges,
-    /// Calibrates a mountain range from observed extreme run-outs: fits the
-    /// Gumbel run-out-ratio distribution (u, b) by least squares through
-    /// Weibull plotting positions, with the maximum-likelihood fit and
-    /// goodness of fit for comparison, and the alpha-beta regression.
+    /// Calibrates a mountain range from observed extreme run-outs.
+    ///
+    /// Fits the Gumbel run-out-ratio distribution (u, b) by least squares
+    /// through Weibull plotting positions, with the maximum-likelihood fit
+    /// and goodness of fit for comparison, and the alpha-beta regression.
     ///
     /// Writes fit.json (use it with `runout run --fit fit.json`),
     /// fit_paths.csv and fit_gumbel.svg. Paths whose observed run-out lies
