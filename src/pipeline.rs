@@ -57,11 +57,7 @@ impl PathResult {
 
     /// "path 3 (Gar23)" for messages.
     pub fn label(&self) -> String {
-        if self.name.is_empty() {
-            format!("path {}", self.id)
-        } else {
-            format!("path {} ({})", self.id, self.name)
-        }
+        crate::input::paths::label(&self.id, &self.name)
     }
 }
 

@@ -212,13 +212,7 @@ pub fn fit(settings: &FitSettings, progress: bool) -> Result<FitReport, FatalErr
     let splits =
         split::read_and_assign(settings.split_points.as_deref(), &paths, settings.split_max_dist, &srs, &mut report)?;
     let beta = BetaParams { angle_deg: settings.beta_angle, min_run_m: settings.beta_min_run };
-    let label = |f: &VectorFeature| {
-        if f.name.is_empty() {
-            format!("path {}", f.id)
-        } else {
-            format!("path {} ({})", f.id, f.name)
-        }
-    };
+    let label = |f: &VectorFeature| crate::input::paths::label(&f.id, &f.name);
     let work = |f: &VectorFeature,
                 reader: Result<&crate::input::dem::DemReader, &FatalError>|
      -> Option<Result<Observed, String>> {

@@ -29,6 +29,15 @@ pub struct VectorFeature {
     pub coords: Result<Vec<Coord<f64>>, String>,
 }
 
+/// "path 3 (Gar23)", or "path 3" without a name, for messages.
+pub fn label(id: &str, name: &str) -> String {
+    if name.is_empty() {
+        format!("path {id}")
+    } else {
+        format!("path {id} ({name})")
+    }
+}
+
 /// What a layer's reading found besides its features.
 #[derive(Debug, Default)]
 pub struct LayerReport {
