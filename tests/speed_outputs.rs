@@ -109,6 +109,13 @@ fn speeds_and_zones_for_every_path_and_probability() {
     let polys = zones("speed_zone_polygons.geojson");
     assert!(!polys.is_empty());
     assert!(polys.iter().all(|f| f["properties"]["path_id"] == "wide" && f["geometry"]["type"] == "MultiPolygon"));
+    // RFC 7946: outer rings run anticlockwise (positive signed area).
+    for f in &polys {
+        let ring = f["geometry"]["coordinates"][0][0].as_array().unwrap();
+        let pts: Vec<(f64, f64)> = ring.iter().map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap())).collect();
+        let area2: f64 = pts.windows(2).map(|w| w[0].0 * w[1].1 - w[1].0 * w[0].1).sum();
+        assert!(area2 > 0.0, "outer ring wound clockwise");
+    }
 
     let ds = gdal::Dataset::open(r.out.join("runout.gpkg")).unwrap();
     let layers: Vec<String> = ds.layers().map(|l| gdal::vector::LayerAccess::name(&l)).collect();

@@ -437,12 +437,15 @@ pub fn class_labels(layer: &str, job: &Job) -> Vec<String> {
         .collect()
 }
 
-/// A stretch buffered to `width` across, with flat ends.
+/// A stretch buffered to `width` across, with flat ends; rings wound as
+/// RFC 7946 asks (outer rings anticlockwise).
 fn band(line: &[Coord<f64>], width: f64) -> Vec<Vec<Vec<Coord<f64>>>> {
     use geo::algorithm::buffer::{Buffer, BufferStyle, LineCap, LineJoin};
+    use geo::orient::{Direction, Orient};
     let ls = geo::LineString::from(line.to_vec());
     let style = BufferStyle::new(width / 2.0).line_cap(LineCap::Butt).line_join(LineJoin::Miter(2.0));
     ls.buffer_with_style(style)
+        .orient(Direction::Default)
         .0
         .into_iter()
         .map(|poly| {
