@@ -135,6 +135,9 @@ pub struct Settings {
     /// Which speed bound the zones map. [default: no-drag]
     #[arg(long, value_enum)]
     pub zone_bound: Option<ZoneBound>,
+    /// Write a long-profile plot of each path (profiles/ID.svg). [default: true]
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub plots: Option<bool>,
 }
 
 /// The speed bound that speed and pressure zones are drawn from.
@@ -203,7 +206,8 @@ impl Settings {
             speed_breaks,
             pressure_breaks,
             zone_width,
-            zone_bound
+            zone_bound,
+            plots
         )
     }
 
@@ -234,6 +238,7 @@ pub struct Job {
     pub pressure_breaks: Vec<f64>,
     pub zone_width: Option<f64>,
     pub zone_bound: ZoneBound,
+    pub plots: bool,
 }
 
 fn positive(name: &str, v: f64) -> Result<f64, FatalError> {
@@ -327,6 +332,7 @@ impl Job {
             pressure_breaks: breaks("pressure-breaks", s.pressure_breaks.unwrap_or_else(|| vec![3.0, 30.0]))?,
             zone_width: s.zone_width.map(|w| positive("zone-width", w)).transpose()?,
             zone_bound: s.zone_bound.unwrap_or(ZoneBound::NoDrag),
+            plots: s.plots.unwrap_or(true),
         })
     }
 }

@@ -267,7 +267,16 @@ fn outputs_are_byte_identical_with_one_and_two_threads() {
     let a = run(&dir.path().join("one"), &a_args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     let b = run(&dir.path().join("two"), &b_args.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     assert_eq!(a.code, b.code);
-    let mut names: Vec<_> = std::fs::read_dir(&a.out).unwrap().map(|e| e.unwrap().file_name()).collect();
+    // Every file, the long-profile plots in profiles/ too.
+    let mut names: Vec<String> = Vec::new();
+    for sub in ["", "profiles"] {
+        for e in std::fs::read_dir(a.out.join(sub)).unwrap() {
+            let e = e.unwrap();
+            if e.file_type().unwrap().is_file() {
+                names.push(format!("{sub}/{}", e.file_name().to_string_lossy()).trim_start_matches('/').to_string());
+            }
+        }
+    }
     names.sort();
     for want in [
         "paths.csv",
@@ -280,6 +289,7 @@ fn outputs_are_byte_identical_with_one_and_two_threads() {
     ] {
         assert!(names.iter().any(|n| n == want), "{want} not in {names:?}");
     }
+    assert_eq!(names.iter().filter(|n| n.starts_with("profiles/")).count(), 12);
     for n in names {
         let (fa, fb) = (std::fs::read(a.out.join(&n)).unwrap(), std::fs::read(b.out.join(&n)).unwrap());
         assert!(fa == fb, "{n:?} differs between 1 and 2 threads");

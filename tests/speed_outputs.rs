@@ -117,6 +117,16 @@ fn speeds_and_zones_for_every_path_and_probability() {
         assert!(area2 > 0.0, "outer ring wound clockwise");
     }
 
+    // A long-profile plot per path: terrain, beta point, each run-out and its speeds.
+    for id in ["plain", "wide", "own"] {
+        let svg = std::fs::read_to_string(r.out.join("profiles").join(format!("{id}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        assert!(svg.contains("beta = 35.") || svg.contains("beta = 34."), "beta label");
+        // Terrain, 5 alpha lines, 5 x 2 speed curves.
+        assert_eq!(svg.matches("<polyline").count(), 1 + 5 + 10, "{id}");
+        assert_eq!(svg.matches("<circle").count(), 1 + 5);
+    }
+
     let ds = gdal::Dataset::open(r.out.join("runout.gpkg")).unwrap();
     let layers: Vec<String> = ds.layers().map(|l| gdal::vector::LayerAccess::name(&l)).collect();
     for want in ["speed_zones", "pressure_zones", "speed_zone_polygons", "pressure_zone_polygons"] {
@@ -137,6 +147,13 @@ fn a_zone_width_gives_every_path_polygons_of_that_width() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     let ds = gdal::Dataset::open(r.out.join("runout.gpkg")).unwrap();
     let mut layer = ds.layer_by_name("speed_zone_polygons").unwrap();
+    assert!(r.out.join("profiles/a.svg").exists());
+    let quiet = run(
+        &d.join("no-plots"),
+        &["--dem", s(&d.join("dem.tif")), "--paths", s(&d.join("paths.gpkg")), "--plots", "false", "--p", "0.9"],
+    );
+    assert_eq!(quiet.code, 0, "{}", quiet.stderr);
+    assert!(!quiet.out.join("profiles").exists(), "--plots false writes no plots");
     let mut area = 0.0;
     let mut length = 0.0;
     use gdal::vector::LayerAccess;

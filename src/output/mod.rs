@@ -11,19 +11,23 @@ use std::path::Path;
 
 /// Writes `name` in `dir` through `write`, which gets the temporary path to
 /// fill; the file appears under its name only once complete.
+/// `name` may hold a subfolder of `dir` that exists.
 pub fn write_atomically(dir: &Path, name: &str, write: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), String> {
+    let target = dir.join(name);
+    let folder = target.parent().unwrap_or(dir);
     let tmp = tempfile::Builder::new()
         .prefix(".runout-partial-")
-        .tempdir_in(dir)
-        .map_err(|e| format!("cannot write in {}: {e}", dir.display()))?;
-    let staged = tmp.path().join(name);
-    write(&staged).map_err(|e| format!("cannot write {}: {e}", dir.join(name).display()))?;
-    std::fs::rename(&staged, dir.join(name))
-        .map_err(|e| format!("cannot move {} into place: {e}", dir.join(name).display()))
+        .tempdir_in(folder)
+        .map_err(|e| format!("cannot write in {}: {e}", folder.display()))?;
+    let staged = tmp.path().join(target.file_name().expect("an output has a file name"));
+    write(&staged).map_err(|e| format!("cannot write {}: {e}", target.display()))?;
+    std::fs::rename(&staged, &target).map_err(|e| format!("cannot move {} into place: {e}", target.display()))
 }
 
 pub mod layers;
+pub mod profile_plot;
 pub mod style;
+pub mod svg;
 
 use crate::job::Job;
 use crate::pipeline::RunReport;
@@ -39,6 +43,8 @@ enum Output<'a> {
     GeoJson(&'a Table),
     Qml(String),
     GeoPackage(Vec<&'a Table>),
+    /// The long-profile plot of the path at this position.
+    ProfilePlot(usize),
 }
 
 pub fn write_run(report: &RunReport, job: &Job) -> Result<Vec<PathBuf>, String> {
@@ -79,6 +85,15 @@ pub fn write_run(report: &RunReport, job: &Job) -> Result<Vec<PathBuf>, String> 
     for (name, qml) in styles.iter().filter(|(n, _)| *n != "paths") {
         outputs.push((format!("{name}.qml"), Output::Qml(qml.clone())));
     }
+    if job.plots {
+        let ids: Vec<&str> = report.results.iter().map(|r| r.id.as_str()).collect();
+        let names = profile_plot::file_names(&ids);
+        let folder = dir.join("profiles");
+        std::fs::create_dir_all(&folder).map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+        for (i, _) in report.results.iter().enumerate().filter(|(_, r)| r.profile.is_some()) {
+            outputs.push((format!("profiles/{}", names[i]), Output::ProfilePlot(i)));
+        }
+    }
     // Files are independent: write them in parallel (GDAL objects are made
     // per file, as they are not shared between threads).
     let results: Vec<Result<PathBuf, String>> = outputs
@@ -92,6 +107,10 @@ pub fn write_run(report: &RunReport, job: &Job) -> Result<Vec<PathBuf>, String> 
                 Output::GeoJson(t) => geojson::write(t, &geojson::Wgs84::from(&report.dem.srs())?, p),
                 Output::Qml(q) => std::fs::write(p, q).map_err(|e| e.to_string()),
                 Output::GeoPackage(ts) => gpkg::write(ts, &report.dem.srs(), p),
+                Output::ProfilePlot(i) => {
+                    let svg = profile_plot::long_profile(&report.results[*i], model).unwrap_or_default();
+                    std::fs::write(p, svg).map_err(|e| e.to_string())
+                }
             })?;
             Ok(dir.join(name))
         })
