@@ -51,12 +51,16 @@ pub fn write_run(report: &RunReport, job: &Job) -> Result<Vec<PathBuf>, String> 
     let dir = job.out.as_path();
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create output directory {}: {e}", dir.display()))?;
     let model = job.model.name();
+    let started = std::time::Instant::now();
     let paths = layers::paths(report);
     let (points, lines) = layers::runouts(report, model, job.line_width, job.rho);
     let zones = layers::zones(report, job);
     let beta = layers::beta_points(report);
     let profiles = layers::profiles(report);
 
+    if std::env::var_os("RUNOUT_TIMING").is_some() {
+        eprintln!("timing: tables built in {:.2} s", started.elapsed().as_secs_f64());
+    }
     let mut map_layers = vec![&zones.speed_lines, &zones.pressure_lines];
     if !zones.speed_polygons.rows.is_empty() {
         map_layers.extend([&zones.speed_polygons, &zones.pressure_polygons]);
@@ -99,6 +103,8 @@ pub fn write_run(report: &RunReport, job: &Job) -> Result<Vec<PathBuf>, String> 
     let results: Vec<Result<PathBuf, String>> = outputs
         .par_iter()
         .map(|(name, out)| {
+            let started = std::time::Instant::now();
+            let timing = std::env::var_os("RUNOUT_TIMING").is_some();
             write_atomically(dir, name, |p| match out {
                 Output::Csv(t) => csv::write(t, p),
                 Output::Speeds => {
@@ -112,6 +118,9 @@ pub fn write_run(report: &RunReport, job: &Job) -> Result<Vec<PathBuf>, String> 
                     std::fs::write(p, svg).map_err(|e| e.to_string())
                 }
             })?;
+            if timing && !name.starts_with("profiles/") {
+                eprintln!("timing: {name} written in {:.2} s", started.elapsed().as_secs_f64());
+            }
             Ok(dir.join(name))
         })
         .collect();

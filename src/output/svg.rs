@@ -2,6 +2,7 @@
 //! which plots draw lines, markers and text. Coordinates are written with
 //! one decimal, so that the same data give the same file.
 
+use super::table::format_real;
 use std::fmt::Write;
 
 /// Round steps for axis ticks: about `count` ticks over `range`.
@@ -114,7 +115,9 @@ impl Chart {
 
     /// A polyline through data points.
     pub fn polyline(&mut self, pts: impl IntoIterator<Item = (f64, f64)>, style: &str) {
-        let d: Vec<String> = pts.into_iter().map(|(x, y)| format!("{:.1},{:.1}", self.px(x), self.py(y))).collect();
+        // Plots carry thousands of points: the fast fixed-decimal writer.
+        let one = |v: f64| format_real(Some(v), 1);
+        let d: Vec<String> = pts.into_iter().map(|(x, y)| format!("{},{}", one(self.px(x)), one(self.py(y)))).collect();
         self.raw(&format!("<polyline points=\"{}\" fill=\"none\" {style}/>", d.join(" ")));
     }
 
