@@ -109,7 +109,7 @@ const PRESSURE_ZONE_FIELDS: &[Field] = &[
     real("p_max_kpa", 2),
 ];
 
-const PROFILE_FIELDS: &[Field] = &[
+pub const PROFILE_FIELDS: &[Field] = &[
     text("path_id"),
     int("i"),
     real("x_m", 2),
@@ -275,13 +275,13 @@ pub fn beta_points(report: &RunReport) -> Table {
     t
 }
 
-pub fn profiles(report: &RunReport) -> Table {
-    let mut t = Table::new("profiles", PROFILE_FIELDS, None);
+/// profiles.csv rows, straight to `emit`: one per path and profile point.
+pub fn profile_rows(report: &RunReport, emit: &mut Emit) -> Result<(), String> {
     for r in &report.results {
         if let Some(p) = &r.profile {
             for i in 0..p.len() {
                 let slope = (i > 0).then(|| p.slope_deg(i));
-                let values = vec![
+                emit(&[
                     r.id.clone().into(),
                     i.into(),
                     p.x[i].into(),
@@ -290,12 +290,11 @@ pub fn profiles(report: &RunReport) -> Table {
                     p.map[i].x.into(),
                     p.map[i].y.into(),
                     slope.into(),
-                ];
-                t.push(values, None);
+                ])?;
             }
         }
     }
-    t
+    Ok(())
 }
 
 /// speeds.csv: for each run-out, the speeds at every profile point from the

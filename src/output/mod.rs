@@ -40,6 +40,7 @@ use table::Table;
 enum Output<'a> {
     Csv(&'a Table),
     Speeds,
+    Profiles,
     GeoJson(&'a Table),
     Qml(String),
     GeoPackage(Vec<&'a Table>),
@@ -56,7 +57,6 @@ pub fn write_run(report: &RunReport, job: &Job) -> Result<Vec<PathBuf>, String> 
     let (points, lines) = layers::runouts(report, model, job.line_width, job.rho);
     let zones = layers::zones(report, job);
     let beta = layers::beta_points(report);
-    let profiles = layers::profiles(report);
 
     if std::env::var_os("RUNOUT_TIMING").is_some() {
         eprintln!("timing: tables built in {:.2} s", started.elapsed().as_secs_f64());
@@ -79,9 +79,10 @@ pub fn write_run(report: &RunReport, job: &Job) -> Result<Vec<PathBuf>, String> 
     all_gpkg.push(&style_table);
     // The GeoPackage first: it takes longest, and starts while the rest are written.
     outputs.push(("runout.gpkg".into(), Output::GeoPackage(all_gpkg)));
-    for (name, t) in [("paths.csv", &paths), ("runout.csv", &points), ("profiles.csv", &profiles)] {
+    for (name, t) in [("paths.csv", &paths), ("runout.csv", &points)] {
         outputs.push((name.into(), Output::Csv(t)));
     }
+    outputs.push(("profiles.csv".into(), Output::Profiles));
     outputs.push(("speeds.csv".into(), Output::Speeds));
     for t in [&beta, &points, &lines].into_iter().chain(map_layers.iter().copied()) {
         outputs.push((format!("{}.geojson", t.name), Output::GeoJson(t)));
@@ -107,6 +108,9 @@ pub fn write_run(report: &RunReport, job: &Job) -> Result<Vec<PathBuf>, String> 
             let timing = std::env::var_os("RUNOUT_TIMING").is_some();
             write_atomically(dir, name, |p| match out {
                 Output::Csv(t) => csv::write(t, p),
+                Output::Profiles => {
+                    csv::write_rows(layers::PROFILE_FIELDS, p, |emit| layers::profile_rows(report, emit))
+                }
                 Output::Speeds => {
                     csv::write_rows(layers::SPEED_FIELDS, p, |emit| layers::speed_rows(report, model, job.rho, emit))
                 }
