@@ -208,3 +208,45 @@ fn a_mass_that_stalls_on_a_bench_is_an_error_naming_the_probability() {
     assert!(!ro["alpha_deg"].is_empty() && ro["umax_ms"].is_empty());
     assert!(r.csv("speeds.csv").is_empty());
 }
+
+#[test]
+fn drag_from_the_flow_and_centripetal_drag() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write_dem(&d.join("dem.tif"), &DemSpec::default(), |u, _| z(u));
+    write_lines(&d.join("paths.gpkg"), Some(EPSG), &[line("a", &[(10.0, 50.0), (2000.0, 50.0)])]);
+    let (dem, paths) = (d.join("dem.tif"), d.join("paths.gpkg"));
+    let base = ["--dem", s(&dem), "--paths", s(&paths), "--p", "0.9"];
+    // Eq. 10: D_air = 0.5 (rho_t / rho) C_f / h, C_f = [1.89 + 1.69 log10(L0 / 4k)]^-2.5.
+    let flow = ["--flow-depth", "2", "--density-ratio", "0.01", "--roughness", "0.25", "--flow-length", "100"];
+    let r = run(&d.join("flow"), &[&base[..], &flow[..]].concat());
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let cf = (1.89f64 + 1.69 * (100.0f64 / 1.0).log10()).powf(-2.5);
+    let ro = &r.csv("runout.csv")[0];
+    assert!((num(ro, "d0_drag_per_m") - 0.5 * 0.01 * cf / 2.0).abs() < 1e-7, "{}", ro["d0_drag_per_m"]);
+    assert_eq!(num(ro, "d0_per_m"), 0.0);
+    let partial = run(&d.join("partial"), &[&base[..], &["--flow-depth", "2"][..]].concat());
+    assert_eq!(partial.code, 1);
+    assert!(
+        partial.stderr.contains("needs all of --flow-depth, --density-ratio and --roughness"),
+        "{}",
+        partial.stderr
+    );
+
+    // Centripetal drag mu_bar / r, r of the fitted parabola at the path's middle.
+    let c = run(&d.join("centripetal"), &[&base[..], &["--centripetal"][..]].concat());
+    assert_eq!(c.code, 0, "{}", c.stderr);
+    let ro = &c.csv("runout.csv")[0];
+    let x = 995.0; // the middle of the 1990 m path, from its top
+    let b = 2.0 * (35f64).to_radians().tan() - (10f64).to_radians().tan();
+    let a = (b - (10f64).to_radians().tan()) / 2000.0;
+    let slope = -b + 2.0 * a * x;
+    let r_mid = (1.0 + slope * slope).powf(1.5) / (2.0 * a);
+    let want = num(ro, "mu_bar") / r_mid;
+    assert!((num(ro, "d0_per_m") - want).abs() < 0.02 * want, "{} vs {want}", ro["d0_per_m"]);
+    assert!((num(ro, "d0_drag_per_m") - (0.0003 + num(ro, "mu_bar_drag") / r_mid)).abs() < 0.02 * want);
+    // Drag slows the avalanche: a higher mu_bar is not needed, a lower speed results.
+    let plain = run(&d.join("plain"), &base);
+    let p0 = &plain.csv("runout.csv")[0];
+    assert!(num(ro, "umax_ms") < num(p0, "umax_ms"));
+}
