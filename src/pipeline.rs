@@ -80,7 +80,7 @@ impl RunReport {
 pub fn compute(job: &Job, progress: bool) -> Result<RunReport, FatalError> {
     let dem = DemInfo::open(&job.dem, job.dem_crs.as_deref())?;
     let srs = dem.srs();
-    let mut layer_report = LayerReport::default();
+    let mut layer_report = LayerReport { warnings: dem.warnings.clone() };
     let features = read_paths(&job.paths, &job.id_field, &srs, &mut layer_report)?;
     let cell = dem.geometry.cell_size();
     let ds = match job.ds {

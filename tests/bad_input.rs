@@ -190,6 +190,14 @@ fn fatal_errors_say_what_to_do() {
     fatal(d, &["--dem", s(&d.join("nocrs.tif")), "--paths", &paths], &["has no CRS", "--dem-crs EPSG:N"]);
     let ok = run(&d.join("ok"), &["--dem", s(&d.join("nocrs.tif")), "--dem-crs", "EPSG:32632", "--paths", &paths]);
     assert_eq!(ok.code, 0, "{}", ok.stderr);
+    assert!(!ok.stderr.contains("warning"), "{}", ok.stderr);
+    // Overriding a DEM's own CRS is said.
+    let over = run(&d.join("over"), &["--dem", &dem(d), "--dem-crs", "EPSG:32633", "--paths", &paths]);
+    assert!(
+        over.stderr.contains("carries EPSG:32632") && over.stderr.contains("--dem-crs EPSG:32633 was given"),
+        "{}",
+        over.stderr
+    );
 
     // Wrong parameters.
     fatal(

@@ -200,7 +200,7 @@ pub fn fit(settings: &FitSettings, progress: bool) -> Result<FitReport, FatalErr
     }
     let dem = DemInfo::open(&settings.dem, settings.dem_crs.as_deref())?;
     let srs = dem.srs();
-    let mut report = LayerReport::default();
+    let mut report = LayerReport { warnings: dem.warnings.clone() };
     let paths = read_paths(&settings.paths, &settings.id_field, &srs, &mut report)?;
     let points = read_points(&settings.runouts, &settings.id_field, &srs, &mut report)?;
     let ds = match settings.ds {

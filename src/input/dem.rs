@@ -21,6 +21,8 @@ pub struct DemInfo {
     /// The DEM's CRS as WKT (given by `--dem-crs` where the file has none).
     pub crs_wkt: String,
     pub crs_name: String,
+    /// What opening it found worth saying (a CRS overridden by --dem-crs).
+    pub warnings: Vec<String>,
 }
 
 impl DemInfo {
@@ -40,8 +42,22 @@ impl DemInfo {
             return Err(fatal(format!("DEM {path} has only {cols} x {rows} cells")));
         }
         let band = ds.rasterband(1).map_err(|e| fatal(format!("DEM {path} has no raster band: {e}")))?;
+        let mut warnings = Vec::new();
         let srs = match dem_crs {
-            Some(def) => crs::parse(def)?,
+            Some(def) => {
+                let given = crs::parse(def)?;
+                if let Ok(own) = ds.spatial_ref() {
+                    let own = crs::traditional(own);
+                    if own.to_wkt().ok() != given.to_wkt().ok() {
+                        warnings.push(format!(
+                            "DEM {path} carries {}, but --dem-crs {def} was given: using {}",
+                            crs::describe(&own),
+                            crs::describe(&given)
+                        ));
+                    }
+                }
+                given
+            }
             None => ds.spatial_ref().map(crs::traditional).map_err(|_| {
                 fatal(format!(
                     "DEM {path} has no CRS (an .asc without .prj?): give it with --dem-crs EPSG:N (or dem_crs in the job file)"
@@ -57,6 +73,7 @@ impl DemInfo {
             offset: band.offset().unwrap_or(0.0),
             crs_wkt: srs.to_wkt().map_err(|e| fatal(format!("DEM {path}: cannot write its CRS as WKT: {e}")))?,
             crs_name: crs::describe(&srs),
+            warnings,
         })
     }
 
