@@ -96,6 +96,8 @@ pub struct Analysis {
     pub failures: Vec<RunoutError>,
     /// The speeds of each run-out, in the order of `runouts`.
     pub speeds: Vec<Result<RunoutSpeed, SpeedError>>,
+    /// The profile as the speed model's segments.
+    pub track: Track,
 }
 
 /// Per-path values of mu0 and n (from the path's attributes) win over the
@@ -144,6 +146,7 @@ pub fn analyse(
         runouts,
         failures: failed.into_iter().map(|r| r.unwrap_err()).collect(),
         speeds,
+        track,
     })
 }
 

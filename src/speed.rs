@@ -118,7 +118,7 @@ pub fn reach_length(u2_top: f64, gamma: f64, d0: f64, len: f64, target: f64) -> 
 }
 
 /// The profile as segments of constant slope.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Track {
     /// Slope distance of each profile point from the top.
     pub s: Vec<f64>,

@@ -8,7 +8,6 @@ use crate::job::{Job, ZoneBound};
 use crate::pipeline::{PathResult, RunReport};
 use crate::profile::Profile;
 use crate::runout::{Level, Runout};
-use crate::speed::Track;
 use crate::zones::{stretches, Classes};
 use geo::Coord;
 
@@ -364,14 +363,14 @@ pub fn zones(report: &RunReport, job: &Job) -> Zones {
             ZoneBound::NoDrag => &sp.design,
             ZoneBound::MaxDrag => &sp.drag,
         };
-        let track = Track::from_profile(p.profile);
+        let track = &p.result.analysis.as_ref().expect("a placed run-out has its analysis").track;
         let width = p.result.attributes.width.filter(|w| *w > 0.0).or(job.zone_width);
         let (pv, sd) = level_values(p.runout.level);
         let head = |values: &mut Vec<Value>| {
             values.extend([p.result.id.clone().into(), model.into(), pv.clone(), sd.clone(), bound.into()]);
         };
         for (classes, pressure) in [(&speed_classes, false), (&pressure_classes, true)] {
-            for st in stretches(run, &track, classes) {
+            for st in stretches(run, track, classes) {
                 let (x0, x1) = (p.profile.x_at_s(st.s_from), p.profile.x_at_s(st.s_to));
                 // The centreline's own vertices, not every profile station.
                 let path_line = p.result.line.as_deref().unwrap_or_default();
