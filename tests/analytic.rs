@@ -91,10 +91,11 @@ impl Parabola {
     }
 }
 
-fn parabola_run(dir: &std::path::Path, extra: &[&str]) -> Run {
+/// The parabola's DEM and one path along `pts`, run with `extra` flags.
+fn parabola_run_along(dir: &std::path::Path, pts: &[(f64, f64)], extra: &[&str]) -> Run {
     let par = Parabola::new();
     write_dem(&dir.join("dem.tif"), &DemSpec::default(), move |u, _| par.at(u));
-    write_lines(&dir.join("paths.gpkg"), Some(EPSG), &[line("par", &[(U0, V), (1000.0, V + 40.0), (2200.0, V)])]);
+    write_lines(&dir.join("paths.gpkg"), Some(EPSG), &[line("par", pts)]);
     let mut args: Vec<String> =
         vec!["--dem".into(), s(&dir.join("dem.tif")).into(), "--paths".into(), s(&dir.join("paths.gpkg")).into()];
     args.extend(extra.iter().map(|a| a.to_string()));
@@ -102,17 +103,18 @@ fn parabola_run(dir: &std::path::Path, extra: &[&str]) -> Run {
     run(&dir.join("out"), &args)
 }
 
+fn parabola_run(dir: &std::path::Path, extra: &[&str]) -> Run {
+    parabola_run_along(dir, &[(U0, V), (1000.0, V + 40.0), (2200.0, V)], extra)
+}
+
+/// A straight path, so that horizontal distance is u - U0.
+const STRAIGHT: [(f64, f64); 2] = [(U0, V), (U0 + 2400.0, V)];
+
 #[test]
 fn parabola_beta_matches_the_closed_form() {
     let dir = tempfile::tempdir().unwrap();
-    // A straight path, so that horizontal distance is u.
     let par = Parabola::new();
-    write_dem(&dir.path().join("dem.tif"), &DemSpec::default(), |u, _| Parabola::new().at(u));
-    write_lines(&dir.path().join("paths.gpkg"), Some(EPSG), &[line("par", &[(U0, V), (U0 + 2400.0, V)])]);
-    let r = run(
-        &dir.path().join("out"),
-        &["--dem", s(&dir.path().join("dem.tif")), "--paths", s(&dir.path().join("paths.gpkg"))],
-    );
+    let r = parabola_run_along(dir.path(), &STRAIGHT, &[]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let p = r.path("par");
     let x10 = par.x10();
@@ -135,19 +137,7 @@ fn parabola_beta_matches_the_closed_form() {
 fn regression_run_out_meets_the_alpha_line_on_a_parabola() {
     let dir = tempfile::tempdir().unwrap();
     let par = Parabola::new();
-    write_dem(&dir.path().join("dem.tif"), &DemSpec::default(), |u, _| Parabola::new().at(u));
-    write_lines(&dir.path().join("paths.gpkg"), Some(EPSG), &[line("par", &[(U0, V), (U0 + 2400.0, V)])]);
-    let r = run(
-        &dir.path().join("out"),
-        &[
-            "--dem",
-            s(&dir.path().join("dem.tif")),
-            "--paths",
-            s(&dir.path().join("paths.gpkg")),
-            "--model",
-            "ab-norway",
-        ],
-    );
+    let r = parabola_run_along(dir.path(), &STRAIGHT, &["--model", "ab-norway"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let beta = num(&r.path("par"), "beta_deg");
     let rows = r.csv("runout.csv");
