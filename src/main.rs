@@ -94,6 +94,11 @@ fn sample_job() -> Result<PathBuf, FatalError> {
         })
 }
 
+/// A progress bar on a terminal, never in CI logs.
+fn show_progress() -> bool {
+    std::io::stderr().is_terminal() && std::env::var_os("CI").is_none()
+}
+
 fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalError> {
     let job_file = match job_file {
         Some(j) => Some(j),
@@ -109,9 +114,8 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalErro
         None => flags,
     };
     let job = Job::from_settings(settings)?;
-    let progress = std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
     let started = std::time::Instant::now();
-    let report = runout::pipeline::compute(&job, progress)?;
+    let report = runout::pipeline::compute(&job, show_progress())?;
     let computed = started.elapsed().as_secs_f64();
     for w in &report.warnings {
         eprintln!("warning: {w}");
@@ -140,8 +144,7 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalErro
 }
 
 fn fit(settings: runout::fit::FitSettings) -> Result<ExitCode, FatalError> {
-    let progress = std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
-    let report = runout::fit::fit(&settings, progress)?;
+    let report = runout::fit::fit(&settings, show_progress())?;
     for w in &report.warnings {
         eprintln!("warning: {w}");
     }

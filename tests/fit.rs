@@ -126,37 +126,18 @@ fn the_fit_recovers_the_gumbel_it_was_given() {
     assert!(svg.starts_with("<svg") && svg.matches("<circle").count() == N);
 
     // The fitted range runs directly.
-    let run_fit = run(
-        &d.join("with-fit"),
-        &[
-            "--dem",
-            s(&d.join("dem.tif")),
-            "--paths",
-            s(&d.join("paths.gpkg")),
-            "--fit",
-            s(&r.out.join("fit.json")),
-            "--p",
-            "0.5",
-        ],
-    );
+    let (dem, paths, fit_json) = (d.join("dem.tif"), d.join("paths.gpkg"), r.out.join("fit.json"));
+    let with_fit = |out: &str, extra: &[&str]| {
+        let base = ["--dem", s(&dem), "--paths", s(&paths), "--fit", s(&fit_json)];
+        run(&d.join(out), &[&base[..], extra].concat())
+    };
+    let run_fit = with_fit("with-fit", &["--p", "0.5"]);
     assert!(run_fit.code == 0 || run_fit.code == 2, "{}", run_fit.stderr);
     let x50 = u - b * (-(0.5f64).ln()).ln();
     for ro in run_fit.csv("runout.csv") {
         assert!((num(&ro, "x_p") - x50).abs() < 1e-4, "{} vs {x50}", ro["x_p"]);
     }
-    let run_reg = run(
-        &d.join("with-reg"),
-        &[
-            "--dem",
-            s(&d.join("dem.tif")),
-            "--paths",
-            s(&d.join("paths.gpkg")),
-            "--fit",
-            s(&r.out.join("fit.json")),
-            "--model",
-            "ab-fit",
-        ],
-    );
+    let run_reg = with_fit("with-reg", &["--model", "ab-fit"]);
     assert!(run_reg.code == 0 || run_reg.code == 2, "{}", run_reg.stderr);
     let (k1, k4) = (reg["k1"].as_f64().unwrap(), reg["k4"].as_f64().unwrap());
     let ros = run_reg.csv("runout.csv");
