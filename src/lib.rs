@@ -5,6 +5,10 @@
 //! the GDAL work around them; `pipeline` runs the paths in parallel.
 //! `shared/MODEL.md` of the project is the specification cited throughout.
 
+// `!(x > 0.0)` is how a check also refuses NaN; matrix code reads best
+// with index loops.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
 pub mod analysis;
 pub mod beta;
 pub mod fit;

@@ -32,7 +32,7 @@ enum Command {
         /// Job file (runout.toml).
         job: Option<PathBuf>,
         #[command(flatten)]
-        settings: Settings,
+        settings: Box<Settings>,
     },
     /// Lists the Gumbel range presets and the alpha-beta regression sets,
     /// with their coefficients and sources.
@@ -61,7 +61,7 @@ fn main() -> ExitCode {
             print!("{}", runout::ranges::describe());
             ExitCode::SUCCESS
         }
-        Command::Run { job, settings } => match run(job, settings) {
+        Command::Run { job, settings } => match run(job, *settings) {
             Ok(code) => code,
             Err(e) => {
                 eprintln!("error: {e}");

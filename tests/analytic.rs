@@ -16,7 +16,7 @@ fn tan(deg: f64) -> f64 {
 
 /// Gumbel x_p with western-Norway u, b (MODEL.md section 2).
 fn x_p(p: f64) -> f64 {
-    0.14 - 0.08 * (-(p as f64).ln()).ln()
+    0.14 - 0.08 * (-p.ln()).ln()
 }
 
 /// Asserts that `value` lies within the range `f` takes for X in

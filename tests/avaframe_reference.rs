@@ -1,37 +1,35 @@
-//! Cross-check against the peer tool: AvaFrame's com2AB on real Tyrol paths
-//! (`shared/data/avaframe/`, beside the project). With the Austrian
-//! regression, a 10 m step and the split points, beta and alpha agree to
-//! 0.15 degrees and the beta point to 15 m along the path.
+//! Cross-check against the peer tool: AvaFrame's com2AB on real Tyrol paths.
+//! The inputs are the bundled samples (`samples/avakot`, `samples/avagar`:
+//! AvaFrame's own test DEMs and paths, see samples/README.md); AvaFrame's
+//! results for them are vendored in `tests/data/com2ab-reference.csv`. With
+//! the Austrian regression, a 10 m step and the split points, beta and alpha
+//! agree to 0.15 degrees and the beta point to 15 m along the path.
 
 mod common;
 use common::*;
 use std::path::PathBuf;
 
-fn shared() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/avaframe")
+fn manifest() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 #[test]
 fn beta_and_alpha_agree_with_avaframe_com2ab() {
-    let root = shared();
-    assert!(root.exists(), "the AvaFrame reference data is expected at {}", root.display());
-    let reference = read_csv(&root.join("com2ab-reference.csv"));
+    let reference = read_csv(&manifest().join("tests/data/com2ab-reference.csv"));
     assert_eq!(reference.len(), 4);
     let tmp = tempfile::tempdir().unwrap();
     let mut checked = 0;
     for dataset in ["avaKot", "avaGar"] {
-        let d = root.join(dataset);
+        let d = manifest().join("samples").join(dataset.to_lowercase());
         let r = run(
             &tmp.path().join(dataset),
             &[
                 "--dem",
-                s(&d.join(format!("{dataset}.asc"))),
-                "--dem-crs",
-                "EPSG:31287",
+                s(&d.join("dem.tif")),
                 "--paths",
-                s(&d.join("LINES/pathAB.shp")),
+                s(&d.join("paths.geojson")),
                 "--split-points",
-                s(&d.join("POINTS/splitPoint.shp")),
+                s(&d.join("split_points.geojson")),
                 "--model",
                 "ab-austria",
                 "--ds",

@@ -29,7 +29,7 @@ impl SegmentIndex {
     /// The nearest path and its distance.
     pub fn nearest(&self, at: Coord<f64>) -> Option<(usize, f64)> {
         let q = [at.x, at.y];
-        self.tree.nearest_neighbor(&q).map(|seg| (seg.data, seg.distance_2(&q).sqrt()))
+        self.tree.nearest_neighbor(q).map(|seg| (seg.data, seg.distance_2(&q).sqrt()))
     }
 
     /// Every path within `max_dist`, ascending.

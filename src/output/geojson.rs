@@ -25,19 +25,19 @@ impl Wgs84 {
         let mut ys: Vec<f64> = coords.iter().map(|c| c.y).collect();
         crs::apply(&self.transform, &mut xs, &mut ys)?;
         let r = |v: f64| rounded(Some(v), DEGREE_DECIMALS).unwrap();
-        Ok(xs.into_iter().zip(ys).map(|(lon, lat)| vec![r(lon), r(lat)]).collect())
+        Ok(xs.into_iter().zip(ys).map(|(lon, lat)| geojson::Position::from([r(lon), r(lat)])).collect())
     }
 
     fn geometry(&self, shape: &Shape) -> Result<geojson::Geometry, String> {
         let value = match shape {
-            Shape::Point(c) => geojson::Value::Point(self.positions(&[*c])?.remove(0)),
-            Shape::Line(cs) => geojson::Value::LineString(self.positions(cs)?),
-            Shape::MultiPolygon(polys) => geojson::Value::MultiPolygon(
-                polys
+            Shape::Point(c) => geojson::GeometryValue::Point { coordinates: self.positions(&[*c])?.remove(0) },
+            Shape::Line(cs) => geojson::GeometryValue::LineString { coordinates: self.positions(cs)? },
+            Shape::MultiPolygon(polys) => geojson::GeometryValue::MultiPolygon {
+                coordinates: polys
                     .iter()
                     .map(|rings| rings.iter().map(|r| self.positions(r)).collect::<Result<Vec<_>, _>>())
                     .collect::<Result<Vec<_>, _>>()?,
-            ),
+            },
         };
         Ok(geojson::Geometry::new(value))
     }

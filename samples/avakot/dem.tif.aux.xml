@@ -1,0 +1,11 @@
+<PAMDataset>
+  <PAMRasterBand band="1">
+    <Metadata>
+      <MDI key="STATISTICS_MAXIMUM">2206.9724121094</MDI>
+      <MDI key="STATISTICS_MEAN">1291.3649744991</MDI>
+      <MDI key="STATISTICS_MINIMUM">1052.150390625</MDI>
+      <MDI key="STATISTICS_STDDEV">298.96816023998</MDI>
+      <MDI key="STATISTICS_VALID_PERCENT">60.34</MDI>
+    </Metadata>
+  </PAMRasterBand>
+</PAMDataset>
