@@ -2,8 +2,7 @@
 //! paths for beta 20 to 50 degrees and p 0.5 to 0.99, beside the paper's
 //! Fig. 4 limits (MODEL.md section 4). `cargo run --example paper_checks`
 
-use runout::analysis::{analyse, PathOverrides, RunoutModel, SpeedConfig};
-use runout::beta::BetaParams;
+use runout::analysis::{analyse, Bound, Config, PathOverrides, RunoutModel, SpeedConfig};
 use runout::profile::Profile;
 use runout::runout::gumbel::Gumbel;
 
@@ -25,12 +24,17 @@ fn main() {
         let b = 2.0 * t(beta) - t(10.0);
         let a = (b - t(10.0)) / 2000.0;
         let profile = Profile::along_x(|x| 3000.0 - b * x + a * x * x, 2200.0, 5.0);
-        let cfg = SpeedConfig { n, ..SpeedConfig::default() };
-        let r = analyse(&profile, None, &BetaParams::default(), &model, &cfg, PathOverrides::default()).unwrap();
-        let n_used = r.speeds[0].as_ref().map(|s| s.n).unwrap_or(f64::NAN);
+        let cfg = Config { speed: SpeedConfig { n, ..SpeedConfig::default() }, ..Config::with_model(model.clone()) };
+        let r = analyse(&profile, None, &cfg, PathOverrides::default()).unwrap();
+        let n_used = r.scenarios[0].speeds().map(|s| s.n).unwrap_or(f64::NAN);
         print!("{:>8} {:>6.3}", beta, n_used);
-        for (ro, sp) in r.runouts.iter().zip(&r.speeds) {
-            let ratio = sp.as_ref().map(|s| s.design_max().1.sqrt() / ro.s0_m.sqrt()).unwrap_or(f64::NAN);
+        for (_, placed) in r.placed() {
+            let s0 = placed.runout.s0_m;
+            let ratio = placed
+                .speeds
+                .as_ref()
+                .map(|s| s.max(Bound::Design).1.sqrt() / (s0 - s.s_release).sqrt())
+                .unwrap_or(f64::NAN);
             print!(" {:>7.3}", ratio);
         }
         println!();

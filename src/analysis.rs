@@ -1,13 +1,15 @@
-//! One path's science from its profile on: beta point, the fitted parabola
-//! and the run-out points of the chosen model. Pure: no files, no GDAL.
+//! One path's science from its profile on: beta point, the fitted parabola,
+//! and for each scenario of the run-out model (one p, or one SD level) its
+//! run-out point, its speeds and its zones. Pure: no files, no GDAL.
 
 use crate::beta::{find_beta, BetaError, BetaParams, BetaPoint};
 use crate::parabola::Parabola;
 use crate::profile::Profile;
 use crate::runout::gumbel::Gumbel;
 use crate::runout::regression::{Regression, SD_LEVELS};
-use crate::runout::{Runout, RunoutError};
+use crate::runout::{Level, Runout, RunoutError};
 use crate::speed::{self, Drag, Run, SpeedError, Track};
+use crate::zones::{stretches_from, Classes, Stretch};
 
 /// The speed model's settings for a run (MODEL.md section 4); None takes
 /// Table I's value for the path's beta.
@@ -27,43 +29,183 @@ impl Default for SpeedConfig {
     }
 }
 
-/// The two speed bounds of one run-out: no air drag (the design bound) and
-/// maximum air drag, each stopping at S0.
+/// Which speed bound the zones map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bound {
+    /// No air drag: the design (upper) bound.
+    Design,
+    /// Maximum air drag: the lower bound.
+    Drag,
+}
+
+impl Bound {
+    pub fn name(self) -> &'static str {
+        match self {
+            Bound::Design => "no-drag",
+            Bound::Drag => "max-drag",
+        }
+    }
+}
+
+/// Zone classes of a run (MODEL.md section 5).
 #[derive(Debug, Clone, PartialEq)]
-pub struct RunoutSpeed {
+pub struct ZoneConfig {
+    pub speed: Classes,
+    pub pressure: Classes,
+    pub bound: Bound,
+}
+
+impl Default for ZoneConfig {
+    fn default() -> Self {
+        ZoneConfig {
+            speed: Classes::speed(&[5.0, 10.0, 20.0, 30.0, 40.0]),
+            pressure: Classes::pressure(&[3.0, 30.0], 300.0),
+            bound: Bound::Design,
+        }
+    }
+}
+
+/// Everything the science of one path needs besides its profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    pub beta: BetaParams,
+    pub model: RunoutModel,
+    pub speed: SpeedConfig,
+    pub zones: ZoneConfig,
+}
+
+impl Config {
+    /// The defaults of `runout run` with this model.
+    pub fn with_model(model: RunoutModel) -> Config {
+        Config { beta: BetaParams::default(), model, speed: SpeedConfig::default(), zones: ZoneConfig::default() }
+    }
+}
+
+/// One speed bound of a run-out: the run that stops at S0, and how far from
+/// S0 it stops (0 within the tolerance; see `speed::solve`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoundRun {
+    pub run: Run,
+    pub stop_gap: f64,
+}
+
+/// The speeds of one run-out: both bounds, each stopping at S0, released at
+/// the release point (MODEL.md section 4), and the zones of the bound mapped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Speeds {
     pub mu0: f64,
     pub n: f64,
-    pub design: Run,
-    pub drag: Run,
+    /// Profile index of the release point; speeds are zero above it.
+    pub release: usize,
+    /// Slope distance of the release point from the top (m).
+    pub s_release: f64,
+    pub design: BoundRun,
+    pub drag: BoundRun,
+    pub speed_zones: Vec<Stretch>,
+    pub pressure_zones: Vec<Stretch>,
 }
 
-impl RunoutSpeed {
-    /// Profile index and u^2 of the design bound's highest speed.
-    pub fn design_max(&self) -> (usize, f64) {
-        self.design.u2.iter().cloned().enumerate().fold((0, 0.0), |a, (i, u2)| if u2 > a.1 { (i, u2) } else { a })
+impl Speeds {
+    /// u^2 of a bound at profile point i (0 above the release point and
+    /// past the stop).
+    pub fn u2_at(&self, bound: Bound, i: usize) -> f64 {
+        let run = &self.bound(bound).run;
+        i.checked_sub(self.release).and_then(|k| run.u2.get(k)).copied().unwrap_or(0.0)
     }
 
-    pub fn drag_max_u2(&self) -> f64 {
-        self.drag.u2.iter().cloned().fold(0.0, f64::max)
+    pub fn bound(&self, bound: Bound) -> &BoundRun {
+        match bound {
+            Bound::Design => &self.design,
+            Bound::Drag => &self.drag,
+        }
+    }
+
+    /// Profile index and u^2 of a bound's highest speed.
+    pub fn max(&self, bound: Bound) -> (usize, f64) {
+        let run = &self.bound(bound).run;
+        run.u2
+            .iter()
+            .enumerate()
+            .fold((self.release, 0.0), |a, (k, &u2)| if u2 > a.1 { (self.release + k, u2) } else { a })
+    }
+
+    /// mu(S) of eq. 16 (design bound) at slope distance `s` from the top;
+    /// None above the release point, where the mass is at rest.
+    pub fn mu_at(&self, s: f64) -> Option<f64> {
+        (s >= self.s_release).then(|| self.design.run.friction.at(s - self.s_release))
     }
 }
 
-/// Speeds for one run-out: mu_bar found for each bound so that the mass
-/// stops at the run-out point.
-pub fn runout_speed(
-    track: &Track,
+/// A scenario whose run-out point was found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placed {
+    pub runout: Runout,
+    pub speeds: Result<Speeds, SpeedError>,
+}
+
+/// One scenario of the run-out model and what became of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    pub level: Level,
+    pub outcome: Result<Placed, RunoutError>,
+}
+
+impl Scenario {
+    pub fn placed(&self) -> Option<&Placed> {
+        self.outcome.as_ref().ok()
+    }
+
+    pub fn speeds(&self) -> Option<&Speeds> {
+        self.placed().and_then(|p| p.speeds.as_ref().ok())
+    }
+
+    /// Every result this scenario asks for was computed.
+    pub fn complete(&self) -> bool {
+        self.speeds().is_some()
+    }
+}
+
+/// Speeds for one run-out: the release point, then mu_bar found for each
+/// bound so that the mass stops at the run-out point.
+pub fn runout_speeds(
+    profile: &Profile,
+    beta: &BetaPoint,
     parabola: &Parabola,
-    x_end: f64,
     runout: &Runout,
-    mu0: f64,
-    n: f64,
-    cfg: &SpeedConfig,
-) -> Result<RunoutSpeed, SpeedError> {
-    let radius = cfg.centripetal.then(|| parabola.radius(0.5 * x_end));
+    (mu0, n): (f64, f64),
+    cfg: &Config,
+) -> Result<Speeds, SpeedError> {
+    let release = speed::release_point(profile, mu0, beta.index).ok_or(SpeedError::NoRelease { mu0 })?;
+    let s_release = profile.s[release];
+    let s0 = runout.s0_m - s_release;
+    if s0 <= 0.0 {
+        return Err(SpeedError::AboveRelease { s0: runout.s0_m, s_release });
+    }
+    let track = Track::from_point(profile, release);
+    let radius = cfg.speed.centripetal.then(|| parabola.radius(0.5 * profile.x_drawn_end));
     let start = runout.alpha_deg.to_radians().tan();
-    let design = speed::solve(track, runout.s0_m, mu0, n, Drag { d_air: 0.0, radius_m: radius }, start)?;
-    let drag = speed::solve(track, runout.s0_m, mu0, n, Drag { d_air: cfg.d_air, radius_m: radius }, start)?;
-    Ok(RunoutSpeed { mu0, n, design, drag })
+    // One profile step: how far the stop may fall from S0 where it jumps.
+    let step = profile.x.get(1).map_or(0.0, |x1| x1 - profile.x[0]);
+    let from_top = |e: SpeedError| match e {
+        SpeedError::Stalls { s_stall, s_beyond, s0 } => {
+            SpeedError::Stalls { s_stall: s_stall + s_release, s_beyond: s_beyond + s_release, s0: s0 + s_release }
+        }
+        e => e,
+    };
+    let solve = |d_air: f64| {
+        speed::solve(&track, s0, mu0, n, Drag { d_air, radius_m: radius }, start, step)
+            .map(|s| BoundRun { run: s.run, stop_gap: s.stop_gap })
+            .map_err(from_top)
+    };
+    let design = solve(0.0)?;
+    let drag = solve(cfg.speed.d_air)?;
+    let mapped = match cfg.zones.bound {
+        Bound::Design => &design.run,
+        Bound::Drag => &drag.run,
+    };
+    let speed_zones = stretches_from(mapped, &track, &cfg.zones.speed, s_release);
+    let pressure_zones = stretches_from(mapped, &track, &cfg.zones.pressure, s_release);
+    Ok(Speeds { mu0, n, release, s_release, design, drag, speed_zones, pressure_zones })
 }
 
 /// The run-out model of a run (MODEL.md sections 2 and 3).
@@ -80,6 +222,14 @@ impl RunoutModel {
             RunoutModel::Regression { name, .. } => name,
         }
     }
+
+    /// The scenarios the model asks for, in output order.
+    pub fn levels(&self) -> Vec<Level> {
+        match self {
+            RunoutModel::Gumbel { probabilities, .. } => probabilities.iter().map(|&p| Level::P(p)).collect(),
+            RunoutModel::Regression { .. } => SD_LEVELS.iter().map(|&j| Level::Sd(j)).collect(),
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -90,14 +240,19 @@ pub struct Analysis {
     pub zpp: f64,
     /// Height range of the fitted parabola over the profile (m).
     pub h0: f64,
-    /// Run-outs that could be placed, in model order.
-    pub runouts: Vec<Runout>,
-    /// Levels that could not.
-    pub failures: Vec<RunoutError>,
-    /// The speeds of each run-out, in the order of `runouts`.
-    pub speeds: Vec<Result<RunoutSpeed, SpeedError>>,
-    /// The profile as the speed model's segments.
-    pub track: Track,
+    /// One per scenario of the model, in model order.
+    pub scenarios: Vec<Scenario>,
+}
+
+impl Analysis {
+    /// The scenarios whose run-out point was found, with it.
+    pub fn placed(&self) -> impl Iterator<Item = (&Scenario, &Placed)> {
+        self.scenarios.iter().filter_map(|s| s.placed().map(|p| (s, p)))
+    }
+
+    pub fn complete(&self) -> usize {
+        self.scenarios.iter().filter(|s| s.complete()).count()
+    }
 }
 
 /// Per-path values of mu0 and n (from the path's attributes) win over the
@@ -108,46 +263,50 @@ pub struct PathOverrides {
     pub n: Option<f64>,
 }
 
+/// The science of one path. Only the beta point (and the parabola, which
+/// always fits a profile) can fail the path; each scenario has its own
+/// outcome.
 pub fn analyse(
     profile: &Profile,
     split_x: Option<f64>,
-    beta: &BetaParams,
-    model: &RunoutModel,
-    speeds: &SpeedConfig,
+    cfg: &Config,
     overrides: PathOverrides,
 ) -> Result<Analysis, BetaError> {
-    let beta_point = find_beta(profile, beta, split_x)?;
-    let parabola = Parabola::fit(&profile.x, &profile.z).expect("a profile has at least three distinct points");
+    let beta_point = find_beta(profile, &cfg.beta, split_x)?;
+    // The parabola of section 3 is the drawn path's, whatever extension the
+    // profile carries.
+    let drawn = profile.x.partition_point(|&x| x <= profile.x_drawn_end + 1e-9).max(3);
+    let parabola =
+        Parabola::fit(&profile.x[..drawn], &profile.z[..drawn]).expect("a profile has at least three distinct points");
     let zpp = parabola.zpp();
-    let h0 = parabola.height_range(0.0, profile.x_end());
-    let attempts: Vec<Result<Runout, RunoutError>> = match model {
-        RunoutModel::Gumbel { distribution, probabilities, .. } => {
-            probabilities.iter().map(|&p| distribution.runout(profile, &beta_point, p, split_x)).collect()
-        }
-        RunoutModel::Regression { coefficients, .. } => SD_LEVELS
-            .iter()
-            .map(|&j| {
+    let h0 = parabola.height_range(0.0, profile.x_drawn_end);
+    let mu0 = overrides.mu0.or(cfg.speed.mu0).unwrap_or(speed::TABLE_I_MU0);
+    let n = overrides.n.or(cfg.speed.n).unwrap_or_else(|| speed::table_i_n(beta_point.beta_deg));
+    let place = |level: Level| -> Result<Runout, RunoutError> {
+        match (&cfg.model, level) {
+            (RunoutModel::Gumbel { distribution, .. }, Level::P(p)) => {
+                distribution.runout(profile, &beta_point, p, split_x)
+            }
+            (RunoutModel::Regression { coefficients, .. }, Level::Sd(j)) => {
                 let alpha = coefficients.alpha_deg(beta_point.beta_deg, zpp, h0, j);
                 coefficients.runout(profile, &beta_point, alpha, j, split_x)
-            })
-            .collect(),
+            }
+            _ => unreachable!("a model's levels are its own"),
+        }
     };
-    let (ok, failed): (Vec<_>, Vec<_>) = attempts.into_iter().partition(|r| r.is_ok());
-    let runouts: Vec<Runout> = ok.into_iter().map(Result::unwrap).collect();
-    let mu0 = overrides.mu0.or(speeds.mu0).unwrap_or(speed::TABLE_I_MU0);
-    let n = overrides.n.or(speeds.n).unwrap_or_else(|| speed::table_i_n(beta_point.beta_deg));
-    let track = Track::from_profile(profile);
-    let speeds = runouts.iter().map(|r| runout_speed(&track, &parabola, profile.x_end(), r, mu0, n, speeds)).collect();
-    Ok(Analysis {
-        beta: beta_point,
-        parabola,
-        zpp,
-        h0,
-        runouts,
-        failures: failed.into_iter().map(|r| r.unwrap_err()).collect(),
-        speeds,
-        track,
-    })
+    let scenarios = cfg
+        .model
+        .levels()
+        .into_iter()
+        .map(|level| Scenario {
+            level,
+            outcome: place(level).map(|runout| Placed {
+                speeds: runout_speeds(profile, &beta_point, &parabola, &runout, (mu0, n), cfg),
+                runout,
+            }),
+        })
+        .collect();
+    Ok(Analysis { beta: beta_point, parabola, zpp, h0, scenarios })
 }
 
 #[cfg(test)]
@@ -181,11 +340,9 @@ mod tests {
         let mut checked = 0;
         for z in shapes {
             let p = profile(z, 2600.0, 10.0);
-            let a =
-                analyse(&p, None, &BetaParams::default(), &model, &SpeedConfig::default(), PathOverrides::default())
-                    .unwrap();
+            let a = analyse(&p, None, &Config::with_model(model.clone()), PathOverrides::default()).unwrap();
             let tb = tan(a.beta.beta_deg);
-            for r in &a.runouts {
+            for r in a.placed().map(|(_, p)| &p.runout) {
                 let (ta, td) = (tan(r.alpha_deg), tan(r.delta_deg.unwrap()));
                 let eq1 = (tb - ta) / (ta - td);
                 assert!((eq1 - r.ratio).abs() < 1e-9, "{:?}: eq. 1 gives {eq1}, ratio {}", r.level, r.ratio);
@@ -200,7 +357,7 @@ mod tests {
                 );
                 checked += 1;
             }
-            assert!(a.runouts.iter().any(|r| r.ratio < 0.0), "small p puts the run-out above the beta point");
+            assert!(a.placed().any(|(_, p)| p.runout.ratio < 0.0), "small p puts the run-out above the beta point");
         }
         assert_eq!(checked, 24);
     }
@@ -219,10 +376,9 @@ mod tests {
         let p = profile(z, 2000.0, 10.0);
         let set = crate::ranges::regression("ab-norway").unwrap();
         let model = RunoutModel::Regression { name: set.name.into(), coefficients: set.coefficients };
-        let a = analyse(&p, None, &BetaParams::default(), &model, &SpeedConfig::default(), PathOverrides::default())
-            .unwrap();
-        assert!(a.failures.is_empty(), "{:?}", a.failures);
-        for r in &a.runouts {
+        let a = analyse(&p, None, &Config::with_model(model), PathOverrides::default()).unwrap();
+        assert!(a.scenarios.iter().all(|s| s.placed().is_some()), "{:?}", a.scenarios);
+        for r in a.placed().map(|(_, p)| &p.runout) {
             assert!(r.x_m > a.beta.x, "run-out at {} above beta {}", r.x_m, a.beta.x);
             let tan_from_top = (p.z_top() - p.z_at(r.x_m).unwrap()) / r.x_m;
             assert!((tan_from_top - tan(r.alpha_deg)).abs() < 1e-12);

@@ -37,6 +37,8 @@ pub enum BetaError {
     NeverSteep { angle_deg: f64 },
 }
 
+impl std::error::Error for BetaError {}
+
 impl std::fmt::Display for BetaError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
@@ -68,7 +70,8 @@ pub fn find_beta(profile: &Profile, params: &BetaParams, split_x: Option<f64>) -
         },
     };
     let mut i = first;
-    while i < n {
+    // The beta point lies on the drawn path, not on an --extend-runout extension.
+    while i < n && profile.x[i] <= profile.x_drawn_end + 1e-9 {
         if !is_candidate(i) {
             i += 1;
             continue;

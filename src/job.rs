@@ -1,16 +1,17 @@
 //! A run's settings: from a job file (`runout.toml`) and from flags, the
 //! flags winning. Every job-file key is the flag's name with `_` for `-`.
 
-use crate::analysis::{RunoutModel, SpeedConfig};
+use crate::analysis::{Bound, Config, RunoutModel, SpeedConfig, ZoneConfig};
 use crate::beta::BetaParams;
 use crate::input::{fatal, FatalError};
 use crate::ranges;
 use crate::runout::gumbel::Gumbel;
+use crate::zones::Classes;
 use clap::{Args, ValueEnum};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ModelName {
     /// Gumbel run-out ratio (the paper's method), per probability p.
@@ -39,7 +40,7 @@ impl ModelName {
 
 /// Everything a run needs. Each field is a flag of `runout run` and a key of
 /// the job file; unset fields take the defaults documented here.
-#[derive(Debug, Clone, Default, Args, Deserialize)]
+#[derive(Debug, Clone, Default, Args, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Settings {
     /// DEM: any raster GDAL opens (GeoTIFF, .asc, VRT, /vsicurl/...), in a projected CRS in metres.
@@ -51,12 +52,18 @@ pub struct Settings {
     /// Path centrelines: any line layer GDAL opens (GeoJSON, GeoPackage, Shapefile, FlatGeobuf).
     #[arg(long, value_name = "LAYER")]
     pub paths: Option<PathBuf>,
-    /// Attribute holding the path id; the feature id where it is absent or empty. [default: id]
+    /// The layer of --paths to read, where the source holds several (a GeoPackage). [default: the first]
+    #[arg(long, value_name = "NAME")]
+    pub paths_layer: Option<String>,
+    /// Attribute holding the path id; the feature id where a feature lacks it. Named explicitly, the layer must have it. [default: id]
     #[arg(long, value_name = "FIELD")]
     pub id_field: Option<String>,
     /// Split points: a point layer; above a path's split point no beta or run-out point is taken.
     #[arg(long, value_name = "LAYER")]
     pub split_points: Option<PathBuf>,
+    /// The layer of --split-points to read, where the source holds several. [default: the first]
+    #[arg(long, value_name = "NAME")]
+    pub split_points_layer: Option<String>,
     /// Farthest a split point may lie from its path (m). [default: 100]
     #[arg(long, value_name = "M")]
     pub split_max_dist: Option<f64>,
@@ -90,7 +97,10 @@ pub struct Settings {
     /// Gumbel scale b of the run-out ratio (with --u).
     #[arg(long, value_name = "B")]
     pub b: Option<f64>,
-    /// Length of each run-out line across the path (m). [default: 200]
+    /// Continue each path straight beyond its last vertex by up to M metres (sampling the DEM), so that a run-out past the drawn end is found; rows that use it say so in extended_m. [default: 0]
+    #[arg(long, value_name = "M")]
+    pub extend_runout: Option<f64>,
+    /// Length of each run-out line across the path (m), at most 10 km. [default: 200]
     #[arg(long, value_name = "M")]
     pub line_width: Option<f64>,
     /// Worker threads; 0 means one per core. [default: 0]
@@ -141,7 +151,7 @@ pub struct Settings {
 }
 
 /// The speed bound that speed and pressure zones are drawn from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ZoneBound {
     /// No air drag: the design (upper) bound.
@@ -171,16 +181,24 @@ impl Settings {
         Ok(s)
     }
 
-    /// These settings, with `lower`'s filling what these leave unset.
-    pub fn over(self, lower: Settings) -> Settings {
+    /// These settings, with `lower`'s filling what these leave unset. The
+    /// Gumbel range is one choice made by any of `range`, `fit`, `u` and
+    /// `b`: where these settings make it, none of `lower`'s four is kept
+    /// (a job's u and b never beat a --range or --fit flag).
+    pub fn over(self, mut lower: Settings) -> Settings {
+        if self.range.is_some() || self.fit.is_some() || self.u.is_some() || self.b.is_some() {
+            (lower.range, lower.fit, lower.u, lower.b) = (None, None, None, None);
+        }
         overlay!(
             self,
             lower,
             dem,
             dem_crs,
             paths,
+            paths_layer,
             id_field,
             split_points,
+            split_points_layer,
             split_max_dist,
             out,
             ds,
@@ -192,6 +210,7 @@ impl Settings {
             fit,
             u,
             b,
+            extend_runout,
             line_width,
             threads,
             mu0,
@@ -222,23 +241,21 @@ pub struct Job {
     pub dem: String,
     pub dem_crs: Option<String>,
     pub paths: String,
+    pub paths_layer: Option<String>,
     pub id_field: String,
+    /// --id-field was given: a layer without that field is an error.
+    pub id_field_given: bool,
     pub split_points: Option<String>,
+    pub split_points_layer: Option<String>,
     pub split_max_dist: f64,
     pub out: PathBuf,
     /// None: 10 m or the DEM cell size where larger, decided once the DEM is open.
     pub ds: Option<f64>,
-    pub beta: BetaParams,
-    pub model: RunoutModel,
-    pub line_width: f64,
+    /// Beta point, run-out model, speeds and zones.
+    pub science: Config,
+    pub extend_runout: f64,
     pub threads: usize,
-    pub speed: SpeedConfig,
-    pub rho: f64,
-    pub speed_breaks: Vec<f64>,
-    pub pressure_breaks: Vec<f64>,
-    pub zone_width: Option<f64>,
-    pub zone_bound: ZoneBound,
-    pub plots: bool,
+    pub outputs: crate::output::OutputOptions,
 }
 
 fn positive(name: &str, v: f64) -> Result<f64, FatalError> {
@@ -249,9 +266,19 @@ fn positive(name: &str, v: f64) -> Result<f64, FatalError> {
     }
 }
 
+/// A positive number no larger than `max`.
+fn bounded(name: &str, v: f64, max: f64, unit: &str) -> Result<f64, FatalError> {
+    let v = positive(name, v)?;
+    if v > max {
+        return Err(fatal(format!("--{name} {v} {unit} has no physical sense: at most {max} {unit}")));
+    }
+    Ok(v)
+}
+
 impl Job {
     pub fn from_settings(s: Settings) -> Result<Job, FatalError> {
         let d_air = d_air(&s)?;
+        let model = model(&s)?;
         let path_str = |p: PathBuf| p.to_string_lossy().into_owned();
         let dem =
             s.dem.map(path_str).ok_or_else(|| fatal("no DEM: give --dem RASTER or dem = \"...\" in the job file"))?;
@@ -267,73 +294,125 @@ impl Job {
         if !(min_run >= 0.0 && min_run.is_finite()) {
             return Err(fatal(format!("--beta-min-run must be 0 or more metres, not {min_run}")));
         }
-        let model = match s.model.unwrap_or(ModelName::Gumbel) {
-            ModelName::Gumbel => {
-                let probabilities = s.p.unwrap_or_else(|| vec![0.5, 0.8, 0.9, 0.95, 0.99]);
-                if probabilities.is_empty() {
-                    return Err(fatal("--p needs at least one probability"));
-                }
-                if let Some(bad) = probabilities.iter().find(|p| !(**p > 0.0 && **p < 1.0)) {
-                    return Err(fatal(format!("--p: probability {bad} must lie strictly between 0 and 1")));
-                }
-                let fitted = s.fit.as_deref().map(crate::fit::FitFile::read).transpose()?;
-                let (name, distribution) = match (&fitted, s.u, s.b) {
-                    (Some(f), None, None) => (
-                        "fitted".to_string(),
-                        Gumbel { u: f.gumbel.u, b: positive("b (from the fit file)", f.gumbel.b)? },
-                    ),
-                    _ => gumbel_parameters(s.range.as_deref(), s.u, s.b)?,
-                };
-                RunoutModel::Gumbel { name, distribution, probabilities }
-            }
-            ModelName::AbFit => {
-                let path = s
-                    .fit
-                    .as_deref()
-                    .ok_or_else(|| fatal("--model ab-fit needs --fit FILE, a fit.json from `runout fit`"))?;
-                let r = crate::fit::FitFile::read(path)?.regression;
-                RunoutModel::Regression {
-                    name: "ab-fit".into(),
-                    coefficients: crate::runout::regression::Regression {
-                        k1: r.k1,
-                        k2: r.k2,
-                        k3: r.k3,
-                        k4: r.k4,
-                        sd: r.sd,
-                    },
-                }
-            }
-            other => {
-                let set = ranges::regression(other.key()).expect("every regression model has a set");
-                RunoutModel::Regression { name: set.name.to_string(), coefficients: set.coefficients }
-            }
-        };
-        Ok(Job {
-            dem,
-            dem_crs: s.dem_crs,
-            paths,
-            id_field: s.id_field.unwrap_or_else(|| "id".into()),
-            split_points: s.split_points.map(path_str),
-            split_max_dist: positive("split-max-dist", s.split_max_dist.unwrap_or(100.0))?,
-            out: s.out.unwrap_or_else(|| PathBuf::from("out")),
-            ds: s.ds.map(|v| positive("ds", v)).transpose()?,
+        let rho = bounded("rho", s.rho.unwrap_or(300.0), 1000.0, "kg/m3")?;
+        let speed_breaks = breaks("speed-breaks", s.speed_breaks.unwrap_or_else(|| vec![5.0, 10.0, 20.0, 30.0, 40.0]))?;
+        let pressure_breaks = breaks("pressure-breaks", s.pressure_breaks.unwrap_or_else(|| vec![3.0, 30.0]))?;
+        let zone_bound = s.zone_bound.unwrap_or(ZoneBound::NoDrag);
+        let mu0 = s.mu0.map(check_mu0).transpose()?;
+        let science = Config {
             beta: BetaParams { angle_deg: beta_angle, min_run_m: min_run },
             model,
-            line_width: positive("line-width", s.line_width.unwrap_or(200.0))?,
-            threads: s.threads.unwrap_or(0),
             speed: SpeedConfig {
-                mu0: s.mu0.map(|v| non_negative("mu0", v)).transpose()?,
+                mu0,
                 n: s.n.map(check_n).transpose()?,
                 d_air,
                 centripetal: s.centripetal.unwrap_or(false),
             },
-            rho: positive("rho", s.rho.unwrap_or(300.0))?,
-            speed_breaks: breaks("speed-breaks", s.speed_breaks.unwrap_or_else(|| vec![5.0, 10.0, 20.0, 30.0, 40.0]))?,
-            pressure_breaks: breaks("pressure-breaks", s.pressure_breaks.unwrap_or_else(|| vec![3.0, 30.0]))?,
-            zone_width: s.zone_width.map(|w| positive("zone-width", w)).transpose()?,
-            zone_bound: s.zone_bound.unwrap_or(ZoneBound::NoDrag),
-            plots: s.plots.unwrap_or(true),
+            zones: ZoneConfig {
+                speed: Classes::speed(&speed_breaks),
+                pressure: Classes::pressure(&pressure_breaks, rho),
+                bound: match zone_bound {
+                    ZoneBound::NoDrag => Bound::Design,
+                    ZoneBound::MaxDrag => Bound::Drag,
+                },
+            },
+        };
+        let extend_runout = s.extend_runout.unwrap_or(0.0);
+        if !(0.0..=100_000.0).contains(&extend_runout) {
+            return Err(fatal(format!("--extend-runout must lie between 0 and 100 000 m, not {extend_runout}")));
+        }
+        let out = s.out.unwrap_or_else(|| PathBuf::from("out"));
+        Ok(Job {
+            dem,
+            dem_crs: s.dem_crs,
+            paths,
+            paths_layer: s.paths_layer,
+            id_field_given: s.id_field.is_some(),
+            id_field: s.id_field.unwrap_or_else(|| "id".into()),
+            split_points: s.split_points.map(path_str),
+            split_points_layer: s.split_points_layer,
+            split_max_dist: positive("split-max-dist", s.split_max_dist.unwrap_or(100.0))?,
+            ds: s.ds.map(|v| positive("ds", v)).transpose()?,
+            extend_runout,
+            threads: s.threads.unwrap_or(0),
+            outputs: crate::output::OutputOptions {
+                model: science.model.name().to_string(),
+                line_width: bounded("line-width", s.line_width.unwrap_or(200.0), 10_000.0, "m")?,
+                rho,
+                speed_breaks,
+                pressure_breaks,
+                zone_width: s.zone_width.map(|w| bounded("zone-width", w, 10_000.0, "m")).transpose()?,
+                plots: s.plots.unwrap_or(true),
+            },
+            out,
+            science,
         })
+    }
+}
+
+/// The run-out model: a Gumbel range (a preset, a fit file, or u and b) or
+/// a regression set.
+fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
+    Ok(match s.model.unwrap_or(ModelName::Gumbel) {
+        ModelName::Gumbel => {
+            let probabilities = s.p.clone().unwrap_or_else(|| vec![0.5, 0.8, 0.9, 0.95, 0.99]);
+            if probabilities.is_empty() {
+                return Err(fatal("--p needs at least one probability"));
+            }
+            if let Some(bad) = probabilities.iter().find(|p| !(**p > 0.0 && **p < 1.0)) {
+                return Err(fatal(format!("--p: probability {bad} must lie strictly between 0 and 1")));
+            }
+            let (name, distribution) = match (&s.fit, s.u, s.b, &s.range) {
+                (Some(path), None, None, None) => {
+                    ("fitted".to_string(), crate::fit::FitFile::read(path)?.gumbel_distribution())
+                }
+                (Some(_), _, _, _) => {
+                    return Err(fatal("--fit gives the Gumbel range: give no --range, --u or --b with it"))
+                }
+                (None, _, _, _) => gumbel_parameters(s.range.as_deref(), s.u, s.b)?,
+            };
+            // x_p <= -1 would put the run-out at or above the top.
+            for &p in &probabilities {
+                let x = distribution.quantile(p);
+                if !(x > -1.0) {
+                    return Err(fatal(format!(
+                        "the Gumbel range u = {}, b = {} gives x_p = {x:.3} at p = {p}: a run-out at or above the top; u must be larger",
+                        distribution.u, distribution.b
+                    )));
+                }
+            }
+            RunoutModel::Gumbel { name, distribution, probabilities }
+        }
+        ModelName::AbFit => {
+            let path = s
+                .fit
+                .as_deref()
+                .ok_or_else(|| fatal("--model ab-fit needs --fit FILE, a fit.json from `runout fit`"))?;
+            let r = crate::fit::FitFile::read(path)?.regression;
+            RunoutModel::Regression {
+                name: "ab-fit".into(),
+                coefficients: crate::runout::regression::Regression {
+                    k1: r.k1,
+                    k2: r.k2,
+                    k3: r.k3,
+                    k4: r.k4,
+                    sd: r.sd,
+                },
+            }
+        }
+        other => {
+            let set = ranges::regression(other.key()).expect("every regression model has a set");
+            RunoutModel::Regression { name: set.name.to_string(), coefficients: set.coefficients }
+        }
+    })
+}
+
+/// mu0 of eq. 16: friction at rest, 0 up to (not including) 1.
+fn check_mu0(v: f64) -> Result<f64, FatalError> {
+    if v.is_finite() && (0.0..1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(fatal(format!("--mu0 {v} has no physical sense: it must lie from 0 up to (not including) 1")))
     }
 }
 
@@ -366,7 +445,16 @@ fn breaks(name: &str, b: Vec<f64>) -> Result<Vec<f64>, FatalError> {
 /// are given, else --d-air (default 1/3333 per m).
 fn d_air(s: &Settings) -> Result<f64, FatalError> {
     match (s.flow_depth, s.density_ratio, s.roughness) {
-        (None, None, None) => non_negative("d-air", s.d_air.unwrap_or(crate::speed::D_AIR_MAX)),
+        (None, None, None) => {
+            let d = non_negative("d-air", s.d_air.unwrap_or(crate::speed::D_AIR_MAX))?;
+            if d > 0.0 && d < f64::MIN_POSITIVE {
+                return Err(fatal(format!(
+                    "--d-air {d} underflows (below {:e}): give 0 for no drag",
+                    f64::MIN_POSITIVE
+                )));
+            }
+            Ok(d)
+        }
         (Some(h), Some(r), Some(k)) => {
             if s.d_air.is_some() {
                 return Err(fatal(
@@ -386,6 +474,9 @@ fn d_air(s: &Settings) -> Result<f64, FatalError> {
 
 fn gumbel_parameters(range: Option<&str>, u: Option<f64>, b: Option<f64>) -> Result<(String, Gumbel), FatalError> {
     match (u, b) {
+        (Some(_), Some(_)) if range.is_some() => {
+            Err(fatal("--range and --u/--b both choose the Gumbel range: give one of them"))
+        }
         (Some(u), Some(b)) => {
             let b = positive("b", b)?;
             if !u.is_finite() {

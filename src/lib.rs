@@ -11,6 +11,7 @@
 
 pub mod analysis;
 pub mod beta;
+pub mod error;
 pub mod fit;
 pub mod grid;
 pub mod input;

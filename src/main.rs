@@ -1,8 +1,9 @@
 //! The `runout` command line: a thin shell over the library.
 
 use clap::{Parser, Subcommand};
-use runout::input::FatalError;
+use runout::error::FatalError;
 use runout::job::{Job, Settings};
+use runout::output::folder::{Manifest, RunFolder};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -26,8 +27,11 @@ enum Command {
     /// paths in a job file are relative to its folder. With neither a job nor
     /// --dem/--paths, the bundled sample job runs into out/.
     ///
-    /// Exit code: 0 when every path succeeded, 2 when some failed (see
-    /// paths.csv and stderr), 1 on a fatal error.
+    /// Exit code: 0 when every requested result was computed; 2 when the
+    /// run finished but some paths or scenarios have none (their status in
+    /// paths.csv and runout.csv says why); 1 when nothing usable came of it
+    /// (bad flags or job, unreadable inputs, no paths, outputs not
+    /// written). --out then keeps the previous run whole.
     Run {
         /// Job file (runout.toml).
         job: Option<PathBuf>,
@@ -47,34 +51,43 @@ enum Command {
     /// fit_paths.csv and fit_gumbel.svg. Paths whose observed run-out lies
     /// above their beta point or off the path are reported and left out; a
     /// fit needs at least 5 paths. Exit code: 0, 2 when some were left out,
-    /// 1 on a fatal error.
+    /// 1 on a fatal error (or degenerate data).
     Fit {
         #[command(flatten)]
         settings: runout::fit::FitSettings,
     },
 }
 
+/// Exit codes, one rule for every command.
+const EXIT_COMPLETE: u8 = 0;
+const EXIT_FATAL: u8 = 1;
+const EXIT_PARTIAL: u8 = 2;
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match cli.command {
+    // clap's usage errors exit 2, which here means "partly failed": they
+    // are fatal errors (1); --help and --version are not errors (0).
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { EXIT_FATAL } else { EXIT_COMPLETE });
+        }
+    };
+    runout::output::folder::remove_partial_on_signal();
+    let result = match cli.command {
         Command::Ranges => {
             print!("{}", runout::ranges::describe());
-            ExitCode::SUCCESS
+            Ok(EXIT_COMPLETE)
         }
-        Command::Run { job, settings } => match run(job, *settings) {
-            Ok(code) => code,
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(1)
-            }
-        },
-        Command::Fit { settings } => match fit(settings) {
-            Ok(code) => code,
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(1)
-            }
-        },
+        Command::Run { job, settings } => run(job, *settings),
+        Command::Fit { settings } => fit(settings),
+    };
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_FATAL)
+        }
     }
 }
 
@@ -87,7 +100,7 @@ fn sample_job() -> Result<PathBuf, FatalError> {
         .map(|base| base.join(rel))
         .find(|p| p.exists())
         .ok_or_else(|| {
-            FatalError(format!(
+            runout::error::fatal(format!(
                 "no job given and the sample job {} is not here: give a JOB file or --dem and --paths",
                 rel.display()
             ))
@@ -99,7 +112,16 @@ fn show_progress() -> bool {
     std::io::stderr().is_terminal() && std::env::var_os("CI").is_none()
 }
 
-fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalError> {
+/// Settings as JSON for the manifest, unset ones left out.
+fn settings_json(s: &Settings) -> serde_json::Value {
+    let mut v = serde_json::to_value(s).unwrap_or_default();
+    if let Some(m) = v.as_object_mut() {
+        m.retain(|_, v| !v.is_null());
+    }
+    v
+}
+
+fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
     let job_file = match job_file {
         Some(j) => Some(j),
         None if !flags.has_inputs() => {
@@ -113,7 +135,9 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalErro
         Some(path) => flags.over(Settings::from_job_file(path)?),
         None => flags,
     };
-    let job = Job::from_settings(settings)?;
+    let job = Job::from_settings(settings.clone())?;
+    // The lock first, so that a second run into the same folder stops at once.
+    let folder = RunFolder::begin(&job.out)?;
     let started = std::time::Instant::now();
     let report = runout::pipeline::compute(&job, show_progress())?;
     let computed = started.elapsed().as_secs_f64();
@@ -124,26 +148,47 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<ExitCode, FatalErro
         if r.reversed {
             eprintln!("note: {} was drawn uphill and has been turned round", r.label());
         }
-        for e in &r.errors {
-            eprintln!("error: {}: {e}", r.label());
+        match &r.analysis {
+            Err(e) => eprintln!("error: {}: {e}", r.label()),
+            Ok(a) => {
+                for s in a.scenarios.iter().filter(|s| !s.complete()) {
+                    let why = match &s.outcome {
+                        Err(e) => e.to_string(),
+                        Ok(p) => format!(
+                            "{}: {}",
+                            s.level,
+                            p.speeds.as_ref().err().map(|e| e.to_string()).unwrap_or_default()
+                        ),
+                    };
+                    eprintln!("error: {}: {why}", r.label());
+                }
+            }
         }
     }
-    let written = runout::output::write_run(&report, &job).map_err(FatalError)?;
+    runout::output::write_run(&report, &job.outputs, &job.science.zones, folder.path(), folder.out())
+        .map_err(FatalError::Output)?;
+    let code = if report.complete() { EXIT_COMPLETE } else { EXIT_PARTIAL };
+    let mut inputs = vec![job.dem.clone(), job.paths.clone()];
+    inputs.extend(job.split_points.clone());
+    inputs.extend(job_file.map(|p| p.display().to_string()));
+    folder.commit(Manifest::new(settings_json(&settings), inputs, code as i32))?;
     let failed = report.failed_paths();
+    let scenarios: usize = report.results.iter().filter_map(|r| r.scenario_counts()).map(|(a, b)| a + b).sum();
     println!(
-        "{} paths ({} ok, {failed} with errors), profile step {} m, model {}; wrote {} files to {} (computed in {computed:.2} s, written in {:.2} s)",
+        "{} paths ({} ok, {failed} failed), {} of {scenarios} scenarios complete; profile step {} m, model {}; wrote {} (computed in {computed:.2} s, written in {:.2} s)",
         report.results.len(),
         report.results.len() - failed,
+        scenarios - report.failed_scenarios(),
         report.ds,
-        job.model.name(),
-        written.len(),
+        job.science.model.name(),
         job.out.display(),
         started.elapsed().as_secs_f64() - computed
     );
-    Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(2) })
+    Ok(code)
 }
 
-fn fit(settings: runout::fit::FitSettings) -> Result<ExitCode, FatalError> {
+fn fit(settings: runout::fit::FitSettings) -> Result<u8, FatalError> {
+    let folder = RunFolder::begin(&settings.out)?;
     let report = runout::fit::fit(&settings, show_progress())?;
     for w in &report.warnings {
         eprintln!("warning: {w}");
@@ -151,7 +196,11 @@ fn fit(settings: runout::fit::FitSettings) -> Result<ExitCode, FatalError> {
     for l in &report.left_out {
         eprintln!("left out: {l}");
     }
-    runout::fit::write(&report, &settings.out).map_err(FatalError)?;
+    runout::fit::write(&report, folder.path(), folder.out()).map_err(FatalError::Output)?;
+    let code = if report.left_out.is_empty() { EXIT_COMPLETE } else { EXIT_PARTIAL };
+    let mut inputs = vec![settings.dem.clone(), settings.paths.clone(), settings.runouts.clone()];
+    inputs.extend(settings.split_points.clone());
+    folder.commit(Manifest::new(serde_json::Value::Null, inputs, code as i32))?;
     let f = &report.fit;
     println!(
         "fitted {} paths: Gumbel u = {:.4}, b = {:.4}, r = {:.4} (least squares, Weibull positions); maximum likelihood u = {}, b = {}",
@@ -178,5 +227,5 @@ fn fit(settings: runout::fit::FitSettings) -> Result<ExitCode, FatalError> {
         r.r,
         settings.out.display()
     );
-    Ok(if report.left_out.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(2) })
+    Ok(code)
 }

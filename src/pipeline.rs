@@ -2,9 +2,10 @@
 //! model in parallel, results in input order.
 
 use crate::analysis::{analyse, Analysis, PathOverrides};
+use crate::error::{bad_input, Input, PathError};
 use crate::input::dem::{DemInfo, DemReader};
-use crate::input::paths::{read_paths, LayerReport, VectorFeature};
-use crate::input::{split, FatalError};
+use crate::input::paths::{read_paths, LayerReport, LayerSpec, PathAttributes, VectorFeature};
+use crate::input::{fatal, split, FatalError};
 use crate::job::Job;
 use crate::profile::{project_onto, stations, Elevation, Profile, ProfileError};
 use geo::Coord;
@@ -12,13 +13,20 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
-/// One path's outcome. `errors` empty means every step and level succeeded.
+/// Most profile points a path may have: a bound on what one path can
+/// allocate, whatever its coordinates or the step.
+pub const MAX_PROFILE_POINTS: usize = 1_000_000;
+
+/// One path's outcome: what could be had of its line and profile, and its
+/// analysis or the error that stopped it. Each scenario of the analysis
+/// carries its own outcome.
 #[derive(Debug, Clone)]
-pub struct PathResult {
+pub struct PathOutcome {
     pub index: usize,
     pub id: String,
     pub name: String,
-    pub attributes: crate::input::paths::PathAttributes,
+    /// The path's own mu0, n and width (none where they could not be read).
+    pub attributes: PathAttributes,
     /// The path was drawn uphill and has been turned round.
     pub reversed: bool,
     /// The centreline in the DEM's CRS, top first.
@@ -26,32 +34,29 @@ pub struct PathResult {
     pub profile: Option<Profile>,
     /// Horizontal distance of the (lowest) split point from the top.
     pub split_x: Option<f64>,
-    pub analysis: Option<Analysis>,
-    pub errors: Vec<String>,
+    pub analysis: Result<Analysis, PathError>,
 }
 
-impl PathResult {
-    fn failed(f: &VectorFeature, error: String) -> PathResult {
-        PathResult {
+impl PathOutcome {
+    fn failed(f: &VectorFeature, error: PathError) -> PathOutcome {
+        PathOutcome {
             index: f.index,
             id: f.id.clone(),
             name: f.name.clone(),
-            attributes: f.attributes,
+            attributes: f.attributes.clone().unwrap_or_default(),
             reversed: false,
             line: None,
             profile: None,
             split_x: None,
-            analysis: None,
-            errors: vec![error],
+            analysis: Err(error),
         }
     }
 
-    /// "ok", or the errors met, for paths.csv.
+    /// "ok", or the path's own error, for paths.csv.
     pub fn status(&self) -> String {
-        if self.errors.is_empty() {
-            "ok".into()
-        } else {
-            self.errors.join("; ")
+        match &self.analysis {
+            Ok(_) => "ok".into(),
+            Err(e) => e.to_string(),
         }
     }
 
@@ -59,55 +64,112 @@ impl PathResult {
     pub fn label(&self) -> String {
         crate::input::paths::label(&self.id, &self.name)
     }
+
+    /// Scenarios with every result, and scenarios without.
+    pub fn scenario_counts(&self) -> Option<(usize, usize)> {
+        let a = self.analysis.as_ref().ok()?;
+        Some((a.complete(), a.scenarios.len() - a.complete()))
+    }
 }
 
 pub struct RunReport {
     pub dem: DemInfo,
     /// The profile step used (m).
     pub ds: f64,
-    pub results: Vec<PathResult>,
+    pub results: Vec<PathOutcome>,
     pub warnings: Vec<String>,
 }
 
 impl RunReport {
+    /// Paths whose own analysis failed.
     pub fn failed_paths(&self) -> usize {
-        self.results.iter().filter(|r| !r.errors.is_empty()).count()
+        self.results.iter().filter(|r| r.analysis.is_err()).count()
+    }
+
+    /// Scenarios, over the paths that were analysed, lacking a result.
+    pub fn failed_scenarios(&self) -> usize {
+        self.results.iter().filter_map(|r| r.scenario_counts()).map(|c| c.1).sum()
+    }
+
+    /// Every requested result was computed.
+    pub fn complete(&self) -> bool {
+        self.failed_paths() == 0 && self.failed_scenarios() == 0
+    }
+}
+
+/// The profile step: the job's, else 10 m or the DEM cell where larger.
+/// A step below a tenth of a cell only interpolates: refused.
+pub fn profile_step(job_ds: Option<f64>, cell: f64, warnings: &mut Vec<String>) -> Result<f64, FatalError> {
+    match job_ds {
+        Some(ds) if ds < 0.1 * cell => Err(fatal(format!(
+            "--ds {ds} m is below a tenth of the DEM's {cell:.2} m cells: give at least {:.2} m",
+            0.1 * cell
+        ))),
+        Some(ds) => {
+            if ds < cell {
+                warnings.push(format!(
+                    "--ds {ds} m is finer than the DEM's {cell:.2} m cells: the profile interpolates between cells"
+                ));
+            }
+            Ok(ds)
+        }
+        None => Ok(10f64.max(cell)),
     }
 }
 
 /// Runs the science on every path. A fatal error is one that stops the run
-/// (unreadable DEM or layer); anything wrong with one path is in its result.
+/// (unreadable DEM or layer, no paths); anything wrong with one path is in
+/// its outcome.
 pub fn compute(job: &Job, progress: bool) -> Result<RunReport, FatalError> {
     let dem = DemInfo::open(&job.dem, job.dem_crs.as_deref())?;
     let srs = dem.srs();
     let mut layer_report = LayerReport { warnings: dem.warnings.clone() };
-    let features = read_paths(&job.paths, &job.id_field, &srs, &mut layer_report)?;
-    let cell = dem.geometry.cell_size();
-    let ds = match job.ds {
-        Some(ds) => {
-            if ds < cell {
-                layer_report.warnings.push(format!(
-                    "--ds {ds} m is finer than the DEM's {cell:.2} m cells: the profile interpolates between cells"
-                ));
-            }
-            ds
-        }
-        None => 10f64.max(cell),
+    let spec = LayerSpec {
+        input: Input::Paths,
+        source: &job.paths,
+        layer: job.paths_layer.as_deref(),
+        id_field: &job.id_field,
+        id_field_required: job.id_field_given,
+        layer_flag: "--paths-layer",
     };
-    let splits =
-        split::read_and_assign(job.split_points.as_deref(), &features, job.split_max_dist, &srs, &mut layer_report)?;
+    let features = read_paths(&spec, &srs, &mut layer_report)?;
+    if features.is_empty() {
+        return Err(bad_input(Input::Paths, &job.paths, "holds no features: there is no path to run"));
+    }
+    let ds = profile_step(job.ds, dem.geometry.cell_size(), &mut layer_report.warnings)?;
+    let splits = split::read_and_assign(
+        job.split_points.as_deref(),
+        job.split_points_layer.as_deref(),
+        &features,
+        job.split_max_dist,
+        &srs,
+        &mut layer_report,
+    )?;
     let duplicate_of = duplicates(&features);
 
     let work = |f: &VectorFeature, reader: Result<&DemReader, &FatalError>| match (reader, duplicate_of.get(&f.index)) {
-        (_, Some(first)) => PathResult::failed(
-            f,
-            format!("duplicate path id {} (feature {first} has it too): give every path its own id", f.id),
-        ),
-        (Ok(reader), None) => process(f, &splits[f.index], reader, ds, job),
-        (Err(e), None) => PathResult::failed(f, e.to_string()),
+        (_, Some(&first)) => PathOutcome::failed(f, PathError::DuplicateId { id: f.id.clone(), first }),
+        (Ok(reader), None) => guarded(f, || process(f, &splits[f.index], reader, ds, job)),
+        (Err(e), None) => PathOutcome::failed(f, PathError::Dem(e.to_string())),
     };
     let results = for_each_path(&features, &dem, job.threads, progress, work)?;
     Ok(RunReport { dem, ds, results, warnings: layer_report.warnings })
+}
+
+/// Runs one path's work so that a bug in it (a panic) becomes that path's
+/// error and never ends the run.
+fn guarded(f: &VectorFeature, work: impl FnOnce() -> PathOutcome) -> PathOutcome {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)) {
+        Ok(r) => r,
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "a panic".into());
+            PathOutcome::failed(f, PathError::Internal(what))
+        }
+    }
 }
 
 /// Runs `work` on every path in parallel, each worker with its own DEM
@@ -124,7 +186,7 @@ pub fn for_each_path<T: Send>(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .map_err(|e| crate::input::fatal(format!("cannot start {threads} worker threads: {e}")))?;
+        .map_err(|e| fatal(format!("cannot start {threads} worker threads: {e}")))?;
     let results = pool.install(|| {
         features
             .par_iter()
@@ -154,32 +216,114 @@ pub struct OnTerrain {
 /// where it got that far.
 pub struct TerrainError {
     pub line: Option<(Vec<Coord<f64>>, bool)>,
-    pub message: String,
+    pub error: PathError,
 }
 
-pub fn on_terrain(f: &VectorFeature, reader: &DemReader, ds: f64) -> Result<OnTerrain, TerrainError> {
-    let fail = |message: String| TerrainError { line: None, message };
-    let mut line = f.coords.clone().map_err(fail)?;
+impl From<PathError> for TerrainError {
+    fn from(error: PathError) -> Self {
+        TerrainError { line: None, error }
+    }
+}
+
+/// Bends sharper than this between profile steps make a path that turns
+/// back on itself (degrees).
+const MAX_BEND_DEG: f64 = 120.0;
+/// A path longer than this many times its top-to-end distance winds.
+const MAX_WINDING: f64 = 3.0;
+
+/// Checks a line's shape before anything is allocated for its profile:
+/// on the DEM, a bounded number of points, no turning back.
+fn check_shape(line: &[Coord<f64>], ds: f64, dem: &DemInfo) -> Result<(), PathError> {
+    let (x0, y0, x1, y1) = dem.extent();
+    let mut along = 0.0;
+    for (k, p) in line.iter().enumerate() {
+        if k > 0 {
+            along += (*p - line[k - 1]).x.hypot((*p - line[k - 1]).y);
+        }
+        if !(p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1) {
+            return Err(
+                ProfileError::Sample { error: crate::profile::SampleError::OffTerrain, at: *p, x_m: along }.into()
+            );
+        }
+    }
+    let length = crate::profile::length(line);
+    let points = length / ds + 2.0;
+    if !(points <= MAX_PROFILE_POINTS as f64) {
+        return Err(PathError::TooLong { length_m: length, ds, points, max: MAX_PROFILE_POINTS });
+    }
+    let (first, last) = (line[0], line[line.len() - 1]);
+    let straight = (last - first).x.hypot((last - first).y);
+    if length > MAX_WINDING * straight {
+        return Err(PathError::Winding { length_m: length, straight_m: straight });
+    }
+    // Directions of the steps between stations; a step of (near) zero
+    // length has none.
+    let st = stations(line, ds);
+    let mut prev: Option<Coord<f64>> = None;
+    for w in st.windows(2) {
+        let d = w[1].1 - w[0].1;
+        let n = d.x.hypot(d.y);
+        if n < 1e-6 * ds {
+            continue;
+        }
+        let d = d / n;
+        if let Some(p) = prev {
+            let angle = (p.x * d.x + p.y * d.y).clamp(-1.0, 1.0).acos().to_degrees();
+            if angle > MAX_BEND_DEG {
+                return Err(PathError::TurnsBack { x_m: w[0].0, angle_deg: angle });
+            }
+        }
+        prev = Some(d);
+    }
+    Ok(())
+}
+
+/// The points a profile reads the DEM at, for either orientation of the
+/// line, with `extend_m` of straight extension beyond its end.
+fn needed_points(line: &[Coord<f64>], ds: f64, extend_m: f64) -> Vec<Coord<f64>> {
+    let mut reversed = line.to_vec();
+    reversed.reverse();
+    let mut pts: Vec<Coord<f64>> = Vec::new();
+    for l in [line, &reversed[..]] {
+        pts.extend(stations(l, ds).into_iter().map(|s| s.1));
+        if extend_m > 0.0 {
+            let n = l.len();
+            let d = l[n - 1] - l[n - 2];
+            let len = d.x.hypot(d.y);
+            if len > 0.0 {
+                let steps = (extend_m / ds).ceil() as usize + 1;
+                pts.extend((1..=steps).map(|k| l[n - 1] + d / len * (k as f64 * ds).min(extend_m)));
+            }
+        }
+    }
+    pts
+}
+
+pub fn on_terrain(f: &VectorFeature, reader: &DemReader, ds: f64, extend_m: f64) -> Result<OnTerrain, TerrainError> {
+    let mut line = f.coords.clone().map_err(PathError::from)?;
     line.dedup();
     if line.len() < 2 {
-        return Err(fail("line has fewer than two distinct vertices".into()));
+        return Err(PathError::TooFewVertices.into());
     }
-    let mut reversed_line = line.clone();
-    reversed_line.reverse();
-    let needed = stations(&line, ds).into_iter().chain(stations(&reversed_line, ds)).map(|s| s.1);
-    let grid = reader.grid_for(needed).map_err(fail)?;
+    check_shape(&line, ds, reader.info())?;
+    let grid = reader.grid_for(needed_points(&line, ds, extend_m)).map_err(PathError::Dem)?;
     let length = crate::profile::length(&line);
     let z_end = |at: Coord<f64>, x_m: f64| {
-        grid.elevation(at).map_err(|error| fail(ProfileError::Sample { error, at, x_m }.to_string()))
+        grid.elevation(at).map_err(|error| PathError::from(ProfileError::Sample { error, at, x_m }))
     };
     let (z_first, z_last) = (z_end(line[0], 0.0)?, z_end(*line.last().unwrap(), length)?);
     let reversed = z_first < z_last;
     if reversed {
-        line = reversed_line;
+        line.reverse();
     }
-    match Profile::extract(&line, ds, &grid) {
+    let profile = if extend_m > 0.0 {
+        Profile::extract_extended(&line, ds, &grid, extend_m)
+    } else {
+        Profile::extract(&line, ds, &grid)
+    };
+    match profile {
         Ok(profile) => Ok(OnTerrain { line, reversed, profile }),
-        Err(e) => Err(TerrainError { line: Some((line, reversed)), message: e.to_string() }),
+        Err(e) => Err(TerrainError { line: Some((line, reversed)), error: e.into() }),
     }
 }
 
@@ -200,11 +344,15 @@ fn duplicates(features: &[VectorFeature]) -> HashMap<usize, usize> {
     dup
 }
 
-fn process(f: &VectorFeature, split_points: &[Coord<f64>], reader: &DemReader, ds: f64, job: &Job) -> PathResult {
-    let OnTerrain { line, reversed, profile } = match on_terrain(f, reader, ds) {
+fn process(f: &VectorFeature, split_points: &[Coord<f64>], reader: &DemReader, ds: f64, job: &Job) -> PathOutcome {
+    let attributes = match &f.attributes {
+        Ok(a) => *a,
+        Err(e) => return PathOutcome::failed(f, e.clone().into()),
+    };
+    let OnTerrain { line, reversed, profile } = match on_terrain(f, reader, ds, job.extend_runout) {
         Ok(t) => t,
-        Err(TerrainError { line, message }) => {
-            let mut r = PathResult::failed(f, message);
+        Err(TerrainError { line, error }) => {
+            let mut r = PathOutcome::failed(f, error);
             if let Some((line, reversed)) = line {
                 r.line = Some(line);
                 r.reversed = reversed;
@@ -212,26 +360,18 @@ fn process(f: &VectorFeature, split_points: &[Coord<f64>], reader: &DemReader, d
             return r;
         }
     };
-    let mut result =
-        PathResult { reversed, line: Some(line.clone()), errors: Vec::new(), ..PathResult::failed(f, String::new()) };
-    result.split_x = split_points.iter().map(|p| project_onto(&line, *p).0).max_by(f64::total_cmp);
-    let overrides = PathOverrides { mu0: f.attributes.mu0, n: f.attributes.n };
-    if let Some(n) = overrides.n.filter(|n| !(0.0..=1.0).contains(n)) {
-        result.errors.push(format!("attribute n = {n} must lie between 0 and 1 (McClung 1990, eq. 16)"));
-        return result;
+    let split_x = split_points.iter().map(|p| project_onto(&line, *p).0).max_by(f64::total_cmp);
+    let overrides = PathOverrides { mu0: attributes.mu0, n: attributes.n };
+    let analysis = analyse(&profile, split_x, &job.science, overrides).map_err(PathError::from);
+    PathOutcome {
+        index: f.index,
+        id: f.id.clone(),
+        name: f.name.clone(),
+        attributes,
+        reversed,
+        line: Some(line),
+        profile: Some(profile),
+        split_x,
+        analysis,
     }
-    match analyse(&profile, result.split_x, &job.beta, &job.model, &job.speed, overrides) {
-        Ok(a) => {
-            result.errors.extend(a.failures.iter().map(|e| e.to_string()));
-            for (r, sp) in a.runouts.iter().zip(&a.speeds) {
-                if let Err(e) = sp {
-                    result.errors.push(format!("{}: {e}", r.level));
-                }
-            }
-            result.analysis = Some(a);
-        }
-        Err(e) => result.errors.push(e.to_string()),
-    }
-    result.profile = Some(profile);
-    result
 }

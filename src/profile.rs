@@ -24,6 +24,8 @@ pub enum ProfileError {
     Sample { error: SampleError, at: Coord<f64>, x_m: f64 },
 }
 
+impl std::error::Error for ProfileError {}
+
 impl std::fmt::Display for ProfileError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
@@ -79,6 +81,15 @@ pub fn stations(line: &[Coord<f64>], ds: f64) -> Vec<(f64, Coord<f64>)> {
     out
 }
 
+/// Unit vector of a polyline's last segment of non-zero length.
+fn end_direction(line: &[Coord<f64>]) -> Option<Coord<f64>> {
+    line.windows(2).rev().find_map(|w| {
+        let d = w[1] - w[0];
+        let n = d.x.hypot(d.y);
+        (n > 0.0).then(|| d / n)
+    })
+}
+
 /// Horizontal length of a polyline.
 pub fn length(line: &[Coord<f64>]) -> f64 {
     line.windows(2).map(|p| (p[1] - p[0]).x.hypot((p[1] - p[0]).y)).sum()
@@ -95,6 +106,9 @@ pub struct Profile {
     pub s: Vec<f64>,
     /// Map position in the terrain's CRS.
     pub map: Vec<Coord<f64>>,
+    /// Horizontal distance of the drawn path's end; beyond it the profile is
+    /// the straight extension of `--extend-runout`.
+    pub x_drawn_end: f64,
 }
 
 impl Profile {
@@ -114,6 +128,45 @@ impl Profile {
         Ok(Profile::from_parts(x, z, map))
     }
 
+    /// As `extract`, and the path continued straight beyond its last vertex
+    /// (in the direction of its last segment) by up to `extend_m` metres,
+    /// at the same step: as far as the terrain has elevations there.
+    pub fn extract_extended(
+        line: &[Coord<f64>],
+        ds: f64,
+        terrain: &impl Elevation,
+        extend_m: f64,
+    ) -> Result<Profile, ProfileError> {
+        let mut p = Profile::extract(line, ds, terrain)?;
+        let drawn_end = p.x_end();
+        let (Some(&end), Some(dir)) = (line.last(), end_direction(line)) else { return Ok(p) };
+        let (mut x, mut z, mut map) = (p.x.clone(), p.z.clone(), p.map.clone());
+        let mut k = (drawn_end / ds).floor() + 1.0;
+        loop {
+            let xk = (k * ds).min(drawn_end + extend_m);
+            if xk - drawn_end < 0.01 * ds {
+                k += 1.0;
+                continue;
+            }
+            let at = end + dir * (xk - drawn_end);
+            match terrain.elevation(at) {
+                Ok(zk) => {
+                    x.push(xk);
+                    z.push(zk);
+                    map.push(at);
+                }
+                Err(_) => break,
+            }
+            if xk >= drawn_end + extend_m {
+                break;
+            }
+            k += 1.0;
+        }
+        p = Profile::from_parts(x, z, map);
+        p.x_drawn_end = drawn_end;
+        Ok(p)
+    }
+
     /// Builds a profile from horizontal distances, elevations and positions;
     /// slope distance follows from them.
     pub fn from_parts(x: Vec<f64>, z: Vec<f64>, map: Vec<Coord<f64>>) -> Profile {
@@ -126,7 +179,8 @@ impl Profile {
             }
             s.push(acc);
         }
-        Profile { x, z, s, map }
+        let x_drawn_end = x.last().copied().unwrap_or(0.0);
+        Profile { x, z, s, map, x_drawn_end }
     }
 
     /// A straight profile along the map's x axis with elevations `z(x)`

@@ -79,11 +79,12 @@ impl Drag {
 
 /// Speed squared at the foot of a segment of slope length `len` from the
 /// exact solution of eq. (4) with constant gamma and D0; negative when the
-/// mass stops inside the segment.
+/// mass stops inside the segment. `1 - exp(-2 D0 L)` is taken through
+/// `expm1`, so that a tiny D0 (down to 1e-308) keeps its precision.
 pub fn segment_u2(u2_top: f64, gamma: f64, d0: f64, len: f64) -> f64 {
     if d0 > 0.0 {
-        let e = (-2.0 * d0 * len).exp();
-        gamma / d0 * (1.0 - e) + u2_top * e
+        let x = -2.0 * d0 * len;
+        -gamma / d0 * x.exp_m1() + u2_top * x.exp()
     } else {
         u2_top + 2.0 * gamma * len
     }
@@ -92,7 +93,7 @@ pub fn segment_u2(u2_top: f64, gamma: f64, d0: f64, len: f64) -> f64 {
 /// Distance into a segment at which the mass stops (gamma < 0).
 pub fn stop_length(u2_top: f64, gamma: f64, d0: f64) -> f64 {
     if d0 > 0.0 {
-        (1.0 - d0 * u2_top / gamma).ln() / (2.0 * d0)
+        (-d0 * u2_top / gamma).ln_1p() / (2.0 * d0)
     } else {
         -u2_top / (2.0 * gamma)
     }
@@ -102,12 +103,14 @@ pub fn stop_length(u2_top: f64, gamma: f64, d0: f64) -> f64 {
 /// within a segment); None if it does not within `len`.
 pub fn reach_length(u2_top: f64, gamma: f64, d0: f64, len: f64, target: f64) -> Option<f64> {
     let l = if d0 > 0.0 {
+        // u^2 - T = (u2_top - T) exp(-2 D0 l) with T = gamma / D0, so
+        // -2 D0 l = ln(1 + (target - u2_top) / (u2_top - T)).
         let terminal = gamma / d0;
-        let r = (target - terminal) / (u2_top - terminal);
-        if !(r > 0.0) {
+        let q = (target - u2_top) / (u2_top - terminal);
+        if !(q > -1.0) {
             return None;
         }
-        -r.ln() / (2.0 * d0)
+        -q.ln_1p() / (2.0 * d0)
     } else {
         if gamma == 0.0 {
             return None;
@@ -117,26 +120,33 @@ pub fn reach_length(u2_top: f64, gamma: f64, d0: f64, len: f64, target: f64) -> 
     (l >= 0.0 && l <= len).then_some(l)
 }
 
-/// The profile as segments of constant slope.
+/// The profile as segments of constant slope, from the release point down.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Track {
-    /// Slope distance of each profile point from the top.
+    /// Slope distance of each point from the release point.
     pub s: Vec<f64>,
     pub sin: Vec<f64>,
     pub cos: Vec<f64>,
 }
 
 impl Track {
+    /// The whole profile, released at its top.
     pub fn from_profile(p: &Profile) -> Track {
-        let mut sin = Vec::with_capacity(p.len() - 1);
-        let mut cos = Vec::with_capacity(p.len() - 1);
-        for i in 1..p.len() {
+        Track::from_point(p, 0)
+    }
+
+    /// The profile from point `start` down, slope distances measured from it.
+    pub fn from_point(p: &Profile, start: usize) -> Track {
+        let mut sin = Vec::with_capacity(p.len() - start - 1);
+        let mut cos = Vec::with_capacity(p.len() - start - 1);
+        for i in start + 1..p.len() {
             let (dx, dz) = (p.x[i] - p.x[i - 1], p.z[i - 1] - p.z[i]);
             let l = dx.hypot(dz);
             sin.push(dz / l);
             cos.push(dx / l);
         }
-        Track { s: p.s.clone(), sin, cos }
+        let s0 = p.s[start];
+        Track { s: p.s[start..].iter().map(|s| s - s0).collect(), sin, cos }
     }
 
     pub fn len(&self, i: usize) -> f64 {
@@ -146,6 +156,14 @@ impl Track {
     pub fn gamma(&self, i: usize, f: &Friction) -> f64 {
         G * (self.sin[i] - f.mean(self.s[i], self.s[i + 1]) * self.cos[i])
     }
+}
+
+/// The release point (MODEL.md section 4): the first profile point whose
+/// next step is steeper than atan(mu0), a mass at rest moving only where
+/// `tan psi > mu0`. Searched above `before` (the beta point's index); None
+/// when no step there is steep enough.
+pub fn release_point(p: &Profile, mu0: f64, before: usize) -> Option<usize> {
+    (0..before.min(p.len() - 1)).find(|&i| (p.z[i] - p.z[i + 1]) > mu0 * (p.x[i + 1] - p.x[i]))
 }
 
 /// A mass run down the track with one friction law.
@@ -196,32 +214,69 @@ impl Run {
     }
 }
 
-/// Why no friction stops the mass at S0.
+/// Why the speed model has no solution for a run-out (MODEL.md section 4).
 #[derive(Debug, Clone, PartialEq)]
 pub enum SpeedError {
-    /// The stop jumps past S0 as friction falls: the mass stalls above it.
-    Stalls { s_stall: f64, s0: f64 },
+    /// No step above the beta point is steeper than atan(mu0): a mass at
+    /// rest never starts.
+    NoRelease { mu0: f64 },
+    /// The run-out lies at or above the release point.
+    AboveRelease { s0: f64, s_release: f64 },
+    /// The stop jumps over S0 as friction changes, farther than one profile
+    /// step from it: with a little more friction the mass stalls at
+    /// `s_stall`, with a little less it runs on to `s_beyond` (infinite: off
+    /// the end of the path). Distances from the top.
+    Stalls { s_stall: f64, s_beyond: f64, s0: f64 },
 }
 
 impl std::fmt::Display for SpeedError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            SpeedError::Stalls { s_stall, s0 } if *s_stall <= 0.0 => write!(
+            SpeedError::NoRelease { mu0 } => write!(
                 f,
-                "no friction stops the avalanche at S0 = {s0:.0} m: with enough friction to stop there it never starts, the top is too gentle"
+                "no step above the beta point is steeper than atan(mu0) = {:.1} degrees: a mass at rest never starts (check the path's top, or lower mu0)",
+                mu0.atan().to_degrees()
             ),
-            SpeedError::Stalls { s_stall, s0 } => write!(
+            SpeedError::AboveRelease { s0, s_release } => write!(
                 f,
-                "no friction stops the avalanche at S0 = {s0:.0} m: it stalls at S = {s_stall:.0} m (a bench or counter-slope) or runs on past S0"
+                "the run-out at S = {s0:.0} m lies above the release point at S = {s_release:.0} m"
+            ),
+            SpeedError::Stalls { s_stall, s_beyond, s0 } if s_beyond.is_finite() => write!(
+                f,
+                "no friction stops the avalanche at S0 = {s0:.0} m: it stalls at S = {s_stall:.0} m (a bench or counter-slope) or runs on to S = {s_beyond:.0} m"
+            ),
+            SpeedError::Stalls { s_stall, s0, .. } => write!(
+                f,
+                "no friction stops the avalanche at S0 = {s0:.0} m: it stalls at S = {s_stall:.0} m (a bench or counter-slope) or runs off the end of the path"
             ),
         }
     }
 }
 
+impl std::error::Error for SpeedError {}
+
+/// A run that stops at S0: within the tolerance (`stop_gap` 0), or, where a
+/// counter-slope makes the stop jump over S0, on the nearer side of the jump
+/// within one profile step (`stop_gap` its signed distance from S0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solved {
+    pub run: Run,
+    pub stop_gap: f64,
+}
+
 /// Finds mu_bar so that the mass stops at `s0` (within 0.1 m or 0.01 % of
 /// S0, whichever is larger), by bisection from `start` (tan alpha, eq. 9):
-/// the stop position falls monotonically as mu_bar grows.
-pub fn solve(track: &Track, s0: f64, mu0: f64, n: f64, drag: Drag, start: f64) -> Result<Run, SpeedError> {
+/// the stop position falls monotonically as mu_bar grows. Where it jumps
+/// over S0, the nearer side is taken if within `max_gap` (one profile step).
+pub fn solve(
+    track: &Track,
+    s0: f64,
+    mu0: f64,
+    n: f64,
+    drag: Drag,
+    start: f64,
+    max_gap: f64,
+) -> Result<Solved, SpeedError> {
     let tol = (1e-4 * s0).max(0.1);
     let run = |mu_bar: f64| {
         let f = Friction { mu0, n, mu_bar, s0 };
@@ -229,32 +284,35 @@ pub fn solve(track: &Track, s0: f64, mu0: f64, n: f64, drag: Drag, start: f64) -
     };
     // The stop position, infinite when the mass runs off the end.
     let stop = |r: &Run| r.s_stop.unwrap_or(f64::INFINITY);
+    let exact = |run: Run| Ok(Solved { run, stop_gap: 0.0 });
     let (mut lo, mut hi) = (start.max(1e-6), start.max(1e-6));
-    let mut r = run(lo);
+    let r = run(lo);
     if (stop(&r) - s0).abs() <= tol {
-        return Ok(r);
+        return exact(r);
     }
     if stop(&r) > s0 {
         // Too little friction: raise it until the mass stops short of S0.
         while stop(&run(hi)) > s0 {
+            lo = hi;
             hi *= 2.0;
             if hi > 1e6 {
-                return Err(SpeedError::Stalls { s_stall: f64::INFINITY, s0 });
+                return Err(SpeedError::Stalls { s_stall: 0.0, s_beyond: stop(&run(lo)), s0 });
             }
         }
     } else {
         // Too much: lower it towards no friction at all.
         lo = 0.0;
-        if stop(&run(lo)) < s0 - tol {
-            return Err(SpeedError::Stalls { s_stall: stop(&run(lo)), s0 });
+        let free = run(lo);
+        if stop(&free) < s0 - tol {
+            return Err(SpeedError::Stalls { s_stall: stop(&free), s_beyond: stop(&free), s0 });
         }
     }
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        r = run(mid);
+        let r = run(mid);
         let s = stop(&r);
         if (s - s0).abs() <= tol {
-            return Ok(r);
+            return exact(r);
         }
         if s > s0 {
             lo = mid;
@@ -265,7 +323,15 @@ pub fn solve(track: &Track, s0: f64, mu0: f64, n: f64, drag: Drag, start: f64) -
             break;
         }
     }
-    Err(SpeedError::Stalls { s_stall: stop(&run(hi)), s0 })
+    // The stop jumps over S0 between lo and hi: take the nearer side.
+    let (short, long) = (run(hi), run(lo));
+    let (gap_short, gap_long) = (stop(&short) - s0, stop(&long) - s0);
+    let (s_stall, s_beyond) = (stop(&short), stop(&long));
+    let (nearer, gap) = if gap_long.abs() < gap_short.abs() { (long, gap_long) } else { (short, gap_short) };
+    if gap.abs() <= max_gap {
+        return Ok(Solved { run: nearer, stop_gap: gap });
+    }
+    Err(SpeedError::Stalls { s_stall, s_beyond, s0 })
 }
 
 #[cfg(test)]

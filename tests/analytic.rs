@@ -280,7 +280,10 @@ fn outputs_are_byte_identical_with_one_and_two_threads() {
         assert!(names.iter().any(|n| n == want), "{want} not in {names:?}");
     }
     assert_eq!(names.iter().filter(|n| n.starts_with("profiles/")).count(), 12);
-    for n in names {
+    // The manifest records when and how the run was made; every other file
+    // depends on the inputs alone.
+    assert!(names.iter().any(|n| n == "runout-run.json"));
+    for n in names.into_iter().filter(|n| n != "runout-run.json") {
         let (fa, fb) = (std::fs::read(a.out.join(&n)).unwrap(), std::fs::read(b.out.join(&n)).unwrap());
         assert!(fa == fb, "{n:?} differs between 1 and 2 threads");
     }

@@ -57,20 +57,23 @@ fn each_bad_path_gets_its_own_error_and_the_others_finish() {
         status(3)
     );
     assert!(status(4).contains("MULTILINESTRING of 2 parts"), "{}", status(4));
-    // Beta point found, but the run-outs lie past the end of the short path.
-    assert!(
-        status(5).contains("p = 0.5: run-out lies") && status(5).contains("m past the end of the path"),
-        "{}",
-        status(5)
-    );
+    // Beta point found, but the run-outs lie past the end of the short path:
+    // the path is ok, its scenarios are not.
+    assert_eq!(status(5), "ok");
+    assert_eq!((rows[5]["runouts_ok"].as_str(), rows[5]["runouts_failed"].as_str()), ("0", "5"));
     assert!(!rows[5]["beta_deg"].is_empty(), "the short path still has its beta point");
     assert!(status(6).contains("duplicate path id good"), "{}", status(6));
     // Errors name the path on stderr too.
     assert!(r.stderr.contains("error: path off (path off): path leaves the DEM"), "{}", r.stderr);
-    // Only the good path's run-outs are written.
+    // Every requested scenario of the analysed paths has its row, with its status.
     let ro = r.csv("runout.csv");
-    assert_eq!(ro.len(), 5);
-    assert!(ro.iter().all(|r| r["path_id"] == "good"));
+    assert_eq!(ro.len(), 10);
+    assert!(ro[..5].iter().all(|r| r["path_id"] == "good" && r["status"] == "ok"));
+    for row in &ro[5..] {
+        assert_eq!(row["path_id"], "short");
+        assert!(row["status"].contains("m past the end of the path"), "{}", row["status"]);
+        assert!(row["alpha_deg"].is_empty() && row["speed_status"].is_empty());
+    }
 }
 
 #[test]
@@ -177,12 +180,16 @@ fn fatal_errors_say_what_to_do() {
 
     // A broken file.
     std::fs::write(d.join("broken.tif"), b"II*\0 this is not a GeoTIFF").unwrap();
-    fatal(d, &["--dem", s(&d.join("broken.tif")), "--paths", &paths], &["cannot open DEM", "broken.tif"]);
+    fatal(
+        d,
+        &["--dem", s(&d.join("broken.tif")), "--paths", &paths],
+        &["DEM ", "broken.tif: not a raster format GDAL reads"],
+    );
     std::fs::write(d.join("broken.geojson"), b"{\"type\": \"FeatureColl").unwrap();
     fatal(
         d,
         &["--dem", &dem(d), "--paths", s(&d.join("broken.geojson"))],
-        &["cannot open vector layer", "broken.geojson"],
+        &["paths layer ", "broken.geojson: not a vector format GDAL reads"],
     );
 
     // A DEM with no CRS needs --dem-crs, and works with it.

@@ -175,7 +175,7 @@ fn bad_observations_are_reported_and_left_out() {
         ("nowhere".into(), map(U0 + 1.1 * xb(3), v_of(3))),
     ];
     for i in 3..N {
-        pts.push((format!("p{i}"), map(U0 + 1.15 * xb(i), v_of(i))));
+        pts.push((format!("p{i}"), map(U0 + (1.1 + 0.02 * (i % 7) as f64) * xb(i), v_of(i))));
     }
     let refs: Vec<(&str, (f64, f64))> = pts.iter().map(|(i, p)| (i.as_str(), *p)).collect();
     write_points(&d.join("observed.gpkg"), Some(EPSG), &refs);

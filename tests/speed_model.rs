@@ -1,10 +1,10 @@
 //! The speed model (MODEL.md section 4) against exact and independent
 //! solutions, and the paper's calibration checks.
 
-use runout::analysis::{analyse, PathOverrides, RunoutModel, SpeedConfig};
-use runout::beta::BetaParams;
+use runout::analysis::{analyse, Analysis, Bound, Config, PathOverrides, RunoutModel, SpeedConfig, Speeds};
 use runout::profile::Profile;
 use runout::runout::gumbel::Gumbel;
+use runout::runout::Runout;
 use runout::speed::{self, Drag, Friction, Run, SpeedError, Track, G};
 use runout::zones::{stretches, Classes};
 
@@ -92,20 +92,23 @@ fn parabolic_path(beta_deg: f64) -> Profile {
     profile(move |x| 3000.0 - b * x + a * x * x, 2200.0, 5.0)
 }
 
+/// The western-Norway analysis of a profile with these speed settings.
+fn analysed(p: &Profile, speed: SpeedConfig) -> Analysis {
+    let cfg = Config { speed, ..Config::with_model(western_norway()) };
+    analyse(p, None, &cfg, PathOverrides::default()).unwrap()
+}
+
+/// Each scenario's run-out and speeds, all of which must be there.
+fn solved(a: &Analysis) -> Vec<(&Runout, &Speeds)> {
+    a.scenarios.iter().map(|s| (&s.placed().expect("placed").runout, s.speeds().expect("speeds"))).collect()
+}
+
 fn ratios(beta_deg: f64, n: Option<f64>) -> Vec<f64> {
     let p = parabolic_path(beta_deg);
-    let cfg = SpeedConfig { n, ..SpeedConfig::default() };
-    let a = analyse(&p, None, &BetaParams::default(), &western_norway(), &cfg, PathOverrides::default()).unwrap();
+    let a = analysed(&p, SpeedConfig { n, ..SpeedConfig::default() });
     assert!((a.beta.beta_deg - beta_deg).abs() < 0.3, "beta {} for {beta_deg}", a.beta.beta_deg);
-    assert_eq!(a.runouts.len(), 5, "{:?}", a.failures);
-    a.runouts
-        .iter()
-        .zip(&a.speeds)
-        .map(|(r, s)| {
-            let s = s.as_ref().unwrap();
-            s.design_max().1.sqrt() / r.s0_m.sqrt()
-        })
-        .collect()
+    assert_eq!(a.complete(), 5, "{:?}", a.scenarios);
+    solved(&a).iter().map(|(r, s)| s.max(Bound::Design).1.sqrt() / (r.s0_m - s.s_release).sqrt()).collect()
 }
 
 #[test]
@@ -130,23 +133,21 @@ fn every_run_stops_at_s0_and_n_0_means_constant_friction() {
     for beta in [20.0, 30.0, 45.0] {
         for n in [None, Some(0.0), Some(0.75)] {
             let p = parabolic_path(beta);
-            let cfg = SpeedConfig { n, ..SpeedConfig::default() };
-            let a =
-                analyse(&p, None, &BetaParams::default(), &western_norway(), &cfg, PathOverrides::default()).unwrap();
-            for (r, s) in a.runouts.iter().zip(&a.speeds) {
-                let s = s.as_ref().unwrap();
+            let a = analysed(&p, SpeedConfig { n, ..SpeedConfig::default() });
+            for (r, s) in solved(&a) {
                 let tol = (1e-4 * r.s0_m).max(0.1);
-                for run in [&s.design, &s.drag] {
+                assert_eq!(s.s_release, 0.0, "a parabolic path's top is steep enough to start");
+                for run in [&s.design.run, &s.drag.run] {
                     let stop = run.s_stop.expect("stops");
                     assert!((stop - r.s0_m).abs() <= tol, "stop {stop} vs S0 {}", r.s0_m);
                 }
                 // The drag bound needs less friction to stop at the same place,
                 // and its highest speed lies at or below the design bound's.
-                assert!(s.drag.friction.mu_bar < s.design.friction.mu_bar);
-                assert!(s.drag_max_u2() <= s.design_max().1);
+                assert!(s.drag.run.friction.mu_bar < s.design.run.friction.mu_bar);
+                assert!(s.max(Bound::Drag).1 <= s.max(Bound::Design).1);
                 if n == Some(0.0) {
                     for &st in &p.s {
-                        assert!((s.design.friction.at(st) - s.design.friction.mu_bar).abs() < 1e-12);
+                        assert!((s.design.run.friction.at(st) - s.design.run.friction.mu_bar).abs() < 1e-12);
                     }
                 }
             }
@@ -162,17 +163,14 @@ fn every_run_stops_at_s0_and_n_0_means_constant_friction() {
 #[test]
 fn the_drag_bound_lies_below_the_design_bound_from_its_peak_on() {
     let p = parabolic_path(35.0);
-    let a =
-        analyse(&p, None, &BetaParams::default(), &western_norway(), &SpeedConfig::default(), PathOverrides::default())
-            .unwrap();
+    let a = analysed(&p, SpeedConfig::default());
     let track = Track::from_profile(&p);
-    for (r, s) in a.runouts.iter().zip(&a.speeds) {
-        let s = s.as_ref().unwrap();
-        let (i_peak, u2_peak) = s.design_max();
-        assert!(s.drag_max_u2() < u2_peak);
+    for (r, s) in solved(&a) {
+        let (i_peak, u2_peak) = s.max(Bound::Design);
+        assert!(s.max(Bound::Drag).1 < u2_peak);
         let mut checked = 0;
         for (i, &st) in p.s.iter().enumerate().skip(i_peak).take_while(|(_, &st)| st < r.s0_m - 5.0) {
-            let (u, ud) = (s.design.u_at(&track, st), s.drag.u_at(&track, st));
+            let (u, ud) = (s.design.run.u_at(&track, st), s.drag.run.u_at(&track, st));
             assert!(ud <= u + 1e-9, "point {i}: drag {ud} above design {u}");
             checked += 1;
         }
@@ -185,10 +183,9 @@ fn the_mean_friction_with_no_drag_is_near_tan_alpha() {
     // Eq. (9): with no drag, mu_bar is tan alpha on a path whose stop the
     // friction alone sets; on a profile of chords it agrees closely.
     let p = parabolic_path(30.0);
-    let cfg = SpeedConfig { n: Some(0.0), ..SpeedConfig::default() };
-    let a = analyse(&p, None, &BetaParams::default(), &western_norway(), &cfg, PathOverrides::default()).unwrap();
-    for (r, s) in a.runouts.iter().zip(&a.speeds) {
-        let mu = s.as_ref().unwrap().design.friction.mu_bar;
+    let a = analysed(&p, SpeedConfig { n: Some(0.0), ..SpeedConfig::default() });
+    for (r, s) in solved(&a) {
+        let mu = s.design.run.friction.mu_bar;
         assert!((mu - tan(r.alpha_deg)).abs() < 2e-3, "mu_bar {mu} vs tan alpha {}", tan(r.alpha_deg));
     }
 }
@@ -205,8 +202,8 @@ fn a_bench_that_stalls_the_mass_is_an_error_naming_where() {
     // Run-out 40 m out on the flat.
     let i0 = p.x.iter().position(|&x| x >= 1190.0).unwrap();
     let s0 = p.s[i0];
-    let err = speed::solve(&track, s0, 0.2, 0.0, Drag { d_air: 0.0, radius_m: None }, 0.6).unwrap_err();
-    let SpeedError::Stalls { s_stall, .. } = err.clone();
+    let err = speed::solve(&track, s0, 0.2, 0.0, Drag { d_air: 0.0, radius_m: None }, 0.6, 10.0).unwrap_err();
+    let SpeedError::Stalls { s_stall, .. } = err.clone() else { panic!("{err}") };
     let (s_bench_top, s_bench_foot) = (p.s_at(300.0).unwrap(), p.s_at(450.0).unwrap());
     assert!(
         s_stall > s_bench_top && s_stall < s_bench_foot,
@@ -218,14 +215,12 @@ fn a_bench_that_stalls_the_mass_is_an_error_naming_where() {
 #[test]
 fn zones_tile_the_path_and_hold_their_class() {
     let p = parabolic_path(35.0);
-    let a =
-        analyse(&p, None, &BetaParams::default(), &western_norway(), &SpeedConfig::default(), PathOverrides::default())
-            .unwrap();
+    let a = analysed(&p, SpeedConfig::default());
     let track = Track::from_profile(&p);
     let speed_classes = Classes::speed(&[5.0, 10.0, 20.0, 30.0, 40.0]);
     let pressure_classes = Classes::pressure(&[3.0, 30.0], 300.0);
-    for s in a.speeds.iter().map(|s| s.as_ref().unwrap()) {
-        for run in [&s.design, &s.drag] {
+    for (_, s) in solved(&a) {
+        for run in [&s.design.run, &s.drag.run] {
             for classes in [&speed_classes, &pressure_classes] {
                 let st = stretches(run, &track, classes);
                 assert!(st.len() >= 3, "{st:?}");

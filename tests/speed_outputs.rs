@@ -197,16 +197,23 @@ fn a_mass_that_stalls_on_a_bench_is_an_error_naming_the_probability() {
         ],
     );
     assert_eq!(r.code, 2, "{}", r.stderr);
-    let st = &r.path("bench")["status"];
-    assert!(st.starts_with("p = 0.5: no friction stops the avalanche at S0 = "), "{st}");
+    // The path itself is fine: its beta point was found.
+    let path = r.path("bench");
+    assert_eq!(path["status"], "ok");
+    assert_eq!((path["runouts_ok"].as_str(), path["runouts_failed"].as_str()), ("0", "1"));
+    // The scenario says why it has no speeds, and where the mass stalls.
+    let ro = &r.csv("runout.csv")[0];
+    let st = &ro["speed_status"];
+    assert!(st.starts_with("no friction stops the avalanche at S0 = "), "{st}");
+    assert!(ro["status"].starts_with("p = 0.5: no friction stops"), "{}", ro["status"]);
     let stall: f64 =
         st.split("stalls at S = ").nth(1).and_then(|t| t.split(' ').next()).and_then(|v| v.parse().ok()).unwrap();
     // It stalls on the climb, between 200 and 450 m from the top.
     assert!(stall > 230.0 && stall < 520.0, "{st}");
     // The run-out point itself is still reported, without speeds.
-    let ro = &r.csv("runout.csv")[0];
     assert!(!ro["alpha_deg"].is_empty() && ro["umax_ms"].is_empty());
     assert!(r.csv("speeds.csv").is_empty());
+    assert!(r.stderr.contains("error: path bench (path bench): p = 0.5: no friction stops"), "{}", r.stderr);
 }
 
 #[test]

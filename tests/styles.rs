@@ -23,7 +23,7 @@ fn shipped_styles_match_the_default_styles() {
     let job = Job::from_settings(settings).unwrap();
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("styles");
     for layer in LAYERS {
-        let qml = style::qml(layer, &layers::class_labels(layer, &job)).unwrap();
+        let qml = style::qml(layer, &layers::class_labels(layer, &job.outputs)).unwrap();
         assert!(qml.starts_with("<!DOCTYPE qgis") && qml.trim_end().ends_with("</qgis>"));
         // Balanced elements: every opened tag is closed.
         let opens = qml.matches("<symbol ").count() + qml.matches("<layer ").count();
@@ -37,7 +37,7 @@ fn shipped_styles_match_the_default_styles() {
         let shipped = std::fs::read_to_string(&path).unwrap_or_else(|_| panic!("{} missing", path.display()));
         assert_eq!(shipped, qml, "{layer}: styles/ is out of date; RUNOUT_BLESS=1 cargo test --test styles");
     }
-    let zones = layers::class_labels("pressure_zones", &job);
+    let zones = layers::class_labels("pressure_zones", &job.outputs);
     assert_eq!(zones, ["yellow (0-3 kPa)", "blue (3-30 kPa)", "red (30+ kPa)"]);
-    assert_eq!(layers::class_labels("speed_zones", &job).len(), 6);
+    assert_eq!(layers::class_labels("speed_zones", &job.outputs).len(), 6);
 }

@@ -5,8 +5,9 @@ pub mod plot;
 pub mod stats;
 
 use crate::beta::{find_beta, BetaParams};
+use crate::error::{bad_input, Input};
 use crate::input::dem::DemInfo;
-use crate::input::paths::{read_paths, read_points, LayerReport, VectorFeature};
+use crate::input::paths::{read_paths, read_points, LayerReport, LayerSpec, VectorFeature};
 use crate::input::{fatal, split, FatalError};
 use crate::parabola::Parabola;
 use crate::pipeline::{for_each_path, on_terrain};
@@ -31,9 +32,15 @@ pub struct FitSettings {
     /// Path centrelines: any line layer GDAL opens.
     #[arg(long, value_name = "LAYER")]
     pub paths: String,
+    /// The layer of --paths to read, where the source holds several. [default: the first]
+    #[arg(long, value_name = "NAME")]
+    pub paths_layer: Option<String>,
     /// Observed extreme run-out positions (the farthest reach seen): a point layer.
     #[arg(long, value_name = "LAYER")]
     pub runouts: String,
+    /// The layer of --runouts to read, where the source holds several. [default: the first]
+    #[arg(long, value_name = "NAME")]
+    pub runouts_layer: Option<String>,
     /// Attribute holding the path id, in both layers; where both have it, points match paths by it.
     #[arg(long, value_name = "FIELD", default_value = "id")]
     pub id_field: String,
@@ -43,6 +50,9 @@ pub struct FitSettings {
     /// Split points: above a path's split point no beta point is taken.
     #[arg(long, value_name = "LAYER")]
     pub split_points: Option<String>,
+    /// The layer of --split-points to read, where the source holds several. [default: the first]
+    #[arg(long, value_name = "NAME")]
+    pub split_points_layer: Option<String>,
     /// Farthest a split point may lie from its path (m).
     #[arg(long, value_name = "M", default_value_t = 100.0)]
     pub split_max_dist: f64,
@@ -81,7 +91,9 @@ pub struct Observed {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FitFile {
     pub gumbel: GumbelSummary,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gumbel_mle: Option<Gumbel>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub goodness_of_fit: Option<stats::GoodnessOfFit>,
     pub regression: RegressionSummary,
     pub inputs: BTreeMap<String, String>,
@@ -109,11 +121,44 @@ pub struct RegressionSummary {
 }
 
 impl FitFile {
+    /// Reads a fit.json, checking each value `runout run` uses: a missing
+    /// or non-finite one is named.
     pub fn read(path: &std::path::Path) -> Result<FitFile, FatalError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| fatal(format!("cannot read fit file {}: {e}", path.display())))?;
-        serde_json::from_str(&text)
-            .map_err(|e| fatal(format!("{} is not a fit.json written by `runout fit`: {e}", path.display())))
+        let name = path.display().to_string();
+        let bad = |problem: String| bad_input(Input::FitFile, &name, problem);
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            bad(if e.kind() == std::io::ErrorKind::NotFound {
+                "no such file".into()
+            } else {
+                format!("cannot be read: {}", crate::output::folder::io_words(&e))
+            })
+        })?;
+        let json: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| bad(format!("is not JSON ({e}): give a fit.json from `runout fit`")))?;
+        for (key, positive) in [
+            ("gumbel.u", false),
+            ("gumbel.b", true),
+            ("regression.k1", false),
+            ("regression.k2", false),
+            ("regression.k3", false),
+            ("regression.k4", false),
+            ("regression.sd", false),
+        ] {
+            let v = key.split('.').try_fold(&json, |j, k| j.get(k));
+            match v.map(|v| v.as_f64()) {
+                None => return Err(bad(format!("has no {key}: give a fit.json from `runout fit`"))),
+                Some(None) => return Err(bad(format!("{key} = {} is not a number", v.unwrap()))),
+                Some(Some(x)) if !x.is_finite() || (positive && x <= 0.0) || (key == "regression.sd" && x < 0.0) => {
+                    return Err(bad(format!("{key} = {x} is out of range")))
+                }
+                _ => {}
+            }
+        }
+        serde_json::from_value(json).map_err(|e| bad(format!("is not a fit.json written by `runout fit`: {e}")))
+    }
+
+    pub fn gumbel_distribution(&self) -> Gumbel {
+        Gumbel { u: self.gumbel.u, b: self.gumbel.b }
     }
 }
 
@@ -201,16 +246,40 @@ pub fn fit(settings: &FitSettings, progress: bool) -> Result<FitReport, FatalErr
     let dem = DemInfo::open(&settings.dem, settings.dem_crs.as_deref())?;
     let srs = dem.srs();
     let mut report = LayerReport { warnings: dem.warnings.clone() };
-    let paths = read_paths(&settings.paths, &settings.id_field, &srs, &mut report)?;
-    let points = read_points(&settings.runouts, &settings.id_field, &srs, &mut report)?;
-    let ds = match settings.ds {
-        Some(ds) if ds > 0.0 => ds,
-        Some(ds) => return Err(fatal(format!("--ds must be a positive number, not {ds}"))),
-        None => 10f64.max(dem.geometry.cell_size()),
+    let spec = |input, source, layer, flag| LayerSpec {
+        input,
+        source,
+        layer,
+        id_field: &settings.id_field,
+        id_field_required: false,
+        layer_flag: flag,
     };
+    let paths = read_paths(
+        &spec(Input::Paths, &settings.paths, settings.paths_layer.as_deref(), "--paths-layer"),
+        &srs,
+        &mut report,
+    )?;
+    if paths.is_empty() {
+        return Err(bad_input(Input::Paths, &settings.paths, "holds no features: there is no path to fit"));
+    }
+    let points = read_points(
+        &spec(Input::Runouts, &settings.runouts, settings.runouts_layer.as_deref(), "--runouts-layer"),
+        &srs,
+        &mut report,
+    )?;
+    if let Some(ds) = settings.ds.filter(|ds| !(*ds > 0.0 && ds.is_finite())) {
+        return Err(fatal(format!("--ds must be a positive number, not {ds}")));
+    }
+    let ds = crate::pipeline::profile_step(settings.ds, dem.geometry.cell_size(), &mut report.warnings)?;
     let (matched, mut left_out) = match_points(&paths, &points, settings.match_max_dist);
-    let splits =
-        split::read_and_assign(settings.split_points.as_deref(), &paths, settings.split_max_dist, &srs, &mut report)?;
+    let splits = split::read_and_assign(
+        settings.split_points.as_deref(),
+        settings.split_points_layer.as_deref(),
+        &paths,
+        settings.split_max_dist,
+        &srs,
+        &mut report,
+    )?;
     let beta = BetaParams { angle_deg: settings.beta_angle, min_run_m: settings.beta_min_run };
     let label = |f: &VectorFeature| crate::input::paths::label(&f.id, &f.name);
     let work = |f: &VectorFeature,
@@ -242,9 +311,25 @@ pub fn fit(settings: &FitSettings, progress: bool) -> Result<FitReport, FatalErr
         )));
     }
     let ratios: Vec<f64> = observed.iter().map(|o| o.runout.ratio).collect();
+    let mut distinct = ratios.clone();
+    distinct.sort_by(f64::total_cmp);
+    distinct.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * b.abs().max(1.0));
+    if distinct.len() < 3 {
+        return Err(fatal(format!(
+            "the {} observed run-out ratios take only {} distinct value{}: a Gumbel range needs at least 3 (check that the points are the paths' own extreme run-outs)",
+            ratios.len(),
+            distinct.len(),
+            if distinct.len() == 1 { "" } else { "s" }
+        )));
+    }
     let ls = stats::least_squares(&ratios).expect("five ratios fit a line");
-    let mle = stats::maximum_likelihood(&ratios);
-    let gof = Some(stats::goodness_of_fit(&ratios, &Gumbel { u: ls.u, b: ls.b }));
+    if !(ls.u.is_finite() && ls.b.is_finite() && ls.b > 0.0) {
+        return Err(fatal(format!("the Gumbel fit gives no usable range (u = {}, b = {})", ls.u, ls.b)));
+    }
+    let finite = |g: &Gumbel| g.u.is_finite() && g.b.is_finite() && g.b > 0.0;
+    let mle = stats::maximum_likelihood(&ratios).filter(finite);
+    let gof = Some(stats::goodness_of_fit(&ratios, &Gumbel { u: ls.u, b: ls.b }))
+        .filter(|g| g.ks_d.is_finite() && g.ks_p.is_finite() && g.anderson_darling.is_finite());
     let betas: Vec<f64> = observed.iter().map(|o| o.beta_deg).collect();
     let alphas: Vec<f64> = observed.iter().map(|o| o.runout.alpha_deg).collect();
     let regression = if settings.with_zpp {
@@ -267,6 +352,15 @@ pub fn fit(settings: &FitSettings, progress: bool) -> Result<FitReport, FatalErr
             with_zpp: false,
         }
     };
+    if !(regression.r.is_finite() && regression.r >= 0.3 && regression.k1 > 0.0) {
+        return Err(fatal(format!(
+            "the alpha-beta regression does not hold on these paths: alpha = {:.3} beta {:+.2}, R = {:.3} (a fit needs R of at least 0.3 and alpha growing with beta); check the observed run-outs",
+            regression.k1, regression.k4, regression.r
+        )));
+    }
+    if ![regression.k1, regression.k2, regression.k4, regression.sd].iter().all(|v| v.is_finite()) {
+        return Err(fatal("the alpha-beta regression gives non-finite coefficients"));
+    }
     let mut inputs = BTreeMap::new();
     inputs.insert("dem".into(), settings.dem.clone());
     inputs.insert("paths".into(), settings.paths.clone());
@@ -300,7 +394,7 @@ fn observe(
     beta: &BetaParams,
     max_dist: f64,
 ) -> Result<Observed, String> {
-    let t = on_terrain(f, reader, ds).map_err(|e| e.message)?;
+    let t = on_terrain(f, reader, ds, 0.0).map_err(|e| e.error.to_string())?;
     let split_x = splits.iter().map(|p| project_onto(&t.line, *p).0).max_by(f64::total_cmp);
     let b = find_beta(&t.profile, beta, split_x).map_err(|e| e.to_string())?;
     let (x, dist) = project_onto(&t.line, at);
@@ -318,10 +412,10 @@ fn observe(
     Ok(Observed { id: f.id.clone(), name: f.name.clone(), beta_deg: b.beta_deg, x_beta_m: b.x, zpp, runout })
 }
 
-/// Writes fit.json, fit_paths.csv and fit_gumbel.svg into `dir`.
-pub fn write(report: &FitReport, dir: &std::path::Path) -> Result<Vec<PathBuf>, String> {
+/// Writes fit.json, fit_paths.csv and fit_gumbel.svg into `dir` (the
+/// staging folder of the run); `out` is where they will be, for messages.
+pub fn write(report: &FitReport, dir: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
     use crate::output::table::{int, real, text, Table};
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create output directory {}: {e}", dir.display()))?;
     let fields = [
         text("path_id"),
         text("name"),
@@ -367,12 +461,10 @@ pub fn write(report: &FitReport, dir: &std::path::Path) -> Result<Vec<PathBuf>, 
     }
     let json = serde_json::to_string_pretty(&report.fit).map_err(|e| e.to_string())? + "\n";
     let svg = plot::gumbel_paper(&report.least_squares);
-    let mut written = Vec::new();
-    crate::output::write_atomically(dir, "fit.json", |p| std::fs::write(p, &json).map_err(|e| e.to_string()))?;
-    written.push(dir.join("fit.json"));
-    crate::output::write_atomically(dir, "fit_paths.csv", |p| crate::output::csv::write(&table, p))?;
-    written.push(dir.join("fit_paths.csv"));
-    crate::output::write_atomically(dir, "fit_gumbel.svg", |p| std::fs::write(p, &svg).map_err(|e| e.to_string()))?;
-    written.push(dir.join("fit_gumbel.svg"));
-    Ok(written)
+    let failed = |name: &str, e: String| format!("cannot write {}: {e}", out.join(name).display());
+    let words = |e: std::io::Error| crate::output::folder::io_words(&e);
+    std::fs::write(dir.join("fit.json"), &json).map_err(|e| failed("fit.json", words(e)))?;
+    crate::output::csv::write(&table, &dir.join("fit_paths.csv")).map_err(|e| failed("fit_paths.csv", e))?;
+    std::fs::write(dir.join("fit_gumbel.svg"), &svg).map_err(|e| failed("fit_gumbel.svg", words(e)))?;
+    Ok(())
 }

@@ -45,3 +45,64 @@ pub fn apply(t: &CoordTransform, xs: &mut [f64], ys: &mut [f64]) -> Result<(), S
     }
     Ok(())
 }
+
+/// Where a CRS is valid (its area of use, in degrees), widened by a
+/// margin: a CRS used a little beyond its area is still exact, but a
+/// vertex far outside it is a wrong CRS or a wrong coordinate.
+pub struct Area {
+    west: f64,
+    east: f64,
+    south: f64,
+    north: f64,
+    to_lonlat: CoordTransform,
+}
+
+/// Degrees by which the area of use is widened.
+const AREA_MARGIN_DEG: f64 = 5.0;
+
+impl Area {
+    /// The area of use of `srs`, where GDAL knows one.
+    pub fn of(srs: &SpatialRef) -> Option<Area> {
+        let a = srs.area_of_use()?;
+        let to_lonlat = CoordTransform::new(srs, &wgs84()).ok()?;
+        Some(Area {
+            west: a.west_lon_degree,
+            east: a.east_lon_degree,
+            south: a.south_lat_degree,
+            north: a.north_lat_degree,
+            to_lonlat,
+        })
+    }
+
+    fn contains(&self, lon: f64, lat: f64) -> bool {
+        let m = AREA_MARGIN_DEG;
+        let lon_ok = if self.west <= self.east {
+            lon >= self.west - m && lon <= self.east + m
+        } else {
+            // An area across the antimeridian.
+            lon >= self.west - m || lon <= self.east + m
+        };
+        lon_ok && lat >= self.south - m && lat <= self.north + m
+    }
+
+    /// Every vertex (in the CRS) inside the area.
+    pub fn check(&self, coords: &[geo::Coord<f64>], crs_name: &str) -> Result<(), crate::error::GeometryError> {
+        let mut xs: Vec<f64> = coords.iter().map(|p| p.x).collect();
+        let mut ys: Vec<f64> = coords.iter().map(|p| p.y).collect();
+        let ok = self.to_lonlat.transform_coords(&mut xs, &mut ys, &mut []).is_ok();
+        for (k, p) in coords.iter().enumerate() {
+            if !ok || !xs[k].is_finite() || !ys[k].is_finite() || !self.contains(xs[k], ys[k]) {
+                return Err(crate::error::GeometryError::OutsideArea {
+                    x: p.x,
+                    y: p.y,
+                    crs: crs_name.to_string(),
+                    west: self.west,
+                    east: self.east,
+                    south: self.south,
+                    north: self.north,
+                });
+            }
+        }
+        Ok(())
+    }
+}

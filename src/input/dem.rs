@@ -2,6 +2,7 @@
 //! paths cross.
 
 use super::{crs, fatal, FatalError};
+use crate::error::{bad_input, Input};
 use crate::grid::{GridGeometry, TiledGrid};
 use gdal::spatial_ref::SpatialRef;
 use gdal::Dataset;
@@ -30,18 +31,20 @@ impl DemInfo {
     pub fn open(path: &str, dem_crs: Option<&str>) -> Result<DemInfo, FatalError> {
         let ds = open_dataset(path)?;
         let gt = ds.geo_transform().map_err(|_| {
-            fatal(format!(
-                "DEM {path} has no georeferencing: give it a geotransform (a world file or gdal_translate -a_ullr)"
-            ))
+            bad_input(
+                Input::Dem,
+                path,
+                "has no georeferencing: give it a geotransform (a world file, or gdal_translate -a_ullr)",
+            )
         })?;
         if gt[2] != 0.0 || gt[4] != 0.0 {
-            return Err(fatal(format!("DEM {path} is rotated: warp it north-up first (gdalwarp)")));
+            return Err(bad_input(Input::Dem, path, "is rotated: warp it north-up first (gdalwarp)"));
         }
         let (cols, rows) = ds.raster_size();
         if cols < 2 || rows < 2 {
-            return Err(fatal(format!("DEM {path} has only {cols} x {rows} cells")));
+            return Err(bad_input(Input::Dem, path, format!("has only {cols} x {rows} cells")));
         }
-        let band = ds.rasterband(1).map_err(|e| fatal(format!("DEM {path} has no raster band: {e}")))?;
+        let band = ds.rasterband(1).map_err(|_| bad_input(Input::Dem, path, "has no raster band"))?;
         let mut warnings = Vec::new();
         let srs = match dem_crs {
             Some(def) => {
@@ -59,9 +62,11 @@ impl DemInfo {
                 given
             }
             None => ds.spatial_ref().map(crs::traditional).map_err(|_| {
-                fatal(format!(
-                    "DEM {path} has no CRS (an .asc without .prj?): give it with --dem-crs EPSG:N (or dem_crs in the job file)"
-                ))
+                bad_input(
+                    Input::Dem,
+                    path,
+                    "has no CRS (an .asc without .prj?): give it with --dem-crs EPSG:N (or dem_crs in the job file)",
+                )
             })?,
         };
         check_metric(&srs, path)?;
@@ -91,24 +96,40 @@ impl DemInfo {
 }
 
 fn open_dataset(path: &str) -> Result<Dataset, FatalError> {
-    Dataset::open(path)
-        .map_err(|e| fatal(format!("cannot open DEM {path}: {e}; check the path and that GDAL reads the format")))
+    super::check_file(Input::Dem, path)?;
+    let options = gdal::DatasetOptions { open_flags: gdal::GdalOpenFlags::GDAL_OF_RASTER, ..Default::default() };
+    Dataset::open_ex(path, options).map_err(|e| {
+        let what = if std::path::Path::new(path).is_dir() {
+            "is a folder, not a raster file".to_string()
+        } else {
+            format!("not a raster format GDAL reads{}", super::gdal_reason(&e))
+        };
+        bad_input(Input::Dem, path, what)
+    })
 }
 
 fn check_metric(srs: &SpatialRef, path: &str) -> Result<(), FatalError> {
     if srs.is_geographic() || !srs.is_projected() {
-        return Err(fatal(format!(
-            "DEM {path} is in {} with coordinates in degrees: reproject it to a projected CRS in metres (gdalwarp -t_srs EPSG:N)",
-            crs::describe(srs)
-        )));
+        return Err(bad_input(
+            Input::Dem,
+            path,
+            format!(
+                "is in {} with coordinates in degrees: reproject it to a projected CRS in metres (gdalwarp -t_srs EPSG:N)",
+                crs::describe(srs)
+            ),
+        ));
     }
     let unit = srs.linear_units();
     if (unit - 1.0).abs() > 1e-9 {
-        return Err(fatal(format!(
-            "DEM {path} is in {} whose unit is {} ({unit} m), not metres: reproject it to a CRS in metres",
-            crs::describe(srs),
-            srs.linear_units_name().unwrap_or_default()
-        )));
+        return Err(bad_input(
+            Input::Dem,
+            path,
+            format!(
+                "is in {} whose unit is {} ({unit} m), not metres: reproject it to a CRS in metres",
+                crs::describe(srs),
+                srs.linear_units_name().unwrap_or_default()
+            ),
+        ));
     }
     Ok(())
 }
@@ -123,6 +144,10 @@ pub struct DemReader {
 impl DemReader {
     pub fn open(info: &DemInfo) -> Result<DemReader, FatalError> {
         Ok(DemReader { info: info.clone(), ds: open_dataset(&info.path)? })
+    }
+
+    pub fn info(&self) -> &DemInfo {
+        &self.info
     }
 
     /// Reads the tiles that interpolation at `points` needs.

@@ -6,18 +6,31 @@ pub mod dem;
 pub mod paths;
 pub mod split;
 
-/// An error that stops the whole run (an unreadable DEM, a bad layer).
-#[derive(Debug, Clone, PartialEq)]
-pub struct FatalError(pub String);
+use crate::error::{bad_input, Input};
+pub use crate::error::{fatal, FatalError};
 
-impl std::fmt::Display for FatalError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+/// Checks that a local input exists and holds something, so that the
+/// message says so in words rather than GDAL's. GDAL's virtual file systems
+/// (`/vsicurl/...`) and connection strings are left to GDAL.
+pub fn check_file(input: Input, source: &str) -> Result<(), FatalError> {
+    if source.starts_with("/vsi") || source.contains(':') && !std::path::Path::new(source).exists() {
+        return Ok(());
+    }
+    match std::fs::metadata(source) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(bad_input(input, source, "no such file")),
+        Err(e) => Err(bad_input(input, source, format!("cannot be read: {}", crate::output::folder::io_words(&e)))),
+        Ok(m) if m.is_file() && m.len() == 0 => Err(bad_input(input, source, "is empty (0 bytes)")),
+        Ok(_) => Ok(()),
     }
 }
 
-impl std::error::Error for FatalError {}
-
-pub fn fatal(msg: impl Into<String>) -> FatalError {
-    FatalError(msg.into())
+/// GDAL's own words on a failed open, where it has any.
+pub fn gdal_reason(e: &gdal::errors::GdalError) -> String {
+    let text = e.to_string();
+    let msg = text.split("Error msg: ").nth(1).unwrap_or("").trim().trim_matches('\'').trim();
+    if msg.is_empty() {
+        String::new()
+    } else {
+        format!(" (GDAL: {msg})")
+    }
 }

@@ -1,7 +1,7 @@
 //! Snapping points onto paths through an R-tree over the paths' segments:
 //! split points (MODEL.md section 1) and observed run-outs.
 
-use crate::input::paths::{read_points, LayerReport, VectorFeature};
+use crate::input::paths::{read_points, LayerReport, LayerSpec, VectorFeature};
 use crate::input::FatalError;
 use gdal::spatial_ref::SpatialRef;
 use geo::Coord;
@@ -85,13 +85,22 @@ pub fn assign(points: &[VectorFeature], paths: &[VectorFeature], max_dist: f64, 
 /// Reads a split-point layer (if any) and assigns its points to the paths.
 pub fn read_and_assign(
     source: Option<&str>,
+    layer: Option<&str>,
     paths: &[VectorFeature],
     max_dist: f64,
     srs: &SpatialRef,
     report: &mut LayerReport,
 ) -> Result<Vec<Vec<Coord<f64>>>, FatalError> {
     let Some(source) = source else { return Ok(vec![Vec::new(); paths.len()]) };
-    let points = read_points(source, "id", srs, report)?;
+    let spec = LayerSpec {
+        input: crate::error::Input::SplitPoints,
+        source,
+        layer,
+        id_field: "id",
+        id_field_required: false,
+        layer_flag: "--split-points-layer",
+    };
+    let points = read_points(&spec, srs, report)?;
     let a = assign(&points, paths, max_dist, source);
     report.warnings.extend(a.warnings);
     Ok(a.per_path)

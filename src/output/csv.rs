@@ -16,8 +16,12 @@ pub fn write_rows(
     path: &Path,
     produce: impl FnOnce(&mut Emit) -> Result<(), String>,
 ) -> Result<(), String> {
-    let mut w = ::csv::Writer::from_path(path).map_err(|e| e.to_string())?;
-    w.write_record(fields.iter().map(|f| f.name)).map_err(|e| e.to_string())?;
+    let words = |e: ::csv::Error| match e.into_kind() {
+        ::csv::ErrorKind::Io(io) => super::folder::io_words(&io),
+        other => format!("{other:?}"),
+    };
+    let mut w = ::csv::Writer::from_path(path).map_err(words)?;
+    w.write_record(fields.iter().map(|f| f.name)).map_err(words)?;
     let mut emit = |values: &[Value]| {
         assert_eq!(values.len(), fields.len(), "row has the wrong number of values");
         let cells = values.iter().zip(fields).map(|(v, f)| match (v, f.kind) {
@@ -27,8 +31,8 @@ pub fn write_rows(
             (Value::Real(r), Kind::Real(d)) => format_real(*r, d),
             (Value::Real(r), _) => format_real(*r, 6),
         });
-        w.write_record(cells).map_err(|e| e.to_string())
+        w.write_record(cells).map_err(words)
     };
     produce(&mut emit)?;
-    w.flush().map_err(|e| e.to_string())
+    w.flush().map_err(|e| super::folder::io_words(&e))
 }

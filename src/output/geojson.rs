@@ -44,8 +44,8 @@ impl Wgs84 {
 }
 
 pub fn write(table: &Table, wgs84: &Wgs84, path: &Path) -> Result<(), String> {
-    let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(|e| e.to_string())?);
-    let io = |e: std::io::Error| e.to_string();
+    let io = |e: std::io::Error| super::folder::io_words(&e);
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
     write!(out, "{{\"type\":\"FeatureCollection\",\"name\":\"{}\",\"features\":[", table.name).map_err(io)?;
     for (n, (values, shape)) in table.rows.iter().enumerate() {
         let mut props = Map::new();

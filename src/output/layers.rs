@@ -1,338 +1,329 @@
-//! The run's tables and map layers, built from the path results. Columns are
-//! defined here once for CSV, GeoJSON and GeoPackage alike.
+//! The run's tables and map layers, built from the path outcomes. Each
+//! column is bound to the function that fills it, once for CSV, GeoJSON and
+//! GeoPackage alike.
 
 use super::csv::Emit;
-use super::table::{boolean, int, real, text, Field, Shape, ShapeKind, Table, Value};
-use crate::analysis::RunoutSpeed;
-use crate::job::{Job, ZoneBound};
-use crate::pipeline::{PathResult, RunReport};
+use super::table::{col, values, Column, Kind, Shape, ShapeKind, Table, Value};
+use super::OutputOptions;
+use crate::analysis::{Analysis, Bound, Placed, Scenario, Speeds};
+use crate::pipeline::{PathOutcome, RunReport};
 use crate::profile::Profile;
-use crate::runout::{Level, Runout};
-use crate::zones::{stretches, Classes};
+use crate::runout::Level;
+use crate::zones::{Classes, Stretch};
 use geo::Coord;
 
-const PATH_FIELDS: &[Field] = &[
-    text("path_id"),
-    text("name"),
-    text("status"),
-    boolean("reversed"),
-    real("length_m", 2),
-    real("drop_m", 2),
-    real("z_top_m", 2),
-    real("x_beta_m", 2),
-    real("s_beta_m", 2),
-    real("z_beta_m", 2),
-    real("beta_deg", 4),
-    real("beta_x", 3),
-    real("beta_y", 3),
-    real("zpp_per_m", 8),
-    real("h0_m", 2),
-    real("x_split_m", 2),
-];
+const TEXT: Kind = Kind::Text;
+const INT: Kind = Kind::Int;
+const BOOL: Kind = Kind::Bool;
+const fn real(decimals: usize) -> Kind {
+    Kind::Real(decimals)
+}
 
-const RUNOUT_FIELDS: &[Field] = &[
-    text("path_id"),
-    text("model"),
-    real("p", 4),
-    int("sd"),
-    real("x_p", 5),
-    real("dx_m", 2),
-    real("x_runout_m", 2),
-    real("s0_m", 2),
-    real("alpha_deg", 4),
-    real("delta_deg", 4),
-    real("z_runout_m", 2),
-    real("runout_x", 3),
-    real("runout_y", 3),
-    real("mu_bar", 5),
-    real("mu_bar_drag", 5),
-    real("mu0", 4),
-    real("n", 4),
-    real("d0_per_m", 7),
-    real("d0_drag_per_m", 7),
-    real("umax_ms", 2),
-    real("umax_drag_ms", 2),
-    real("s_umax_m", 2),
-    real("umax_x", 3),
-    real("umax_y", 3),
-    real("umax_over_sqrt_s0", 4),
-    real("pmax_kpa", 2),
-];
+/// Impact pressure P = rho u^2 in kPa (MODEL.md section 4).
+pub fn kpa(rho: f64, u2: f64) -> f64 {
+    rho * u2 / 1000.0
+}
 
-pub const SPEED_FIELDS: &[Field] = &[
-    text("path_id"),
-    text("model"),
-    real("p", 4),
-    int("sd"),
-    int("i"),
-    real("x_m", 2),
-    real("s_m", 2),
-    real("z_m", 2),
-    real("mu", 5),
-    real("u_ms", 3),
-    real("u_drag_ms", 3),
-    real("p_kpa", 3),
-    real("p_drag_kpa", 3),
-];
-
-const SPEED_ZONE_FIELDS: &[Field] = &[
-    text("path_id"),
-    text("model"),
-    real("p", 4),
-    int("sd"),
-    text("bound"),
-    int("class_index"),
-    text("class"),
-    real("u_from", 2),
-    real("u_to", 2),
-    real("s_from_m", 2),
-    real("s_to_m", 2),
-    real("u_max_ms", 2),
-    real("p_max_kpa", 2),
-];
-
-const PRESSURE_ZONE_FIELDS: &[Field] = &[
-    text("path_id"),
-    text("model"),
-    real("p", 4),
-    int("sd"),
-    text("bound"),
-    int("class_index"),
-    text("class"),
-    text("zone"),
-    real("p_from_kpa", 2),
-    real("p_to_kpa", 2),
-    real("s_from_m", 2),
-    real("s_to_m", 2),
-    real("u_max_ms", 2),
-    real("p_max_kpa", 2),
-];
-
-pub const PROFILE_FIELDS: &[Field] = &[
-    text("path_id"),
-    int("i"),
-    real("x_m", 2),
-    real("s_m", 2),
-    real("z_m", 3),
-    real("map_x", 3),
-    real("map_y", 3),
-    real("slope_deg", 3),
-];
-
-const BETA_FIELDS: &[Field] = &[
-    text("path_id"),
-    text("name"),
-    real("x_beta_m", 2),
-    real("s_beta_m", 2),
-    real("z_beta_m", 2),
-    real("beta_deg", 4),
-    real("zpp_per_m", 8),
-    real("h0_m", 2),
-];
+fn analysed(r: &PathOutcome) -> Option<(&Profile, &Analysis)> {
+    r.profile.as_ref().zip(r.analysis.as_ref().ok())
+}
 
 /// paths.csv, and with the centrelines the `paths` map layer.
+pub fn path_columns() -> Vec<Column<PathOutcome>> {
+    vec![
+        col("path_id", TEXT, |r| r.id.clone().into()),
+        col("name", TEXT, |r| r.name.clone().into()),
+        col("status", TEXT, |r| r.status().into()),
+        col("runouts_ok", INT, |r| r.scenario_counts().map(|c| c.0).into()),
+        col("runouts_failed", INT, |r| r.scenario_counts().map(|c| c.1).into()),
+        col("reversed", BOOL, |r| r.reversed.into()),
+        col("length_m", real(2), |r| r.line.as_deref().map(crate::profile::length).into()),
+        col("drop_m", real(2), |r| r.profile.as_ref().map(|p| p.z_top() - p.z.last().unwrap()).into()),
+        col("z_top_m", real(2), |r| r.profile.as_ref().map(|p| p.z_top()).into()),
+        col("x_beta_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.beta.x).into()),
+        col("s_beta_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.beta.s).into()),
+        col("z_beta_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.beta.z).into()),
+        col("beta_deg", real(4), |r| r.analysis.as_ref().ok().map(|a| a.beta.beta_deg).into()),
+        col("beta_x", real(3), |r| analysed(r).map(|(p, a)| p.map[a.beta.index].x).into()),
+        col("beta_y", real(3), |r| analysed(r).map(|(p, a)| p.map[a.beta.index].y).into()),
+        col("zpp_per_m", real(8), |r| r.analysis.as_ref().ok().map(|a| a.zpp).into()),
+        col("h0_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.h0).into()),
+        col("x_split_m", real(2), |r| r.split_x.into()),
+    ]
+}
+
 pub fn paths(report: &RunReport) -> Table {
-    let mut t = Table::new("paths", PATH_FIELDS, Some(ShapeKind::Line));
+    let columns = path_columns();
+    let mut t = Table::of("paths", &columns, Some(ShapeKind::Line));
     for r in &report.results {
-        let p = r.profile.as_ref();
-        let a = r.analysis.as_ref();
-        let beta_map = a.zip(p).map(|(a, p)| p.map[a.beta.index]);
-        let values = vec![
-            r.id.clone().into(),
-            r.name.clone().into(),
-            r.status().into(),
-            r.reversed.into(),
-            r.line.as_deref().map(crate::profile::length).into(),
-            p.map(|p| p.z_top() - p.z.last().unwrap()).into(),
-            p.map(|p| p.z_top()).into(),
-            a.map(|a| a.beta.x).into(),
-            a.map(|a| a.beta.s).into(),
-            a.map(|a| a.beta.z).into(),
-            a.map(|a| a.beta.beta_deg).into(),
-            beta_map.map(|c| c.x).into(),
-            beta_map.map(|c| c.y).into(),
-            a.map(|a| a.zpp).into(),
-            a.map(|a| a.h0).into(),
-            r.split_x.into(),
-        ];
-        t.push(values, r.line.clone().map(Shape::Line));
+        t.push(values(&columns, r), r.line.clone().map(Shape::Line));
     }
     t
 }
 
-fn level_values(level: Level) -> (Value, Value) {
+/// One scenario of one path, for runout.csv and the run-out layers.
+#[derive(Clone, Copy)]
+pub struct ScenarioRow<'a> {
+    pub path: &'a PathOutcome,
+    pub profile: &'a Profile,
+    pub scenario: &'a Scenario,
+    pub opts: &'a OutputOptions,
+}
+
+impl<'a> ScenarioRow<'a> {
+    fn placed(&self) -> Option<&'a Placed> {
+        self.scenario.placed()
+    }
+
+    fn speeds(&self) -> Option<&'a Speeds> {
+        self.scenario.speeds()
+    }
+
+    /// Map position of the run-out point.
+    pub fn at(&self) -> Option<Coord<f64>> {
+        self.placed().and_then(|p| self.profile.map_at(p.runout.x_m))
+    }
+
+    /// S0 of the speed model: from the release point to the run-out point.
+    fn s0_speed(&self) -> Option<f64> {
+        Some(self.placed()?.runout.s0_m - self.speeds()?.s_release)
+    }
+
+    fn design_max(&self) -> Option<(usize, f64)> {
+        self.speeds().map(|s| s.max(Bound::Design))
+    }
+}
+
+fn level_p(level: Level) -> Value {
     match level {
-        Level::P(p) => (p.into(), Value::Real(None)),
-        Level::Sd(j) => (Value::Real(None), Value::Int(j as i64)),
-        Level::Observed => (Value::Real(None), Value::Real(None)),
+        Level::P(p) => p.into(),
+        _ => Value::Real(None),
     }
 }
 
-/// Each run-out of each path with its map position: runout.csv and the
-/// point and line layers share it.
-struct Placed<'a> {
-    result: &'a PathResult,
-    profile: &'a Profile,
-    runout: &'a Runout,
-    speed: Option<&'a RunoutSpeed>,
-    at: Coord<f64>,
-    across: Option<Coord<f64>>,
+fn level_sd(level: Level) -> Value {
+    match level {
+        Level::Sd(j) => Value::Int(j as i64),
+        _ => Value::Real(None),
+    }
 }
 
-fn placed(report: &RunReport) -> Vec<Placed<'_>> {
-    let mut out = Vec::new();
-    for r in &report.results {
-        if let (Some(p), Some(a)) = (&r.profile, &r.analysis) {
-            for (ro, sp) in a.runouts.iter().zip(&a.speeds) {
-                let at = p.map_at(ro.x_m).expect("run-out lies on the profile");
-                let across = p.direction_at(ro.x_m).map(|d| Coord { x: -d.y, y: d.x });
-                out.push(Placed { result: r, profile: p, runout: ro, speed: sp.as_ref().ok(), at, across });
+/// "ok", or why the scenario lacks a result: its run-out, else its speeds.
+fn scenario_status(s: &Scenario) -> String {
+    match &s.outcome {
+        Err(e) => e.to_string(),
+        Ok(Placed { speeds: Err(e), .. }) => format!("{}: {e}", s.level),
+        Ok(_) => "ok".into(),
+    }
+}
+
+pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
+    vec![
+        col("path_id", TEXT, |r| r.path.id.clone().into()),
+        col("model", TEXT, |r| r.opts.model.clone().into()),
+        col("p", real(4), |r| level_p(r.scenario.level)),
+        col("sd", INT, |r| level_sd(r.scenario.level)),
+        col("status", TEXT, |r| scenario_status(r.scenario).into()),
+        col("x_p", real(5), |r| r.placed().map(|p| p.runout.ratio).into()),
+        col("dx_m", real(2), |r| r.placed().map(|p| p.runout.dx_m).into()),
+        col("x_runout_m", real(2), |r| r.placed().map(|p| p.runout.x_m).into()),
+        col("s0_m", real(2), |r| r.placed().map(|p| p.runout.s0_m).into()),
+        col("extended_m", real(2), |r| {
+            r.placed().map(|p| (p.runout.x_m - r.profile.x_drawn_end).max(0.0)).filter(|e| *e > 0.0).into()
+        }),
+        col("alpha_deg", real(4), |r| r.placed().map(|p| p.runout.alpha_deg).into()),
+        col("delta_deg", real(4), |r| r.placed().and_then(|p| p.runout.delta_deg).into()),
+        col("z_runout_m", real(2), |r| r.placed().map(|p| p.runout.z_m).into()),
+        col("runout_x", real(3), |r| r.at().map(|c| c.x).into()),
+        col("runout_y", real(3), |r| r.at().map(|c| c.y).into()),
+        col("speed_status", TEXT, |r| {
+            match r.placed().map(|p| &p.speeds) {
+                None => String::new(),
+                Some(Ok(_)) => "ok".into(),
+                Some(Err(e)) => e.to_string(),
             }
-        }
+            .into()
+        }),
+        col("s_release_m", real(2), |r| r.speeds().map(|s| s.s_release).into()),
+        col("mu_bar", real(5), |r| r.speeds().map(|s| s.design.run.friction.mu_bar).into()),
+        col("mu_bar_drag", real(5), |r| r.speeds().map(|s| s.drag.run.friction.mu_bar).into()),
+        col("mu0", real(4), |r| r.speeds().map(|s| s.mu0).into()),
+        col("n", real(4), |r| r.speeds().map(|s| s.n).into()),
+        col("d0_per_m", real(7), |r| r.speeds().map(|s| s.design.run.d0).into()),
+        col("d0_drag_per_m", real(7), |r| r.speeds().map(|s| s.drag.run.d0).into()),
+        col("stop_gap_m", real(2), |r| r.speeds().map(|s| s.design.stop_gap).into()),
+        col("stop_gap_drag_m", real(2), |r| r.speeds().map(|s| s.drag.stop_gap).into()),
+        col("umax_ms", real(2), |r| r.design_max().map(|(_, u2)| u2.sqrt()).into()),
+        col("umax_drag_ms", real(2), |r| r.speeds().map(|s| s.max(Bound::Drag).1.sqrt()).into()),
+        col("s_umax_m", real(2), |r| r.design_max().map(|(i, _)| r.profile.s[i]).into()),
+        col("umax_x", real(3), |r| r.design_max().map(|(i, _)| r.profile.map[i].x).into()),
+        col("umax_y", real(3), |r| r.design_max().map(|(i, _)| r.profile.map[i].y).into()),
+        col("umax_over_sqrt_s0", real(4), |r| {
+            r.design_max().zip(r.s0_speed()).map(|((_, u2), s0)| u2.sqrt() / s0.sqrt()).into()
+        }),
+        col("pmax_kpa", real(2), |r| r.design_max().map(|(_, u2)| kpa(r.opts.rho, u2)).into()),
+    ]
+}
+
+/// Every scenario of every analysed path, in input and model order.
+pub fn scenario_rows<'a>(report: &'a RunReport, opts: &'a OutputOptions) -> impl Iterator<Item = ScenarioRow<'a>> {
+    report.results.iter().filter_map(move |r| analysed(r).map(|(p, a)| (r, p, a))).flat_map(move |(r, p, a)| {
+        a.scenarios.iter().map(move |scenario| ScenarioRow { path: r, profile: p, scenario, opts })
+    })
+}
+
+/// runout.csv: one row per requested scenario, placed or not.
+pub fn runout_table(report: &RunReport, opts: &OutputOptions) -> Table {
+    let columns = runout_columns();
+    let mut t = Table::of("runout", &columns, None);
+    for row in scenario_rows(report, opts) {
+        t.push(values(&columns, &row), None);
     }
-    out
+    t
 }
 
-fn runout_values(model: &str, p: &Placed, rho: f64) -> Vec<Value> {
-    let ro = p.runout;
-    let (pv, sd) = level_values(ro.level);
-    let sp = p.speed;
-    let umax = sp.map(|s| s.design_max());
-    let umax_at = umax.map(|(i, _)| p.profile.map[i]);
-    let mut values = vec![
-        p.result.id.clone().into(),
-        model.into(),
-        pv,
-        sd,
-        ro.ratio.into(),
-        ro.dx_m.into(),
-        ro.x_m.into(),
-        ro.s0_m.into(),
-        ro.alpha_deg.into(),
-        ro.delta_deg.into(),
-        ro.z_m.into(),
-        p.at.x.into(),
-        p.at.y.into(),
-    ];
-    values.extend([
-        sp.map(|s| s.design.friction.mu_bar).into(),
-        sp.map(|s| s.drag.friction.mu_bar).into(),
-        sp.map(|s| s.mu0).into(),
-        sp.map(|s| s.n).into(),
-        sp.map(|s| s.design.d0).into(),
-        sp.map(|s| s.drag.d0).into(),
-        umax.map(|(_, u2)| u2.sqrt()).into(),
-        sp.map(|s| s.drag_max_u2().sqrt()).into(),
-        umax.map(|(i, _)| p.profile.s[i]).into(),
-        umax_at.map(|c| c.x).into(),
-        umax_at.map(|c| c.y).into(),
-        umax.map(|(_, u2)| u2.sqrt() / ro.s0_m.sqrt()).into(),
-        umax.map(|(_, u2)| kpa(rho, u2)).into(),
-    ]);
-    values
-}
-
-/// Impact pressure P = rho u^2 in kPa (MODEL.md section 4).
-fn kpa(rho: f64, u2: f64) -> f64 {
-    rho * u2 / 1000.0
-}
-
-/// runout.csv rows, as points (`runout_points`) and as lines across the path
-/// (`runout_lines`, `line_width` long, perpendicular to the path there).
-pub fn runouts(report: &RunReport, model: &str, line_width: f64, rho: f64) -> (Table, Table) {
-    let mut points = Table::new("runout_points", RUNOUT_FIELDS, Some(ShapeKind::Point));
-    let mut lines = Table::new("runout_lines", RUNOUT_FIELDS, Some(ShapeKind::Line));
-    for p in placed(report) {
-        let values = runout_values(model, &p, rho);
-        if let Some(n) = p.across {
-            let h = line_width / 2.0;
-            lines.push(values.clone(), Some(Shape::Line(vec![p.at - n * h, p.at + n * h])));
+/// The placed run-outs as points (`runout_points`) and as lines across the
+/// path (`runout_lines`, `line_width` long, perpendicular to the path there).
+pub fn runouts(report: &RunReport, opts: &OutputOptions) -> (Table, Table) {
+    let columns = runout_columns();
+    let mut points = Table::of("runout_points", &columns, Some(ShapeKind::Point));
+    let mut lines = Table::of("runout_lines", &columns, Some(ShapeKind::Line));
+    for row in scenario_rows(report, opts) {
+        let (Some(placed), Some(at)) = (row.placed(), row.at()) else { continue };
+        let values = values(&columns, &row);
+        if let Some(d) = row.profile.direction_at(placed.runout.x_m) {
+            let n = Coord { x: -d.y, y: d.x };
+            let h = opts.line_width / 2.0;
+            lines.push(values.clone(), Some(Shape::Line(vec![at - n * h, at + n * h])));
         }
-        points.push(values, Some(Shape::Point(p.at)));
+        points.push(values, Some(Shape::Point(at)));
     }
     (points, lines)
 }
 
+/// The beta point of each analysed path.
+pub struct BetaRow<'a> {
+    pub path: &'a PathOutcome,
+    pub analysis: &'a Analysis,
+}
+
 pub fn beta_points(report: &RunReport) -> Table {
-    let mut t = Table::new("beta_points", BETA_FIELDS, Some(ShapeKind::Point));
+    let columns: Vec<Column<BetaRow>> = vec![
+        col("path_id", TEXT, |r| r.path.id.clone().into()),
+        col("name", TEXT, |r| r.path.name.clone().into()),
+        col("x_beta_m", real(2), |r| r.analysis.beta.x.into()),
+        col("s_beta_m", real(2), |r| r.analysis.beta.s.into()),
+        col("z_beta_m", real(2), |r| r.analysis.beta.z.into()),
+        col("beta_deg", real(4), |r| r.analysis.beta.beta_deg.into()),
+        col("zpp_per_m", real(8), |r| r.analysis.zpp.into()),
+        col("h0_m", real(2), |r| r.analysis.h0.into()),
+    ];
+    let mut t = Table::of("beta_points", &columns, Some(ShapeKind::Point));
     for r in &report.results {
-        if let (Some(p), Some(a)) = (&r.profile, &r.analysis) {
-            let b = &a.beta;
-            let values = vec![
-                r.id.clone().into(),
-                r.name.clone().into(),
-                b.x.into(),
-                b.s.into(),
-                b.z.into(),
-                b.beta_deg.into(),
-                a.zpp.into(),
-                a.h0.into(),
-            ];
-            t.push(values, Some(Shape::Point(p.map[b.index])));
+        if let Some((p, a)) = analysed(r) {
+            let row = BetaRow { path: r, analysis: a };
+            t.push(values(&columns, &row), Some(Shape::Point(p.map[a.beta.index])));
         }
     }
     t
 }
 
+/// One profile point of one path, for profiles.csv.
+pub struct ProfileRow<'a> {
+    pub path: &'a PathOutcome,
+    pub profile: &'a Profile,
+    pub i: usize,
+}
+
+pub fn profile_columns<'a>() -> Vec<Column<ProfileRow<'a>>> {
+    vec![
+        col("path_id", TEXT, |r| r.path.id.clone().into()),
+        col("i", INT, |r| r.i.into()),
+        col("x_m", real(2), |r| r.profile.x[r.i].into()),
+        col("s_m", real(2), |r| r.profile.s[r.i].into()),
+        col("z_m", real(3), |r| r.profile.z[r.i].into()),
+        col("map_x", real(3), |r| r.profile.map[r.i].x.into()),
+        col("map_y", real(3), |r| r.profile.map[r.i].y.into()),
+        col("slope_deg", real(3), |r| (r.i > 0).then(|| r.profile.slope_deg(r.i)).into()),
+    ]
+}
+
 /// profiles.csv rows, straight to `emit`: one per path and profile point.
 pub fn profile_rows(report: &RunReport, emit: &mut Emit) -> Result<(), String> {
+    let columns = profile_columns();
     for r in &report.results {
         if let Some(p) = &r.profile {
             for i in 0..p.len() {
-                let slope = (i > 0).then(|| p.slope_deg(i));
-                emit(&[
-                    r.id.clone().into(),
-                    i.into(),
-                    p.x[i].into(),
-                    p.s[i].into(),
-                    p.z[i].into(),
-                    p.map[i].x.into(),
-                    p.map[i].y.into(),
-                    slope.into(),
-                ])?;
+                emit(&values(&columns, &ProfileRow { path: r, profile: p, i }))?;
             }
         }
     }
     Ok(())
 }
 
-/// speeds.csv: for each run-out, the speeds at every profile point from the
-/// top down to the run-out point, and the run-out point itself (u = 0).
-/// Rows go straight to `emit`: this is the largest table of a run.
-pub fn speed_rows(report: &RunReport, model: &str, rho: f64, emit: &mut Emit) -> Result<(), String> {
-    for p in placed(report) {
-        let Some(sp) = p.speed else { continue };
-        let (pv, sd) = level_values(p.runout.level);
-        let prof = p.profile;
-        let u2_at = |u2: &[f64], i: usize| u2.get(i).copied().unwrap_or(0.0);
-        let mut row = |i: Value, x: f64, s: f64, z: f64, u2: f64, u2_drag: f64| {
-            emit(&[
-                p.result.id.clone().into(),
-                model.into(),
-                pv.clone(),
-                sd.clone(),
-                i,
-                x.into(),
-                s.into(),
-                z.into(),
-                sp.design.friction.at(s).into(),
-                u2.sqrt().into(),
-                u2_drag.sqrt().into(),
-                kpa(rho, u2).into(),
-                kpa(rho, u2_drag).into(),
-            ])
-        };
-        for i in (0..prof.len()).take_while(|&i| prof.s[i] < p.runout.s0_m) {
-            row(i.into(), prof.x[i], prof.s[i], prof.z[i], u2_at(&sp.design.u2, i), u2_at(&sp.drag.u2, i))?;
+/// One point of one scenario's speed profile, for speeds.csv.
+pub struct SpeedRow<'a> {
+    pub scenario: ScenarioRow<'a>,
+    pub speeds: &'a Speeds,
+    /// Profile index; None for the run-out point itself.
+    pub i: Option<usize>,
+    pub x: f64,
+    pub s: f64,
+    pub z: f64,
+    pub u2: f64,
+    pub u2_drag: f64,
+}
+
+pub fn speed_columns<'a>() -> Vec<Column<SpeedRow<'a>>> {
+    vec![
+        col("path_id", TEXT, |r| r.scenario.path.id.clone().into()),
+        col("model", TEXT, |r| r.scenario.opts.model.clone().into()),
+        col("p", real(4), |r| level_p(r.scenario.scenario.level)),
+        col("sd", INT, |r| level_sd(r.scenario.scenario.level)),
+        col("i", INT, |r| r.i.into()),
+        col("x_m", real(2), |r| r.x.into()),
+        col("s_m", real(2), |r| r.s.into()),
+        col("z_m", real(2), |r| r.z.into()),
+        col("mu", real(5), |r| r.speeds.mu_at(r.s).into()),
+        col("u_ms", real(3), |r| r.u2.sqrt().into()),
+        col("u_drag_ms", real(3), |r| r.u2_drag.sqrt().into()),
+        col("p_kpa", real(3), |r| kpa(r.scenario.opts.rho, r.u2).into()),
+        col("p_drag_kpa", real(3), |r| kpa(r.scenario.opts.rho, r.u2_drag).into()),
+    ]
+}
+
+/// speeds.csv: for each scenario with speeds, the speeds at every profile
+/// point from the top down to the run-out point, and the run-out point
+/// itself (u = 0). Rows go straight to `emit`: this is the largest table.
+pub fn speed_rows(report: &RunReport, opts: &OutputOptions, emit: &mut Emit) -> Result<(), String> {
+    let columns = speed_columns();
+    for row in scenario_rows(report, opts) {
+        let (Some(placed), Some(sp)) = (row.placed(), row.speeds()) else { continue };
+        let prof = row.profile;
+        for i in (0..prof.len()).take_while(|&i| prof.s[i] < placed.runout.s0_m) {
+            let r = SpeedRow {
+                scenario: row,
+                speeds: sp,
+                i: Some(i),
+                x: prof.x[i],
+                s: prof.s[i],
+                z: prof.z[i],
+                u2: sp.u2_at(Bound::Design, i),
+                u2_drag: sp.u2_at(Bound::Drag, i),
+            };
+            emit(&values(&columns, &r))?;
         }
-        row(Value::Real(None), p.runout.x_m, p.runout.s0_m, p.runout.z_m, 0.0, 0.0)?;
+        let ro = &placed.runout;
+        let end =
+            SpeedRow { scenario: row, speeds: sp, i: None, x: ro.x_m, s: ro.s0_m, z: ro.z_m, u2: 0.0, u2_drag: 0.0 };
+        emit(&values(&columns, &end))?;
     }
     Ok(())
 }
 
-/// Speed and pressure zones (MODEL.md section 5): the stretches of each path
-/// and run-out in one class, as lines, and as polygons of the path's width
-/// where it has one (`width` attribute, else `--zone-width`).
+/// Speed and pressure zones (MODEL.md section 5), as lines, and as polygons
+/// of the path's width where it has one (`width` attribute, else
+/// `--zone-width`).
 pub struct Zones {
     pub speed_lines: Table,
     pub pressure_lines: Table,
@@ -343,83 +334,122 @@ pub struct Zones {
 /// Zone names of the Swiss convention, for pressure zones of three classes.
 const SWISS_ZONES: [&str; 3] = ["yellow", "blue", "red"];
 
-pub fn zones(report: &RunReport, job: &Job) -> Zones {
-    let model = job.model.name();
-    let speed_classes = Classes::speed(&job.speed_breaks);
-    let pressure_classes = Classes::pressure(&job.pressure_breaks, job.rho);
+/// One stretch of one scenario's zones.
+pub struct ZoneRow<'a> {
+    pub scenario: ScenarioRow<'a>,
+    pub stretch: &'a Stretch,
+    pub classes: &'a Classes,
+    pub bound: &'static str,
+}
+
+fn zone_head<'a>() -> Vec<Column<ZoneRow<'a>>> {
+    vec![
+        col("path_id", TEXT, |r| r.scenario.path.id.clone().into()),
+        col("model", TEXT, |r| r.scenario.opts.model.clone().into()),
+        col("p", real(4), |r| level_p(r.scenario.scenario.level)),
+        col("sd", INT, |r| level_sd(r.scenario.scenario.level)),
+        col("bound", TEXT, |r| r.bound.into()),
+        col("class_index", INT, |r| r.stretch.class.into()),
+    ]
+}
+
+fn zone_tail<'a>() -> Vec<Column<ZoneRow<'a>>> {
+    vec![
+        col("s_from_m", real(2), |r| r.stretch.s_from.into()),
+        col("s_to_m", real(2), |r| r.stretch.s_to.into()),
+        col("u_max_ms", real(2), |r| r.stretch.u2_max.sqrt().into()),
+        col("p_max_kpa", real(2), |r| kpa(r.scenario.opts.rho, r.stretch.u2_max).into()),
+    ]
+}
+
+pub fn speed_zone_columns<'a>() -> Vec<Column<ZoneRow<'a>>> {
+    let mut c = zone_head();
+    c.extend([
+        col("class", TEXT, |r: &ZoneRow| r.classes.label(r.stretch.class, "m/s").into()),
+        col("u_from", real(2), |r: &ZoneRow| r.classes.bounds(r.stretch.class).0.into()),
+        col("u_to", real(2), |r: &ZoneRow| r.classes.bounds(r.stretch.class).1.into()),
+    ]);
+    c.extend(zone_tail());
+    c
+}
+
+pub fn pressure_zone_columns<'a>() -> Vec<Column<ZoneRow<'a>>> {
+    let mut c = zone_head();
+    c.extend([
+        col("class", TEXT, |r: &ZoneRow| r.classes.label(r.stretch.class, "kPa").into()),
+        col("zone", TEXT, |r: &ZoneRow| swiss_name(r.classes, r.stretch.class).into()),
+        col("p_from_kpa", real(2), |r: &ZoneRow| r.classes.bounds(r.stretch.class).0.into()),
+        col("p_to_kpa", real(2), |r: &ZoneRow| r.classes.bounds(r.stretch.class).1.into()),
+    ]);
+    c.extend(zone_tail());
+    c
+}
+
+fn swiss_name(classes: &Classes, k: usize) -> String {
+    if classes.count() == SWISS_ZONES.len() {
+        SWISS_ZONES[k].to_string()
+    } else {
+        format!("zone {k}")
+    }
+}
+
+pub fn zones(report: &RunReport, opts: &OutputOptions, zone_cfg: &crate::analysis::ZoneConfig) -> Zones {
+    let (speed_cols, pressure_cols) = (speed_zone_columns(), pressure_zone_columns());
     let mut z = Zones {
-        speed_lines: Table::new("speed_zones", SPEED_ZONE_FIELDS, Some(ShapeKind::Line)),
-        pressure_lines: Table::new("pressure_zones", PRESSURE_ZONE_FIELDS, Some(ShapeKind::Line)),
-        speed_polygons: Table::new("speed_zone_polygons", SPEED_ZONE_FIELDS, Some(ShapeKind::MultiPolygon)),
-        pressure_polygons: Table::new("pressure_zone_polygons", PRESSURE_ZONE_FIELDS, Some(ShapeKind::MultiPolygon)),
+        speed_lines: Table::of("speed_zones", &speed_cols, Some(ShapeKind::Line)),
+        pressure_lines: Table::of("pressure_zones", &pressure_cols, Some(ShapeKind::Line)),
+        speed_polygons: Table::of("speed_zone_polygons", &speed_cols, Some(ShapeKind::MultiPolygon)),
+        pressure_polygons: Table::of("pressure_zone_polygons", &pressure_cols, Some(ShapeKind::MultiPolygon)),
     };
-    let bound = match job.zone_bound {
-        ZoneBound::NoDrag => "no-drag",
-        ZoneBound::MaxDrag => "max-drag",
-    };
-    for p in placed(report) {
-        let Some(sp) = p.speed else { continue };
-        let run = match job.zone_bound {
-            ZoneBound::NoDrag => &sp.design,
-            ZoneBound::MaxDrag => &sp.drag,
-        };
-        let track = &p.result.analysis.as_ref().expect("a placed run-out has its analysis").track;
-        let width = p.result.attributes.width.filter(|w| *w > 0.0).or(job.zone_width);
-        let (pv, sd) = level_values(p.runout.level);
-        let head = |values: &mut Vec<Value>| {
-            values.extend([p.result.id.clone().into(), model.into(), pv.clone(), sd.clone(), bound.into()]);
-        };
-        for (classes, pressure) in [(&speed_classes, false), (&pressure_classes, true)] {
-            for st in stretches(run, track, classes) {
-                let (x0, x1) = (p.profile.x_at_s(st.s_from), p.profile.x_at_s(st.s_to));
-                // The centreline's own vertices, not every profile station.
-                let path_line = p.result.line.as_deref().unwrap_or_default();
-                let Some(line) = x0.zip(x1).and_then(|(a, b)| crate::profile::sub_line(path_line, a, b)) else {
+    for row in scenario_rows(report, opts) {
+        let Some(sp) = row.speeds() else { continue };
+        let width = row.path.attributes.width.or(opts.zone_width);
+        // The centreline's own vertices, not every profile station.
+        let path_line = row.path.line.as_deref().unwrap_or_default();
+        let kinds = [
+            (&sp.speed_zones, &zone_cfg.speed, &speed_cols, false),
+            (&sp.pressure_zones, &zone_cfg.pressure, &pressure_cols, true),
+        ];
+        for (stretches, classes, columns, pressure) in kinds {
+            for st in stretches {
+                let (x0, x1) = (row.profile.x_at_s(st.s_from), row.profile.x_at_s(st.s_to));
+                let Some(line) = x0.zip(x1).and_then(|(a, b)| sub_line_extended(path_line, row.profile, a, b)) else {
                     continue;
                 };
-                let (lo, hi) = classes.bounds(st.class);
-                let mut values = Vec::new();
-                head(&mut values);
-                values.push(st.class.into());
-                if pressure {
-                    values.push(classes.label(st.class, "kPa").into());
-                    let name = if classes.count() == 3 {
-                        SWISS_ZONES[st.class].to_string()
-                    } else {
-                        format!("zone {}", st.class)
-                    };
-                    values.push(name.into());
-                } else {
-                    values.push(classes.label(st.class, "m/s").into());
-                }
-                values.extend([
-                    lo.into(),
-                    hi.into(),
-                    st.s_from.into(),
-                    st.s_to.into(),
-                    st.u2_max.sqrt().into(),
-                    kpa(job.rho, st.u2_max).into(),
-                ]);
+                let zr = ZoneRow { scenario: row, stretch: st, classes, bound: zone_cfg.bound.name() };
+                let vals = values(columns, &zr);
                 let (lines, polys) = if pressure {
                     (&mut z.pressure_lines, &mut z.pressure_polygons)
                 } else {
                     (&mut z.speed_lines, &mut z.speed_polygons)
                 };
                 if let Some(w) = width {
-                    polys.push(values.clone(), Some(Shape::MultiPolygon(band(&line, w))));
+                    polys.push(vals.clone(), Some(Shape::MultiPolygon(band(&line, w))));
                 }
-                lines.push(values, Some(Shape::Line(line)));
+                lines.push(vals, Some(Shape::Line(line)));
             }
         }
     }
     z
 }
 
+/// The centreline between horizontal distances `x0` and `x1`, continued
+/// along the profile's extension (`--extend-runout`) past its drawn end.
+fn sub_line_extended(line: &[Coord<f64>], profile: &Profile, x0: f64, x1: f64) -> Option<Vec<Coord<f64>>> {
+    let end = crate::profile::length(line);
+    if x1 <= end + 1e-6 {
+        return crate::profile::sub_line(line, x0, x1);
+    }
+    let mut out = if x0 < end { crate::profile::sub_line(line, x0, end)? } else { vec![profile.map_at(x0)?] };
+    out.push(profile.map_at(x1)?);
+    Some(out)
+}
+
 /// The class names of a zone layer, in class order; empty for other layers.
-pub fn class_labels(layer: &str, job: &Job) -> Vec<String> {
+pub fn class_labels(layer: &str, opts: &OutputOptions) -> Vec<String> {
     let (classes, unit) = match layer {
-        "speed_zones" | "speed_zone_polygons" => (Classes::speed(&job.speed_breaks), "m/s"),
-        "pressure_zones" | "pressure_zone_polygons" => (Classes::pressure(&job.pressure_breaks, job.rho), "kPa"),
+        "speed_zones" | "speed_zone_polygons" => (Classes::speed(&opts.speed_breaks), "m/s"),
+        "pressure_zones" | "pressure_zone_polygons" => (Classes::pressure(&opts.pressure_breaks, opts.rho), "kPa"),
         _ => return Vec::new(),
     };
     let swiss = unit == "kPa" && classes.count() == SWISS_ZONES.len();

@@ -3,7 +3,8 @@
 //! and the design (and maximum-drag) speed along the path below.
 
 use super::svg::{document, Axis, Chart};
-use crate::pipeline::PathResult;
+use crate::analysis::Bound;
+use crate::pipeline::PathOutcome;
 use crate::runout::Level;
 
 /// Colours of the run-out levels, in model order.
@@ -22,17 +23,18 @@ fn level_label(l: Level) -> String {
 }
 
 /// The plot of one path, or None where it has no profile.
-pub fn long_profile(r: &PathResult, model: &str) -> Option<String> {
+pub fn long_profile(r: &PathOutcome, model: &str) -> Option<String> {
     let p = r.profile.as_ref()?;
     let x_axis = Axis::nice(0.0, p.x_end(), 10.0);
     let (zmin, zmax) = p.z.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &z| (a.min(z), b.max(z)));
     let mut terrain = Chart::new(W, H, [75.0, 25.0, 50.0, 290.0], x_axis, Axis::nice(zmin, zmax, 6.0));
     terrain.grid("", "elevation z (m)");
     terrain.polyline(p.x.iter().cloned().zip(p.z.iter().cloned()), "stroke=\"#6b4f2a\" stroke-width=\"1.6\"");
-    let u_max = r
-        .analysis
-        .as_ref()
-        .map(|a| a.speeds.iter().flatten().map(|s| s.design_max().1.sqrt()).fold(0.0, f64::max))
+    let analysis = r.analysis.as_ref().ok();
+    let u_max = analysis
+        .map(|a| {
+            a.scenarios.iter().filter_map(|s| s.speeds()).map(|s| s.max(Bound::Design).1.sqrt()).fold(0.0, f64::max)
+        })
         .unwrap_or(0.0);
     let mut speed = Chart::new(W, H, [75.0, 25.0, 390.0, 45.0], x_axis, Axis::nice(0.0, u_max.max(1.0), 5.0));
     speed.grid("horizontal distance from the top x (m)", "speed u (m/s)");
@@ -45,24 +47,31 @@ pub fn long_profile(r: &PathResult, model: &str) -> Option<String> {
         terrain.text(x + 4.0, t + 14.0, "start", "fill=\"#555\"", "split point");
     }
     let mut legend = 0;
-    if let Some(a) = &r.analysis {
-        for (k, (ro, sp)) in a.runouts.iter().zip(&a.speeds).enumerate() {
+    if let Some(a) = analysis {
+        // The release point of the speed model, where the mass starts.
+        if let Some(sp) = a.scenarios.iter().find_map(|s| s.speeds()).filter(|sp| sp.release > 0) {
+            let (x, z) = (p.x[sp.release], p.z[sp.release]);
+            terrain.circle(x, z, 3.5, "#333333");
+            terrain.text(terrain.px(x) + 6.0, terrain.py(z) + 14.0, "start", "fill=\"#333\"", "release point");
+        }
+        for (k, (scenario, placed)) in a.placed().enumerate() {
+            let ro = &placed.runout;
             let colour = LEVEL_COLOURS[k % LEVEL_COLOURS.len()];
             terrain.polyline(
                 [(0.0, p.z_top()), (ro.x_m, ro.z_m)],
                 &format!("stroke=\"{colour}\" stroke-dasharray=\"6 4\" stroke-width=\"1\""),
             );
             terrain.circle(ro.x_m, ro.z_m, 3.5, colour);
-            if let Ok(sp) = sp {
-                let line = |u2: &[f64]| -> Vec<(f64, f64)> {
+            if let Ok(sp) = &placed.speeds {
+                let line = |bound: Bound| -> Vec<(f64, f64)> {
                     (0..p.len())
                         .take_while(|&i| p.s[i] < ro.s0_m)
-                        .map(|i| (p.x[i], u2.get(i).copied().unwrap_or(0.0).sqrt()))
+                        .map(|i| (p.x[i], sp.u2_at(bound, i).sqrt()))
                         .chain(std::iter::once((ro.x_m, 0.0)))
                         .collect()
                 };
-                speed.polyline(line(&sp.design.u2), &format!("stroke=\"{colour}\" stroke-width=\"1.4\""));
-                speed.polyline(line(&sp.drag.u2), &format!("stroke=\"{colour}\" stroke-dasharray=\"2 3\""));
+                speed.polyline(line(Bound::Design), &format!("stroke=\"{colour}\" stroke-width=\"1.4\""));
+                speed.polyline(line(Bound::Drag), &format!("stroke=\"{colour}\" stroke-dasharray=\"2 3\""));
             }
             let (lx, ly) = (speed.width - speed.right - 120.0, speed.top + 16.0 + 16.0 * legend as f64);
             speed.raw(&format!(
@@ -72,7 +81,7 @@ pub fn long_profile(r: &PathResult, model: &str) -> Option<String> {
                 lx + 18.0,
                 ly - 4.0
             ));
-            speed.text(lx + 24.0, ly, "start", "", &level_label(ro.level));
+            speed.text(lx + 24.0, ly, "start", "", &level_label(scenario.level));
             legend += 1;
         }
         let b = &a.beta;
@@ -98,36 +107,57 @@ pub fn long_profile(r: &PathResult, model: &str) -> Option<String> {
     Some(document(W, H, &title, &[terrain, speed]))
 }
 
-/// A file name for a path's plot: the id with anything but letters, digits,
-/// '-', '_' and '.' replaced, and the path's position added where two ids
-/// would give the same name.
+/// Longest stem of a plot's file name (bytes), well under the 255 of most
+/// file systems.
+const MAX_STEM: usize = 80;
+
+/// FNV-1a, 64 bits: a short, stable hash of an id for file names.
+fn fnv1a(s: &str) -> u64 {
+    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
+}
+
+/// A file name for each path's plot: the id with anything but letters,
+/// digits, '-', '_' and '.' replaced, capped in length, and a hash of the
+/// id added where the name was changed or would collide with another's, so
+/// that every path gets its own file whatever its id.
 pub fn file_names(ids: &[&str]) -> Vec<String> {
     let clean: Vec<String> = ids
         .iter()
         .map(|id| {
-            let c: String =
+            let mut c: String =
                 id.chars().map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '_' }).collect();
             // No hidden files, no empty names.
             if c.is_empty() || c.starts_with('.') {
-                format!("_{c}")
+                c.insert(0, '_');
+            }
+            c.truncate(MAX_STEM);
+            c
+        })
+        .collect();
+    // How many distinct ids share each cleaned name.
+    let mut counts: std::collections::HashMap<&str, std::collections::HashSet<&str>> = Default::default();
+    for (id, c) in ids.iter().zip(&clean) {
+        counts.entry(c.as_str()).or_default().insert(id);
+    }
+    let mut names: Vec<String> = ids
+        .iter()
+        .zip(&clean)
+        .map(|(id, c)| {
+            if counts[c.as_str()].len() > 1 || c != id {
+                format!("{c}_{:016x}.svg", fnv1a(id))
             } else {
-                c
+                format!("{c}.svg")
             }
         })
         .collect();
-    clean
-        .iter()
-        .enumerate()
-        .map(
-            |(i, c)| {
-                if clean.iter().filter(|o| *o == c).count() > 1 {
-                    format!("{c}_{i}.svg")
-                } else {
-                    format!("{c}.svg")
-                }
-            },
-        )
-        .collect()
+    // Equal ids (reported as duplicates) still get files of their own.
+    let mut seen = std::collections::HashSet::new();
+    for (i, n) in names.iter_mut().enumerate() {
+        if !seen.insert(n.clone()) {
+            *n = format!("{}_{i}.svg", n.trim_end_matches(".svg"));
+        }
+    }
+    names
 }
 
 #[cfg(test)]
@@ -136,9 +166,17 @@ mod tests {
 
     #[test]
     fn file_names_are_safe_and_distinct() {
-        assert_eq!(
-            file_names(&["a/b", "a:b", "ok", "", ".."]),
-            vec!["a_b_0.svg", "a_b_1.svg", "ok.svg", "_.svg", "_...svg"]
-        );
+        let long = "x".repeat(300);
+        let ids = ["a/b", "a:b", "ok", "", "..", long.as_str(), "ok"];
+        let names = file_names(&ids);
+        assert_eq!(names[2], "ok.svg");
+        assert_eq!(names[6], "ok_6.svg");
+        assert!(names[0].starts_with("a_b_") && names[1].starts_with("a_b_") && names[0] != names[1]);
+        assert!(names[3].starts_with("__") && names[4].starts_with("_.._"));
+        assert!(names[5].len() <= MAX_STEM + 21, "{}", names[5]);
+        let unique: std::collections::HashSet<_> = names.iter().collect();
+        assert_eq!(unique.len(), names.len());
+        // FNV-1a of "a" (the published test vector).
+        assert_eq!(fnv1a("a"), 0xaf63dc4c8601ec8c);
     }
 }

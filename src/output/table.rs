@@ -7,6 +7,7 @@ use geo::Coord;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Kind {
     Text,
+    /// A whole number; where the row has none it is written empty.
     Int,
     Bool,
     /// A real number written with this many decimals.
@@ -61,6 +62,11 @@ impl From<Option<f64>> for Value {
         Value::Real(v)
     }
 }
+impl From<Option<usize>> for Value {
+    fn from(v: Option<usize>) -> Value {
+        v.map_or(Value::Real(None), |v| Value::Int(v as i64))
+    }
+}
 impl From<usize> for Value {
     fn from(v: usize) -> Value {
         Value::Int(v as i64)
@@ -88,6 +94,32 @@ pub enum ShapeKind {
     MultiPolygon,
 }
 
+/// An output column bound to the function that fills it from a row `R`.
+pub struct Column<R> {
+    pub name: &'static str,
+    pub kind: Kind,
+    pub get: fn(&R) -> Value,
+}
+
+impl<R> Column<R> {
+    pub fn field(&self) -> Field {
+        Field { name: self.name, kind: self.kind }
+    }
+}
+
+pub fn col<R>(name: &'static str, kind: Kind, get: fn(&R) -> Value) -> Column<R> {
+    Column { name, kind, get }
+}
+
+/// The values of one row, in column order.
+pub fn values<R>(columns: &[Column<R>], row: &R) -> Vec<Value> {
+    columns.iter().map(|c| (c.get)(row)).collect()
+}
+
+pub fn fields<R>(columns: &[Column<R>]) -> Vec<Field> {
+    columns.iter().map(Column::field).collect()
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
     pub name: &'static str,
@@ -100,6 +132,11 @@ pub struct Table {
 impl Table {
     pub fn new(name: &'static str, fields: &[Field], shape: Option<ShapeKind>) -> Table {
         Table { name, fields: fields.to_vec(), shape, rows: Vec::new() }
+    }
+
+    /// A table of these columns.
+    pub fn of<R>(name: &'static str, columns: &[Column<R>], shape: Option<ShapeKind>) -> Table {
+        Table { name, fields: fields(columns), shape, rows: Vec::new() }
     }
 
     pub fn push(&mut self, values: Vec<Value>, shape: Option<Shape>) {

@@ -36,7 +36,11 @@ impl Gumbel {
         let level = Level::P(p);
         let x = beta.x * (1.0 + self.quantile(p));
         if x > profile.x_end() + 1e-9 {
-            return Err(RunoutError::PastEnd { level, missing_m: x - profile.x_end() });
+            return Err(RunoutError::PastEnd {
+                level,
+                missing_m: x - profile.x_end(),
+                extension_m: profile.x_end() - profile.x_drawn_end,
+            });
         }
         if let Some(sx) = split_x {
             if x < sx {

@@ -59,9 +59,22 @@ impl Runout {
 /// A run-out level that could not be placed on the profile.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RunoutError {
-    PastEnd { level: Level, missing_m: f64 },
-    AboveSplit { level: Level, x_m: f64, split_x_m: f64 },
-    NoCrossing { level: Level, alpha_deg: f64 },
+    /// `extension_m`: how far `--extend-runout` took the profile past the
+    /// drawn end (0 without it).
+    PastEnd {
+        level: Level,
+        missing_m: f64,
+        extension_m: f64,
+    },
+    AboveSplit {
+        level: Level,
+        x_m: f64,
+        split_x_m: f64,
+    },
+    NoCrossing {
+        level: Level,
+        alpha_deg: f64,
+    },
 }
 
 impl std::fmt::Display for Level {
@@ -74,12 +87,18 @@ impl std::fmt::Display for Level {
     }
 }
 
+impl std::error::Error for RunoutError {}
+
 impl std::fmt::Display for RunoutError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            RunoutError::PastEnd { level, missing_m } => write!(
+            RunoutError::PastEnd { level, missing_m, extension_m } if *extension_m > 0.0 => write!(
                 f,
-                "{level}: run-out lies {missing_m:.0} m past the end of the path: extend the path into the run-out zone"
+                "{level}: run-out lies {missing_m:.0} m past the end of the path and its {extension_m:.0} m extension (as far as the DEM has elevations): extend the path into the run-out zone"
+            ),
+            RunoutError::PastEnd { level, missing_m, .. } => write!(
+                f,
+                "{level}: run-out lies {missing_m:.0} m past the end of the path: extend the path into the run-out zone (or give --extend-runout)"
             ),
             RunoutError::AboveSplit { level, x_m, split_x_m } => write!(
                 f,
@@ -87,7 +106,7 @@ impl std::fmt::Display for RunoutError {
             ),
             RunoutError::NoCrossing { level, alpha_deg } => write!(
                 f,
-                "{level}: the line from the top at alpha = {alpha_deg:.2} degrees never meets the terrain before the end of the path: extend the path into the run-out zone"
+                "{level}: the line from the top at alpha = {alpha_deg:.2} degrees never meets the terrain before the end of the path: extend the path into the run-out zone (or give --extend-runout)"
             ),
         }
     }

@@ -1,0 +1,120 @@
+//! The errors of a run: a fatal error stops it (exit 1); a path's own error
+//! stops only that path; a scenario's (`RunoutError`, `SpeedError`) only
+//! that scenario. Messages say what is wrong and what to do.
+
+use crate::beta::BetaError;
+use crate::profile::ProfileError;
+use thiserror::Error;
+
+/// Which input a message is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Input {
+    Dem,
+    Paths,
+    SplitPoints,
+    Runouts,
+    FitFile,
+    JobFile,
+}
+
+impl std::fmt::Display for Input {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Input::Dem => "DEM",
+            Input::Paths => "paths layer",
+            Input::SplitPoints => "split-point layer",
+            Input::Runouts => "run-out layer",
+            Input::FitFile => "fit file",
+            Input::JobFile => "job file",
+        })
+    }
+}
+
+/// An error that stops the whole run.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum FatalError {
+    /// A flag or job key without physical or practical sense.
+    #[error("{0}")]
+    Setting(String),
+    /// An input that cannot be used at all.
+    #[error("{input} {path}: {problem}")]
+    Input { input: Input, path: String, problem: String },
+    /// The outputs cannot be written.
+    #[error("{0}")]
+    Output(String),
+    /// Another run holds the output folder.
+    #[error("another runout run (process {pid}) is writing to {out}: wait for it to end, or choose another --out")]
+    Locked { out: String, pid: String },
+    /// SIGINT or SIGTERM.
+    #[error("interrupted: the partial output was removed; {out} holds the previous run, if there was one")]
+    Interrupted { out: String },
+}
+
+/// A setting that cannot be used.
+pub fn fatal(msg: impl Into<String>) -> FatalError {
+    FatalError::Setting(msg.into())
+}
+
+/// An input that cannot be used.
+pub fn bad_input(input: Input, path: &str, problem: impl Into<String>) -> FatalError {
+    FatalError::Input { input, path: path.to_string(), problem: problem.into() }
+}
+
+/// Why a feature's geometry cannot be a path (or a point).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum GeometryError {
+    #[error("feature has no geometry")]
+    Missing,
+    #[error("geometry is empty")]
+    Empty,
+    #[error("geometry is a {found}, not {want}")]
+    WrongType { found: String, want: &'static str },
+    #[error("geometry is a {multi} of {parts} parts: give each part its own feature, or merge them into one line")]
+    MultiPart { multi: &'static str, parts: usize },
+    #[error("geometry has non-finite coordinates")]
+    NonFinite,
+    #[error("coordinates ({x:.1}, {y:.1}) cannot be longitude/latitude, yet the layer says {crs}: assign the layer its true CRS (ogr2ogr -a_srs EPSG:N)")]
+    NotLonLat { x: f64, y: f64, crs: String },
+    #[error("vertex ({x:.6}, {y:.6}) lies outside the area where {crs} is valid (longitude {west:.1} to {east:.1}, latitude {south:.1} to {north:.1}): check the layer's CRS")]
+    OutsideArea { x: f64, y: f64, crs: String, west: f64, east: f64, south: f64, north: f64 },
+    #[error("cannot bring the geometry into the DEM's CRS: {0}")]
+    Transform(String),
+}
+
+/// Why an attribute of a path cannot be used.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("attribute {name} = {value} {problem}")]
+pub struct AttributeError {
+    pub name: &'static str,
+    pub value: String,
+    pub problem: &'static str,
+}
+
+/// Why a path has no result at all.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum PathError {
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+    #[error(transparent)]
+    Attribute(#[from] AttributeError),
+    #[error("duplicate path id {id} (feature {first} has it too): give every path its own id")]
+    DuplicateId { id: String, first: usize },
+    #[error("line has fewer than two distinct vertices")]
+    TooFewVertices,
+    #[error("path leaves the DEM at ({x:.1}, {y:.1}): use a DEM that covers the whole path, or check the path's CRS")]
+    OffDem { x: f64, y: f64 },
+    #[error("path is {length_m:.0} m long, which at a {ds} m step makes {points:.0} profile points (at most {max}): check its coordinates and --ds")]
+    TooLong { length_m: f64, ds: f64, points: f64, max: usize },
+    #[error("path turns back on itself by {angle_deg:.0} degrees at {x_m:.0} m from the top (at most 120 between steps): redraw it down the fall line")]
+    TurnsBack { x_m: f64, angle_deg: f64 },
+    #[error("path is {length_m:.0} m long but only {straight_m:.0} m from top to end (more than 3 times): its profile distances would be meaningless; redraw it down the fall line")]
+    Winding { length_m: f64, straight_m: f64 },
+    #[error("cannot read the DEM: {0}")]
+    Dem(String),
+    #[error(transparent)]
+    Profile(#[from] ProfileError),
+    #[error(transparent)]
+    Beta(#[from] BetaError),
+    #[error("internal error: {0}; please report it with the path's geometry")]
+    Internal(String),
+}

@@ -1,0 +1,316 @@
+//! The output folder holds one whole run, never a mixture. A run is built
+//! in a fresh sibling folder and swapped into place at the end, so that
+//! `--out` holds either the complete previous run or the complete new one.
+//! A lock beside it keeps two runs apart; leftovers of a killed run are
+//! removed by the next; a folder runout did not write is never replaced.
+
+use crate::error::FatalError;
+use serde::Serialize;
+use std::fs::{self, File};
+use std::io::{ErrorKind, Read, Seek, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The manifest that marks a folder as runout's own.
+pub const MANIFEST: &str = "runout-run.json";
+
+/// The staging folder of the run in progress and its `--out`, for the
+/// SIGINT/SIGTERM handler to remove.
+static ACTIVE: Mutex<Option<(PathBuf, String)>> = Mutex::new(None);
+
+/// Installs the SIGINT/SIGTERM handler: the partial folder is removed
+/// before the process exits (exit 1).
+pub fn remove_partial_on_signal() {
+    let _ = ctrlc::set_handler(|| {
+        let active = ACTIVE.lock().map(|a| a.clone()).unwrap_or(None);
+        if let Some((staging, out)) = active {
+            // Writers may still be adding files: try a few times.
+            for _ in 0..5 {
+                if fs::remove_dir_all(&staging).is_ok() || !staging.exists() {
+                    break;
+                }
+            }
+            eprintln!("error: {}", FatalError::Interrupted { out });
+        } else {
+            eprintln!("error: interrupted");
+        }
+        std::process::exit(1);
+    });
+}
+
+/// An I/O error in words, for messages.
+pub fn io_words(e: &std::io::Error) -> String {
+    match e.kind() {
+        ErrorKind::StorageFull => "the disk is full".into(),
+        ErrorKind::PermissionDenied => "permission denied".into(),
+        ErrorKind::ReadOnlyFilesystem => "the file system is read-only".into(),
+        ErrorKind::InvalidFilename => "the file name is too long or not allowed".into(),
+        ErrorKind::NotFound => "no such file or folder".into(),
+        ErrorKind::QuotaExceeded => "the disk quota is used up".into(),
+        _ => e.to_string(),
+    }
+}
+
+/// Why writing in `dir` failed, in words, where the writer (GDAL) gave
+/// only a code: a full disk or a folder that cannot be written.
+pub fn diagnose(dir: &Path, what: &str) -> String {
+    let probe = dir.join(".runout-probe");
+    let written = File::create(&probe).and_then(|mut f| f.write_all(&[0u8; 65536]).and_then(|_| f.sync_all()));
+    let _ = fs::remove_file(&probe);
+    match written {
+        Err(e) => io_words(&e),
+        Ok(()) => what.to_string(),
+    }
+}
+
+/// A run's output folder while it is being built.
+pub struct RunFolder {
+    out: PathBuf,
+    staging: PathBuf,
+    _lock: File,
+    committed: bool,
+}
+
+fn hidden(parent: &Path, name: &str, what: &str) -> PathBuf {
+    parent.join(format!(".{name}.runout-{what}"))
+}
+
+impl RunFolder {
+    /// Takes the lock on `out`, tidies what a killed run left, checks that
+    /// `out` is runout's to replace, and makes the staging folder.
+    pub fn begin(out: &Path) -> Result<RunFolder, FatalError> {
+        let fail = |m: String| FatalError::Output(m);
+        let name = out
+            .file_name()
+            .and_then(|n| n.to_str())
+            .filter(|n| *n != "..")
+            .ok_or_else(|| fail(format!("--out {} names no folder: give a folder name", out.display())))?
+            .to_string();
+        let parent = match out.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        fs::create_dir_all(&parent)
+            .map_err(|e| fail(format!("cannot create {}: {}", parent.display(), io_words(&e))))?;
+        let lock_path = hidden(&parent, &name, "lock");
+        let mut lock = fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&lock_path)
+            .map_err(|e| fail(format!("cannot write the lock {}: {}", lock_path.display(), io_words(&e))))?;
+        if lock.try_lock().is_err() {
+            let mut pid = String::new();
+            let _ = lock.read_to_string(&mut pid);
+            let pid = if pid.trim().is_empty() { "unknown".into() } else { pid.trim().to_string() };
+            return Err(FatalError::Locked { out: out.display().to_string(), pid });
+        }
+        let _ = lock.set_len(0);
+        let _ = lock.rewind();
+        let _ = write!(lock, "{}", std::process::id());
+        let _ = lock.flush();
+
+        // A run killed between the two renames of a swap left the previous
+        // run aside: put it back, then remove every leftover.
+        let leftovers: Vec<PathBuf> = fs::read_dir(&parent)
+            .map_err(|e| fail(format!("cannot read {}: {}", parent.display(), io_words(&e))))?
+            .filter_map(|e| e.ok())
+            .map(|e| e.path())
+            .filter(|p| {
+                let n = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+                n.starts_with(&format!(".{name}.runout-new-")) || n.starts_with(&format!(".{name}.runout-old-"))
+            })
+            .collect();
+        if !out.exists() {
+            if let Some(old) = leftovers.iter().find(|p| p.to_string_lossy().contains(".runout-old-")) {
+                if old.join(MANIFEST).exists() {
+                    let _ = fs::rename(old, out);
+                }
+            }
+        }
+        for p in &leftovers {
+            if p.exists() {
+                let _ = fs::remove_dir_all(p);
+            }
+        }
+
+        if out.exists() {
+            if !out.is_dir() {
+                return Err(fail(format!("--out {} is a file, not a folder", out.display())));
+            }
+            let entries: Vec<String> = fs::read_dir(out)
+                .map_err(|e| fail(format!("cannot read {}: {}", out.display(), io_words(&e))))?
+                .filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect();
+            if !entries.is_empty() && !entries.iter().any(|e| e == MANIFEST) {
+                let mut shown: Vec<&str> = entries.iter().map(|s| s.as_str()).collect();
+                shown.sort();
+                shown.truncate(5);
+                return Err(fail(format!(
+                    "--out {} holds files that runout did not write ({}{}): it replaces only its own output folders; choose an empty or new folder",
+                    out.display(),
+                    shown.join(", "),
+                    if entries.len() > 5 { ", ..." } else { "" }
+                )));
+            }
+        }
+        let staging = hidden(&parent, &name, &format!("new-{}", std::process::id()));
+        fs::create_dir(&staging).map_err(|e| fail(format!("cannot create {}: {}", staging.display(), io_words(&e))))?;
+        if let Ok(mut a) = ACTIVE.lock() {
+            *a = Some((staging.clone(), out.display().to_string()));
+        }
+        Ok(RunFolder { out: out.to_path_buf(), staging, _lock: lock, committed: false })
+    }
+
+    /// Where the run's files are written until `commit`.
+    pub fn path(&self) -> &Path {
+        &self.staging
+    }
+
+    pub fn out(&self) -> &Path {
+        &self.out
+    }
+
+    /// Writes the manifest and swaps the finished run into place.
+    pub fn commit(mut self, mut manifest: Manifest) -> Result<(), FatalError> {
+        let fail = |m: String| FatalError::Output(m);
+        manifest.files = list_files(&self.staging, Path::new(""));
+        manifest.files.sort_by(|a, b| a.name.cmp(&b.name));
+        let json = serde_json::to_string_pretty(&manifest).expect("a manifest serialises") + "\n";
+        fs::write(self.staging.join(MANIFEST), json)
+            .map_err(|e| fail(format!("cannot write {}: {}", self.out.join(MANIFEST).display(), io_words(&e))))?;
+        let swapped = if self.out.exists() { exchange(&self.staging, &self.out) } else { Ok(false) };
+        match swapped {
+            // The previous run now sits in the staging path.
+            Ok(true) => {
+                let _ = fs::remove_dir_all(&self.staging);
+            }
+            _ => {
+                let parent = self.staging.parent().unwrap_or(Path::new("."));
+                let name = self.out.file_name().unwrap().to_string_lossy().into_owned();
+                let old = hidden(parent, &name, &format!("old-{}", std::process::id()));
+                if self.out.exists() {
+                    fs::rename(&self.out, &old).map_err(|e| {
+                        fail(format!("cannot move the previous run {} aside: {}", self.out.display(), io_words(&e)))
+                    })?;
+                }
+                fs::rename(&self.staging, &self.out)
+                    .map_err(|e| fail(format!("cannot move the run into {}: {}", self.out.display(), io_words(&e))))?;
+                let _ = fs::remove_dir_all(&old);
+            }
+        }
+        self.committed = true;
+        if let Ok(mut a) = ACTIVE.lock() {
+            *a = None;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for RunFolder {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = fs::remove_dir_all(&self.staging);
+            if let Ok(mut a) = ACTIVE.lock() {
+                *a = None;
+            }
+        }
+    }
+}
+
+/// Swaps two folders in one step (Linux renameat2 RENAME_EXCHANGE); false
+/// where the file system cannot.
+fn exchange(a: &Path, b: &Path) -> std::io::Result<bool> {
+    use std::ffi::CString;
+    use std::os::unix::ffi::OsStrExt;
+    let (ca, cb) = (CString::new(a.as_os_str().as_bytes())?, CString::new(b.as_os_str().as_bytes())?);
+    // SAFETY: both are valid NUL-terminated paths; renameat2 reads them only.
+    let rc =
+        unsafe { libc::renameat2(libc::AT_FDCWD, ca.as_ptr(), libc::AT_FDCWD, cb.as_ptr(), libc::RENAME_EXCHANGE) };
+    Ok(rc == 0)
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct FileEntry {
+    pub name: String,
+    pub bytes: u64,
+}
+
+fn list_files(root: &Path, rel: &Path) -> Vec<FileEntry> {
+    let mut out = Vec::new();
+    let Ok(dir) = fs::read_dir(root.join(rel)) else { return out };
+    for e in dir.flatten() {
+        let rel_path = rel.join(e.file_name());
+        match e.file_type() {
+            Ok(t) if t.is_dir() => out.extend(list_files(root, &rel_path)),
+            Ok(_) => out.push(FileEntry {
+                name: rel_path.to_string_lossy().into_owned(),
+                bytes: e.metadata().map(|m| m.len()).unwrap_or(0),
+            }),
+            Err(_) => {}
+        }
+    }
+    out
+}
+
+/// What `runout-run.json` records of a run. It is the one file of a run
+/// that differs between two runs of the same inputs (it holds the time).
+#[derive(Debug, Clone, Serialize)]
+pub struct Manifest {
+    pub tool: &'static str,
+    pub version: &'static str,
+    pub command: Vec<String>,
+    pub time_utc: String,
+    /// The settings as checked, flags over job file.
+    pub settings: serde_json::Value,
+    pub inputs: Vec<String>,
+    pub exit_code: i32,
+    pub files: Vec<FileEntry>,
+}
+
+impl Manifest {
+    pub fn new(settings: serde_json::Value, inputs: Vec<String>, exit_code: i32) -> Manifest {
+        Manifest {
+            tool: "runout",
+            version: env!("CARGO_PKG_VERSION"),
+            command: std::env::args().collect(),
+            time_utc: utc_now(),
+            settings,
+            inputs,
+            exit_code,
+            files: Vec::new(),
+        }
+    }
+}
+
+/// The time now as ISO 8601 UTC.
+fn utc_now() -> String {
+    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+    let (days, rem) = ((secs / 86400) as i64, secs % 86400);
+    // Civil date from days since 1970-01-01 (Howard Hinnant's algorithm).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!("{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z", rem / 3600, rem % 3600 / 60, rem % 60)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn io_errors_in_words() {
+        let full = std::io::Error::from_raw_os_error(libc::ENOSPC);
+        assert_eq!(io_words(&full), "the disk is full");
+        let long = std::io::Error::from_raw_os_error(libc::ENAMETOOLONG);
+        assert_eq!(io_words(&long), "the file name is too long or not allowed");
+    }
+}
