@@ -54,7 +54,7 @@ enum Command {
     /// 1 on a fatal error (or degenerate data).
     Fit {
         #[command(flatten)]
-        settings: runout::fit::FitSettings,
+        settings: Box<runout::fit::FitSettings>,
     },
 }
 
@@ -80,7 +80,7 @@ fn main() -> ExitCode {
             Ok(EXIT_COMPLETE)
         }
         Command::Run { job, settings } => run(job, *settings),
-        Command::Fit { settings } => fit(settings),
+        Command::Fit { settings } => fit(*settings),
     };
     match result {
         Ok(code) => ExitCode::from(code),
