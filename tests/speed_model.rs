@@ -245,3 +245,89 @@ fn zones_tile_the_path_and_hold_their_class() {
         }
     }
 }
+
+/// MODEL.md section 4, release point: a flat 20 m crest ahead of a path
+/// gives the same speeds as the path without it, shifted by the crest: the
+/// mass is released where the first step steeper than atan(mu0) begins.
+#[test]
+fn a_flat_crest_gives_the_same_speeds_shifted() {
+    let plain = parabolic_path(35.0);
+    let crest_len = 20.0;
+    let b = 2.0 * tan(35.0) - tan(10.0);
+    let a = (b - tan(10.0)) / 2000.0;
+    let z = move |x: f64| 3000.0 - b * x + a * x * x;
+    let crest = profile(move |x: f64| z((x - crest_len).max(0.0)), 2200.0 + crest_len, 5.0);
+    let cfg = Config::with_model(western_norway());
+    let (pa, ca) = (
+        analyse(&plain, None, &cfg, PathOverrides::default()).unwrap(),
+        analyse(&crest, None, &cfg, PathOverrides::default()).unwrap(),
+    );
+    let parabola_plain = pa.parabola;
+    // The same run-out points on both (the crest's shifted by 20 m).
+    for (_, placed) in pa.placed() {
+        let x = placed.runout.x_m;
+        let mine = placed.speeds.as_ref().unwrap();
+        let ro_c = Runout::at(&crest, &ca.beta, placed.runout.level, x + crest_len).unwrap();
+        let theirs =
+            runout::analysis::runout_speeds(&crest, &ca.beta, &parabola_plain, &ro_c, (mine.mu0, mine.n), &cfg)
+                .expect("released below the crest");
+        assert_eq!(theirs.release, 4, "released at the crest's end, x = 20 m (5 m steps)");
+        assert!((theirs.s_release - crest_len).abs() < 1e-9);
+        assert!((theirs.design.run.friction.mu_bar - mine.design.run.friction.mu_bar).abs() < 2e-4);
+        for i in 0..4 {
+            assert_eq!(theirs.u2_at(Bound::Design, i), 0.0, "at rest on the crest");
+        }
+        // Both runs stop at S0 within its tolerance (0.1 m or 0.01 %), so
+        // their mu_bar, and hence their speeds, agree to about that.
+        for i in (0..plain.len()).take_while(|&i| plain.s[i] < placed.runout.s0_m - 10.0) {
+            let (u, uc) = (mine.u2_at(Bound::Design, i).sqrt(), theirs.u2_at(Bound::Design, i + 4).sqrt());
+            assert!((u - uc).abs() < 0.2, "point {i}: {u} vs {uc} shifted");
+        }
+        let (um, umc) = (mine.max(Bound::Design).1.sqrt(), theirs.max(Bound::Design).1.sqrt());
+        assert!((um - umc).abs() < 0.05, "u_max {um} vs {umc}");
+    }
+    // Without a step steeper than atan(mu0) above the beta point, no release.
+    let flat_top = profile(|x: f64| 2000.0 - 0.15 * x.min(600.0) - 0.02 * (x - 600.0).max(0.0), 1500.0, 10.0);
+    let beta = runout::beta::BetaPoint { index: 60, x: 600.0, s: flat_top.s[60], z: flat_top.z[60], beta_deg: 8.5 };
+    let ro = Runout::at(&flat_top, &beta, runout::runout::Level::P(0.5), 700.0).unwrap();
+    let par = runout::parabola::Parabola::fit(&flat_top.x, &flat_top.z).unwrap();
+    let err = runout::analysis::runout_speeds(&flat_top, &beta, &par, &ro, (0.2, 1.0), &cfg).unwrap_err();
+    assert_eq!(err, SpeedError::NoRelease { mu0: 0.2 });
+    assert!(err.to_string().contains("11.3 degrees"), "{err}");
+}
+
+/// MODEL.md section 4, a counter-slope at the run-out: the stop jumps over
+/// S0 as mu_bar changes; within one profile step the nearer side is taken
+/// and its signed distance reported; farther, it is an error naming both.
+#[test]
+fn a_bump_just_above_s0_gives_the_nearer_stop_and_its_gap() {
+    // 35 degrees for 700 m, then flat to x = 1100, a counter-slope rising
+    // 1 m to a crest at x = 1120, 40 m dropping at 35 degrees, then flat.
+    let path = profile(
+        |x: f64| {
+            let seg = |a: f64, b: f64| x.clamp(a, b) - a;
+            2000.0 - tan(35.0) * seg(0.0, 700.0) + seg(1100.0, 1120.0) / 20.0 - tan(35.0) * seg(1120.0, 1160.0)
+        },
+        1600.0,
+        10.0,
+    );
+    let drag = Drag { d_air: 0.0, radius_m: None };
+    let track = Track::from_profile(&path);
+    // S0 5 m down the drop: a mass cannot stop on 35 degrees; with a little
+    // more friction it stalls at the crest, 5 m short, with a little less it
+    // runs down onto the flat.
+    let s0 = path.s_at(1124.0).unwrap();
+    let solved = speed::solve(&track, s0, 0.2, 0.0, drag, 0.5, 10.0).expect("the nearer side lies within one step");
+    let stop = solved.run.s_stop.unwrap();
+    assert!(solved.stop_gap < -1.0 && solved.stop_gap >= -10.0, "{}", solved.stop_gap);
+    assert!((stop - s0 - solved.stop_gap).abs() < 1e-9);
+    assert!((stop - path.s_at(1120.0).unwrap()).abs() < 1.0, "it stalls at the crest, {stop}");
+    // Farther down the drop, the jump is more than a step from S0.
+    let s0 = path.s_at(1150.0).unwrap();
+    match speed::solve(&track, s0, 0.2, 0.0, drag, 0.5, 10.0) {
+        Err(SpeedError::Stalls { s_stall, s_beyond, .. }) => {
+            assert!(s_stall < s0 - 10.0 && s_beyond > s0 + 10.0, "{s_stall} .. {s_beyond} around {s0}");
+        }
+        other => panic!("expected a stall, got {other:?}"),
+    }
+}
