@@ -449,7 +449,7 @@ fn d_air(s: &Settings) -> Result<f64, FatalError> {
             let d = non_negative("d-air", s.d_air.unwrap_or(crate::speed::D_AIR_MAX))?;
             if d > 0.0 && d < f64::MIN_POSITIVE {
                 return Err(fatal(format!(
-                    "--d-air {d} underflows (below {:e}): give 0 for no drag",
+                    "--d-air {d:e} underflows (below {:e}): give 0 for no drag",
                     f64::MIN_POSITIVE
                 )));
             }

@@ -375,3 +375,25 @@ fn process(f: &VectorFeature, split_points: &[Coord<f64>], reader: &DemReader, d
         analysis,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_in_one_path_becomes_its_internal_error() {
+        let f = VectorFeature {
+            index: 3,
+            id: "p3".into(),
+            id_from_field: true,
+            name: String::new(),
+            attributes: Ok(PathAttributes::default()),
+            coords: Ok(vec![]),
+        };
+        let r = guarded(&f, || panic!("index out of bounds"));
+        assert_eq!(r.index, 3);
+        let e = r.analysis.unwrap_err();
+        assert_eq!(e, PathError::Internal("index out of bounds".into()));
+        assert!(e.to_string().starts_with("internal error: index out of bounds; please report it"));
+    }
+}

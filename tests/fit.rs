@@ -201,4 +201,13 @@ fn bad_observations_are_reported_and_left_out() {
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(r.stderr.contains("a fit needs at least 5 paths") && r.stderr.contains("4 qualify"), "{}", r.stderr);
     assert!(!d.join("fit").join("fit.json").exists(), "a failed fit writes no fit.json");
+
+    // Degenerate data: every ratio the same is no Gumbel range (exit 1, no NaN written).
+    let same: Vec<(String, (f64, f64))> = (3..N).map(|i| (format!("p{i}"), map(U0 + 1.15 * xb(i), v_of(i)))).collect();
+    let refs: Vec<(&str, (f64, f64))> = same.iter().map(|(i, p)| (i.as_str(), *p)).collect();
+    write_points(&d.join("observed.gpkg"), Some(EPSG), &refs);
+    let r = fit(d, &[]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("take only 1 distinct value: a Gumbel range needs at least 3"), "{}", r.stderr);
+    assert!(!d.join("fit").join("fit.json").exists());
 }

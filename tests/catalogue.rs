@@ -1,0 +1,414 @@
+//! The bad-input catalogue: one case per kind of hostile input, each with
+//! its exit code, the words of its message, and, for fatal errors, the
+//! previous run still whole in `--out` afterwards. Also the output folder's
+//! guarantees: one whole run, nothing stale, a lock, leftovers removed.
+
+mod common;
+use common::*;
+use std::path::{Path, PathBuf};
+
+const T30: f64 = 0.577_350_269_189_625_8;
+
+struct Fixture {
+    dir: tempfile::TempDir,
+}
+
+impl Fixture {
+    fn new() -> Fixture {
+        let dir = tempfile::tempdir().unwrap();
+        write_dem(&dir.path().join("dem.tif"), &DemSpec { rows: 200, ..DemSpec::default() }, |u, _| {
+            2000.0 - T30 * u.min(1000.0)
+        });
+        write_lines(&dir.path().join("paths.gpkg"), Some(EPSG), &[line("a", &[(20.0, 50.0), (2300.0, 50.0)])]);
+        Fixture { dir }
+    }
+
+    fn p(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+
+    fn s(&self, name: &str) -> String {
+        s(&self.p(name)).to_string()
+    }
+
+    fn base(&self) -> Vec<String> {
+        vec!["--dem".into(), self.s("dem.tif"), "--paths".into(), self.s("paths.gpkg")]
+    }
+
+    fn run_in(&self, out: &str, args: &[String]) -> Run {
+        let a: Vec<&str> = args.iter().map(|a| a.as_str()).collect();
+        run(&self.p(out), &a)
+    }
+
+    /// A GeoJSON paths layer written by hand: `features` are the features'
+    /// JSON texts.
+    fn geojson(&self, name: &str, features: &[String]) -> String {
+        let text = format!(
+            r#"{{"type":"FeatureCollection","crs":{{"type":"name","properties":{{"name":"urn:ogc:def:crs:EPSG::32632"}}}},"features":[{}]}}"#,
+            features.join(",")
+        );
+        std::fs::write(self.p(name), text).unwrap();
+        self.s(name)
+    }
+}
+
+fn with(base: &[String], extra: &[&str]) -> Vec<String> {
+    base.iter().cloned().chain(extra.iter().map(|s| s.to_string())).collect()
+}
+
+/// A path feature in GeoJSON along v (local metres), with properties.
+fn feature(id: &str, pts: &[(f64, f64)], props: &str) -> String {
+    let coords: Vec<String> = pts
+        .iter()
+        .map(|&(u, v)| {
+            let (x, y) = map(u, v);
+            format!("[{x},{y}]")
+        })
+        .collect();
+    let sep = if props.is_empty() { "" } else { "," };
+    format!(
+        r#"{{"type":"Feature","properties":{{"id":"{id}"{sep}{props}}},"geometry":{{"type":"LineString","coordinates":[{}]}}}}"#,
+        coords.join(",")
+    )
+}
+
+/// Every file of a folder with its bytes, sorted.
+fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let e = e.unwrap();
+            if e.file_type().unwrap().is_dir() {
+                stack.push(e.path());
+            } else {
+                out.push((e.path().strip_prefix(dir).unwrap().display().to_string(), std::fs::read(e.path()).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Nothing of runout's but `--out` itself and its lock beside it.
+fn no_leftovers(parent: &Path) {
+    let hidden: Vec<String> = std::fs::read_dir(parent)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".runout-new-") || n.contains(".runout-old-"))
+        .collect();
+    assert!(hidden.is_empty(), "leftovers: {hidden:?}");
+}
+
+#[test]
+fn fatal_inputs_exit_1_with_words_and_keep_the_previous_run() {
+    let f = Fixture::new();
+    let good = f.run_in("out", &f.base());
+    assert_eq!(good.code, 0, "{}", good.stderr);
+    let before = snapshot(&f.p("out"));
+    assert!(before.iter().any(|(n, _)| n == "runout-run.json"));
+
+    std::fs::create_dir(f.p("a_folder")).unwrap();
+    std::fs::write(f.p("empty.tif"), b"").unwrap();
+    let empty_layer = f.geojson("none.geojson", &[]);
+    std::fs::write(f.p("bad_b.json"), r#"{"gumbel": {"u": 0.1, "b": -1, "n": 9, "r": 0.9, "method": "x"}}"#).unwrap();
+    std::fs::write(f.p("no_gumbel.json"), r#"{"regression": {}}"#).unwrap();
+    std::fs::write(
+        f.p("job.toml"),
+        format!("dem = '{}'\npaths = '{}'\nbeta_angel = 12\n", f.s("dem.tif"), f.s("paths.gpkg")),
+    )
+    .unwrap();
+    let dem = f.s("dem.tif");
+    let paths = f.s("paths.gpkg");
+    let cases: Vec<(Vec<String>, Vec<&str>)> = vec![
+        (with(&f.base(), &["--bogus"]), vec!["unexpected argument '--bogus'"]),
+        (with(&f.base(), &["--p", "abc"]), vec!["invalid value 'abc'"]),
+        (
+            vec!["--dem".into(), f.s("nothere.tif"), "--paths".into(), paths.clone()],
+            vec!["DEM ", "nothere.tif: no such file"],
+        ),
+        (
+            vec!["--dem".into(), f.s("a_folder"), "--paths".into(), paths.clone()],
+            vec!["a_folder: is a folder, not a raster file"],
+        ),
+        (
+            vec!["--dem".into(), f.s("empty.tif"), "--paths".into(), paths.clone()],
+            vec!["empty.tif: is empty (0 bytes)"],
+        ),
+        (
+            vec!["--dem".into(), dem.clone(), "--paths".into(), f.s("nothere.gpkg")],
+            vec!["paths layer ", "nothere.gpkg: no such file"],
+        ),
+        (vec!["--dem".into(), dem.clone(), "--paths".into(), empty_layer], vec!["none.geojson: holds no features"]),
+        (with(&f.base(), &["--id-field", "nope"]), vec!["has no field 'nope' for the id; its fields are id, name"]),
+        (with(&f.base(), &["--paths-layer", "other"]), vec!["has no layer 'other'; its layers are layer"]),
+        (with(&f.base(), &["--ds", "0.1"]), vec!["--ds 0.1 m is below a tenth of the DEM's 5.00 m cells"]),
+        (with(&f.base(), &["--mu0", "1"]), vec!["--mu0 1 has no physical sense"]),
+        (with(&f.base(), &["--rho", "5000"]), vec!["--rho 5000 kg/m3 has no physical sense: at most 1000"]),
+        (with(&f.base(), &["--line-width", "20000"]), vec!["--line-width 20000 m has no physical sense"]),
+        (with(&f.base(), &["--d-air", "1e-320"]), vec!["--d-air 1e-320 underflows", "give 0 for no drag"]),
+        (with(&f.base(), &["--n", "1.5"]), vec!["--n must lie between 0 and 1"]),
+        (with(&f.base(), &["--u", "-0.5", "--b", "0.5", "--p", "0.01"]), vec!["a run-out at or above the top"]),
+        (with(&f.base(), &["--range", "western-norway", "--u", "0.1", "--b", "0.1"]), vec!["give one of them"]),
+        (with(&f.base(), &["--fit", &f.s("bad_b.json")]), vec!["fit file ", "gumbel.b = -1 is out of range"]),
+        (with(&f.base(), &["--fit", &f.s("no_gumbel.json")]), vec!["has no gumbel.u"]),
+        (with(&f.base(), &["--extend-runout=-5"]), vec!["--extend-runout must lie between 0 and 100 000 m"]),
+        (vec![f.s("job.toml")], vec!["job file", "unknown field `beta_angel`"]),
+    ];
+    for (args, words) in &cases {
+        let r = f.run_in("out", args);
+        assert_eq!(r.code, 1, "{args:?}: exit 1\n{}", r.stderr);
+        for w in words {
+            assert!(r.stderr.contains(w), "{args:?}: stderr lacks '{w}':\n{}", r.stderr);
+        }
+        assert!(!r.stderr.contains("NULL pointer"), "{}", r.stderr);
+        assert_eq!(snapshot(&f.p("out")), before, "{args:?}: the previous run is not whole");
+    }
+    no_leftovers(f.dir.path());
+    // --help is no error.
+    let help = std::process::Command::new(env!("CARGO_BIN_EXE_runout")).args(["run", "--help"]).output().unwrap();
+    assert_eq!(help.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&help.stdout).contains("--extend-runout"));
+}
+
+#[test]
+fn each_bad_path_is_its_own_error_and_the_rest_run() {
+    let f = Fixture::new();
+    let down = [(20.0, 50.0), (2300.0, 50.0)];
+    let layer = f.geojson(
+        "paths.geojson",
+        &[
+            feature("with_mu0", &down, r#""mu0": 0.3, "n": 0.5"#),
+            // Lacking mu0 and n while another feature has them: the run's defaults.
+            feature("without", &[(20.0, 80.0), (2300.0, 80.0)], ""),
+            feature("mu0_too_big", &[(20.0, 110.0), (2300.0, 110.0)], r#""mu0": 1.5"#),
+            feature("n_text", &[(20.0, 140.0), (2300.0, 140.0)], r#""n": "steep""#),
+            feature("thin", &[(20.0, 170.0), (2300.0, 170.0)], r#""width": -5"#),
+            feature("turns_back", &[(20.0, 200.0), (1220.0, 200.0), (920.0, 200.0)], ""),
+            feature("winds", &[(20.0, 230.0), (1000.0, 230.0), (1000.0, 250.0), (100.0, 250.0)], ""),
+            feature("far_away", &[(20.0, 260.0), (1.0e300, 260.0)], ""),
+        ],
+    );
+    let r = f.run_in("out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), layer]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let status = |id: &str| r.path(id)["status"].clone();
+    assert_eq!(status("with_mu0"), "ok");
+    assert_eq!(status("without"), "ok");
+    let ro = r.csv("runout.csv");
+    let mu0_n = |id: &str| {
+        let row = ro.iter().find(|x| x["path_id"] == id).unwrap();
+        (row["mu0"].clone(), row["n"].clone())
+    };
+    assert_eq!(mu0_n("with_mu0"), ("0.3000".into(), "0.5000".into()));
+    // Table I: mu0 0.2, and n 0.5 at beta 30 degrees (not mu0 = n = 0).
+    let (mu0, n) = mu0_n("without");
+    assert_eq!(mu0, "0.2000");
+    assert!((n.parse::<f64>().unwrap() - 0.5).abs() < 0.02, "{n}");
+    assert!(status("mu0_too_big").contains("attribute mu0 = 1.5 must lie from 0 up to"), "{}", status("mu0_too_big"));
+    assert!(status("n_text").contains("attribute n = 'steep' is not a number"), "{}", status("n_text"));
+    assert!(status("thin").contains("attribute width = -5 must be more than 0"), "{}", status("thin"));
+    assert!(status("turns_back").contains("turns back on itself by 180 degrees"), "{}", status("turns_back"));
+    assert!(status("winds").contains("more than 3 times"), "{}", status("winds"));
+    let far = status("far_away");
+    assert!(far.contains("outside the area where") || far.contains("leaves the DEM"), "{far}");
+    // Each error names its path on stderr.
+    assert!(r.stderr.contains("error: path turns_back: path turns back"), "{}", r.stderr);
+}
+
+#[test]
+fn a_multi_layer_source_warns_and_takes_a_layer_by_name() {
+    let f = Fixture::new();
+    let gpkg = f.p("two.gpkg");
+    write_lines(&gpkg, Some(EPSG), &[line("first", &[(20.0, 50.0), (2300.0, 50.0)])]);
+    // A second layer in the same GeoPackage.
+    {
+        use gdal::vector::{FieldDefn, Geometry, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType};
+        let mut ds = gdal::Dataset::open_ex(
+            &gpkg,
+            gdal::DatasetOptions { open_flags: gdal::GdalOpenFlags::GDAL_OF_UPDATE, ..Default::default() },
+        )
+        .unwrap();
+        let srs = srs(EPSG);
+        let layer = ds
+            .create_layer(LayerOptions {
+                name: "second",
+                srs: Some(&srs),
+                ty: OGRwkbGeometryType::wkbLineString,
+                options: None,
+            })
+            .unwrap();
+        FieldDefn::new("id", OGRFieldType::OFTString).unwrap().add_to_layer(&layer).unwrap();
+        let mut g = Geometry::empty(OGRwkbGeometryType::wkbLineString).unwrap();
+        for (u, v) in [(20.0, 90.0), (2300.0, 90.0)] {
+            g.add_point_2d(map(u, v));
+        }
+        let mut feat = gdal::vector::Feature::new(layer.defn()).unwrap();
+        feat.set_field_string(0, "second_path").unwrap();
+        feat.set_geometry(g).unwrap();
+        feat.create(&layer).unwrap();
+    }
+    let base = vec!["--dem".to_string(), f.s("dem.tif"), "--paths".into(), f.s("two.gpkg")];
+    let first = f.run_in("first", &base);
+    assert_eq!(first.code, 0, "{}", first.stderr);
+    assert!(
+        first
+            .stderr
+            .contains("holds 2 layers (layer, second): reading the first, layer; choose one with --paths-layer NAME"),
+        "{}",
+        first.stderr
+    );
+    let second = f.run_in("second", &with(&base, &["--paths-layer", "second"]));
+    assert_eq!(second.code, 0, "{}", second.stderr);
+    assert_eq!(second.csv("paths.csv")[0]["path_id"], "second_path");
+}
+
+#[test]
+fn the_output_folder_holds_one_whole_run() {
+    let f = Fixture::new();
+    // A run with zone polygons, then one without: nothing stale remains.
+    let wide = f.run_in("out", &with(&f.base(), &["--zone-width", "50"]));
+    assert_eq!(wide.code, 0, "{}", wide.stderr);
+    assert!(f.p("out/speed_zone_polygons.geojson").exists());
+    // What a killed run leaves: a partial folder and a previous run aside.
+    std::fs::create_dir(f.p(".out.runout-new-99999")).unwrap();
+    std::fs::write(f.p(".out.runout-new-99999/speeds.csv"), "path_id\ntrunc").unwrap();
+    std::fs::create_dir(f.p(".out.runout-old-99998")).unwrap();
+    let narrow = f.run_in("out", &with(&f.base(), &["--plots", "false"]));
+    assert_eq!(narrow.code, 0, "{}", narrow.stderr);
+    assert!(!f.p("out/speed_zone_polygons.geojson").exists(), "a stale layer of the earlier run");
+    assert!(!f.p("out/profiles").exists(), "stale plots of the earlier run");
+    no_leftovers(f.dir.path());
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(f.p("out/runout-run.json")).unwrap()).unwrap();
+    let listed: Vec<&str> = manifest["files"].as_array().unwrap().iter().map(|e| e["name"].as_str().unwrap()).collect();
+    let on_disk: Vec<String> =
+        snapshot(&f.p("out")).into_iter().map(|(n, _)| n).filter(|n| n != "runout-run.json").collect();
+    assert_eq!(listed, on_disk, "the manifest lists the run's files");
+    assert_eq!(manifest["settings"]["plots"], false);
+
+    // A folder runout did not write is never replaced.
+    std::fs::create_dir(f.p("home")).unwrap();
+    std::fs::write(f.p("home/thesis.tex"), "years of work").unwrap();
+    let refused = f.run_in("home", &f.base());
+    assert_eq!(refused.code, 1);
+    assert!(refused.stderr.contains("holds files that runout did not write (thesis.tex)"), "{}", refused.stderr);
+    assert_eq!(std::fs::read_to_string(f.p("home/thesis.tex")).unwrap(), "years of work");
+    // A name too long for the file system: exit 1 in words.
+    let long = "x".repeat(300);
+    let r = f.run_in(&long, &f.base());
+    assert_eq!(r.code, 1);
+    assert!(r.stderr.contains("the file name is too long"), "{}", r.stderr);
+}
+
+#[test]
+fn a_second_run_into_a_locked_folder_stops_at_once() {
+    let f = Fixture::new();
+    let lock =
+        std::fs::OpenOptions::new().create(true).truncate(true).write(true).open(f.p(".out.runout-lock")).unwrap();
+    lock.lock().unwrap();
+    std::fs::write(f.p(".out.runout-lock"), "4242").unwrap();
+    let r = f.run_in("out", &f.base());
+    assert_eq!(r.code, 1);
+    assert!(r.stderr.contains("another runout run (process 4242) is writing to"), "{}", r.stderr);
+    drop(lock);
+    let r = f.run_in("out", &f.base());
+    assert_eq!(r.code, 0, "{}", r.stderr);
+}
+
+#[test]
+fn sigterm_removes_the_partial_run_and_keeps_the_previous() {
+    let f = Fixture::new();
+    let first = f.run_in("out", &f.base());
+    assert_eq!(first.code, 0, "{}", first.stderr);
+    let before = snapshot(&f.p("out"));
+    // Enough paths that the run is still going when the signal comes.
+    let feats: Vec<LineFeature> = (0..1500)
+        .map(|i| line(&format!("p{i}"), &[(20.0, 20.0 + 0.6 * i as f64), (2300.0, 25.0 + 0.6 * i as f64)]))
+        .collect();
+    write_lines(&f.p("many.gpkg"), Some(EPSG), &feats);
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
+        .args(["run", "--dem", &f.s("dem.tif"), "--paths", &f.s("many.gpkg"), "--threads", "1", "--out", &f.s("out")])
+        .env("CI", "1")
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    // SAFETY: sending a signal to our own child.
+    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("interrupted: the partial output was removed"), "{stderr}");
+    assert_eq!(snapshot(&f.p("out")), before);
+    no_leftovers(f.dir.path());
+}
+
+#[test]
+fn geojson_geopackage_and_shapefile_give_identical_results() {
+    let f = Fixture::new();
+    let feats = [
+        line("plain", &[(20.0, 50.0), (2300.0, 50.0)]),
+        line("own", &[(20.0, 100.0), (2300.0, 100.0)]),
+        line("wide", &[(20.0, 150.0), (2300.0, 150.0)]),
+    ];
+    let values = vec![vec![None, None, None], vec![Some(0.25), Some(0.0), None], vec![None, None, Some(60.0)]];
+    let mut outs = Vec::new();
+    for ext in ["geojson", "gpkg", "shp"] {
+        let layer = f.p(&format!("attrs.{ext}"));
+        write_lines_with(&layer, Some(EPSG), &feats, &["mu0", "n", "width"], &values);
+        let r = f.run_in(ext, &["--dem".into(), f.s("dem.tif"), "--paths".into(), s(&layer).into()]);
+        assert_eq!(r.code, 0, "{ext}: {}", r.stderr);
+        outs.push((ext, r));
+    }
+    let row = |r: &Run, id: &str| r.csv("runout.csv").into_iter().find(|x| x["path_id"] == id).unwrap();
+    assert_eq!(row(&outs[0].1, "own")["mu0"], "0.2500");
+    assert_eq!(row(&outs[0].1, "plain")["mu0"], "0.2000");
+    for file in ["paths.csv", "runout.csv", "speeds.csv", "speed_zone_polygons.geojson"] {
+        let a = std::fs::read(outs[0].1.out.join(file)).unwrap();
+        for (ext, r) in &outs[1..] {
+            assert!(a == std::fs::read(r.out.join(file)).unwrap(), "{file} differs between geojson and {ext}");
+        }
+    }
+}
+
+#[test]
+fn a_path_keeps_its_result_when_one_scenario_fails() {
+    // The bundled avaGar sample: Gar's alpha - 2 SD line never meets the
+    // terrain before the drawn end (AvaFrame finds none either).
+    let job = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("samples/avagar/runout.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let r = run(&dir.path().join("out"), &[s(&job)]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let gar = r.path("Gar");
+    assert_eq!(gar["status"], "ok");
+    let rows: Vec<_> = r.csv("runout.csv").into_iter().filter(|x| x["path_id"] == "Gar").collect();
+    assert_eq!(rows.len(), 4, "a row per SD level");
+    let by_sd = |sd: &str| rows.iter().find(|x| x["sd"] == sd).unwrap().clone();
+    assert_eq!(by_sd("0")["status"], "ok");
+    assert!(!by_sd("0")["alpha_deg"].is_empty());
+    let m2 = by_sd("-2");
+    assert!(m2["status"].contains("never meets the terrain before the end of the path"), "{}", m2["status"]);
+    assert!(m2["x_runout_m"].is_empty() && m2["speed_status"].is_empty());
+    let failed: usize = gar["runouts_failed"].parse().unwrap();
+    assert_eq!(gar["runouts_ok"].parse::<usize>().unwrap() + failed, 4);
+    assert!(failed >= 1);
+
+    // The Gumbel sample job: every path ok, each scenario its own status.
+    let job = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("samples/avagar/runout-gumbel.toml");
+    let r = run(&dir.path().join("gumbel"), &[s(&job)]);
+    assert!(r.code == 0 || r.code == 2, "{}", r.stderr);
+    assert!(r.csv("paths.csv").iter().all(|p| p["status"] == "ok"), "{:?}", r.csv("paths.csv"));
+    let ro = r.csv("runout.csv");
+    assert_eq!(ro.len(), 3 * 4);
+    assert!(ro.iter().all(|x| x["status"] == "ok" || x["status"].contains("past the end of the path")));
+    // --extend-runout places the run-outs past the drawn end, and says so.
+    let ext = run(&dir.path().join("extended"), &[s(&job), "--extend-runout", "200"]);
+    let rows = ext.csv("runout.csv");
+    let extended: Vec<_> = rows.iter().filter(|x| !x["extended_m"].is_empty()).collect();
+    assert!(!extended.is_empty(), "{rows:?}");
+    for x in extended {
+        assert_eq!(x["status"], "ok");
+        let e: f64 = x["extended_m"].parse().unwrap();
+        assert!(e > 0.0 && e <= 200.0);
+    }
+}
