@@ -401,6 +401,21 @@ mod tests {
         assert!((segment_u2(u2, gamma, d0, half) - 100.0).abs() < 1e-9);
     }
 
+    /// A tiny D0 (1e-16 to 1e-308) must act as no drag, not stop the
+    /// acceleration: 1 - exp(-2 D0 L) is taken through expm1.
+    #[test]
+    fn a_tiny_drag_is_almost_no_drag() {
+        let (gamma, len) = (3.0, 10.0);
+        for d0 in [1e-16, 1e-100, 1e-300] {
+            let u2 = segment_u2(100.0, gamma, d0, len);
+            assert!((u2 - (100.0 + 2.0 * gamma * len)).abs() < 1e-9, "D0 {d0}: {u2}");
+            let stop = stop_length(100.0, -2.0, d0);
+            assert!((stop - 25.0).abs() < 1e-9, "D0 {d0}: {stop}");
+            let reach = reach_length(100.0, gamma, d0, len, 130.0).unwrap();
+            assert!((reach - 5.0).abs() < 1e-9, "D0 {d0}: {reach}");
+        }
+    }
+
     #[test]
     fn eq_10_drag_from_the_flow() {
         // L0 = 100 m, k = 0.25 m: log10(100) = 2, C_f = (1.89 + 3.38)^-2.5.

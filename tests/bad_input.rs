@@ -243,6 +243,14 @@ fn job_file_and_flags_agree_and_flags_win() {
     let rows = flag.csv("runout.csv");
     assert_eq!(rows.len(), 1);
     assert_eq!(rows[0]["p"], "0.8000");
+    // The Gumbel range is one choice: a --range flag sets aside a job's u and b.
+    std::fs::write(d.join("ub.toml"), "dem = 'dem.tif'\npaths = 'paths.gpkg'\np = [0.9]\nu = 0.3\nb = 0.1\n").unwrap();
+    let job_ub = run(&d.join("ub"), &[s(&d.join("ub.toml"))]);
+    let x_p = |r: &Run| r.csv("runout.csv")[0]["x_p"].parse::<f64>().unwrap();
+    assert!((x_p(&job_ub) - (0.3 - 0.1 * (-(0.9f64).ln()).ln())).abs() < 1e-5);
+    let flag_range = run(&d.join("range"), &[s(&d.join("ub.toml")), "--range", "western-norway"]);
+    assert_eq!(flag_range.code, 0, "{}", flag_range.stderr);
+    assert!((x_p(&flag_range) - (0.14 - 0.08 * (-(0.9f64).ln()).ln())).abs() < 1e-5, "--range wins");
     // No temporary files are left behind by a successful run.
     assert!(std::fs::read_dir(&flag.out).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().starts_with('.')));
 }
