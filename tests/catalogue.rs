@@ -412,3 +412,43 @@ fn a_path_keeps_its_result_when_one_scenario_fails() {
         assert!(e > 0.0 && e <= 200.0);
     }
 }
+
+/// A full disk: exit 1 naming the file and the cause in words, and the
+/// previous run whole. The disk is a small tmpfs (the tests run as root,
+/// as CI does).
+#[test]
+fn a_full_disk_is_said_in_words_and_keeps_the_previous_run() {
+    let f = Fixture::new();
+    let disk = f.p("disk");
+    std::fs::create_dir(&disk).unwrap();
+    let mounted = std::process::Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=1200k", "tmpfs", s(&disk)])
+        .status()
+        .map(|st| st.success())
+        .unwrap_or(false);
+    assert!(mounted, "this test mounts a small tmpfs and needs root");
+    struct Unmount(PathBuf);
+    impl Drop for Unmount {
+        fn drop(&mut self) {
+            let _ = std::process::Command::new("umount").arg(&self.0).status();
+        }
+    }
+    let _guard = Unmount(disk.clone());
+    let small = f.run_in("disk/out", &with(&f.base(), &["--p", "0.5", "--plots", "false"]));
+    assert_eq!(small.code, 0, "{}", small.stderr);
+    let before = snapshot(&disk.join("out"));
+    let feats: Vec<LineFeature> = (0..300)
+        .map(|i| line(&format!("p{i}"), &[(20.0, 20.0 + 3.0 * i as f64), (2300.0, 25.0 + 3.0 * i as f64)]))
+        .collect();
+    write_lines(&f.p("many.gpkg"), Some(EPSG), &feats);
+    let big = f.run_in("disk/out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), f.s("many.gpkg")]);
+    assert_eq!(big.code, 1, "{}", big.stderr);
+    assert!(big.stderr.contains("error: cannot write ") && big.stderr.contains(": the disk is full"), "{}", big.stderr);
+    assert!(
+        big.stderr.contains(&format!("{}/", disk.join("out").display())),
+        "names the file in --out: {}",
+        big.stderr
+    );
+    assert_eq!(snapshot(&disk.join("out")), before);
+    no_leftovers(&disk);
+}
