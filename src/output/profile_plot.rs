@@ -164,6 +164,36 @@ pub fn file_names(ids: &[&str]) -> Vec<String> {
 mod tests {
     use super::*;
 
+    /// A path released below a flat crest has its release point marked.
+    #[test]
+    fn the_release_point_is_marked() {
+        use crate::analysis::{analyse, Config, PathOverrides, RunoutModel};
+        let t = |d: f64| d.to_radians().tan();
+        let (b, a) = (2.0 * t(35.0) - t(10.0), (t(35.0) - t(10.0)) / 1000.0);
+        let z = move |x: f64| 3000.0 - b * (x - 20.0).max(0.0) + a * (x - 20.0).max(0.0).powi(2);
+        let profile = crate::profile::Profile::along_x(z, 2200.0, 10.0);
+        let model = RunoutModel::Gumbel {
+            name: "western-norway".into(),
+            distribution: crate::runout::gumbel::Gumbel { u: 0.14, b: 0.08 },
+            probabilities: vec![0.5],
+        };
+        let analysis = analyse(&profile, None, &Config::with_model(model), PathOverrides::default()).unwrap();
+        assert_eq!(analysis.scenarios[0].speeds().unwrap().release, 2);
+        let r = PathOutcome {
+            index: 0,
+            id: "crest".into(),
+            name: String::new(),
+            attributes: Default::default(),
+            reversed: false,
+            line: None,
+            profile: Some(profile),
+            split_x: None,
+            analysis: Ok(analysis),
+        };
+        let svg = long_profile(&r, "gumbel").unwrap();
+        assert!(svg.contains(">release point<"), "{svg}");
+    }
+
     #[test]
     fn file_names_are_safe_and_distinct() {
         let long = "x".repeat(300);
