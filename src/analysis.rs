@@ -163,25 +163,52 @@ impl Scenario {
     pub fn complete(&self) -> bool {
         self.speeds().is_some()
     }
+
+    /// "ok", or why the scenario lacks a result: its run-out, else its speeds.
+    pub fn status(&self) -> String {
+        match &self.outcome {
+            Err(e) => e.to_string(),
+            Ok(Placed { speeds: Err(e), .. }) => format!("{}: {e}", self.level),
+            Ok(_) => "ok".into(),
+        }
+    }
 }
 
-/// Speeds for one run-out: the release point, then mu_bar found for each
-/// bound so that the mass stops at the run-out point.
+/// Where the design avalanche of a path starts (MODEL.md section 4): the
+/// release point and the speed model's track from it down. The same for
+/// every scenario of the path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Released {
+    /// Profile index of the release point.
+    pub index: usize,
+    /// Its slope distance from the top (m).
+    pub s: f64,
+    pub track: Track,
+}
+
+impl Released {
+    /// The release point above the beta point for friction `mu0`.
+    pub fn find(profile: &Profile, mu0: f64, beta: &BetaPoint) -> Result<Released, SpeedError> {
+        let index = speed::release_point(profile, mu0, beta.index).ok_or(SpeedError::NoRelease { mu0 })?;
+        Ok(Released { index, s: profile.s[index], track: Track::from_point(profile, index) })
+    }
+}
+
+/// Speeds for one run-out of a path released at `released`: mu_bar found
+/// for each bound so that the mass stops at the run-out point.
 pub fn runout_speeds(
     profile: &Profile,
-    beta: &BetaPoint,
+    released: &Released,
     parabola: &Parabola,
     runout: &Runout,
     (mu0, n): (f64, f64),
     cfg: &Config,
 ) -> Result<Speeds, SpeedError> {
-    let release = speed::release_point(profile, mu0, beta.index).ok_or(SpeedError::NoRelease { mu0 })?;
-    let s_release = profile.s[release];
+    let (release, s_release, track) = (released.index, released.s, &released.track);
     let s0 = runout.s0_m - s_release;
     if s0 <= 0.0 {
         return Err(SpeedError::AboveRelease { s0: runout.s0_m, s_release });
     }
-    let track = Track::from_point(profile, release);
     let radius = cfg.speed.centripetal.then(|| parabola.radius(0.5 * profile.x_drawn_end));
     let start = runout.alpha_deg.to_radians().tan();
     // One profile step: how far the stop may fall from S0 where it jumps.
@@ -193,7 +220,7 @@ pub fn runout_speeds(
         e => e,
     };
     let solve = |d_air: f64| {
-        speed::solve(&track, s0, mu0, n, Drag { d_air, radius_m: radius }, start, step)
+        speed::solve(track, s0, mu0, n, Drag { d_air, radius_m: radius }, start, step)
             .map(|s| BoundRun { run: s.run, stop_gap: s.stop_gap })
             .map_err(from_top)
     };
@@ -203,8 +230,8 @@ pub fn runout_speeds(
         Bound::Design => &design.run,
         Bound::Drag => &drag.run,
     };
-    let speed_zones = stretches_from(mapped, &track, &cfg.zones.speed, s_release);
-    let pressure_zones = stretches_from(mapped, &track, &cfg.zones.pressure, s_release);
+    let speed_zones = stretches_from(mapped, track, &cfg.zones.speed, s_release);
+    let pressure_zones = stretches_from(mapped, track, &cfg.zones.pressure, s_release);
     Ok(Speeds { mu0, n, release, s_release, design, drag, speed_zones, pressure_zones })
 }
 
@@ -294,17 +321,18 @@ pub fn analyse(
             _ => unreachable!("a model's levels are its own"),
         }
     };
+    let released = Released::find(profile, mu0, &beta_point);
+    let speeds = |runout: &Runout| {
+        released
+            .as_ref()
+            .map_err(Clone::clone)
+            .and_then(|r| runout_speeds(profile, r, &parabola, runout, (mu0, n), cfg))
+    };
     let scenarios = cfg
         .model
         .levels()
         .into_iter()
-        .map(|level| Scenario {
-            level,
-            outcome: place(level).map(|runout| Placed {
-                speeds: runout_speeds(profile, &beta_point, &parabola, &runout, (mu0, n), cfg),
-                runout,
-            }),
-        })
+        .map(|level| Scenario { level, outcome: place(level).map(|runout| Placed { speeds: speeds(&runout), runout }) })
         .collect();
     Ok(Analysis { beta: beta_point, parabola, zpp, h0, scenarios })
 }

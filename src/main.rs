@@ -152,15 +152,7 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
             Err(e) => eprintln!("error: {}: {e}", r.label()),
             Ok(a) => {
                 for s in a.scenarios.iter().filter(|s| !s.complete()) {
-                    let why = match &s.outcome {
-                        Err(e) => e.to_string(),
-                        Ok(p) => format!(
-                            "{}: {}",
-                            s.level,
-                            p.speeds.as_ref().err().map(|e| e.to_string()).unwrap_or_default()
-                        ),
-                    };
-                    eprintln!("error: {}: {why}", r.label());
+                    eprintln!("error: {}: {}", r.label(), s.status());
                 }
             }
         }

@@ -1,7 +1,7 @@
 //! The speed model (MODEL.md section 4) against exact and independent
 //! solutions, and the paper's calibration checks.
 
-use runout::analysis::{analyse, Analysis, Bound, Config, PathOverrides, RunoutModel, SpeedConfig, Speeds};
+use runout::analysis::{analyse, Analysis, Bound, Config, PathOverrides, Released, RunoutModel, SpeedConfig, Speeds};
 use runout::profile::Profile;
 use runout::runout::gumbel::Gumbel;
 use runout::runout::Runout;
@@ -268,8 +268,9 @@ fn a_flat_crest_gives_the_same_speeds_shifted() {
         let x = placed.runout.x_m;
         let mine = placed.speeds.as_ref().unwrap();
         let ro_c = Runout::at(&crest, &ca.beta, placed.runout.level, x + crest_len).unwrap();
+        let released = Released::find(&crest, mine.mu0, &ca.beta).expect("a step steeper than atan(mu0)");
         let theirs =
-            runout::analysis::runout_speeds(&crest, &ca.beta, &parabola_plain, &ro_c, (mine.mu0, mine.n), &cfg)
+            runout::analysis::runout_speeds(&crest, &released, &parabola_plain, &ro_c, (mine.mu0, mine.n), &cfg)
                 .expect("released below the crest");
         assert_eq!(theirs.release, 4, "released at the crest's end, x = 20 m (5 m steps)");
         assert!((theirs.s_release - crest_len).abs() < 1e-9);
@@ -289,9 +290,7 @@ fn a_flat_crest_gives_the_same_speeds_shifted() {
     // Without a step steeper than atan(mu0) above the beta point, no release.
     let flat_top = profile(|x: f64| 2000.0 - 0.15 * x.min(600.0) - 0.02 * (x - 600.0).max(0.0), 1500.0, 10.0);
     let beta = runout::beta::BetaPoint { index: 60, x: 600.0, s: flat_top.s[60], z: flat_top.z[60], beta_deg: 8.5 };
-    let ro = Runout::at(&flat_top, &beta, runout::runout::Level::P(0.5), 700.0).unwrap();
-    let par = runout::parabola::Parabola::fit(&flat_top.x, &flat_top.z).unwrap();
-    let err = runout::analysis::runout_speeds(&flat_top, &beta, &par, &ro, (0.2, 1.0), &cfg).unwrap_err();
+    let err = Released::find(&flat_top, 0.2, &beta).unwrap_err();
     assert_eq!(err, SpeedError::NoRelease { mu0: 0.2 });
     assert!(err.to_string().contains("11.3 degrees"), "{err}");
 }

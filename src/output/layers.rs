@@ -108,22 +108,13 @@ fn level_sd(level: Level) -> Value {
     }
 }
 
-/// "ok", or why the scenario lacks a result: its run-out, else its speeds.
-fn scenario_status(s: &Scenario) -> String {
-    match &s.outcome {
-        Err(e) => e.to_string(),
-        Ok(Placed { speeds: Err(e), .. }) => format!("{}: {e}", s.level),
-        Ok(_) => "ok".into(),
-    }
-}
-
 pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
     vec![
         col("path_id", TEXT, |r| r.path.id.clone().into()),
         col("model", TEXT, |r| r.opts.model.clone().into()),
         col("p", real(4), |r| level_p(r.scenario.level)),
         col("sd", INT, |r| level_sd(r.scenario.level)),
-        col("status", TEXT, |r| scenario_status(r.scenario).into()),
+        col("status", TEXT, |r| r.scenario.status().into()),
         col("x_p", real(5), |r| r.placed().map(|p| p.runout.ratio).into()),
         col("dx_m", real(2), |r| r.placed().map(|p| p.runout.dx_m).into()),
         col("x_runout_m", real(2), |r| r.placed().map(|p| p.runout.x_m).into()),
