@@ -231,9 +231,9 @@ const MAX_BEND_DEG: f64 = 120.0;
 /// A path longer than this many times its top-to-end distance winds.
 const MAX_WINDING: f64 = 3.0;
 
-/// Checks a line's shape before anything is allocated for its profile:
-/// on the DEM, a bounded number of points, no turning back.
-fn check_shape(line: &[Coord<f64>], ds: f64, dem: &DemInfo) -> Result<(), PathError> {
+/// Checks a line before anything is allocated for its profile: on the
+/// DEM, a bounded number of points (its extension included), not winding.
+fn check_size(line: &[Coord<f64>], ds: f64, extend_m: f64, dem: &DemInfo) -> Result<(), PathError> {
     let (x0, y0, x1, y1) = dem.extent();
     let mut along = 0.0;
     for (k, p) in line.iter().enumerate() {
@@ -247,7 +247,7 @@ fn check_shape(line: &[Coord<f64>], ds: f64, dem: &DemInfo) -> Result<(), PathEr
         }
     }
     let length = crate::profile::length(line);
-    let points = length / ds + 2.0;
+    let points = (length + extend_m) / ds + 2.0;
     if !(points <= MAX_PROFILE_POINTS as f64) {
         return Err(PathError::TooLong { length_m: length, ds, points, max: MAX_PROFILE_POINTS });
     }
@@ -256,11 +256,14 @@ fn check_shape(line: &[Coord<f64>], ds: f64, dem: &DemInfo) -> Result<(), PathEr
     if length > MAX_WINDING * straight {
         return Err(PathError::Winding { length_m: length, straight_m: straight });
     }
-    // Directions of the steps between stations; a step of (near) zero
-    // length has none.
-    let st = stations(line, ds);
+    Ok(())
+}
+
+/// A bend sharper than `MAX_BEND_DEG` between the steps of these stations;
+/// a step of (near) zero length has no direction.
+fn check_bends(stations: &[(f64, Coord<f64>)], ds: f64) -> Result<(), PathError> {
     let mut prev: Option<Coord<f64>> = None;
-    for w in st.windows(2) {
+    for w in stations.windows(2) {
         let d = w[1].1 - w[0].1;
         let n = d.x.hypot(d.y);
         if n < 1e-6 * ds {
@@ -279,21 +282,16 @@ fn check_shape(line: &[Coord<f64>], ds: f64, dem: &DemInfo) -> Result<(), PathEr
 }
 
 /// The points a profile reads the DEM at, for either orientation of the
-/// line, with `extend_m` of straight extension beyond its end.
-fn needed_points(line: &[Coord<f64>], ds: f64, extend_m: f64) -> Vec<Coord<f64>> {
+/// line (`forward` holds its stations as drawn), with the stations of its
+/// straight extension beyond either end.
+fn needed_points(line: &[Coord<f64>], forward: &[(f64, Coord<f64>)], ds: f64, extend_m: f64) -> Vec<Coord<f64>> {
     let mut reversed = line.to_vec();
     reversed.reverse();
-    let mut pts: Vec<Coord<f64>> = Vec::new();
-    for l in [line, &reversed[..]] {
-        pts.extend(stations(l, ds).into_iter().map(|s| s.1));
-        if extend_m > 0.0 {
-            let n = l.len();
-            let d = l[n - 1] - l[n - 2];
-            let len = d.x.hypot(d.y);
-            if len > 0.0 {
-                let steps = (extend_m / ds).ceil() as usize + 1;
-                pts.extend((1..=steps).map(|k| l[n - 1] + d / len * (k as f64 * ds).min(extend_m)));
-            }
+    let mut pts: Vec<Coord<f64>> = forward.iter().map(|s| s.1).collect();
+    pts.extend(stations(&reversed, ds).into_iter().map(|s| s.1));
+    if extend_m > 0.0 {
+        for l in [line, &reversed[..]] {
+            pts.extend(crate::profile::extension_stations(l, ds, extend_m).into_iter().map(|s| s.1));
         }
     }
     pts
@@ -305,8 +303,10 @@ pub fn on_terrain(f: &VectorFeature, reader: &DemReader, ds: f64, extend_m: f64)
     if line.len() < 2 {
         return Err(PathError::TooFewVertices.into());
     }
-    check_shape(&line, ds, reader.info())?;
-    let grid = reader.grid_for(needed_points(&line, ds, extend_m)).map_err(PathError::Dem)?;
+    check_size(&line, ds, extend_m, reader.info())?;
+    let forward = stations(&line, ds);
+    check_bends(&forward, ds)?;
+    let grid = reader.grid_for(needed_points(&line, &forward, ds, extend_m)).map_err(PathError::Dem)?;
     let length = crate::profile::length(&line);
     let z_end = |at: Coord<f64>, x_m: f64| {
         grid.elevation(at).map_err(|error| PathError::from(ProfileError::Sample { error, at, x_m }))

@@ -81,6 +81,27 @@ pub fn stations(line: &[Coord<f64>], ds: f64) -> Vec<(f64, Coord<f64>)> {
     out
 }
 
+/// The stations of a straight extension of a polyline beyond its last
+/// vertex, `extend_m` long, in the direction of its last segment: at the
+/// same multiples of `ds` from the first vertex as `stations`, and at the
+/// extension's end. Returns (x, position) pairs.
+pub fn extension_stations(line: &[Coord<f64>], ds: f64, extend_m: f64) -> Vec<(f64, Coord<f64>)> {
+    let (Some(&end), Some(dir)) = (line.last(), end_direction(line)) else { return Vec::new() };
+    let len = length(line);
+    let mut out = Vec::new();
+    let mut k = (len / ds).floor() + 1.0;
+    loop {
+        let xk = (k * ds).min(len + extend_m);
+        if xk - len >= 0.01 * ds {
+            out.push((xk, end + dir * (xk - len)));
+        }
+        if xk >= len + extend_m {
+            return out;
+        }
+        k += 1.0;
+    }
+}
+
 /// Unit vector of a polyline's last segment of non-zero length.
 fn end_direction(line: &[Coord<f64>]) -> Option<Coord<f64>> {
     line.windows(2).rev().find_map(|w| {
@@ -139,28 +160,12 @@ impl Profile {
     ) -> Result<Profile, ProfileError> {
         let mut p = Profile::extract(line, ds, terrain)?;
         let drawn_end = p.x_end();
-        let (Some(&end), Some(dir)) = (line.last(), end_direction(line)) else { return Ok(p) };
         let (mut x, mut z, mut map) = (p.x.clone(), p.z.clone(), p.map.clone());
-        let mut k = (drawn_end / ds).floor() + 1.0;
-        loop {
-            let xk = (k * ds).min(drawn_end + extend_m);
-            if xk - drawn_end < 0.01 * ds {
-                k += 1.0;
-                continue;
-            }
-            let at = end + dir * (xk - drawn_end);
-            match terrain.elevation(at) {
-                Ok(zk) => {
-                    x.push(xk);
-                    z.push(zk);
-                    map.push(at);
-                }
-                Err(_) => break,
-            }
-            if xk >= drawn_end + extend_m {
-                break;
-            }
-            k += 1.0;
+        for (xk, at) in extension_stations(line, ds, extend_m) {
+            let Ok(zk) = terrain.elevation(at) else { break };
+            x.push(xk);
+            z.push(zk);
+            map.push(at);
         }
         p = Profile::from_parts(x, z, map);
         p.x_drawn_end = drawn_end;
