@@ -163,33 +163,37 @@ pub fn scenario_rows<'a>(report: &'a RunReport, opts: &'a OutputOptions) -> impl
     })
 }
 
-/// runout.csv: one row per requested scenario, placed or not.
-pub fn runout_table(report: &RunReport, opts: &OutputOptions) -> Table {
-    let columns = runout_columns();
-    let mut t = Table::of("runout", &columns, None);
-    for row in scenario_rows(report, opts) {
-        t.push(values(&columns, &row), None);
-    }
-    t
+/// The run-out tables of a run, each row's values computed once.
+pub struct RunoutTables {
+    /// runout.csv: one row per requested scenario, placed or not.
+    pub csv: Table,
+    /// The placed run-outs as points.
+    pub points: Table,
+    /// ... and as lines across the path, `line_width` long, perpendicular
+    /// to the path there.
+    pub lines: Table,
 }
 
-/// The placed run-outs as points (`runout_points`) and as lines across the
-/// path (`runout_lines`, `line_width` long, perpendicular to the path there).
-pub fn runouts(report: &RunReport, opts: &OutputOptions) -> (Table, Table) {
+pub fn runouts(report: &RunReport, opts: &OutputOptions) -> RunoutTables {
     let columns = runout_columns();
-    let mut points = Table::of("runout_points", &columns, Some(ShapeKind::Point));
-    let mut lines = Table::of("runout_lines", &columns, Some(ShapeKind::Line));
+    let mut t = RunoutTables {
+        csv: Table::of("runout", &columns, None),
+        points: Table::of("runout_points", &columns, Some(ShapeKind::Point)),
+        lines: Table::of("runout_lines", &columns, Some(ShapeKind::Line)),
+    };
     for row in scenario_rows(report, opts) {
-        let (Some(placed), Some(at)) = (row.placed(), row.at()) else { continue };
         let values = values(&columns, &row);
-        if let Some(d) = row.profile.direction_at(placed.runout.x_m) {
-            let n = Coord { x: -d.y, y: d.x };
-            let h = opts.line_width / 2.0;
-            lines.push(values.clone(), Some(Shape::Line(vec![at - n * h, at + n * h])));
+        if let (Some(placed), Some(at)) = (row.placed(), row.at()) {
+            if let Some(d) = row.profile.direction_at(placed.runout.x_m) {
+                let n = Coord { x: -d.y, y: d.x };
+                let h = opts.line_width / 2.0;
+                t.lines.push(values.clone(), Some(Shape::Line(vec![at - n * h, at + n * h])));
+            }
+            t.points.push(values.clone(), Some(Shape::Point(at)));
         }
-        points.push(values, Some(Shape::Point(at)));
+        t.csv.push(values, None);
     }
-    (points, lines)
+    t
 }
 
 /// The beta point of each analysed path.

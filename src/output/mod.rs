@@ -56,8 +56,7 @@ pub fn write_run(
 ) -> Result<(), String> {
     let started = std::time::Instant::now();
     let paths = layers::paths(report);
-    let runout_csv = layers::runout_table(report, opts);
-    let (points, lines) = layers::runouts(report, opts);
+    let layers::RunoutTables { csv: runout_csv, points, lines } = layers::runouts(report, opts);
     let zones = layers::zones(report, opts, zones);
     let beta = layers::beta_points(report);
 
