@@ -452,3 +452,21 @@ fn a_full_disk_is_said_in_words_and_keeps_the_previous_run() {
     assert_eq!(snapshot(&disk.join("out")), before);
     no_leftovers(&disk);
 }
+
+/// A profile beyond 10^6 points is refused for that path before anything
+/// is allocated for it: here a 1 m DEM, a 0.1 m step and 100 km of
+/// extension.
+#[test]
+fn a_path_too_long_for_its_step_is_its_own_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write_dem(&d.join("dem.tif"), &DemSpec { cols: 1200, rows: 100, cell: 1.0, ..DemSpec::default() }, |u, _| {
+        1000.0 - T30 * u.min(600.0)
+    });
+    write_lines(&d.join("paths.gpkg"), Some(EPSG), &[line("long", &[(10.0, 50.0), (1150.0, 50.0)])]);
+    let (dem, paths) = (d.join("dem.tif"), d.join("paths.gpkg"));
+    let r = run(&d.join("out"), &["--dem", s(&dem), "--paths", s(&paths), "--ds", "0.1", "--extend-runout", "100000"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let st = &r.path("long")["status"];
+    assert!(st.contains("profile points (at most 1000000): check its coordinates and --ds"), "{st}");
+}

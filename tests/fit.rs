@@ -210,4 +210,15 @@ fn bad_observations_are_reported_and_left_out() {
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(r.stderr.contains("take only 1 distinct value: a Gumbel range needs at least 3"), "{}", r.stderr);
     assert!(!d.join("fit").join("fit.json").exists());
+
+    // Run-outs that reach farther the steeper the path, so much that alpha
+    // falls as beta grows: no alpha-beta regression (exit 1).
+    let falling: Vec<(String, (f64, f64))> =
+        (3..N).map(|i| (format!("p{i}"), map(U0 + (1.05 + 1.2 * i as f64 / N as f64) * xb(i), v_of(i)))).collect();
+    let refs: Vec<(&str, (f64, f64))> = falling.iter().map(|(i, p)| (i.as_str(), *p)).collect();
+    write_points(&d.join("observed.gpkg"), Some(EPSG), &refs);
+    let r = fit(d, &[]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("the alpha-beta regression does not hold on these paths"), "{}", r.stderr);
+    assert!(!d.join("fit").join("fit.json").exists());
 }
