@@ -54,6 +54,9 @@ pub fn io_words(e: &std::io::Error) -> String {
 /// Why writing in `dir` failed, in words, where the writer (GDAL) gave
 /// only a code: a full disk or a folder that cannot be written.
 pub fn diagnose(dir: &Path, what: &str) -> String {
+    if what.contains("disk is full") || what.contains("No space left") {
+        return "the disk is full".into();
+    }
     let probe = dir.join(".runout-probe");
     let written = File::create(&probe).and_then(|mut f| f.write_all(&[0u8; 65536]).and_then(|_| f.sync_all()));
     let _ = fs::remove_file(&probe);
@@ -312,5 +315,9 @@ mod tests {
         assert_eq!(io_words(&full), "the disk is full");
         let long = std::io::Error::from_raw_os_error(libc::ENAMETOOLONG);
         assert_eq!(io_words(&long), "the file name is too long or not allowed");
+        // GDAL's GeoPackage writer says it in its message, behind a code.
+        let gpkg = "OGR method 'GDALDatasetCommitTransaction' returned error: '6' (GDAL: sqlite3_exec(COMMIT) failed: database or disk is full)";
+        assert_eq!(diagnose(Path::new("/nonexistent"), gpkg), "the disk is full");
+        assert_eq!(diagnose(&std::env::temp_dir(), "something else"), "something else");
     }
 }

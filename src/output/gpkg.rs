@@ -10,8 +10,22 @@ use std::path::Path;
 /// (GeoPackage records a modification time per layer otherwise).
 const FIXED_DATE: &str = "2000-01-01T00:00:00Z";
 
+/// An OGR error with GDAL's own last message on this thread: OGR calls
+/// return only a code ("returned error: '6'"), the cause is in the message
+/// (a full disk: "database or disk is full").
+fn with_gdal_message(e: gdal::errors::GdalError) -> String {
+    // SAFETY: CPLGetLastErrorMsg returns GDAL's thread-local, NUL-terminated
+    // message buffer, which stays valid until the next GDAL call here.
+    let msg = unsafe { std::ffi::CStr::from_ptr(gdal_sys::CPLGetLastErrorMsg()) }.to_string_lossy().into_owned();
+    if msg.is_empty() {
+        e.to_string()
+    } else {
+        format!("{e} (GDAL: {msg})")
+    }
+}
+
 pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), String> {
-    let err = |e: gdal::errors::GdalError| e.to_string();
+    let err = with_gdal_message;
     gdal::config::set_config_option("OGR_CURRENT_DATE", FIXED_DATE).map_err(err)?;
     let driver = DriverManager::get_driver_by_name("GPKG").map_err(err)?;
     let mut ds = driver.create_vector_only(path).map_err(err)?;
