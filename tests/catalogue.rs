@@ -332,7 +332,14 @@ fn sigterm_removes_the_partial_run_and_keeps_the_previous() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(700));
+    // Signal once the run is building its folder (it exists from the start
+    // of the run until its end).
+    let staging = f.p(&format!(".out.runout-new-{}", child.id()));
+    let started = std::time::Instant::now();
+    while !staging.exists() && started.elapsed().as_secs() < 30 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    assert!(staging.exists(), "the run never began its folder");
     // SAFETY: sending a signal to our own child.
     unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
     let o = child.wait_with_output().unwrap();
