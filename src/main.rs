@@ -113,7 +113,7 @@ fn show_progress() -> bool {
 }
 
 /// Settings as JSON for the manifest, unset ones left out.
-fn settings_json(s: &Settings) -> serde_json::Value {
+fn settings_json(s: &impl serde::Serialize) -> serde_json::Value {
     let mut v = serde_json::to_value(s).unwrap_or_default();
     if let Some(m) = v.as_object_mut() {
         m.retain(|_, v| !v.is_null());
@@ -192,7 +192,7 @@ fn fit(settings: runout::fit::FitSettings) -> Result<u8, FatalError> {
     let code = if report.left_out.is_empty() { EXIT_COMPLETE } else { EXIT_PARTIAL };
     let mut inputs = vec![settings.dem.clone(), settings.paths.clone(), settings.runouts.clone()];
     inputs.extend(settings.split_points.clone());
-    folder.commit(Manifest::new(serde_json::Value::Null, inputs, code as i32))?;
+    folder.commit(Manifest::new(settings_json(&settings), inputs, code as i32))?;
     let f = &report.fit;
     println!(
         "fitted {} paths: Gumbel u = {:.4}, b = {:.4}, r = {:.4} (least squares, Weibull positions); maximum likelihood u = {}, b = {}",

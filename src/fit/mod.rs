@@ -21,7 +21,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 /// Settings of `runout fit`.
-#[derive(Debug, Clone, Args)]
+#[derive(Debug, Clone, Args, Serialize)]
 pub struct FitSettings {
     /// DEM: any raster GDAL opens, in a projected CRS in metres.
     #[arg(long, value_name = "RASTER")]
