@@ -9,7 +9,7 @@ use crate::runout::gumbel::Gumbel;
 use crate::runout::regression::{Regression, SD_LEVELS};
 use crate::runout::{Level, Runout, RunoutError};
 use crate::speed::{self, Drag, Run, SpeedError, Track};
-use crate::zones::{stretches_from, Classes, Stretch};
+use crate::zones::{envelope, stretches_from, Classes, EnvelopeStretch, Stretch};
 
 /// The speed model's settings for a run (MODEL.md section 4); None takes
 /// Table I's value for the path's beta.
@@ -269,6 +269,8 @@ pub struct Analysis {
     pub h0: f64,
     /// One per scenario of the model, in model order.
     pub scenarios: Vec<Scenario>,
+    /// The envelope of the scenarios' zones.
+    pub envelope: Envelope,
 }
 
 impl Analysis {
@@ -328,13 +330,44 @@ pub fn analyse(
             .map_err(Clone::clone)
             .and_then(|r| runout_speeds(profile, r, &parabola, runout, (mu0, n), cfg))
     };
-    let scenarios = cfg
+    let scenarios: Vec<Scenario> = cfg
         .model
         .levels()
         .into_iter()
         .map(|level| Scenario { level, outcome: place(level).map(|runout| Placed { speeds: speeds(&runout), runout }) })
         .collect();
-    Ok(Analysis { beta: beta_point, parabola, zpp, h0, scenarios })
+    let envelope =
+        released.as_ref().map_or_else(|_| Envelope::default(), |r| Envelope::of(&scenarios, r, cfg.zones.bound));
+    Ok(Analysis { beta: beta_point, parabola, zpp, h0, scenarios, envelope })
+}
+
+/// The hazard envelope of a path's scenarios (MODEL.md section 5), for
+/// speed and for pressure; `governing` indexes `Analysis::scenarios`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Envelope {
+    pub speed: Vec<EnvelopeStretch>,
+    pub pressure: Vec<EnvelopeStretch>,
+}
+
+impl Envelope {
+    /// Over every scenario with speeds, from the zones of the bound mapped.
+    fn of(scenarios: &[Scenario], released: &Released, bound: Bound) -> Envelope {
+        let mapped: Vec<(usize, &Speeds)> =
+            scenarios.iter().enumerate().filter_map(|(i, s)| s.speeds().map(|sp| (i, sp))).collect();
+        let u2_max = |k: usize, a: f64, b: f64| {
+            let (rel, run) = (released.s, &mapped[k].1.bound(bound).run);
+            run.u2_max_between(&released.track, (a - rel).max(0.0), (b - rel).max(0.0))
+        };
+        let one = |zones: &dyn Fn(&Speeds) -> &[Stretch]| -> Vec<EnvelopeStretch> {
+            let z: Vec<&[Stretch]> = mapped.iter().map(|(_, sp)| zones(sp)).collect();
+            let mut e = envelope(&z, u2_max);
+            for st in &mut e {
+                st.governing = mapped[st.governing].0;
+            }
+            e
+        };
+        Envelope { speed: one(&|sp| &sp.speed_zones), pressure: one(&|sp| &sp.pressure_zones) }
+    }
 }
 
 #[cfg(test)]

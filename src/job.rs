@@ -6,6 +6,7 @@ use crate::beta::BetaParams;
 use crate::input::{fatal, FatalError};
 use crate::ranges;
 use crate::runout::gumbel::Gumbel;
+use crate::runout::Level;
 use crate::zones::Classes;
 use clap::{Args, ValueEnum};
 use serde::{Deserialize, Serialize};
@@ -148,6 +149,23 @@ pub struct Settings {
     /// Write a long-profile plot of each path (profiles/ID.svg). [default: true]
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub plots: Option<bool>,
+    /// Long-profile plot formats, comma-separated: svg, png. [default: svg]
+    #[arg(long, value_name = "FORMAT,...", value_delimiter = ',', value_enum)]
+    pub plot_format: Option<Vec<PlotFormat>>,
+    /// The scenario the zone layers show when opened (the others are one click away in the legend): p=0.99, 0.99, -1 SD or -1. [default: the most extreme requested]
+    #[arg(long, value_name = "SCENARIO", allow_hyphen_values = true)]
+    pub map_scenario: Option<String>,
+    /// Write the QGIS project runout.qgs (layers, styles and a print atlas of one page per path). [default: true]
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub project: Option<bool>,
+}
+
+/// A file format of the long-profile plots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlotFormat {
+    Svg,
+    Png,
 }
 
 /// The speed bound that speed and pressure zones are drawn from.
@@ -226,7 +244,10 @@ impl Settings {
             pressure_breaks,
             zone_width,
             zone_bound,
-            plots
+            plots,
+            plot_format,
+            map_scenario,
+            project
         )
     }
 
@@ -343,11 +364,42 @@ impl Job {
                 pressure_breaks,
                 zone_width: s.zone_width.map(|w| bounded("zone-width", w, 10_000.0, "m")).transpose()?,
                 plots: s.plots.unwrap_or(true),
+                plot_formats: plot_formats(s.plot_format)?,
+                map_scenario: map_scenario(s.map_scenario.as_deref(), &science.model.levels())?,
+                levels: science.model.levels(),
+                project: s.project.unwrap_or(true),
             },
             out,
             science,
         })
     }
+}
+
+fn plot_formats(formats: Option<Vec<PlotFormat>>) -> Result<Vec<PlotFormat>, FatalError> {
+    let mut f = formats.unwrap_or_else(|| vec![PlotFormat::Svg]);
+    if f.is_empty() {
+        return Err(fatal("--plot-format needs at least one of svg, png (or give --plots false)"));
+    }
+    f.sort_by_key(|p| *p as u8);
+    f.dedup();
+    Ok(f)
+}
+
+/// The scenario named by --map-scenario among the run's, else the most
+/// extreme of them.
+fn map_scenario(name: Option<&str>, levels: &[Level]) -> Result<Level, FatalError> {
+    let most = crate::runout::most_extreme(levels).ok_or_else(|| fatal("the model asks for no scenario"))?;
+    let Some(name) = name else { return Ok(most) };
+    let bare = name.trim().trim_start_matches("p=").trim_end_matches("SD").trim();
+    let found = levels.iter().copied().find(|l| match (l, bare.parse::<f64>()) {
+        (Level::P(p), Ok(v)) => (p - v).abs() < 1e-12,
+        (Level::Sd(j), Ok(v)) => *j as f64 == v,
+        _ => false,
+    });
+    found.ok_or_else(|| {
+        let names: Vec<String> = levels.iter().map(|l| l.label()).collect();
+        fatal(format!("--map-scenario {name} is not one of this run's scenarios: {}", names.join(", ")))
+    })
 }
 
 /// The run-out model: a Gumbel range (a preset, a fit file, or u and b) or

@@ -203,6 +203,16 @@ impl Run {
         })
     }
 
+    /// The highest u^2 between slope distances `a` and `b` (a <= b): u^2 is
+    /// monotone within a segment, so it is the larger of the ends and of the
+    /// track points passed between them.
+    pub fn u2_max_between(&self, track: &Track, a: f64, b: f64) -> f64 {
+        let ends = self.u_at(track, a).powi(2).max(self.u_at(track, b).powi(2));
+        let lo = track.s.partition_point(|&s| s <= a);
+        let hi = track.s.partition_point(|&s| s < b);
+        self.u2.get(lo..hi.min(self.u2.len())).unwrap_or_default().iter().fold(ends, |m, &u2| m.max(u2))
+    }
+
     /// Speed at slope distance s (0 at and past the stop).
     pub fn u_at(&self, track: &Track, s: f64) -> f64 {
         for (s_top, len, gamma, u2_top) in self.segments(track) {

@@ -113,3 +113,60 @@ pub fn stretches_from(run: &Run, track: &Track, classes: &Classes, s_release: f6
     }
     out
 }
+
+/// One stretch of an envelope, and which scenario reaches its highest value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnvelopeStretch {
+    pub stretch: Stretch,
+    /// Index (into the scenarios given) of the scenario whose u^2 is the
+    /// highest on the stretch.
+    pub governing: usize,
+}
+
+/// The envelope of several scenarios' zones (MODEL.md section 5): at every
+/// point from the top to the farthest stop, the highest class that any
+/// scenario reaching that point is in there. `zones[k]` are scenario k's
+/// stretches (from the top, tiling its run); `u2_max(k, a, b)` is its
+/// highest u^2 between slope distances a and b. The stretches returned tile
+/// the path once; adjacent ones differ in class.
+///
+/// ```
+/// use runout::zones::{envelope, Stretch};
+/// let st = |class, s_from, s_to, u2_max| Stretch { class, s_from, s_to, u2_max };
+/// // A short run in class 1 to 100 m; a long one in class 0 to 60 m, then 2.
+/// let short = [st(1, 0.0, 100.0, 50.0)];
+/// let long = [st(0, 0.0, 60.0, 20.0), st(2, 60.0, 300.0, 900.0)];
+/// let e = envelope(&[&short[..], &long[..]], |k, _, _| [50.0, 900.0][k]);
+/// let classes: Vec<(usize, f64, f64, usize)> =
+///     e.iter().map(|e| (e.stretch.class, e.stretch.s_from, e.stretch.s_to, e.governing)).collect();
+/// assert_eq!(classes, vec![(1, 0.0, 60.0, 0), (2, 60.0, 300.0, 1)]);
+/// ```
+pub fn envelope(zones: &[&[Stretch]], u2_max: impl Fn(usize, f64, f64) -> f64) -> Vec<EnvelopeStretch> {
+    let mut cuts: Vec<f64> = zones.iter().flat_map(|z| z.iter().flat_map(|s| [s.s_from, s.s_to])).collect();
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
+    let mut out: Vec<EnvelopeStretch> = Vec::new();
+    for w in cuts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let mid = 0.5 * (a + b);
+        // (class, u2 max, scenario) of every scenario that runs over [a, b].
+        let best = zones
+            .iter()
+            .enumerate()
+            .filter_map(|(k, z)| z.iter().find(|s| s.s_from <= mid && mid < s.s_to).map(|s| (s.class, k)))
+            .map(|(class, k)| (class, u2_max(k, a, b), k))
+            .max_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)).then(y.2.cmp(&x.2)));
+        let Some((class, u2, k)) = best else { continue };
+        match out.last_mut() {
+            Some(last) if last.stretch.class == class && last.stretch.s_to == a => {
+                last.stretch.s_to = b;
+                if u2 > last.stretch.u2_max {
+                    last.stretch.u2_max = u2;
+                    last.governing = k;
+                }
+            }
+            _ => out.push(EnvelopeStretch { stretch: Stretch { class, s_from: a, s_to: b, u2_max: u2 }, governing: k }),
+        }
+    }
+    out
+}

@@ -1,15 +1,61 @@
 <!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>
-<qgis version="3.28.0" styleCategories="Symbology|Labeling">
-  <renderer-v2 type="singleSymbol" symbollevels="0" enableorderby="0" forceraster="0">
+<qgis version="3.22.0" styleCategories="Symbology|Labeling" labelsEnabled="1">
+  <renderer-v2 type="categorizedSymbol" attr="scenario_rank" symbollevels="0" enableorderby="1" forceraster="0">
+    <categories>
+      <category value="1" symbol="0" label="p=0.5" render="true"/>
+      <category value="2" symbol="1" label="p=0.8" render="true"/>
+      <category value="3" symbol="2" label="p=0.9" render="true"/>
+      <category value="4" symbol="3" label="p=0.95" render="true"/>
+      <category value="5" symbol="4" label="p=0.99" render="true"/>
+    </categories>
     <symbols>
       <symbol type="line" name="0" alpha="1" clip_to_extent="1" force_rhr="0">
         <layer class="SimpleLine" enabled="1" locked="0" pass="0">
-          <prop k="line_color" v="20,20,20,255"/>
-          <prop k="line_width" v="1.4"/>
+          <prop k="line_color" v="188,189,220,255"/>
+          <prop k="line_width" v="0.9"/>
           <prop k="capstyle" v="flat"/>
-          <prop k="line_style" v="dash"/>
+        </layer>
+      </symbol>
+      <symbol type="line" name="1" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="158,154,200,255"/>
+          <prop k="line_width" v="0.9"/>
+          <prop k="capstyle" v="flat"/>
+        </layer>
+      </symbol>
+      <symbol type="line" name="2" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="128,125,186,255"/>
+          <prop k="line_width" v="0.9"/>
+          <prop k="capstyle" v="flat"/>
+        </layer>
+      </symbol>
+      <symbol type="line" name="3" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="106,81,163,255"/>
+          <prop k="line_width" v="0.9"/>
+          <prop k="capstyle" v="flat"/>
+        </layer>
+      </symbol>
+      <symbol type="line" name="4" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="63,0,125,255"/>
+          <prop k="line_width" v="0.9"/>
+          <prop k="capstyle" v="flat"/>
         </layer>
       </symbol>
     </symbols>
+    <orderby>
+      <orderByClause asc="1" nullsFirst="0">&quot;scenario_rank&quot;</orderByClause>
+    </orderby>
   </renderer-v2>
+  <labeling type="simple">
+    <settings calloutType="simple">
+      <text-style fieldName="replace(&quot;scenario&quot;, &apos;=&apos;, &apos; &apos;) || &apos; · &apos; || format_number(&quot;alpha_deg&quot;, 1) || &apos;°&apos;" isExpression="1" fontSize="8" fontSizeUnit="Point" textColor="35,35,35,255" textOpacity="1">
+        <text-buffer bufferDraw="1" bufferSize="0.8" bufferSizeUnits="MM" bufferColor="255,255,255,255" bufferOpacity="0.85" bufferJoinStyle="128" bufferNoFill="1"/>
+      </text-style>
+      <placement placement="2" placementFlags="10" dist="0.5" distUnits="MM" repeatDistance="0" overrunDistance="20" overrunDistanceUnit="MM"/>
+      <rendering obstacle="1" obstacleFactor="1" obstacleType="1" displayAll="0" upsidedownLabels="0" drawLabels="1"/>
+    </settings>
+  </labeling>
 </qgis>

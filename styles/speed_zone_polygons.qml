@@ -1,55 +1,227 @@
 <!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>
-<qgis version="3.28.0" styleCategories="Symbology|Labeling">
-  <renderer-v2 type="categorizedSymbol" attr="class_index" symbollevels="0" enableorderby="0" forceraster="0">
-    <categories>
-      <category value="0" symbol="0" label="0-5 m/s" render="true"/>
-      <category value="1" symbol="1" label="5-10 m/s" render="true"/>
-      <category value="2" symbol="2" label="10-20 m/s" render="true"/>
-      <category value="3" symbol="3" label="20-30 m/s" render="true"/>
-      <category value="4" symbol="4" label="30-40 m/s" render="true"/>
-      <category value="5" symbol="5" label="40+ m/s" render="true"/>
-    </categories>
+<qgis version="3.22.0" styleCategories="Symbology|Labeling" labelsEnabled="0">
+  <renderer-v2 type="RuleRenderer" symbollevels="0" enableorderby="0" forceraster="0">
+    <rules key="root">
+      <rule key="s0" label="p=0.5" filter="&quot;scenario&quot; = &apos;p=0.5&apos;" checkstate="0">
+        <rule key="s0c0" symbol="0" label="0-5 m/s" filter="&quot;class_index&quot; = 0"/>
+        <rule key="s0c1" symbol="1" label="5-10 m/s" filter="&quot;class_index&quot; = 1"/>
+        <rule key="s0c2" symbol="2" label="10-20 m/s" filter="&quot;class_index&quot; = 2"/>
+        <rule key="s0c3" symbol="3" label="20-30 m/s" filter="&quot;class_index&quot; = 3"/>
+        <rule key="s0c4" symbol="4" label="30-40 m/s" filter="&quot;class_index&quot; = 4"/>
+        <rule key="s0c5" symbol="5" label="40+ m/s" filter="&quot;class_index&quot; = 5"/>
+      </rule>
+      <rule key="s1" label="p=0.8" filter="&quot;scenario&quot; = &apos;p=0.8&apos;" checkstate="0">
+        <rule key="s1c0" symbol="6" label="0-5 m/s" filter="&quot;class_index&quot; = 0"/>
+        <rule key="s1c1" symbol="7" label="5-10 m/s" filter="&quot;class_index&quot; = 1"/>
+        <rule key="s1c2" symbol="8" label="10-20 m/s" filter="&quot;class_index&quot; = 2"/>
+        <rule key="s1c3" symbol="9" label="20-30 m/s" filter="&quot;class_index&quot; = 3"/>
+        <rule key="s1c4" symbol="10" label="30-40 m/s" filter="&quot;class_index&quot; = 4"/>
+        <rule key="s1c5" symbol="11" label="40+ m/s" filter="&quot;class_index&quot; = 5"/>
+      </rule>
+      <rule key="s2" label="p=0.9" filter="&quot;scenario&quot; = &apos;p=0.9&apos;" checkstate="0">
+        <rule key="s2c0" symbol="12" label="0-5 m/s" filter="&quot;class_index&quot; = 0"/>
+        <rule key="s2c1" symbol="13" label="5-10 m/s" filter="&quot;class_index&quot; = 1"/>
+        <rule key="s2c2" symbol="14" label="10-20 m/s" filter="&quot;class_index&quot; = 2"/>
+        <rule key="s2c3" symbol="15" label="20-30 m/s" filter="&quot;class_index&quot; = 3"/>
+        <rule key="s2c4" symbol="16" label="30-40 m/s" filter="&quot;class_index&quot; = 4"/>
+        <rule key="s2c5" symbol="17" label="40+ m/s" filter="&quot;class_index&quot; = 5"/>
+      </rule>
+      <rule key="s3" label="p=0.95" filter="&quot;scenario&quot; = &apos;p=0.95&apos;" checkstate="0">
+        <rule key="s3c0" symbol="18" label="0-5 m/s" filter="&quot;class_index&quot; = 0"/>
+        <rule key="s3c1" symbol="19" label="5-10 m/s" filter="&quot;class_index&quot; = 1"/>
+        <rule key="s3c2" symbol="20" label="10-20 m/s" filter="&quot;class_index&quot; = 2"/>
+        <rule key="s3c3" symbol="21" label="20-30 m/s" filter="&quot;class_index&quot; = 3"/>
+        <rule key="s3c4" symbol="22" label="30-40 m/s" filter="&quot;class_index&quot; = 4"/>
+        <rule key="s3c5" symbol="23" label="40+ m/s" filter="&quot;class_index&quot; = 5"/>
+      </rule>
+      <rule key="s4" label="p=0.99" filter="&quot;scenario&quot; = &apos;p=0.99&apos;">
+        <rule key="s4c0" symbol="24" label="0-5 m/s" filter="&quot;class_index&quot; = 0"/>
+        <rule key="s4c1" symbol="25" label="5-10 m/s" filter="&quot;class_index&quot; = 1"/>
+        <rule key="s4c2" symbol="26" label="10-20 m/s" filter="&quot;class_index&quot; = 2"/>
+        <rule key="s4c3" symbol="27" label="20-30 m/s" filter="&quot;class_index&quot; = 3"/>
+        <rule key="s4c4" symbol="28" label="30-40 m/s" filter="&quot;class_index&quot; = 4"/>
+        <rule key="s4c5" symbol="29" label="40+ m/s" filter="&quot;class_index&quot; = 5"/>
+      </rule>
+    </rules>
     <symbols>
       <symbol type="fill" name="0" alpha="1" clip_to_extent="1" force_rhr="0">
         <layer class="SimpleFill" enabled="1" locked="0" pass="0">
           <prop k="color" v="255,255,178,150"/>
-          <prop k="outline_color" v="255,255,178,255"/>
-          <prop k="outline_width" v="0.3"/>
+          <prop k="outline_style" v="no"/>
         </layer>
       </symbol>
       <symbol type="fill" name="1" alpha="1" clip_to_extent="1" force_rhr="0">
         <layer class="SimpleFill" enabled="1" locked="0" pass="0">
           <prop k="color" v="254,217,118,150"/>
-          <prop k="outline_color" v="254,217,118,255"/>
-          <prop k="outline_width" v="0.3"/>
+          <prop k="outline_style" v="no"/>
         </layer>
       </symbol>
       <symbol type="fill" name="2" alpha="1" clip_to_extent="1" force_rhr="0">
         <layer class="SimpleFill" enabled="1" locked="0" pass="0">
           <prop k="color" v="254,178,76,150"/>
-          <prop k="outline_color" v="254,178,76,255"/>
-          <prop k="outline_width" v="0.3"/>
+          <prop k="outline_style" v="no"/>
         </layer>
       </symbol>
       <symbol type="fill" name="3" alpha="1" clip_to_extent="1" force_rhr="0">
         <layer class="SimpleFill" enabled="1" locked="0" pass="0">
           <prop k="color" v="253,141,60,150"/>
-          <prop k="outline_color" v="253,141,60,255"/>
-          <prop k="outline_width" v="0.3"/>
+          <prop k="outline_style" v="no"/>
         </layer>
       </symbol>
       <symbol type="fill" name="4" alpha="1" clip_to_extent="1" force_rhr="0">
         <layer class="SimpleFill" enabled="1" locked="0" pass="0">
           <prop k="color" v="240,59,32,150"/>
-          <prop k="outline_color" v="240,59,32,255"/>
-          <prop k="outline_width" v="0.3"/>
+          <prop k="outline_style" v="no"/>
         </layer>
       </symbol>
       <symbol type="fill" name="5" alpha="1" clip_to_extent="1" force_rhr="0">
         <layer class="SimpleFill" enabled="1" locked="0" pass="0">
           <prop k="color" v="189,0,38,150"/>
-          <prop k="outline_color" v="189,0,38,255"/>
-          <prop k="outline_width" v="0.3"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="6" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="255,255,178,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="7" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="254,217,118,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="8" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="254,178,76,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="9" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="253,141,60,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="10" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="240,59,32,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="11" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="189,0,38,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="12" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="255,255,178,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="13" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="254,217,118,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="14" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="254,178,76,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="15" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="253,141,60,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="16" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="240,59,32,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="17" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="189,0,38,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="18" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="255,255,178,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="19" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="254,217,118,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="20" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="254,178,76,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="21" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="253,141,60,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="22" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="240,59,32,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="23" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="189,0,38,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="24" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="255,255,178,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="25" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="254,217,118,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="26" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="254,178,76,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="27" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="253,141,60,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="28" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="240,59,32,150"/>
+          <prop k="outline_style" v="no"/>
+        </layer>
+      </symbol>
+      <symbol type="fill" name="29" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleFill" enabled="1" locked="0" pass="0">
+          <prop k="color" v="189,0,38,150"/>
+          <prop k="outline_style" v="no"/>
         </layer>
       </symbol>
     </symbols>

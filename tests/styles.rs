@@ -6,7 +6,7 @@ use runout::job::{Job, Settings};
 use runout::output::{layers, style};
 use std::path::PathBuf;
 
-const LAYERS: [&str; 8] = [
+const LAYERS: [&str; 12] = [
     "paths",
     "beta_points",
     "runout_points",
@@ -15,6 +15,10 @@ const LAYERS: [&str; 8] = [
     "pressure_zones",
     "speed_zone_polygons",
     "pressure_zone_polygons",
+    "speed_envelope",
+    "pressure_envelope",
+    "speed_envelope_polygons",
+    "pressure_envelope_polygons",
 ];
 
 #[test]
@@ -23,7 +27,7 @@ fn shipped_styles_match_the_default_styles() {
     let job = Job::from_settings(settings).unwrap();
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("styles");
     for layer in LAYERS {
-        let qml = style::qml(layer, &layers::class_labels(layer, &job.outputs)).unwrap();
+        let qml = style::qml(layer, &job.outputs).unwrap();
         assert!(qml.starts_with("<!DOCTYPE qgis") && qml.trim_end().ends_with("</qgis>"));
         // Balanced elements: every opened tag is closed.
         let opens = qml.matches("<symbol ").count() + qml.matches("<layer ").count();

@@ -46,10 +46,16 @@ impl Wgs84 {
 pub fn write(table: &Table, wgs84: &Wgs84, path: &Path) -> Result<(), String> {
     let io = |e: std::io::Error| super::folder::io_words(&e);
     let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+    // A property null in every feature is left out: QGIS would type it as
+    // text (GeoJSON has no schema), and it does not apply to this run (`p`
+    // of a regression run, `sd` of a Gumbel run).
+    let present: Vec<bool> = (0..table.fields.len())
+        .map(|i| table.rows.iter().any(|(v, _)| !matches!(&v[i], Value::Real(r) if !r.is_some_and(f64::is_finite))))
+        .collect();
     write!(out, "{{\"type\":\"FeatureCollection\",\"name\":\"{}\",\"features\":[", table.name).map_err(io)?;
     for (n, (values, shape)) in table.rows.iter().enumerate() {
         let mut props = Map::new();
-        for (v, f) in values.iter().zip(&table.fields) {
+        for ((v, f), _) in values.iter().zip(&table.fields).zip(&present).filter(|(_, p)| **p) {
             let j = match (v, f.kind) {
                 (Value::Text(s), _) => Json::String(s.clone()),
                 (Value::Int(i), _) => Json::from(*i),

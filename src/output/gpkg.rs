@@ -7,8 +7,35 @@ use gdal::DriverManager;
 use std::path::Path;
 
 /// A fixed timestamp, so that the same inputs give a byte-identical file
-/// (GeoPackage records a modification time per layer otherwise).
-const FIXED_DATE: &str = "2000-01-01T00:00:00Z";
+/// (GeoPackage records a modification time per layer otherwise), in the
+/// form the GeoPackage standard asks (requirement 15: with milliseconds).
+pub const FIXED_DATE: &str = "2000-01-01T00:00:00.000Z";
+
+/// A DATETIME field that QGIS fills itself when it saves a style into
+/// `layer_styles` (it gives no value): its default is the time of saving,
+/// as in the table QGIS makes.
+fn add_timestamp_field(layer: &impl LayerAccess, name: &str) -> Result<(), String> {
+    let name = std::ffi::CString::new(name).map_err(|e| e.to_string())?;
+    let now = std::ffi::CString::new("CURRENT_TIMESTAMP").unwrap();
+    // SAFETY: the field definition is created, used and destroyed here; OGR
+    // copies it into the layer, whose handle outlives this call.
+    unsafe {
+        let defn = gdal_sys::OGR_Fld_Create(name.as_ptr(), OGRFieldType::OFTDateTime);
+        if defn.is_null() {
+            return Err("cannot create a DATETIME field".into());
+        }
+        gdal_sys::OGR_Fld_SetDefault(defn, now.as_ptr());
+        let rv = gdal_sys::OGR_L_CreateField(layer.c_layer(), defn, 1);
+        gdal_sys::OGR_Fld_Destroy(defn);
+        if rv != gdal_sys::OGRErr::OGRERR_NONE {
+            return Err(with_gdal_message(gdal::errors::GdalError::OgrError {
+                err: rv,
+                method_name: "OGR_L_CreateField",
+            }));
+        }
+    }
+    Ok(())
+}
 
 /// An OGR error with GDAL's own last message on this thread: OGR calls
 /// return only a code ("returned error: '6'"), the cause is in the message
@@ -41,6 +68,10 @@ pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), Str
             .create_layer(LayerOptions { name: table.name, srs: table.shape.map(|_| srs), ty, options: None })
             .map_err(err)?;
         for f in &table.fields {
+            if table.name == "layer_styles" && f.name == "update_time" {
+                add_timestamp_field(&layer, f.name)?;
+                continue;
+            }
             let t = match f.kind {
                 Kind::Text => OGRFieldType::OFTString,
                 Kind::Int | Kind::Bool => OGRFieldType::OFTInteger64,

@@ -28,8 +28,22 @@ fn analysed(r: &PathOutcome) -> Option<(&Profile, &Analysis)> {
     r.profile.as_ref().zip(r.analysis.as_ref().ok())
 }
 
+/// One path, with the file name of its long-profile plot.
+pub struct PathRow<'a> {
+    pub path: &'a PathOutcome,
+    /// `profiles/NAME.svg`, or empty where no plot was written.
+    pub plot: String,
+}
+
+impl std::ops::Deref for PathRow<'_> {
+    type Target = PathOutcome;
+    fn deref(&self) -> &PathOutcome {
+        self.path
+    }
+}
+
 /// paths.csv, and with the centrelines the `paths` map layer.
-pub fn path_columns() -> Vec<Column<PathOutcome>> {
+pub fn path_columns<'a>() -> Vec<Column<PathRow<'a>>> {
     vec![
         col("path_id", TEXT, |r| r.id.clone().into()),
         col("name", TEXT, |r| r.name.clone().into()),
@@ -49,14 +63,17 @@ pub fn path_columns() -> Vec<Column<PathOutcome>> {
         col("zpp_per_m", real(8), |r| r.analysis.as_ref().ok().map(|a| a.zpp).into()),
         col("h0_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.h0).into()),
         col("x_split_m", real(2), |r| r.split_x.into()),
+        col("plot", TEXT, |r| r.plot.clone().into()),
     ]
 }
 
-pub fn paths(report: &RunReport) -> Table {
+/// `plots`: each path's plot file name (relative to the run folder), empty
+/// where none is written.
+pub fn paths(report: &RunReport, plots: &[String]) -> Table {
     let columns = path_columns();
     let mut t = Table::of("paths", &columns, Some(ShapeKind::Line));
-    for r in &report.results {
-        t.push(values(&columns, r), r.line.clone().map(Shape::Line));
+    for (r, plot) in report.results.iter().zip(plots) {
+        t.push(values(&columns, &PathRow { path: r, plot: plot.clone() }), r.line.clone().map(Shape::Line));
     }
     t
 }
@@ -89,6 +106,11 @@ impl<'a> ScenarioRow<'a> {
         Some(self.placed()?.runout.s0_m - self.speeds()?.s_release)
     }
 
+    /// The scenario's rank among the run's, 1 for the shortest run-out.
+    pub fn rank(&self) -> usize {
+        self.opts.rank(self.scenario.level)
+    }
+
     fn design_max(&self) -> Option<(usize, f64)> {
         self.speeds().map(|s| s.max(Bound::Design))
     }
@@ -112,6 +134,8 @@ pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
     vec![
         col("path_id", TEXT, |r| r.path.id.clone().into()),
         col("model", TEXT, |r| r.opts.model.clone().into()),
+        col("scenario", TEXT, |r| r.scenario.level.label().into()),
+        col("scenario_rank", INT, |r| r.rank().into()),
         col("p", real(4), |r| level_p(r.scenario.level)),
         col("sd", INT, |r| level_sd(r.scenario.level)),
         col("status", TEXT, |r| r.scenario.status().into()),
@@ -273,6 +297,7 @@ pub fn speed_columns<'a>() -> Vec<Column<SpeedRow<'a>>> {
     vec![
         col("path_id", TEXT, |r| r.scenario.path.id.clone().into()),
         col("model", TEXT, |r| r.scenario.opts.model.clone().into()),
+        col("scenario", TEXT, |r| r.scenario.scenario.level.label().into()),
         col("p", real(4), |r| level_p(r.scenario.scenario.level)),
         col("sd", INT, |r| level_sd(r.scenario.scenario.level)),
         col("i", INT, |r| r.i.into()),
@@ -316,20 +341,25 @@ pub fn speed_rows(report: &RunReport, opts: &OutputOptions, emit: &mut Emit) -> 
     Ok(())
 }
 
-/// Speed and pressure zones (MODEL.md section 5), as lines, and as polygons
-/// of the path's width where it has one (`width` attribute, else
-/// `--zone-width`).
+/// Speed and pressure zones (MODEL.md section 5), per scenario and as the
+/// envelope of the scenarios, as lines, and as polygons of the path's width
+/// where it has one (`width` attribute, else `--zone-width`).
 pub struct Zones {
     pub speed_lines: Table,
     pub pressure_lines: Table,
     pub speed_polygons: Table,
     pub pressure_polygons: Table,
+    pub speed_envelope: Table,
+    pub pressure_envelope: Table,
+    pub speed_envelope_polygons: Table,
+    pub pressure_envelope_polygons: Table,
 }
 
 /// Zone names of the Swiss convention, for pressure zones of three classes.
 const SWISS_ZONES: [&str; 3] = ["yellow", "blue", "red"];
 
-/// One stretch of one scenario's zones.
+/// One stretch of one scenario's zones, or of the envelope, where
+/// `scenario` is the scenario governing the stretch.
 pub struct ZoneRow<'a> {
     pub scenario: ScenarioRow<'a>,
     pub stretch: &'a Stretch,
@@ -337,15 +367,30 @@ pub struct ZoneRow<'a> {
     pub bound: &'static str,
 }
 
-fn zone_head<'a>() -> Vec<Column<ZoneRow<'a>>> {
-    vec![
-        col("path_id", TEXT, |r| r.scenario.path.id.clone().into()),
-        col("model", TEXT, |r| r.scenario.opts.model.clone().into()),
-        col("p", real(4), |r| level_p(r.scenario.scenario.level)),
-        col("sd", INT, |r| level_sd(r.scenario.scenario.level)),
-        col("bound", TEXT, |r| r.bound.into()),
-        col("class_index", INT, |r| r.stretch.class.into()),
-    ]
+fn zone_head<'a>(envelope: bool) -> Vec<Column<ZoneRow<'a>>> {
+    let mut c = vec![
+        col("path_id", TEXT, |r: &ZoneRow| r.scenario.path.id.clone().into()),
+        col("model", TEXT, |r: &ZoneRow| r.scenario.opts.model.clone().into()),
+    ];
+    if envelope {
+        c.extend([
+            col("scenario", TEXT, |_: &ZoneRow| "envelope".into()),
+            col("governing", TEXT, |r: &ZoneRow| r.scenario.scenario.level.label().into()),
+            col("governing_rank", INT, |r: &ZoneRow| r.scenario.rank().into()),
+        ]);
+    } else {
+        c.extend([
+            col("scenario", TEXT, |r: &ZoneRow| r.scenario.scenario.level.label().into()),
+            col("scenario_rank", INT, |r: &ZoneRow| r.scenario.rank().into()),
+            col("p", real(4), |r: &ZoneRow| level_p(r.scenario.scenario.level)),
+            col("sd", INT, |r: &ZoneRow| level_sd(r.scenario.scenario.level)),
+        ]);
+    }
+    c.extend([
+        col("bound", TEXT, |r: &ZoneRow| r.bound.into()),
+        col("class_index", INT, |r: &ZoneRow| r.stretch.class.into()),
+    ]);
+    c
 }
 
 fn zone_tail<'a>() -> Vec<Column<ZoneRow<'a>>> {
@@ -357,8 +402,8 @@ fn zone_tail<'a>() -> Vec<Column<ZoneRow<'a>>> {
     ]
 }
 
-pub fn speed_zone_columns<'a>() -> Vec<Column<ZoneRow<'a>>> {
-    let mut c = zone_head();
+pub fn speed_zone_columns<'a>(envelope: bool) -> Vec<Column<ZoneRow<'a>>> {
+    let mut c = zone_head(envelope);
     c.extend([
         col("class", TEXT, |r: &ZoneRow| r.classes.label(r.stretch.class, "m/s").into()),
         col("u_from", real(2), |r: &ZoneRow| r.classes.bounds(r.stretch.class).0.into()),
@@ -368,8 +413,8 @@ pub fn speed_zone_columns<'a>() -> Vec<Column<ZoneRow<'a>>> {
     c
 }
 
-pub fn pressure_zone_columns<'a>() -> Vec<Column<ZoneRow<'a>>> {
-    let mut c = zone_head();
+pub fn pressure_zone_columns<'a>(envelope: bool) -> Vec<Column<ZoneRow<'a>>> {
+    let mut c = zone_head(envelope);
     c.extend([
         col("class", TEXT, |r: &ZoneRow| r.classes.label(r.stretch.class, "kPa").into()),
         col("zone", TEXT, |r: &ZoneRow| swiss_name(r.classes, r.stretch.class).into()),
@@ -388,63 +433,115 @@ fn swiss_name(classes: &Classes, k: usize) -> String {
     }
 }
 
-pub fn zones(report: &RunReport, opts: &OutputOptions, zone_cfg: &crate::analysis::ZoneConfig) -> Zones {
-    let (speed_cols, pressure_cols) = (speed_zone_columns(), pressure_zone_columns());
-    let mut z = Zones {
-        speed_lines: Table::of("speed_zones", &speed_cols, Some(ShapeKind::Line)),
-        pressure_lines: Table::of("pressure_zones", &pressure_cols, Some(ShapeKind::Line)),
-        speed_polygons: Table::of("speed_zone_polygons", &speed_cols, Some(ShapeKind::MultiPolygon)),
-        pressure_polygons: Table::of("pressure_zone_polygons", &pressure_cols, Some(ShapeKind::MultiPolygon)),
-    };
-    for row in scenario_rows(report, opts) {
-        let Some(sp) = row.speeds() else { continue };
-        let width = row.path.attributes.width.or(opts.zone_width);
-        // The centreline's own vertices, not every profile station.
-        let path_line = row.path.line.as_deref().unwrap_or_default();
-        let kinds = [
-            (&sp.speed_zones, &zone_cfg.speed, &speed_cols, false),
-            (&sp.pressure_zones, &zone_cfg.pressure, &pressure_cols, true),
-        ];
-        for (stretches, classes, columns, pressure) in kinds {
-            for st in stretches {
-                let (x0, x1) = (row.profile.x_at_s(st.s_from), row.profile.x_at_s(st.s_to));
-                let Some(line) = x0.zip(x1).and_then(|(a, b)| sub_line_extended(path_line, row.profile, a, b)) else {
-                    continue;
-                };
-                let zr = ZoneRow { scenario: row, stretch: st, classes, bound: zone_cfg.bound.name() };
-                let vals = values(columns, &zr);
-                let (lines, polys) = if pressure {
-                    (&mut z.pressure_lines, &mut z.pressure_polygons)
-                } else {
-                    (&mut z.speed_lines, &mut z.speed_polygons)
-                };
-                if let Some(w) = width {
-                    polys.push(vals.clone(), Some(Shape::MultiPolygon(band(&line, w))));
-                }
-                lines.push(vals, Some(Shape::Line(line)));
-            }
-        }
+/// A path's centreline as drawn, continued to the end of its profile's
+/// extension (`--extend-runout`), straight on as the extension runs.
+fn centreline(path: &PathOutcome, profile: &Profile) -> Vec<Coord<f64>> {
+    let mut line = path.line.clone().unwrap_or_default();
+    if profile.x_end() > profile.x_drawn_end + 1e-6 {
+        line.extend(profile.map.last());
     }
-    z
+    line
 }
 
-/// The centreline between horizontal distances `x0` and `x1`, continued
-/// along the profile's extension (`--extend-runout`) past its drawn end.
-fn sub_line_extended(line: &[Coord<f64>], profile: &Profile, x0: f64, x1: f64) -> Option<Vec<Coord<f64>>> {
-    let end = crate::profile::length(line);
-    if x1 <= end + 1e-6 {
-        return crate::profile::sub_line(line, x0, x1);
+/// One kind of zone layer: its lines, its polygons and their columns.
+struct ZoneLayer<'a> {
+    lines: Table,
+    polygons: Table,
+    columns: Vec<Column<ZoneRow<'a>>>,
+    classes: &'a Classes,
+}
+
+impl<'a> ZoneLayer<'a> {
+    fn new(
+        name: &'static str,
+        polygons: &'static str,
+        columns: Vec<Column<ZoneRow<'a>>>,
+        classes: &'a Classes,
+    ) -> Self {
+        ZoneLayer {
+            lines: Table::of(name, &columns, Some(ShapeKind::Line)),
+            polygons: Table::of(polygons, &columns, Some(ShapeKind::MultiPolygon)),
+            columns,
+            classes,
+        }
     }
-    let mut out = if x0 < end { crate::profile::sub_line(line, x0, end)? } else { vec![profile.map_at(x0)?] };
-    out.push(profile.map_at(x1)?);
-    Some(out)
+
+    /// Adds a stretch of the path in `row`, along `line` (its centreline),
+    /// with a polygon where the path has a width.
+    fn push(
+        &mut self,
+        row: ScenarioRow<'a>,
+        st: &'a Stretch,
+        line: &[Coord<f64>],
+        width: Option<f64>,
+        bound: &'static str,
+    ) {
+        let (x0, x1) = (row.profile.x_at_s(st.s_from), row.profile.x_at_s(st.s_to));
+        let Some((x0, x1)) = x0.zip(x1) else { return };
+        let Some(part) = crate::profile::sub_line(line, x0, x1) else { return };
+        let vals = values(&self.columns, &ZoneRow { scenario: row, stretch: st, classes: self.classes, bound });
+        if let Some(ring) = width.and_then(|w| super::band::band(line, x0, x1, w)) {
+            self.polygons.push(vals.clone(), Some(Shape::MultiPolygon(vec![vec![ring]])));
+        }
+        self.lines.push(vals, Some(Shape::Line(part)));
+    }
+}
+
+pub fn zones(report: &RunReport, opts: &OutputOptions, zone_cfg: &crate::analysis::ZoneConfig) -> Zones {
+    let bound = zone_cfg.bound.name();
+    let mut speed = ZoneLayer::new("speed_zones", "speed_zone_polygons", speed_zone_columns(false), &zone_cfg.speed);
+    let mut pressure =
+        ZoneLayer::new("pressure_zones", "pressure_zone_polygons", pressure_zone_columns(false), &zone_cfg.pressure);
+    let mut speed_env =
+        ZoneLayer::new("speed_envelope", "speed_envelope_polygons", speed_zone_columns(true), &zone_cfg.speed);
+    let mut pressure_env = ZoneLayer::new(
+        "pressure_envelope",
+        "pressure_envelope_polygons",
+        pressure_zone_columns(true),
+        &zone_cfg.pressure,
+    );
+    for r in &report.results {
+        let Some((profile, a)) = analysed(r) else { continue };
+        let line = centreline(r, profile);
+        let width = r.attributes.width.or(opts.zone_width);
+        let row = |scenario| ScenarioRow { path: r, profile, scenario, opts };
+        for scenario in &a.scenarios {
+            let Some(sp) = scenario.speeds() else { continue };
+            for st in &sp.speed_zones {
+                speed.push(row(scenario), st, &line, width, bound);
+            }
+            for st in &sp.pressure_zones {
+                pressure.push(row(scenario), st, &line, width, bound);
+            }
+        }
+        for e in &a.envelope.speed {
+            speed_env.push(row(&a.scenarios[e.governing]), &e.stretch, &line, width, bound);
+        }
+        for e in &a.envelope.pressure {
+            pressure_env.push(row(&a.scenarios[e.governing]), &e.stretch, &line, width, bound);
+        }
+    }
+    Zones {
+        speed_lines: speed.lines,
+        pressure_lines: pressure.lines,
+        speed_polygons: speed.polygons,
+        pressure_polygons: pressure.polygons,
+        speed_envelope: speed_env.lines,
+        pressure_envelope: pressure_env.lines,
+        speed_envelope_polygons: speed_env.polygons,
+        pressure_envelope_polygons: pressure_env.polygons,
+    }
 }
 
 /// The class names of a zone layer, in class order; empty for other layers.
 pub fn class_labels(layer: &str, opts: &OutputOptions) -> Vec<String> {
     let (classes, unit) = match layer {
-        "speed_zones" | "speed_zone_polygons" => (Classes::speed(&opts.speed_breaks), "m/s"),
-        "pressure_zones" | "pressure_zone_polygons" => (Classes::pressure(&opts.pressure_breaks, opts.rho), "kPa"),
+        "speed_zones" | "speed_zone_polygons" | "speed_envelope" | "speed_envelope_polygons" => {
+            (Classes::speed(&opts.speed_breaks), "m/s")
+        }
+        "pressure_zones" | "pressure_zone_polygons" | "pressure_envelope" | "pressure_envelope_polygons" => {
+            (Classes::pressure(&opts.pressure_breaks, opts.rho), "kPa")
+        }
         _ => return Vec::new(),
     };
     let swiss = unit == "kPa" && classes.count() == SWISS_ZONES.len();
@@ -456,24 +553,6 @@ pub fn class_labels(layer: &str, opts: &OutputOptions) -> Vec<String> {
             } else {
                 label
             }
-        })
-        .collect()
-}
-
-/// A stretch buffered to `width` across, with flat ends; rings wound as
-/// RFC 7946 asks (outer rings anticlockwise).
-fn band(line: &[Coord<f64>], width: f64) -> Vec<Vec<Vec<Coord<f64>>>> {
-    use geo::algorithm::buffer::{Buffer, BufferStyle, LineCap, LineJoin};
-    use geo::orient::{Direction, Orient};
-    let ls = geo::LineString::from(line.to_vec());
-    let style = BufferStyle::new(width / 2.0).line_cap(LineCap::Butt).line_join(LineJoin::Miter(2.0));
-    ls.buffer_with_style(style)
-        .orient(Direction::Default)
-        .0
-        .into_iter()
-        .map(|poly| {
-            let (ext, holes) = poly.into_inner();
-            std::iter::once(ext).chain(holes).map(|r| r.0).collect()
         })
         .collect()
 }

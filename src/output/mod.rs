@@ -1,12 +1,14 @@
 //! Writers for the run's outputs, into the folder of the run being built
 //! (see `folder`: the whole run is swapped into `--out` at the end).
 
+pub mod band;
 pub mod csv;
 pub mod folder;
 pub mod geojson;
 pub mod gpkg;
 pub mod layers;
 pub mod profile_plot;
+pub mod project;
 pub mod style;
 pub mod svg;
 pub mod table;
@@ -31,6 +33,22 @@ pub struct OutputOptions {
     /// Zone polygon width for paths without a `width` attribute.
     pub zone_width: Option<f64>,
     pub plots: bool,
+    pub plot_formats: Vec<crate::job::PlotFormat>,
+    /// The run's scenarios, in model order.
+    pub levels: Vec<crate::runout::Level>,
+    /// The scenario the zone layers show by default.
+    pub map_scenario: crate::runout::Level,
+    /// Write runout.qgs.
+    pub project: bool,
+}
+
+impl OutputOptions {
+    /// A scenario's rank among the run's (`runout::ranks`): 1 for the
+    /// shortest run-out, the most extreme last.
+    pub fn rank(&self, level: crate::runout::Level) -> usize {
+        let ranks = crate::runout::ranks(&self.levels);
+        self.levels.iter().position(|l| *l == level).map_or(0, |i| ranks[i])
+    }
 }
 
 /// One output file and what goes into it.
@@ -41,6 +59,7 @@ enum Output<'a> {
     GeoJson(&'a Table),
     Qml(String),
     GeoPackage(Vec<&'a Table>),
+    Project(String),
     /// The long-profile plot of the path at this position.
     ProfilePlot(usize),
 }
@@ -55,7 +74,15 @@ pub fn write_run(
     out: &Path,
 ) -> Result<(), String> {
     let started = std::time::Instant::now();
-    let paths = layers::paths(report);
+    let ids: Vec<&str> = report.results.iter().map(|r| r.id.as_str()).collect();
+    let plot_names = profile_plot::file_names(&ids);
+    let plots: Vec<String> = report
+        .results
+        .iter()
+        .zip(&plot_names)
+        .map(|(r, name)| if opts.plots && r.profile.is_some() { format!("profiles/{name}") } else { String::new() })
+        .collect();
+    let paths = layers::paths(report, &plots);
     let layers::RunoutTables { csv: runout_csv, points, lines } = layers::runouts(report, opts);
     let zones = layers::zones(report, opts, zones);
     let beta = layers::beta_points(report);
@@ -63,17 +90,21 @@ pub fn write_run(
     if std::env::var_os("RUNOUT_TIMING").is_some() {
         eprintln!("timing: tables built in {:.2} s", started.elapsed().as_secs_f64());
     }
-    let mut map_layers = vec![&zones.speed_lines, &zones.pressure_lines];
+    let mut map_layers =
+        vec![&zones.speed_envelope, &zones.pressure_envelope, &zones.speed_lines, &zones.pressure_lines];
     if !zones.speed_polygons.rows.is_empty() {
-        map_layers.extend([&zones.speed_polygons, &zones.pressure_polygons]);
+        map_layers.extend([
+            &zones.speed_envelope_polygons,
+            &zones.pressure_envelope_polygons,
+            &zones.speed_polygons,
+            &zones.pressure_polygons,
+        ]);
     }
-    let mut gpkg_layers = vec![&paths, &beta, &points, &lines];
+    let mut gpkg_layers = vec![&paths, &beta, &points, &lines, &runout_csv];
     gpkg_layers.extend(map_layers.iter().copied());
     // QGIS styles: beside each GeoJSON layer, and inside the GeoPackage.
-    let styles: Vec<(&str, String)> = gpkg_layers
-        .iter()
-        .filter_map(|t| style::qml(t.name, &layers::class_labels(t.name, opts)).map(|q| (t.name, q)))
-        .collect();
+    let styles: Vec<(&str, String)> =
+        gpkg_layers.iter().filter_map(|t| style::qml(t.name, opts).map(|q| (t.name, q))).collect();
     let style_table = style::layer_styles(&styles);
 
     let mut outputs: Vec<(String, Output)> = Vec::new();
@@ -91,14 +122,25 @@ pub fn write_run(
     for (name, qml) in styles.iter().filter(|(n, _)| *n != "paths") {
         outputs.push((format!("{name}.qml"), Output::Qml(qml.clone())));
     }
+    if opts.project {
+        let names: Vec<&str> = gpkg_layers.iter().map(|t| t.name).collect();
+        let crs_wkt = report.dem.srs().to_wkt().map_err(|e| e.to_string())?;
+        let title = format!("runout: {} paths, model {}", report.results.len(), opts.model);
+        let input = project::ProjectInput {
+            dem_source: project::relative_source(&report.dem.path, dir),
+            crs_wkt: &crs_wkt,
+            layers: &names,
+            opts,
+            title: &title,
+        };
+        outputs.push(("runout.qgs".into(), Output::Project(project::project(&input))));
+    }
     if opts.plots {
-        let ids: Vec<&str> = report.results.iter().map(|r| r.id.as_str()).collect();
-        let names = profile_plot::file_names(&ids);
         let folder = dir.join("profiles");
         std::fs::create_dir_all(&folder)
             .map_err(|e| format!("cannot create {}: {}", out.join("profiles").display(), folder::io_words(&e)))?;
-        for (i, _) in report.results.iter().enumerate().filter(|(_, r)| r.profile.is_some()) {
-            outputs.push((format!("profiles/{}", names[i]), Output::ProfilePlot(i)));
+        for (i, plot) in plots.iter().enumerate().filter(|(_, p)| !p.is_empty()) {
+            outputs.push((plot.clone(), Output::ProfilePlot(i)));
         }
     }
     // Files are independent: write them in parallel (GDAL objects are made
@@ -119,7 +161,7 @@ pub fn write_run(
                     layers::speed_rows(report, opts, emit)
                 }),
                 Output::GeoJson(t) => geojson::write(t, &geojson::Wgs84::from(&report.dem.srs())?, &p),
-                Output::Qml(q) => std::fs::write(&p, q).map_err(io),
+                Output::Qml(q) | Output::Project(q) => std::fs::write(&p, q).map_err(io),
                 Output::GeoPackage(ts) => gpkg::write(ts, &report.dem.srs(), &p).map_err(|e| folder::diagnose(dir, &e)),
                 Output::ProfilePlot(i) => {
                     let svg = profile_plot::long_profile(&report.results[*i], &opts.model).unwrap_or_default();

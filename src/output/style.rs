@@ -3,6 +3,7 @@
 //! into the GeoPackage's `layer_styles` table (QGIS's default style there).
 
 use super::table::{boolean, text, Table};
+use super::OutputOptions;
 
 /// Colours for ordered classes, light to dark (RGB).
 const RAMP: [(u8, u8, u8); 6] =
@@ -37,8 +38,8 @@ fn symbol(name: &str, geom: Geom, (r, g, b): (u8, u8, u8), extra: &[(&str, &str)
             "SimpleFill",
             vec![
                 ("color".into(), format!("{r},{g},{b},150")),
-                ("outline_color".into(), format!("{r},{g},{b},255")),
-                ("outline_width".into(), "0.3".into()),
+                // No outline: adjacent zones meet without a seam.
+                ("outline_style".into(), "no".into()),
             ],
         ),
         Geom::Marker => (
@@ -51,53 +52,195 @@ fn symbol(name: &str, geom: Geom, (r, g, b): (u8, u8, u8), extra: &[(&str, &str)
             ],
         ),
     };
-    props.extend(extra.iter().map(|(k, v)| (k.to_string(), v.to_string())));
+    // An extra property replaces the default of the same key.
+    for (k, v) in extra {
+        match props.iter_mut().find(|(key, _)| key == k) {
+            Some(p) => p.1 = v.to_string(),
+            None => props.push((k.to_string(), v.to_string())),
+        }
+    }
     let props: String = props.iter().map(|(k, v)| format!("          <prop k=\"{k}\" v=\"{v}\"/>\n")).collect();
     format!(
         "      <symbol type=\"{kind}\" name=\"{name}\" alpha=\"1\" clip_to_extent=\"1\" force_rhr=\"0\">\n        <layer class=\"{class}\" enabled=\"1\" locked=\"0\" pass=\"0\">\n{props}        </layer>\n      </symbol>\n"
     )
 }
 
-fn document(renderer: &str, labels: &str) -> String {
+/// A layer's style: its renderer and its labels, as QGIS writes them
+/// inside a QML document or a project's `maplayer`.
+pub struct Style {
+    pub renderer: String,
+    /// Empty for a layer without labels.
+    pub labeling: String,
+}
+
+impl Style {
+    pub fn labels_enabled(&self) -> bool {
+        !self.labeling.is_empty()
+    }
+
+    /// The style as a QML document.
+    pub fn qml(&self) -> String {
+        format!(
+            "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n<qgis version=\"3.22.0\" styleCategories=\"Symbology|Labeling\" labelsEnabled=\"{}\">\n{}{}</qgis>\n",
+            self.labels_enabled() as u8,
+            self.renderer,
+            self.labeling
+        )
+    }
+}
+
+fn document(renderer: &str, labels: &str) -> Style {
+    Style { renderer: renderer.to_string(), labeling: labels.to_string() }
+}
+
+/// Categories on `attr` with `symbol` k for value `values[k]`.
+fn categories(attr: &str, values: &[String], labels: &[String], symbols: &str, order_by: Option<&str>) -> String {
+    let cats: String = values
+        .iter()
+        .zip(labels)
+        .enumerate()
+        .map(|(k, (v, l))| {
+            format!("      <category value=\"{}\" symbol=\"{k}\" label=\"{}\" render=\"true\"/>\n", xml(v), xml(l))
+        })
+        .collect();
+    let (enabled, order) = match order_by {
+        Some(field) => (
+            "1",
+            format!("    <orderby>\n      <orderByClause asc=\"1\" nullsFirst=\"0\">&quot;{field}&quot;</orderByClause>\n    </orderby>\n"),
+        ),
+        None => ("0", String::new()),
+    };
     format!(
-        "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n<qgis version=\"3.28.0\" styleCategories=\"Symbology|Labeling\">\n{renderer}{labels}</qgis>\n"
+        "  <renderer-v2 type=\"categorizedSymbol\" attr=\"{attr}\" symbollevels=\"0\" enableorderby=\"{enabled}\" forceraster=\"0\">\n    <categories>\n{cats}    </categories>\n    <symbols>\n{symbols}    </symbols>\n{order}  </renderer-v2>\n"
     )
 }
 
 /// A style that colours features by their `class_index`, one category per
 /// class, labelled with the class names.
-fn categorized(labels: &[String], colors: &[(u8, u8, u8)], geom: Geom) -> String {
-    let cats: String = labels
-        .iter()
-        .enumerate()
-        .map(|(k, l)| format!("      <category value=\"{k}\" symbol=\"{k}\" label=\"{}\" render=\"true\"/>\n", xml(l)))
-        .collect();
+fn by_class(labels: &[String], colors: &[(u8, u8, u8)], geom: Geom) -> Style {
     let syms: String = colors.iter().enumerate().map(|(k, c)| symbol(&k.to_string(), geom, *c, &[])).collect();
+    let values: Vec<String> = (0..labels.len()).map(|k| k.to_string()).collect();
+    document(&categories("class_index", &values, labels, &syms, None), "")
+}
+
+/// One rule per scenario, each with a rule per class; only the scenario
+/// `shown` is ticked, so that one scenario's zones show at a time.
+fn by_scenario_and_class(
+    scenarios: &[String],
+    shown: &str,
+    labels: &[String],
+    colors: &[(u8, u8, u8)],
+    geom: Geom,
+) -> Style {
+    let mut rules = String::new();
+    let mut syms = String::new();
+    for (j, sc) in scenarios.iter().enumerate() {
+        let check = if sc == shown { "" } else { " checkstate=\"0\"" };
+        let filter = xml(&format!("\"scenario\" = '{sc}'"));
+        rules.push_str(&format!("      <rule key=\"s{j}\" label=\"{}\" filter=\"{filter}\"{check}>\n", xml(sc)));
+        for (k, (l, c)) in labels.iter().zip(colors).enumerate() {
+            let name = format!("{}", j * labels.len() + k);
+            let filter = xml(&format!("\"class_index\" = {k}"));
+            rules.push_str(&format!(
+                "        <rule key=\"s{j}c{k}\" symbol=\"{name}\" label=\"{}\" filter=\"{filter}\"/>\n",
+                xml(l)
+            ));
+            syms.push_str(&symbol(&name, geom, *c, &[]));
+        }
+        rules.push_str("      </rule>\n");
+    }
     let renderer = format!(
-        "  <renderer-v2 type=\"categorizedSymbol\" attr=\"class_index\" symbollevels=\"0\" enableorderby=\"0\" forceraster=\"0\">\n    <categories>\n{cats}    </categories>\n    <symbols>\n{syms}    </symbols>\n  </renderer-v2>\n"
+        "  <renderer-v2 type=\"RuleRenderer\" symbollevels=\"0\" enableorderby=\"0\" forceraster=\"0\">\n    <rules key=\"root\">\n{rules}    </rules>\n    <symbols>\n{syms}    </symbols>\n  </renderer-v2>\n"
     );
     document(&renderer, "")
 }
 
-fn single(geom: Geom, color: (u8, u8, u8), extra: &[(&str, &str)], label_field: Option<&str>) -> String {
+/// A sequential ramp for scenarios, light for the shortest run-out, dark
+/// for the most extreme (ColorBrewer Purples, its lightest class dropped).
+const SCENARIO_RAMP: [(u8, u8, u8); 5] =
+    [(188, 189, 220), (158, 154, 200), (128, 125, 186), (106, 81, 163), (63, 0, 125)];
+
+fn scenario_color(rank: usize, count: usize) -> (u8, u8, u8) {
+    let n = SCENARIO_RAMP.len();
+    if count <= 1 {
+        return SCENARIO_RAMP[n - 1];
+    }
+    SCENARIO_RAMP[((rank - 1) * (n - 1) + (count - 1) / 2) / (count - 1)]
+}
+
+/// Run-out lines or points categorised by `scenario_rank`, drawn in rank
+/// order so that the most extreme is on top.
+fn by_scenario(scenarios: &[String], geom: Geom, labels: &str) -> Style {
+    let n = scenarios.len();
+    let extra: &[(&str, &str)] = match geom {
+        Geom::Line => &[("line_width", "0.9")],
+        _ => &[],
+    };
+    let syms: String = (1..=n).map(|r| symbol(&(r - 1).to_string(), geom, scenario_color(r, n), extra)).collect();
+    let values: Vec<String> = (1..=n).map(|r| r.to_string()).collect();
+    document(&categories("scenario_rank", &values, scenarios, &syms, Some("scenario_rank")), labels)
+}
+
+/// Label settings: `text` an expression (or a field name), `placement`
+/// QGIS's placement mode (0 around a point, 2 parallel to a line), `flags`
+/// its line placement flags, `dist` mm from the feature; with a white halo.
+fn labels(text: &str, is_expression: bool, placement: u8, flags: u8, dist: f64, obstacle: bool) -> String {
+    format!(
+        "  <labeling type=\"simple\">\n    <settings calloutType=\"simple\">\n      <text-style fieldName=\"{}\" isExpression=\"{}\" fontSize=\"8\" fontSizeUnit=\"Point\" textColor=\"35,35,35,255\" textOpacity=\"1\">\n        <text-buffer bufferDraw=\"1\" bufferSize=\"0.8\" bufferSizeUnits=\"MM\" bufferColor=\"255,255,255,255\" bufferOpacity=\"0.85\" bufferJoinStyle=\"128\" bufferNoFill=\"1\"/>\n      </text-style>\n      <placement placement=\"{placement}\" placementFlags=\"{flags}\" dist=\"{dist}\" distUnits=\"MM\" repeatDistance=\"0\" overrunDistance=\"{overrun}\" overrunDistanceUnit=\"MM\"/>\n      <rendering obstacle=\"{}\" obstacleFactor=\"1\" obstacleType=\"1\" displayAll=\"0\" upsidedownLabels=\"0\" drawLabels=\"1\"/>\n    </settings>\n  </labeling>\n",
+        xml(text),
+        is_expression as u8,
+        obstacle as u8,
+        // A label may run past a short line's ends (run-out lines).
+        overrun = if placement == 2 { 20 } else { 0 },
+    )
+}
+
+fn single(geom: Geom, color: (u8, u8, u8), extra: &[(&str, &str)], labels: &str) -> Style {
     let renderer = format!(
         "  <renderer-v2 type=\"singleSymbol\" symbollevels=\"0\" enableorderby=\"0\" forceraster=\"0\">\n    <symbols>\n{}    </symbols>\n  </renderer-v2>\n",
         symbol("0", geom, color, extra)
     );
-    let labels = label_field.map_or(String::new(), |f| {
-        format!(
-            "  <labeling type=\"simple\">\n    <settings calloutType=\"simple\">\n      <text-style fieldName=\"{f}\" isExpression=\"0\" fontSize=\"8\" textColor=\"35,35,35,255\"/>\n      <placement placement=\"1\" dist=\"1\"/>\n    </settings>\n  </labeling>\n"
-        )
-    });
-    document(&renderer, &labels)
+    document(&renderer, labels)
+}
+
+/// Paths: grey, a failed path red and dashed; the name along the path, with
+/// what failed; paths do not push other labels away.
+fn paths() -> Style {
+    let rule = |key: &str, label: &str, filter: &str, symbol: &str| {
+        format!("      <rule key=\"{key}\" symbol=\"{symbol}\" label=\"{label}\" filter=\"{}\"/>\n", xml(filter))
+    };
+    let rules = [
+        rule("ok", "path", "\"status\" = 'ok' AND \"runouts_failed\" = 0", "0"),
+        rule("part", "path with failed scenarios", "\"status\" = 'ok' AND \"runouts_failed\" > 0", "1"),
+        rule("failed", "failed path", "\"status\" <> 'ok'", "2"),
+    ]
+    .concat();
+    let syms = [
+        symbol("0", Geom::Line, (90, 90, 90), &[("line_width", "0.6")]),
+        symbol("1", Geom::Line, (200, 60, 0), &[("line_width", "0.6")]),
+        symbol("2", Geom::Line, (220, 0, 0), &[("line_width", "0.6"), ("line_style", "dash")]),
+    ]
+    .concat();
+    let renderer = format!(
+        "  <renderer-v2 type=\"RuleRenderer\" symbollevels=\"0\" enableorderby=\"0\" forceraster=\"0\">\n    <rules key=\"root\">\n{rules}    </rules>\n    <symbols>\n{syms}    </symbols>\n  </renderer-v2>\n"
+    );
+    let text = "\"name\" || CASE WHEN \"status\" <> 'ok' THEN ' (failed: see paths.csv)' WHEN \"runouts_failed\" > 0 THEN ' (' || \"runouts_failed\" || ' scenarios failed)' ELSE '' END";
+    document(&renderer, &labels(text, true, 2, 10, 1.0, false))
 }
 
 fn xml(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;").replace('\'', "&apos;")
 }
 
-/// The QML of a layer, for the class labels of its zones where it has them.
-pub fn qml(layer: &str, class_labels: &[String]) -> Option<String> {
+/// The QML of a map layer of the run with these options; None for a layer
+/// without a style.
+pub fn qml(layer: &str, opts: &OutputOptions) -> Option<String> {
+    style(layer, opts).map(|s| s.qml())
+}
+
+/// The style of a map layer of the run with these options.
+pub fn style(layer: &str, opts: &OutputOptions) -> Option<Style> {
+    let class_labels = super::layers::class_labels(layer, opts);
     let n = class_labels.len();
     let zone_colors = |swiss: bool| -> Vec<(u8, u8, u8)> {
         if swiss && n == 3 {
@@ -106,15 +249,36 @@ pub fn qml(layer: &str, class_labels: &[String]) -> Option<String> {
             (0..n).map(|k| ramp(k, n)).collect()
         }
     };
+    // Scenarios by rank, shortest run-out first (the legend's order).
+    let mut by_rank: Vec<_> = opts.levels.iter().map(|l| (opts.rank(*l), l.label())).collect();
+    by_rank.sort();
+    let scenarios: Vec<String> = by_rank.into_iter().map(|(_, l)| l).collect();
+    let shown = opts.map_scenario.label();
+    let zones = |swiss, geom| by_scenario_and_class(&scenarios, &shown, &class_labels, &zone_colors(swiss), geom);
+    // "p 0.99 · 27.9°" across each run-out line, above it.
+    let runout_label = labels(
+        "replace(\"scenario\", '=', ' ') || ' · ' || format_number(\"alpha_deg\", 1) || '°'",
+        true,
+        2,
+        10,
+        0.5,
+        true,
+    );
     Some(match layer {
-        "speed_zones" => categorized(class_labels, &zone_colors(false), Geom::Line),
-        "pressure_zones" => categorized(class_labels, &zone_colors(true), Geom::Line),
-        "speed_zone_polygons" => categorized(class_labels, &zone_colors(false), Geom::Fill),
-        "pressure_zone_polygons" => categorized(class_labels, &zone_colors(true), Geom::Fill),
-        "runout_lines" => single(Geom::Line, (20, 20, 20), &[("line_style", "dash")], None),
-        "runout_points" => single(Geom::Marker, (230, 0, 0), &[], None),
-        "beta_points" => single(Geom::Marker, (0, 90, 200), &[("name", "triangle")], Some("name")),
-        "paths" => single(Geom::Line, (90, 90, 90), &[("line_width", "0.6")], Some("name")),
+        "speed_envelope" => by_class(&class_labels, &zone_colors(false), Geom::Line),
+        "pressure_envelope" => by_class(&class_labels, &zone_colors(true), Geom::Line),
+        "speed_envelope_polygons" => by_class(&class_labels, &zone_colors(false), Geom::Fill),
+        "pressure_envelope_polygons" => by_class(&class_labels, &zone_colors(true), Geom::Fill),
+        "speed_zones" => zones(false, Geom::Line),
+        "pressure_zones" => zones(true, Geom::Line),
+        "speed_zone_polygons" => zones(false, Geom::Fill),
+        "pressure_zone_polygons" => zones(true, Geom::Fill),
+        "runout_lines" => by_scenario(&scenarios, Geom::Line, &runout_label),
+        "runout_points" => by_scenario(&scenarios, Geom::Marker, ""),
+        "beta_points" => {
+            single(Geom::Marker, (0, 90, 200), &[("name", "triangle")], &labels("name", false, 0, 0, 1.5, true))
+        }
+        "paths" => paths(),
         _ => return None,
     })
 }
@@ -151,7 +315,7 @@ pub fn layer_styles(styles: &[(&str, String)]) -> Table {
                 "runout default style".into(),
                 "".into(),
                 "".into(),
-                "2000-01-01T00:00:00Z".into(),
+                super::gpkg::FIXED_DATE.into(),
             ],
             None,
         );

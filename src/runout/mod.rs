@@ -18,6 +18,55 @@ pub enum Level {
     Observed,
 }
 
+impl Level {
+    /// The scenario's short name on maps and in tables: `p=0.99`, `-1 SD`.
+    ///
+    /// ```
+    /// use runout::runout::Level;
+    /// assert_eq!(Level::P(0.99).label(), "p=0.99");
+    /// assert_eq!(Level::Sd(-1).label(), "-1 SD");
+    /// assert_eq!(Level::Sd(0).label(), "0 SD");
+    /// assert_eq!(Level::Sd(1).label(), "+1 SD");
+    /// ```
+    pub fn label(self) -> String {
+        match self {
+            Level::P(p) => format!("p={p}"),
+            Level::Sd(0) => "0 SD".into(),
+            Level::Sd(j) => format!("{j:+} SD"),
+            Level::Observed => "observed".into(),
+        }
+    }
+
+    /// Orders scenarios from the shortest run-out to the longest: a higher p
+    /// reaches farther (MODEL.md section 2), and so does a lower alpha, that
+    /// is fewer SD (section 3).
+    fn extremeness(self) -> f64 {
+        match self {
+            Level::P(p) => p,
+            Level::Sd(j) => -(j as f64),
+            Level::Observed => f64::INFINITY,
+        }
+    }
+}
+
+/// Each level's rank among `levels`, 1 for the shortest run-out up to
+/// `levels.len()` for the most extreme; levels keep their input order.
+///
+/// ```
+/// use runout::runout::{ranks, Level};
+/// let sd = [Level::Sd(0), Level::Sd(-1), Level::Sd(-2), Level::Sd(1)];
+/// assert_eq!(ranks(&sd), vec![2, 3, 4, 1]);
+/// assert_eq!(ranks(&[Level::P(0.99), Level::P(0.5)]), vec![2, 1]);
+/// ```
+pub fn ranks(levels: &[Level]) -> Vec<usize> {
+    levels.iter().map(|l| 1 + levels.iter().filter(|m| m.extremeness() < l.extremeness()).count()).collect()
+}
+
+/// The most extreme of `levels` (the longest run-out).
+pub fn most_extreme(levels: &[Level]) -> Option<Level> {
+    levels.iter().copied().max_by(|a, b| a.extremeness().total_cmp(&b.extremeness()))
+}
+
 /// A run-out point on a profile.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Runout {

@@ -1,0 +1,33 @@
+<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>
+<qgis version="3.22.0" styleCategories="Symbology|Labeling" labelsEnabled="0">
+  <renderer-v2 type="categorizedSymbol" attr="class_index" symbollevels="0" enableorderby="0" forceraster="0">
+    <categories>
+      <category value="0" symbol="0" label="yellow (0-3 kPa)" render="true"/>
+      <category value="1" symbol="1" label="blue (3-30 kPa)" render="true"/>
+      <category value="2" symbol="2" label="red (30+ kPa)" render="true"/>
+    </categories>
+    <symbols>
+      <symbol type="line" name="0" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="255,230,0,255"/>
+          <prop k="line_width" v="1.4"/>
+          <prop k="capstyle" v="flat"/>
+        </layer>
+      </symbol>
+      <symbol type="line" name="1" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="0,112,255,255"/>
+          <prop k="line_width" v="1.4"/>
+          <prop k="capstyle" v="flat"/>
+        </layer>
+      </symbol>
+      <symbol type="line" name="2" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="230,0,0,255"/>
+          <prop k="line_width" v="1.4"/>
+          <prop k="capstyle" v="flat"/>
+        </layer>
+      </symbol>
+    </symbols>
+  </renderer-v2>
+</qgis>

@@ -1,0 +1,57 @@
+<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>
+<qgis version="3.22.0" styleCategories="Symbology|Labeling" labelsEnabled="0">
+  <renderer-v2 type="categorizedSymbol" attr="class_index" symbollevels="0" enableorderby="0" forceraster="0">
+    <categories>
+      <category value="0" symbol="0" label="0-5 m/s" render="true"/>
+      <category value="1" symbol="1" label="5-10 m/s" render="true"/>
+      <category value="2" symbol="2" label="10-20 m/s" render="true"/>
+      <category value="3" symbol="3" label="20-30 m/s" render="true"/>
+      <category value="4" symbol="4" label="30-40 m/s" render="true"/>
+      <category value="5" symbol="5" label="40+ m/s" render="true"/>
+    </categories>
+    <symbols>
+      <symbol type="line" name="0" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="255,255,178,255"/>
+          <prop k="line_width" v="1.4"/>
+          <prop k="capstyle" v="flat"/>
+        </layer>
+      </symbol>
+      <symbol type="line" name="1" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="254,217,118,255"/>
+          <prop k="line_width" v="1.4"/>
+          <prop k="capstyle" v="flat"/>
+        </layer>
+      </symbol>
+      <symbol type="line" name="2" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="254,178,76,255"/>
+          <prop k="line_width" v="1.4"/>
+          <prop k="capstyle" v="flat"/>
+        </layer>
+      </symbol>
+      <symbol type="line" name="3" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="253,141,60,255"/>
+          <prop k="line_width" v="1.4"/>
+          <prop k="capstyle" v="flat"/>
+        </layer>
+      </symbol>
+      <symbol type="line" name="4" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="240,59,32,255"/>
+          <prop k="line_width" v="1.4"/>
+          <prop k="capstyle" v="flat"/>
+        </layer>
+      </symbol>
+      <symbol type="line" name="5" alpha="1" clip_to_extent="1" force_rhr="0">
+        <layer class="SimpleLine" enabled="1" locked="0" pass="0">
+          <prop k="line_color" v="189,0,38,255"/>
+          <prop k="line_width" v="1.4"/>
+          <prop k="capstyle" v="flat"/>
+        </layer>
+      </symbol>
+    </symbols>
+  </renderer-v2>
+</qgis>
