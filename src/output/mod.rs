@@ -7,6 +7,7 @@ pub mod folder;
 pub mod geojson;
 pub mod gpkg;
 pub mod layers;
+pub mod png;
 pub mod profile_plot;
 pub mod project;
 pub mod style;
@@ -14,6 +15,7 @@ pub mod svg;
 pub mod table;
 
 use crate::analysis::ZoneConfig;
+use crate::job::PlotFormat;
 use crate::pipeline::RunReport;
 use rayon::prelude::*;
 use std::path::Path;
@@ -33,7 +35,7 @@ pub struct OutputOptions {
     /// Zone polygon width for paths without a `width` attribute.
     pub zone_width: Option<f64>,
     pub plots: bool,
-    pub plot_formats: Vec<crate::job::PlotFormat>,
+    pub plot_formats: Vec<PlotFormat>,
     /// The run's scenarios, in model order.
     pub levels: Vec<crate::runout::Level>,
     /// The scenario the zone layers show by default.
@@ -80,7 +82,16 @@ pub fn write_run(
         .results
         .iter()
         .zip(&plot_names)
-        .map(|(r, name)| if opts.plots && r.profile.is_some() { format!("profiles/{name}") } else { String::new() })
+        .map(|(r, name)| {
+            // The plot the `plot` column names: the SVG where it is written.
+            let ext = if opts.plot_formats.contains(&PlotFormat::Svg) { "svg" } else { "png" };
+            let stem = name.trim_end_matches(".svg");
+            if opts.plots && r.profile.is_some() {
+                format!("profiles/{stem}.{ext}")
+            } else {
+                String::new()
+            }
+        })
         .collect();
     let paths = layers::paths(report, &plots);
     let layers::RunoutTables { csv: runout_csv, points, lines } = layers::runouts(report, opts);
@@ -165,7 +176,10 @@ pub fn write_run(
                 Output::GeoPackage(ts) => gpkg::write(ts, &report.dem.srs(), &p).map_err(|e| folder::diagnose(dir, &e)),
                 Output::ProfilePlot(i) => {
                     let svg = profile_plot::long_profile(&report.results[*i], &opts.model).unwrap_or_default();
-                    std::fs::write(&p, svg).map_err(io)
+                    opts.plot_formats.iter().try_for_each(|f| match f {
+                        PlotFormat::Svg => std::fs::write(p.with_extension("svg"), &svg).map_err(io),
+                        PlotFormat::Png => std::fs::write(p.with_extension("png"), png::render(&svg)?).map_err(io),
+                    })
                 }
             };
             written.map_err(|e| format!("cannot write {}: {e}", out.join(name).display()))?;

@@ -5,7 +5,6 @@
 use super::svg::{document, Axis, Chart};
 use crate::analysis::Bound;
 use crate::pipeline::PathOutcome;
-use crate::runout::Level;
 
 /// Colours of the run-out levels, in model order.
 const LEVEL_COLOURS: [&str; 8] =
@@ -13,14 +12,6 @@ const LEVEL_COLOURS: [&str; 8] =
 
 const W: f64 = 900.0;
 const H: f64 = 640.0;
-
-fn level_label(l: Level) -> String {
-    match l {
-        Level::P(p) => format!("p = {p}"),
-        Level::Sd(j) => format!("{j:+} SD"),
-        Level::Observed => "observed".into(),
-    }
-}
 
 /// The plot of one path, or None where it has no profile.
 pub fn long_profile(r: &PathOutcome, model: &str) -> Option<String> {
@@ -44,15 +35,17 @@ pub fn long_profile(r: &PathOutcome, model: &str) -> Option<String> {
         terrain.raw(&format!(
             "<line x1=\"{x:.1}\" y1=\"{t:.1}\" x2=\"{x:.1}\" y2=\"{b:.1}\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>"
         ));
-        terrain.text(x + 4.0, t + 14.0, "start", "fill=\"#555\"", "split point");
+        terrain.label(&[(x + 4.0, t + 14.0, "start"), (x - 4.0, t + 14.0, "end")], "fill=\"#555\"", "split point");
     }
-    let mut legend = 0;
+    let mut legend: Vec<(String, String)> = Vec::new();
+    // Labels go on once every line is drawn, where they cover none.
+    let mut labels: Vec<(f64, f64, String, String)> = Vec::new();
     if let Some(a) = analysis {
         // The release point of the speed model, where the mass starts.
         if let Some(sp) = a.scenarios.iter().find_map(|s| s.speeds()).filter(|sp| sp.release > 0) {
             let (x, z) = (p.x[sp.release], p.z[sp.release]);
             terrain.circle(x, z, 3.5, "#333333");
-            terrain.text(terrain.px(x) + 6.0, terrain.py(z) + 14.0, "start", "fill=\"#333\"", "release point");
+            labels.push((x, z, "fill=\"#333\"".into(), "release point".into()));
         }
         for (k, (scenario, placed)) in a.placed().enumerate() {
             let ro = &placed.runout;
@@ -73,38 +66,58 @@ pub fn long_profile(r: &PathOutcome, model: &str) -> Option<String> {
                 speed.polyline(line(Bound::Design), &format!("stroke=\"{colour}\" stroke-width=\"1.4\""));
                 speed.polyline(line(Bound::Drag), &format!("stroke=\"{colour}\" stroke-dasharray=\"2 3\""));
             }
-            let (lx, ly) = (speed.width - speed.right - 120.0, speed.top + 16.0 + 16.0 * legend as f64);
-            speed.raw(&format!(
-                "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"{colour}\" stroke-width=\"2\"/>",
-                lx,
-                ly - 4.0,
-                lx + 18.0,
-                ly - 4.0
-            ));
-            speed.text(lx + 24.0, ly, "start", "", &level_label(scenario.level));
-            legend += 1;
+            legend.push((format!("stroke=\"{colour}\" stroke-width=\"2\""), scenario.level.label()));
         }
         let b = &a.beta;
         terrain.circle(b.x, b.z, 4.5, "#0057c8");
-        terrain.text(
-            terrain.px(b.x) + 7.0,
-            terrain.py(b.z) - 7.0,
-            "start",
-            "fill=\"#0057c8\"",
-            &format!("beta = {:.1} deg", b.beta_deg),
-        );
+        labels.insert(0, (b.x, b.z, "fill=\"#0057c8\"".into(), format!("beta = {:.1}°", b.beta_deg)));
+        if a.placed().next().is_none() {
+            speed.label(
+                &[(speed.px(0.5 * (speed.x.lo + speed.x.hi)), speed.top + 40.0, "middle")],
+                "fill=\"#a00\"",
+                "no run-out placed: see runout.csv",
+            );
+        }
     }
-    if legend > 0 {
-        speed.text(
-            speed.left + 8.0,
-            speed.top + 16.0,
-            "start",
-            "fill=\"#555\"",
-            "solid: no drag (design), dotted: maximum drag",
-        );
+    for (x, z, style, text) in labels {
+        let spots = super::svg::Chart::around(terrain.px(x), terrain.py(z));
+        terrain.label(&spots, &style, &text);
+    }
+    if !legend.is_empty() {
+        // The bounds' line styles are legend entries, like the scenarios.
+        legend.push(("stroke=\"#555\" stroke-width=\"1.4\"".into(), "no drag (design)".into()));
+        legend.push(("stroke=\"#555\" stroke-dasharray=\"2 3\"".into(), "maximum drag".into()));
+        draw_legend(&mut speed, &legend);
     }
     let title = format!("{}: long profile, model {model}", crate::input::paths::label(&r.id, &r.name));
     Some(document(W, H, &title, &[terrain, speed]))
+}
+
+/// A legend of line samples and their names, in the top corner of the
+/// chart where it covers the fewest lines (right, else left).
+fn draw_legend(chart: &mut super::svg::Chart, entries: &[(String, String)]) {
+    let width = 32.0 + entries.iter().map(|(_, t)| 7.0 * t.chars().count() as f64).fold(0.0, f64::max);
+    let height = 8.0 + 16.0 * entries.len() as f64;
+    let (right, left) = (chart.width - chart.right - width - 6.0, chart.left + 6.0);
+    let (top, bottom) = (chart.top + 6.0, chart.height - chart.bottom - height - 6.0);
+    let corners = [(right, top), (left, top), (right, bottom), (left, bottom)];
+    let (x0, top) =
+        corners.into_iter().find(|&(x, y)| chart.is_free((x, y, x + width, y + height))).unwrap_or(corners[0]);
+    chart.raw(&format!(
+        "<rect x=\"{x0:.1}\" y=\"{top:.1}\" width=\"{width:.1}\" height=\"{height:.1}\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#bbb\"/>"
+    ));
+    chart.reserve((x0, top, x0 + width, top + height));
+    for (k, (style, text)) in entries.iter().enumerate() {
+        let y = top + 16.0 + 16.0 * k as f64;
+        chart.raw(&format!(
+            "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" {style}/>",
+            x0 + 6.0,
+            y - 4.0,
+            x0 + 24.0,
+            y - 4.0
+        ));
+        chart.text(x0 + 30.0, y, "start", "", text);
+    }
 }
 
 /// Longest stem of a plot's file name (bytes), well under the 255 of most

@@ -231,14 +231,15 @@ fn data_defined(name: &str, expression: &str) -> String {
 
 /// The columns of the atlas page's table, from the `runout` table: (field,
 /// heading).
-const TABLE_COLUMNS: [(&str, &str); 7] = [
-    ("\"scenario\"", "scenario"),
-    ("\"status\"", "status"),
-    ("format_number(\"alpha_deg\", 1)", "alpha (°)"),
-    ("format_number(\"x_runout_m\", 0)", "run-out x (m)"),
-    ("format_number(\"dx_m\", 0)", "past β (m)"),
-    ("format_number(\"umax_ms\", 1)", "u max (m/s)"),
-    ("format_number(\"pmax_kpa\", 0)", "p max (kPa)"),
+const TABLE_COLUMNS: [(&str, &str, f64); 7] = [
+    ("\"scenario\"", "scenario", 13.0),
+    // The reason alone, without the scenario's name and the advice.
+    ("CASE WHEN \"status\" = 'ok' THEN 'ok' ELSE array_get(string_to_array(\"status\", ': '), 1) END", "status", 37.0),
+    ("format_number(\"alpha_deg\", 1)", "alpha (°)", 10.0),
+    ("format_number(\"x_runout_m\", 0)", "run-out x (m)", 14.0),
+    ("format_number(\"dx_m\", 0)", "past β (m)", 12.0),
+    ("format_number(\"umax_ms\", 1)", "u max (m/s)", 12.0),
+    ("format_number(\"pmax_kpa\", 0)", "p max (kPa)", 12.0),
 ];
 
 fn layout(input: &ProjectInput, list: &[&Layer]) -> String {
@@ -287,12 +288,12 @@ fn layout(input: &ProjectInput, list: &[&Layer]) -> String {
         " file=\"\" mode=\"2\" resizeMode=\"0\" anchorPoint=\"0\" frame=\"true\"",
         &data_defined("dataDefinedSource", "@project_folder || '/' || \"plot\""),
     );
-    let beta = "beta point: [% format_number(\"beta_deg\", 1) %]° at x = [% format_number(\"x_beta_m\", 0) %] m, z = [% format_number(\"z_beta_m\", 0) %] m; [% \"runouts_ok\" %] of [% coalesce(\"runouts_ok\" + \"runouts_failed\", 0) %] scenarios complete[% CASE WHEN \"status\" <> 'ok' THEN ': ' || \"status\" ELSE '' END %]";
+    let beta = "[% CASE WHEN \"status\" <> 'ok' THEN 'failed: ' || \"status\" ELSE 'beta point ' || format_number(\"beta_deg\", 1) || '° at x = ' || format_number(\"x_beta_m\", 0) || ' m, z = ' || format_number(\"z_beta_m\", 0) || ' m; ' || \"runouts_ok\" || ' of ' || (\"runouts_ok\" + \"runouts_failed\") || ' scenarios complete' END %]";
     items += &label("runout-beta", (176.0, 103.0), (112.0, 9.0), beta, &sans(8, 50));
     // The scenarios of the atlas path, from the `runout` table.
     let columns: String = TABLE_COLUMNS
         .iter()
-        .map(|(f, h)| format!("          <column attribute=\"{}\" heading=\"{}\" hAlignment=\"1\" vAlignment=\"128\" width=\"0\" sortByRank=\"0\" sortOrder=\"0\"/>\n", xml(f), xml(h)))
+        .map(|(f, h, w)| format!("          <column attribute=\"{}\" heading=\"{}\" hAlignment=\"1\" vAlignment=\"128\" width=\"{w}\" sortByRank=\"0\" sortOrder=\"0\"/>\n", xml(f), xml(h)))
         .collect();
     let filter = xml("\"path_id\" = attribute(@atlas_feature, 'path_id')");
     let runout = id("runout");

@@ -60,12 +60,72 @@ pub struct Chart {
     pub x: Axis,
     pub y: Axis,
     body: String,
+    /// What a label must not cover: the drawn lines' segments and the
+    /// boxes of markers and labels, in pixels.
+    segments: Vec<[(f64, f64); 2]>,
+    boxes: Vec<Box2>,
+}
+
+/// A box in pixels: (x0, y0, x1, y1) with x0 <= x1, y0 <= y1.
+pub type Box2 = (f64, f64, f64, f64);
+
+/// The box of a text of `font` px at (x, y) (SVG's baseline point), for its
+/// anchor: an estimate from the mean width of a sans-serif glyph.
+pub fn text_box(x: f64, y: f64, anchor: &str, text: &str, font: f64) -> Box2 {
+    let w = 0.58 * font * text.chars().count() as f64;
+    let x0 = match anchor {
+        "end" => x - w,
+        "middle" => x - w / 2.0,
+        _ => x,
+    };
+    (x0, y - 0.8 * font, x0 + w, y + 0.25 * font)
+}
+
+fn overlaps(a: Box2, b: Box2) -> bool {
+    a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+}
+
+/// Does the segment cross the box? (Liang-Barsky clipping.)
+fn segment_hits(seg: [(f64, f64); 2], b: Box2) -> bool {
+    let [(x0, y0), (x1, y1)] = seg;
+    let (dx, dy) = (x1 - x0, y1 - y0);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [(-dx, x0 - b.0), (dx, b.2 - x0), (-dy, y0 - b.1), (dy, b.3 - y0)] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 impl Chart {
     pub fn new(width: f64, height: f64, margins: [f64; 4], x: Axis, y: Axis) -> Chart {
         let [left, right, top, bottom] = margins;
-        Chart { width, height, left, right, top, bottom, x, y, body: String::new() }
+        Chart {
+            width,
+            height,
+            left,
+            right,
+            top,
+            bottom,
+            x,
+            y,
+            body: String::new(),
+            segments: Vec::new(),
+            boxes: Vec::new(),
+        }
     }
 
     pub fn px(&self, x: f64) -> f64 {
@@ -88,6 +148,46 @@ impl Chart {
             "<text x=\"{x:.1}\" y=\"{y:.1}\" text-anchor=\"{anchor}\" {extra}>{}</text>",
             escape(text)
         );
+    }
+
+    /// Is this box free: inside the plot area, over no line, marker or label?
+    pub fn is_free(&self, b: Box2) -> bool {
+        let inside =
+            b.0 >= self.left && b.2 <= self.width - self.right && b.1 >= self.top && b.3 <= self.height - self.bottom;
+        inside && !self.boxes.iter().any(|o| overlaps(*o, b)) && !self.segments.iter().any(|s| segment_hits(*s, b))
+    }
+
+    /// Keeps labels off this box from now on.
+    pub fn reserve(&mut self, b: Box2) {
+        self.boxes.push(b);
+    }
+
+    /// Writes `text` at the first of `spots` (x, y, anchor; pixels) where it
+    /// covers nothing drawn so far, else at the first; it is then itself in
+    /// the way of later labels.
+    pub fn label(&mut self, spots: &[(f64, f64, &str)], extra: &str, text: &str) {
+        let Some(&first) = spots.first() else { return };
+        let (x, y, anchor) =
+            spots.iter().copied().find(|&(x, y, a)| self.is_free(text_box(x, y, a, text, 12.0))).unwrap_or(first);
+        self.reserve(text_box(x, y, anchor, text, 12.0));
+        self.text(x, y, anchor, extra, text);
+    }
+
+    /// Label spots around a point (pixels), nearest first: right, left,
+    /// above and below, then farther out.
+    pub fn around(x: f64, y: f64) -> Vec<(f64, f64, &'static str)> {
+        let mut v = Vec::new();
+        for d in [8.0, 16.0, 28.0, 44.0] {
+            v.extend([
+                (x + d, y - d * 0.6, "start"),
+                (x + d, y + d + 8.0, "start"),
+                (x - d, y - d * 0.6, "end"),
+                (x - d, y + d + 8.0, "end"),
+                (x, y - d - 2.0, "middle"),
+                (x, y + d + 12.0, "middle"),
+            ]);
+        }
+        v
     }
 
     /// Grid lines and tick labels on the left and bottom axes.
@@ -117,11 +217,15 @@ impl Chart {
     pub fn polyline(&mut self, pts: impl IntoIterator<Item = (f64, f64)>, style: &str) {
         // Plots carry thousands of points: the fast fixed-decimal writer.
         let one = |v: f64| format_real(Some(v), 1);
-        let d: Vec<String> = pts.into_iter().map(|(x, y)| format!("{},{}", one(self.px(x)), one(self.py(y)))).collect();
+        let px: Vec<(f64, f64)> = pts.into_iter().map(|(x, y)| (self.px(x), self.py(y))).collect();
+        self.segments.extend(px.windows(2).map(|w| [w[0], w[1]]));
+        let d: Vec<String> = px.iter().map(|&(x, y)| format!("{},{}", one(x), one(y))).collect();
         self.raw(&format!("<polyline points=\"{}\" fill=\"none\" {style}/>", d.join(" ")));
     }
 
     pub fn circle(&mut self, x: f64, y: f64, r: f64, fill: &str) {
+        let (cx, cy) = (self.px(x), self.py(y));
+        self.reserve((cx - r, cy - r, cx + r, cy + r));
         self.raw(&format!("<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"{r}\" fill=\"{fill}\"/>", self.px(x), self.py(y)));
     }
 
@@ -152,8 +256,6 @@ pub fn document(width: f64, height: f64, title: &str, charts: &[Chart]) -> Strin
     s
 }
 
-impl Chart {}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -168,5 +270,21 @@ mod tests {
         let c =
             Chart::new(100.0, 100.0, [10.0, 10.0, 10.0, 10.0], Axis::nice(0.0, 10.0, 5.0), Axis::nice(0.0, 10.0, 5.0));
         assert_eq!((c.px(0.0), c.px(10.0), c.py(0.0), c.py(10.0)), (10.0, 90.0, 90.0, 10.0));
+    }
+
+    /// A label is moved off a line drawn through its first spot.
+    #[test]
+    fn labels_avoid_lines() {
+        let mut c =
+            Chart::new(400.0, 400.0, [10.0, 10.0, 10.0, 10.0], Axis::nice(0.0, 10.0, 5.0), Axis::nice(0.0, 10.0, 5.0));
+        c.polyline([(0.0, 5.0), (10.0, 5.0)], "");
+        let y = c.py(5.0);
+        let first = text_box(100.0, y + 4.0, "start", "beta", 12.0);
+        assert!(!c.is_free(first), "the line crosses the first spot");
+        c.label(&[(100.0, y + 4.0, "start"), (100.0, y - 6.0, "start")], "", "beta");
+        assert!(c.body.contains(&format!("y=\"{:.1}\"", y - 6.0)), "{}", c.body);
+        assert!(!c.is_free(text_box(100.0, y - 6.0, "start", "beta", 12.0)), "the label is reserved");
+        assert!(segment_hits([(0.0, 0.0), (10.0, 10.0)], (4.0, 4.0, 6.0, 6.0)));
+        assert!(!segment_hits([(0.0, 0.0), (10.0, 0.0)], (4.0, 4.0, 6.0, 6.0)));
     }
 }
