@@ -385,6 +385,46 @@ fn plot_formats(formats: Option<Vec<PlotFormat>>) -> Result<Vec<PlotFormat>, Fat
     Ok(f)
 }
 
+impl Job {
+    /// The run's settings in effect, for the run report: (name, value).
+    pub fn summary(&self, ds: f64) -> Vec<(String, String)> {
+        let c = &self.science;
+        let o = &self.outputs;
+        let list = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ");
+        let model = match &c.model {
+            RunoutModel::Gumbel { name, distribution, .. } => {
+                format!("Gumbel run-out ratio, range {name} (u = {}, b = {})", distribution.u, distribution.b)
+            }
+            RunoutModel::Regression { name, coefficients } => format!(
+                "alpha-beta regression {name}: alpha = {} beta + {} z'' + {} H0 + {} (SD {})",
+                coefficients.k1, coefficients.k2, coefficients.k3, coefficients.k4, coefficients.sd
+            ),
+        };
+        let table_i = |v: Option<f64>, what: &str| v.map_or(format!("Table I ({what})"), |v| v.to_string());
+        let mut out = vec![
+            ("DEM".into(), self.dem.clone()),
+            ("paths".into(), self.paths.clone()),
+            ("split points".into(), self.split_points.clone().unwrap_or_else(|| "none".into())),
+            ("profile step".into(), format!("{ds} m")),
+            ("beta point".into(), format!("slope first below {} degrees for {} m", c.beta.angle_deg, c.beta.min_run_m)),
+            ("run-out model".into(), model),
+            ("scenarios".into(), o.levels.iter().map(|l| l.label()).collect::<Vec<_>>().join(", ")),
+            ("mu0".into(), table_i(c.speed.mu0, "0.2")),
+            ("n".into(), table_i(c.speed.n, "by beta")),
+            ("D_air of the maximum-drag bound".into(), format!("{:.3e} 1/m", c.speed.d_air)),
+            ("flow density".into(), format!("{} kg/m3", o.rho)),
+            ("speed zone breaks".into(), format!("{} m/s", list(&o.speed_breaks))),
+            ("pressure zone breaks".into(), format!("{} kPa", list(&o.pressure_breaks))),
+            ("zones map".into(), format!("the {} bound", c.zones.bound.name())),
+            ("zone layers show".into(), o.map_scenario.label()),
+        ];
+        if self.extend_runout > 0.0 {
+            out.push(("path extension".into(), format!("{} m", self.extend_runout)));
+        }
+        out
+    }
+}
+
 /// The scenario named by --map-scenario among the run's, else the most
 /// extreme of them.
 fn map_scenario(name: Option<&str>, levels: &[Level]) -> Result<Level, FatalError> {

@@ -157,7 +157,8 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
             }
         }
     }
-    runout::output::write_run(&report, &job.outputs, &job.science.zones, folder.path(), folder.out())
+    let summary = job.summary(report.ds);
+    runout::output::write_run(&report, &job.outputs, &job.science.zones, &summary, folder.path(), folder.out())
         .map_err(FatalError::Output)?;
     let code = if report.complete() { EXIT_COMPLETE } else { EXIT_PARTIAL };
     let mut inputs = vec![job.dem.clone(), job.paths.clone()];

@@ -1,6 +1,6 @@
 //! CSV tables: a header row of field names, then one row per record.
 
-use super::table::{format_real, Field, Kind, Table, Value};
+use super::table::{cell, Field, Table, Value};
 use std::path::Path;
 
 /// A sink for rows, fed by a producer: large tables are written as they are
@@ -24,13 +24,7 @@ pub fn write_rows(
     w.write_record(fields.iter().map(|f| f.name)).map_err(words)?;
     let mut emit = |values: &[Value]| {
         assert_eq!(values.len(), fields.len(), "row has the wrong number of values");
-        let cells = values.iter().zip(fields).map(|(v, f)| match (v, f.kind) {
-            (Value::Text(s), _) => s.clone(),
-            (Value::Int(i), _) => i.to_string(),
-            (Value::Bool(b), _) => b.to_string(),
-            (Value::Real(r), Kind::Real(d)) => format_real(*r, d),
-            (Value::Real(r), _) => format_real(*r, 6),
-        });
+        let cells = values.iter().zip(fields).map(|(v, f)| cell(v, f.kind));
         w.write_record(cells).map_err(words)
     };
     produce(&mut emit)?;

@@ -10,6 +10,7 @@ pub mod layers;
 pub mod png;
 pub mod profile_plot;
 pub mod project;
+pub mod report;
 pub mod style;
 pub mod svg;
 pub mod table;
@@ -62,6 +63,7 @@ enum Output<'a> {
     Qml(String),
     GeoPackage(Vec<&'a Table>),
     Project(String),
+    Report,
     /// The long-profile plot of the path at this position.
     ProfilePlot(usize),
 }
@@ -72,6 +74,7 @@ pub fn write_run(
     report: &RunReport,
     opts: &OutputOptions,
     zones: &ZoneConfig,
+    settings: &[(String, String)],
     dir: &Path,
     out: &Path,
 ) -> Result<(), String> {
@@ -146,6 +149,7 @@ pub fn write_run(
         };
         outputs.push(("runout.qgs".into(), Output::Project(project::project(&input))));
     }
+    outputs.push(("report.html".into(), Output::Report));
     if opts.plots {
         let folder = dir.join("profiles");
         std::fs::create_dir_all(&folder)
@@ -173,6 +177,20 @@ pub fn write_run(
                 }),
                 Output::GeoJson(t) => geojson::write(t, &geojson::Wgs84::from(&report.dem.srs())?, &p),
                 Output::Qml(q) | Output::Project(q) => std::fs::write(&p, q).map_err(io),
+                Output::Report => {
+                    let inline = opts.plots && report.results.len() <= report::MAX_INLINE_PLOTS;
+                    let svgs: Vec<String> = if inline {
+                        report
+                            .results
+                            .iter()
+                            .map(|r| profile_plot::long_profile(r, &opts.model).unwrap_or_default())
+                            .collect()
+                    } else {
+                        Vec::new()
+                    };
+                    let title = format!("runout: {} paths, model {}", report.results.len(), opts.model);
+                    std::fs::write(&p, report::html(&title, settings, &paths, &runout_csv, &svgs, &plots)).map_err(io)
+                }
                 Output::GeoPackage(ts) => gpkg::write(ts, &report.dem.srs(), &p).map_err(|e| folder::diagnose(dir, &e)),
                 Output::ProfilePlot(i) => {
                     let svg = profile_plot::long_profile(&report.results[*i], &opts.model).unwrap_or_default();

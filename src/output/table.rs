@@ -139,9 +139,33 @@ impl Table {
         Table { name, fields: fields(columns), shape, rows: Vec::new() }
     }
 
+    /// The value of column `name` in row `row`; None where there is no
+    /// such column.
+    pub fn get(&self, row: usize, name: &str) -> Option<&Value> {
+        let i = self.fields.iter().position(|f| f.name == name)?;
+        self.rows.get(row).map(|(v, _)| &v[i])
+    }
+
+    /// As `get`, as the CSV writes it.
+    pub fn text(&self, row: usize, name: &str) -> String {
+        let i = self.fields.iter().position(|f| f.name == name);
+        i.and_then(|i| self.rows.get(row).map(|(v, _)| cell(&v[i], self.fields[i].kind))).unwrap_or_default()
+    }
+
     pub fn push(&mut self, values: Vec<Value>, shape: Option<Shape>) {
         assert_eq!(values.len(), self.fields.len(), "row of {} has the wrong number of values", self.name);
         self.rows.push((values, shape));
+    }
+}
+
+/// A value as the CSV writes it: reals with their field's decimals.
+pub fn cell(v: &Value, kind: Kind) -> String {
+    match (v, kind) {
+        (Value::Text(s), _) => s.clone(),
+        (Value::Int(i), _) => i.to_string(),
+        (Value::Bool(b), _) => b.to_string(),
+        (Value::Real(r), Kind::Real(d)) => format_real(*r, d),
+        (Value::Real(r), _) => format_real(*r, 6),
     }
 }
 
