@@ -257,3 +257,78 @@ fn drag_from_the_flow_and_centripetal_drag() {
     let p0 = &plain.csv("runout.csv")[0];
     assert!(num(ro, "umax_ms") < num(p0, "umax_ms"));
 }
+
+/// The hazard envelope (MODEL.md section 5) against the scenarios' own
+/// speeds in speeds.csv: at every profile point, the envelope's class is the
+/// class of the highest design speed any scenario has there (pressure
+/// classes 3 and 30 kPa at rho = 300, speed classes 5 to 40 m/s); it tiles
+/// the path from the top to the farthest run-out; its highest speed is the
+/// highest of speeds.csv on it; and on the real ABKot path it reaches the
+/// -2 SD run-out.
+#[test]
+fn the_envelope_is_the_highest_class_any_scenario_reaches() {
+    let dir = tempfile::tempdir().unwrap();
+    let job = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/avakot/runout.toml");
+    let r = run(&dir.path().join("out"), &[s(&job)]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let runouts = r.csv("runout.csv");
+    let speeds = r.csv("speeds.csv");
+    let farthest = runouts.iter().map(|ro| num(ro, "s0_m")).fold(0.0, f64::max);
+    let most_extreme = runouts.iter().max_by(|a, b| num(a, "s0_m").total_cmp(&num(b, "s0_m"))).unwrap();
+    assert_eq!(most_extreme["scenario"], "-2 SD");
+    assert_eq!(most_extreme["scenario_rank"], "4");
+    let features = |name: &str| -> Vec<serde_json::Value> {
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(r.out.join(name)).unwrap()).unwrap();
+        v["features"].as_array().unwrap().iter().map(|f| f["properties"].clone()).collect()
+    };
+    let breaks_kpa = [3.0, 30.0];
+    let breaks_ms = [5.0, 10.0, 20.0, 30.0, 40.0];
+    let class = |v: f64, breaks: &[f64]| breaks.iter().filter(|&&b| b <= v).count();
+    for (layer, breaks, to_value) in [
+        ("pressure_envelope.geojson", &breaks_kpa[..], (|u: f64| 300.0 * u * u / 1000.0) as fn(f64) -> f64),
+        ("speed_envelope.geojson", &breaks_ms[..], (|u: f64| u) as fn(f64) -> f64),
+    ] {
+        let env = features(layer);
+        assert!(env.iter().all(|f| f["scenario"] == "envelope"));
+        assert_eq!(env[0]["s_from_m"].as_f64(), Some(0.0), "{layer}: from the top");
+        for w in env.windows(2) {
+            assert_eq!(w[0]["s_to_m"], w[1]["s_from_m"], "{layer}: no gap, no overlap");
+            assert_ne!(w[0]["class_index"], w[1]["class_index"], "{layer}: neighbours differ in class");
+        }
+        let end = env.last().unwrap()["s_to_m"].as_f64().unwrap();
+        assert!(
+            (end - farthest).abs() <= 0.2 + 1e-4 * farthest,
+            "{layer}: to the farthest run-out {farthest}, not {end}"
+        );
+        let mut checked = 0;
+        for f in &env {
+            let (a, b) = (f["s_from_m"].as_f64().unwrap(), f["s_to_m"].as_f64().unwrap());
+            // Profile points well inside the stretch (the cuts are rounded to cm).
+            let inside: Vec<&HashMap<String, String>> = speeds
+                .iter()
+                .filter(|p| !p["i"].is_empty() && num(p, "s_m") > a + 0.05 && num(p, "s_m") < b - 0.05)
+                .collect();
+            let mut s_values: Vec<String> = inside.iter().map(|p| p["s_m"].clone()).collect();
+            s_values.dedup();
+            let mut top = 0.0f64;
+            for sv in s_values {
+                let u = inside.iter().filter(|p| p["s_m"] == sv).map(|p| num(p, "u_ms")).fold(0.0, f64::max);
+                let c = class(to_value(u), breaks);
+                // Exactly on a break, rounding may tip it either way.
+                if breaks.iter().all(|&br| (to_value(u) - br).abs() > 0.01 * br) {
+                    assert_eq!(f["class_index"].as_u64(), Some(c as u64), "{layer} at S = {sv}: u = {u}");
+                    checked += 1;
+                }
+                top = top.max(u);
+            }
+            let u_max = f["u_max_ms"].as_f64().unwrap();
+            assert!(u_max >= top - 0.01, "{layer} [{a}, {b}]: u_max {u_max} below the {top} of speeds.csv");
+        }
+        assert!(checked > 150, "{layer}: {checked} points checked");
+    }
+    // Each envelope stretch names the scenario governing it, one of the run's.
+    let names: Vec<&str> = runouts.iter().map(|ro| ro["scenario"].as_str()).collect();
+    for f in features("pressure_envelope.geojson") {
+        assert!(names.contains(&f["governing"].as_str().unwrap()), "{f}");
+    }
+}

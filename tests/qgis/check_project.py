@@ -1,21 +1,27 @@
 """Opens a run's runout.qgs in QGIS (headless) as a user would and reports
-what QGIS makes of it, as JSON on stdout: every layer (valid, CRS, feature
+what QGIS makes of it, as JSON in CHECK_DIR/check.json: every layer (valid, CRS, feature
 count, renderer, categories or rules, labels), the atlas exported to PDF
-(pages), and a render of the map to PNG with the labels QGIS placed.
+(pages), a render of the map to PNG with the labels QGIS placed, how many
+parts each path's envelope polygons dissolve into, and report.html read by
+an XML parser.
 
-Usage: /usr/bin/python3 check_project.py RUN_FOLDER OUT_PDF OUT_PNG
+Usage: /usr/bin/python3 check_project.py RUN_FOLDER CHECK_DIR
+(CHECK_DIR also gets atlas.pdf, map.png and page.png, to look at.)
 Run with QT_QPA_PLATFORM=offscreen. QGIS 3.22 may crash in exitQgis(), so
 the script leaves with os._exit after writing its report.
 """
 import json
 import os
+import re
 import sys
+import xml.etree.ElementTree as ET
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 from qgis.core import (  # noqa: E402
     QgsApplication,
     QgsLayoutExporter,
     QgsMapRendererCustomPainterJob,
+    QgsGeometry,
     QgsMapSettings,
     QgsProject,
     QgsRasterLayer,
@@ -24,7 +30,8 @@ from qgis.core import (  # noqa: E402
 from qgis.PyQt.QtCore import QSize  # noqa: E402
 from qgis.PyQt.QtGui import QColor, QImage, QPainter  # noqa: E402
 
-run, pdf, png = sys.argv[1:4]
+run, check = sys.argv[1:3]
+pdf, png, page_png = (os.path.join(check, f) for f in ("atlas.pdf", "map.png", "page.png"))
 app = QgsApplication([], False)
 app.initQgis()
 report = {"layers": {}, "errors": []}
@@ -58,14 +65,44 @@ if layouts:
     result, error = QgsLayoutExporter.exportToPdf(atlas, pdf, settings)
     report["atlas"]["export"] = int(result)
     report["atlas"]["error"] = error
+    with open(pdf, "rb") as f:
+        report["atlas"]["pdf_pages"] = len(re.findall(rb"/Type\s*/Page(?!s)", f.read()))
     # The first page as an image too, to look at.
     atlas.beginRender()
     atlas.first()
-    QgsLayoutExporter(lay).exportToImage(png.replace(".png", "-page.png"), QgsLayoutExporter.ImageExportSettings())
+    QgsLayoutExporter(lay).exportToImage(page_png, QgsLayoutExporter.ImageExportSettings())
     atlas.endRender()
 
 # The map as the project opens: visible layers, zoomed to the paths.
-print(json.dumps(report, indent=1)); sys.stdout.flush()
+parts = {}
+# Each path's envelope polygons and each scenario's zone polygons, dissolved:
+# one part where they tile the path without gaps.
+for name in ("pressure_envelope_polygons", "speed_envelope_polygons", "pressure_zone_polygons", "speed_zone_polygons"):
+    layer = project.mapLayer("runout_" + name)
+    if layer is None:
+        continue
+    by_path = {}
+    for f in layer.getFeatures():
+        key = f["path_id"] if "envelope" in name else f["path_id"] + " " + f["scenario"]
+        by_path.setdefault(key, []).append(f.geometry())
+    parts[name] = {}
+    for p, g in by_path.items():
+        union = QgsGeometry.unaryUnion(g)  # kept: constGet() points into it
+        parts[name][p] = union.constGet().partCount()
+report["dissolved_parts"] = parts
+
+# report.html: well-formed, and the paths it names.
+try:
+    page = ET.parse(os.path.join(run, "report.html")).getroot()
+    ns = "{http://www.w3.org/1999/xhtml}"
+    report["report_html"] = {
+        "well_formed": True,
+        "figures": [fig.findtext(ns + "figcaption") for fig in page.iter(ns + "figure")],
+        "plots": sum(1 for _ in page.iter("{http://www.w3.org/2000/svg}svg")),
+    }
+except ET.ParseError as e:
+    report["report_html"] = {"well_formed": False, "error": str(e)}
+
 root = project.layerTreeRoot()
 visible = [n.layer() for n in root.findLayers() if n.isVisible() and n.layer() is not None]
 paths = project.mapLayer("runout_paths")
@@ -91,6 +128,6 @@ if labeling is not None:
     for lab in labeling.allLabels():
         placed[lab.layerID] = placed.get(lab.layerID, 0) + 1
 report["labels_placed"] = placed
-print(json.dumps(report, indent=1))
-sys.stdout.flush()
+with open(os.path.join(check, "check.json"), "w") as f:
+    json.dump(report, f, indent=1)
 os._exit(0)
