@@ -33,6 +33,13 @@ fn shipped_styles_match_the_default_styles() {
         let opens = qml.matches("<symbol ").count() + qml.matches("<layer ").count();
         let closes = qml.matches("</symbol>").count() + qml.matches("</layer>").count();
         assert_eq!(opens, closes, "{layer}");
+        // No symbol layer sets a property twice (QGIS would keep one).
+        for block in qml.split("<layer class=").skip(1) {
+            let block = &block[..block.find("</layer>").unwrap()];
+            let keys: Vec<&str> = block.split("<prop k=\"").skip(1).map(|p| &p[..p.find('"').unwrap()]).collect();
+            let unique: std::collections::HashSet<&&str> = keys.iter().collect();
+            assert_eq!(unique.len(), keys.len(), "{layer}: a property twice in {keys:?}");
+        }
         let path = dir.join(format!("{layer}.qml"));
         if std::env::var_os("RUNOUT_BLESS").is_some() {
             std::fs::create_dir_all(&dir).unwrap();
