@@ -65,8 +65,8 @@ fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str) {
 
     // Every layer valid, in the DEM's CRS, styled.
     let crs: HashSet<&str> = c["layers"].as_object().unwrap().values().map(|l| l["crs"].as_str().unwrap()).collect();
-    assert_eq!(crs.len(), 1, "one CRS: {crs:?}");
-    assert!(crs.iter().all(|c| c.starts_with("EPSG:")), "{crs:?}");
+    // Both samples' DEMs are in MGI / Austria Lambert.
+    assert_eq!(crs, HashSet::from(["EPSG:31287"]), "every layer in the DEM's CRS");
     for (id, l) in c["layers"].as_object().unwrap() {
         assert_eq!(l["valid"], true, "{id} valid");
         assert!(!l["source"].as_str().unwrap().is_empty(), "{id}");
