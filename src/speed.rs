@@ -207,7 +207,7 @@ impl Run {
     /// monotone within a segment, so it is the larger of the ends and of the
     /// track points passed between them.
     pub fn u2_max_between(&self, track: &Track, a: f64, b: f64) -> f64 {
-        let ends = self.u_at(track, a).powi(2).max(self.u_at(track, b).powi(2));
+        let ends = self.u2_at(track, a).max(self.u2_at(track, b));
         let lo = track.s.partition_point(|&s| s <= a);
         let hi = track.s.partition_point(|&s| s < b);
         self.u2.get(lo..hi.min(self.u2.len())).unwrap_or_default().iter().fold(ends, |m, &u2| m.max(u2))
@@ -215,12 +215,24 @@ impl Run {
 
     /// Speed at slope distance s (0 at and past the stop).
     pub fn u_at(&self, track: &Track, s: f64) -> f64 {
-        for (s_top, len, gamma, u2_top) in self.segments(track) {
-            if s <= s_top + len {
-                return segment_u2(u2_top, gamma, self.d0, s - s_top).max(0.0).sqrt();
-            }
+        self.u2_at(track, s).sqrt()
+    }
+
+    /// u^2 at slope distance s (0 at and past the stop): the exact segment
+    /// solution in the segment holding s, found by bisection.
+    pub fn u2_at(&self, track: &Track, s: f64) -> f64 {
+        if self.s_stop.is_some_and(|stop| s > stop) || track.sin.is_empty() {
+            return 0.0;
         }
-        0.0
+        // The first segment whose foot is at or below s (a point on a
+        // boundary takes the foot of the segment above: u^2 is continuous).
+        let i = track.s.partition_point(|&t| t < s).saturating_sub(1).min(track.sin.len() - 1);
+        match self.u2.get(i) {
+            Some(&u2_top) if s <= track.s[i + 1] || self.s_stop.is_some() => {
+                segment_u2(u2_top, track.gamma(i, &self.friction), self.d0, s.max(0.0) - track.s[i]).max(0.0)
+            }
+            _ => 0.0,
+        }
     }
 }
 
