@@ -49,7 +49,8 @@ impl Friction {
         self.mu0 + (self.mu_bar - self.mu0) * (self.n + 1.0) * (s / self.s0).powf(self.n)
     }
 
-    /// The exact mean of mu(S) over [s_a, s_b]:
+    /// The exact mean of mu(S) over [s_a, s_b] (`GammaLaw` takes the same
+    /// mean, linear in mu_bar):
     /// mu0 + (mu_bar - mu0) (S_b^(n+1) - S_a^(n+1)) / (S0^n (S_b - S_a)).
     pub fn mean(&self, s_a: f64, s_b: f64) -> f64 {
         let e = self.n + 1.0;
@@ -177,11 +178,48 @@ pub struct Run {
     pub s_stop: Option<f64>,
 }
 
+/// The segments' gamma as a function of mu_bar, for one run-out: eq. 16's
+/// segment means are linear in mu_bar, mean_i = mu0 + (mu_bar - mu0) w_i
+/// with w_i = ((S_b/S0)^(n+1) - (S_a/S0)^(n+1)) S0 / (S_b - S_a), so
+/// gamma_i = g (sin - mu0 cos) - (mu_bar - mu0) g w_i cos. The powers are
+/// taken once per run-out, not once per trial of the bisection.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GammaLaw {
+    mu0: f64,
+    base: Vec<f64>,
+    slope: Vec<f64>,
+}
+
+impl GammaLaw {
+    pub fn new(track: &Track, mu0: f64, n: f64, s0: f64) -> GammaLaw {
+        let e = n + 1.0;
+        let scaled: Vec<f64> = track.s.iter().map(|s| (s / s0).powf(e)).collect();
+        let (mut base, mut slope) = (Vec::with_capacity(track.sin.len()), Vec::with_capacity(track.sin.len()));
+        for i in 0..track.sin.len() {
+            let w = (scaled[i + 1] - scaled[i]) * s0 / (track.s[i + 1] - track.s[i]);
+            base.push(G * (track.sin[i] - mu0 * track.cos[i]));
+            slope.push(G * w * track.cos[i]);
+        }
+        GammaLaw { mu0, base, slope }
+    }
+
+    /// gamma of segment i for this mu_bar.
+    pub fn gamma(&self, i: usize, mu_bar: f64) -> f64 {
+        self.base[i] - (mu_bar - self.mu0) * self.slope[i]
+    }
+}
+
 impl Run {
     pub fn simulate(track: &Track, friction: Friction, d0: f64) -> Run {
+        let law = GammaLaw::new(track, friction.mu0, friction.n, friction.s0);
+        Run::simulate_with(track, &law, friction, d0)
+    }
+
+    /// As `simulate`, with the run-out's gamma law made once (`GammaLaw`).
+    pub fn simulate_with(track: &Track, law: &GammaLaw, friction: Friction, d0: f64) -> Run {
         let mut u2 = vec![0.0];
         for i in 0..track.sin.len() {
-            let gamma = track.gamma(i, &friction);
+            let gamma = law.gamma(i, friction.mu_bar);
             let top = *u2.last().unwrap();
             let foot = segment_u2(top, gamma, d0, track.len(i));
             if foot <= 0.0 {
@@ -300,9 +338,10 @@ pub fn solve(
     max_gap: f64,
 ) -> Result<Solved, SpeedError> {
     let tol = (1e-4 * s0).max(0.1);
+    let law = GammaLaw::new(track, mu0, n, s0);
     let run = |mu_bar: f64| {
         let f = Friction { mu0, n, mu_bar, s0 };
-        Run::simulate(track, f, drag.d0(mu_bar))
+        Run::simulate_with(track, &law, f, drag.d0(mu_bar))
     };
     // The stop position, infinite when the mass runs off the end.
     let stop = |r: &Run| r.s_stop.unwrap_or(f64::INFINITY);
@@ -369,6 +408,21 @@ mod tests {
         assert!((table_i_n(35.0) - 0.25).abs() < 1e-12);
         assert_eq!(table_i_n(40.0), 0.0);
         assert_eq!(table_i_n(51.0), 0.0);
+    }
+
+    /// The gamma law gives each segment's gamma of eq. 16's exact mean, for
+    /// any mu_bar.
+    #[test]
+    fn gamma_law_is_the_segment_mean() {
+        let p = crate::profile::Profile::along_x(|x| 2000.0 - 0.8 * x + 2.5e-4 * x * x, 1500.0, 10.0);
+        let track = Track::from_profile(&p);
+        let law = GammaLaw::new(&track, 0.2, 0.5, 1400.0);
+        for mu_bar in [0.05, 0.3, 0.61] {
+            let f = Friction { mu0: 0.2, n: 0.5, mu_bar, s0: 1400.0 };
+            for i in 0..track.sin.len() {
+                assert!((law.gamma(i, mu_bar) - track.gamma(i, &f)).abs() < 1e-12, "segment {i}");
+            }
+        }
     }
 
     #[test]
