@@ -2,7 +2,7 @@
 //! which plots draw lines, markers and text. Coordinates are written with
 //! one decimal, so that the same data give the same file.
 
-use super::table::format_real;
+use super::table::push_real;
 use std::fmt::Write;
 
 /// Round steps for axis ticks: about `count` ticks over `range`.
@@ -216,11 +216,18 @@ impl Chart {
     /// A polyline through data points.
     pub fn polyline(&mut self, pts: impl IntoIterator<Item = (f64, f64)>, style: &str) {
         // Plots carry thousands of points: the fast fixed-decimal writer.
-        let one = |v: f64| format_real(Some(v), 1);
         let px: Vec<(f64, f64)> = pts.into_iter().map(|(x, y)| (self.px(x), self.py(y))).collect();
         self.segments.extend(px.windows(2).map(|w| [w[0], w[1]]));
-        let d: Vec<String> = px.iter().map(|&(x, y)| format!("{},{}", one(x), one(y))).collect();
-        self.raw(&format!("<polyline points=\"{}\" fill=\"none\" {style}/>", d.join(" ")));
+        let mut d = String::with_capacity(12 * px.len());
+        for (k, &(x, y)) in px.iter().enumerate() {
+            if k > 0 {
+                d.push(' ');
+            }
+            push_real(&mut d, Some(x), 1);
+            d.push(',');
+            push_real(&mut d, Some(y), 1);
+        }
+        self.raw(&format!("<polyline points=\"{d}\" fill=\"none\" {style}/>"));
     }
 
     pub fn circle(&mut self, x: f64, y: f64, r: f64, fill: &str) {

@@ -173,19 +173,57 @@ pub fn cell(v: &Value, kind: Kind) -> String {
 /// Rounds half away from zero through a scaled integer: exact float
 /// formatting is the slowest step of writing a large run otherwise.
 pub fn format_real(v: Option<f64>, decimals: usize) -> String {
-    let Some(v) = v.filter(|v| v.is_finite()) else { return String::new() };
-    let scale = 10f64.powi(decimals as i32);
-    let scaled = (v * scale).round();
+    let mut s = String::with_capacity(24);
+    push_real(&mut s, v, decimals);
+    s
+}
+
+const POW10: [u64; 16] = {
+    let mut p = [1u64; 16];
+    let mut i = 1;
+    while i < 16 {
+        p[i] = p[i - 1] * 10;
+        i += 1;
+    }
+    p
+};
+
+/// `format_real`, appended to `out`: digits written by hand, no
+/// formatting machinery, no allocation (plots and CSV write millions).
+pub fn push_real(out: &mut String, v: Option<f64>, decimals: usize) {
+    let Some(v) = v.filter(|v| v.is_finite()) else { return };
+    if decimals >= POW10.len() {
+        out.push_str(&format!("{v:.decimals$}"));
+        return;
+    }
+    let p = POW10[decimals];
+    let scaled = (v * p as f64).round();
     if scaled.abs() >= 9.0e15 {
-        return format!("{v:.decimals$}");
+        out.push_str(&format!("{v:.decimals$}"));
+        return;
     }
     let n = scaled as i64;
-    let (sign, n) = if n < 0 { ("-", n.unsigned_abs()) } else { ("", n as u64) };
-    if decimals == 0 {
-        return format!("{sign}{n}");
+    if n < 0 {
+        out.push('-');
     }
-    let p = 10u64.pow(decimals as u32);
-    format!("{sign}{}.{:0decimals$}", n / p, n % p)
+    let n = n.unsigned_abs();
+    push_digits(out, n / p, 1);
+    if decimals > 0 {
+        out.push('.');
+        push_digits(out, n % p, decimals);
+    }
+}
+
+/// `n` in decimal, padded with zeros to at least `width` digits.
+fn push_digits(out: &mut String, mut n: u64, width: usize) {
+    let mut buf = [b'0'; 20];
+    let mut i = buf.len();
+    while n > 0 || buf.len() - i < width {
+        i -= 1;
+        buf[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+    }
+    out.push_str(std::str::from_utf8(&buf[i..]).expect("ASCII digits"));
 }
 
 /// A real value rounded to the field's decimals, for typed outputs (the
@@ -213,6 +251,20 @@ mod tests {
         assert_eq!(format_real(None, 2), "");
         assert_eq!(format_real(Some(f64::NAN), 2), "");
         assert_eq!(format_real(Some(5.0e20), 2), "500000000000000000000.00");
+        assert_eq!(format_real(Some(0.0), 0), "0");
+        assert_eq!(format_real(Some(1005.0), 0), "1005");
+        assert_eq!(format_real(Some(-12.0625), 4), "-12.0625");
+        assert_eq!(format_real(Some(3.14159), 20), format!("{:.20}", 3.14159));
+        // Against the standard formatter, away from ties.
+        for k in 0..2000 {
+            let v = (k as f64 - 1000.0) * 1.234567 + 0.000_123;
+            for d in [0, 1, 2, 3, 5] {
+                let frac = (v.abs() * 10f64.powi(d as i32)).fract();
+                if (frac - 0.5).abs() > 1e-6 {
+                    assert_eq!(format_real(Some(v), d), format!("{v:.d$}"), "{v} with {d}");
+                }
+            }
+        }
         assert_eq!(rounded(Some(-0.0004), 3), Some(0.0));
         assert_eq!(rounded(Some(2.345678), 2), Some(2.35));
     }
