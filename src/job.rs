@@ -343,6 +343,7 @@ impl Job {
             return Err(fatal(format!("--extend-runout must lie between 0 and 100 000 m, not {extend_runout}")));
         }
         let out = s.out.unwrap_or_else(|| PathBuf::from("out"));
+        let has_split_points = s.split_points.is_some();
         Ok(Job {
             dem,
             dem_crs: s.dem_crs,
@@ -368,11 +369,27 @@ impl Job {
                 map_scenario: map_scenario(s.map_scenario.as_deref(), &science.model.levels())?,
                 levels: science.model.levels(),
                 project: s.project.unwrap_or(true),
+                inapplicable: inapplicable(&science.model, has_split_points, extend_runout),
             },
             out,
             science,
         })
     }
+}
+
+/// Columns without a value in any row of this run: left out of GeoJSON.
+fn inapplicable(model: &RunoutModel, split_points: bool, extend_runout: f64) -> Vec<&'static str> {
+    let mut v = vec![match model {
+        RunoutModel::Gumbel { .. } => "sd",
+        RunoutModel::Regression { .. } => "p",
+    }];
+    if !split_points {
+        v.push("x_split_m");
+    }
+    if extend_runout == 0.0 {
+        v.push("extended_m");
+    }
+    v
 }
 
 fn plot_formats(formats: Option<Vec<PlotFormat>>) -> Result<Vec<PlotFormat>, FatalError> {

@@ -4,6 +4,8 @@ use clap::{Parser, Subcommand};
 use runout::error::FatalError;
 use runout::job::{Job, Settings};
 use runout::output::folder::{Manifest, RunFolder};
+use runout::output::{RunStart, RunWriter};
+use runout::pipeline::Tally;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -139,43 +141,63 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
     // The lock first, so that a second run into the same folder stops at once.
     let folder = RunFolder::begin(&job.out)?;
     let started = std::time::Instant::now();
-    let report = runout::pipeline::compute(&job, show_progress())?;
-    let computed = started.elapsed().as_secs_f64();
-    for w in &report.warnings {
+    let prepared = runout::pipeline::prepare(&job)?;
+    let read = started.elapsed().as_secs_f64();
+    for w in &prepared.warnings {
         eprintln!("warning: {w}");
     }
-    for r in &report.results {
-        if r.reversed {
-            eprintln!("note: {} was drawn uphill and has been turned round", r.label());
-        }
-        match &r.analysis {
-            Err(e) => eprintln!("error: {}: {e}", r.label()),
-            Ok(a) => {
-                for s in a.scenarios.iter().filter(|s| !s.complete()) {
-                    eprintln!("error: {}: {}", r.label(), s.status());
+    let summary = job.summary(prepared.ds);
+    let start = RunStart {
+        crs_wkt: prepared.dem.crs_wkt.clone(),
+        dem_path: &prepared.dem.path,
+        ids: prepared.features.iter().map(|f| f.id.as_str()).collect(),
+        polygons: job.outputs.zone_width.is_some()
+            || prepared.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),
+    };
+    let mut writer = RunWriter::create(&job.outputs, &job.science.zones, &summary, start, folder.path(), folder.out())
+        .map_err(FatalError::Output)?;
+    let mut tally = Tally::default();
+    let mut writing = 0.0;
+    prepared.run(&job, show_progress(), |chunk| {
+        for r in &chunk {
+            tally.add(r);
+            if r.reversed {
+                eprintln!("note: {} was drawn uphill and has been turned round", r.label());
+            }
+            match &r.analysis {
+                Err(e) => eprintln!("error: {}: {e}", r.label()),
+                Ok(a) => {
+                    for s in a.scenarios.iter().filter(|s| !s.complete()) {
+                        eprintln!("error: {}: {}", r.label(), s.status());
+                    }
                 }
             }
         }
-    }
-    let summary = job.summary(report.ds);
-    runout::output::write_run(&report, &job.outputs, &job.science.zones, &summary, folder.path(), folder.out())
-        .map_err(FatalError::Output)?;
-    let code = if report.complete() { EXIT_COMPLETE } else { EXIT_PARTIAL };
+        let t = std::time::Instant::now();
+        let written = writer.write_chunk(&chunk).map_err(FatalError::Output);
+        writing += t.elapsed().as_secs_f64();
+        written
+    })?;
+    let t = std::time::Instant::now();
+    writer.finish().map_err(FatalError::Output)?;
+    writing += t.elapsed().as_secs_f64();
+    let code = if tally.complete() { EXIT_COMPLETE } else { EXIT_PARTIAL };
     let mut inputs = vec![job.dem.clone(), job.paths.clone()];
     inputs.extend(job.split_points.clone());
     inputs.extend(job_file.map(|p| p.display().to_string()));
     folder.commit(Manifest::new(settings_json(&settings), inputs, code as i32))?;
-    let failed = report.failed_paths();
-    let scenarios: usize = report.results.iter().filter_map(|r| r.scenario_counts()).map(|(a, b)| a + b).sum();
+    let total = started.elapsed().as_secs_f64();
     println!(
-        "{} paths ({} ok, {failed} failed), {} of {scenarios} scenarios complete; profile step {} m, model {}; wrote {} (computed in {computed:.2} s, written in {:.2} s)",
-        report.results.len(),
-        report.results.len() - failed,
-        scenarios - report.failed_scenarios(),
-        report.ds,
+        "{} paths ({} ok, {} failed), {} of {} scenarios complete; profile step {} m, model {}; wrote {} (read in {read:.2} s, computed in {:.2} s, written in {writing:.2} s)",
+        tally.paths,
+        tally.paths - tally.failed_paths,
+        tally.failed_paths,
+        tally.scenarios - tally.failed_scenarios,
+        tally.scenarios,
+        prepared.ds,
         job.science.model.name(),
         job.out.display(),
-        started.elapsed().as_secs_f64() - computed
+        total - read - writing,
     );
     Ok(code)
 }

@@ -72,30 +72,48 @@ impl PathOutcome {
     }
 }
 
-pub struct RunReport {
+/// What a run found before its paths: the DEM, the profile step, the
+/// paths and their split points, and what is worth a warning.
+pub struct Prepared {
     pub dem: DemInfo,
     /// The profile step used (m).
     pub ds: f64,
-    pub results: Vec<PathOutcome>,
+    pub features: Vec<VectorFeature>,
+    splits: Vec<Vec<Coord<f64>>>,
+    duplicate_of: std::collections::HashMap<usize, usize>,
     pub warnings: Vec<String>,
 }
 
-impl RunReport {
-    /// Paths whose own analysis failed.
-    pub fn failed_paths(&self) -> usize {
-        self.results.iter().filter(|r| r.analysis.is_err()).count()
-    }
+/// How many paths and scenarios of a run have their results.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Tally {
+    pub paths: usize,
+    pub failed_paths: usize,
+    pub scenarios: usize,
+    pub failed_scenarios: usize,
+}
 
-    /// Scenarios, over the paths that were analysed, lacking a result.
-    pub fn failed_scenarios(&self) -> usize {
-        self.results.iter().filter_map(|r| r.scenario_counts()).map(|c| c.1).sum()
+impl Tally {
+    pub fn add(&mut self, r: &PathOutcome) {
+        self.paths += 1;
+        match r.scenario_counts() {
+            Some((ok, failed)) => {
+                self.scenarios += ok + failed;
+                self.failed_scenarios += failed;
+            }
+            None => self.failed_paths += 1,
+        }
     }
 
     /// Every requested result was computed.
     pub fn complete(&self) -> bool {
-        self.failed_paths() == 0 && self.failed_scenarios() == 0
+        self.failed_paths == 0 && self.failed_scenarios == 0
     }
 }
+
+/// Paths are computed and handed on in chunks of this many, in input
+/// order: a run holds one chunk's results at a time, whatever its size.
+pub const CHUNK: usize = 256;
 
 /// The profile step: the job's, else 10 m or the DEM cell where larger.
 /// A step below a tenth of a cell only interpolates: refused.
@@ -117,10 +135,9 @@ pub fn profile_step(job_ds: Option<f64>, cell: f64, warnings: &mut Vec<String>) 
     }
 }
 
-/// Runs the science on every path. A fatal error is one that stops the run
-/// (unreadable DEM or layer, no paths); anything wrong with one path is in
-/// its outcome.
-pub fn compute(job: &Job, progress: bool) -> Result<RunReport, FatalError> {
+/// Opens the DEM and reads the paths and split points. A fatal error is
+/// one that stops the run (unreadable DEM or layer, no paths).
+pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
     let dem = DemInfo::open(&job.dem, job.dem_crs.as_deref())?;
     let srs = dem.srs();
     let mut layer_report = LayerReport { warnings: dem.warnings.clone() };
@@ -146,14 +163,29 @@ pub fn compute(job: &Job, progress: bool) -> Result<RunReport, FatalError> {
         &mut layer_report,
     )?;
     let duplicate_of = duplicates(&features);
+    Ok(Prepared { dem, ds, features, splits, duplicate_of, warnings: layer_report.warnings })
+}
 
-    let work = |f: &VectorFeature, reader: Result<&DemReader, &FatalError>| match (reader, duplicate_of.get(&f.index)) {
-        (_, Some(&first)) => PathOutcome::failed(f, PathError::DuplicateId { id: f.id.clone(), first }),
-        (Ok(reader), None) => guarded(f, || process(f, &splits[f.index], reader, ds, job)),
-        (Err(e), None) => PathOutcome::failed(f, PathError::Dem(e.to_string())),
-    };
-    let results = for_each_path(&features, &dem, job.threads, progress, work)?;
-    Ok(RunReport { dem, ds, results, warnings: layer_report.warnings })
+impl Prepared {
+    /// Runs the science on every path, handing the outcomes to `sink` in
+    /// input order, `CHUNK` paths at a time; anything wrong with one path
+    /// is in its outcome.
+    pub fn run(
+        &self,
+        job: &Job,
+        progress: bool,
+        sink: impl FnMut(Vec<PathOutcome>) -> Result<(), FatalError> + Send,
+    ) -> Result<(), FatalError> {
+        let work = |f: &VectorFeature, reader: Result<&DemReader, &FatalError>| match (
+            reader,
+            self.duplicate_of.get(&f.index),
+        ) {
+            (_, Some(&first)) => PathOutcome::failed(f, PathError::DuplicateId { id: f.id.clone(), first }),
+            (Ok(reader), None) => guarded(f, || process(f, &self.splits[f.index], reader, self.ds, job)),
+            (Err(e), None) => PathOutcome::failed(f, PathError::Dem(e.to_string())),
+        };
+        for_each_chunk(&self.features, &self.dem, job.threads, progress, work, sink)
+    }
 }
 
 /// Runs one path's work so that a bug in it (a panic) becomes that path's
@@ -181,27 +213,51 @@ pub fn for_each_path<T: Send>(
     progress: bool,
     work: impl Fn(&VectorFeature, Result<&DemReader, &FatalError>) -> T + Sync,
 ) -> Result<Vec<T>, FatalError> {
+    let mut all = Vec::with_capacity(features.len());
+    for_each_chunk(features, dem, threads, progress, work, |chunk| {
+        all.extend(chunk);
+        Ok(())
+    })?;
+    Ok(all)
+}
+
+/// As `for_each_path`, handing the results to `sink` `CHUNK` at a time, in
+/// input order; the sink runs in the worker pool, so it may use it too.
+pub fn for_each_chunk<T: Send>(
+    features: &[VectorFeature],
+    dem: &DemInfo,
+    threads: usize,
+    progress: bool,
+    work: impl Fn(&VectorFeature, Result<&DemReader, &FatalError>) -> T + Sync,
+    mut sink: impl FnMut(Vec<T>) -> Result<(), FatalError> + Send,
+) -> Result<(), FatalError> {
     let bar = if progress { ProgressBar::new(features.len() as u64) } else { ProgressBar::hidden() };
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} paths  {elapsed} (eta {eta})").unwrap());
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} paths  {per_sec}  {elapsed} (eta {eta})").unwrap(),
+    );
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .map_err(|e| fatal(format!("cannot start {threads} worker threads: {e}")))?;
-    let results = pool.install(|| {
-        features
-            .par_iter()
-            .map_init(
-                || DemReader::open(dem),
-                |reader, f| {
-                    let r = work(f, reader.as_ref());
-                    bar.inc(1);
-                    r
-                },
-            )
-            .collect()
+    let done = pool.install(|| {
+        for chunk in features.chunks(CHUNK) {
+            let results: Vec<T> = chunk
+                .par_iter()
+                .map_init(
+                    || DemReader::open(dem),
+                    |reader, f| {
+                        let r = work(f, reader.as_ref());
+                        bar.inc(1);
+                        r
+                    },
+                )
+                .collect();
+            sink(results)?;
+        }
+        Ok(())
     });
     bar.finish_and_clear();
-    Ok(results)
+    done
 }
 
 /// A path brought onto the terrain: its centreline turned to run downhill,

@@ -232,14 +232,20 @@ fn paths_in_wgs84_give_the_profile_of_paths_in_the_dem_crs() {
     assert_eq!(a.path("p")["x_beta_m"], b.path("p")["x_beta_m"]);
 }
 
+/// More paths than one chunk of the streaming writers (`pipeline::CHUNK`):
+/// every file is the same with 1 and 2 threads, rows in input order.
 #[test]
 fn outputs_are_byte_identical_with_one_and_two_threads() {
     let dir = tempfile::tempdir().unwrap();
     let par = Parabola::new();
     let spec = DemSpec { rows: 400, ..DemSpec::default() };
     write_dem(&dir.path().join("dem.tif"), &spec, move |u, v| par.at(u) + 0.1 * (v / 50.0).sin() * 10.0);
-    let feats: Vec<LineFeature> = (0..12)
-        .map(|i| line(&format!("p{i}"), &[(5.0 * i as f64, 50.0 + 25.0 * i as f64), (2300.0, 60.0 + 25.0 * i as f64)]))
+    let n = runout::pipeline::CHUNK + 44;
+    let feats: Vec<LineFeature> = (0..n)
+        .map(|i| {
+            let v = 50.0 + 6.0 * i as f64;
+            line(&format!("p{i}"), &[((i % 12) as f64 * 5.0, v), (2300.0, v + 3.0)])
+        })
         .collect();
     write_lines(&dir.path().join("paths.gpkg"), Some(EPSG), &feats);
     let args = |t: &'static str| {
@@ -279,13 +285,18 @@ fn outputs_are_byte_identical_with_one_and_two_threads() {
     ] {
         assert!(names.iter().any(|n| n == want), "{want} not in {names:?}");
     }
-    assert_eq!(names.iter().filter(|n| n.starts_with("profiles/")).count(), 12);
+    assert_eq!(names.iter().filter(|n| n.starts_with("profiles/")).count(), n);
     // The manifest records when and how the run was made; every other file
     // depends on the inputs alone.
     assert!(names.iter().any(|n| n == "runout-run.json"));
-    for n in names.into_iter().filter(|n| n != "runout-run.json") {
-        let (fa, fb) = (std::fs::read(a.out.join(&n)).unwrap(), std::fs::read(b.out.join(&n)).unwrap());
-        assert!(fa == fb, "{n:?} differs between 1 and 2 threads");
+    assert!(!names.iter().any(|n| n.ends_with(".part")), "no part file left");
+    for name in names.into_iter().filter(|n| n != "runout-run.json") {
+        let (fa, fb) = (std::fs::read(a.out.join(&name)).unwrap(), std::fs::read(b.out.join(&name)).unwrap());
+        assert!(fa == fb, "{name:?} differs between 1 and 2 threads");
     }
-    assert_eq!(a.csv("paths.csv").len(), 12);
+    let ids: Vec<String> = a.csv("paths.csv").iter().map(|r| r["path_id"].clone()).collect();
+    assert_eq!(ids, (0..n).map(|i| format!("p{i}")).collect::<Vec<_>>(), "input order");
+    let report = std::fs::read_to_string(a.out.join("report.html")).unwrap();
+    assert_eq!(report.matches("<figcaption>").count(), n);
+    assert!(report.contains(&format!("<p>{n} paths, 0 failed;")), "the summary counts every chunk");
 }

@@ -43,38 +43,73 @@ impl Wgs84 {
     }
 }
 
-pub fn write(table: &Table, wgs84: &Wgs84, path: &Path) -> Result<(), String> {
-    let io = |e: std::io::Error| super::folder::io_words(&e);
-    let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
-    // A property null in every feature is left out: QGIS would type it as
-    // text (GeoJSON has no schema), and it does not apply to this run (`p`
-    // of a regression run, `sd` of a Gumbel run).
-    let present: Vec<bool> = (0..table.fields.len())
-        .map(|i| table.rows.iter().any(|(v, _)| !matches!(&v[i], Value::Real(r) if !r.is_some_and(f64::is_finite))))
-        .collect();
-    write!(out, "{{\"type\":\"FeatureCollection\",\"name\":\"{}\",\"features\":[", table.name).map_err(io)?;
-    for (n, (values, shape)) in table.rows.iter().enumerate() {
-        let mut props = Map::new();
-        for ((v, f), _) in values.iter().zip(&table.fields).zip(&present).filter(|(_, p)| **p) {
-            let j = match (v, f.kind) {
-                (Value::Text(s), _) => Json::String(s.clone()),
-                (Value::Int(i), _) => Json::from(*i),
-                (Value::Bool(b), _) => Json::Bool(*b),
-                (Value::Real(r), Kind::Real(d)) => rounded(*r, d).map_or(Json::Null, Json::from),
-                (Value::Real(r), _) => r.filter(|v| v.is_finite()).map_or(Json::Null, Json::from),
-            };
-            props.insert(f.name.to_string(), j);
-        }
-        let feature = geojson::Feature {
-            bbox: None,
-            geometry: shape.as_ref().map(|s| wgs84.geometry(s)).transpose()?,
-            id: None,
-            properties: Some(props),
-            foreign_members: None,
-        };
-        let sep = if n == 0 { "\n" } else { ",\n" };
-        write!(out, "{sep}{}", serde_json::to_string(&feature).map_err(|e| e.to_string())?).map_err(io)?;
+/// A GeoJSON layer being written: its header is out, features follow,
+/// one per line, as the run's paths finish.
+pub struct GeoJsonFile {
+    out: std::io::BufWriter<std::fs::File>,
+    /// Which of the table's fields are written: those that apply to the run.
+    keep: Vec<bool>,
+    /// The CRS of the features, to build the transform each chunk (GDAL's
+    /// transforms do not move between threads).
+    crs_wkt: String,
+    written: usize,
+}
+
+fn io(e: std::io::Error) -> String {
+    super::folder::io_words(&e)
+}
+
+impl GeoJsonFile {
+    /// `omit`: properties that do not apply to this run (`p` of a
+    /// regression run, `sd` of a Gumbel run), left out: QGIS would type a
+    /// property null in every feature as text.
+    pub fn create(
+        name: &str,
+        fields: &[super::table::Field],
+        omit: &[&str],
+        crs_wkt: &str,
+        path: &Path,
+    ) -> Result<GeoJsonFile, String> {
+        let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+        write!(out, "{{\"type\":\"FeatureCollection\",\"name\":\"{name}\",\"features\":[").map_err(io)?;
+        let keep = fields.iter().map(|f| !omit.contains(&f.name)).collect();
+        Ok(GeoJsonFile { out, keep, crs_wkt: crs_wkt.to_string(), written: 0 })
     }
-    writeln!(out, "\n]}}").map_err(io)?;
-    out.flush().map_err(io)
+
+    pub fn append(&mut self, table: &Table) -> Result<(), String> {
+        if table.rows.is_empty() {
+            return Ok(());
+        }
+        let srs = crs::traditional(SpatialRef::from_wkt(&self.crs_wkt).map_err(|e| e.to_string())?);
+        let wgs84 = Wgs84::from(&srs)?;
+        for (values, shape) in &table.rows {
+            let mut props = Map::new();
+            for ((v, f), _) in values.iter().zip(&table.fields).zip(&self.keep).filter(|(_, k)| **k) {
+                let j = match (v, f.kind) {
+                    (Value::Text(s), _) => Json::String(s.clone()),
+                    (Value::Int(i), _) => Json::from(*i),
+                    (Value::Bool(b), _) => Json::Bool(*b),
+                    (Value::Real(r), Kind::Real(d)) => rounded(*r, d).map_or(Json::Null, Json::from),
+                    (Value::Real(r), _) => r.filter(|v| v.is_finite()).map_or(Json::Null, Json::from),
+                };
+                props.insert(f.name.to_string(), j);
+            }
+            let feature = geojson::Feature {
+                bbox: None,
+                geometry: shape.as_ref().map(|s| wgs84.geometry(s)).transpose()?,
+                id: None,
+                properties: Some(props),
+                foreign_members: None,
+            };
+            let sep = if self.written == 0 { "\n" } else { ",\n" };
+            write!(self.out, "{sep}{}", serde_json::to_string(&feature).map_err(|e| e.to_string())?).map_err(io)?;
+            self.written += 1;
+        }
+        Ok(())
+    }
+
+    pub fn finish(mut self) -> Result<(), String> {
+        writeln!(self.out, "\n]}}").map_err(io)?;
+        self.out.flush().map_err(io)
+    }
 }

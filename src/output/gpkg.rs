@@ -51,58 +51,108 @@ fn with_gdal_message(e: gdal::errors::GdalError) -> String {
     }
 }
 
-pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), String> {
-    let err = with_gdal_message;
-    gdal::config::set_config_option("OGR_CURRENT_DATE", FIXED_DATE).map_err(err)?;
-    let driver = DriverManager::get_driver_by_name("GPKG").map_err(err)?;
-    let mut ds = driver.create_vector_only(path).map_err(err)?;
-    for table in tables {
-        let ty = match table.shape {
-            Some(ShapeKind::Point) => OGRwkbGeometryType::wkbPoint,
-            Some(ShapeKind::Line) => OGRwkbGeometryType::wkbLineString,
-            Some(ShapeKind::MultiPolygon) => OGRwkbGeometryType::wkbMultiPolygon,
-            None => OGRwkbGeometryType::wkbNone,
-        };
-        let mut txn = ds.start_transaction().map_err(err)?;
-        let layer = txn
-            .create_layer(LayerOptions { name: table.name, srs: table.shape.map(|_| srs), ty, options: None })
-            .map_err(err)?;
-        for f in &table.fields {
-            if table.name == "layer_styles" && f.name == "update_time" {
-                add_timestamp_field(&layer, f.name)?;
-                continue;
-            }
-            let t = match f.kind {
-                Kind::Text => OGRFieldType::OFTString,
-                Kind::Int | Kind::Bool => OGRFieldType::OFTInteger64,
-                Kind::Real(_) => OGRFieldType::OFTReal,
-            };
-            FieldDefn::new(f.name, t).map_err(err)?.add_to_layer(&layer).map_err(err)?;
+/// A GeoPackage being written: its layers are made at the start, and each
+/// chunk of paths is appended in one transaction.
+pub struct GeoPackage {
+    ds: gdal::Dataset,
+}
+
+impl GeoPackage {
+    /// Creates the file with an empty layer for each table (name, fields,
+    /// geometry); `srs` is the layers' CRS.
+    pub fn create(path: &Path, srs: &SpatialRef, tables: &[&Table]) -> Result<GeoPackage, String> {
+        let err = with_gdal_message;
+        gdal::config::set_config_option("OGR_CURRENT_DATE", FIXED_DATE).map_err(err)?;
+        let driver = DriverManager::get_driver_by_name("GPKG").map_err(err)?;
+        let ds = driver.create_vector_only(path).map_err(err)?;
+        let mut g = GeoPackage { ds };
+        let mut txn = g.ds.start_transaction().map_err(err)?;
+        for table in tables {
+            create_layer(&mut txn, table, srs)?;
         }
-        for (values, shape) in &table.rows {
-            let mut feature = Feature::new(layer.defn()).map_err(err)?;
-            for (i, (v, f)) in values.iter().zip(&table.fields).enumerate() {
-                match (v, f.kind) {
-                    (Value::Text(s), _) => feature.set_field_string(i, s).map_err(err)?,
-                    (Value::Int(n), _) => feature.set_field_integer64(i, *n).map_err(err)?,
-                    (Value::Bool(b), _) => feature.set_field_integer64(i, *b as i64).map_err(err)?,
-                    (Value::Real(r), kind) => {
-                        let d = if let Kind::Real(d) = kind { d } else { 6 };
-                        match rounded(*r, d) {
-                            Some(x) => feature.set_field_double(i, x).map_err(err)?,
-                            None => feature.set_field_null(i).map_err(err)?,
+        txn.commit().map_err(err)?;
+        Ok(g)
+    }
+
+    /// Adds a table of its own (layer_styles), in one go.
+    pub fn add_table(&mut self, table: &Table) -> Result<(), String> {
+        let srs = SpatialRef::from_epsg(4326).map_err(with_gdal_message)?;
+        {
+            let mut txn = self.ds.start_transaction().map_err(with_gdal_message)?;
+            create_layer(&mut txn, table, &srs)?;
+            txn.commit().map_err(with_gdal_message)?;
+        }
+        self.append(&[table])
+    }
+
+    /// Appends the rows of each table to its layer, all in one transaction.
+    pub fn append(&mut self, tables: &[&Table]) -> Result<(), String> {
+        let err = with_gdal_message;
+        let txn = self.ds.start_transaction().map_err(err)?;
+        for table in tables.iter().filter(|t| !t.rows.is_empty()) {
+            let layer = txn.layer_by_name(table.name).map_err(err)?;
+            for (values, shape) in &table.rows {
+                let mut feature = Feature::new(layer.defn()).map_err(err)?;
+                for (i, (v, f)) in values.iter().zip(&table.fields).enumerate() {
+                    match (v, f.kind) {
+                        (Value::Text(s), _) => feature.set_field_string(i, s).map_err(err)?,
+                        (Value::Int(n), _) => feature.set_field_integer64(i, *n).map_err(err)?,
+                        (Value::Bool(b), _) => feature.set_field_integer64(i, *b as i64).map_err(err)?,
+                        (Value::Real(r), kind) => {
+                            let d = if let Kind::Real(d) = kind { d } else { 6 };
+                            match rounded(*r, d) {
+                                Some(x) => feature.set_field_double(i, x).map_err(err)?,
+                                None => feature.set_field_null(i).map_err(err)?,
+                            }
                         }
                     }
                 }
+                if let Some(shape) = shape {
+                    feature.set_geometry(geometry(shape).map_err(err)?).map_err(err)?;
+                }
+                feature.create(&layer).map_err(err)?;
             }
-            if let Some(shape) = shape {
-                feature.set_geometry(geometry(shape).map_err(err)?).map_err(err)?;
-            }
-            feature.create(&layer).map_err(err)?;
         }
-        txn.commit().map_err(err)?;
+        txn.commit().map_err(err)
     }
-    ds.close().map_err(err)
+
+    pub fn finish(self) -> Result<(), String> {
+        self.ds.close().map_err(with_gdal_message)
+    }
+}
+
+/// An empty layer for `table` (its fields, its geometry in `srs`).
+fn create_layer(ds: &mut gdal::Dataset, table: &Table, srs: &SpatialRef) -> Result<(), String> {
+    let err = with_gdal_message;
+    let ty = match table.shape {
+        Some(ShapeKind::Point) => OGRwkbGeometryType::wkbPoint,
+        Some(ShapeKind::Line) => OGRwkbGeometryType::wkbLineString,
+        Some(ShapeKind::MultiPolygon) => OGRwkbGeometryType::wkbMultiPolygon,
+        None => OGRwkbGeometryType::wkbNone,
+    };
+    let layer = ds
+        .create_layer(LayerOptions { name: table.name, srs: table.shape.map(|_| srs), ty, options: None })
+        .map_err(err)?;
+    for f in &table.fields {
+        if table.name == "layer_styles" && f.name == "update_time" {
+            add_timestamp_field(&layer, f.name)?;
+            continue;
+        }
+        let t = match f.kind {
+            Kind::Text => OGRFieldType::OFTString,
+            Kind::Int | Kind::Bool => OGRFieldType::OFTInteger64,
+            Kind::Real(_) => OGRFieldType::OFTReal,
+        };
+        FieldDefn::new(f.name, t).map_err(err)?.add_to_layer(&layer).map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Tables as one GeoPackage.
+pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), String> {
+    let mut g = GeoPackage::create(path, srs, tables)?;
+    g.append(tables)?;
+    g.finish()
 }
 
 fn geometry(shape: &Shape) -> gdal::errors::Result<Geometry> {

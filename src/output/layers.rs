@@ -6,7 +6,7 @@ use super::csv::Emit;
 use super::table::{col, values, Column, Kind, Shape, ShapeKind, Table, Value};
 use super::OutputOptions;
 use crate::analysis::{Analysis, Bound, Placed, Scenario, Speeds};
-use crate::pipeline::{PathOutcome, RunReport};
+use crate::pipeline::PathOutcome;
 use crate::profile::Profile;
 use crate::runout::Level;
 use crate::zones::{Classes, Stretch};
@@ -69,10 +69,10 @@ pub fn path_columns<'a>() -> Vec<Column<PathRow<'a>>> {
 
 /// `plots`: each path's plot file name (relative to the run folder), empty
 /// where none is written.
-pub fn paths(report: &RunReport, plots: &[String]) -> Table {
+pub fn paths(results: &[PathOutcome], plots: &[String]) -> Table {
     let columns = path_columns();
     let mut t = Table::of("paths", &columns, Some(ShapeKind::Line));
-    for (r, plot) in report.results.iter().zip(plots) {
+    for (r, plot) in results.iter().zip(plots) {
         t.push(values(&columns, &PathRow { path: r, plot: plot.clone() }), r.line.clone().map(Shape::Line));
     }
     t
@@ -181,8 +181,8 @@ pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
 }
 
 /// Every scenario of every analysed path, in input and model order.
-pub fn scenario_rows<'a>(report: &'a RunReport, opts: &'a OutputOptions) -> impl Iterator<Item = ScenarioRow<'a>> {
-    report.results.iter().filter_map(move |r| analysed(r).map(|(p, a)| (r, p, a))).flat_map(move |(r, p, a)| {
+pub fn scenario_rows<'a>(results: &'a [PathOutcome], opts: &'a OutputOptions) -> impl Iterator<Item = ScenarioRow<'a>> {
+    results.iter().filter_map(move |r| analysed(r).map(|(p, a)| (r, p, a))).flat_map(move |(r, p, a)| {
         a.scenarios.iter().map(move |scenario| ScenarioRow { path: r, profile: p, scenario, opts })
     })
 }
@@ -198,14 +198,14 @@ pub struct RunoutTables {
     pub lines: Table,
 }
 
-pub fn runouts(report: &RunReport, opts: &OutputOptions) -> RunoutTables {
+pub fn runouts(results: &[PathOutcome], opts: &OutputOptions) -> RunoutTables {
     let columns = runout_columns();
     let mut t = RunoutTables {
         csv: Table::of("runout", &columns, None),
         points: Table::of("runout_points", &columns, Some(ShapeKind::Point)),
         lines: Table::of("runout_lines", &columns, Some(ShapeKind::Line)),
     };
-    for row in scenario_rows(report, opts) {
+    for row in scenario_rows(results, opts) {
         let values = values(&columns, &row);
         if let (Some(placed), Some(at)) = (row.placed(), row.at()) {
             if let Some(d) = row.profile.direction_at(placed.runout.x_m) {
@@ -226,7 +226,7 @@ pub struct BetaRow<'a> {
     pub analysis: &'a Analysis,
 }
 
-pub fn beta_points(report: &RunReport) -> Table {
+pub fn beta_points(results: &[PathOutcome]) -> Table {
     let columns: Vec<Column<BetaRow>> = vec![
         col("path_id", TEXT, |r| r.path.id.clone().into()),
         col("name", TEXT, |r| r.path.name.clone().into()),
@@ -238,7 +238,7 @@ pub fn beta_points(report: &RunReport) -> Table {
         col("h0_m", real(2), |r| r.analysis.h0.into()),
     ];
     let mut t = Table::of("beta_points", &columns, Some(ShapeKind::Point));
-    for r in &report.results {
+    for r in results {
         if let Some((p, a)) = analysed(r) {
             let row = BetaRow { path: r, analysis: a };
             t.push(values(&columns, &row), Some(Shape::Point(p.map[a.beta.index])));
@@ -268,9 +268,9 @@ pub fn profile_columns<'a>() -> Vec<Column<ProfileRow<'a>>> {
 }
 
 /// profiles.csv rows, straight to `emit`: one per path and profile point.
-pub fn profile_rows(report: &RunReport, emit: &mut Emit) -> Result<(), String> {
+pub fn profile_rows(results: &[PathOutcome], emit: &mut Emit) -> Result<(), String> {
     let columns = profile_columns();
-    for r in &report.results {
+    for r in results {
         if let Some(p) = &r.profile {
             for i in 0..p.len() {
                 emit(&values(&columns, &ProfileRow { path: r, profile: p, i }))?;
@@ -315,9 +315,9 @@ pub fn speed_columns<'a>() -> Vec<Column<SpeedRow<'a>>> {
 /// speeds.csv: for each scenario with speeds, the speeds at every profile
 /// point from the top down to the run-out point, and the run-out point
 /// itself (u = 0). Rows go straight to `emit`: this is the largest table.
-pub fn speed_rows(report: &RunReport, opts: &OutputOptions, emit: &mut Emit) -> Result<(), String> {
+pub fn speed_rows(results: &[PathOutcome], opts: &OutputOptions, emit: &mut Emit) -> Result<(), String> {
     let columns = speed_columns();
-    for row in scenario_rows(report, opts) {
+    for row in scenario_rows(results, opts) {
         let (Some(placed), Some(sp)) = (row.placed(), row.speeds()) else { continue };
         let prof = row.profile;
         for i in (0..prof.len()).take_while(|&i| prof.s[i] < placed.runout.s0_m) {
@@ -487,7 +487,7 @@ impl<'a> ZoneLayer<'a> {
     }
 }
 
-pub fn zones(report: &RunReport, opts: &OutputOptions, zone_cfg: &crate::analysis::ZoneConfig) -> Zones {
+pub fn zones(results: &[PathOutcome], opts: &OutputOptions, zone_cfg: &crate::analysis::ZoneConfig) -> Zones {
     let bound = zone_cfg.bound.name();
     let mut speed = ZoneLayer::new("speed_zones", "speed_zone_polygons", speed_zone_columns(false), &zone_cfg.speed);
     let mut pressure =
@@ -500,7 +500,7 @@ pub fn zones(report: &RunReport, opts: &OutputOptions, zone_cfg: &crate::analysi
         pressure_zone_columns(true),
         &zone_cfg.pressure,
     );
-    for r in &report.results {
+    for r in results {
         let Some((profile, a)) = analysed(r) else { continue };
         let line = centreline(r, profile);
         let width = r.attributes.width.or(opts.zone_width);

@@ -17,9 +17,10 @@ pub mod table;
 
 use crate::analysis::ZoneConfig;
 use crate::job::PlotFormat;
-use crate::pipeline::RunReport;
+use crate::pipeline::PathOutcome;
 use rayon::prelude::*;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use table::Table;
 
 /// What the writers need of a run's settings.
@@ -43,6 +44,9 @@ pub struct OutputOptions {
     pub map_scenario: crate::runout::Level,
     /// Write runout.qgs.
     pub project: bool,
+    /// Columns that do not apply to this run (`p` of a regression run,
+    /// `sd` of a Gumbel run), left out of the GeoJSON files.
+    pub inapplicable: Vec<&'static str>,
 }
 
 impl OutputOptions {
@@ -54,158 +58,309 @@ impl OutputOptions {
     }
 }
 
-/// One output file and what goes into it.
-enum Output<'a> {
-    Csv(&'a Table),
-    Speeds,
-    Profiles,
-    GeoJson(&'a Table),
-    Qml(String),
-    GeoPackage(Vec<&'a Table>),
-    Project(String),
-    Report,
-    /// The long-profile plot of the path at this position.
-    ProfilePlot(usize),
+/// The tables of one chunk of paths, each row's values computed once.
+struct ChunkTables {
+    paths: Table,
+    runouts: layers::RunoutTables,
+    beta: Table,
+    zones: layers::Zones,
 }
 
-/// Writes every output of a run into `dir` (the run's staging folder);
-/// `out` is where they will be, for messages.
-pub fn write_run(
-    report: &RunReport,
-    opts: &OutputOptions,
-    zones: &ZoneConfig,
-    settings: &[(String, String)],
-    dir: &Path,
-    out: &Path,
-) -> Result<(), String> {
-    let started = std::time::Instant::now();
-    let ids: Vec<&str> = report.results.iter().map(|r| r.id.as_str()).collect();
-    let plot_names = profile_plot::file_names(&ids);
-    let plots: Vec<String> = report
-        .results
-        .iter()
-        .zip(&plot_names)
-        .map(|(r, name)| {
-            // The plot the `plot` column names: the SVG where it is written.
-            let ext = if opts.plot_formats.contains(&PlotFormat::Svg) { "svg" } else { "png" };
-            let stem = name.trim_end_matches(".svg");
-            if opts.plots && r.profile.is_some() {
-                format!("profiles/{stem}.{ext}")
-            } else {
-                String::new()
-            }
-        })
-        .collect();
-    let paths = layers::paths(report, &plots);
-    let layers::RunoutTables { csv: runout_csv, points, lines } = layers::runouts(report, opts);
-    let zones = layers::zones(report, opts, zones);
-    let beta = layers::beta_points(report);
-
-    if std::env::var_os("RUNOUT_TIMING").is_some() {
-        eprintln!("timing: tables built in {:.2} s", started.elapsed().as_secs_f64());
-    }
-    let mut map_layers =
-        vec![&zones.speed_envelope, &zones.pressure_envelope, &zones.speed_lines, &zones.pressure_lines];
-    if !zones.speed_polygons.rows.is_empty() {
-        map_layers.extend([
-            &zones.speed_envelope_polygons,
-            &zones.pressure_envelope_polygons,
-            &zones.speed_polygons,
-            &zones.pressure_polygons,
-        ]);
-    }
-    let mut gpkg_layers = vec![&paths, &beta, &points, &lines, &runout_csv];
-    gpkg_layers.extend(map_layers.iter().copied());
-    // QGIS styles: beside each GeoJSON layer, and inside the GeoPackage.
-    let styles: Vec<(&str, String)> =
-        gpkg_layers.iter().filter_map(|t| style::qml(t.name, opts).map(|q| (t.name, q))).collect();
-    let style_table = style::layer_styles(&styles);
-
-    let mut outputs: Vec<(String, Output)> = Vec::new();
-    let mut all_gpkg = gpkg_layers.clone();
-    all_gpkg.push(&style_table);
-    // The GeoPackage first: it takes longest, and starts while the rest are written.
-    outputs.push(("runout.gpkg".into(), Output::GeoPackage(all_gpkg)));
-    outputs.push(("paths.csv".into(), Output::Csv(&paths)));
-    outputs.push(("runout.csv".into(), Output::Csv(&runout_csv)));
-    outputs.push(("profiles.csv".into(), Output::Profiles));
-    outputs.push(("speeds.csv".into(), Output::Speeds));
-    for t in [&beta, &points, &lines].into_iter().chain(map_layers.iter().copied()) {
-        outputs.push((format!("{}.geojson", t.name), Output::GeoJson(t)));
-    }
-    for (name, qml) in styles.iter().filter(|(n, _)| *n != "paths") {
-        outputs.push((format!("{name}.qml"), Output::Qml(qml.clone())));
-    }
-    if opts.project {
-        let names: Vec<&str> = gpkg_layers.iter().map(|t| t.name).collect();
-        let crs_wkt = report.dem.srs().to_wkt().map_err(|e| e.to_string())?;
-        let title = format!("runout: {} paths, model {}", report.results.len(), opts.model);
-        let input = project::ProjectInput {
-            dem_source: project::relative_source(&report.dem.path, dir),
-            crs_wkt: &crs_wkt,
-            layers: &names,
-            opts,
-            title: &title,
-        };
-        outputs.push(("runout.qgs".into(), Output::Project(project::project(&input))));
-    }
-    outputs.push(("report.html".into(), Output::Report));
-    if opts.plots {
-        let folder = dir.join("profiles");
-        std::fs::create_dir_all(&folder)
-            .map_err(|e| format!("cannot create {}: {}", out.join("profiles").display(), folder::io_words(&e)))?;
-        for (i, plot) in plots.iter().enumerate().filter(|(_, p)| !p.is_empty()) {
-            outputs.push((plot.clone(), Output::ProfilePlot(i)));
+impl ChunkTables {
+    fn of(results: &[PathOutcome], plots: &[String], opts: &OutputOptions, zone_cfg: &ZoneConfig) -> ChunkTables {
+        ChunkTables {
+            paths: layers::paths(results, plots),
+            runouts: layers::runouts(results, opts),
+            beta: layers::beta_points(results),
+            zones: layers::zones(results, opts, zone_cfg),
         }
     }
-    // Files are independent: write them in parallel (GDAL objects are made
-    // per file, as they are not shared between threads).
-    let timing = std::env::var_os("RUNOUT_TIMING").is_some();
-    let results: Vec<Result<(), String>> = outputs
-        .par_iter()
-        .map(|(name, output)| {
-            let started = std::time::Instant::now();
-            let p = dir.join(name);
-            let io = |e: std::io::Error| folder::io_words(&e);
-            let written = match output {
-                Output::Csv(t) => csv::write(t, &p),
-                Output::Profiles => csv::write_rows(&table::fields(&layers::profile_columns()), &p, |emit| {
-                    layers::profile_rows(report, emit)
-                }),
-                Output::Speeds => csv::write_rows(&table::fields(&layers::speed_columns()), &p, |emit| {
-                    layers::speed_rows(report, opts, emit)
-                }),
-                Output::GeoJson(t) => geojson::write(t, &geojson::Wgs84::from(&report.dem.srs())?, &p),
-                Output::Qml(q) | Output::Project(q) => std::fs::write(&p, q).map_err(io),
-                Output::Report => {
-                    let inline = opts.plots && report.results.len() <= report::MAX_INLINE_PLOTS;
-                    let svgs: Vec<String> = if inline {
-                        report
-                            .results
-                            .iter()
-                            .map(|r| profile_plot::long_profile(r, &opts.model).unwrap_or_default())
-                            .collect()
-                    } else {
-                        Vec::new()
-                    };
-                    let title = format!("runout: {} paths, model {}", report.results.len(), opts.model);
-                    std::fs::write(&p, report::html(&title, settings, &paths, &runout_csv, &svgs, &plots)).map_err(io)
-                }
-                Output::GeoPackage(ts) => gpkg::write(ts, &report.dem.srs(), &p).map_err(|e| folder::diagnose(dir, &e)),
-                Output::ProfilePlot(i) => {
-                    let svg = profile_plot::long_profile(&report.results[*i], &opts.model).unwrap_or_default();
-                    opts.plot_formats.iter().try_for_each(|f| match f {
-                        PlotFormat::Svg => std::fs::write(p.with_extension("svg"), &svg).map_err(io),
-                        PlotFormat::Png => std::fs::write(p.with_extension("png"), png::render(&svg)?).map_err(io),
-                    })
-                }
-            };
-            written.map_err(|e| format!("cannot write {}: {e}", out.join(name).display()))?;
-            if timing && !name.starts_with("profiles/") {
-                eprintln!("timing: {name} written in {:.2} s", started.elapsed().as_secs_f64());
-            }
-            Ok(())
+
+    /// The map's zone layers: envelopes and per-scenario zones, as lines,
+    /// and as polygons where the run has widths.
+    fn map_layers(&self, polygons: bool) -> Vec<&Table> {
+        let z = &self.zones;
+        let mut v = vec![&z.speed_envelope, &z.pressure_envelope, &z.speed_lines, &z.pressure_lines];
+        if polygons {
+            v.extend([
+                &z.speed_envelope_polygons,
+                &z.pressure_envelope_polygons,
+                &z.speed_polygons,
+                &z.pressure_polygons,
+            ]);
+        }
+        v
+    }
+
+    /// The layers of runout.gpkg.
+    fn gpkg_layers(&self, polygons: bool) -> Vec<&Table> {
+        let mut v = vec![&self.paths, &self.beta, &self.runouts.points, &self.runouts.lines, &self.runouts.csv];
+        v.extend(self.map_layers(polygons));
+        v
+    }
+
+    /// The GeoJSON layers.
+    fn geojson_layers(&self, polygons: bool) -> Vec<&Table> {
+        let mut v = vec![&self.beta, &self.runouts.points, &self.runouts.lines];
+        v.extend(self.map_layers(polygons));
+        v
+    }
+}
+
+/// What the writers know of a run before its paths are computed.
+pub struct RunStart<'a> {
+    /// The DEM's CRS as WKT: the layers' CRS.
+    pub crs_wkt: String,
+    /// The DEM as given, for the project.
+    pub dem_path: &'a str,
+    /// Every path's id, in input order (for the plots' file names).
+    pub ids: Vec<&'a str>,
+    /// Some path has a width, or --zone-width is given: zone polygons.
+    pub polygons: bool,
+}
+
+/// Writes a run's outputs into `dir` (its staging folder) as its paths
+/// finish, a chunk at a time: no file's contents are held whole.
+pub struct RunWriter<'a> {
+    opts: &'a OutputOptions,
+    zone_cfg: &'a ZoneConfig,
+    dir: PathBuf,
+    out: PathBuf,
+    crs_wkt: String,
+    dem_path: String,
+    polygons: bool,
+    /// Each path's plot file stem, `profiles/NAME`.
+    plot_stems: Vec<String>,
+    /// Input position of the next path.
+    next: usize,
+    gpkg: gpkg::GeoPackage,
+    geojson: Vec<(String, geojson::GeoJsonFile)>,
+    paths_csv: csv::CsvFile,
+    runout_csv: csv::CsvFile,
+    profiles_csv: csv::CsvFile,
+    speeds_csv: csv::CsvFile,
+    report: report::ReportFile,
+    /// The GeoPackage's layers, for its styles and the project.
+    gpkg_names: Vec<&'static str>,
+    timing: Mutex<Vec<(String, f64)>>,
+}
+
+impl<'a> RunWriter<'a> {
+    /// Opens every output file of the run in `dir`; `out` is where they
+    /// will be, for messages.
+    pub fn create(
+        opts: &'a OutputOptions,
+        zone_cfg: &'a ZoneConfig,
+        settings: &[(String, String)],
+        start: RunStart,
+        dir: &Path,
+        out: &Path,
+    ) -> Result<RunWriter<'a>, String> {
+        let failed = |name: &str| {
+            let o = out.join(name);
+            move |e: String| format!("cannot write {}: {e}", o.display())
+        };
+        let empty = ChunkTables::of(&[], &[], opts, zone_cfg);
+        let srs = crate::input::crs::traditional(
+            gdal::spatial_ref::SpatialRef::from_wkt(&start.crs_wkt).map_err(|e| e.to_string())?,
+        );
+        let gpkg_layers = empty.gpkg_layers(start.polygons);
+        let gpkg = gpkg::GeoPackage::create(&dir.join("runout.gpkg"), &srs, &gpkg_layers)
+            .map_err(|e| folder::diagnose(dir, &e))
+            .map_err(failed("runout.gpkg"))?;
+        let mut geojson = Vec::new();
+        for t in empty.geojson_layers(start.polygons) {
+            let name = format!("{}.geojson", t.name);
+            let f =
+                geojson::GeoJsonFile::create(t.name, &t.fields, &opts.inapplicable, &start.crs_wkt, &dir.join(&name))
+                    .map_err(failed(&name))?;
+            geojson.push((name, f));
+        }
+        let csv_file =
+            |name: &str, fields: &[table::Field]| csv::CsvFile::create(fields, &dir.join(name)).map_err(failed(name));
+        let paths_csv = csv_file("paths.csv", &empty.paths.fields)?;
+        let runout_csv = csv_file("runout.csv", &empty.runouts.csv.fields)?;
+        let profiles_csv = csv_file("profiles.csv", &table::fields(&layers::profile_columns()))?;
+        let speeds_csv = csv_file("speeds.csv", &table::fields(&layers::speed_columns()))?;
+        let title = format!("runout: {} paths, model {}", start.ids.len(), opts.model);
+        let inline = opts.plots && start.ids.len() <= report::MAX_INLINE_PLOTS;
+        let report = report::ReportFile::create(&dir.join("report.html"), &title, settings, inline)
+            .map_err(failed("report.html"))?;
+        if opts.plots {
+            std::fs::create_dir_all(dir.join("profiles"))
+                .map_err(|e| format!("cannot create {}: {}", out.join("profiles").display(), folder::io_words(&e)))?;
+        }
+        let plot_stems = profile_plot::file_names(&start.ids)
+            .into_iter()
+            .map(|n| format!("profiles/{}", n.trim_end_matches(".svg")))
+            .collect();
+        Ok(RunWriter {
+            opts,
+            zone_cfg,
+            dir: dir.to_path_buf(),
+            out: out.to_path_buf(),
+            crs_wkt: start.crs_wkt.clone(),
+            dem_path: start.dem_path.to_string(),
+            polygons: start.polygons,
+            plot_stems,
+            next: 0,
+            gpkg,
+            geojson,
+            paths_csv,
+            runout_csv,
+            profiles_csv,
+            speeds_csv,
+            report,
+            gpkg_names: gpkg_layers.iter().map(|t| t.name).collect(),
+            timing: Mutex::new(Vec::new()),
         })
-        .collect();
-    results.into_iter().collect()
+    }
+
+    /// Writes the outputs of the next paths, in input order; each file is
+    /// appended to in parallel with the others.
+    pub fn write_chunk(&mut self, results: &[PathOutcome]) -> Result<(), String> {
+        let opts = self.opts;
+        // The plot the `plot` column names: the SVG where it is written.
+        let ext = if opts.plot_formats.contains(&PlotFormat::Svg) { "svg" } else { "png" };
+        let stems = &self.plot_stems[self.next..self.next + results.len()];
+        let plots: Vec<String> = results
+            .iter()
+            .zip(stems)
+            .map(|(r, stem)| if opts.plots && r.profile.is_some() { format!("{stem}.{ext}") } else { String::new() })
+            .collect();
+        self.next += results.len();
+        let tables = ChunkTables::of(results, &plots, opts, self.zone_cfg);
+        let svgs: Vec<String> = if opts.plots {
+            results.par_iter().map(|r| profile_plot::long_profile(r, &opts.model).unwrap_or_default()).collect()
+        } else {
+            Vec::new()
+        };
+        let (dir, out, polygons) = (&self.dir, &self.out, self.polygons);
+        let errors: Mutex<Vec<String>> = Mutex::new(Vec::new());
+        let timing = &self.timing;
+        let run = |name: &str, f: &mut dyn FnMut() -> Result<(), String>| {
+            let started = std::time::Instant::now();
+            if let Err(e) = f() {
+                errors.lock().unwrap().push(format!("cannot write {}: {e}", out.join(name).display()));
+            }
+            timing.lock().unwrap().push((name.to_string(), started.elapsed().as_secs_f64()));
+        };
+        let RunWriter { gpkg, geojson, paths_csv, runout_csv, profiles_csv, speeds_csv, report, .. } = self;
+        rayon::scope(|s| {
+            let (tables, svgs, plots, run) = (&tables, &svgs, &plots, &run);
+            // The GeoPackage first: it takes longest.
+            s.spawn(move |_| {
+                run("runout.gpkg", &mut || {
+                    gpkg.append(&tables.gpkg_layers(polygons)).map_err(|e| folder::diagnose(dir, &e))
+                })
+            });
+            s.spawn(move |_| {
+                run("speeds.csv", &mut || speeds_csv.rows(|emit| layers::speed_rows(results, opts, emit)))
+            });
+            s.spawn(move |_| {
+                run("profiles.csv", &mut || profiles_csv.rows(|emit| layers::profile_rows(results, emit)))
+            });
+            s.spawn(move |_| {
+                run("paths.csv", &mut || paths_csv.table(&tables.paths));
+                run("runout.csv", &mut || runout_csv.table(&tables.runouts.csv));
+                run("report.html", &mut || report.append(&tables.paths, &tables.runouts.csv, svgs, plots));
+            });
+            let layers = tables.geojson_layers(polygons);
+            for ((name, file), table) in geojson.iter_mut().zip(layers) {
+                s.spawn(move |_| run(name, &mut || file.append(table)));
+            }
+            if opts.plots {
+                s.spawn(move |_| {
+                    plots.par_iter().zip(svgs).filter(|(p, _)| !p.is_empty()).for_each(|(plot, svg)| {
+                        let p = dir.join(plot);
+                        run(plot, &mut || {
+                            opts.plot_formats.iter().try_for_each(|f| match f {
+                                PlotFormat::Svg => {
+                                    std::fs::write(p.with_extension("svg"), svg).map_err(|e| folder::io_words(&e))
+                                }
+                                PlotFormat::Png => std::fs::write(p.with_extension("png"), png::render(svg)?)
+                                    .map_err(|e| folder::io_words(&e)),
+                            })
+                        })
+                    });
+                });
+            }
+        });
+        match errors.into_inner().unwrap().into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    /// Closes every file and writes what needs the whole run: the styles,
+    /// the QGIS project and the report's summary.
+    pub fn finish(self) -> Result<(), String> {
+        let RunWriter {
+            opts,
+            dir,
+            out,
+            crs_wkt,
+            dem_path,
+            gpkg_names,
+            mut gpkg,
+            geojson,
+            timing,
+            paths_csv,
+            runout_csv,
+            profiles_csv,
+            speeds_csv,
+            report,
+            next,
+            ..
+        } = self;
+        let failed = |name: &str| {
+            let o = out.join(name);
+            move |e: String| format!("cannot write {}: {e}", o.display())
+        };
+        // QGIS styles: inside the GeoPackage, and beside each GeoJSON layer.
+        let styles: Vec<(&str, String)> =
+            gpkg_names.iter().filter_map(|name| style::qml(name, opts).map(|q| (*name, q))).collect();
+        let style_table = style::layer_styles(&styles);
+        gpkg.add_table(&style_table).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
+        gpkg.finish().map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
+        for (name, f) in geojson {
+            f.finish().map_err(failed(&name))?;
+        }
+        for (name, qml) in styles.iter().filter(|(n, _)| *n != "paths") {
+            let file = format!("{name}.qml");
+            std::fs::write(dir.join(&file), qml).map_err(|e| folder::io_words(&e)).map_err(failed(&file))?;
+        }
+        paths_csv.finish().map_err(failed("paths.csv"))?;
+        runout_csv.finish().map_err(failed("runout.csv"))?;
+        profiles_csv.finish().map_err(failed("profiles.csv"))?;
+        speeds_csv.finish().map_err(failed("speeds.csv"))?;
+        report.finish().map_err(failed("report.html"))?;
+        if opts.project {
+            let title = format!("runout: {next} paths, model {}", opts.model);
+            let input = project::ProjectInput {
+                dem_source: project::relative_source(&dem_path, &dir),
+                crs_wkt: &crs_wkt,
+                layers: &gpkg_names,
+                opts,
+                title: &title,
+            };
+            std::fs::write(dir.join("runout.qgs"), project::project(&input))
+                .map_err(|e| folder::io_words(&e))
+                .map_err(failed("runout.qgs"))?;
+        }
+        if std::env::var_os("RUNOUT_TIMING").is_some() {
+            let mut total: Vec<(String, f64)> = Vec::new();
+            for (name, t) in timing.into_inner().unwrap() {
+                let name = if name.starts_with("profiles/") { "profiles/*".to_string() } else { name };
+                match total.iter_mut().find(|(n, _)| *n == name) {
+                    Some(e) => e.1 += t,
+                    None => total.push((name, t)),
+                }
+            }
+            for (name, t) in total {
+                eprintln!("timing: {name}: {t:.2} s writing");
+            }
+        }
+        Ok(())
+    }
 }

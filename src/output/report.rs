@@ -7,7 +7,11 @@
 //! The page is well-formed XML (polyglot HTML5), so any XML parser reads it.
 
 use super::table::{format_real, Table, Value};
-use std::fmt::Write;
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
 
 /// Beyond this many paths the plots are linked, not inlined: the page
 /// stays small enough for a browser.
@@ -32,123 +36,206 @@ td.t,th.t{text-align:left}tr.bad td{background:#fde8e8}\
 h2{margin-top:1.6em;border-bottom:1px solid #ccc}figure{margin:1em 0}\
 figure svg{max-width:100%;height:auto}";
 
-/// The page. `settings` are (name, value) pairs; `plots[i]` is the SVG of
-/// path i (empty where there is none) and `plot_files[i]` its file.
-pub fn html(
-    title: &str,
-    settings: &[(String, String)],
-    paths: &Table,
-    runouts: &Table,
-    plots: &[String],
-    plot_files: &[String],
-) -> String {
-    let mut s = String::new();
-    let _ = write!(
-        s,
-        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{}</h1>\n",
-        esc(title),
-        esc(title)
-    );
-    let n = paths.rows.len();
-    let failed_paths: Vec<usize> = (0..n).filter(|&i| paths.text(i, "status") != "ok").collect();
-    let failed_scenarios: Vec<usize> = (0..runouts.rows.len()).filter(|&j| runouts.text(j, "status") != "ok").collect();
-    let _ = writeln!(
-        s,
-        "<p>{n} paths, {} failed; {} scenarios, {} failed.</p>",
-        failed_paths.len(),
-        runouts.rows.len(),
-        failed_scenarios.len()
-    );
+/// report.html being written as the run's paths finish. The paths' rows,
+/// the failures and the figures go to three part files beside it, joined
+/// under the head and the run's summary at the end: nothing grows in
+/// memory with the number of paths.
+pub struct ReportFile {
+    path: PathBuf,
+    title: String,
+    settings: Vec<(String, String)>,
+    inline: bool,
+    rows: Part,
+    failures: Part,
+    figures: Part,
+    tally: Tally,
+}
 
-    s.push_str("<h2>Settings</h2>\n<table>\n");
-    for (k, v) in settings {
-        let _ = writeln!(s, "<tr><th class=\"t\">{}</th><td class=\"t\">{}</td></tr>", esc(k), esc(v));
-    }
-    s.push_str("</table>\n");
+/// One part file of the page.
+struct Part {
+    path: PathBuf,
+    out: BufWriter<File>,
+}
 
-    // Every path, one row per scenario.
-    s.push_str("<h2>Paths</h2>\n<table>\n<tr><th class=\"t\">path</th><th class=\"t\">name</th><th>beta (°)</th><th class=\"t\">scenario</th><th>alpha (°)</th><th>run-out x (m)</th><th>past beta (m)</th><th>u max (m/s)</th><th>p max (kPa)</th><th class=\"t\">status</th></tr>\n");
-    let mut by_path: std::collections::HashMap<String, Vec<usize>> = std::collections::HashMap::new();
-    for j in 0..runouts.rows.len() {
-        by_path.entry(runouts.text(j, "path_id")).or_default().push(j);
+fn io(e: std::io::Error) -> String {
+    super::folder::io_words(&e)
+}
+
+impl Part {
+    fn create(path: PathBuf) -> Result<Part, String> {
+        Ok(Part { out: BufWriter::new(File::create(&path).map_err(io)?), path })
     }
-    let mut shown: std::collections::HashSet<String> = std::collections::HashSet::new();
-    for i in 0..n {
-        let id = paths.text(i, "path_id");
-        // Duplicate ids (each its own error) show their scenarios once.
-        let rows: Vec<usize> =
-            if shown.insert(id.clone()) { by_path.get(&id).cloned().unwrap_or_default() } else { Vec::new() };
-        let span = rows.len().max(1);
-        let head = format!(
-            "<td class=\"t\" rowspan=\"{span}\"><a href=\"#path-{i}\">{}</a></td><td class=\"t\" rowspan=\"{span}\">{}</td><td rowspan=\"{span}\">{}</td>",
-            esc(&id),
-            esc(&paths.text(i, "name")),
-            real(paths, i, "beta_deg", 1)
+
+    fn push(&mut self, s: &str) -> Result<(), String> {
+        self.out.write_all(s.as_bytes()).map_err(io)
+    }
+
+    /// Appends the part to `to`, and removes it.
+    fn copy_into(self, to: &mut impl std::io::Write) -> Result<(), String> {
+        let Part { path, out } = self;
+        drop(out.into_inner().map_err(|e| io(e.into_error()))?);
+        std::io::copy(&mut File::open(&path).map_err(io)?, to).map_err(io)?;
+        std::fs::remove_file(&path).map_err(io)
+    }
+}
+
+/// The paths and scenarios counted as the page is written.
+#[derive(Default)]
+struct Tally {
+    paths: usize,
+    failed_paths: usize,
+    scenarios: usize,
+    failed_scenarios: usize,
+}
+
+impl ReportFile {
+    /// `settings` are (name, value) pairs; `inline`: the plots go into the
+    /// page (a run of at most `MAX_INLINE_PLOTS` paths), else they are linked.
+    pub fn create(path: &Path, title: &str, settings: &[(String, String)], inline: bool) -> Result<ReportFile, String> {
+        let part = |k: &str| Part::create(path.with_extension(format!("html.{k}.part")));
+        Ok(ReportFile {
+            path: path.to_path_buf(),
+            title: title.to_string(),
+            settings: settings.to_vec(),
+            inline,
+            rows: part("rows")?,
+            failures: part("failures")?,
+            figures: part("figures")?,
+            tally: Tally::default(),
+        })
+    }
+
+    /// Adds a chunk of paths: their rows in `paths` (the paths table) and
+    /// `runouts` (runout.csv), their plots (`svgs`, empty where none or not
+    /// inline) and plot files.
+    pub fn append(
+        &mut self,
+        paths: &Table,
+        runouts: &Table,
+        svgs: &[String],
+        plot_files: &[String],
+    ) -> Result<(), String> {
+        let mut s = String::new();
+        let mut by_path: HashMap<String, Vec<usize>> = HashMap::new();
+        for j in 0..runouts.rows.len() {
+            by_path.entry(runouts.text(j, "path_id")).or_default().push(j);
+        }
+        let mut failures = String::new();
+        for i in 0..paths.rows.len() {
+            let id = paths.text(i, "path_id");
+            let anchor = self.tally.paths;
+            self.tally.paths += 1;
+            // Duplicate ids (each its own error) show their scenarios once.
+            let rows = by_path.remove(&id).unwrap_or_default();
+            let span = rows.len().max(1);
+            let head = format!(
+                "<td class=\"t\" rowspan=\"{span}\"><a href=\"#path-{anchor}\">{}</a></td><td class=\"t\" rowspan=\"{span}\">{}</td><td rowspan=\"{span}\">{}</td>",
+                esc(&id),
+                esc(&paths.text(i, "name")),
+                real(paths, i, "beta_deg", 1)
+            );
+            let status = paths.text(i, "status");
+            if status != "ok" {
+                self.tally.failed_paths += 1;
+                let _ = writeln!(failures, "<li>path {}: {}</li>", esc(&id), esc(&status));
+            }
+            if rows.is_empty() {
+                let _ = writeln!(
+                    s,
+                    "<tr class=\"bad\">{head}<td colspan=\"6\"></td><td class=\"t\">{}</td></tr>",
+                    esc(&status)
+                );
+            }
+            for (k, &j) in rows.iter().enumerate() {
+                let status = runouts.text(j, "status");
+                self.tally.scenarios += 1;
+                let class = if status == "ok" {
+                    ""
+                } else {
+                    self.tally.failed_scenarios += 1;
+                    let _ = writeln!(
+                        failures,
+                        "<li>path {}, {}: {}</li>",
+                        esc(&id),
+                        esc(&runouts.text(j, "scenario")),
+                        esc(&status)
+                    );
+                    " class=\"bad\""
+                };
+                let _ = writeln!(
+                    s,
+                    "<tr{class}>{}<td class=\"t\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"t\">{}</td></tr>",
+                    if k == 0 { head.as_str() } else { "" },
+                    esc(&runouts.text(j, "scenario")),
+                    real(runouts, j, "alpha_deg", 2),
+                    real(runouts, j, "x_runout_m", 0),
+                    real(runouts, j, "dx_m", 0),
+                    real(runouts, j, "umax_ms", 1),
+                    real(runouts, j, "pmax_kpa", 0),
+                    esc(&status)
+                );
+            }
+            let mut fig = format!("<figure id=\"path-{anchor}\">\n");
+            match (svgs.get(i), plot_files.get(i)) {
+                (Some(svg), _) if self.inline && !svg.is_empty() => {
+                    fig.push_str(svg.trim_end());
+                    fig.push('\n');
+                }
+                (_, Some(file)) if !file.is_empty() => {
+                    let _ = writeln!(fig, "<a href=\"{}\">{}</a>", esc(file), esc(file));
+                }
+                _ => fig.push_str("<p>no profile</p>\n"),
+            }
+            let _ = writeln!(fig, "<figcaption>path {}</figcaption>\n</figure>", esc(&id));
+            self.figures.push(&fig)?;
+        }
+        self.rows.push(&s)?;
+        self.failures.push(&failures)
+    }
+
+    /// Joins the page: head, summary, settings, paths, failures, figures.
+    pub fn finish(self) -> Result<(), String> {
+        let ReportFile { path, title, settings, inline, rows, failures, figures, tally } = self;
+        let mut out = BufWriter::new(File::create(&path).map_err(io)?);
+        let mut s = String::new();
+        let _ = write!(
+            s,
+            "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{}</h1>\n",
+            esc(&title),
+            esc(&title)
         );
-        if rows.is_empty() {
-            let _ = writeln!(
-                s,
-                "<tr class=\"bad\">{head}<td colspan=\"6\"></td><td class=\"t\">{}</td></tr>",
-                esc(&paths.text(i, "status"))
+        let _ = writeln!(
+            s,
+            "<p>{} paths, {} failed; {} scenarios, {} failed.</p>",
+            tally.paths, tally.failed_paths, tally.scenarios, tally.failed_scenarios
+        );
+        s.push_str("<h2>Settings</h2>\n<table>\n");
+        for (k, v) in &settings {
+            let _ = writeln!(s, "<tr><th class=\"t\">{}</th><td class=\"t\">{}</td></tr>", esc(k), esc(v));
+        }
+        s.push_str("</table>\n");
+        s.push_str("<h2>Paths</h2>\n<table>\n<tr><th class=\"t\">path</th><th class=\"t\">name</th><th>beta (°)</th><th class=\"t\">scenario</th><th>alpha (°)</th><th>run-out x (m)</th><th>past beta (m)</th><th>u max (m/s)</th><th>p max (kPa)</th><th class=\"t\">status</th></tr>\n");
+        out.write_all(s.as_bytes()).map_err(io)?;
+        rows.copy_into(&mut out)?;
+        out.write_all(b"</table>\n<h2>Failures</h2>\n").map_err(io)?;
+        if tally.failed_paths + tally.failed_scenarios == 0 {
+            out.write_all(b"<p>None: every path and scenario has its results.</p>\n").map_err(io)?;
+            failures.copy_into(&mut std::io::sink())?;
+        } else {
+            out.write_all(b"<ul>\n").map_err(io)?;
+            failures.copy_into(&mut out)?;
+            out.write_all(b"</ul>\n").map_err(io)?;
+        }
+        out.write_all(b"<h2>Long profiles</h2>\n").map_err(io)?;
+        if !inline {
+            let note = format!(
+                "<p>{} paths: the plots are linked (more than {MAX_INLINE_PLOTS} would make the page too large to open).</p>\n",
+                tally.paths
             );
+            out.write_all(note.as_bytes()).map_err(io)?;
         }
-        for (k, &j) in rows.iter().enumerate() {
-            let status = runouts.text(j, "status");
-            let class = if status == "ok" { "" } else { " class=\"bad\"" };
-            let _ = writeln!(
-                s,
-                "<tr{class}>{}<td class=\"t\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"t\">{}</td></tr>",
-                if k == 0 { head.as_str() } else { "" },
-                esc(&runouts.text(j, "scenario")),
-                real(runouts, j, "alpha_deg", 2),
-                real(runouts, j, "x_runout_m", 0),
-                real(runouts, j, "dx_m", 0),
-                real(runouts, j, "umax_ms", 1),
-                real(runouts, j, "pmax_kpa", 0),
-                esc(&status)
-            );
-        }
+        figures.copy_into(&mut out)?;
+        out.write_all(b"</body>\n</html>\n").map_err(io)?;
+        out.flush().map_err(io)
     }
-    s.push_str("</table>\n");
-
-    s.push_str("<h2>Failures</h2>\n");
-    if failed_paths.is_empty() && failed_scenarios.is_empty() {
-        s.push_str("<p>None: every path and scenario has its results.</p>\n");
-    } else {
-        s.push_str("<ul>\n");
-        for &i in &failed_paths {
-            let _ = writeln!(s, "<li>path {}: {}</li>", esc(&paths.text(i, "path_id")), esc(&paths.text(i, "status")));
-        }
-        for &j in &failed_scenarios {
-            let _ = writeln!(
-                s,
-                "<li>path {}, {}: {}</li>",
-                esc(&runouts.text(j, "path_id")),
-                esc(&runouts.text(j, "scenario")),
-                esc(&runouts.text(j, "status"))
-            );
-        }
-        s.push_str("</ul>\n");
-    }
-
-    s.push_str("<h2>Long profiles</h2>\n");
-    if n > MAX_INLINE_PLOTS {
-        let _ = writeln!(s, "<p>{n} paths: the plots are linked (more than {MAX_INLINE_PLOTS} would make the page too large to open).</p>");
-    }
-    for i in 0..n {
-        let _ = writeln!(s, "<figure id=\"path-{i}\">");
-        match (plots.get(i), plot_files.get(i)) {
-            (Some(svg), _) if n <= MAX_INLINE_PLOTS && !svg.is_empty() => {
-                s.push_str(svg.trim_end());
-                s.push('\n');
-            }
-            (_, Some(file)) if !file.is_empty() => {
-                let _ = writeln!(s, "<a href=\"{}\">{}</a>", esc(file), esc(file));
-            }
-            _ => s.push_str("<p>no profile</p>\n"),
-        }
-        let _ = writeln!(s, "<figcaption>path {}</figcaption>\n</figure>", esc(&paths.text(i, "path_id")));
-    }
-    s.push_str("</body>\n</html>\n");
-    s
 }

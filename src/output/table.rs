@@ -254,7 +254,7 @@ mod tests {
         assert_eq!(format_real(Some(0.0), 0), "0");
         assert_eq!(format_real(Some(1005.0), 0), "1005");
         assert_eq!(format_real(Some(-12.0625), 4), "-12.0625");
-        assert_eq!(format_real(Some(2.71828), 20), format!("{:.20}", 2.71828));
+        assert_eq!(format_real(Some(1.23456789), 20), format!("{:.20}", 1.23456789));
         // Against the standard formatter, away from ties.
         for k in 0..2000 {
             let v = (k as f64 - 1000.0) * 1.234567 + 0.000_123;
