@@ -229,12 +229,19 @@ impl<'a> RunWriter<'a> {
             .map(|(r, stem)| if opts.plots && r.profile.is_some() { format!("{stem}.{ext}") } else { String::new() })
             .collect();
         self.next += results.len();
+        let started = std::time::Instant::now();
         let tables = ChunkTables::of(results, &plots, opts, self.zone_cfg);
+        let built = started.elapsed().as_secs_f64();
         let svgs: Vec<String> = if opts.plots {
             results.par_iter().map(|r| profile_plot::long_profile(r, &opts.model).unwrap_or_default()).collect()
         } else {
             Vec::new()
         };
+        {
+            let mut t = self.timing.lock().unwrap();
+            t.push(("(tables built)".into(), built));
+            t.push(("(plots drawn)".into(), started.elapsed().as_secs_f64() - built));
+        }
         let (dir, out, polygons) = (&self.dir, &self.out, self.polygons);
         let errors: Mutex<Vec<String>> = Mutex::new(Vec::new());
         let timing = &self.timing;
@@ -321,8 +328,10 @@ impl<'a> RunWriter<'a> {
         let styles: Vec<(&str, String)> =
             gpkg_names.iter().filter_map(|name| style::qml(name, opts).map(|q| (*name, q))).collect();
         let style_table = style::layer_styles(&styles);
+        let closing = std::time::Instant::now();
         gpkg.add_table(&style_table).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
         gpkg.finish().map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
+        timing.lock().unwrap().push(("runout.gpkg (closed, its spatial indexes built)".into(), closing.elapsed().as_secs_f64()));
         for (name, f) in geojson {
             f.finish().map_err(failed(&name))?;
         }
