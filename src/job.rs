@@ -155,9 +155,58 @@ pub struct Settings {
     /// The scenario the zone layers show when opened (the others are one click away in the legend): p=0.99, 0.99, -1 SD or -1. [default: the most extreme requested]
     #[arg(long, value_name = "SCENARIO", allow_hyphen_values = true)]
     pub map_scenario: Option<String>,
+    /// Which outputs to write, comma-separated: paths.csv, runout.csv, profiles.csv, speeds.csv, zones (the per-scenario zone layers), envelope, plots, report, project. [default: all]
+    #[arg(long, value_name = "OUTPUT,...", value_delimiter = ',', value_enum)]
+    pub outputs: Option<Vec<OutputKind>>,
+    /// Vector formats of the map layers, comma-separated: gpkg (runout.gpkg, with styles), geojson, fgb (FlatGeobuf, NAME.fgb, for big layers). [default: gpkg,geojson]
+    #[arg(long, value_name = "FORMAT,...", value_delimiter = ',', value_enum)]
+    pub vector_format: Option<Vec<VectorFormat>>,
     /// Write the QGIS project runout.qgs (layers, styles and a print atlas of one page per path). [default: true]
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub project: Option<bool>,
+}
+
+/// An output a run can write (`--outputs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum, Deserialize, Serialize)]
+pub enum OutputKind {
+    #[value(name = "paths.csv")]
+    #[serde(rename = "paths.csv")]
+    PathsCsv,
+    #[value(name = "runout.csv")]
+    #[serde(rename = "runout.csv")]
+    RunoutCsv,
+    #[value(name = "profiles.csv")]
+    #[serde(rename = "profiles.csv")]
+    ProfilesCsv,
+    #[value(name = "speeds.csv")]
+    #[serde(rename = "speeds.csv")]
+    SpeedsCsv,
+    /// The per-scenario speed and pressure zone layers.
+    #[value(name = "zones")]
+    #[serde(rename = "zones")]
+    Zones,
+    /// The hazard envelope layers.
+    #[value(name = "envelope")]
+    #[serde(rename = "envelope")]
+    Envelope,
+    #[value(name = "plots")]
+    #[serde(rename = "plots")]
+    Plots,
+    #[value(name = "report")]
+    #[serde(rename = "report")]
+    Report,
+    #[value(name = "project")]
+    #[serde(rename = "project")]
+    Project,
+}
+
+/// A vector format of the map layers (`--vector-format`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum VectorFormat {
+    Gpkg,
+    Geojson,
+    Fgb,
 }
 
 /// A file format of the long-profile plots.
@@ -247,6 +296,8 @@ impl Settings {
             plots,
             plot_format,
             map_scenario,
+            outputs,
+            vector_format,
             project
         )
     }
@@ -364,17 +415,40 @@ impl Job {
                 speed_breaks,
                 pressure_breaks,
                 zone_width: s.zone_width.map(|w| bounded("zone-width", w, 10_000.0, "m")).transpose()?,
-                plots: s.plots.unwrap_or(true),
+                plots: s.plots.unwrap_or(true) && wanted(&s.outputs, OutputKind::Plots),
                 plot_formats: plot_formats(s.plot_format)?,
                 map_scenario: map_scenario(s.map_scenario.as_deref(), &science.model.levels())?,
                 levels: science.model.levels(),
-                project: s.project.unwrap_or(true),
+                project: s.project.unwrap_or(true) && wanted(&s.outputs, OutputKind::Project),
+                outputs: s.outputs.clone().unwrap_or_else(|| OutputKind::value_variants().to_vec()),
+                vector_formats: vector_formats(s.vector_format.clone(), &s.outputs, s.project)?,
                 inapplicable: inapplicable(&science.model, has_split_points, extend_runout),
             },
             out,
             science,
         })
     }
+}
+
+/// Is `kind` among the outputs asked for (all, where none are named)?
+fn wanted(outputs: &Option<Vec<OutputKind>>, kind: OutputKind) -> bool {
+    outputs.as_ref().is_none_or(|o| o.contains(&kind))
+}
+
+/// The vector formats, checked: the project reads runout.gpkg.
+fn vector_formats(
+    formats: Option<Vec<VectorFormat>>,
+    outputs: &Option<Vec<OutputKind>>,
+    project: Option<bool>,
+) -> Result<Vec<VectorFormat>, FatalError> {
+    let mut f = formats.unwrap_or_else(|| vec![VectorFormat::Gpkg, VectorFormat::Geojson]);
+    f.sort_by_key(|v| *v as u8);
+    f.dedup();
+    let explicit_project = outputs.as_ref().is_some_and(|o| o.contains(&OutputKind::Project)) || project == Some(true);
+    if !f.contains(&VectorFormat::Gpkg) && explicit_project {
+        return Err(fatal("the project (runout.qgs) reads runout.gpkg: add gpkg to --vector-format, or leave project out of --outputs"));
+    }
+    Ok(f)
 }
 
 /// Columns without a value in any row of this run: left out of GeoJSON.

@@ -51,26 +51,40 @@ fn with_gdal_message(e: gdal::errors::GdalError) -> String {
     }
 }
 
-/// A GeoPackage being written: its layers are made at the start, and each
-/// chunk of paths is appended in one transaction.
+/// A vector file being written through OGR (a GeoPackage of all the map
+/// layers, or a FlatGeobuf file of one): its layers are made at the start,
+/// and each chunk of paths is appended (in one transaction where the
+/// format has them).
 pub struct GeoPackage {
     ds: gdal::Dataset,
+    transactions: bool,
 }
 
 impl GeoPackage {
     /// Creates the file with an empty layer for each table (name, fields,
     /// geometry); `srs` is the layers' CRS.
     pub fn create(path: &Path, srs: &SpatialRef, tables: &[&Table]) -> Result<GeoPackage, String> {
+        GeoPackage::create_with("GPKG", path, srs, tables)
+    }
+
+    /// As `create`, with OGR's driver `driver` ("GPKG", "FlatGeobuf").
+    pub fn create_with(driver: &str, path: &Path, srs: &SpatialRef, tables: &[&Table]) -> Result<GeoPackage, String> {
         let err = with_gdal_message;
         gdal::config::set_config_option("OGR_CURRENT_DATE", FIXED_DATE).map_err(err)?;
-        let driver = DriverManager::get_driver_by_name("GPKG").map_err(err)?;
-        let ds = driver.create_vector_only(path).map_err(err)?;
-        let mut g = GeoPackage { ds };
-        let mut txn = g.ds.start_transaction().map_err(err)?;
-        for table in tables {
-            create_layer(&mut txn, table, srs)?;
+        let transactions = driver == "GPKG";
+        let ds = DriverManager::get_driver_by_name(driver).map_err(err)?.create_vector_only(path).map_err(err)?;
+        let mut g = GeoPackage { ds, transactions };
+        if transactions {
+            let mut txn = g.ds.start_transaction().map_err(err)?;
+            for table in tables {
+                create_layer(&mut txn, table, srs)?;
+            }
+            txn.commit().map_err(err)?;
+        } else {
+            for table in tables {
+                create_layer(&mut g.ds, table, srs)?;
+            }
         }
-        txn.commit().map_err(err)?;
         Ok(g)
     }
 
@@ -88,37 +102,47 @@ impl GeoPackage {
     /// Appends the rows of each table to its layer, all in one transaction.
     pub fn append(&mut self, tables: &[&Table]) -> Result<(), String> {
         let err = with_gdal_message;
-        let txn = self.ds.start_transaction().map_err(err)?;
-        for table in tables.iter().filter(|t| !t.rows.is_empty()) {
-            let layer = txn.layer_by_name(table.name).map_err(err)?;
-            for (values, shape) in &table.rows {
-                let mut feature = Feature::new(layer.defn()).map_err(err)?;
-                for (i, (v, f)) in values.iter().zip(&table.fields).enumerate() {
-                    match (v, f.kind) {
-                        (Value::Text(s), _) => feature.set_field_string(i, s).map_err(err)?,
-                        (Value::Int(n), _) => feature.set_field_integer64(i, *n).map_err(err)?,
-                        (Value::Bool(b), _) => feature.set_field_integer64(i, *b as i64).map_err(err)?,
-                        (Value::Real(r), kind) => {
-                            let d = if let Kind::Real(d) = kind { d } else { 6 };
-                            match rounded(*r, d) {
-                                Some(x) => feature.set_field_double(i, x).map_err(err)?,
-                                None => feature.set_field_null(i).map_err(err)?,
-                            }
-                        }
-                    }
-                }
-                if let Some(shape) = shape {
-                    feature.set_geometry(geometry(shape).map_err(err)?).map_err(err)?;
-                }
-                feature.create(&layer).map_err(err)?;
-            }
+        if !self.transactions {
+            return append_rows(&self.ds, tables);
         }
+        let txn = self.ds.start_transaction().map_err(err)?;
+        append_rows(&txn, tables)?;
         txn.commit().map_err(err)
     }
 
     pub fn finish(self) -> Result<(), String> {
         self.ds.close().map_err(with_gdal_message)
     }
+}
+
+/// The rows of each table, into its layer of `ds`.
+fn append_rows(ds: &gdal::Dataset, tables: &[&Table]) -> Result<(), String> {
+    let err = with_gdal_message;
+    for table in tables.iter().filter(|t| !t.rows.is_empty()) {
+        let layer = ds.layer_by_name(table.name).map_err(err)?;
+        for (values, shape) in &table.rows {
+            let mut feature = Feature::new(layer.defn()).map_err(err)?;
+            for (i, (v, f)) in values.iter().zip(&table.fields).enumerate() {
+                match (v, f.kind) {
+                    (Value::Text(s), _) => feature.set_field_string(i, s).map_err(err)?,
+                    (Value::Int(n), _) => feature.set_field_integer64(i, *n).map_err(err)?,
+                    (Value::Bool(b), _) => feature.set_field_integer64(i, *b as i64).map_err(err)?,
+                    (Value::Real(r), kind) => {
+                        let d = if let Kind::Real(d) = kind { d } else { 6 };
+                        match rounded(*r, d) {
+                            Some(x) => feature.set_field_double(i, x).map_err(err)?,
+                            None => feature.set_field_null(i).map_err(err)?,
+                        }
+                    }
+                }
+            }
+            if let Some(shape) = shape {
+                feature.set_geometry(geometry(shape).map_err(err)?).map_err(err)?;
+            }
+            feature.create(&layer).map_err(err)?;
+        }
+    }
+    Ok(())
 }
 
 /// An empty layer for `table` (its fields, its geometry in `srs`).

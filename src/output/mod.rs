@@ -44,12 +44,24 @@ pub struct OutputOptions {
     pub map_scenario: crate::runout::Level,
     /// Write runout.qgs.
     pub project: bool,
+    /// The outputs to write (`--outputs`).
+    pub outputs: Vec<crate::job::OutputKind>,
+    /// The map layers' formats (`--vector-format`).
+    pub vector_formats: Vec<crate::job::VectorFormat>,
     /// Columns that do not apply to this run (`p` of a regression run,
     /// `sd` of a Gumbel run), left out of the GeoJSON files.
     pub inapplicable: Vec<&'static str>,
 }
 
 impl OutputOptions {
+    pub fn wants(&self, kind: crate::job::OutputKind) -> bool {
+        self.outputs.contains(&kind)
+    }
+
+    pub fn writes(&self, format: crate::job::VectorFormat) -> bool {
+        self.vector_formats.contains(&format)
+    }
+
     /// A scenario's rank among the run's (`runout::ranks`): 1 for the
     /// shortest run-out, the most extreme last.
     pub fn rank(&self, level: crate::runout::Level) -> usize {
@@ -76,35 +88,48 @@ impl ChunkTables {
         }
     }
 
-    /// The map's zone layers: envelopes and per-scenario zones, as lines,
-    /// and as polygons where the run has widths.
-    fn map_layers(&self, polygons: bool) -> Vec<&Table> {
+    /// The map's zone layers asked for: envelopes and per-scenario zones,
+    /// as lines, and as polygons where the run has widths.
+    fn map_layers(&self, w: Wanted) -> Vec<&Table> {
         let z = &self.zones;
-        let mut v = vec![&z.speed_envelope, &z.pressure_envelope, &z.speed_lines, &z.pressure_lines];
-        if polygons {
-            v.extend([
-                &z.speed_envelope_polygons,
-                &z.pressure_envelope_polygons,
-                &z.speed_polygons,
-                &z.pressure_polygons,
-            ]);
+        let mut v = Vec::new();
+        if w.envelope {
+            v.extend([&z.speed_envelope, &z.pressure_envelope]);
+        }
+        if w.zones {
+            v.extend([&z.speed_lines, &z.pressure_lines]);
+        }
+        if w.polygons && w.envelope {
+            v.extend([&z.speed_envelope_polygons, &z.pressure_envelope_polygons]);
+        }
+        if w.polygons && w.zones {
+            v.extend([&z.speed_polygons, &z.pressure_polygons]);
         }
         v
     }
 
     /// The layers of runout.gpkg.
-    fn gpkg_layers(&self, polygons: bool) -> Vec<&Table> {
+    fn gpkg_layers(&self, w: Wanted) -> Vec<&Table> {
         let mut v = vec![&self.paths, &self.beta, &self.runouts.points, &self.runouts.lines, &self.runouts.csv];
-        v.extend(self.map_layers(polygons));
+        v.extend(self.map_layers(w));
         v
     }
 
-    /// The GeoJSON layers.
-    fn geojson_layers(&self, polygons: bool) -> Vec<&Table> {
+    /// The layers written one file each (GeoJSON, FlatGeobuf).
+    fn file_layers(&self, w: Wanted) -> Vec<&Table> {
         let mut v = vec![&self.beta, &self.runouts.points, &self.runouts.lines];
-        v.extend(self.map_layers(polygons));
+        v.extend(self.map_layers(w));
         v
     }
+}
+
+/// Which map layers a run writes.
+#[derive(Debug, Clone, Copy)]
+struct Wanted {
+    /// Some path has a width, or --zone-width is given: zone polygons.
+    polygons: bool,
+    zones: bool,
+    envelope: bool,
 }
 
 /// What the writers know of a run before its paths are computed.
@@ -128,18 +153,20 @@ pub struct RunWriter<'a> {
     out: PathBuf,
     crs_wkt: String,
     dem_path: String,
-    polygons: bool,
+    wanted: Wanted,
     /// Each path's plot file stem, `profiles/NAME`.
     plot_stems: Vec<String>,
     /// Input position of the next path.
     next: usize,
-    gpkg: gpkg::GeoPackage,
+    gpkg: Option<gpkg::GeoPackage>,
     geojson: Vec<(String, geojson::GeoJsonFile)>,
-    paths_csv: csv::CsvFile,
-    runout_csv: csv::CsvFile,
-    profiles_csv: csv::CsvFile,
-    speeds_csv: csv::CsvFile,
-    report: report::ReportFile,
+    /// FlatGeobuf files, one per layer, with the layer's name.
+    fgb: Vec<(String, &'static str, gpkg::GeoPackage)>,
+    paths_csv: Option<csv::CsvFile>,
+    runout_csv: Option<csv::CsvFile>,
+    profiles_csv: Option<csv::CsvFile>,
+    speeds_csv: Option<csv::CsvFile>,
+    report: Option<report::ReportFile>,
     /// The GeoPackage's layers, for its styles and the project.
     gpkg_names: Vec<&'static str>,
     timing: Mutex<Vec<(String, f64)>>,
@@ -160,32 +187,64 @@ impl<'a> RunWriter<'a> {
             let o = out.join(name);
             move |e: String| format!("cannot write {}: {e}", o.display())
         };
+        use crate::job::{OutputKind as K, VectorFormat as F};
         let empty = ChunkTables::of(&[], &[], opts, zone_cfg);
         let srs = crate::input::crs::traditional(
             gdal::spatial_ref::SpatialRef::from_wkt(&start.crs_wkt).map_err(|e| e.to_string())?,
         );
-        let gpkg_layers = empty.gpkg_layers(start.polygons);
-        let gpkg = gpkg::GeoPackage::create(&dir.join("runout.gpkg"), &srs, &gpkg_layers)
-            .map_err(|e| folder::diagnose(dir, &e))
-            .map_err(failed("runout.gpkg"))?;
+        let wanted =
+            Wanted { polygons: start.polygons, zones: opts.wants(K::Zones), envelope: opts.wants(K::Envelope) };
+        let gpkg_layers = empty.gpkg_layers(wanted);
+        let gpkg = if opts.writes(F::Gpkg) {
+            let g = gpkg::GeoPackage::create(&dir.join("runout.gpkg"), &srs, &gpkg_layers)
+                .map_err(|e| folder::diagnose(dir, &e))
+                .map_err(failed("runout.gpkg"))?;
+            Some(g)
+        } else {
+            None
+        };
         let mut geojson = Vec::new();
-        for t in empty.geojson_layers(start.polygons) {
-            let name = format!("{}.geojson", t.name);
-            let f =
-                geojson::GeoJsonFile::create(t.name, &t.fields, &opts.inapplicable, &start.crs_wkt, &dir.join(&name))
+        let mut fgb = Vec::new();
+        for t in empty.file_layers(wanted) {
+            if opts.writes(F::Geojson) {
+                let name = format!("{}.geojson", t.name);
+                let f = geojson::GeoJsonFile::create(
+                    t.name,
+                    &t.fields,
+                    &opts.inapplicable,
+                    &start.crs_wkt,
+                    &dir.join(&name),
+                )
+                .map_err(failed(&name))?;
+                geojson.push((name, f));
+            }
+            if opts.writes(F::Fgb) {
+                let name = format!("{}.fgb", t.name);
+                let f = gpkg::GeoPackage::create_with("FlatGeobuf", &dir.join(&name), &srs, &[t])
+                    .map_err(|e| folder::diagnose(dir, &e))
                     .map_err(failed(&name))?;
-            geojson.push((name, f));
+                fgb.push((name, t.name, f));
+            }
         }
-        let csv_file =
-            |name: &str, fields: &[table::Field]| csv::CsvFile::create(fields, &dir.join(name)).map_err(failed(name));
-        let paths_csv = csv_file("paths.csv", &empty.paths.fields)?;
-        let runout_csv = csv_file("runout.csv", &empty.runouts.csv.fields)?;
-        let profiles_csv = csv_file("profiles.csv", &table::fields(&layers::profile_columns()))?;
-        let speeds_csv = csv_file("speeds.csv", &table::fields(&layers::speed_columns()))?;
+        let csv_file = |kind: K, name: &str, fields: &[table::Field]| -> Result<Option<csv::CsvFile>, String> {
+            if !opts.wants(kind) {
+                return Ok(None);
+            }
+            csv::CsvFile::create(fields, &dir.join(name)).map(Some).map_err(failed(name))
+        };
+        let paths_csv = csv_file(K::PathsCsv, "paths.csv", &empty.paths.fields)?;
+        let runout_csv = csv_file(K::RunoutCsv, "runout.csv", &empty.runouts.csv.fields)?;
+        let profiles_csv = csv_file(K::ProfilesCsv, "profiles.csv", &table::fields(&layers::profile_columns()))?;
+        let speeds_csv = csv_file(K::SpeedsCsv, "speeds.csv", &table::fields(&layers::speed_columns()))?;
         let title = format!("runout: {} paths, model {}", start.ids.len(), opts.model);
         let inline = opts.plots && start.ids.len() <= report::MAX_INLINE_PLOTS;
-        let report = report::ReportFile::create(&dir.join("report.html"), &title, settings, inline)
-            .map_err(failed("report.html"))?;
+        let report = if opts.wants(K::Report) {
+            let r = report::ReportFile::create(&dir.join("report.html"), &title, settings, inline)
+                .map_err(failed("report.html"))?;
+            Some(r)
+        } else {
+            None
+        };
         if opts.plots {
             std::fs::create_dir_all(dir.join("profiles"))
                 .map_err(|e| format!("cannot create {}: {}", out.join("profiles").display(), folder::io_words(&e)))?;
@@ -201,11 +260,12 @@ impl<'a> RunWriter<'a> {
             out: out.to_path_buf(),
             crs_wkt: start.crs_wkt.clone(),
             dem_path: start.dem_path.to_string(),
-            polygons: start.polygons,
+            wanted,
             plot_stems,
             next: 0,
             gpkg,
             geojson,
+            fgb,
             paths_csv,
             runout_csv,
             profiles_csv,
@@ -242,7 +302,7 @@ impl<'a> RunWriter<'a> {
             t.push(("(tables built)".into(), built));
             t.push(("(plots drawn)".into(), started.elapsed().as_secs_f64() - built));
         }
-        let (dir, out, polygons) = (&self.dir, &self.out, self.polygons);
+        let (dir, out, wanted) = (&self.dir, &self.out, self.wanted);
         let errors: Mutex<Vec<String>> = Mutex::new(Vec::new());
         let timing = &self.timing;
         let run = |name: &str, f: &mut dyn FnMut() -> Result<(), String>| {
@@ -252,29 +312,42 @@ impl<'a> RunWriter<'a> {
             }
             timing.lock().unwrap().push((name.to_string(), started.elapsed().as_secs_f64()));
         };
-        let RunWriter { gpkg, geojson, paths_csv, runout_csv, profiles_csv, speeds_csv, report, .. } = self;
+        let RunWriter { gpkg, geojson, fgb, paths_csv, runout_csv, profiles_csv, speeds_csv, report, .. } = self;
+        let file_layers = tables.file_layers(wanted);
         rayon::scope(|s| {
             let (tables, svgs, plots, run) = (&tables, &svgs, &plots, &run);
             // The GeoPackage first: it takes longest.
+            if let Some(gpkg) = gpkg {
+                s.spawn(move |_| {
+                    run("runout.gpkg", &mut || {
+                        gpkg.append(&tables.gpkg_layers(wanted)).map_err(|e| folder::diagnose(dir, &e))
+                    })
+                });
+            }
+            if let Some(f) = speeds_csv {
+                s.spawn(move |_| run("speeds.csv", &mut || f.rows(|emit| layers::speed_rows(results, opts, emit))));
+            }
+            if let Some(f) = profiles_csv {
+                s.spawn(move |_| run("profiles.csv", &mut || f.rows(|emit| layers::profile_rows(results, emit))));
+            }
             s.spawn(move |_| {
-                run("runout.gpkg", &mut || {
-                    gpkg.append(&tables.gpkg_layers(polygons)).map_err(|e| folder::diagnose(dir, &e))
-                })
+                if let Some(f) = paths_csv {
+                    run("paths.csv", &mut || f.table(&tables.paths));
+                }
+                if let Some(f) = runout_csv {
+                    run("runout.csv", &mut || f.table(&tables.runouts.csv));
+                }
+                if let Some(r) = report {
+                    run("report.html", &mut || r.append(&tables.paths, &tables.runouts.csv, svgs, plots));
+                }
             });
-            s.spawn(move |_| {
-                run("speeds.csv", &mut || speeds_csv.rows(|emit| layers::speed_rows(results, opts, emit)))
-            });
-            s.spawn(move |_| {
-                run("profiles.csv", &mut || profiles_csv.rows(|emit| layers::profile_rows(results, emit)))
-            });
-            s.spawn(move |_| {
-                run("paths.csv", &mut || paths_csv.table(&tables.paths));
-                run("runout.csv", &mut || runout_csv.table(&tables.runouts.csv));
-                run("report.html", &mut || report.append(&tables.paths, &tables.runouts.csv, svgs, plots));
-            });
-            let layers = tables.geojson_layers(polygons);
+            let layers = &file_layers;
             for ((name, file), table) in geojson.iter_mut().zip(layers) {
                 s.spawn(move |_| run(name, &mut || file.append(table)));
+            }
+            for (name, layer, file) in fgb.iter_mut() {
+                let table = layers.iter().find(|t| t.name == *layer).copied();
+                s.spawn(move |_| run(name, &mut || table.map_or(Ok(()), |t| file.append(&[t]))));
             }
             if opts.plots {
                 s.spawn(move |_| {
@@ -309,8 +382,9 @@ impl<'a> RunWriter<'a> {
             crs_wkt,
             dem_path,
             gpkg_names,
-            mut gpkg,
+            gpkg,
             geojson,
+            fgb,
             timing,
             paths_csv,
             runout_csv,
@@ -329,22 +403,36 @@ impl<'a> RunWriter<'a> {
             gpkg_names.iter().filter_map(|name| style::qml(name, opts).map(|q| (*name, q))).collect();
         let style_table = style::layer_styles(&styles);
         let closing = std::time::Instant::now();
-        gpkg.add_table(&style_table).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
-        gpkg.finish().map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
-        timing.lock().unwrap().push(("runout.gpkg (closed, its spatial indexes built)".into(), closing.elapsed().as_secs_f64()));
+        let has_gpkg = gpkg.is_some();
+        if let Some(mut gpkg) = gpkg {
+            gpkg.add_table(&style_table).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
+            gpkg.finish().map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
+            timing
+                .lock()
+                .unwrap()
+                .push(("runout.gpkg (closed, its spatial indexes built)".into(), closing.elapsed().as_secs_f64()));
+        }
+        let sidecars = !geojson.is_empty() || !fgb.is_empty();
         for (name, f) in geojson {
             f.finish().map_err(failed(&name))?;
         }
-        for (name, qml) in styles.iter().filter(|(n, _)| *n != "paths") {
+        for (name, _, f) in fgb {
+            f.finish().map_err(|e| folder::diagnose(&dir, &e)).map_err(failed(&name))?;
+        }
+        // Beside each layer file, QGIS finds NAME.qml and loads it with it.
+        for (name, qml) in styles.iter().filter(|(n, _)| *n != "paths" && sidecars) {
             let file = format!("{name}.qml");
             std::fs::write(dir.join(&file), qml).map_err(|e| folder::io_words(&e)).map_err(failed(&file))?;
         }
-        paths_csv.finish().map_err(failed("paths.csv"))?;
-        runout_csv.finish().map_err(failed("runout.csv"))?;
-        profiles_csv.finish().map_err(failed("profiles.csv"))?;
-        speeds_csv.finish().map_err(failed("speeds.csv"))?;
-        report.finish().map_err(failed("report.html"))?;
-        if opts.project {
+        let close = |f: Option<csv::CsvFile>, name: &str| f.map_or(Ok(()), |f| f.finish().map_err(failed(name)));
+        close(paths_csv, "paths.csv")?;
+        close(runout_csv, "runout.csv")?;
+        close(profiles_csv, "profiles.csv")?;
+        close(speeds_csv, "speeds.csv")?;
+        if let Some(r) = report {
+            r.finish().map_err(failed("report.html"))?;
+        }
+        if opts.project && has_gpkg {
             let title = format!("runout: {next} paths, model {}", opts.model);
             let input = project::ProjectInput {
                 dem_source: project::relative_source(&dem_path, &dir),

@@ -1,0 +1,75 @@
+//! `--outputs` and `--vector-format`: a run writes the files asked for and
+//! no others, and a FlatGeobuf layer holds what its GeoJSON twin holds.
+
+mod common;
+
+use common::{run, s};
+use gdal::vector::LayerAccess;
+use std::path::PathBuf;
+
+fn job() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("samples/avakot/runout.toml")
+}
+
+fn files(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    v.sort();
+    v
+}
+
+fn features(path: &std::path::Path) -> u64 {
+    let ds = gdal::Dataset::open(path).unwrap();
+    let n = ds.layer(0).unwrap().feature_count();
+    n
+}
+
+#[test]
+fn only_the_outputs_asked_for_are_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let all = run(&tmp.path().join("all"), &[s(&job())]);
+    assert_eq!(all.code, 0, "{}", all.stderr);
+    let some =
+        run(&tmp.path().join("some"), &[s(&job()), "--outputs", "runout.csv,envelope", "--vector-format", "fgb"]);
+    assert_eq!(some.code, 0, "{}", some.stderr);
+    let names = files(&some.out);
+    let mut expected: Vec<String> = ["runout-run.json", "runout.csv"].iter().map(|s| s.to_string()).collect();
+    for layer in [
+        "beta_points",
+        "runout_points",
+        "runout_lines",
+        "speed_envelope",
+        "pressure_envelope",
+        "speed_envelope_polygons",
+        "pressure_envelope_polygons",
+    ] {
+        expected.push(format!("{layer}.fgb"));
+        expected.push(format!("{layer}.qml"));
+    }
+    expected.sort();
+    assert_eq!(names, expected);
+    // The same rows as the full run's, the same features as its GeoJSON.
+    assert_eq!(std::fs::read(some.out.join("runout.csv")).unwrap(), std::fs::read(all.out.join("runout.csv")).unwrap());
+    for layer in ["pressure_envelope_polygons", "runout_lines", "beta_points"] {
+        let fgb = features(&some.out.join(format!("{layer}.fgb")));
+        assert!(fgb > 0, "{layer}");
+        assert_eq!(fgb, features(&all.out.join(format!("{layer}.geojson"))), "{layer}");
+    }
+}
+
+#[test]
+fn the_project_needs_the_geopackage() {
+    let tmp = tempfile::tempdir().unwrap();
+    let r = run(&tmp.path().join("a"), &[s(&job()), "--vector-format", "geojson", "--outputs", "project"]);
+    assert_eq!(r.code, 1);
+    assert!(
+        r.stderr.contains("the project (runout.qgs) reads runout.gpkg: add gpkg to --vector-format"),
+        "{}",
+        r.stderr
+    );
+    // Without gpkg and without asking for the project, there is none.
+    let r = run(&tmp.path().join("b"), &[s(&job()), "--vector-format", "geojson"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(!r.out.join("runout.qgs").exists() && !r.out.join("runout.gpkg").exists());
+    assert!(r.out.join("pressure_envelope.geojson").exists() && r.out.join("report.html").exists());
+}
