@@ -107,6 +107,9 @@ pub struct Settings {
     /// Worker threads; 0 means one per core. [default: 0]
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// GDAL's raster block cache (MB), the most a run holds of the DEM's blocks at once. [default: 256]
+    #[arg(long, value_name = "MB")]
+    pub cache_mb: Option<usize>,
     /// Friction at the top, mu0 of eq. 16 (a path's `mu0` attribute wins). [default: 0.2, Table I]
     #[arg(long, value_name = "MU")]
     pub mu0: Option<f64>,
@@ -280,6 +283,7 @@ impl Settings {
             extend_runout,
             line_width,
             threads,
+            cache_mb,
             mu0,
             n,
             d_air,
@@ -327,6 +331,8 @@ pub struct Job {
     pub science: Config,
     pub extend_runout: f64,
     pub threads: usize,
+    /// GDAL's block cache (MB).
+    pub cache_mb: usize,
     pub outputs: crate::output::OutputOptions,
 }
 
@@ -408,6 +414,10 @@ impl Job {
             ds: s.ds.map(|v| positive("ds", v)).transpose()?,
             extend_runout,
             threads: s.threads.unwrap_or(0),
+            cache_mb: match s.cache_mb.unwrap_or(256) {
+                mb @ 16..=65_536 => mb,
+                mb => return Err(fatal(format!("--cache-mb must lie between 16 and 65 536 MB, not {mb}"))),
+            },
             outputs: crate::output::OutputOptions {
                 model: science.model.name().to_string(),
                 line_width: bounded("line-width", s.line_width.unwrap_or(200.0), 10_000.0, "m")?,
