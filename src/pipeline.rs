@@ -242,9 +242,10 @@ pub fn for_each_chunk<T: Send>(
         .num_threads(threads)
         .build()
         .map_err(|e| fatal(format!("cannot start {threads} worker threads: {e}")))?;
+    // Each chunk is computed while the one before it is written.
     let done = pool.install(|| {
-        for chunk in features.chunks(CHUNK) {
-            let results: Vec<T> = chunk
+        let compute = |chunk: &[VectorFeature]| -> Vec<T> {
+            chunk
                 .par_iter()
                 .map_init(
                     || DemReader::open(dem),
@@ -254,10 +255,21 @@ pub fn for_each_chunk<T: Send>(
                         r
                     },
                 )
-                .collect();
-            sink(results)?;
+                .collect()
+        };
+        let mut pending: Option<Vec<T>> = None;
+        for chunk in features.chunks(CHUNK) {
+            let results = match pending.take() {
+                Some(previous) => {
+                    let (written, results) = rayon::join(|| sink(previous), || compute(chunk));
+                    written?;
+                    results
+                }
+                None => compute(chunk),
+            };
+            pending = Some(results);
         }
-        Ok(())
+        pending.map_or(Ok(()), &mut sink)
     });
     bar.finish_and_clear();
     done
