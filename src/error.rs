@@ -111,6 +111,8 @@ pub enum PathError {
     Winding { length_m: f64, straight_m: f64 },
     #[error("cannot read the DEM: {0}")]
     Dem(String),
+    #[error("no tile of the DEM {tiles} covers ({x:.1}, {y:.1}), {x_m:.0} m along the path: a tile is missing there")]
+    MissingTile { tiles: String, x: f64, y: f64, x_m: f64 },
     #[error(transparent)]
     Profile(#[from] ProfileError),
     #[error(transparent)]

@@ -151,6 +151,7 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
         crs_wkt: prepared.dem.crs_wkt.clone(),
         dem_path: &prepared.dem.path,
         ids: prepared.features.iter().map(|f| f.id.as_str()).collect(),
+        tiles: prepared.dem.tiles.clone(),
         polygons: job.outputs.zone_width.is_some()
             || prepared.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),
     };

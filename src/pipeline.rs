@@ -7,7 +7,7 @@ use crate::input::dem::{DemInfo, DemReader};
 use crate::input::paths::{read_paths, LayerReport, LayerSpec, PathAttributes, VectorFeature};
 use crate::input::{fatal, split, FatalError};
 use crate::job::Job;
-use crate::profile::{project_onto, stations, Elevation, Profile, ProfileError};
+use crate::profile::{project_onto, stations, Elevation, Profile, ProfileError, SampleError};
 use geo::Coord;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -415,6 +415,18 @@ fn duplicates(features: &[VectorFeature]) -> HashMap<usize, usize> {
     dup
 }
 
+/// Nodata under a path where no tile of a mosaic lies is a missing tile.
+fn in_a_gap(error: PathError, dem: &DemInfo) -> PathError {
+    match (&error, &dem.tiles) {
+        (PathError::Profile(ProfileError::Sample { error: SampleError::NoData, at, x_m }), Some(tiles))
+            if !tiles.covers(*at) =>
+        {
+            PathError::MissingTile { tiles: tiles.source.clone(), x: at.x, y: at.y, x_m: *x_m }
+        }
+        _ => error,
+    }
+}
+
 fn process(f: &VectorFeature, split_points: &[Coord<f64>], reader: &DemReader, ds: f64, job: &Job) -> PathOutcome {
     let attributes = match &f.attributes {
         Ok(a) => *a,
@@ -423,7 +435,7 @@ fn process(f: &VectorFeature, split_points: &[Coord<f64>], reader: &DemReader, d
     let OnTerrain { line, reversed, profile } = match on_terrain(f, reader, ds, job.extend_runout) {
         Ok(t) => t,
         Err(TerrainError { line, error }) => {
-            let mut r = PathOutcome::failed(f, error);
+            let mut r = PathOutcome::failed(f, in_a_gap(error, reader.info()));
             if let Some((line, reversed)) = line {
                 r.line = Some(line);
                 r.reversed = reversed;

@@ -24,11 +24,35 @@ pub struct DemInfo {
     pub crs_name: String,
     /// What opening it found worth saying (a CRS overridden by --dem-crs).
     pub warnings: Vec<String>,
+    /// A DEM given as a folder or glob of tiles: their index. `path` is
+    /// then their mosaic, a VRT in memory.
+    pub tiles: Option<std::sync::Arc<super::mosaic::TileIndex>>,
 }
 
 impl DemInfo {
     /// Opens the DEM and checks that it can serve as a terrain model in metres.
-    pub fn open(path: &str, dem_crs: Option<&str>) -> Result<DemInfo, FatalError> {
+    pub fn open(given: &str, dem_crs: Option<&str>) -> Result<DemInfo, FatalError> {
+        let (path, tiles) = if super::mosaic::is_mosaic(given) {
+            static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+            let n = COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let vrt = format!("/vsimem/runout/dem-{}-{n}.vrt", std::process::id());
+            let index = super::mosaic::build(given, &vrt)?;
+            (vrt, Some(std::sync::Arc::new(index)))
+        } else {
+            (given.to_string(), None)
+        };
+        let mut info = DemInfo::open_raster(&path, dem_crs).map_err(|e| match (&tiles, e) {
+            // Errors name the tiles as given, not their mosaic in memory.
+            (Some(_), FatalError::Input { input, problem, .. }) => {
+                FatalError::Input { input, path: given.to_string(), problem }
+            }
+            (_, e) => e,
+        })?;
+        info.tiles = tiles;
+        Ok(info)
+    }
+
+    fn open_raster(path: &str, dem_crs: Option<&str>) -> Result<DemInfo, FatalError> {
         let ds = open_dataset(path)?;
         let gt = ds.geo_transform().map_err(|_| {
             bad_input(
@@ -79,6 +103,7 @@ impl DemInfo {
             crs_wkt: srs.to_wkt().map_err(|e| fatal(format!("DEM {path}: cannot write its CRS as WKT: {e}")))?,
             crs_name: crs::describe(&srs),
             warnings,
+            tiles: None,
         })
     }
 

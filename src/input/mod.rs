@@ -3,6 +3,7 @@
 
 pub mod crs;
 pub mod dem;
+pub mod mosaic;
 pub mod paths;
 pub mod split;
 

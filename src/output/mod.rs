@@ -140,6 +140,8 @@ pub struct RunStart<'a> {
     pub dem_path: &'a str,
     /// Every path's id, in input order (for the plots' file names).
     pub ids: Vec<&'a str>,
+    /// The tiles of a DEM given as a folder or glob.
+    pub tiles: Option<std::sync::Arc<crate::input::mosaic::TileIndex>>,
     /// Some path has a width, or --zone-width is given: zone polygons.
     pub polygons: bool,
 }
@@ -153,6 +155,7 @@ pub struct RunWriter<'a> {
     out: PathBuf,
     crs_wkt: String,
     dem_path: String,
+    tiles: Option<std::sync::Arc<crate::input::mosaic::TileIndex>>,
     wanted: Wanted,
     /// Each path's plot file stem, `profiles/NAME`.
     plot_stems: Vec<String>,
@@ -260,6 +263,7 @@ impl<'a> RunWriter<'a> {
             out: out.to_path_buf(),
             crs_wkt: start.crs_wkt.clone(),
             dem_path: start.dem_path.to_string(),
+            tiles: start.tiles.clone(),
             wanted,
             plot_stems,
             next: 0,
@@ -381,6 +385,7 @@ impl<'a> RunWriter<'a> {
             out,
             crs_wkt,
             dem_path,
+            tiles,
             gpkg_names,
             gpkg,
             geojson,
@@ -434,13 +439,16 @@ impl<'a> RunWriter<'a> {
         }
         if opts.project && has_gpkg {
             let title = format!("runout: {next} paths, model {}", opts.model);
-            let input = project::ProjectInput {
-                dem_source: project::relative_source(&dem_path, &dir),
-                crs_wkt: &crs_wkt,
-                layers: &gpkg_names,
-                opts,
-                title: &title,
+            // A mosaic of tiles goes with the project as dem.vrt.
+            let dem_source = match &tiles {
+                Some(index) => {
+                    crate::input::mosaic::write_vrt_file(index, &dir.join("dem.vrt")).map_err(failed("dem.vrt"))?;
+                    "./dem.vrt".to_string()
+                }
+                None => project::relative_source(&dem_path, &dir),
             };
+            let input =
+                project::ProjectInput { dem_source, crs_wkt: &crs_wkt, layers: &gpkg_names, opts, title: &title };
             std::fs::write(dir.join("runout.qgs"), project::project(&input))
                 .map_err(|e| folder::io_words(&e))
                 .map_err(failed("runout.qgs"))?;
