@@ -1,50 +1,131 @@
-//! Regional-run benchmark: a large DEM (default 6000 x 6000 cells of 2.5 m,
-//! a 15 km square, 144 MB of Float32) and a few thousand paths, run through
-//! the `runout` binary with 1 and 2 threads. Prints wall time, paths per
-//! second and the run's peak memory (max RSS).
+//! Regional-run benchmark. Makes, from a fixed seed, a regional case: a
+//! tiled, compressed GeoTIFF of avalanche terrain (columns of slopes with
+//! beta from 20 to 50 degrees, valleys and ridges across them, noise) with
+//! path lines of 2 to 5 km down its slopes and a split point for each, then
+//! runs the `runout` binary on it (5 probabilities, both drag bounds, all
+//! outputs but plots) and prints, for the machine it runs on:
+//! - wall time for each path count (linear in the count?),
+//! - 1 and 2 threads at the largest count, and the speed-up,
+//! - each run's peak memory (max RSS of the child),
+//! - the I/O floor: reading only the DEM blocks the paths touch plus writing
+//!   the run's bytes, and the full run's ratio to it.
 //!
-//!     cargo bench --bench regional              # defaults
-//!     RUNOUT_BENCH_CELLS=4000 RUNOUT_BENCH_PATHS=1000 cargo bench --bench regional
+//!     cargo bench --bench regional                      # about a minute: 4000 x 4000 cells, 500 to 2000 paths
+//!     RUNOUT_BENCH_FULL=1 cargo bench --bench regional  # 10 000 x 10 000 cells of 5 m, 2 500 / 5 000 / 10 000 paths
+//!     RUNOUT_BENCH_KEEP=1 ...                            # keep the case and the outputs (path printed)
 
 use gdal::raster::Buffer;
 use gdal::spatial_ref::SpatialRef;
 use gdal::vector::{FieldDefn, Geometry, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType};
-use gdal::DriverManager;
+use gdal::{Dataset, DriverManager};
 use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
-const CELL: f64 = 2.5;
-const X0: f64 = 600_000.0;
+const CELL: f64 = 5.0;
+const X0: f64 = 400_000.0;
 const Y0: f64 = 5_300_000.0;
-/// Slopes repeat every 3 km across the map; each holds 2.4 km paths.
-const PERIOD: f64 = 3000.0;
+/// Each column of slopes is this wide (m, along the fall line, east).
+const COLUMN: f64 = 6000.0;
 
-fn env(name: &str, default: usize) -> usize {
-    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+/// SplitMix64: a small, fixed generator, so the case is the same everywhere.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
 }
 
-fn terrain(u: f64, v: f64) -> f64 {
-    let x = u % PERIOD;
-    let b = 0.9;
-    let a = (b - 0.176) / 2400.0;
-    2800.0 - b * x + a * x * x + 15.0 * (v / 350.0).sin() + 4.0 * (u / 90.0).cos()
+/// One column of slopes: z = H - b(v) x + a(v) x^2 down the fall line, its
+/// slope falling to 10 degrees at `x_beta`, so beta = atan((b + tan 10) / 2).
+#[derive(Clone, Copy)]
+struct Column {
+    top: f64,
+    beta_deg: f64,
+    beta_wave: f64,
+    x_beta: f64,
+    valley_amp: f64,
+    valley_len: f64,
 }
 
-fn write_dem(path: &Path, cells: usize) {
+struct Terrain {
+    columns: Vec<Column>,
+}
+
+fn tan(d: f64) -> f64 {
+    d.to_radians().tan()
+}
+
+impl Terrain {
+    fn new(cells: usize, rng: &mut Rng) -> Terrain {
+        // Whole columns only: every path fits on its slope.
+        let n = (((cells as f64 * CELL) / COLUMN).floor() as usize).max(1);
+        let columns = (0..n)
+            .map(|_| Column {
+                top: rng.range(2600.0, 3400.0),
+                beta_deg: rng.range(24.0, 46.0),
+                beta_wave: rng.range(2000.0, 9000.0),
+                x_beta: rng.range(1400.0, 4000.0),
+                valley_amp: rng.range(15.0, 70.0),
+                valley_len: rng.range(500.0, 1600.0),
+            })
+            .collect();
+        Terrain { columns }
+    }
+
+    /// The column at `u` and the distance down it.
+    fn column(&self, u: f64) -> (Column, f64) {
+        let k = ((u / COLUMN) as usize).min(self.columns.len() - 1);
+        (self.columns[k], u - k as f64 * COLUMN)
+    }
+
+    /// beta of a column at `v`: its own, waving by 4 degrees across it.
+    fn beta_at(c: &Column, v: f64) -> f64 {
+        (c.beta_deg + 4.0 * (std::f64::consts::TAU * v / c.beta_wave).sin()).clamp(20.0, 50.0)
+    }
+
+    /// Elevation at (u east, v south) metres from the top-left corner.
+    fn z(&self, u: f64, v: f64) -> f64 {
+        let (c, x) = self.column(u);
+        let b = 2.0 * tan(Terrain::beta_at(&c, v)) - tan(10.0);
+        let a = (b - tan(10.0)) / (2.0 * c.x_beta);
+        // Past the run-out zone the floor stays level, no counter-slope.
+        let xs = x.min(b / (2.0 * a) * 0.98);
+        let slope = c.top - b * xs + a * xs * xs - 0.02 * (x - xs);
+        let valleys = c.valley_amp * (std::f64::consts::TAU * v / c.valley_len).cos() * (x / 1500.0).min(1.0);
+        let noise = 2.5 * (u / 73.0).sin() * (v / 61.0).cos() + 1.5 * ((u + 2.0 * v) / 37.0).sin();
+        slope + valleys + noise
+    }
+}
+
+fn write_dem(path: &Path, cells: usize, terrain: &Terrain) {
     let driver = DriverManager::get_driver_by_name("GTiff").unwrap();
-    let opts = gdal::raster::RasterCreationOptions::from_iter(["TILED=YES", "BLOCKXSIZE=256", "BLOCKYSIZE=256"]);
+    let opts = gdal::raster::RasterCreationOptions::from_iter([
+        "TILED=YES",
+        "BLOCKXSIZE=256",
+        "BLOCKYSIZE=256",
+        "COMPRESS=DEFLATE",
+        "PREDICTOR=3",
+        "NUM_THREADS=ALL_CPUS",
+        "BIGTIFF=IF_SAFER",
+    ]);
     let mut ds = driver.create_with_band_type_with_options::<f32, _>(path, cells, cells, 1, &opts).unwrap();
     ds.set_geo_transform(&[X0, CELL, 0.0, Y0, 0.0, -CELL]).unwrap();
     ds.set_spatial_ref(&SpatialRef::from_epsg(32632).unwrap()).unwrap();
     let mut band = ds.rasterband(1).unwrap();
-    let rows_per_write = 256;
-    for r0 in (0..cells).step_by(rows_per_write) {
-        let h = rows_per_write.min(cells - r0);
+    for r0 in (0..cells).step_by(256) {
+        let h = 256.min(cells - r0);
         let mut data = Vec::with_capacity(cells * h);
         for r in r0..r0 + h {
             for c in 0..cells {
-                data.push(terrain((c as f64 + 0.5) * CELL, (r as f64 + 0.5) * CELL) as f32);
+                data.push(terrain.z((c as f64 + 0.5) * CELL, (r as f64 + 0.5) * CELL) as f32);
             }
         }
         let mut buf = Buffer::new((cells, h), data);
@@ -52,102 +133,231 @@ fn write_dem(path: &Path, cells: usize) {
     }
 }
 
-fn write_paths(path: &Path, cells: usize, count: usize) -> usize {
+/// A path: its vertices (u, v) and its split point.
+struct PathLine {
+    id: String,
+    pts: Vec<(f64, f64)>,
+    split: (f64, f64),
+}
+
+/// `count` paths, 2 to 5 km, spread over the columns, gently bending.
+fn make_paths(cells: usize, count: usize, terrain: &Terrain, rng: &mut Rng) -> Vec<PathLine> {
     let size = cells as f64 * CELL;
-    let columns = ((size / PERIOD).floor() as usize).max(1);
+    let columns = terrain.columns.len();
     let per_column = count.div_ceil(columns);
-    let spacing = (size - 100.0) / per_column as f64;
-    let mut ds = DriverManager::get_driver_by_name("GPKG").unwrap().create_vector_only(path).unwrap();
-    let srs = SpatialRef::from_epsg(32632).unwrap();
-    let mut txn = ds.start_transaction().unwrap();
-    let layer = txn
-        .create_layer(LayerOptions {
-            name: "paths",
-            srs: Some(&srs),
-            ty: OGRwkbGeometryType::wkbLineString,
-            options: None,
-        })
-        .unwrap();
-    FieldDefn::new("id", OGRFieldType::OFTString).unwrap().add_to_layer(&layer).unwrap();
-    let mut n = 0;
-    for col in 0..columns {
-        for k in 0..per_column {
-            if n == count {
-                break;
+    let spacing = (size - 200.0) / per_column as f64;
+    let mut out = Vec::with_capacity(count);
+    'all: for k in 0..columns {
+        let c = terrain.columns[k];
+        for j in 0..per_column {
+            if out.len() == count {
+                break 'all;
             }
-            let v = 50.0 + spacing * k as f64;
-            let u0 = col as f64 * PERIOD + 20.0;
-            let mut g = Geometry::empty(OGRwkbGeometryType::wkbLineString).unwrap();
-            // A gently bending centreline down the slope.
-            for j in 0..=12 {
-                let u = u0 + 200.0 * j as f64;
-                g.add_point_2d((X0 + u, Y0 - v - 30.0 * (j as f64 / 3.0).sin()));
-            }
-            let mut f = gdal::vector::Feature::new(layer.defn()).unwrap();
-            f.set_field_string(0, &format!("p{n}")).unwrap();
-            f.set_geometry(g).unwrap();
-            f.create(&layer).unwrap();
-            n += 1;
+            let v = 100.0 + spacing * (j as f64 + 0.5);
+            let start = rng.range(0.0, 300.0);
+            // Down past the beta point into the run-out zone, 2 to 5 km long.
+            let end = (c.x_beta + rng.range(700.0, 1400.0)).clamp(start + 2000.0, start + 5000.0).min(COLUMN - 50.0);
+            let u0 = k as f64 * COLUMN;
+            let bend = rng.range(-60.0, 60.0);
+            let pts: Vec<(f64, f64)> = (0..=16)
+                .map(|i| {
+                    let t = i as f64 / 16.0;
+                    (u0 + start + (end - start) * t, v + bend * (std::f64::consts::PI * t).sin())
+                })
+                .collect();
+            let ts = (c.x_beta - 250.0 - start) / (end - start);
+            let split = (u0 + start + (end - start) * ts, v + bend * (std::f64::consts::PI * ts).sin());
+            out.push(PathLine { id: format!("p{}", out.len()), pts, split });
         }
     }
-    txn.commit().unwrap();
-    n
+    out
 }
 
-/// Peak resident memory of the largest finished child process (MiB).
-fn children_max_rss_mib() -> f64 {
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage) };
-    usage.ru_maxrss as f64 / 1024.0
+fn map((u, v): (f64, f64)) -> (f64, f64) {
+    (X0 + u, Y0 - v)
 }
 
-struct DirRef(std::path::PathBuf);
-impl DirRef {
-    fn path(&self) -> &Path {
-        &self.0
+fn write_layers(paths_file: &Path, split_file: &Path, paths: &[PathLine]) {
+    let srs = SpatialRef::from_epsg(32632).unwrap();
+    for (file, lines) in [(paths_file, true), (split_file, false)] {
+        let mut ds = DriverManager::get_driver_by_name("GPKG").unwrap().create_vector_only(file).unwrap();
+        let mut txn = ds.start_transaction().unwrap();
+        let ty = if lines { OGRwkbGeometryType::wkbLineString } else { OGRwkbGeometryType::wkbPoint };
+        let name = if lines { "paths" } else { "split_points" };
+        let layer = txn.create_layer(LayerOptions { name, srs: Some(&srs), ty, options: None }).unwrap();
+        FieldDefn::new("id", OGRFieldType::OFTString).unwrap().add_to_layer(&layer).unwrap();
+        for p in paths {
+            let mut g = Geometry::empty(ty).unwrap();
+            if lines {
+                for &q in &p.pts {
+                    g.add_point_2d(map(q));
+                }
+            } else {
+                g.add_point_2d(map(p.split));
+            }
+            let mut f = gdal::vector::Feature::new(layer.defn()).unwrap();
+            f.set_field_string(0, &p.id).unwrap();
+            f.set_geometry(g).unwrap();
+            f.create(&layer).unwrap();
+        }
+        txn.commit().unwrap();
     }
+}
+
+/// Runs the binary; returns wall seconds, peak RSS (MiB) and its stdout.
+fn run(args: &[&str]) -> (f64, f64, String) {
+    let t = Instant::now();
+    let child = Command::new(env!("CARGO_BIN_EXE_runout"))
+        .args(args)
+        .env("CI", "1")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let pid = child.id() as libc::pid_t;
+    let mut stdout = child.stdout.unwrap();
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut stdout, &mut text).unwrap();
+    let mut status = 0;
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: waits for our own child and fills `usage` with its resources.
+    unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    (t.elapsed().as_secs_f64(), usage.ru_maxrss as f64 / 1024.0, text.trim().to_string())
+}
+
+/// Reads every DEM block (256 x 256) that some path's bounding box touches, once.
+fn read_touched_blocks(dem: &Path, paths: &[PathLine]) -> (f64, usize) {
+    let t = Instant::now();
+    let ds = Dataset::open(dem).unwrap();
+    let band = ds.rasterband(1).unwrap();
+    let (cols, rows) = ds.raster_size();
+    let mut blocks = std::collections::BTreeSet::new();
+    for p in paths {
+        let (u0, u1) = p.pts.iter().fold((f64::MAX, f64::MIN), |(a, b), q| (a.min(q.0), b.max(q.0)));
+        let (v0, v1) = p.pts.iter().fold((f64::MAX, f64::MIN), |(a, b), q| (a.min(q.1), b.max(q.1)));
+        for bc in ((u0 / CELL) as usize / 256)..=((u1 / CELL) as usize / 256).min((cols - 1) / 256) {
+            for br in ((v0 / CELL) as usize / 256)..=((v1 / CELL) as usize / 256).min((rows - 1) / 256) {
+                blocks.insert((bc, br));
+            }
+        }
+    }
+    for &(bc, br) in &blocks {
+        let (w, h) = (256.min(cols - bc * 256), 256.min(rows - br * 256));
+        let _: Buffer<f32> = band.read_as(((bc * 256) as isize, (br * 256) as isize), (w, h), (w, h), None).unwrap();
+    }
+    (t.elapsed().as_secs_f64(), blocks.len())
+}
+
+fn folder_bytes(dir: &Path) -> u64 {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            if e.file_type().unwrap().is_dir() {
+                folder_bytes(&e.path())
+            } else {
+                e.metadata().unwrap().len()
+            }
+        })
+        .sum()
+}
+
+/// Writes `bytes` to a file in 1 MiB pieces: the floor for writing the outputs.
+fn write_bytes(path: &Path, bytes: u64) -> f64 {
+    use std::io::Write;
+    let t = Instant::now();
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
+    let piece = vec![b'x'; 1 << 20];
+    let mut left = bytes;
+    while left > 0 {
+        let n = left.min(piece.len() as u64) as usize;
+        f.write_all(&piece[..n]).unwrap();
+        left -= n as u64;
+    }
+    f.flush().unwrap();
+    let s = t.elapsed().as_secs_f64();
+    std::fs::remove_file(path).unwrap();
+    s
 }
 
 fn main() {
-    let cells = env("RUNOUT_BENCH_CELLS", 6000);
-    let count = env("RUNOUT_BENCH_PATHS", 3000);
+    let full = std::env::var_os("RUNOUT_BENCH_FULL").is_some();
+    let (cells, counts): (usize, Vec<usize>) =
+        if full { (10_000, vec![2500, 5000, 10_000]) } else { (4000, vec![500, 1000, 2000]) };
     let dir = tempfile::tempdir().unwrap();
-    // RUNOUT_BENCH_KEEP=1 keeps the inputs and outputs for a look.
     let dir_path = if std::env::var_os("RUNOUT_BENCH_KEEP").is_some() { dir.keep() } else { dir.path().to_path_buf() };
-    let dir = DirRef(dir_path);
-    let dem = dir.path().join("dem.tif");
-    let paths = dir.path().join("paths.gpkg");
+    let dem = dir_path.join("dem.tif");
+    let mut rng = Rng(20_261_213);
     let t = Instant::now();
-    write_dem(&dem, cells);
-    let n = write_paths(&paths, cells, count);
-    let dem_mib = std::fs::metadata(&dem).unwrap().len() as f64 / 1048576.0;
+    let terrain = Terrain::new(cells, &mut rng);
+    write_dem(&dem, cells, &terrain);
+    let largest = *counts.last().unwrap();
+    let all_paths = make_paths(cells, largest, &terrain, &mut rng);
     println!(
-        "DEM {cells} x {cells} cells of {CELL} m ({dem_mib:.0} MiB Float32), {n} paths of 2.4 km: made in {:.1} s",
+        "case: DEM {cells} x {cells} cells of {CELL} m (tiled, DEFLATE, {:.0} MiB), {} paths of 2 to 5 km with split points, seed 20261213: made in {:.1} s",
+        std::fs::metadata(&dem).unwrap().len() as f64 / 1048576.0,
+        all_paths.len(),
         t.elapsed().as_secs_f64()
     );
-    let exe = env!("CARGO_BIN_EXE_runout");
-    for threads in [1, 2] {
-        let out = dir.path().join(format!("out{threads}"));
-        let t = Instant::now();
-        let o = Command::new(exe)
-            .args(["run", "--dem", dem.to_str().unwrap(), "--paths", paths.to_str().unwrap(), "--zone-width", "50"])
-            .args(["--threads", &threads.to_string(), "--out", out.to_str().unwrap()])
-            .env("CI", "1")
-            .output()
-            .unwrap();
-        let secs = t.elapsed().as_secs_f64();
-        assert!(o.status.code() == Some(0) || o.status.code() == Some(2), "{}", String::from_utf8_lossy(&o.stderr));
-        let failed = String::from_utf8_lossy(&o.stderr).lines().filter(|l| l.starts_with("error:")).count();
-        println!(
-            "threads {threads}: {secs:.2} s, {:.0} paths/s, peak RSS so far {:.0} MiB, {failed} per-path errors; {}",
-            n as f64 / secs,
-            children_max_rss_mib(),
-            String::from_utf8_lossy(&o.stdout).trim()
-        );
+    println!("machine: {} cores", std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let mut per_path = Vec::new();
+    for &count in &counts {
+        assert_eq!(all_paths.len(), largest, "the case holds every path asked for");
+        let paths = &all_paths[..count];
+        let (pf, sf) = (dir_path.join(format!("paths-{count}.gpkg")), dir_path.join(format!("split-{count}.gpkg")));
+        write_layers(&pf, &sf, paths);
+        let threads: &[usize] = if count == largest { &[1, 2] } else { &[2] };
+        let mut times = Vec::new();
+        for &th in threads {
+            let out = dir_path.join(format!("out-{count}-{th}"));
+            let (secs, rss, summary) = run(&[
+                "run",
+                "--dem",
+                dem.to_str().unwrap(),
+                "--paths",
+                pf.to_str().unwrap(),
+                "--split-points",
+                sf.to_str().unwrap(),
+                "--p",
+                "0.5,0.8,0.9,0.95,0.99",
+                "--zone-width",
+                "60",
+                "--plots",
+                "false",
+                "--threads",
+                &th.to_string(),
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            println!(
+                "{count} paths, {th} threads: {secs:.2} s ({:.0} paths/s), peak memory {rss:.0} MiB; {summary}",
+                paths.len() as f64 / secs
+            );
+            times.push((th, secs, out));
+        }
+        let (_, secs, out) = times.last().unwrap();
+        per_path.push((count, secs / count as f64));
+        if count == largest {
+            let (one, two) = (times[0].1, times[1].1);
+            println!("speed-up on 2 threads: {:.2} times", one / two);
+            let same = ["paths.csv", "runout.csv", "speeds.csv", "runout.gpkg", "report.html"]
+                .iter()
+                .all(|f| std::fs::read(times[0].2.join(f)).unwrap() == std::fs::read(times[1].2.join(f)).unwrap());
+            println!("outputs identical with 1 and 2 threads: {same}");
+            let (read_s, blocks) = read_touched_blocks(&dem, paths);
+            let bytes = folder_bytes(out);
+            let write_s = write_bytes(&dir_path.join("floor.bin"), bytes);
+            println!(
+                "I/O floor: reading the {blocks} DEM blocks the paths touch {read_s:.2} s + writing the run's {:.0} MiB {write_s:.2} s = {:.2} s; the 2-thread run is {:.1} times that",
+                bytes as f64 / 1048576.0,
+                read_s + write_s,
+                secs / (read_s + write_s)
+            );
+        }
     }
-    let same = ["paths.csv", "runout.csv", "speeds.csv", "runout.gpkg"].iter().all(|f| {
-        std::fs::read(dir.path().join("out1").join(f)).unwrap()
-            == std::fs::read(dir.path().join("out2").join(f)).unwrap()
-    });
-    println!("outputs identical with 1 and 2 threads: {same}");
+    let line: Vec<String> = per_path.iter().map(|(n, s)| format!("{n}: {:.2} ms", s * 1000.0)).collect();
+    println!("time per path (2 threads) by path count, linear if equal: {}", line.join(", "));
+    if std::env::var_os("RUNOUT_BENCH_KEEP").is_some() {
+        println!("kept in {}", dir_path.display());
+    }
 }

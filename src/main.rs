@@ -159,7 +159,7 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
         .map_err(FatalError::Output)?;
     let mut tally = Tally::default();
     let mut writing = 0.0;
-    prepared.run(&job, show_progress(), |chunk| {
+    let computing = prepared.run(&job, show_progress(), |chunk| {
         for r in &chunk {
             tally.add(r);
             if r.reversed {
@@ -189,7 +189,7 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
     folder.commit(Manifest::new(settings_json(&settings), inputs, code as i32))?;
     let total = started.elapsed().as_secs_f64();
     println!(
-        "{} paths ({} ok, {} failed), {} of {} scenarios complete; profile step {} m, model {}; wrote {} (read in {read:.2} s, computed in {:.2} s, written in {writing:.2} s)",
+        "{} paths ({} ok, {} failed), {} of {} scenarios complete; profile step {} m, model {}; wrote {} in {total:.2} s (reading {read:.2} s, computing {computing:.2} s, writing {writing:.2} s, the last two side by side)",
         tally.paths,
         tally.paths - tally.failed_paths,
         tally.failed_paths,
@@ -198,7 +198,6 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
         prepared.ds,
         job.science.model.name(),
         job.out.display(),
-        total - read - writing,
     );
     Ok(code)
 }

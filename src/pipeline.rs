@@ -172,13 +172,14 @@ pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
 impl Prepared {
     /// Runs the science on every path, handing the outcomes to `sink` in
     /// input order, `CHUNK` paths at a time; anything wrong with one path
-    /// is in its outcome.
+    /// is in its outcome. Returns the seconds spent computing (wall time,
+    /// part of it while the sink wrote the chunk before).
     pub fn run(
         &self,
         job: &Job,
         progress: bool,
         sink: impl FnMut(Vec<PathOutcome>) -> Result<(), FatalError> + Send,
-    ) -> Result<(), FatalError> {
+    ) -> Result<f64, FatalError> {
         let work = |f: &VectorFeature, reader: Result<&DemReader, &FatalError>| match (
             reader,
             self.duplicate_of.get(&f.index),
@@ -224,8 +225,17 @@ pub fn for_each_path<T: Send>(
     Ok(all)
 }
 
+/// Wall seconds spent in `f`, added to `total`.
+fn timed<R>(total: &std::sync::Mutex<f64>, f: impl FnOnce() -> R) -> R {
+    let t = std::time::Instant::now();
+    let r = f();
+    *total.lock().unwrap() += t.elapsed().as_secs_f64();
+    r
+}
+
 /// As `for_each_path`, handing the results to `sink` `CHUNK` at a time, in
 /// input order; the sink runs in the worker pool, so it may use it too.
+/// Returns the wall seconds spent computing.
 pub fn for_each_chunk<T: Send>(
     features: &[VectorFeature],
     dem: &DemInfo,
@@ -233,7 +243,8 @@ pub fn for_each_chunk<T: Send>(
     progress: bool,
     work: impl Fn(&VectorFeature, Result<&DemReader, &FatalError>) -> T + Sync,
     mut sink: impl FnMut(Vec<T>) -> Result<(), FatalError> + Send,
-) -> Result<(), FatalError> {
+) -> Result<f64, FatalError> {
+    let computing = std::sync::Mutex::new(0.0);
     let bar = if progress { ProgressBar::new(features.len() as u64) } else { ProgressBar::hidden() };
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} paths  {per_sec}  {elapsed} (eta {eta})").unwrap(),
@@ -245,17 +256,19 @@ pub fn for_each_chunk<T: Send>(
     // Each chunk is computed while the one before it is written.
     let done = pool.install(|| {
         let compute = |chunk: &[VectorFeature]| -> Vec<T> {
-            chunk
-                .par_iter()
-                .map_init(
-                    || DemReader::open(dem),
-                    |reader, f| {
-                        let r = work(f, reader.as_ref());
-                        bar.inc(1);
-                        r
-                    },
-                )
-                .collect()
+            timed(&computing, || {
+                chunk
+                    .par_iter()
+                    .map_init(
+                        || DemReader::open(dem),
+                        |reader, f| {
+                            let r = work(f, reader.as_ref());
+                            bar.inc(1);
+                            r
+                        },
+                    )
+                    .collect()
+            })
         };
         let mut pending: Option<Vec<T>> = None;
         for chunk in features.chunks(CHUNK) {
@@ -272,7 +285,7 @@ pub fn for_each_chunk<T: Send>(
         pending.map_or(Ok(()), &mut sink)
     });
     bar.finish_and_clear();
-    done
+    done.map(|()| computing.into_inner().unwrap())
 }
 
 /// A path brought onto the terrain: its centreline turned to run downhill,
