@@ -10,6 +10,8 @@
 //! - the I/O floor: reading only the DEM blocks the paths touch plus writing
 //!   the run's bytes, and the full run's ratio to it.
 //!
+//! Commands:
+//!
 //!     cargo bench --bench regional                      # about a minute: 4000 x 4000 cells, 500 to 2000 paths
 //!     RUNOUT_BENCH_FULL=1 cargo bench --bench regional  # 10 000 x 10 000 cells of 5 m, 2 500 / 5 000 / 10 000 paths
 //!     RUNOUT_BENCH_KEEP=1 ...                            # keep the case and the outputs (path printed)
@@ -205,6 +207,8 @@ fn write_layers(paths_file: &Path, split_file: &Path, paths: &[PathLine]) {
 }
 
 /// Runs the binary; returns wall seconds, peak RSS (MiB) and its stdout.
+/// The child is reaped by `wait4`, which also gives its own peak memory.
+#[allow(clippy::zombie_processes)]
 fn run(args: &[&str]) -> (f64, f64, String) {
     let t = Instant::now();
     let child = Command::new(env!("CARGO_BIN_EXE_runout"))
