@@ -107,6 +107,9 @@ pub struct Settings {
     /// Worker threads; 0 means one per core. [default: 0]
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// Run only shard K of N: the paths whose id hashes to K-1 modulo N (a Slurm array task, a Kubernetes indexed Job), each shard into its own --out.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
     /// GDAL's raster block cache (MB), the most a run holds of the DEM's blocks at once. [default: 256]
     #[arg(long, value_name = "MB")]
     pub cache_mb: Option<usize>,
@@ -283,6 +286,7 @@ impl Settings {
             extend_runout,
             line_width,
             threads,
+            shard,
             cache_mb,
             mu0,
             n,
@@ -333,6 +337,8 @@ pub struct Job {
     pub threads: usize,
     /// GDAL's block cache (MB).
     pub cache_mb: usize,
+    /// Only this shard of the paths.
+    pub shard: Option<crate::shard::Shard>,
     pub outputs: crate::output::OutputOptions,
 }
 
@@ -414,6 +420,7 @@ impl Job {
             ds: s.ds.map(|v| positive("ds", v)).transpose()?,
             extend_runout,
             threads: s.threads.unwrap_or(0),
+            shard: s.shard.as_deref().map(str::parse).transpose().map_err(fatal)?,
             cache_mb: match s.cache_mb.unwrap_or(256) {
                 mb @ 16..=65_536 => mb,
                 mb => return Err(fatal(format!("--cache-mb must lie between 16 and 65 536 MB, not {mb}"))),

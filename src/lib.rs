@@ -22,5 +22,6 @@ pub mod pipeline;
 pub mod profile;
 pub mod ranges;
 pub mod runout;
+pub mod shard;
 pub mod speed;
 pub mod zones;

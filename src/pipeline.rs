@@ -166,6 +166,11 @@ pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
         &mut layer_report,
     )?;
     let duplicate_of = duplicates(&features);
+    // Duplicates are found over the whole layer; a shard keeps its share.
+    let features = match job.shard {
+        Some(shard) => features.into_iter().filter(|f| shard.contains(&f.id)).collect(),
+        None => features,
+    };
     Ok(Prepared { dem, ds, features, splits, duplicate_of, warnings: layer_report.warnings })
 }
 
