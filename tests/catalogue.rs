@@ -129,7 +129,7 @@ fn fatal_inputs_exit_1_with_words_and_keep_the_previous_run() {
         ),
         (
             vec!["--dem".into(), f.s("a_folder"), "--paths".into(), paths.clone()],
-            vec!["a_folder: is a folder, not a raster file"],
+            vec!["a_folder: holds no raster tiles (.tif, .tiff, .asc, .img, .vrt, .bil)"],
         ),
         (
             vec!["--dem".into(), f.s("empty.tif"), "--paths".into(), paths.clone()],
