@@ -21,8 +21,9 @@ fn three_shards_hold_the_rows_of_one_run() {
         2500.0 - b * u + a * u * u + 3.0 * (v / 40.0).sin()
     };
     write_dem(&d.join("dem.tif"), &DemSpec { rows: 200, ..DemSpec::default() }, z);
-    let feats: Vec<LineFeature> =
-        (0..30).map(|i| line(&format!("p{i}"), &[(10.0, 20.0 + 30.0 * i as f64), (2000.0, 25.0 + 30.0 * i as f64)])).collect();
+    let feats: Vec<LineFeature> = (0..30)
+        .map(|i| line(&format!("p{i}"), &[(10.0, 20.0 + 30.0 * i as f64), (2000.0, 25.0 + 30.0 * i as f64)]))
+        .collect();
     write_lines(&d.join("paths.gpkg"), Some(EPSG), &feats);
     let (dem, paths) = (d.join("dem.tif"), d.join("paths.gpkg"));
     let base = ["--dem", s(&dem), "--paths", s(&paths), "--plots", "false"];
