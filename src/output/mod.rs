@@ -132,6 +132,34 @@ struct Wanted {
     envelope: bool,
 }
 
+/// runout.gpkg written on a thread of its own, so that its inserts (one
+/// SQLite connection, serial) go on while the other files and the next
+/// chunk's science are done. Chunks wait in a queue of one: memory stays
+/// bounded.
+struct GpkgThread {
+    queue: std::sync::mpsc::SyncSender<std::sync::Arc<ChunkTables>>,
+    thread: std::thread::JoinHandle<Result<gpkg::GeoPackage, String>>,
+}
+
+impl GpkgThread {
+    fn start(mut file: gpkg::GeoPackage, wanted: Wanted, dir: PathBuf) -> GpkgThread {
+        let (queue, chunks) = std::sync::mpsc::sync_channel::<std::sync::Arc<ChunkTables>>(1);
+        let thread = std::thread::spawn(move || {
+            for chunk in chunks {
+                file.append(&chunk.gpkg_layers(wanted)).map_err(|e| folder::diagnose(&dir, &e))?;
+            }
+            Ok(file)
+        });
+        GpkgThread { queue, thread }
+    }
+
+    /// The file once every chunk is in, or the error that stopped it.
+    fn join(self) -> Result<gpkg::GeoPackage, String> {
+        drop(self.queue);
+        self.thread.join().unwrap_or_else(|_| Err("the GeoPackage writer stopped (internal error)".into()))
+    }
+}
+
 /// What the writers know of a run before its paths are computed.
 pub struct RunStart<'a> {
     /// The DEM's CRS as WKT: the layers' CRS.
@@ -161,7 +189,7 @@ pub struct RunWriter<'a> {
     plot_stems: Vec<String>,
     /// Input position of the next path.
     next: usize,
-    gpkg: Option<gpkg::GeoPackage>,
+    gpkg: Option<GpkgThread>,
     geojson: Vec<(String, geojson::GeoJsonFile)>,
     /// FlatGeobuf files, one per layer, with the layer's name.
     fgb: Vec<(String, &'static str, gpkg::GeoPackage)>,
@@ -202,7 +230,7 @@ impl<'a> RunWriter<'a> {
             let g = gpkg::GeoPackage::create(&dir.join("runout.gpkg"), &srs, &gpkg_layers)
                 .map_err(|e| folder::diagnose(dir, &e))
                 .map_err(failed("runout.gpkg"))?;
-            Some(g)
+            Some(GpkgThread::start(g, wanted, dir.to_path_buf()))
         } else {
             None
         };
@@ -294,8 +322,15 @@ impl<'a> RunWriter<'a> {
             .collect();
         self.next += results.len();
         let started = std::time::Instant::now();
-        let tables = ChunkTables::of(results, &plots, opts, self.zone_cfg);
+        let tables = std::sync::Arc::new(ChunkTables::of(results, &plots, opts, self.zone_cfg));
         let built = started.elapsed().as_secs_f64();
+        if let Some(g) = &self.gpkg {
+            if g.queue.send(tables.clone()).is_err() {
+                // The writer stopped on an error: it says which.
+                let e = self.gpkg.take().map(GpkgThread::join).and_then(Result::err).unwrap_or_default();
+                return Err(format!("cannot write {}: {e}", self.out.join("runout.gpkg").display()));
+            }
+        }
         let svgs: Vec<String> = if opts.plots {
             results.par_iter().map(|r| profile_plot::long_profile(r, &opts.model).unwrap_or_default()).collect()
         } else {
@@ -316,18 +351,11 @@ impl<'a> RunWriter<'a> {
             }
             timing.lock().unwrap().push((name.to_string(), started.elapsed().as_secs_f64()));
         };
-        let RunWriter { gpkg, geojson, fgb, paths_csv, runout_csv, profiles_csv, speeds_csv, report, .. } = self;
+        let RunWriter { geojson, fgb, paths_csv, runout_csv, profiles_csv, speeds_csv, report, .. } = self;
+        let tables: &ChunkTables = &tables;
         let file_layers = tables.file_layers(wanted);
         rayon::scope(|s| {
-            let (tables, svgs, plots, run) = (&tables, &svgs, &plots, &run);
-            // The GeoPackage first: it takes longest.
-            if let Some(gpkg) = gpkg {
-                s.spawn(move |_| {
-                    run("runout.gpkg", &mut || {
-                        gpkg.append(&tables.gpkg_layers(wanted)).map_err(|e| folder::diagnose(dir, &e))
-                    })
-                });
-            }
+            let (svgs, plots, run) = (&svgs, &plots, &run);
             if let Some(f) = speeds_csv {
                 s.spawn(move |_| run("speeds.csv", &mut || f.rows(|emit| layers::speed_rows(results, opts, emit))));
             }
@@ -409,7 +437,8 @@ impl<'a> RunWriter<'a> {
         let style_table = style::layer_styles(&styles);
         let closing = std::time::Instant::now();
         let has_gpkg = gpkg.is_some();
-        if let Some(mut gpkg) = gpkg {
+        if let Some(g) = gpkg {
+            let mut gpkg = g.join().map_err(failed("runout.gpkg"))?;
             gpkg.add_table(&style_table).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
             gpkg.finish().map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
             timing
