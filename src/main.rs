@@ -188,8 +188,9 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
     inputs.extend(job_file.map(|p| p.display().to_string()));
     folder.commit(Manifest::new(settings_json(&settings), inputs, code as i32))?;
     let total = started.elapsed().as_secs_f64();
+    let (profiles, science) = prepared.stages.seconds();
     println!(
-        "{} paths ({} ok, {} failed), {} of {} scenarios complete; profile step {} m, model {}; wrote {} in {total:.2} s (reading {read:.2} s, computing {computing:.2} s, writing {writing:.2} s, the last two side by side)",
+        "{} paths ({} ok, {} failed), {} of {} scenarios complete; profile step {} m, model {}; wrote {} in {total:.2} s (reading {read:.2} s; computing {computing:.2} s, of thread time {profiles:.2} s on profiles and {science:.2} s on beta, run-outs and speeds; writing {writing:.2} s beside it)",
         tally.paths,
         tally.paths - tally.failed_paths,
         tally.failed_paths,

@@ -82,6 +82,29 @@ pub struct Prepared {
     splits: Vec<Vec<Coord<f64>>>,
     duplicate_of: std::collections::HashMap<usize, usize>,
     pub warnings: Vec<String>,
+    /// Time spent in each stage of the science, summed over the threads.
+    pub stages: StageTimes,
+}
+
+/// Seconds spent bringing paths onto the terrain (DEM reads and profiles)
+/// and in the science (beta point, run-outs, speeds and zones), summed
+/// over the worker threads.
+#[derive(Debug, Default)]
+pub struct StageTimes {
+    profile_ns: std::sync::atomic::AtomicU64,
+    science_ns: std::sync::atomic::AtomicU64,
+}
+
+impl StageTimes {
+    fn add(counter: &std::sync::atomic::AtomicU64, since: std::time::Instant) {
+        counter.fetch_add(since.elapsed().as_nanos() as u64, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// (profiles, science) in seconds.
+    pub fn seconds(&self) -> (f64, f64) {
+        let s = |c: &std::sync::atomic::AtomicU64| c.load(std::sync::atomic::Ordering::Relaxed) as f64 * 1e-9;
+        (s(&self.profile_ns), s(&self.science_ns))
+    }
 }
 
 /// How many paths and scenarios of a run have their results.
@@ -171,7 +194,15 @@ pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
         Some(shard) => features.into_iter().filter(|f| shard.contains(&f.id)).collect(),
         None => features,
     };
-    Ok(Prepared { dem, ds, features, splits, duplicate_of, warnings: layer_report.warnings })
+    Ok(Prepared {
+        dem,
+        ds,
+        features,
+        splits,
+        duplicate_of,
+        warnings: layer_report.warnings,
+        stages: StageTimes::default(),
+    })
 }
 
 impl Prepared {
@@ -190,7 +221,7 @@ impl Prepared {
             self.duplicate_of.get(&f.index),
         ) {
             (_, Some(&first)) => PathOutcome::failed(f, PathError::DuplicateId { id: f.id.clone(), first }),
-            (Ok(reader), None) => guarded(f, || process(f, &self.splits[f.index], reader, self.ds, job)),
+            (Ok(reader), None) => guarded(f, || process(f, &self.splits[f.index], reader, self.ds, job, &self.stages)),
             (Err(e), None) => PathOutcome::failed(f, PathError::Dem(e.to_string())),
         };
         for_each_chunk(&self.features, &self.dem, job.threads, progress, work, sink)
@@ -445,12 +476,22 @@ fn in_a_gap(error: PathError, dem: &DemInfo) -> PathError {
     }
 }
 
-fn process(f: &VectorFeature, split_points: &[Coord<f64>], reader: &DemReader, ds: f64, job: &Job) -> PathOutcome {
+fn process(
+    f: &VectorFeature,
+    split_points: &[Coord<f64>],
+    reader: &DemReader,
+    ds: f64,
+    job: &Job,
+    stages: &StageTimes,
+) -> PathOutcome {
     let attributes = match &f.attributes {
         Ok(a) => *a,
         Err(e) => return PathOutcome::failed(f, e.clone().into()),
     };
-    let OnTerrain { line, reversed, profile } = match on_terrain(f, reader, ds, job.extend_runout) {
+    let started = std::time::Instant::now();
+    let on = on_terrain(f, reader, ds, job.extend_runout);
+    StageTimes::add(&stages.profile_ns, started);
+    let OnTerrain { line, reversed, profile } = match on {
         Ok(t) => t,
         Err(TerrainError { line, error }) => {
             let mut r = PathOutcome::failed(f, in_a_gap(error, reader.info()));
@@ -463,7 +504,9 @@ fn process(f: &VectorFeature, split_points: &[Coord<f64>], reader: &DemReader, d
     };
     let split_x = split_points.iter().map(|p| project_onto(&line, *p).0).max_by(f64::total_cmp);
     let overrides = PathOverrides { mu0: attributes.mu0, n: attributes.n };
+    let started = std::time::Instant::now();
     let analysis = analyse(&profile, split_x, &job.science, overrides).map_err(PathError::from);
+    StageTimes::add(&stages.science_ns, started);
     PathOutcome {
         index: f.index,
         id: f.id.clone(),
