@@ -137,8 +137,8 @@ struct Wanted {
 /// chunk's science are done. Chunks wait in a queue of one: memory stays
 /// bounded.
 struct GpkgThread {
-    queue: std::sync::mpsc::SyncSender<std::sync::Arc<ChunkTables>>,
-    thread: std::thread::JoinHandle<Result<gpkg::GeoPackage, String>>,
+    queue: Option<std::sync::mpsc::SyncSender<std::sync::Arc<ChunkTables>>>,
+    thread: Option<std::thread::JoinHandle<Result<gpkg::GeoPackage, String>>>,
 }
 
 impl GpkgThread {
@@ -150,13 +150,35 @@ impl GpkgThread {
             }
             Ok(file)
         });
-        GpkgThread { queue, thread }
+        GpkgThread { queue: Some(queue), thread: Some(thread) }
+    }
+
+    /// Queues a chunk; false when the writer has stopped on an error.
+    fn send(&self, chunk: std::sync::Arc<ChunkTables>) -> bool {
+        self.queue.as_ref().is_some_and(|q| q.send(chunk).is_ok())
     }
 
     /// The file once every chunk is in, or the error that stopped it.
-    fn join(self) -> Result<gpkg::GeoPackage, String> {
-        drop(self.queue);
-        self.thread.join().unwrap_or_else(|_| Err("the GeoPackage writer stopped (internal error)".into()))
+    fn join(mut self) -> Result<gpkg::GeoPackage, String> {
+        self.wait()
+    }
+
+    fn wait(&mut self) -> Result<gpkg::GeoPackage, String> {
+        drop(self.queue.take());
+        match self.thread.take() {
+            Some(t) => t.join().unwrap_or_else(|_| Err("the GeoPackage writer stopped (internal error)".into())),
+            None => Err("the GeoPackage writer has already stopped".into()),
+        }
+    }
+}
+
+impl Drop for GpkgThread {
+    /// A run that fails elsewhere still waits for the writer to let go of
+    /// its files before the run's folder is removed.
+    fn drop(&mut self) {
+        if self.thread.is_some() {
+            let _ = self.wait();
+        }
     }
 }
 
@@ -325,7 +347,7 @@ impl<'a> RunWriter<'a> {
         let tables = std::sync::Arc::new(ChunkTables::of(results, &plots, opts, self.zone_cfg));
         let built = started.elapsed().as_secs_f64();
         if let Some(g) = &self.gpkg {
-            if g.queue.send(tables.clone()).is_err() {
+            if !g.send(tables.clone()) {
                 // The writer stopped on an error: it says which.
                 let e = self.gpkg.take().map(GpkgThread::join).and_then(Result::err).unwrap_or_default();
                 return Err(format!("cannot write {}: {e}", self.out.join("runout.gpkg").display()));
