@@ -206,27 +206,45 @@ fn write_layers(paths_file: &Path, split_file: &Path, paths: &[PathLine]) {
     }
 }
 
-/// Runs the binary; returns wall seconds, peak RSS (MiB) and its stdout.
-/// The child is reaped by `wait4`, which also gives its own peak memory.
-#[allow(clippy::zombie_processes)]
+/// Runs the binary; returns wall seconds, its peak memory (MiB) and its
+/// stdout. The peak is the child's VmHWM in /proc, polled while it runs: the
+/// kernel's max RSS of a child counts the parent's memory at the fork, and
+/// this bench's own memory (the case) is large.
 fn run(args: &[&str]) -> (f64, f64, String) {
     let t = Instant::now();
-    let child = Command::new(env!("CARGO_BIN_EXE_runout"))
+    let mut child = Command::new(env!("CARGO_BIN_EXE_runout"))
         .args(args)
         .env("CI", "1")
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    let pid = child.id() as libc::pid_t;
-    let mut stdout = child.stdout.unwrap();
+    let status_file = format!("/proc/{}/status", child.id());
+    let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = done.clone();
+    let poll = std::thread::spawn(move || {
+        let mut peak_kb = 0u64;
+        while !flag.load(std::sync::atomic::Ordering::Relaxed) {
+            if let Ok(s) = std::fs::read_to_string(&status_file) {
+                if let Some(kb) = s
+                    .lines()
+                    .find_map(|l| l.strip_prefix("VmHWM:"))
+                    .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+                {
+                    peak_kb = peak_kb.max(kb);
+                }
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        peak_kb
+    });
     let mut text = String::new();
-    std::io::Read::read_to_string(&mut stdout, &mut text).unwrap();
-    let mut status = 0;
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    // SAFETY: waits for our own child and fills `usage` with its resources.
-    unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
-    (t.elapsed().as_secs_f64(), usage.ru_maxrss as f64 / 1024.0, text.trim().to_string())
+    std::io::Read::read_to_string(child.stdout.as_mut().unwrap(), &mut text).unwrap();
+    child.wait().unwrap();
+    let secs = t.elapsed().as_secs_f64();
+    done.store(true, std::sync::atomic::Ordering::Relaxed);
+    let peak_kb = poll.join().unwrap();
+    (secs, peak_kb as f64 / 1024.0, text.trim().to_string())
 }
 
 /// Reads every DEM block (256 x 256) that some path's bounding box touches, once.
