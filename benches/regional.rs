@@ -74,7 +74,7 @@ impl Terrain {
                 top: rng.range(2600.0, 3400.0),
                 beta_deg: rng.range(24.0, 46.0),
                 beta_wave: rng.range(2000.0, 9000.0),
-                x_beta: rng.range(1400.0, 4000.0),
+                x_beta: rng.range(1400.0, 3400.0),
                 valley_amp: rng.range(15.0, 70.0),
                 valley_len: rng.range(500.0, 1600.0),
             })
@@ -158,7 +158,8 @@ fn make_paths(cells: usize, count: usize, terrain: &Terrain, rng: &mut Rng) -> V
             let v = 100.0 + spacing * (j as f64 + 0.5);
             let start = rng.range(0.0, 300.0);
             // Down past the beta point into the run-out zone, 2 to 5 km long.
-            let end = (c.x_beta + rng.range(700.0, 1400.0)).clamp(start + 2000.0, start + 5000.0).min(COLUMN - 50.0);
+            // Far enough past beta for the p = 0.99 run-out (about half of X_beta).
+            let end = (c.x_beta + rng.range(1500.0, 2000.0)).clamp(start + 2000.0, start + 5000.0).min(COLUMN - 50.0);
             let u0 = k as f64 * COLUMN;
             let bend = rng.range(-60.0, 60.0);
             let pts: Vec<(f64, f64)> = (0..=16)
