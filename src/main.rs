@@ -159,17 +159,17 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
         .map_err(FatalError::Output)?;
     let mut tally = Tally::default();
     let mut writing = 0.0;
-    let computing = prepared.run(&job, show_progress(), |chunk| {
+    let computing = prepared.run(&job, show_progress(), |chunk, messages| {
         for r in &chunk {
             tally.add(r);
             if r.reversed {
-                eprintln!("note: {} was drawn uphill and has been turned round", r.label());
+                messages.say(&format!("note: {} was drawn uphill and has been turned round", r.label()));
             }
             match &r.analysis {
-                Err(e) => eprintln!("error: {}: {e}", r.label()),
+                Err(e) => messages.say(&format!("error: {}: {e}", r.label())),
                 Ok(a) => {
                     for s in a.scenarios.iter().filter(|s| !s.complete()) {
-                        eprintln!("error: {}: {}", r.label(), s.status());
+                        messages.say(&format!("error: {}: {}", r.label(), s.status()));
                     }
                 }
             }

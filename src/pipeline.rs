@@ -214,7 +214,7 @@ impl Prepared {
         &self,
         job: &Job,
         progress: bool,
-        sink: impl FnMut(Vec<PathOutcome>) -> Result<(), FatalError> + Send,
+        sink: impl FnMut(Vec<PathOutcome>, &Messages) -> Result<(), FatalError> + Send,
     ) -> Result<f64, FatalError> {
         let work = |f: &VectorFeature, reader: Result<&DemReader, &FatalError>| match (
             reader,
@@ -254,11 +254,23 @@ pub fn for_each_path<T: Send>(
     work: impl Fn(&VectorFeature, Result<&DemReader, &FatalError>) -> T + Sync,
 ) -> Result<Vec<T>, FatalError> {
     let mut all = Vec::with_capacity(features.len());
-    for_each_chunk(features, dem, threads, progress, work, |chunk| {
+    for_each_chunk(features, dem, threads, progress, work, |chunk, _| {
         all.extend(chunk);
         Ok(())
     })?;
     Ok(all)
+}
+
+/// Where a run's messages go while its progress bar is drawn: above the
+/// bar, which is redrawn below them.
+pub struct Messages {
+    bar: ProgressBar,
+}
+
+impl Messages {
+    pub fn say(&self, line: &str) {
+        self.bar.suspend(|| eprintln!("{line}"));
+    }
 }
 
 /// Wall seconds spent in `f`, added to `total`.
@@ -278,13 +290,19 @@ pub fn for_each_chunk<T: Send>(
     threads: usize,
     progress: bool,
     work: impl Fn(&VectorFeature, Result<&DemReader, &FatalError>) -> T + Sync,
-    mut sink: impl FnMut(Vec<T>) -> Result<(), FatalError> + Send,
+    mut sink: impl FnMut(Vec<T>, &Messages) -> Result<(), FatalError> + Send,
 ) -> Result<f64, FatalError> {
     let computing = std::sync::Mutex::new(0.0);
     let bar = if progress { ProgressBar::new(features.len() as u64) } else { ProgressBar::hidden() };
     bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} paths  {per_sec}  {elapsed} (eta {eta})").unwrap(),
+        ProgressStyle::with_template("{bar:40} {pos}/{len} paths  {rate}  {elapsed} (eta {eta})").unwrap().with_key(
+            "rate",
+            |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.0} paths/s", state.per_sec());
+            },
+        ),
     );
+    let messages = Messages { bar: bar.clone() };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -310,7 +328,7 @@ pub fn for_each_chunk<T: Send>(
         for chunk in features.chunks(CHUNK) {
             let results = match pending.take() {
                 Some(previous) => {
-                    let (written, results) = rayon::join(|| sink(previous), || compute(chunk));
+                    let (written, results) = rayon::join(|| sink(previous, &messages), || compute(chunk));
                     written?;
                     results
                 }
@@ -318,7 +336,7 @@ pub fn for_each_chunk<T: Send>(
             };
             pending = Some(results);
         }
-        pending.map_or(Ok(()), &mut sink)
+        pending.map_or(Ok(()), |last| sink(last, &messages))
     });
     bar.finish_and_clear();
     done.map(|()| computing.into_inner().unwrap())
