@@ -11,9 +11,9 @@ use std::path::Path;
 /// form the GeoPackage standard asks (requirement 15: with milliseconds).
 pub const FIXED_DATE: &str = "2000-01-01T00:00:00.000Z";
 
-/// A DATETIME field that QGIS fills itself when it saves a style into
-/// `layer_styles` (it gives no value): its default is the time of saving,
-/// as in the table QGIS makes.
+/// A DATETIME field defaulting to the time of writing: QGIS gives no
+/// `update_time` when it saves a style into `layer_styles`, and its own
+/// table has this default.
 fn add_timestamp_field(layer: &impl LayerAccess, name: &str) -> Result<(), String> {
     let name = std::ffi::CString::new(name).map_err(|e| e.to_string())?;
     let now = std::ffi::CString::new("CURRENT_TIMESTAMP").unwrap();
@@ -77,12 +77,12 @@ impl GeoPackage {
         if transactions {
             let mut txn = g.ds.start_transaction().map_err(err)?;
             for table in tables {
-                create_layer(&mut txn, table, srs)?;
+                create_layer(&mut txn, table, Some(srs))?;
             }
             txn.commit().map_err(err)?;
         } else {
             for table in tables {
-                create_layer(&mut g.ds, table, srs)?;
+                create_layer(&mut g.ds, table, Some(srs))?;
             }
         }
         Ok(g)
@@ -90,10 +90,9 @@ impl GeoPackage {
 
     /// Adds a table of its own (layer_styles), in one go.
     pub fn add_table(&mut self, table: &Table) -> Result<(), String> {
-        let srs = SpatialRef::from_epsg(4326).map_err(with_gdal_message)?;
         {
             let mut txn = self.ds.start_transaction().map_err(with_gdal_message)?;
-            create_layer(&mut txn, table, &srs)?;
+            create_layer(&mut txn, table, None)?;
             txn.commit().map_err(with_gdal_message)?;
         }
         self.append(&[table])
@@ -146,7 +145,7 @@ fn append_rows(ds: &gdal::Dataset, tables: &[&Table]) -> Result<(), String> {
 }
 
 /// An empty layer for `table` (its fields, its geometry in `srs`).
-fn create_layer(ds: &mut gdal::Dataset, table: &Table, srs: &SpatialRef) -> Result<(), String> {
+fn create_layer(ds: &mut gdal::Dataset, table: &Table, srs: Option<&SpatialRef>) -> Result<(), String> {
     let err = with_gdal_message;
     let ty = match table.shape {
         Some(ShapeKind::Point) => OGRwkbGeometryType::wkbPoint,
@@ -155,14 +154,14 @@ fn create_layer(ds: &mut gdal::Dataset, table: &Table, srs: &SpatialRef) -> Resu
         None => OGRwkbGeometryType::wkbNone,
     };
     let layer = ds
-        .create_layer(LayerOptions { name: table.name, srs: table.shape.map(|_| srs), ty, options: None })
+        .create_layer(LayerOptions { name: table.name, srs: table.shape.and(srs), ty, options: None })
         .map_err(err)?;
     for f in &table.fields {
-        if table.name == "layer_styles" && f.name == "update_time" {
-            add_timestamp_field(&layer, f.name)?;
-            continue;
-        }
         let t = match f.kind {
+            Kind::Timestamp => {
+                add_timestamp_field(&layer, f.name)?;
+                continue;
+            }
             Kind::Text => OGRFieldType::OFTString,
             Kind::Int | Kind::Bool => OGRFieldType::OFTInteger64,
             Kind::Real(_) => OGRFieldType::OFTReal,

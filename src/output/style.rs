@@ -2,7 +2,7 @@
 //! beside each GeoJSON file (QGIS loads `name.qml` with `name.geojson`) and
 //! into the GeoPackage's `layer_styles` table (QGIS's default style there).
 
-use super::table::{boolean, text, Table};
+use super::table::{boolean, text, timestamp, Table};
 use super::OutputOptions;
 
 /// Colours for ordered classes, light to dark (RGB).
@@ -298,7 +298,7 @@ pub fn layer_styles(styles: &[(&str, String)]) -> Table {
         text("owner"),
         text("ui"),
         // Fixed, so that the same inputs give a byte-identical GeoPackage.
-        text("update_time"),
+        timestamp("update_time"),
     ];
     let mut t = Table::new("layer_styles", &fields, None);
     for (layer, qml) in styles {

@@ -12,6 +12,9 @@ pub enum Kind {
     Bool,
     /// A real number written with this many decimals.
     Real(usize),
+    /// A date and time, as text (ISO 8601); in a GeoPackage a DATETIME that
+    /// defaults to the time of writing where a row gives none.
+    Timestamp,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,6 +31,9 @@ pub const fn int(name: &'static str) -> Field {
 }
 pub const fn boolean(name: &'static str) -> Field {
     Field { name, kind: Kind::Bool }
+}
+pub const fn timestamp(name: &'static str) -> Field {
+    Field { name, kind: Kind::Timestamp }
 }
 pub const fn real(name: &'static str, decimals: usize) -> Field {
     Field { name, kind: Kind::Real(decimals) }
