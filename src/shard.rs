@@ -18,7 +18,8 @@ pub struct Shard {
     pub n: u64,
 }
 
-/// FNV-1a, 64 bits: a small hash that is the same on every platform.
+/// FNV-1a, 64 bits: a small hash that is the same on every platform (for
+/// shards, and for the plots' file names).
 pub fn stable_hash(s: &str) -> u64 {
     s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
 }

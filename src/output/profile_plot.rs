@@ -124,11 +124,6 @@ fn draw_legend(chart: &mut super::svg::Chart, entries: &[(String, String)]) {
 /// file systems.
 const MAX_STEM: usize = 80;
 
-/// FNV-1a, 64 bits: a short, stable hash of an id for file names.
-fn fnv1a(s: &str) -> u64 {
-    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
-}
-
 /// A file name for each path's plot: the id with anything but letters,
 /// digits, '-', '_' and '.' replaced, capped in length, and a hash of the
 /// id added where the name was changed or would collide with another's, so
@@ -157,7 +152,7 @@ pub fn file_names(ids: &[&str]) -> Vec<String> {
         .zip(&clean)
         .map(|(id, c)| {
             if counts[c.as_str()].len() > 1 || c != id {
-                format!("{c}_{:016x}.svg", fnv1a(id))
+                format!("{c}_{:016x}.svg", crate::shard::stable_hash(id))
             } else {
                 format!("{c}.svg")
             }
@@ -220,6 +215,6 @@ mod tests {
         let unique: std::collections::HashSet<_> = names.iter().collect();
         assert_eq!(unique.len(), names.len());
         // FNV-1a of "a" (the published test vector).
-        assert_eq!(fnv1a("a"), 0xaf63dc4c8601ec8c);
+        assert_eq!(crate::shard::stable_hash("a"), 0xaf63dc4c8601ec8c);
     }
 }

@@ -4,7 +4,7 @@
 //! long-profile plot, the scenarios' table, scale bar, north arrow, legend).
 //! Every source is relative to the project, so the folder can be moved.
 
-use super::style::{self, Style};
+use super::style::{self, xml, Style};
 use super::OutputOptions;
 use std::fmt::Write;
 use std::path::{Component, Path, PathBuf};
@@ -42,10 +42,6 @@ pub fn relative_source(target: &str, base: &Path) -> String {
         rel.push(c);
     }
     rel.to_string_lossy().into_owned()
-}
-
-fn xml(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;").replace('\'', "&apos;")
 }
 
 /// A map layer of the project: its id (also its name), its group, whether it

@@ -6,6 +6,7 @@
 //!
 //! The page is well-formed XML (polyglot HTML5), so any XML parser reads it.
 
+use super::svg::escape as esc;
 use super::table::{format_real, Table, Value};
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -16,10 +17,6 @@ use std::path::{Path, PathBuf};
 /// Beyond this many paths the plots are linked, not inlined: the page
 /// stays small enough for a browser.
 pub const MAX_INLINE_PLOTS: usize = 200;
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
-}
 
 fn real(t: &Table, row: usize, name: &str, decimals: usize) -> String {
     match t.get(row, name) {

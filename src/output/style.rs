@@ -228,7 +228,9 @@ fn paths() -> Style {
     document(&renderer, &labels(text, true, 2, 10, 1.0, false))
 }
 
-fn xml(s: &str) -> String {
+/// Text for an XML attribute or element, single quotes too (QGIS
+/// expressions quote with them).
+pub(super) fn xml(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;").replace('\'', "&apos;")
 }
 
