@@ -13,10 +13,9 @@ use std::path::{Path, PathBuf};
 /// Raster files a tile folder may hold.
 const EXTENSIONS: [&str; 6] = ["tif", "tiff", "asc", "img", "vrt", "bil"];
 
-/// A tile's file and extent.
+/// A tile's extent.
 #[derive(Debug, Clone, PartialEq)]
 struct Tile {
-    file: String,
     bbox: AABB<[f64; 2]>,
 }
 
@@ -32,7 +31,8 @@ impl RTreeObject for Tile {
 pub struct TileIndex {
     /// The folder or glob given.
     pub source: String,
-    files: Vec<String>,
+    /// Where the mosaic's VRT was built.
+    vrt: String,
     tree: RTree<Tile>,
 }
 
@@ -40,11 +40,6 @@ impl TileIndex {
     /// Does some tile cover `p`?
     pub fn covers(&self, p: Coord<f64>) -> bool {
         self.tree.locate_in_envelope_intersecting(AABB::from_point([p.x, p.y])).next().is_some()
-    }
-
-    /// The tile files, sorted.
-    pub fn files(&self) -> &[String] {
-        &self.files
     }
 }
 
@@ -137,18 +132,11 @@ pub fn build(source: &str, vrt: &str) -> Result<TileIndex, FatalError> {
         let (cols, rows) = ds.raster_size();
         let (x0, y0) = (gt[0], gt[3]);
         let (x1, y1) = (x0 + gt[1] * cols as f64, y0 + gt[5] * rows as f64);
-        tiles.push(Tile {
-            file: name.clone(),
-            bbox: AABB::from_corners([x0.min(x1), y0.min(y1)], [x0.max(x1), y0.max(y1)]),
-        });
+        tiles.push(Tile { bbox: AABB::from_corners([x0.min(x1), y0.min(y1)], [x0.max(x1), y0.max(y1)]) });
         datasets.push(ds);
     }
     write_vrt(&datasets, vrt).map_err(|e| bad_input(Input::Dem, source, format!("cannot be mosaicked: {e}")))?;
-    Ok(TileIndex {
-        source: source.to_string(),
-        files: tiles.iter().map(|t| t.file.clone()).collect(),
-        tree: RTree::bulk_load(tiles),
-    })
+    Ok(TileIndex { source: source.to_string(), vrt: vrt.to_string(), tree: RTree::bulk_load(tiles) })
 }
 
 /// GDAL's VRT of `datasets` at `vrt`. Where no tile lies the mosaic holds
@@ -163,12 +151,11 @@ fn write_vrt(datasets: &[Dataset], vrt: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// The mosaic of an index's tiles as a VRT file at `path` (for the QGIS
-/// project), its tiles named by their absolute paths.
+/// The mosaic's VRT as a file at `path` (for the QGIS project): a copy of
+/// the one built in memory, its tiles named by their absolute paths.
 pub fn write_vrt_file(index: &TileIndex, path: &Path) -> Result<(), String> {
-    let datasets: Vec<Dataset> =
-        index.files.iter().map(|f| Dataset::open(f).map_err(|e| format!("{f}: {e}"))).collect::<Result<_, _>>()?;
-    write_vrt(&datasets, &path.to_string_lossy())
+    let bytes = gdal::vsi::call_on_mem_file_bytes(&index.vrt, |b| b.to_vec()).map_err(|e| e.to_string())?;
+    std::fs::write(path, bytes).map_err(|e| crate::output::folder::io_words(&e))
 }
 
 #[cfg(test)]
