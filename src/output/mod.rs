@@ -182,6 +182,11 @@ impl Drop for GpkgThread {
     }
 }
 
+/// The run's title in the report and the project.
+fn run_title(paths: usize, opts: &OutputOptions) -> String {
+    format!("runout: {paths} paths, model {}", opts.model)
+}
+
 /// What the writers know of a run before its paths are computed.
 pub struct RunStart<'a> {
     /// The DEM's CRS as WKT: the layers' CRS.
@@ -289,7 +294,7 @@ impl<'a> RunWriter<'a> {
         let runout_csv = csv_file(K::RunoutCsv, "runout.csv", &empty.runouts.csv.fields)?;
         let profiles_csv = csv_file(K::ProfilesCsv, "profiles.csv", &table::fields(&layers::profile_columns()))?;
         let speeds_csv = csv_file(K::SpeedsCsv, "speeds.csv", &table::fields(&layers::speed_columns()))?;
-        let title = format!("runout: {} paths, model {}", start.ids.len(), opts.model);
+        let title = run_title(start.ids.len(), opts);
         let inline = opts.plots && start.ids.len() <= report::MAX_INLINE_PLOTS;
         let report = if opts.wants(K::Report) {
             let r = report::ReportFile::create(&dir.join("report.html"), &title, settings, inline)
@@ -489,7 +494,7 @@ impl<'a> RunWriter<'a> {
             r.finish().map_err(failed("report.html"))?;
         }
         if opts.project && has_gpkg {
-            let title = format!("runout: {next} paths, model {}", opts.model);
+            let title = run_title(next, opts);
             // A mosaic of tiles goes with the project as dem.vrt.
             let dem_source = match &tiles {
                 Some(index) => {

@@ -11,11 +11,16 @@ const RAMP: [(u8, u8, u8); 6] =
 /// The Swiss hazard colours for three pressure classes.
 const SWISS: [(u8, u8, u8); 3] = [(255, 230, 0), (0, 112, 255), (230, 0, 0)];
 
-fn ramp(k: usize, count: usize) -> (u8, u8, u8) {
+/// Colour k of `count` spread over a ramp (its darkest for a single one).
+fn spread(ramp: &[(u8, u8, u8)], k: usize, count: usize) -> (u8, u8, u8) {
     if count <= 1 {
-        return RAMP[RAMP.len() - 1];
+        return ramp[ramp.len() - 1];
     }
-    RAMP[(k * (RAMP.len() - 1) + (count - 1) / 2) / (count - 1)]
+    ramp[(k * (ramp.len() - 1) + (count - 1) / 2) / (count - 1)]
+}
+
+fn ramp(k: usize, count: usize) -> (u8, u8, u8) {
+    spread(&RAMP, k, count)
 }
 
 #[derive(Clone, Copy)]
@@ -161,11 +166,7 @@ const SCENARIO_RAMP: [(u8, u8, u8); 5] =
     [(188, 189, 220), (158, 154, 200), (128, 125, 186), (106, 81, 163), (63, 0, 125)];
 
 fn scenario_color(rank: usize, count: usize) -> (u8, u8, u8) {
-    let n = SCENARIO_RAMP.len();
-    if count <= 1 {
-        return SCENARIO_RAMP[n - 1];
-    }
-    SCENARIO_RAMP[((rank - 1) * (n - 1) + (count - 1) / 2) / (count - 1)]
+    spread(&SCENARIO_RAMP, rank - 1, count)
 }
 
 /// Run-out lines or points categorised by `scenario_rank`, drawn in rank
