@@ -24,9 +24,15 @@ pub fn remove_partial_on_signal() {
     let _ = ctrlc::set_handler(|| {
         let active = ACTIVE.lock().map(|a| a.clone()).unwrap_or(None);
         if let Some((staging, out)) = active {
-            // Writers may still be adding files: try a few times.
+            // Writers may still be adding files. Moved aside first, the
+            // folder gets no new ones (they are made by its old path), so
+            // its removal is not outrun; a leftover of either name is
+            // removed by the next run.
+            let mut aside = staging.clone().into_os_string();
+            aside.push("-removing");
+            let doomed = if fs::rename(&staging, &aside).is_ok() { PathBuf::from(aside) } else { staging };
             for _ in 0..5 {
-                if fs::remove_dir_all(&staging).is_ok() || !staging.exists() {
+                if fs::remove_dir_all(&doomed).is_ok() || !doomed.exists() {
                     break;
                 }
             }
