@@ -344,7 +344,8 @@ fn sigterm_removes_the_partial_run_and_keeps_the_previous() {
     unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
     let o = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    use std::os::unix::process::ExitStatusExt;
+    assert_eq!(o.status.code(), Some(1), "signal {:?}: {stderr}", o.status.signal());
     assert!(stderr.contains("interrupted: the partial output was removed"), "{stderr}");
     assert_eq!(snapshot(&f.p("out")), before);
     no_leftovers(f.dir.path());

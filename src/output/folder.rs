@@ -40,7 +40,12 @@ pub fn remove_partial_on_signal() {
         } else {
             eprintln!("error: interrupted");
         }
-        std::process::exit(1);
+        // Not `exit`: its atexit handlers tear GDAL down while worker
+        // threads may still be inside it, which can crash the process
+        // (killed by a signal instead of exit 1). Nothing is left to
+        // flush: stderr is unbuffered and the partial folder is gone.
+        // SAFETY: _exit ends the process at once; no Rust state is touched.
+        unsafe { libc::_exit(1) };
     });
 }
 
