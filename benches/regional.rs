@@ -271,6 +271,57 @@ fn read_touched_blocks(dem: &Path, paths: &[PathLine]) -> (f64, usize) {
     (t.elapsed().as_secs_f64(), blocks.len())
 }
 
+/// The same run as 2 shards, one after the other on this machine (on a
+/// cluster they run side by side), then merged: the time of each, the
+/// bytes a shard keeps per path for the merge, and whether the merged run
+/// is the single run.
+fn shards_and_merge(dem: &Path, paths: &Path, split: &Path, dir: &Path, whole: &Path, count: usize) {
+    let mut shard_dirs = Vec::new();
+    let mut kept = 0;
+    let mut line = Vec::new();
+    for k in 1..=2 {
+        let out = dir.join(format!("shard-{k}"));
+        let shard = format!("{k}/2");
+        let (secs, rss, _) = run(&[
+            "run",
+            "--dem",
+            dem.to_str().unwrap(),
+            "--paths",
+            paths.to_str().unwrap(),
+            "--split-points",
+            split.to_str().unwrap(),
+            "--p",
+            "0.5,0.8,0.9,0.95,0.99",
+            "--zone-width",
+            "60",
+            "--plots",
+            "false",
+            "--threads",
+            "2",
+            "--shard",
+            &shard,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        kept += std::fs::metadata(out.join("runout-shard.bin")).unwrap().len();
+        line.push(format!("shard {shard} {secs:.2} s ({rss:.0} MiB)"));
+        shard_dirs.push(out);
+    }
+    let merged = dir.join("merged");
+    let mut args = vec!["merge"];
+    args.extend(shard_dirs.iter().map(|d| d.to_str().unwrap()));
+    args.extend(["--threads", "2", "--out", merged.to_str().unwrap()]);
+    let (secs, rss, _) = run(&args);
+    let same = ["paths.csv", "runout.csv", "speeds.csv", "profiles.csv", "runout.gpkg", "report.html"]
+        .iter()
+        .all(|f| std::fs::read(whole.join(f)).unwrap() == std::fs::read(merged.join(f)).unwrap());
+    println!(
+        "2 shards, 2 threads each: {}; merge {secs:.2} s ({rss:.0} MiB); a shard keeps {:.1} KB a path for the merge; merged run identical to the single run: {same}",
+        line.join(", "),
+        kept as f64 / count as f64 / 1000.0
+    );
+}
+
 fn folder_bytes(dir: &Path) -> u64 {
     std::fs::read_dir(dir)
         .unwrap()
@@ -376,6 +427,7 @@ fn main() {
                 read_s + write_s,
                 secs / (read_s + write_s)
             );
+            shards_and_merge(&dem, &pf, &sf, &dir_path, out, count);
         }
     }
     let line: Vec<String> = per_path.iter().map(|(n, s)| format!("{n}: {:.2} ms", s * 1000.0)).collect();

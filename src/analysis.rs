@@ -83,7 +83,7 @@ impl Config {
 
 /// One speed bound of a run-out: the run that stops at S0, and how far from
 /// S0 it stops (0 within the tolerance; see `speed::solve`).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BoundRun {
     pub run: Run,
     pub stop_gap: f64,
@@ -91,7 +91,7 @@ pub struct BoundRun {
 
 /// The speeds of one run-out: both bounds, each stopping at S0, released at
 /// the release point (MODEL.md section 4), and the zones of the bound mapped.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Speeds {
     pub mu0: f64,
     pub n: f64,
@@ -137,14 +137,14 @@ impl Speeds {
 }
 
 /// A scenario whose run-out point was found.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Placed {
     pub runout: Runout,
     pub speeds: Result<Speeds, SpeedError>,
 }
 
 /// One scenario of the run-out model and what became of it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Scenario {
     pub level: Level,
     pub outcome: Result<Placed, RunoutError>,
@@ -259,7 +259,7 @@ impl RunoutModel {
     }
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Analysis {
     pub beta: BetaPoint,
     pub parabola: Parabola,
@@ -343,7 +343,7 @@ pub fn analyse(
 
 /// The hazard envelope of a path's scenarios (MODEL.md section 5), for
 /// speed and for pressure; `governing` indexes `Analysis::scenarios`.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Envelope {
     pub speed: Vec<EnvelopeStretch>,
     pub pressure: Vec<EnvelopeStretch>,

@@ -18,7 +18,7 @@ impl Default for BetaParams {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BetaPoint {
     /// Profile index of the beta point.
     pub index: usize,
@@ -31,7 +31,7 @@ pub struct BetaPoint {
     pub beta_deg: f64,
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum BetaError {
     NeverFlattens { angle_deg: f64, min_run_m: f64 },
     NeverSteep { angle_deg: f64 },

@@ -61,16 +61,16 @@ pub fn bad_input(input: Input, path: &str, problem: impl Into<String>) -> FatalE
 }
 
 /// Why a feature's geometry cannot be a path (or a point).
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, PartialEq, Error, serde::Serialize, serde::Deserialize)]
 pub enum GeometryError {
     #[error("feature has no geometry")]
     Missing,
     #[error("geometry is empty")]
     Empty,
     #[error("geometry is a {found}, not {want}")]
-    WrongType { found: String, want: &'static str },
+    WrongType { found: String, want: String },
     #[error("geometry is a {multi} of {parts} parts: give each part its own feature, or merge them into one line")]
-    MultiPart { multi: &'static str, parts: usize },
+    MultiPart { multi: String, parts: usize },
     #[error("geometry has non-finite coordinates")]
     NonFinite,
     #[error("coordinates ({x:.1}, {y:.1}) cannot be longitude/latitude, yet the layer says {crs}: assign the layer its true CRS (ogr2ogr -a_srs EPSG:N)")]
@@ -82,16 +82,16 @@ pub enum GeometryError {
 }
 
 /// Why an attribute of a path cannot be used.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, PartialEq, Error, serde::Serialize, serde::Deserialize)]
 #[error("attribute {name} = {value} {problem}")]
 pub struct AttributeError {
-    pub name: &'static str,
+    pub name: String,
     pub value: String,
-    pub problem: &'static str,
+    pub problem: String,
 }
 
 /// Why a path has no result at all.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Clone, PartialEq, Error, serde::Serialize, serde::Deserialize)]
 pub enum PathError {
     #[error(transparent)]
     Geometry(#[from] GeometryError),

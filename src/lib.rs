@@ -16,6 +16,7 @@ pub mod fit;
 pub mod grid;
 pub mod input;
 pub mod job;
+pub mod merge;
 pub mod output;
 pub mod parabola;
 pub mod pipeline;

@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use runout::error::FatalError;
 use runout::job::{Job, Settings};
+use runout::merge::{OutcomeWriter, Shards, OUTCOMES};
 use runout::output::folder::{Manifest, RunFolder};
 use runout::output::{RunStart, RunWriter};
 use runout::pipeline::Tally;
@@ -58,6 +59,27 @@ enum Command {
         #[command(flatten)]
         settings: Box<runout::fit::FitSettings>,
     },
+    /// Joins the shards of one run (`runout run --shard K/N`, each into its
+    /// own --out) into the outputs of the single run, byte for byte.
+    ///
+    /// Give the output folders of all N shards, in any order. Each holds
+    /// runout-shard.json (the shard's settings) and runout-shard.bin (its
+    /// paths' results). The DEM, the paths and split points are read again
+    /// (from where the shards read them: run merge where the shards ran, or
+    /// give them absolute paths or URLs), the science is not. Exit code as
+    /// for `run`: 0, 2 when some paths or scenarios have no result, 1 when
+    /// the shards are not the whole of one run.
+    Merge {
+        /// The shards' output folders.
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// Output directory of the merged run.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Worker threads for the writers; 0 means one per core. [default: 0]
+        #[arg(long, value_name = "N")]
+        threads: Option<usize>,
+    },
 }
 
 /// Exit codes, one rule for every command.
@@ -83,6 +105,7 @@ fn main() -> ExitCode {
         }
         Command::Run { job, settings } => run(job, *settings),
         Command::Fit { settings } => fit(*settings),
+        Command::Merge { dirs, out, threads } => merge(dirs, out, threads),
     };
     match result {
         Ok(code) => ExitCode::from(code),
@@ -143,25 +166,156 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
     let started = std::time::Instant::now();
     let prepared = runout::pipeline::prepare(&job)?;
     let read = started.elapsed().as_secs_f64();
-    for w in &prepared.warnings {
-        eprintln!("warning: {w}");
-    }
-    let summary = job.summary(prepared.ds);
-    let start = RunStart {
-        crs_wkt: prepared.dem.crs_wkt.clone(),
-        dem_path: &prepared.dem.path,
-        ids: prepared.features.iter().map(|f| f.id.as_str()).collect(),
-        tiles: prepared.dem.tiles.clone(),
-        polygons: job.outputs.zone_width.is_some()
-            || prepared.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),
+    let mut output = Output::create(&job, &prepared, &folder)?;
+    // A shard also keeps its paths' outcomes, for `runout merge`.
+    let shard_file =
+        |e: String| FatalError::Output(format!("cannot write {}: {e}", folder.out().join(OUTCOMES).display()));
+    let mut outcomes = match job.shard {
+        Some(_) => Some(OutcomeWriter::create(folder.path()).map_err(shard_file)?),
+        None => None,
     };
-    let mut writer = RunWriter::create(&job.outputs, &job.science.zones, &summary, start, folder.path(), folder.out())
-        .map_err(FatalError::Output)?;
-    let mut tally = Tally::default();
-    let mut writing = 0.0;
     let computing = prepared.run(&job, show_progress(), |chunk, messages| {
+        if let Some(o) = &mut outcomes {
+            o.append(&chunk).map_err(shard_file)?;
+        }
+        output.write_chunk(chunk, messages)
+    })?;
+    if let (Some(o), Some(shard)) = (outcomes, job.shard) {
+        o.finish(shard, prepared.layer, settings_json(&settings)).map_err(shard_file)?;
+    }
+    let mut inputs = vec![job.dem.clone(), job.paths.clone()];
+    inputs.extend(job.split_points.clone());
+    inputs.extend(job_file.map(|p| p.display().to_string()));
+    let done = output.finish(folder, Manifest::new(settings_json(&settings), inputs, 0))?;
+    let total = started.elapsed().as_secs_f64();
+    let (profiles, science) = prepared.stages.seconds();
+    println!(
+        "{}; wrote {} in {total:.2} s (reading {read:.2} s; computing {computing:.2} s, of thread time {profiles:.2} s on profiles and {science:.2} s on beta, run-outs and speeds; writing {:.2} s beside it)",
+        done.counts,
+        job.out.display(),
+        done.writing,
+    );
+    Ok(done.code)
+}
+
+/// Joins the shards of a run into the outputs of the single run.
+fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>) -> Result<u8, FatalError> {
+    let mut shards = Shards::open(&dirs)?;
+    let mut settings: Settings = serde_json::from_value(shards.settings.clone()).map_err(|e| {
+        runout::error::fatal(format!(
+            "the shards' settings cannot be read ({e}): run the shards and merge with one version"
+        ))
+    })?;
+    settings.out = Some(out);
+    settings.threads = threads;
+    let job = Job::from_settings(settings.clone())?;
+    let folder = RunFolder::begin(&job.out)?;
+    let started = std::time::Instant::now();
+    let prepared = runout::pipeline::prepare(&job)?;
+    if prepared.layer != shards.layer {
+        return Err(runout::error::fatal(format!(
+            "{} holds {} paths now, not the {} the shards ran on (or other ids): merge before the layer changes, or run the shards again",
+            job.paths, prepared.layer.paths, shards.layer.paths
+        )));
+    }
+    let mut output = Output::create(&job, &prepared, &folder)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(job.threads)
+        .build()
+        .map_err(|e| runout::error::fatal(format!("cannot start {} worker threads: {e}", job.threads)))?;
+    pool.install(|| -> Result<(), FatalError> {
+        let bar = runout::pipeline::path_bar(prepared.features.len(), show_progress());
+        let messages = runout::pipeline::Messages::new(bar.clone());
+        for chunk in prepared.features.chunks(runout::pipeline::CHUNK) {
+            let mut outcomes = Vec::with_capacity(chunk.len());
+            for f in chunk {
+                match shards.next_outcome()? {
+                    Some(r) if r.index == f.index && r.id == f.id => outcomes.push(r),
+                    found => {
+                        return Err(runout::error::fatal(format!(
+                            "the shards lack {} (feature {}){}: run every shard of the job again",
+                            runout::input::paths::label(&f.id, &f.name),
+                            f.index,
+                            found.map_or(String::new(), |r| format!(", and give {} in its place", r.label()))
+                        )))
+                    }
+                }
+            }
+            bar.inc(outcomes.len() as u64);
+            output.write_chunk(outcomes, &messages)?;
+        }
+        bar.finish_and_clear();
+        Ok(())
+    })?;
+    if let Some(extra) = shards.next_outcome()? {
+        return Err(runout::error::fatal(format!(
+            "the shards hold {} beyond the paths of {}: run every shard of the job again",
+            extra.label(),
+            job.paths
+        )));
+    }
+    let mut inputs = vec![job.dem.clone(), job.paths.clone()];
+    inputs.extend(job.split_points.clone());
+    inputs.extend(dirs.iter().map(|d| d.display().to_string()));
+    let done = output.finish(folder, Manifest::new(settings_json(&settings), inputs, 0))?;
+    println!(
+        "{}; merged {} shards into {} in {:.2} s",
+        done.counts,
+        dirs.len(),
+        job.out.display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(done.code)
+}
+
+/// A run's outputs as its paths come, and the tally of their results.
+struct Output<'a> {
+    writer: RunWriter<'a>,
+    tally: Tally,
+    ds: f64,
+    model: &'a str,
+    writing: f64,
+}
+
+/// What a finished run tells its caller.
+struct Done {
+    code: u8,
+    /// "N paths (...), M of K scenarios complete; profile step ..., model ..."
+    counts: String,
+    writing: f64,
+}
+
+impl<'a> Output<'a> {
+    fn create(
+        job: &'a Job,
+        prepared: &'a runout::pipeline::Prepared,
+        folder: &RunFolder,
+    ) -> Result<Output<'a>, FatalError> {
+        for w in &prepared.warnings {
+            eprintln!("warning: {w}");
+        }
+        let summary = job.summary(prepared.ds);
+        let start = RunStart {
+            crs_wkt: prepared.dem.crs_wkt.clone(),
+            dem_path: &prepared.dem.path,
+            ids: prepared.features.iter().map(|f| f.id.as_str()).collect(),
+            tiles: prepared.dem.tiles.clone(),
+            polygons: job.outputs.zone_width.is_some()
+                || prepared.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),
+        };
+        let writer = RunWriter::create(&job.outputs, &job.science.zones, &summary, start, folder.path(), folder.out())
+            .map_err(FatalError::Output)?;
+        Ok(Output { writer, tally: Tally::default(), ds: prepared.ds, model: job.science.model.name(), writing: 0.0 })
+    }
+
+    /// Says what went wrong with the chunk's paths and writes them.
+    fn write_chunk(
+        &mut self,
+        chunk: Vec<runout::pipeline::PathOutcome>,
+        messages: &runout::pipeline::Messages,
+    ) -> Result<(), FatalError> {
         for r in &chunk {
-            tally.add(r);
+            self.tally.add(r);
             if r.reversed {
                 messages.say(&format!("note: {} was drawn uphill and has been turned round", r.label()));
             }
@@ -175,32 +329,33 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
             }
         }
         let t = std::time::Instant::now();
-        let written = writer.write_chunk(&chunk).map_err(FatalError::Output);
-        writing += t.elapsed().as_secs_f64();
+        let written = self.writer.write_chunk(&chunk).map_err(FatalError::Output);
+        self.writing += t.elapsed().as_secs_f64();
         written
-    })?;
-    let t = std::time::Instant::now();
-    writer.finish().map_err(FatalError::Output)?;
-    writing += t.elapsed().as_secs_f64();
-    let code = if tally.complete() { EXIT_COMPLETE } else { EXIT_PARTIAL };
-    let mut inputs = vec![job.dem.clone(), job.paths.clone()];
-    inputs.extend(job.split_points.clone());
-    inputs.extend(job_file.map(|p| p.display().to_string()));
-    folder.commit(Manifest::new(settings_json(&settings), inputs, code as i32))?;
-    let total = started.elapsed().as_secs_f64();
-    let (profiles, science) = prepared.stages.seconds();
-    println!(
-        "{} paths ({} ok, {} failed), {} of {} scenarios complete; profile step {} m, model {}; wrote {} in {total:.2} s (reading {read:.2} s; computing {computing:.2} s, of thread time {profiles:.2} s on profiles and {science:.2} s on beta, run-outs and speeds; writing {writing:.2} s beside it)",
-        tally.paths,
-        tally.paths - tally.failed_paths,
-        tally.failed_paths,
-        tally.scenarios - tally.failed_scenarios,
-        tally.scenarios,
-        prepared.ds,
-        job.science.model.name(),
-        job.out.display(),
-    );
-    Ok(code)
+    }
+
+    /// Closes the files and puts the run in place, its manifest with the
+    /// exit code.
+    fn finish(self, folder: RunFolder, mut manifest: Manifest) -> Result<Done, FatalError> {
+        let t = std::time::Instant::now();
+        self.writer.finish().map_err(FatalError::Output)?;
+        let writing = self.writing + t.elapsed().as_secs_f64();
+        let tally = self.tally;
+        let code = if tally.complete() { EXIT_COMPLETE } else { EXIT_PARTIAL };
+        manifest.exit_code = code as i32;
+        folder.commit(manifest)?;
+        let counts = format!(
+            "{} paths ({} ok, {} failed), {} of {} scenarios complete; profile step {} m, model {}",
+            tally.paths,
+            tally.paths - tally.failed_paths,
+            tally.failed_paths,
+            tally.scenarios - tally.failed_scenarios,
+            tally.scenarios,
+            self.ds,
+            self.model,
+        );
+        Ok(Done { code, counts, writing })
+    }
 }
 
 fn fit(settings: runout::fit::FitSettings) -> Result<u8, FatalError> {

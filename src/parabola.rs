@@ -2,7 +2,7 @@
 //! regression's z'' and H0 (MODEL.md section 3) and the radius of curvature
 //! of the centripetal drag (section 4, eq. 11).
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Parabola {
     pub a: f64,
     pub b: f64,

@@ -20,7 +20,7 @@ pub const MAX_PROFILE_POINTS: usize = 1_000_000;
 /// One path's outcome: what could be had of its line and profile, and its
 /// analysis or the error that stopped it. Each scenario of the analysis
 /// carries its own outcome.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct PathOutcome {
     pub index: usize,
     pub id: String,
@@ -82,6 +82,8 @@ pub struct Prepared {
     splits: Vec<Vec<Coord<f64>>>,
     duplicate_of: std::collections::HashMap<usize, usize>,
     pub warnings: Vec<String>,
+    /// The whole layer's paths (every shard's), for `runout merge`.
+    pub layer: crate::merge::LayerPrint,
     /// Time spent in each stage of the science, summed over the threads.
     pub stages: StageTimes,
 }
@@ -189,6 +191,7 @@ pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
         &mut layer_report,
     )?;
     let duplicate_of = duplicates(&features);
+    let layer = crate::merge::LayerPrint::of(features.iter().map(|f| f.id.as_str()));
     // Duplicates are found over the whole layer; a shard keeps its share.
     let features = match job.shard {
         Some(shard) => features.into_iter().filter(|f| shard.contains(&f.id)).collect(),
@@ -201,6 +204,7 @@ pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
         splits,
         duplicate_of,
         warnings: layer_report.warnings,
+        layer,
         stages: StageTimes::default(),
     })
 }
@@ -268,9 +272,28 @@ pub struct Messages {
 }
 
 impl Messages {
+    pub fn new(bar: ProgressBar) -> Messages {
+        Messages { bar }
+    }
+
     pub fn say(&self, line: &str) {
         self.bar.suspend(|| eprintln!("{line}"));
     }
+}
+
+/// A bar of paths done, their rate and the time left; hidden unless
+/// `shown`.
+pub fn path_bar(paths: usize, shown: bool) -> ProgressBar {
+    let bar = if shown { ProgressBar::new(paths as u64) } else { ProgressBar::hidden() };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} paths  {rate}  {elapsed} (eta {eta})").unwrap().with_key(
+            "rate",
+            |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.0} paths/s", state.per_sec());
+            },
+        ),
+    );
+    bar
 }
 
 /// Wall seconds spent in `f`, added to `total`.
@@ -293,15 +316,7 @@ pub fn for_each_chunk<T: Send>(
     mut sink: impl FnMut(Vec<T>, &Messages) -> Result<(), FatalError> + Send,
 ) -> Result<f64, FatalError> {
     let computing = std::sync::Mutex::new(0.0);
-    let bar = if progress { ProgressBar::new(features.len() as u64) } else { ProgressBar::hidden() };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} paths  {rate}  {elapsed} (eta {eta})").unwrap().with_key(
-            "rate",
-            |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
-                let _ = write!(w, "{:.0} paths/s", state.per_sec());
-            },
-        ),
-    );
+    let bar = path_bar(features.len(), progress);
     let messages = Messages { bar: bar.clone() };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)

@@ -4,7 +4,7 @@
 use geo::Coord;
 
 /// Why an elevation could not be had at a map position.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum SampleError {
     /// The position lies outside the terrain model.
     OffTerrain,
@@ -18,7 +18,7 @@ pub trait Elevation {
 }
 
 /// Why a profile could not be built.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum ProfileError {
     TooShort { length_m: f64 },
     Sample { error: SampleError, at: Coord<f64>, x_m: f64 },
@@ -117,7 +117,7 @@ pub fn length(line: &[Coord<f64>]) -> f64 {
 }
 
 /// A long profile: parallel arrays, index 0 at the top.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Profile {
     /// Horizontal distance from the top (m).
     pub x: Vec<f64>,

@@ -34,7 +34,7 @@ pub fn d_air_from_flow(density_ratio: f64, flow_depth_m: f64, flow_length_m: f64
 }
 
 /// The friction law of eq. (16) for one run-out.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Friction {
     pub mu0: f64,
     pub n: f64,
@@ -168,7 +168,7 @@ pub fn release_point(p: &Profile, mu0: f64, before: usize) -> Option<usize> {
 }
 
 /// A mass run down the track with one friction law.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Run {
     pub friction: Friction,
     pub d0: f64,
@@ -275,7 +275,7 @@ impl Run {
 }
 
 /// Why the speed model has no solution for a run-out (MODEL.md section 4).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum SpeedError {
     /// No step above the beta point is steeper than atan(mu0): a mass at
     /// rest never starts.

@@ -50,7 +50,7 @@ impl Classes {
 }
 
 /// One stretch of a path in one class, by slope distance from the top.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Stretch {
     pub class: usize,
     pub s_from: f64,
@@ -115,7 +115,7 @@ pub fn stretches_from(run: &Run, track: &Track, classes: &Classes, s_release: f6
 }
 
 /// One stretch of an envelope, and which scenario reaches its highest value.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EnvelopeStretch {
     pub stretch: Stretch,
     /// Index (into the scenarios given) of the scenario whose u^2 is the

@@ -55,3 +55,146 @@ fn three_shards_hold_the_rows_of_one_run() {
     assert_eq!(bad.code, 1);
     assert!(bad.stderr.contains("--shard 4/3: give K/N"), "{}", bad.stderr);
 }
+
+/// Every file of a run's folder with its bytes, but the manifest (which
+/// records when and how the run was made) and a shard's own files.
+fn files(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let e = e.unwrap();
+            let name = e.path().strip_prefix(dir).unwrap().display().to_string();
+            if e.file_type().unwrap().is_dir() {
+                stack.push(e.path());
+            } else if !["runout-run.json", "runout-shard.json", "runout-shard.bin"].contains(&name.as_str()) {
+                out.push((name, std::fs::read(e.path()).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+fn merge(out: &std::path::Path, dirs: &[std::path::PathBuf]) -> Run {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
+        .arg("merge")
+        .args(dirs)
+        .arg("--out")
+        .arg(out)
+        .env("CI", "1")
+        .output()
+        .unwrap();
+    Run {
+        code: o.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
+        out: out.to_path_buf(),
+    }
+}
+
+fn assert_same_run(whole: &Run, merged: &Run) {
+    let (a, b) = (files(&whole.out), files(&merged.out));
+    let names = |v: &[(String, Vec<u8>)]| v.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&a), names(&b), "the merged run has other files");
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{name} of the merged run differs from the single run's");
+    }
+}
+
+/// 3 shards of more paths than one chunk, with a path off the DEM and a
+/// duplicate id among them: merged, every file (plots, GeoPackage, report,
+/// project) is the single run's, byte for byte, and so is the exit code.
+#[test]
+fn three_shards_merged_are_the_single_run_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let z = |u: f64, v: f64| {
+        let b = 2.0 * tan(35.0) - tan(10.0);
+        let a = (b - tan(10.0)) / 2000.0;
+        2500.0 - b * u + a * u * u + 3.0 * (v / 40.0).sin()
+    };
+    write_dem(&d.join("dem.tif"), &DemSpec { rows: 400, ..DemSpec::default() }, z);
+    let n = runout::pipeline::CHUNK + 30;
+    let mut feats: Vec<LineFeature> = (0..n)
+        .map(|i| {
+            let v = 20.0 + 7.0 * i as f64;
+            line(&format!("p{i}"), &[((i % 9) as f64 * 10.0, v), (2000.0, v + 4.0)])
+        })
+        .collect();
+    feats[17] = line("off", &[(10.0, 50.0), (2000.0, 9000.0)]);
+    feats[200] = line("p3", &[(10.0, 60.0), (2000.0, 64.0)]);
+    write_lines(&d.join("paths.gpkg"), Some(EPSG), &feats);
+    let (dem, paths) = (d.join("dem.tif"), d.join("paths.gpkg"));
+    let base = ["--dem", s(&dem), "--paths", s(&paths), "--zone-width", "40"];
+    let whole = run(&d.join("whole"), &base);
+    assert_eq!(whole.code, 2, "bad paths: {}", whole.stderr);
+    let shards: Vec<std::path::PathBuf> = (1..=3).map(|k| d.join(format!("shard{k}"))).collect();
+    for (k, out) in shards.iter().enumerate() {
+        let shard = format!("{}/3", k + 1);
+        let threads = if k == 0 { "1" } else { "2" };
+        let part = run(out, &[&base[..], &["--shard", &shard, "--threads", threads]].concat());
+        assert!(part.code == 0 || part.code == 2, "{}", part.stderr);
+        assert!(out.join("runout-shard.bin").exists() && out.join("runout-shard.json").exists());
+    }
+    // In any order.
+    let merged = merge(&d.join("merged"), &[shards[2].clone(), shards[0].clone(), shards[1].clone()]);
+    assert_eq!(merged.code, 2, "{}", merged.stderr);
+    let counts = |r: &Run| r.stdout.split("; wrote").next().unwrap().split("; merged").next().unwrap().to_string();
+    assert_eq!(counts(&merged), counts(&whole));
+    assert!(counts(&whole).starts_with(&format!("{n} paths")), "{}", whole.stdout);
+    assert_ne!(merged.path("off")["status"], "ok");
+    let statuses: Vec<String> =
+        merged.csv("paths.csv").into_iter().filter(|r| r["path_id"] == "p3").map(|r| r["status"].clone()).collect();
+    assert_eq!(statuses.len(), 2);
+    assert!(statuses[0] == "ok" && statuses[1].starts_with("duplicate path id p3"), "{statuses:?}");
+    assert_same_run(&whole, &merged);
+    let ok = whole.csv("paths.csv").iter().filter(|r| r["status"] == "ok").count();
+    assert_eq!(std::fs::read_dir(merged.out.join("profiles")).unwrap().count(), ok);
+
+    // Not the whole of one run: each says what to give.
+    let m = merge(&d.join("m1"), &shards[..2]);
+    assert_eq!(m.code, 1);
+    assert!(m.stderr.contains("shard 3/3 missing: give the folders of all 3 shards"), "{}", m.stderr);
+    let m = merge(&d.join("m2"), &[shards[0].clone(), shards[0].clone(), shards[1].clone()]);
+    assert_eq!(m.code, 1);
+    assert!(m.stderr.contains("are both shard 1/3: give each shard once"), "{}", m.stderr);
+    let m = merge(&d.join("m3"), std::slice::from_ref(&whole.out));
+    assert_eq!(m.code, 1);
+    assert!(m.stderr.contains("runout-shard.json: not there"), "{}", m.stderr);
+    let other = run(&d.join("other"), &[&base[..], &["--shard", "3/3", "--rho", "200"]].concat());
+    assert!(other.code == 0 || other.code == 2, "{}", other.stderr);
+    let m = merge(&d.join("m4"), &[shards[0].clone(), shards[1].clone(), other.out.clone()]);
+    assert_eq!(m.code, 1);
+    assert!(m.stderr.contains("were run with different settings (rho)"), "{}", m.stderr);
+    // The layer changed after the shards ran.
+    feats.pop();
+    write_lines(&paths, Some(EPSG), &feats);
+    let m = merge(&d.join("m5"), &shards);
+    assert_eq!(m.code, 1);
+    assert!(m.stderr.contains(&format!("holds {} paths now, not the {n}", n - 1)), "{}", m.stderr);
+    for m in ["m1", "m2", "m3", "m4", "m5"] {
+        assert!(!d.join(m).exists(), "{m}: a merge that fails writes nothing");
+    }
+}
+
+/// The Gumbel sample on real terrain (avaGar): scenarios that fail (past
+/// the path's end) and speeds along every path survive the shards exactly.
+#[test]
+fn a_merged_sample_run_is_the_single_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let job = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("samples/avagar/runout-gumbel.toml");
+    let whole = run(&d.join("whole"), &[s(&job)]);
+    assert_eq!(whole.code, 2, "{}", whole.stderr);
+    let failed = whole.csv("runout.csv").iter().filter(|r| r["status"] != "ok").count();
+    assert!(failed > 0, "the sample has failed scenarios");
+    let shards: Vec<std::path::PathBuf> = (1..=2).map(|k| d.join(format!("shard{k}"))).collect();
+    for (k, out) in shards.iter().enumerate() {
+        let part = run(out, &[s(&job), "--shard", &format!("{}/2", k + 1)]);
+        assert!(part.code == 0 || part.code == 2, "{}", part.stderr);
+    }
+    let merged = merge(&d.join("merged"), &shards);
+    assert_eq!(merged.code, 2, "{}", merged.stderr);
+    assert_same_run(&whole, &merged);
+}

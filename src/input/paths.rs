@@ -10,7 +10,7 @@ use geo::Coord;
 
 /// Per-path model parameters that a path's attributes may carry; a path
 /// without one takes the run's value.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PathAttributes {
     pub mu0: Option<f64>,
     pub n: Option<f64>,
@@ -112,7 +112,7 @@ fn number_attribute(feature: &Feature, idx: Option<usize>, name: &'static str) -
     }
     match text.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(Some(v)),
-        _ => Err(AttributeError { name, value: format!("'{text}'"), problem: "is not a number" }),
+        _ => Err(AttributeError { name: name.into(), value: format!("'{text}'"), problem: "is not a number".into() }),
     }
 }
 
@@ -123,7 +123,9 @@ fn attributes(feature: &Feature, idx: [Option<usize>; 3]) -> Result<PathAttribut
         n: number_attribute(feature, idx[1], "n")?,
         width: number_attribute(feature, idx[2], "width")?,
     };
-    let bad = |name, v: f64, problem| Err(AttributeError { name, value: v.to_string(), problem });
+    let bad = |name: &str, v: f64, problem: &str| {
+        Err(AttributeError { name: name.into(), value: v.to_string(), problem: problem.into() })
+    };
     if let Some(v) = a.mu0.filter(|v| !(0.0..1.0).contains(v)) {
         return bad("mu0", v, "must lie from 0 up to (not including) 1");
     }
@@ -248,10 +250,10 @@ fn geometry_coords(feature: &Feature, shape: Shape) -> Result<Vec<Coord<f64>>, G
         match geom.geometry_count() {
             1 => geom.get_geometry(0).clone(),
             0 => return Err(GeometryError::Empty),
-            parts => return Err(GeometryError::MultiPart { multi, parts }),
+            parts => return Err(GeometryError::MultiPart { multi: multi.into(), parts }),
         }
     } else {
-        return Err(GeometryError::WrongType { found: name, want: what });
+        return Err(GeometryError::WrongType { found: name, want: what.into() });
     };
     let mut pts = Vec::new();
     part.get_points(&mut pts);

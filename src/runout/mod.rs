@@ -8,7 +8,7 @@ use crate::beta::BetaPoint;
 use crate::profile::Profile;
 
 /// Which level of a model a run-out belongs to.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Level {
     /// Non-exceedance probability of the Gumbel model.
     P(f64),
@@ -68,7 +68,7 @@ pub fn most_extreme(levels: &[Level]) -> Option<Level> {
 }
 
 /// A run-out point on a profile.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Runout {
     pub level: Level,
     /// Run-out ratio dx / X_beta.
@@ -106,7 +106,7 @@ impl Runout {
 }
 
 /// A run-out level that could not be placed on the profile.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum RunoutError {
     /// `extension_m`: how far `--extend-runout` took the profile past the
     /// drawn end (0 without it).
