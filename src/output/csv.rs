@@ -1,12 +1,14 @@
 //! CSV tables: a header row of field names, then one row per record,
 //! appended as the run's paths finish, never held whole in memory.
 
-use super::table::{cell, Field, Table, Value};
+use super::table::{push_cell, Field, Table, Value};
 use std::fs::File;
 use std::path::Path;
 
-/// A sink for rows, fed by a producer.
-pub type Emit<'e> = dyn FnMut(&[Value]) -> Result<(), String> + 'e;
+/// A sink for rows, fed by a producer. A row comes in parts, one after the
+/// other, so that what a run of rows shares (the path, the scenario) is
+/// computed once for all of them.
+pub type Emit<'e> = dyn FnMut(&[&[Value]]) -> Result<(), String> + 'e;
 
 fn words(e: ::csv::Error) -> String {
     match e.into_kind() {
@@ -19,19 +21,32 @@ fn words(e: ::csv::Error) -> String {
 pub struct CsvFile {
     w: ::csv::Writer<File>,
     fields: Vec<Field>,
+    /// One cell's text, reused for every cell.
+    buf: String,
 }
 
 impl CsvFile {
     pub fn create(fields: &[Field], path: &Path) -> Result<CsvFile, String> {
         let mut w = ::csv::Writer::from_path(path).map_err(words)?;
         w.write_record(fields.iter().map(|f| f.name)).map_err(words)?;
-        Ok(CsvFile { w, fields: fields.to_vec() })
+        Ok(CsvFile { w, fields: fields.to_vec(), buf: String::with_capacity(64) })
     }
 
     pub fn row(&mut self, values: &[Value]) -> Result<(), String> {
-        assert_eq!(values.len(), self.fields.len(), "row has the wrong number of values");
-        let fields = &self.fields;
-        self.w.write_record(values.iter().zip(fields).map(|(v, f)| cell(v, f.kind))).map_err(words)
+        self.row_of_parts(&[values])
+    }
+
+    /// A row given in parts, written as one.
+    pub fn row_of_parts(&mut self, parts: &[&[Value]]) -> Result<(), String> {
+        let n: usize = parts.iter().map(|p| p.len()).sum();
+        assert_eq!(n, self.fields.len(), "row has the wrong number of values");
+        for (v, f) in parts.iter().flat_map(|p| p.iter()).zip(&self.fields) {
+            self.buf.clear();
+            push_cell(&mut self.buf, v, f.kind);
+            self.w.write_field(&self.buf).map_err(words)?;
+        }
+        // An empty record after its fields ends the row.
+        self.w.write_record(None::<&[u8]>).map_err(words)
     }
 
     pub fn table(&mut self, table: &Table) -> Result<(), String> {
@@ -40,7 +55,7 @@ impl CsvFile {
 
     /// Rows from a producer, straight to the file.
     pub fn rows(&mut self, produce: impl FnOnce(&mut Emit) -> Result<(), String>) -> Result<(), String> {
-        produce(&mut |values: &[Value]| self.row(values))
+        produce(&mut |parts: &[&[Value]]| self.row_of_parts(parts))
     }
 
     pub fn finish(mut self) -> Result<(), String> {

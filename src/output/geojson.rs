@@ -1,54 +1,102 @@
 //! GeoJSON per RFC 7946: WGS84 longitude/latitude, one feature per line.
+//! Features are written as text straight from the table: a run writes
+//! millions of them, and building a JSON tree for each costs more than the
+//! rest of the file.
 
 use super::table::{rounded, Kind, Shape, Table, Value};
 use crate::input::crs;
-use gdal::spatial_ref::{CoordTransform, SpatialRef};
+use gdal::spatial_ref::SpatialRef;
 use geo::Coord;
-use serde_json::{Map, Value as Json};
 use std::io::Write;
 use std::path::Path;
 
 /// Decimals of a degree kept: 1e-7 degrees is about 1 cm.
 const DEGREE_DECIMALS: usize = 7;
 
-pub struct Wgs84 {
-    transform: CoordTransform,
+/// A number as JSON writes it (serde_json's shortest form, `5.0`, `0.25`).
+fn push_number(out: &mut Vec<u8>, v: f64) {
+    // Writing a finite f64 into a Vec cannot fail.
+    let _ = serde_json::to_writer(&mut *out, &v);
 }
 
-impl Wgs84 {
-    pub fn from(srs: &SpatialRef) -> Result<Wgs84, String> {
-        Ok(Wgs84 { transform: crs::transform(srs, &crs::wgs84()).map_err(|e| e.to_string())? })
-    }
+fn push_string(out: &mut Vec<u8>, s: &str) {
+    // Writing a str into a Vec cannot fail.
+    let _ = serde_json::to_writer(&mut *out, s);
+}
 
-    fn positions(&self, coords: &[Coord<f64>]) -> Result<Vec<geojson::Position>, String> {
-        let mut xs: Vec<f64> = coords.iter().map(|c| c.x).collect();
-        let mut ys: Vec<f64> = coords.iter().map(|c| c.y).collect();
-        crs::apply(&self.transform, &mut xs, &mut ys)?;
-        let r = |v: f64| rounded(Some(v), DEGREE_DECIMALS).unwrap();
-        Ok(xs.into_iter().zip(ys).map(|(lon, lat)| geojson::Position::from([r(lon), r(lat)])).collect())
+/// Every vertex of a table's shapes, in the order they are written.
+fn vertices(table: &Table) -> Vec<Coord<f64>> {
+    let mut v = Vec::new();
+    for shape in table.rows.iter().filter_map(|(_, s)| s.as_ref()) {
+        match shape {
+            Shape::Point(c) => v.push(*c),
+            Shape::Line(cs) => v.extend_from_slice(cs),
+            Shape::MultiPolygon(polys) => v.extend(polys.iter().flatten().flatten().copied()),
+        }
     }
+    v
+}
 
-    fn geometry(&self, shape: &Shape) -> Result<geojson::Geometry, String> {
-        let value = match shape {
-            Shape::Point(c) => geojson::GeometryValue::Point { coordinates: self.positions(&[*c])?.remove(0) },
-            Shape::Line(cs) => geojson::GeometryValue::LineString { coordinates: self.positions(cs)? },
-            Shape::MultiPolygon(polys) => geojson::GeometryValue::MultiPolygon {
-                coordinates: polys
-                    .iter()
-                    .map(|rings| rings.iter().map(|r| self.positions(r)).collect::<Result<Vec<_>, _>>())
-                    .collect::<Result<Vec<_>, _>>()?,
-            },
-        };
-        Ok(geojson::Geometry::new(value))
+/// `[lon,lat]` of the next vertex.
+fn push_position(out: &mut Vec<u8>, lonlat: &mut impl Iterator<Item = (f64, f64)>) {
+    let (lon, lat) = lonlat.next().unwrap_or((f64::NAN, f64::NAN));
+    let r = |v: f64| rounded(Some(v), DEGREE_DECIMALS).unwrap_or(f64::NAN);
+    out.push(b'[');
+    push_number(out, r(lon));
+    out.push(b',');
+    push_number(out, r(lat));
+    out.push(b']');
+}
+
+fn push_positions(out: &mut Vec<u8>, n: usize, lonlat: &mut impl Iterator<Item = (f64, f64)>) {
+    out.push(b'[');
+    for i in 0..n {
+        if i > 0 {
+            out.push(b',');
+        }
+        push_position(out, lonlat);
     }
+    out.push(b']');
+}
+
+fn push_geometry(out: &mut Vec<u8>, shape: &Shape, lonlat: &mut impl Iterator<Item = (f64, f64)>) {
+    match shape {
+        Shape::Point(_) => {
+            out.extend_from_slice(b"{\"type\":\"Point\",\"coordinates\":");
+            push_position(out, lonlat);
+        }
+        Shape::Line(cs) => {
+            out.extend_from_slice(b"{\"type\":\"LineString\",\"coordinates\":");
+            push_positions(out, cs.len(), lonlat);
+        }
+        Shape::MultiPolygon(polys) => {
+            out.extend_from_slice(b"{\"type\":\"MultiPolygon\",\"coordinates\":[");
+            for (i, rings) in polys.iter().enumerate() {
+                if i > 0 {
+                    out.push(b',');
+                }
+                out.push(b'[');
+                for (j, ring) in rings.iter().enumerate() {
+                    if j > 0 {
+                        out.push(b',');
+                    }
+                    push_positions(out, ring.len(), lonlat);
+                }
+                out.push(b']');
+            }
+            out.push(b']');
+        }
+    }
+    out.push(b'}');
 }
 
 /// A GeoJSON layer being written: its header is out, features follow,
 /// one per line, as the run's paths finish.
 pub struct GeoJsonFile {
     out: std::io::BufWriter<std::fs::File>,
-    /// Which of the table's fields are written: those that apply to the run.
-    keep: Vec<bool>,
+    /// `"name":` of each of the table's fields, where it is written: those
+    /// that apply to the run.
+    keys: Vec<Option<Vec<u8>>>,
     /// The CRS of the features, to build the transform each chunk (GDAL's
     /// transforms do not move between threads).
     crs_wkt: String,
@@ -72,37 +120,69 @@ impl GeoJsonFile {
     ) -> Result<GeoJsonFile, String> {
         let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
         write!(out, "{{\"type\":\"FeatureCollection\",\"name\":\"{name}\",\"features\":[").map_err(io)?;
-        let keep = fields.iter().map(|f| !omit.contains(&f.name)).collect();
-        Ok(GeoJsonFile { out, keep, crs_wkt: crs_wkt.to_string(), written: 0 })
+        let keys = fields
+            .iter()
+            .map(|f| {
+                (!omit.contains(&f.name)).then(|| {
+                    let mut k = Vec::new();
+                    push_string(&mut k, f.name);
+                    k.push(b':');
+                    k
+                })
+            })
+            .collect();
+        Ok(GeoJsonFile { out, keys, crs_wkt: crs_wkt.to_string(), written: 0 })
     }
 
     pub fn append(&mut self, table: &Table) -> Result<(), String> {
         if table.rows.is_empty() {
             return Ok(());
         }
+        // One transform for the whole chunk (GDAL's transforms do not move
+        // between threads, so it is made here).
         let srs = crs::traditional(SpatialRef::from_wkt(&self.crs_wkt).map_err(|e| e.to_string())?);
-        let wgs84 = Wgs84::from(&srs)?;
+        let transform = crs::transform(&srs, &crs::wgs84()).map_err(|e| e.to_string())?;
+        let all = vertices(table);
+        let mut xs: Vec<f64> = all.iter().map(|c| c.x).collect();
+        let mut ys: Vec<f64> = all.iter().map(|c| c.y).collect();
+        crs::apply(&transform, &mut xs, &mut ys)?;
+        let mut lonlat = xs.into_iter().zip(ys);
+        let mut line = Vec::with_capacity(4096);
         for (values, shape) in &table.rows {
-            let mut props = Map::new();
-            for ((v, f), _) in values.iter().zip(&table.fields).zip(&self.keep).filter(|(_, k)| **k) {
-                let j = match (v, f.kind) {
-                    (Value::Text(s), _) => Json::String(s.clone()),
-                    (Value::Int(i), _) => Json::from(*i),
-                    (Value::Bool(b), _) => Json::Bool(*b),
-                    (Value::Real(r), Kind::Real(d)) => rounded(*r, d).map_or(Json::Null, Json::from),
-                    (Value::Real(r), _) => r.filter(|v| v.is_finite()).map_or(Json::Null, Json::from),
-                };
-                props.insert(f.name.to_string(), j);
+            line.clear();
+            line.extend_from_slice(if self.written == 0 { b"\n" } else { b",\n" });
+            line.extend_from_slice(b"{\"type\":\"Feature\",\"geometry\":");
+            match shape {
+                Some(shape) => push_geometry(&mut line, shape, &mut lonlat),
+                None => line.extend_from_slice(b"null"),
             }
-            let feature = geojson::Feature {
-                bbox: None,
-                geometry: shape.as_ref().map(|s| wgs84.geometry(s)).transpose()?,
-                id: None,
-                properties: Some(props),
-                foreign_members: None,
-            };
-            let sep = if self.written == 0 { "\n" } else { ",\n" };
-            write!(self.out, "{sep}{}", serde_json::to_string(&feature).map_err(|e| e.to_string())?).map_err(io)?;
+            line.extend_from_slice(b",\"properties\":{");
+            let mut first = true;
+            for ((v, f), key) in values.iter().zip(&table.fields).zip(&self.keys) {
+                let Some(key) = key else { continue };
+                if !first {
+                    line.push(b',');
+                }
+                first = false;
+                line.extend_from_slice(key);
+                match (v, f.kind) {
+                    (Value::Text(s), _) => push_string(&mut line, s),
+                    (Value::Int(i), _) => line.extend_from_slice(itoa::Buffer::new().format(*i).as_bytes()),
+                    (Value::Bool(b), _) => line.extend_from_slice(if *b { b"true" } else { b"false" }),
+                    (Value::Real(r), kind) => {
+                        let r = match kind {
+                            Kind::Real(d) => rounded(*r, d),
+                            _ => r.filter(|v| v.is_finite()),
+                        };
+                        match r {
+                            Some(v) => push_number(&mut line, v),
+                            None => line.extend_from_slice(b"null"),
+                        }
+                    }
+                }
+            }
+            line.extend_from_slice(b"}}");
+            self.out.write_all(&line).map_err(io)?;
             self.written += 1;
         }
         Ok(())

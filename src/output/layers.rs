@@ -3,7 +3,7 @@
 //! GeoPackage alike.
 
 use super::csv::Emit;
-use super::table::{col, values, Column, Kind, Shape, ShapeKind, Table, Value};
+use super::table::{col, fields, values, values_into, Column, Field, Kind, Shape, ShapeKind, Table, Value};
 use super::OutputOptions;
 use crate::analysis::{Analysis, Bound, Placed, Scenario, Speeds};
 use crate::pipeline::PathOutcome;
@@ -254,9 +254,14 @@ pub struct ProfileRow<'a> {
     pub i: usize,
 }
 
-pub fn profile_columns<'a>() -> Vec<Column<ProfileRow<'a>>> {
+/// profiles.csv's columns of a path, the same on each of its rows.
+fn profile_head<'a>() -> Vec<Column<&'a PathOutcome>> {
+    vec![col("path_id", TEXT, |r: &&PathOutcome| r.id.clone().into())]
+}
+
+/// profiles.csv's columns of one profile point.
+fn profile_point<'a>() -> Vec<Column<ProfileRow<'a>>> {
     vec![
-        col("path_id", TEXT, |r| r.path.id.clone().into()),
         col("i", INT, |r| r.i.into()),
         col("x_m", real(2), |r| r.profile.x[r.i].into()),
         col("s_m", real(2), |r| r.profile.s[r.i].into()),
@@ -267,13 +272,20 @@ pub fn profile_columns<'a>() -> Vec<Column<ProfileRow<'a>>> {
     ]
 }
 
+pub fn profile_fields() -> Vec<Field> {
+    [fields(&profile_head()), fields(&profile_point())].concat()
+}
+
 /// profiles.csv rows, straight to `emit`: one per path and profile point.
 pub fn profile_rows(results: &[PathOutcome], emit: &mut Emit) -> Result<(), String> {
-    let columns = profile_columns();
+    let (head, point) = (profile_head(), profile_point());
+    let (mut head_values, mut point_values) = (Vec::new(), Vec::new());
     for r in results {
         if let Some(p) = &r.profile {
+            values_into(&head, &r, &mut head_values);
             for i in 0..p.len() {
-                emit(&values(&columns, &ProfileRow { path: r, profile: p, i }))?;
+                values_into(&point, &ProfileRow { path: r, profile: p, i }, &mut point_values);
+                emit(&[&head_values, &point_values])?;
             }
         }
     }
@@ -293,13 +305,20 @@ pub struct SpeedRow<'a> {
     pub u2_drag: f64,
 }
 
-pub fn speed_columns<'a>() -> Vec<Column<SpeedRow<'a>>> {
+/// speeds.csv's columns of a scenario, the same on each of its rows.
+fn speed_head<'a>() -> Vec<Column<ScenarioRow<'a>>> {
     vec![
-        col("path_id", TEXT, |r| r.scenario.path.id.clone().into()),
-        col("model", TEXT, |r| r.scenario.opts.model.clone().into()),
-        col("scenario", TEXT, |r| r.scenario.scenario.level.label().into()),
-        col("p", real(4), |r| level_p(r.scenario.scenario.level)),
-        col("sd", INT, |r| level_sd(r.scenario.scenario.level)),
+        col("path_id", TEXT, |r: &ScenarioRow| r.path.id.clone().into()),
+        col("model", TEXT, |r: &ScenarioRow| r.opts.model.clone().into()),
+        col("scenario", TEXT, |r: &ScenarioRow| r.scenario.level.label().into()),
+        col("p", real(4), |r: &ScenarioRow| level_p(r.scenario.level)),
+        col("sd", INT, |r: &ScenarioRow| level_sd(r.scenario.level)),
+    ]
+}
+
+/// speeds.csv's columns of one profile point.
+fn speed_point<'a>() -> Vec<Column<SpeedRow<'a>>> {
+    vec![
         col("i", INT, |r| r.i.into()),
         col("x_m", real(2), |r| r.x.into()),
         col("s_m", real(2), |r| r.s.into()),
@@ -312,13 +331,19 @@ pub fn speed_columns<'a>() -> Vec<Column<SpeedRow<'a>>> {
     ]
 }
 
+pub fn speed_fields() -> Vec<Field> {
+    [fields(&speed_head()), fields(&speed_point())].concat()
+}
+
 /// speeds.csv: for each scenario with speeds, the speeds at every profile
 /// point from the top down to the run-out point, and the run-out point
 /// itself (u = 0). Rows go straight to `emit`: this is the largest table.
 pub fn speed_rows(results: &[PathOutcome], opts: &OutputOptions, emit: &mut Emit) -> Result<(), String> {
-    let columns = speed_columns();
+    let (head, point) = (speed_head(), speed_point());
+    let (mut head_values, mut point_values) = (Vec::new(), Vec::new());
     for row in scenario_rows(results, opts) {
         let (Some(placed), Some(sp)) = (row.placed(), row.speeds()) else { continue };
+        values_into(&head, &row, &mut head_values);
         let prof = row.profile;
         for i in (0..prof.len()).take_while(|&i| prof.s[i] < placed.runout.s0_m) {
             let r = SpeedRow {
@@ -331,12 +356,14 @@ pub fn speed_rows(results: &[PathOutcome], opts: &OutputOptions, emit: &mut Emit
                 u2: sp.u2_at(Bound::Design, i),
                 u2_drag: sp.u2_at(Bound::Drag, i),
             };
-            emit(&values(&columns, &r))?;
+            values_into(&point, &r, &mut point_values);
+            emit(&[&head_values, &point_values])?;
         }
         let ro = &placed.runout;
         let end =
             SpeedRow { scenario: row, speeds: sp, i: None, x: ro.x_m, s: ro.s0_m, z: ro.z_m, u2: 0.0, u2_drag: 0.0 };
-        emit(&values(&columns, &end))?;
+        values_into(&point, &end, &mut point_values);
+        emit(&[&head_values, &point_values])?;
     }
     Ok(())
 }

@@ -138,17 +138,20 @@ struct Wanted {
 /// bounded.
 struct GpkgThread {
     queue: Option<std::sync::mpsc::SyncSender<std::sync::Arc<ChunkTables>>>,
-    thread: Option<std::thread::JoinHandle<Result<gpkg::GeoPackage, String>>>,
+    thread: Option<std::thread::JoinHandle<Result<(gpkg::GeoPackage, f64), String>>>,
 }
 
 impl GpkgThread {
     fn start(mut file: gpkg::GeoPackage, wanted: Wanted, dir: PathBuf) -> GpkgThread {
         let (queue, chunks) = std::sync::mpsc::sync_channel::<std::sync::Arc<ChunkTables>>(1);
         let thread = std::thread::spawn(move || {
+            let mut busy = 0.0;
             for chunk in chunks {
+                let started = std::time::Instant::now();
                 file.append(&chunk.gpkg_layers(wanted)).map_err(|e| folder::diagnose(&dir, &e))?;
+                busy += started.elapsed().as_secs_f64();
             }
-            Ok(file)
+            Ok((file, busy))
         });
         GpkgThread { queue: Some(queue), thread: Some(thread) }
     }
@@ -158,12 +161,13 @@ impl GpkgThread {
         self.queue.as_ref().is_some_and(|q| q.send(chunk).is_ok())
     }
 
-    /// The file once every chunk is in, or the error that stopped it.
-    fn join(mut self) -> Result<gpkg::GeoPackage, String> {
+    /// The file once every chunk is in, and the seconds its inserts took;
+    /// or the error that stopped it.
+    fn join(mut self) -> Result<(gpkg::GeoPackage, f64), String> {
         self.wait()
     }
 
-    fn wait(&mut self) -> Result<gpkg::GeoPackage, String> {
+    fn wait(&mut self) -> Result<(gpkg::GeoPackage, f64), String> {
         drop(self.queue.take());
         match self.thread.take() {
             Some(t) => t.join().unwrap_or_else(|_| Err("the GeoPackage writer stopped (internal error)".into())),
@@ -292,8 +296,8 @@ impl<'a> RunWriter<'a> {
         };
         let paths_csv = csv_file(K::PathsCsv, "paths.csv", &empty.paths.fields)?;
         let runout_csv = csv_file(K::RunoutCsv, "runout.csv", &empty.runouts.csv.fields)?;
-        let profiles_csv = csv_file(K::ProfilesCsv, "profiles.csv", &table::fields(&layers::profile_columns()))?;
-        let speeds_csv = csv_file(K::SpeedsCsv, "speeds.csv", &table::fields(&layers::speed_columns()))?;
+        let profiles_csv = csv_file(K::ProfilesCsv, "profiles.csv", &layers::profile_fields())?;
+        let speeds_csv = csv_file(K::SpeedsCsv, "speeds.csv", &layers::speed_fields())?;
         let title = run_title(start.ids.len(), opts);
         let inline = opts.plots && start.ids.len() <= report::MAX_INLINE_PLOTS;
         let report = if opts.wants(K::Report) {
@@ -465,7 +469,8 @@ impl<'a> RunWriter<'a> {
         let closing = std::time::Instant::now();
         let has_gpkg = gpkg.is_some();
         if let Some(g) = gpkg {
-            let mut gpkg = g.join().map_err(failed("runout.gpkg"))?;
+            let (mut gpkg, inserting) = g.join().map_err(failed("runout.gpkg"))?;
+            timing.lock().unwrap().push(("runout.gpkg (inserts, on a thread of its own)".into(), inserting));
             gpkg.add_table(&style_table).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
             gpkg.finish().map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
             timing

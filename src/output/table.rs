@@ -122,6 +122,12 @@ pub fn values<R>(columns: &[Column<R>], row: &R) -> Vec<Value> {
     columns.iter().map(|c| (c.get)(row)).collect()
 }
 
+/// As `values`, into `out` (its allocation reused, row after row).
+pub fn values_into<R>(columns: &[Column<R>], row: &R, out: &mut Vec<Value>) {
+    out.clear();
+    out.extend(columns.iter().map(|c| (c.get)(row)));
+}
+
 pub fn fields<R>(columns: &[Column<R>]) -> Vec<Field> {
     columns.iter().map(Column::field).collect()
 }
@@ -166,12 +172,25 @@ impl Table {
 
 /// A value as the CSV writes it: reals with their field's decimals.
 pub fn cell(v: &Value, kind: Kind) -> String {
+    let mut s = String::new();
+    push_cell(&mut s, v, kind);
+    s
+}
+
+/// `cell`, appended to `out` (no allocation of its own: a CSV row is
+/// written through one buffer).
+pub fn push_cell(out: &mut String, v: &Value, kind: Kind) {
     match (v, kind) {
-        (Value::Text(s), _) => s.clone(),
-        (Value::Int(i), _) => i.to_string(),
-        (Value::Bool(b), _) => b.to_string(),
-        (Value::Real(r), Kind::Real(d)) => format_real(*r, d),
-        (Value::Real(r), _) => format_real(*r, 6),
+        (Value::Text(s), _) => out.push_str(s),
+        (Value::Int(i), _) => {
+            if *i < 0 {
+                out.push('-');
+            }
+            push_digits(out, i.unsigned_abs(), 1);
+        }
+        (Value::Bool(b), _) => out.push_str(if *b { "true" } else { "false" }),
+        (Value::Real(r), Kind::Real(d)) => push_real(out, *r, d),
+        (Value::Real(r), _) => push_real(out, *r, 6),
     }
 }
 
@@ -221,15 +240,13 @@ pub fn push_real(out: &mut String, v: Option<f64>, decimals: usize) {
 }
 
 /// `n` in decimal, padded with zeros to at least `width` digits.
-fn push_digits(out: &mut String, mut n: u64, width: usize) {
-    let mut buf = [b'0'; 20];
-    let mut i = buf.len();
-    while n > 0 || buf.len() - i < width {
-        i -= 1;
-        buf[i] = b'0' + (n % 10) as u8;
-        n /= 10;
+fn push_digits(out: &mut String, n: u64, width: usize) {
+    let mut buf = itoa::Buffer::new();
+    let digits = buf.format(n);
+    for _ in digits.len()..width {
+        out.push('0');
     }
-    out.push_str(std::str::from_utf8(&buf[i..]).expect("ASCII digits"));
+    out.push_str(digits);
 }
 
 /// A real value rounded to the field's decimals, for typed outputs (the
