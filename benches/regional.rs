@@ -8,12 +8,14 @@
 //! - 1 and 2 threads at the largest count, and the speed-up,
 //! - each run's peak memory (max RSS of the child),
 //! - the I/O floor: reading only the DEM blocks the paths touch plus writing
-//!   the run's bytes, and the full run's ratio to it.
+//!   the run's bytes, and the full run's ratio to it,
+//! - the GeoPackage floor (GDAL copying the run's runout.gpkg), a run with
+//!   GeoJSON map layers only, and 2 shards merged.
 //!
 //! Commands:
 //!
-//!     cargo bench --bench regional                      # about a minute: 4000 x 4000 cells, 500 to 2000 paths
-//!     RUNOUT_BENCH_FULL=1 cargo bench --bench regional  # 10 000 x 10 000 cells of 5 m, 2 500 / 5 000 / 10 000 paths
+//!     cargo bench --bench regional                      # about 1.5 minutes: 4000 x 4000 cells, 500 to 2000 paths
+//!     RUNOUT_BENCH_FULL=1 cargo bench --bench regional  # about 6 minutes: 10 000 x 10 000 cells of 5 m, 2 500 / 5 000 / 10 000 paths
 //!     RUNOUT_BENCH_KEEP=1 ...                            # keep the case and the outputs (path printed)
 
 use gdal::raster::Buffer;
@@ -271,6 +273,29 @@ fn read_touched_blocks(dem: &Path, paths: &[PathLine]) -> (f64, usize) {
     (t.elapsed().as_secs_f64(), blocks.len())
 }
 
+/// GDAL's own time to write the run's GeoPackage, every feature and its
+/// spatial index: `ogr2ogr` copying it (one SQLite writer, as the run has).
+fn geopackage_floor(out: &Path, dir: &Path) {
+    let copy = dir.join("floor.gpkg");
+    let t = Instant::now();
+    let ok = Command::new("ogr2ogr")
+        .args(["-f", "GPKG"])
+        .arg(&copy)
+        .arg(out.join("runout.gpkg"))
+        .status()
+        .is_ok_and(|s| s.success());
+    let secs = t.elapsed().as_secs_f64();
+    if ok {
+        println!(
+            "GeoPackage floor: GDAL (ogr2ogr) writes the run's runout.gpkg, its {:.0} MiB and spatial indexes, in {secs:.2} s",
+            std::fs::metadata(&copy).map_or(0.0, |m| m.len() as f64 / 1048576.0)
+        );
+    } else {
+        println!("GeoPackage floor: not measured (ogr2ogr, from gdal-bin, is not here)");
+    }
+    let _ = std::fs::remove_file(copy);
+}
+
 /// The same run as 2 shards, one after the other on this machine (on a
 /// cluster they run side by side), then merged: the time of each, the
 /// bytes a shard keeps per path for the merge, and whether the merged run
@@ -426,6 +451,33 @@ fn main() {
                 bytes as f64 / 1048576.0,
                 read_s + write_s,
                 secs / (read_s + write_s)
+            );
+            geopackage_floor(out, &dir_path);
+            let geojson_out = dir_path.join(format!("out-{count}-geojson"));
+            let (secs, rss, _) = run(&[
+                "run",
+                "--dem",
+                dem.to_str().unwrap(),
+                "--paths",
+                pf.to_str().unwrap(),
+                "--split-points",
+                sf.to_str().unwrap(),
+                "--p",
+                "0.5,0.8,0.9,0.95,0.99",
+                "--zone-width",
+                "60",
+                "--plots",
+                "false",
+                "--threads",
+                "2",
+                "--vector-format",
+                "geojson",
+                "--out",
+                geojson_out.to_str().unwrap(),
+            ]);
+            println!(
+                "{count} paths, 2 threads, map layers as GeoJSON only (no runout.gpkg, so no project): {secs:.2} s ({:.0} paths/s), peak memory {rss:.0} MiB",
+                count as f64 / secs
             );
             shards_and_merge(&dem, &pf, &sf, &dir_path, out, count);
         }

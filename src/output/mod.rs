@@ -144,7 +144,7 @@ struct GpkgThread {
 impl GpkgThread {
     fn start(mut file: gpkg::GeoPackage, wanted: Wanted, dir: PathBuf) -> GpkgThread {
         let (queue, chunks) = std::sync::mpsc::sync_channel::<std::sync::Arc<ChunkTables>>(1);
-        let thread = std::thread::spawn(move || {
+        let thread = std::thread::Builder::new().name("runout-gpkg".into()).spawn(move || {
             let mut busy = 0.0;
             for chunk in chunks {
                 let started = std::time::Instant::now();
@@ -153,7 +153,9 @@ impl GpkgThread {
             }
             Ok((file, busy))
         });
-        GpkgThread { queue: Some(queue), thread: Some(thread) }
+        // Without a thread of its own (none to be had), the file is not
+        // written: the run says so when it joins it.
+        GpkgThread { queue: Some(queue), thread: thread.ok() }
     }
 
     /// Queues a chunk; false when the writer has stopped on an error.
