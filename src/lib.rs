@@ -21,6 +21,7 @@ pub mod output;
 pub mod parabola;
 pub mod pipeline;
 pub mod profile;
+pub mod progress;
 pub mod ranges;
 pub mod runout;
 pub mod shard;

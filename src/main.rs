@@ -7,7 +7,7 @@ use runout::merge::{OutcomeWriter, Shards, OUTCOMES};
 use runout::output::folder::{Manifest, RunFolder};
 use runout::output::{RunStart, RunWriter};
 use runout::pipeline::Tally;
-use std::io::IsTerminal;
+use runout::progress::{ProgressMode, Reporter};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -38,6 +38,9 @@ enum Command {
     Run {
         /// Job file (runout.toml).
         job: Option<PathBuf>,
+        /// How the run shows its progress: a bar on a terminal (auto), JSON lines on stderr for a program (json: start, progress, warning, note, path_error, error, end), or worded lines only (off).
+        #[arg(long, value_enum, default_value_t = ProgressMode::Auto, value_name = "HOW")]
+        progress: ProgressMode,
         #[command(flatten)]
         settings: Box<Settings>,
     },
@@ -56,6 +59,9 @@ enum Command {
     /// fit needs at least 5 paths. Exit code: 0, 2 when some were left out,
     /// 1 on a fatal error (or degenerate data).
     Fit {
+        /// As for `run`: auto, bar, json or off.
+        #[arg(long, value_enum, default_value_t = ProgressMode::Auto, value_name = "HOW")]
+        progress: ProgressMode,
         #[command(flatten)]
         settings: Box<runout::fit::FitSettings>,
     },
@@ -79,6 +85,9 @@ enum Command {
         /// Worker threads for the writers; 0 means one per core. [default: 0]
         #[arg(long, value_name = "N")]
         threads: Option<usize>,
+        /// As for `run`: auto, bar, json or off.
+        #[arg(long, value_enum, default_value_t = ProgressMode::Auto, value_name = "HOW")]
+        progress: ProgressMode,
     },
 }
 
@@ -97,20 +106,25 @@ fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { EXIT_FATAL } else { EXIT_COMPLETE });
         }
     };
-    runout::output::folder::remove_partial_on_signal();
+    let mode = match &cli.command {
+        Command::Run { progress, .. } | Command::Fit { progress, .. } | Command::Merge { progress, .. } => *progress,
+        Command::Ranges => ProgressMode::Off,
+    };
+    let reporter = Reporter::new(mode);
+    runout::output::folder::remove_partial_on_signal(reporter.is_json());
     let result = match cli.command {
         Command::Ranges => {
             print!("{}", runout::ranges::describe());
             Ok(EXIT_COMPLETE)
         }
-        Command::Run { job, settings } => run(job, *settings),
-        Command::Fit { settings } => fit(*settings),
-        Command::Merge { dirs, out, threads } => merge(dirs, out, threads),
+        Command::Run { job, settings, .. } => run(job, *settings, &reporter),
+        Command::Fit { settings, .. } => fit(*settings, &reporter),
+        Command::Merge { dirs, out, threads, .. } => merge(dirs, out, threads, &reporter),
     };
     match result {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("error: {e}");
+            reporter.fatal(&e.to_string(), EXIT_FATAL);
             ExitCode::from(EXIT_FATAL)
         }
     }
@@ -132,11 +146,6 @@ fn sample_job() -> Result<PathBuf, FatalError> {
         })
 }
 
-/// A progress bar on a terminal, never in CI logs.
-fn show_progress() -> bool {
-    std::io::stderr().is_terminal() && std::env::var_os("CI").is_none()
-}
-
 /// Settings as JSON for the manifest, unset ones left out.
 fn settings_json(s: &impl serde::Serialize) -> serde_json::Value {
     let mut v = serde_json::to_value(s).unwrap_or_default();
@@ -146,12 +155,12 @@ fn settings_json(s: &impl serde::Serialize) -> serde_json::Value {
     v
 }
 
-fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
+fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> Result<u8, FatalError> {
     let job_file = match job_file {
         Some(j) => Some(j),
         None if !flags.has_inputs() => {
             let sample = sample_job()?;
-            eprintln!("no job given: running the sample job {}", sample.display());
+            reporter.say("note", &format!("no job given: running the sample job {}", sample.display()));
             Some(sample)
         }
         None => None,
@@ -166,7 +175,8 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
     let started = std::time::Instant::now();
     let prepared = runout::pipeline::prepare(&job)?;
     let read = started.elapsed().as_secs_f64();
-    let mut output = Output::create(&job, &prepared, &folder)?;
+    reporter.start("run", prepared.features.len(), &scenario_names(&job), &job.out);
+    let mut output = Output::create(&job, &prepared, &folder, reporter)?;
     // A shard also keeps its paths' outcomes, for `runout merge`.
     let shard_file =
         |e: String| FatalError::Output(format!("cannot write {}: {e}", folder.out().join(OUTCOMES).display()));
@@ -174,7 +184,7 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
         Some(_) => Some(OutcomeWriter::create(folder.path()).map_err(shard_file)?),
         None => None,
     };
-    let computing = prepared.run(&job, show_progress(), |chunk, messages| {
+    let computing = prepared.run(&job, reporter, |chunk, messages| {
         if let Some(o) = &mut outcomes {
             o.append(&chunk).map_err(shard_file)?;
         }
@@ -187,6 +197,7 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
     inputs.extend(job.split_points.clone());
     inputs.extend(job_file.map(|p| p.display().to_string()));
     let done = output.finish(folder, Manifest::new(settings_json(&settings), inputs, 0))?;
+    reporter.end(done.code, done.tally_json(), &job.out);
     let total = started.elapsed().as_secs_f64();
     let (profiles, science) = prepared.stages.seconds();
     println!(
@@ -199,7 +210,7 @@ fn run(job_file: Option<PathBuf>, flags: Settings) -> Result<u8, FatalError> {
 }
 
 /// Joins the shards of a run into the outputs of the single run.
-fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>) -> Result<u8, FatalError> {
+fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter: &Reporter) -> Result<u8, FatalError> {
     let mut shards = Shards::open(&dirs)?;
     let mut settings: Settings = serde_json::from_value(shards.settings.clone()).map_err(|e| {
         runout::error::fatal(format!(
@@ -218,14 +229,13 @@ fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>) -> Result<u8,
             job.paths, prepared.layer.paths, shards.layer.paths
         )));
     }
-    let mut output = Output::create(&job, &prepared, &folder)?;
+    reporter.start("merge", prepared.features.len(), &scenario_names(&job), &job.out);
+    let mut output = Output::create(&job, &prepared, &folder, reporter)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(job.threads)
         .build()
         .map_err(|e| runout::error::fatal(format!("cannot start {} worker threads: {e}", job.threads)))?;
     pool.install(|| -> Result<(), FatalError> {
-        let bar = runout::pipeline::path_bar(prepared.features.len(), show_progress());
-        let messages = runout::pipeline::Messages::new(bar.clone());
         for chunk in prepared.features.chunks(runout::pipeline::CHUNK) {
             let mut outcomes = Vec::with_capacity(chunk.len());
             for f in chunk {
@@ -241,10 +251,12 @@ fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>) -> Result<u8,
                     }
                 }
             }
-            bar.inc(outcomes.len() as u64);
-            output.write_chunk(outcomes, &messages)?;
+            output.write_chunk(outcomes, reporter)?;
+            for _ in chunk {
+                reporter.path_done();
+            }
         }
-        bar.finish_and_clear();
+        reporter.finish_paths();
         Ok(())
     })?;
     if let Some(extra) = shards.next_outcome()? {
@@ -258,6 +270,7 @@ fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>) -> Result<u8,
     inputs.extend(job.split_points.clone());
     inputs.extend(dirs.iter().map(|d| d.display().to_string()));
     let done = output.finish(folder, Manifest::new(settings_json(&settings), inputs, 0))?;
+    reporter.end(done.code, done.tally_json(), &job.out);
     println!(
         "{}; merged {} shards into {} in {:.2} s",
         done.counts,
@@ -283,6 +296,7 @@ struct Done {
     /// "N paths (...), M of K scenarios complete; profile step ..., model ..."
     counts: String,
     writing: f64,
+    tally: Tally,
 }
 
 impl<'a> Output<'a> {
@@ -290,9 +304,10 @@ impl<'a> Output<'a> {
         job: &'a Job,
         prepared: &'a runout::pipeline::Prepared,
         folder: &RunFolder,
+        reporter: &Reporter,
     ) -> Result<Output<'a>, FatalError> {
         for w in &prepared.warnings {
-            eprintln!("warning: {w}");
+            reporter.warning(w);
         }
         let summary = job.summary(prepared.ds);
         let start = RunStart {
@@ -312,18 +327,18 @@ impl<'a> Output<'a> {
     fn write_chunk(
         &mut self,
         chunk: Vec<runout::pipeline::PathOutcome>,
-        messages: &runout::pipeline::Messages,
+        reporter: &Reporter,
     ) -> Result<(), FatalError> {
         for r in &chunk {
             self.tally.add(r);
             if r.reversed {
-                messages.say(&format!("note: {} was drawn uphill and has been turned round", r.label()));
+                reporter.note(&r.id, &r.name, "was drawn uphill and has been turned round");
             }
             match &r.analysis {
-                Err(e) => messages.say(&format!("error: {}: {e}", r.label())),
+                Err(e) => reporter.path_error(&r.id, &r.name, None, &e.to_string()),
                 Ok(a) => {
                     for s in a.scenarios.iter().filter(|s| !s.complete()) {
-                        messages.say(&format!("error: {}: {}", r.label(), s.status()));
+                        reporter.path_error(&r.id, &r.name, Some(&s.level.label()), &s.status());
                     }
                 }
             }
@@ -354,18 +369,34 @@ impl<'a> Output<'a> {
             self.ds,
             self.model,
         );
-        Ok(Done { code, counts, writing })
+        Ok(Done { code, counts, writing, tally })
     }
 }
 
-fn fit(settings: runout::fit::FitSettings) -> Result<u8, FatalError> {
+impl Done {
+    /// The counts of `--progress json`'s end event.
+    fn tally_json(&self) -> serde_json::Value {
+        let t = &self.tally;
+        serde_json::json!({
+            "paths": t.paths, "paths_ok": t.paths - t.failed_paths, "paths_failed": t.failed_paths,
+            "scenarios": t.scenarios, "scenarios_complete": t.scenarios - t.failed_scenarios,
+        })
+    }
+}
+
+/// The run's scenarios by name, for the start event.
+fn scenario_names(job: &Job) -> Vec<String> {
+    job.outputs.levels.iter().map(|l| l.label()).collect()
+}
+
+fn fit(settings: runout::fit::FitSettings, reporter: &Reporter) -> Result<u8, FatalError> {
     let folder = RunFolder::begin(&settings.out)?;
-    let report = runout::fit::fit(&settings, show_progress())?;
+    let report = runout::fit::fit(&settings, reporter)?;
     for w in &report.warnings {
-        eprintln!("warning: {w}");
+        reporter.warning(w);
     }
     for l in &report.left_out {
-        eprintln!("left out: {l}");
+        reporter.say("left out", l);
     }
     runout::fit::write(&report, folder.path(), folder.out()).map_err(FatalError::Output)?;
     let code = if report.left_out.is_empty() { EXIT_COMPLETE } else { EXIT_PARTIAL };
@@ -373,6 +404,11 @@ fn fit(settings: runout::fit::FitSettings) -> Result<u8, FatalError> {
     inputs.extend(settings.split_points.clone());
     folder.commit(Manifest::new(settings_json(&settings), inputs, code as i32))?;
     let f = &report.fit;
+    reporter.end(
+        code,
+        serde_json::json!({"paths": f.gumbel.n + report.left_out.len(), "paths_fitted": f.gumbel.n, "paths_left_out": report.left_out.len()}),
+        &settings.out,
+    );
     println!(
         "fitted {} paths: Gumbel u = {:.4}, b = {:.4}, r = {:.4} (least squares, Weibull positions); maximum likelihood u = {}, b = {}",
         f.gumbel.n,

@@ -8,8 +8,8 @@ use crate::input::paths::{read_paths, LayerReport, LayerSpec, PathAttributes, Ve
 use crate::input::{fatal, split, FatalError};
 use crate::job::Job;
 use crate::profile::{project_onto, stations, Elevation, Profile, ProfileError, SampleError};
+use crate::progress::Reporter;
 use geo::Coord;
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
@@ -217,8 +217,8 @@ impl Prepared {
     pub fn run(
         &self,
         job: &Job,
-        progress: bool,
-        sink: impl FnMut(Vec<PathOutcome>, &Messages) -> Result<(), FatalError> + Send,
+        reporter: &Reporter,
+        sink: impl FnMut(Vec<PathOutcome>, &Reporter) -> Result<(), FatalError> + Send,
     ) -> Result<f64, FatalError> {
         let work = |f: &VectorFeature, reader: Result<&DemReader, &FatalError>| match (
             reader,
@@ -228,7 +228,7 @@ impl Prepared {
             (Ok(reader), None) => guarded(f, || process(f, &self.splits[f.index], reader, self.ds, job, &self.stages)),
             (Err(e), None) => PathOutcome::failed(f, PathError::Dem(e.to_string())),
         };
-        for_each_chunk(&self.features, &self.dem, job.threads, progress, work, sink)
+        for_each_chunk(&self.features, &self.dem, job.threads, reporter, work, sink)
     }
 }
 
@@ -249,51 +249,20 @@ fn guarded(f: &VectorFeature, work: impl FnOnce() -> PathOutcome) -> PathOutcome
 }
 
 /// Runs `work` on every path in parallel, each worker with its own DEM
-/// handle, with a progress bar when asked; results in input order.
+/// handle, each path counted done on `reporter`; results in input order.
 pub fn for_each_path<T: Send>(
     features: &[VectorFeature],
     dem: &DemInfo,
     threads: usize,
-    progress: bool,
+    reporter: &Reporter,
     work: impl Fn(&VectorFeature, Result<&DemReader, &FatalError>) -> T + Sync,
 ) -> Result<Vec<T>, FatalError> {
     let mut all = Vec::with_capacity(features.len());
-    for_each_chunk(features, dem, threads, progress, work, |chunk, _| {
+    for_each_chunk(features, dem, threads, reporter, work, |chunk, _| {
         all.extend(chunk);
         Ok(())
     })?;
     Ok(all)
-}
-
-/// Where a run's messages go while its progress bar is drawn: above the
-/// bar, which is redrawn below them.
-pub struct Messages {
-    bar: ProgressBar,
-}
-
-impl Messages {
-    pub fn new(bar: ProgressBar) -> Messages {
-        Messages { bar }
-    }
-
-    pub fn say(&self, line: &str) {
-        self.bar.suspend(|| eprintln!("{line}"));
-    }
-}
-
-/// A bar of paths done, their rate and the time left; hidden unless
-/// `shown`.
-pub fn path_bar(paths: usize, shown: bool) -> ProgressBar {
-    let bar = if shown { ProgressBar::new(paths as u64) } else { ProgressBar::hidden() };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} paths  {rate}  {elapsed} (eta {eta})").unwrap().with_key(
-            "rate",
-            |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
-                let _ = write!(w, "{:.0} paths/s", state.per_sec());
-            },
-        ),
-    );
-    bar
 }
 
 /// Wall seconds spent in `f`, added to `total`.
@@ -311,13 +280,11 @@ pub fn for_each_chunk<T: Send>(
     features: &[VectorFeature],
     dem: &DemInfo,
     threads: usize,
-    progress: bool,
+    reporter: &Reporter,
     work: impl Fn(&VectorFeature, Result<&DemReader, &FatalError>) -> T + Sync,
-    mut sink: impl FnMut(Vec<T>, &Messages) -> Result<(), FatalError> + Send,
+    mut sink: impl FnMut(Vec<T>, &Reporter) -> Result<(), FatalError> + Send,
 ) -> Result<f64, FatalError> {
     let computing = std::sync::Mutex::new(0.0);
-    let bar = path_bar(features.len(), progress);
-    let messages = Messages { bar: bar.clone() };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -332,7 +299,7 @@ pub fn for_each_chunk<T: Send>(
                         || DemReader::open(dem),
                         |reader, f| {
                             let r = work(f, reader.as_ref());
-                            bar.inc(1);
+                            reporter.path_done();
                             r
                         },
                     )
@@ -343,7 +310,7 @@ pub fn for_each_chunk<T: Send>(
         for chunk in features.chunks(CHUNK) {
             let results = match pending.take() {
                 Some(previous) => {
-                    let (written, results) = rayon::join(|| sink(previous, &messages), || compute(chunk));
+                    let (written, results) = rayon::join(|| sink(previous, reporter), || compute(chunk));
                     written?;
                     results
                 }
@@ -351,9 +318,9 @@ pub fn for_each_chunk<T: Send>(
             };
             pending = Some(results);
         }
-        pending.map_or(Ok(()), |last| sink(last, &messages))
+        pending.map_or(Ok(()), |last| sink(last, reporter))
     });
-    bar.finish_and_clear();
+    reporter.finish_paths();
     done.map(|()| computing.into_inner().unwrap())
 }
 

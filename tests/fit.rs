@@ -222,3 +222,23 @@ fn bad_observations_are_reported_and_left_out() {
     assert!(r.stderr.contains("the alpha-beta regression does not hold on these paths"), "{}", r.stderr);
     assert!(!d.join("fit").join("fit.json").exists());
 }
+
+/// `runout fit --progress json`: every path counted, the end says how many
+/// were fitted.
+#[test]
+fn fit_says_its_progress_as_json_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(d, true);
+    let r = fit(d, &["--progress", "json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let ev: Vec<serde_json::Value> = r.stderr.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(ev[0]["event"], "start");
+    assert_eq!(ev[0]["paths"], N);
+    let last = ev.iter().rev().find(|e| e["event"] == "progress").unwrap();
+    assert_eq!((last["done"].as_u64(), last["total"].as_u64()), (Some(N as u64), Some(N as u64)));
+    let end = ev.last().unwrap();
+    assert_eq!((end["event"].as_str(), end["exit_code"].as_u64()), (Some("end"), Some(0)));
+    assert_eq!(end["paths_fitted"], N);
+    assert!(end["files"].as_array().unwrap().iter().any(|f| f == "fit.json"));
+}

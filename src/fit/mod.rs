@@ -236,7 +236,7 @@ fn match_points(
     (out, notes)
 }
 
-pub fn fit(settings: &FitSettings, progress: bool) -> Result<FitReport, FatalError> {
+pub fn fit(settings: &FitSettings, reporter: &crate::progress::Reporter) -> Result<FitReport, FatalError> {
     if settings.beta_angle <= 0.0 || settings.beta_angle >= 90.0 {
         return Err(fatal(format!("--beta-angle must lie between 0 and 90 degrees, not {}", settings.beta_angle)));
     }
@@ -295,7 +295,8 @@ pub fn fit(settings: &FitSettings, progress: bool) -> Result<FitReport, FatalErr
                 .map_err(|e| format!("{}: {e}; left out", label(f))),
         )
     };
-    let results = for_each_path(&paths, &dem, settings.threads, progress, work)?;
+    reporter.start("fit", paths.len(), &[], &settings.out);
+    let results = for_each_path(&paths, &dem, settings.threads, reporter, work)?;
     let mut observed = Vec::new();
     for r in results.into_iter().flatten() {
         match r {

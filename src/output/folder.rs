@@ -19,9 +19,18 @@ pub const MANIFEST: &str = "runout-run.json";
 static ACTIVE: Mutex<Option<(PathBuf, String)>> = Mutex::new(None);
 
 /// Installs the SIGINT/SIGTERM handler: the partial folder is removed
-/// before the process exits (exit 1).
-pub fn remove_partial_on_signal() {
-    let _ = ctrlc::set_handler(|| {
+/// before the process exits (exit 1). `json`: the words go out as
+/// `--progress json`'s error and end events.
+pub fn remove_partial_on_signal(json: bool) {
+    let _ = ctrlc::set_handler(move || {
+        let say = |message: String| {
+            if json {
+                eprintln!("{}", serde_json::json!({"event": "error", "message": message}));
+                eprintln!("{}", serde_json::json!({"event": "end", "exit_code": 1}));
+            } else {
+                eprintln!("error: {message}");
+            }
+        };
         let active = ACTIVE.lock().map(|a| a.clone()).unwrap_or(None);
         if let Some((staging, out)) = active {
             // Writers may still be adding files. Moved aside first, the
@@ -36,9 +45,9 @@ pub fn remove_partial_on_signal() {
                     break;
                 }
             }
-            eprintln!("error: {}", FatalError::Interrupted { out });
+            say(FatalError::Interrupted { out }.to_string());
         } else {
-            eprintln!("error: interrupted");
+            say("interrupted".into());
         }
         // Not `exit`: its atexit handlers tear GDAL down while worker
         // threads may still be inside it, which can crash the process
