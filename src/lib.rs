@@ -22,6 +22,7 @@ pub mod parabola;
 pub mod pipeline;
 pub mod profile;
 pub mod progress;
+pub mod qgis_plugin;
 pub mod ranges;
 pub mod runout;
 pub mod shard;

@@ -46,7 +46,11 @@ enum Command {
     },
     /// Lists the Gumbel range presets and the alpha-beta regression sets,
     /// with their coefficients and sources.
-    Ranges,
+    Ranges {
+        /// As JSON: one object per preset or set, with its --model (and --range).
+        #[arg(long)]
+        json: bool,
+    },
     /// Calibrates a mountain range from observed extreme run-outs.
     ///
     /// Fits the Gumbel run-out-ratio distribution (u, b) by least squares
@@ -64,6 +68,14 @@ enum Command {
         progress: ProgressMode,
         #[command(flatten)]
         settings: Box<runout::fit::FitSettings>,
+    },
+    /// Writes the QGIS plugin (a Processing provider that runs this binary)
+    /// as runout_processing.zip into DIR, for QGIS's Plugins > Manage and
+    /// Install Plugins > Install from ZIP.
+    QgisPlugin {
+        /// Folder to write runout_processing.zip into.
+        #[arg(long, value_name = "DIR", default_value = ".")]
+        out: PathBuf,
     },
     /// Joins the shards of one run (`runout run --shard K/N`, each into its
     /// own --out) into the outputs of the single run, byte for byte.
@@ -108,18 +120,31 @@ fn main() -> ExitCode {
     };
     let mode = match &cli.command {
         Command::Run { progress, .. } | Command::Fit { progress, .. } | Command::Merge { progress, .. } => *progress,
-        Command::Ranges => ProgressMode::Off,
+        Command::Ranges { .. } | Command::QgisPlugin { .. } => ProgressMode::Off,
     };
     let reporter = Reporter::new(mode);
     runout::output::folder::remove_partial_on_signal(reporter.is_json());
     let result = match cli.command {
-        Command::Ranges => {
-            print!("{}", runout::ranges::describe());
+        Command::Ranges { json } => {
+            if json {
+                println!("{}", runout::ranges::describe_json());
+            } else {
+                print!("{}", runout::ranges::describe());
+            }
             Ok(EXIT_COMPLETE)
         }
         Command::Run { job, settings, .. } => run(job, *settings, &reporter),
         Command::Fit { settings, .. } => fit(*settings, &reporter),
         Command::Merge { dirs, out, threads, .. } => merge(dirs, out, threads, &reporter),
+        Command::QgisPlugin { out } => runout::qgis_plugin::write_zip(&out)
+            .map(|path| {
+                println!(
+                    "wrote {}: in QGIS, Plugins > Manage and Install Plugins > Install from ZIP; the algorithms are in the Processing Toolbox under runout",
+                    path.display()
+                );
+                EXIT_COMPLETE
+            })
+            .map_err(FatalError::Output),
     };
     match result {
         Ok(code) => ExitCode::from(code),

@@ -65,3 +65,26 @@ pub fn describe() -> String {
     }
     s
 }
+
+/// The presets and sets as JSON (`runout ranges --json`), for programs
+/// that offer them as choices (the QGIS plugin): each with its `model`
+/// and, for a Gumbel range, its `range`.
+pub fn describe_json() -> serde_json::Value {
+    let mut v: Vec<serde_json::Value> = RANGES
+        .iter()
+        .map(|r| {
+            serde_json::json!({
+                "kind": "gumbel", "model": "gumbel", "range": r.name, "u": r.gumbel.u, "b": r.gumbel.b,
+                "source": r.source,
+            })
+        })
+        .collect();
+    v.extend(REGRESSIONS.iter().map(|r| {
+        let c = r.coefficients;
+        serde_json::json!({
+            "kind": "regression", "model": r.name, "k1": c.k1, "k2": c.k2, "k3": c.k3, "k4": c.k4, "sd": c.sd,
+            "source": r.source,
+        })
+    }));
+    serde_json::Value::Array(v)
+}

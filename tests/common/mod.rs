@@ -2,6 +2,8 @@
 //! the `runout` binary run on them, its CSV outputs read back.
 #![allow(dead_code)]
 
+pub mod fit_case;
+
 use gdal::raster::Buffer;
 use gdal::spatial_ref::{AxisMappingStrategy, CoordTransform, SpatialRef};
 use gdal::vector::{FieldDefn, Geometry, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType};

@@ -1,0 +1,100 @@
+"""Processing algorithm: calibrate a mountain range from observed extreme
+run-outs with `runout fit`."""
+
+import os
+import tempfile
+import json
+import shutil
+
+from qgis.core import (
+    QgsProcessing,
+    QgsProcessingAlgorithm,
+    QgsProcessingOutputFile,
+    QgsProcessingOutputNumber,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterFeatureSource,
+    QgsProcessingParameterField,
+    QgsProcessingParameterFolderDestination,
+    QgsProcessingParameterNumber,
+    QgsProcessingParameterRasterLayer,
+)
+
+from . import binary, inputs, runner
+
+HELP = """Fits a mountain range's Gumbel run-out-ratio distribution (u, b) and its alpha-beta regression from observed extreme run-outs: one point per path, where the largest avalanche on record stopped.
+
+The output folder receives fit.json (give it as FIT to "Avalanche run-out and speeds" to map the range's own scenarios: Gumbel from the fit, or the fitted regression with ab-fit), fit_paths.csv and the Gumbel plot fit_gumbel.svg. Paths whose run-out lies above their beta point or off the path are left out and listed in the log; a fit needs at least 5 paths."""
+
+
+class RunoutFitAlgorithm(QgsProcessingAlgorithm):
+    DEM, PATHS, RUNOUTS, ID_FIELD, SPLIT_POINTS = "DEM", "PATHS", "RUNOUTS", "ID_FIELD", "SPLIT_POINTS"
+    MATCH_MAX_DIST, WITH_ZPP, OUTPUT = "MATCH_MAX_DIST", "WITH_ZPP", "OUTPUT"
+
+    def createInstance(self):  # noqa: N802
+        return RunoutFitAlgorithm()
+
+    def name(self):
+        return "runout_fit"
+
+    def displayName(self):  # noqa: N802
+        return "Calibrate a range from observed run-outs (runout fit)"
+
+    def group(self):
+        return "Snow avalanches"
+
+    def groupId(self):  # noqa: N802
+        return "avalanches"
+
+    def shortHelpString(self):  # noqa: N802
+        return HELP
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        self.addParameter(QgsProcessingParameterRasterLayer(self.DEM, "DEM (projected CRS in metres)"))
+        self.addParameter(QgsProcessingParameterFeatureSource(self.PATHS, "Avalanche paths", [QgsProcessing.TypeVectorLine]))
+        self.addParameter(QgsProcessingParameterFeatureSource(self.RUNOUTS, "Observed extreme run-outs", [QgsProcessing.TypeVectorPoint]))
+        self.addParameter(
+            QgsProcessingParameterField(self.ID_FIELD, "Id field of paths and run-outs (default: id; a run-out without one goes to the nearest path)", parentLayerParameterName=self.PATHS, optional=True)
+        )
+        self.addParameter(QgsProcessingParameterFeatureSource(self.SPLIT_POINTS, "Split points", [QgsProcessing.TypeVectorPoint], optional=True))
+        self.addParameter(QgsProcessingParameterNumber(self.MATCH_MAX_DIST, "Farthest a run-out may lie from its path (m)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01))
+        self.addParameter(QgsProcessingParameterBoolean(self.WITH_ZPP, "Regression with z'' (curvature)", defaultValue=False))
+        self.addParameter(QgsProcessingParameterFolderDestination(self.OUTPUT, "Output folder"))
+        self.addOutput(QgsProcessingOutputFile("FIT", "Fit file (fit.json)"))
+        self.addOutput(QgsProcessingOutputFile("GUMBEL_PLOT", "Gumbel plot (fit_gumbel.svg)"))
+        self.addOutput(QgsProcessingOutputNumber("U", "Gumbel u"))
+        self.addOutput(QgsProcessingOutputNumber("B", "Gumbel b"))
+        self.addOutput(QgsProcessingOutputNumber("PATHS_FITTED", "Paths fitted"))
+
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        exe = binary.find()
+        out = os.path.abspath(self.parameterAsString(parameters, self.OUTPUT, context))
+        staging = tempfile.mkdtemp(prefix="runout-fit-")
+        try:
+            args = [exe, "fit", "--dem", inputs.raster_file(self.parameterAsRasterLayer(parameters, self.DEM, context), "DEM")]
+            for name, flag, stem in [(self.PATHS, "--paths", "paths"), (self.RUNOUTS, "--runouts", "runouts"), (self.SPLIT_POINTS, "--split-points", "split_points")]:
+                found = inputs.vector_file(self, parameters, name, context, staging, stem)
+                if found:
+                    path, layer = found
+                    args += [flag, path] + ([f"{flag}-layer", layer] if layer else [])
+            id_field = self.parameterAsString(parameters, self.ID_FIELD, context)
+            if id_field:
+                args += ["--id-field", id_field]
+            if parameters.get(self.MATCH_MAX_DIST) not in (None, ""):
+                args += ["--match-max-dist", str(self.parameterAsDouble(parameters, self.MATCH_MAX_DIST, context))]
+            if self.parameterAsBool(parameters, self.WITH_ZPP, context):
+                args.append("--with-zpp")
+            args += ["--out", out, "--progress", "json"]
+            _, end, _ = runner.run(args, feedback)
+        finally:
+            shutil.rmtree(staging, ignore_errors=True)
+        with open(os.path.join(out, "fit.json"), encoding="utf-8") as f:
+            fit = json.load(f)
+        gumbel = fit.get("gumbel", {})
+        feedback.setProgress(100)
+        return {
+            "FIT": os.path.join(out, "fit.json"),
+            "GUMBEL_PLOT": os.path.join(out, "fit_gumbel.svg"),
+            "U": gumbel.get("u"),
+            "B": gumbel.get("b"),
+            "PATHS_FITTED": (end or {}).get("paths_fitted", gumbel.get("n")),
+        }

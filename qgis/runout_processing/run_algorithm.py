@@ -1,0 +1,220 @@
+"""Processing algorithm: avalanche run-out and speeds (McClung 1990) with
+`runout run`."""
+
+import os
+import shlex
+import shutil
+import tempfile
+
+from qgis.core import (
+    QgsProcessing,
+    QgsProcessingAlgorithm,
+    QgsProcessingException,
+    QgsProcessingOutputFile,
+    QgsProcessingOutputFolder,
+    QgsProcessingOutputNumber,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterDefinition,
+    QgsProcessingParameterEnum,
+    QgsProcessingParameterFeatureSource,
+    QgsProcessingParameterField,
+    QgsProcessingParameterFile,
+    QgsProcessingParameterFolderDestination,
+    QgsProcessingParameterNumber,
+    QgsProcessingParameterRasterLayer,
+    QgsProcessingParameterString,
+    QgsProject,
+)
+
+from . import binary, inputs, job, models, results, runner
+
+HELP = """Runs runout on the layers of the project: each path's long profile from the DEM, its beta point (where the slope first declines to the beta angle), the extreme run-out of each scenario (Gumbel run-out ratio for the probabilities given, or the alpha-beta regression's 0, -1, -2 and +1 SD), design speeds and impact pressures along the whole path and their hazard envelope.
+
+The output folder receives the run whole (the previous run stays until the new one is complete; Cancel keeps it): runout.gpkg with every map layer styled, runout.qgs, report.html, the long-profile plots in profiles/, the CSV tables, and job/runout.toml, the job file of this run: `runout run job/runout.toml --out DIR` makes it again from the command line. A layer no file backs (a memory or database layer) or a selection is exported to job/ for the run.
+
+The run's layers are added to the project in a group named after the job; a path's long-profile plot is its map tip and its action "Open long-profile plot".
+
+Paths that fail, and scenarios without a result, are listed in the log with their reasons; the run still gives the others (exit code 2)."""
+
+
+class RunoutRunAlgorithm(QgsProcessingAlgorithm):
+    DEM, PATHS, ID_FIELD, SPLIT_POINTS = "DEM", "PATHS", "ID_FIELD", "SPLIT_POINTS"
+    MODEL, PROBABILITIES, FIT = "MODEL", "PROBABILITIES", "FIT"
+    DS, BETA_ANGLE, BETA_MIN_RUN = "DS", "BETA_ANGLE", "BETA_MIN_RUN"
+    ZONE_WIDTH, SPEED_BREAKS, PRESSURE_BREAKS = "ZONE_WIDTH", "SPEED_BREAKS", "PRESSURE_BREAKS"
+    OUTPUT, JOB_NAME, LOAD = "OUTPUT", "JOB_NAME", "LOAD"
+    # Advanced: job-file keys of runout run, by parameter.
+    NUMBERS = {
+        "EXTEND_RUNOUT": ("extend_runout", "Extend each path straight past its end by (m)", None),
+        "MU0": ("mu0", "mu0, friction at the top of eq. 16 (default 0.2, Table I; a path's mu0 attribute wins)", None),
+        "N": ("n", "n, the exponent of eq. 16 (default by beta, Table I; a path's n attribute wins)", None),
+        "RHO": ("rho", "Flow density for the impact pressure (kg/m3, default 300)", None),
+        "LINE_WIDTH": ("line_width", "Length of the run-out lines across the path (m, default 200)", None),
+        "SPLIT_MAX_DIST": ("split_max_dist", "Farthest a split point may lie from its path (m, default 100)", None),
+    }
+    MAP_SCENARIO, PLOTS, THREADS, EXTRA = "MAP_SCENARIO", "PLOTS", "THREADS", "EXTRA"
+
+    def __init__(self):
+        super().__init__()
+        self._choices = None
+        self._loaded = None
+
+    def createInstance(self):  # noqa: N802
+        return RunoutRunAlgorithm()
+
+    def name(self):
+        return "runout_run"
+
+    def displayName(self):  # noqa: N802
+        return "Avalanche run-out and speeds (McClung 1990)"
+
+    def group(self):
+        return "Snow avalanches"
+
+    def groupId(self):  # noqa: N802
+        return "avalanches"
+
+    def shortHelpString(self):  # noqa: N802
+        return HELP
+
+    def choices(self):
+        if self._choices is None:
+            try:
+                path = binary.find()
+            except QgsProcessingException:
+                path = None
+            self._choices = models.choices(path)
+        return self._choices
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        self.addParameter(QgsProcessingParameterRasterLayer(self.DEM, "DEM (projected CRS in metres)"))
+        self.addParameter(
+            QgsProcessingParameterFeatureSource(self.PATHS, "Avalanche paths (centrelines, top down)", [QgsProcessing.TypeVectorLine])
+        )
+        self.addParameter(
+            QgsProcessingParameterField(self.ID_FIELD, "Path id field (default: id, else the feature id)", parentLayerParameterName=self.PATHS, optional=True)
+        )
+        self.addParameter(
+            QgsProcessingParameterFeatureSource(self.SPLIT_POINTS, "Split points", [QgsProcessing.TypeVectorPoint], optional=True)
+        )
+        self.addParameter(QgsProcessingParameterEnum(self.MODEL, "Run-out model", options=[c[0] for c in self.choices()], defaultValue=0))
+        self.addParameter(
+            QgsProcessingParameterString(self.PROBABILITIES, "Probabilities of the Gumbel model (comma-separated)", defaultValue="0.5,0.8,0.9,0.95,0.99", optional=True)
+        )
+        self.addParameter(QgsProcessingParameterFile(self.FIT, "Fit file (fit.json of the calibration algorithm)", extension="json", optional=True))
+        self.addParameter(QgsProcessingParameterNumber(self.DS, "Profile step (m; default 10, or the DEM cell)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01))
+        self.addParameter(QgsProcessingParameterNumber(self.BETA_ANGLE, "Beta angle (degrees)", QgsProcessingParameterNumber.Double, defaultValue=10.0, minValue=0.1, maxValue=89.9))
+        self.addParameter(QgsProcessingParameterNumber(self.BETA_MIN_RUN, "Beta point: shortest run below the angle (m)", QgsProcessingParameterNumber.Double, defaultValue=30.0, minValue=0.0))
+        self.addParameter(QgsProcessingParameterNumber(self.ZONE_WIDTH, "Zone polygon width (m; paths' own width attribute wins)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01))
+        self.addParameter(QgsProcessingParameterString(self.SPEED_BREAKS, "Speed zone breaks (m/s, comma-separated; default 5,10,20,30,40)", optional=True))
+        self.addParameter(QgsProcessingParameterString(self.PRESSURE_BREAKS, "Pressure zone breaks (kPa, comma-separated; default 3,30: the Swiss yellow, blue, red)", optional=True))
+        self.addParameter(QgsProcessingParameterFolderDestination(self.OUTPUT, "Output folder"))
+        self.addParameter(QgsProcessingParameterString(self.JOB_NAME, "Job name (the layer group's; default the output folder's name)", optional=True))
+        self.addParameter(QgsProcessingParameterBoolean(self.LOAD, "Add the run's layers to the project", defaultValue=True))
+        advanced = []
+        for key, (_, label, _) in self.NUMBERS.items():
+            advanced.append(QgsProcessingParameterNumber(key, label, QgsProcessingParameterNumber.Double, optional=True))
+        advanced += [
+            QgsProcessingParameterString(self.MAP_SCENARIO, "Scenario the zone layers show (default: the most extreme)", optional=True),
+            QgsProcessingParameterBoolean(self.PLOTS, "Long-profile plots", defaultValue=True),
+            QgsProcessingParameterNumber(self.THREADS, "Worker threads (0: one per core)", QgsProcessingParameterNumber.Integer, defaultValue=0, minValue=0),
+            QgsProcessingParameterString(self.EXTRA, "More flags of runout run, as on the command line (e.g. --zone-bound drag --plot-format svg,png)", optional=True),
+        ]
+        for p in advanced:
+            p.setFlags(p.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
+            self.addParameter(p)
+        self.addOutput(QgsProcessingOutputFolder(self.OUTPUT, "Output folder"))
+        self.addOutput(QgsProcessingOutputFile("JOB", "Job file of the run"))
+        self.addOutput(QgsProcessingOutputFile("PROJECT", "QGIS project of the run (runout.qgs)"))
+        self.addOutput(QgsProcessingOutputNumber("EXIT_CODE", "Exit code (0 complete, 2 some results missing)"))
+        self.addOutput(QgsProcessingOutputNumber("PATHS", "Paths"))
+        self.addOutput(QgsProcessingOutputNumber("PATHS_FAILED", "Paths without a result"))
+        self.addOutput(QgsProcessingOutputNumber("SCENARIOS_INCOMPLETE", "Scenarios without every result"))
+
+    def settings(self, parameters, context, folder):
+        """The job's settings (job-file keys), the inputs exported into
+        `folder` where they must be."""
+        s = {}
+        s["dem"] = inputs.raster_file(self.parameterAsRasterLayer(parameters, self.DEM, context), "DEM")
+        paths = inputs.vector_file(self, parameters, self.PATHS, context, folder, "paths")
+        s["paths"], s["paths_layer"] = paths
+        s["id_field"] = self.parameterAsString(parameters, self.ID_FIELD, context) or None
+        split = inputs.vector_file(self, parameters, self.SPLIT_POINTS, context, folder, "split_points")
+        if split:
+            s["split_points"], s["split_points_layer"] = split
+        label, model = self.choices()[self.parameterAsEnum(parameters, self.MODEL, context)]
+        fit = self.parameterAsFile(parameters, self.FIT, context)
+        if model.get("fit") and not fit:
+            raise QgsProcessingException(f"the model '{label}' takes its figures from a fit file: give FIT")
+        s["model"] = model["model"]
+        s["range"] = model.get("range")
+        s["fit"] = os.path.abspath(fit) if fit and (model.get("fit") or model["model"] == "gumbel") else None
+        if s["fit"]:
+            s["range"] = None
+        if s["model"] == "gumbel":
+            s["p"] = job.numbers(self.parameterAsString(parameters, self.PROBABILITIES, context), "Probabilities")
+        if parameters.get(self.DS) not in (None, ""):
+            s["ds"] = self.parameterAsDouble(parameters, self.DS, context)
+        s["beta_angle"] = self.parameterAsDouble(parameters, self.BETA_ANGLE, context)
+        s["beta_min_run"] = self.parameterAsDouble(parameters, self.BETA_MIN_RUN, context)
+        if parameters.get(self.ZONE_WIDTH) not in (None, ""):
+            s["zone_width"] = self.parameterAsDouble(parameters, self.ZONE_WIDTH, context)
+        s["speed_breaks"] = job.numbers(self.parameterAsString(parameters, self.SPEED_BREAKS, context), "Speed zone breaks")
+        s["pressure_breaks"] = job.numbers(self.parameterAsString(parameters, self.PRESSURE_BREAKS, context), "Pressure zone breaks")
+        for key, (name, _, _) in self.NUMBERS.items():
+            if parameters.get(key) not in (None, ""):
+                s[name] = self.parameterAsDouble(parameters, key, context)
+        s["map_scenario"] = self.parameterAsString(parameters, self.MAP_SCENARIO, context) or None
+        s["plots"] = self.parameterAsBool(parameters, self.PLOTS, context)
+        return s
+
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        exe = binary.find()
+        out = os.path.abspath(self.parameterAsString(parameters, self.OUTPUT, context))
+        staging = tempfile.mkdtemp(prefix="runout-job-")
+        try:
+            settings = self.settings(parameters, context, staging)
+            comment = "runout job written by the QGIS plugin (runout_processing); run it again with\n  runout run runout.toml --out DIR"
+            job_path = os.path.join(staging, "runout.toml")
+            with open(job_path, "w", encoding="utf-8") as f:
+                f.write(job.toml(settings, comment))
+            args = [exe, "run", job_path, "--out", out, "--progress", "json"]
+            threads = self.parameterAsInt(parameters, self.THREADS, context)
+            if threads:
+                args += ["--threads", str(threads)]
+            args += shlex.split(self.parameterAsString(parameters, self.EXTRA, context) or "")
+            code, end, _ = runner.run(args, feedback)
+            # The job goes with the run: job/ beside its outputs, inputs
+            # exported for it relative to it.
+            kept = os.path.join(out, "job")
+            os.makedirs(kept, exist_ok=True)
+            for name in os.listdir(staging):
+                shutil.copy2(os.path.join(staging, name), os.path.join(kept, name))
+        finally:
+            shutil.rmtree(staging, ignore_errors=True)
+        with open(os.path.join(kept, "runout.toml"), encoding="utf-8") as f:
+            text = f.read()
+        with open(os.path.join(kept, "runout.toml"), "w", encoding="utf-8") as f:
+            f.write(text.replace(staging + os.sep, ""))
+        end = end or {}
+        name = self.parameterAsString(parameters, self.JOB_NAME, context) or os.path.basename(out.rstrip(os.sep))
+        self._loaded = (out, name) if self.parameterAsBool(parameters, self.LOAD, context) else None
+        feedback.setProgress(100)
+        return {
+            self.OUTPUT: out,
+            "JOB": os.path.join(kept, "runout.toml"),
+            "PROJECT": os.path.join(out, "runout.qgs"),
+            "EXIT_CODE": code,
+            "PATHS": end.get("paths", 0),
+            "PATHS_FAILED": end.get("paths_failed", 0),
+            "SCENARIOS_INCOMPLETE": end.get("scenarios", 0) - end.get("scenarios_complete", 0),
+        }
+
+    def postProcessAlgorithm(self, context, feedback):  # noqa: N802
+        # On the main thread: the layers go into the project here.
+        if self._loaded:
+            out, name = self._loaded
+            project = context.project() or QgsProject.instance()
+            added = results.add_to_project(out, name, project)
+            feedback.pushInfo(f"added {len(added)} layers to the group '{name}'")
+        return {}

@@ -1,0 +1,235 @@
+"""Runs the QGIS plugin (runout_processing, from the zip `runout qgis-plugin`
+writes) in QGIS headless, as a user of the Processing Toolbox would, and
+reports what came of it as JSON in WORK/check.json:
+
+- the provider and its two algorithms load;
+- the run algorithm on the avaGar sample loaded from its files (A), and
+  on a memory layer of its paths with 2 of 3 selected (B): results, the
+  feedback log (progress, errors), the layers added to the project;
+- a run cancelled part-way into a folder holding a run (C): the folder's
+  files before and after;
+- the fit algorithm on a made-up case, and its fit.json fed to the run
+  algorithm (D);
+- the messages when the binary is missing or too old (E).
+
+Usage: /usr/bin/python3 check_plugin.py PLUGIN_ZIP RUNOUT_BIN REPO FIT_CASE WORK
+Run with QT_QPA_PLATFORM=offscreen; leaves with os._exit (QGIS 3.22 may
+crash in exitQgis()).
+"""
+import hashlib
+import json
+import os
+import sys
+import traceback
+import zipfile
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+plugin_zip, runout_bin, repo, fit_case, work = sys.argv[1:6]
+plugins = os.path.join(work, "plugins")
+with zipfile.ZipFile(plugin_zip) as z:
+    z.extractall(plugins)
+sys.path.insert(0, plugins)
+sys.path.append("/usr/share/qgis/python/plugins")
+
+from qgis.core import (  # noqa: E402
+    QgsApplication,
+    QgsFeature,
+    QgsProcessingException,
+    QgsProcessingFeatureSourceDefinition,
+    QgsProcessingFeedback,
+    QgsProject,
+    QgsRasterLayer,
+    QgsVectorLayer,
+)
+
+app = QgsApplication([], False)
+app.initQgis()
+report = {"errors": []}
+
+
+def out(name):
+    return os.path.join(work, name)
+
+
+def files(folder):
+    """Every file under `folder` with its SHA-256."""
+    found = {}
+    for base, _, names in os.walk(folder):
+        for n in names:
+            p = os.path.join(base, n)
+            with open(p, "rb") as f:
+                found[os.path.relpath(p, folder)] = hashlib.sha256(f.read()).hexdigest()
+    return found
+
+
+class Feedback(QgsProcessingFeedback):
+    """Keeps what the algorithm told the user."""
+
+    def __init__(self, cancel_at=None):
+        super().__init__()
+        self.log = {"errors": [], "warnings": [], "info": [], "progress": []}
+        self.cancel_at = cancel_at
+        self.progressChanged.connect(self.on_progress)
+
+    def on_progress(self, p):
+        self.log["progress"].append(p)
+        if self.cancel_at is not None and 0 < p < self.cancel_at:
+            self.cancel()
+
+    def reportError(self, error, fatalError=False):  # noqa: N802,N803
+        self.log["errors"].append(error)
+
+    def pushWarning(self, warning):  # noqa: N802
+        self.log["warnings"].append(warning)
+
+    def pushInfo(self, info):  # noqa: N802
+        self.log["info"].append(info)
+
+
+def group_report(name):
+    group = QgsProject.instance().layerTreeRoot().findGroup(name)
+    if group is None:
+        return None
+    layers = []
+    for node in group.findLayers():
+        layer = node.layer()
+        r = layer.renderer()
+        layers.append(
+            {
+                "name": layer.name(),
+                "valid": layer.isValid(),
+                "features": layer.featureCount(),
+                "renderer": r.type() if r else None,
+                "visible": node.isVisible(),
+                "labels": bool(layer.labelsEnabled() and layer.labeling()),
+                "map_tip": layer.mapTipTemplate(),
+                "actions": [a.name() for a in layer.actions().actions()],
+            }
+        )
+    return {"layers": layers, "subgroups": [g.name() for g in group.children() if g.nodeType() == 0]}
+
+
+def run(alg, params, feedback):
+    import processing
+
+    try:
+        result = processing.run(alg, params, feedback=feedback)
+        return {k: v for k, v in result.items() if isinstance(v, (str, int, float))}, None
+    except QgsProcessingException as e:
+        return None, str(e)
+
+
+try:
+    from processing.core.Processing import Processing
+    from processing.core.ProcessingConfig import ProcessingConfig
+
+    Processing.initialize()
+    from runout_processing.plugin import RunoutPlugin
+
+    plugin = RunoutPlugin()
+    plugin.initProcessing()
+    ProcessingConfig.setSettingValue("RUNOUT_BINARY", runout_bin)
+    registry = QgsApplication.processingRegistry()
+    report["provider"] = registry.providerById("runout") is not None
+    report["algorithms"] = sorted(a.id() for a in registry.providerById("runout").algorithms())
+    alg = registry.algorithmById("runout:runout_run")
+    report["models"] = alg.parameterDefinition("MODEL").options()
+
+    gar = os.path.join(repo, "samples", "avagar")
+    dem = QgsRasterLayer(os.path.join(gar, "dem.tif"), "dem")
+    paths = QgsVectorLayer(os.path.join(gar, "paths.geojson"), "paths", "ogr")
+    split = QgsVectorLayer(os.path.join(gar, "split_points.geojson"), "split", "ogr")
+    for layer in (dem, paths, split):
+        QgsProject.instance().addMapLayer(layer)
+    base = {"DEM": dem, "SPLIT_POINTS": split, "MODEL": 0, "PROBABILITIES": "0.5,0.8,0.9,0.95"}
+
+    # A: layers from files.
+    fb = Feedback()
+    result, error = run("runout:runout_run", dict(base, PATHS=paths, OUTPUT=out("a"), JOB_NAME="avaGar Gumbel"), fb)
+    report["a"] = {"result": result, "error": error, "log": fb.log, "group": group_report("avaGar Gumbel")}
+
+    # B: a memory layer, 2 of its 3 paths selected.
+    mem = QgsVectorLayer(f"LineString?crs={paths.crs().authid()}", "drawn paths", "memory")
+    mem.dataProvider().addAttributes(paths.fields())
+    mem.updateFields()
+    feats = []
+    for f in paths.getFeatures():
+        g = QgsFeature(mem.fields())
+        g.setAttributes(f.attributes())
+        g.setGeometry(f.geometry())
+        feats.append(g)
+    mem.dataProvider().addFeatures(feats)
+    QgsProject.instance().addMapLayer(mem)
+    ids = [f.id() for f in mem.getFeatures()]
+    mem.selectByIds(ids[:2])
+    selected = [f["id"] for f in mem.selectedFeatures()]
+    fb = Feedback()
+    source = QgsProcessingFeatureSourceDefinition(mem.id(), True)
+    result, error = run("runout:runout_run", dict(base, PATHS=source, OUTPUT=out("b"), JOB_NAME="selection"), fb)
+    report["b"] = {"result": result, "error": error, "log": fb.log, "selected": selected, "group": group_report("selection")}
+
+    # C: cancelled part-way into a folder that holds a run.
+    fb = Feedback()
+    result, error = run("runout:runout_run", dict(base, PATHS=paths, OUTPUT=out("c"), LOAD=False), fb)
+    before = files(out("c"))
+    many = QgsVectorLayer(f"LineString?crs={paths.crs().authid()}", "many", "memory")
+    many.dataProvider().addAttributes(paths.fields())
+    many.updateFields()
+    copies = []
+    idx = many.fields().indexOf("id")
+    for k in range(1500):
+        for f in feats:
+            g = QgsFeature(f)
+            g.setAttribute(idx, f"{f['id']}-{k}")
+            copies.append(g)
+    many.dataProvider().addFeatures(copies)
+    fb = Feedback(cancel_at=100)
+    result, error = run("runout:runout_run", dict(base, PATHS=many, OUTPUT=out("c"), LOAD=False, PLOTS=False), fb)
+    leftovers = [n for n in os.listdir(work) if ".runout-new-" in n or ".runout-old-" in n]
+    report["c"] = {
+        "result": result,
+        "error": error,
+        "progress": fb.log["progress"],
+        "unchanged": files(out("c")) == before,
+        "files": len(before),
+        "leftovers": leftovers,
+    }
+
+    # D: the fit, then its fit.json fed to the run.
+    fdem = QgsRasterLayer(os.path.join(fit_case, "dem.tif"), "fit dem")
+    fpaths = QgsVectorLayer(os.path.join(fit_case, "paths.gpkg"), "fit paths", "ogr")
+    obs = QgsVectorLayer(os.path.join(fit_case, "observed.gpkg"), "observed", "ogr")
+    fb = Feedback()
+    result, error = run("runout:runout_fit", {"DEM": fdem, "PATHS": fpaths, "RUNOUTS": obs, "OUTPUT": out("fit")}, fb)
+    report["fit"] = {"result": result, "error": error, "log": fb.log}
+    models = report["models"]
+    from_fit = [i for i, m in enumerate(models) if m.startswith("Gumbel") and "fit file" in m][0]
+    fb = Feedback()
+    result, error = run(
+        "runout:runout_run",
+        {"DEM": fdem, "PATHS": fpaths, "MODEL": from_fit, "FIT": out("fit/fit.json"), "OUTPUT": out("fitted"), "LOAD": False, "PLOTS": False},
+        fb,
+    )
+    report["fitted"] = {"result": result, "error": error}
+
+    # E: no runout on PATH and none set; then one too old.
+    ProcessingConfig.setSettingValue("RUNOUT_BINARY", "")
+    path = os.environ.get("PATH", "")
+    os.environ["PATH"] = work
+    result, error = run("runout:runout_run", dict(base, PATHS=paths, OUTPUT=out("e")), Feedback())
+    os.environ["PATH"] = path
+    report["missing"] = {"result": result, "error": error}
+    old = os.path.join(work, "old-runout")
+    with open(old, "w") as f:
+        f.write("#!/bin/sh\necho runout 0.0.9\n")
+    os.chmod(old, 0o755)
+    ProcessingConfig.setSettingValue("RUNOUT_BINARY", old)
+    result, error = run("runout:runout_run", dict(base, PATHS=paths, OUTPUT=out("e")), Feedback())
+    report["old"] = {"result": result, "error": error}
+except Exception:  # noqa: BLE001 (the report says what broke)
+    report["errors"].append(traceback.format_exc())
+
+with open(os.path.join(work, "check.json"), "w") as f:
+    json.dump(report, f, indent=1)
+sys.stdout.flush()
+os._exit(0)

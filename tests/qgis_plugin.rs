@@ -1,0 +1,226 @@
+//! The QGIS plugin as a QGIS user gets it: `runout qgis-plugin` writes the
+//! zip, `tests/qgis/check_plugin.py` installs it into Debian's QGIS 3.22
+//! (headless), runs both Processing algorithms through `processing.run`,
+//! and reports; here the report is checked, and the plugin's runs against
+//! the command line with the job file each run leaves.
+//!
+//! Without QGIS the test fails, naming the setup command (set
+//! RUNOUT_SKIP_QGIS=1 to skip it on a machine without QGIS).
+
+mod common;
+
+use common::*;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const PYTHON: &str = "/usr/bin/python3";
+
+fn qgis_present() -> bool {
+    if std::env::var_os("RUNOUT_SKIP_QGIS").is_some() {
+        return false;
+    }
+    let ok = Command::new(PYTHON).args(["-c", "import qgis.core"]).output().is_ok_and(|o| o.status.success());
+    assert!(ok, "QGIS's Python bindings are missing: run `bash .ci/setup --tests` (Debian: qgis, python3-qgis, qgis-providers), or set RUNOUT_SKIP_QGIS=1");
+    true
+}
+
+/// Every file under `dir` with its bytes, but those named in `skip`.
+fn files(dir: &Path, skip: &[&str]) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let e = e.unwrap();
+            let name = e.path().strip_prefix(dir).unwrap().display().to_string();
+            if skip.iter().any(|s| name == *s || name.starts_with(&format!("{s}/"))) {
+                continue;
+            }
+            if e.file_type().unwrap().is_dir() {
+                stack.push(e.path());
+            } else {
+                out.push((name, std::fs::read(e.path()).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The command line run with the job file the plugin left in `plugin_out`,
+/// into `cli_out`: the same files, byte for byte, but the manifest, the
+/// job itself and those in `differ` (checked by the caller).
+fn same_as_command_line(plugin_out: &Path, cli_out: &Path, differ: &[&str]) {
+    let job = plugin_out.join("job/runout.toml");
+    let r = run(cli_out, &[s(&job)]);
+    assert!(r.code == 0 || r.code == 2, "{}", r.stderr);
+    let mut skip = vec!["runout-run.json", "job"];
+    skip.extend(differ);
+    let (a, b) = (files(plugin_out, &skip), files(cli_out, &skip));
+    let names = |v: &[(String, Vec<u8>)]| v.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&a), names(&b));
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{name}: the plugin's run differs from the command line's with its job");
+    }
+}
+
+fn strings(v: &Value) -> Vec<String> {
+    v.as_array().unwrap().iter().map(|x| x.as_str().unwrap_or_default().to_string()).collect()
+}
+
+#[test]
+fn the_plugin_runs_both_algorithms_in_qgis() {
+    if !qgis_present() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let work = dir.path().join("work");
+    std::fs::create_dir_all(&work).unwrap();
+    let zip =
+        Command::new(env!("CARGO_BIN_EXE_runout")).args(["qgis-plugin", "--out"]).arg(dir.path()).output().unwrap();
+    assert!(zip.status.success(), "{}", String::from_utf8_lossy(&zip.stderr));
+    let fit_case = dir.path().join("fit-case");
+    std::fs::create_dir_all(&fit_case).unwrap();
+    common::fit_case::setup(&fit_case, true);
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let o = Command::new(PYTHON)
+        .arg(repo.join("tests/qgis/check_plugin.py"))
+        .arg(dir.path().join("runout_processing.zip"))
+        .arg(env!("CARGO_BIN_EXE_runout"))
+        .arg(&repo)
+        .arg(&fit_case)
+        .arg(&work)
+        .env("QT_QPA_PLATFORM", "offscreen")
+        .env("XDG_RUNTIME_DIR", &work)
+        .output()
+        .unwrap();
+    let text = std::fs::read_to_string(work.join("check.json"))
+        .unwrap_or_else(|_| panic!("the QGIS script wrote nothing: {}", String::from_utf8_lossy(&o.stderr)));
+    let c: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(c["errors"], serde_json::json!([]), "{}", c["errors"]);
+    assert_eq!(c["provider"], true);
+    assert_eq!(strings(&c["algorithms"]), ["runout:runout_fit", "runout:runout_run"]);
+    // The model choices come from `runout ranges --json`.
+    let models = strings(&c["models"]);
+    assert!(
+        models[0].contains("western-norway") && models.iter().any(|m| m.contains("ab-austria-small")),
+        "{models:?}"
+    );
+
+    // A: the sample's layers from their files.
+    let a = &c["a"];
+    assert!(a["error"].is_null(), "{}", a["error"]);
+    let out_a = work.join("a");
+    let paths = read_csv(&out_a.join("paths.csv"));
+    let runouts = read_csv(&out_a.join("runout.csv"));
+    assert_eq!(paths.len(), 3);
+    assert_eq!(a["result"]["EXIT_CODE"], 2, "some Gumbel run-outs lie past the sample's ends");
+    assert_eq!(a["result"]["PATHS"], 3);
+    let failed = runouts.iter().filter(|r| r["status"] != "ok").count();
+    assert!(failed > 0);
+    assert_eq!(a["result"]["SCENARIOS_INCOMPLETE"], failed);
+    let progress: Vec<f64> = a["log"]["progress"].as_array().unwrap().iter().map(|p| p.as_f64().unwrap()).collect();
+    assert_eq!(progress.last().copied(), Some(100.0), "progress reaches 100 %: {progress:?}");
+    let errors = strings(&a["log"]["errors"]);
+    assert_eq!(errors.len(), failed, "each scenario without a result in the log: {errors:?}");
+    assert!(errors.iter().all(|e| e.starts_with("path Gar") && e.contains("past the end of the path")), "{errors:?}");
+    // The layers in the project, in the job's group, valid and styled.
+    let group = &a["group"];
+    let layers = group["layers"].as_array().unwrap();
+    let by_name = |n: &str| layers.iter().find(|l| l["name"] == n).unwrap_or_else(|| panic!("no layer {n}: {group}"));
+    for l in layers {
+        assert_eq!(l["valid"], true, "{l}");
+    }
+    // Styled as the run styled them (the GeoPackage's default styles).
+    for (name, renderer) in [
+        ("paths", "RuleRenderer"),
+        ("run-out lines", "categorizedSymbol"),
+        ("run-out points", "categorizedSymbol"),
+        ("speed along the path (envelope)", "categorizedSymbol"),
+        ("pressure along the path (envelope)", "categorizedSymbol"),
+        ("speed zones along the path", "RuleRenderer"),
+    ] {
+        assert_eq!(by_name(name)["renderer"], renderer, "{name}");
+    }
+    for name in ["paths", "run-out lines", "beta points"] {
+        assert_eq!(by_name(name)["labels"], true, "{name} labelled");
+    }
+    assert_eq!(by_name("paths")["features"], 3);
+    assert_eq!(by_name("run-out points")["features"], runouts.len() - failed);
+    // Shown as runout.qgs shows them: the pressure envelope (its lines, the
+    // sample having no widths), the rest one click away.
+    for (name, shown) in [
+        ("run-out lines", true),
+        ("paths", true),
+        ("pressure along the path (envelope)", true),
+        ("speed along the path (envelope)", false),
+        ("run-out points", false),
+        ("speed zones along the path", false),
+    ] {
+        assert_eq!(by_name(name)["visible"], shown, "{name}");
+    }
+    let tip = by_name("paths")["map_tip"].as_str().unwrap().to_string();
+    assert!(tip.contains(&format!("src=\"file://{}/[% \"plot\" %]\"", out_a.display())), "{tip}");
+    assert_eq!(strings(&by_name("paths")["actions"]), ["Open long-profile plot"]);
+    assert_eq!(strings(&group["subgroups"]), ["Run-out", "Paths", "Hazard envelope", "Zones per scenario"]);
+    // The job it leaves makes the same run from the command line.
+    same_as_command_line(&out_a, &work.join("a-cli"), &[]);
+
+    // B: a memory layer with 2 of its 3 paths selected, exported for the run.
+    let b = &c["b"];
+    assert!(b["error"].is_null(), "{}", b["error"]);
+    let out_b = work.join("b");
+    let ids: Vec<String> = read_csv(&out_b.join("paths.csv")).iter().map(|r| r["path_id"].clone()).collect();
+    assert_eq!(ids, strings(&b["selected"]), "the selection, and only it");
+    assert!(out_b.join("job/paths.gpkg").exists(), "the exported paths stay with the job");
+    // The report names the paths file the run read (the export's first
+    // place); everything else is the same.
+    same_as_command_line(&out_b, &work.join("b-cli"), &["report.html"]);
+    let settings_row = |p: &Path| -> Vec<String> {
+        let text = std::fs::read_to_string(p.join("report.html")).unwrap();
+        text.lines().filter(|l| !l.starts_with("<tr><th class=\"t\">paths</th>")).map(String::from).collect()
+    };
+    assert_eq!(settings_row(&out_b), settings_row(&work.join("b-cli")), "report.html differs but in its paths row");
+    let paths_b = b["group"]["layers"].as_array().unwrap().iter().find(|l| l["name"] == "paths").unwrap();
+    assert_eq!(paths_b["features"], 2);
+
+    // C: cancelled part-way, the folder keeps the run it held.
+    let cancelled = &c["c"];
+    assert!(cancelled["result"].is_null());
+    let message = cancelled["error"].as_str().unwrap();
+    assert!(message.contains("cancelled") && message.contains("keeps the previous run"), "{message}");
+    let progress: Vec<f64> = cancelled["progress"].as_array().unwrap().iter().map(|p| p.as_f64().unwrap()).collect();
+    assert!(progress.iter().any(|p| *p > 0.0 && *p < 100.0), "stopped part-way: {progress:?}");
+    assert_eq!(cancelled["unchanged"], true, "the previous run is intact");
+    assert!(cancelled["files"].as_u64().unwrap() > 10);
+    assert_eq!(cancelled["leftovers"], serde_json::json!([]));
+
+    // D: the fit, and its fit.json feeding the run.
+    let fit = &c["fit"];
+    assert!(fit["error"].is_null(), "{}", fit["error"]);
+    let u = fit["result"]["U"].as_f64().unwrap();
+    let b_ = fit["result"]["B"].as_f64().unwrap();
+    let file: Value = serde_json::from_str(&std::fs::read_to_string(work.join("fit/fit.json")).unwrap()).unwrap();
+    assert_eq!((u, b_), (file["gumbel"]["u"].as_f64().unwrap(), file["gumbel"]["b"].as_f64().unwrap()));
+    assert!((u - common::fit_case::U).abs() < 0.03 && (b_ - common::fit_case::B).abs() < 0.03, "u {u}, b {b_}");
+    assert_eq!(fit["result"]["PATHS_FITTED"], common::fit_case::N);
+    assert!(work.join("fit/fit_gumbel.svg").exists());
+    let fitted = &c["fitted"];
+    assert!(fitted["error"].is_null(), "{}", fitted["error"]);
+    let job = std::fs::read_to_string(work.join("fitted/job/runout.toml")).unwrap();
+    assert!(job.contains("fit = ") && job.contains("model = \"gumbel\""), "{job}");
+
+    // E: the binary missing, or too old, said with the fix.
+    let missing = c["missing"]["error"].as_str().unwrap();
+    assert!(
+        missing.contains("runout was not found on PATH")
+            && missing.contains("Processing > Options > Providers > runout"),
+        "{missing}"
+    );
+    let old = c["old"]["error"].as_str().unwrap();
+    assert!(
+        old.contains("is runout 0.0.9; this plugin needs 0.1.0 or later") && old.contains("cargo install"),
+        "{old}"
+    );
+    assert!(!work.join("e").exists(), "nothing was run");
+}
