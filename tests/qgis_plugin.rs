@@ -98,6 +98,9 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
         .unwrap_or_else(|_| panic!("the QGIS script wrote nothing: {}", String::from_utf8_lossy(&o.stderr)));
     let c: Value = serde_json::from_str(&text).unwrap();
     assert_eq!(c["errors"], serde_json::json!([]), "{}", c["errors"]);
+    assert_eq!(c["plugin_started"], true, "QGIS starts the plugin from the zip");
+    assert_eq!(c["metadata"]["hasprocessingprovider"], "yes");
+    assert_eq!(c["metadata"]["qgisminimumversion"], "3.22");
     assert_eq!(c["provider"], true);
     assert_eq!(strings(&c["algorithms"]), ["runout:runout_fit", "runout:runout_run"]);
     // The model choices come from `runout ranges --json`.

@@ -124,10 +124,16 @@ try:
     from processing.core.ProcessingConfig import ProcessingConfig
 
     Processing.initialize()
-    from runout_processing.plugin import RunoutPlugin
+    # As QGIS starts an installed plugin with a Processing provider: its
+    # package imported, classFactory(iface), initProcessing().
+    import qgis.utils
 
-    plugin = RunoutPlugin()
-    plugin.initProcessing()
+    report["plugin_started"] = qgis.utils.loadPlugin("runout_processing") and qgis.utils.startProcessingPlugin("runout_processing")
+    import configparser
+
+    meta = configparser.ConfigParser()
+    meta.read(os.path.join(plugins, "runout_processing", "metadata.txt"))
+    report["metadata"] = dict(meta["general"])
     ProcessingConfig.setSettingValue("RUNOUT_BINARY", runout_bin)
     registry = QgsApplication.processingRegistry()
     report["provider"] = registry.providerById("runout") is not None
