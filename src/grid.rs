@@ -4,6 +4,7 @@
 use crate::profile::{Elevation, SampleError};
 use geo::Coord;
 use std::collections::{BTreeSet, HashMap};
+use std::sync::Arc;
 
 /// North-up raster geometry: origin at the outer corner of cell (0, 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,7 +54,7 @@ pub struct TiledGrid {
     pub geometry: GridGeometry,
     pub nodata: Option<f64>,
     pub tile: usize,
-    tiles: HashMap<(usize, usize), Vec<f64>>,
+    tiles: HashMap<(usize, usize), Arc<Vec<f64>>>,
 }
 
 impl TiledGrid {
@@ -90,6 +91,11 @@ impl TiledGrid {
 
     /// Stores a tile's cells, row-major over its window.
     pub fn insert_tile(&mut self, key: (usize, usize), cells: Vec<f64>) {
+        self.insert_shared(key, Arc::new(cells));
+    }
+
+    /// As `insert_tile`, a tile other grids may hold too.
+    pub fn insert_shared(&mut self, key: (usize, usize), cells: Arc<Vec<f64>>) {
         let (_, _, w, h) = self.tile_window(key);
         assert_eq!(cells.len(), w * h, "tile {key:?} has the wrong number of cells");
         self.tiles.insert(key, cells);

@@ -11,6 +11,65 @@ use geo::Coord;
 /// Cells per tile side when reading the DEM.
 const TILE: usize = 256;
 
+/// Bytes of decoded tiles held where a run sets no budget (`runout fit`).
+const DEFAULT_TILE_CACHE: usize = 128 << 20;
+
+/// The DEM's tiles as read, shared by every worker: neighbouring paths
+/// cross the same tiles, and each is decoded once while it is held, not once
+/// per path. Least recently used tiles go first once `budget` bytes are
+/// held; a tile is the same read from here or from the file, so results do
+/// not depend on what is held.
+#[derive(Debug)]
+pub struct TileCache {
+    budget: usize,
+    held: std::sync::Mutex<CacheState>,
+}
+
+/// A tile's cells, and when it was last used.
+type Held = (std::sync::Arc<Vec<f64>>, u64);
+
+#[derive(Debug, Default)]
+struct CacheState {
+    tiles: std::collections::HashMap<(usize, usize), Held>,
+    bytes: usize,
+    clock: u64,
+}
+
+impl TileCache {
+    pub fn new(budget_bytes: usize) -> TileCache {
+        TileCache { budget: budget_bytes, held: std::sync::Mutex::new(CacheState::default()) }
+    }
+
+    fn get(&self, key: (usize, usize)) -> Option<std::sync::Arc<Vec<f64>>> {
+        let mut s = self.held.lock().unwrap_or_else(|e| e.into_inner());
+        s.clock += 1;
+        let now = s.clock;
+        s.tiles.get_mut(&key).map(|(t, used)| {
+            *used = now;
+            t.clone()
+        })
+    }
+
+    fn put(&self, key: (usize, usize), tile: std::sync::Arc<Vec<f64>>) {
+        let size = tile.len() * std::mem::size_of::<f64>();
+        if size > self.budget {
+            return;
+        }
+        let mut s = self.held.lock().unwrap_or_else(|e| e.into_inner());
+        while s.bytes + size > self.budget {
+            let Some(oldest) = s.tiles.iter().min_by_key(|(_, (_, used))| *used).map(|(k, _)| *k) else { break };
+            if let Some((t, _)) = s.tiles.remove(&oldest) {
+                s.bytes -= t.len() * std::mem::size_of::<f64>();
+            }
+        }
+        s.clock += 1;
+        let now = s.clock;
+        if s.tiles.insert(key, (tile, now)).is_none() {
+            s.bytes += size;
+        }
+    }
+}
+
 /// What is known of the DEM once opened; shared by all workers.
 #[derive(Debug, Clone)]
 pub struct DemInfo {
@@ -27,6 +86,8 @@ pub struct DemInfo {
     /// A DEM given as a folder or glob of tiles: their index. `path` is
     /// then their mosaic, a VRT in memory.
     pub tiles: Option<std::sync::Arc<super::mosaic::TileIndex>>,
+    /// The tiles read so far, shared by the workers' readers.
+    pub cache: std::sync::Arc<TileCache>,
 }
 
 impl DemInfo {
@@ -50,6 +111,12 @@ impl DemInfo {
         })?;
         info.tiles = tiles;
         Ok(info)
+    }
+
+    /// Holds at most `bytes` of decoded tiles for the workers to share.
+    pub fn with_tile_cache(mut self, bytes: usize) -> DemInfo {
+        self.cache = std::sync::Arc::new(TileCache::new(bytes));
+        self
     }
 
     fn open_raster(path: &str, dem_crs: Option<&str>) -> Result<DemInfo, FatalError> {
@@ -104,6 +171,7 @@ impl DemInfo {
             crs_name: crs::describe(&srs),
             warnings,
             tiles: None,
+            cache: std::sync::Arc::new(TileCache::new(DEFAULT_TILE_CACHE)),
         })
     }
 
@@ -184,6 +252,10 @@ impl DemReader {
         );
         let band = self.ds.rasterband(1).map_err(|e| e.to_string())?;
         for key in grid.tiles_needed(points) {
+            if let Some(tile) = self.info.cache.get(key) {
+                grid.insert_shared(key, tile);
+                continue;
+            }
             let (c0, r0, w, h) = grid.tile_window(key);
             let buf = band
                 .read_as::<f64>((c0 as isize, r0 as isize), (w, h), (w, h), None)
@@ -194,8 +266,39 @@ impl DemReader {
             } else {
                 data
             };
-            grid.insert_tile(key, cells);
+            let tile = std::sync::Arc::new(cells);
+            self.info.cache.put(key, tile.clone());
+            grid.insert_shared(key, tile);
         }
         Ok(grid)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Arc;
+
+    fn tile(v: f64) -> Arc<Vec<f64>> {
+        Arc::new(vec![v; 1000])
+    }
+
+    /// Room for two tiles of 8000 bytes: the least recently used goes.
+    #[test]
+    fn the_tile_cache_keeps_the_recently_used_within_its_budget() {
+        let cache = TileCache::new(16_000);
+        cache.put((0, 0), tile(1.0));
+        cache.put((1, 0), tile(2.0));
+        assert_eq!(cache.get((0, 0)).map(|t| t[0]), Some(1.0), "(0, 0) used again");
+        cache.put((2, 0), tile(3.0));
+        assert!(cache.get((1, 0)).is_none(), "the least recently used went");
+        assert_eq!(cache.get((0, 0)).map(|t| t[0]), Some(1.0));
+        assert_eq!(cache.get((2, 0)).map(|t| t[0]), Some(3.0));
+        assert_eq!(cache.held.lock().unwrap().bytes, 16_000);
+        // A tile larger than the budget is not held.
+        let small = TileCache::new(100);
+        small.put((0, 0), tile(1.0));
+        assert!(small.get((0, 0)).is_none());
+        assert_eq!(small.held.lock().unwrap().bytes, 0);
     }
 }
