@@ -301,6 +301,32 @@ pub fn analyse(
     cfg: &Config,
     overrides: PathOverrides,
 ) -> Result<Analysis, BetaError> {
+    place(profile, split_x, cfg, overrides).map(|placement| with_speeds(profile, placement, cfg))
+}
+
+/// A path's beta point and the run-out of each scenario (MODEL.md
+/// sections 1 to 3): the first stage of `analyse`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placement {
+    pub beta: BetaPoint,
+    pub parabola: Parabola,
+    pub zpp: f64,
+    pub h0: f64,
+    /// The speed model's mu0 and n for this path (its attributes, the
+    /// run's, or Table I).
+    pub mu0: f64,
+    pub n: f64,
+    /// One per scenario of the model, in model order.
+    pub runouts: Vec<(Level, Result<Runout, RunoutError>)>,
+}
+
+/// The first stage of `analyse`: beta point and run-outs.
+pub fn place(
+    profile: &Profile,
+    split_x: Option<f64>,
+    cfg: &Config,
+    overrides: PathOverrides,
+) -> Result<Placement, BetaError> {
     let beta_point = find_beta(profile, &cfg.beta, split_x)?;
     // The parabola of section 3 is the drawn path's, whatever extension the
     // profile carries.
@@ -323,22 +349,32 @@ pub fn analyse(
             _ => unreachable!("a model's levels are its own"),
         }
     };
-    let released = Released::find(profile, mu0, &beta_point);
+    let runouts = cfg.model.levels().into_iter().map(|level| (level, place(level))).collect();
+    Ok(Placement { beta: beta_point, parabola, zpp, h0, mu0, n, runouts })
+}
+
+/// The second stage of `analyse`: from the release point (MODEL.md
+/// section 4), each placed run-out's speeds and zones, and their envelope
+/// (section 5).
+pub fn with_speeds(profile: &Profile, placement: Placement, cfg: &Config) -> Analysis {
+    let Placement { beta, parabola, zpp, h0, mu0, n, runouts } = placement;
+    let released = Released::find(profile, mu0, &beta);
     let speeds = |runout: &Runout| {
         released
             .as_ref()
             .map_err(Clone::clone)
             .and_then(|r| runout_speeds(profile, r, &parabola, runout, (mu0, n), cfg))
     };
-    let scenarios: Vec<Scenario> = cfg
-        .model
-        .levels()
+    let scenarios: Vec<Scenario> = runouts
         .into_iter()
-        .map(|level| Scenario { level, outcome: place(level).map(|runout| Placed { speeds: speeds(&runout), runout }) })
+        .map(|(level, placed)| Scenario {
+            level,
+            outcome: placed.map(|runout| Placed { speeds: speeds(&runout), runout }),
+        })
         .collect();
     let envelope =
         released.as_ref().map_or_else(|_| Envelope::default(), |r| Envelope::of(&scenarios, r, cfg.zones.bound));
-    Ok(Analysis { beta: beta_point, parabola, zpp, h0, scenarios, envelope })
+    Analysis { beta, parabola, zpp, h0, scenarios, envelope }
 }
 
 /// The hazard envelope of a path's scenarios (MODEL.md section 5), for

@@ -224,9 +224,9 @@ fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> Resul
     let done = output.finish(folder, Manifest::new(settings_json(&settings), inputs, 0))?;
     reporter.end(done.code, done.tally_json(), &job.out);
     let total = started.elapsed().as_secs_f64();
-    let (profiles, science) = prepared.stages.seconds();
+    let (profiles, runouts, speeds) = prepared.stages.seconds();
     println!(
-        "{}; wrote {} in {total:.2} s (reading {read:.2} s; computing {computing:.2} s, of thread time {profiles:.2} s on profiles and {science:.2} s on beta, run-outs and speeds; writing {:.2} s beside it)",
+        "{}; wrote {} in {total:.2} s (reading {read:.2} s; computing {computing:.2} s, of thread time {profiles:.2} s on profiles, {runouts:.2} s on beta points and run-outs, {speeds:.2} s on speeds and zones; writing {:.2} s beside it)",
         done.counts,
         job.out.display(),
         done.writing,

@@ -1,7 +1,7 @@
 //! The run: inputs in, every path through profile, beta point and run-out
 //! model in parallel, results in input order.
 
-use crate::analysis::{analyse, Analysis, PathOverrides};
+use crate::analysis::{place, with_speeds, Analysis, PathOverrides};
 use crate::error::{bad_input, Input, PathError};
 use crate::input::dem::{DemInfo, DemReader};
 use crate::input::paths::{read_paths, LayerReport, LayerSpec, PathAttributes, VectorFeature};
@@ -88,13 +88,14 @@ pub struct Prepared {
     pub stages: StageTimes,
 }
 
-/// Seconds spent bringing paths onto the terrain (DEM reads and profiles)
-/// and in the science (beta point, run-outs, speeds and zones), summed
-/// over the worker threads.
+/// Seconds spent bringing paths onto the terrain (DEM reads and profiles),
+/// finding beta points and run-outs, and on speeds and zones, summed over
+/// the worker threads.
 #[derive(Debug, Default)]
 pub struct StageTimes {
     profile_ns: std::sync::atomic::AtomicU64,
-    science_ns: std::sync::atomic::AtomicU64,
+    runout_ns: std::sync::atomic::AtomicU64,
+    speed_ns: std::sync::atomic::AtomicU64,
 }
 
 impl StageTimes {
@@ -102,10 +103,10 @@ impl StageTimes {
         counter.fetch_add(since.elapsed().as_nanos() as u64, std::sync::atomic::Ordering::Relaxed);
     }
 
-    /// (profiles, science) in seconds.
-    pub fn seconds(&self) -> (f64, f64) {
+    /// (profiles, beta and run-outs, speeds and zones) in seconds.
+    pub fn seconds(&self) -> (f64, f64, f64) {
         let s = |c: &std::sync::atomic::AtomicU64| c.load(std::sync::atomic::Ordering::Relaxed) as f64 * 1e-9;
-        (s(&self.profile_ns), s(&self.science_ns))
+        (s(&self.profile_ns), s(&self.runout_ns), s(&self.speed_ns))
     }
 }
 
@@ -507,8 +508,11 @@ fn process(
     let split_x = split_points.iter().map(|p| project_onto(&line, *p).0).max_by(f64::total_cmp);
     let overrides = PathOverrides { mu0: attributes.mu0, n: attributes.n };
     let started = std::time::Instant::now();
-    let analysis = analyse(&profile, split_x, &job.science, overrides).map_err(PathError::from);
-    StageTimes::add(&stages.science_ns, started);
+    let placement = place(&profile, split_x, &job.science, overrides).map_err(PathError::from);
+    StageTimes::add(&stages.runout_ns, started);
+    let started = std::time::Instant::now();
+    let analysis = placement.map(|p| with_speeds(&profile, p, &job.science));
+    StageTimes::add(&stages.speed_ns, started);
     PathOutcome {
         index: f.index,
         id: f.id.clone(),
