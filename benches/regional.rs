@@ -273,6 +273,32 @@ fn read_touched_blocks(dem: &Path, paths: &[PathLine]) -> (f64, usize) {
     (t.elapsed().as_secs_f64(), blocks.len())
 }
 
+/// `runout run` on the case: 5 probabilities, both drag bounds, zone
+/// polygons 60 m wide, all outputs but plots, with `extra` flags.
+fn run_case(dem: &Path, paths: &Path, split: &Path, threads: usize, extra: &[&str], out: &Path) -> (f64, f64, String) {
+    let threads = threads.to_string();
+    let mut args = vec![
+        "run",
+        "--dem",
+        dem.to_str().unwrap(),
+        "--paths",
+        paths.to_str().unwrap(),
+        "--split-points",
+        split.to_str().unwrap(),
+        "--p",
+        "0.5,0.8,0.9,0.95,0.99",
+        "--zone-width",
+        "60",
+        "--plots",
+        "false",
+        "--threads",
+        &threads,
+    ];
+    args.extend(extra);
+    args.extend(["--out", out.to_str().unwrap()]);
+    run(&args)
+}
+
 /// GDAL's own time to write the run's GeoPackage, every feature and its
 /// spatial index: `ogr2ogr` copying it (one SQLite writer, as the run has).
 fn geopackage_floor(out: &Path, dir: &Path) {
@@ -307,27 +333,7 @@ fn shards_and_merge(dem: &Path, paths: &Path, split: &Path, dir: &Path, whole: &
     for k in 1..=2 {
         let out = dir.join(format!("shard-{k}"));
         let shard = format!("{k}/2");
-        let (secs, rss, _) = run(&[
-            "run",
-            "--dem",
-            dem.to_str().unwrap(),
-            "--paths",
-            paths.to_str().unwrap(),
-            "--split-points",
-            split.to_str().unwrap(),
-            "--p",
-            "0.5,0.8,0.9,0.95,0.99",
-            "--zone-width",
-            "60",
-            "--plots",
-            "false",
-            "--threads",
-            "2",
-            "--shard",
-            &shard,
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let (secs, rss, _) = run_case(dem, paths, split, 2, &["--shard", &shard], &out);
         kept += std::fs::metadata(out.join("runout-shard.bin")).unwrap().len();
         line.push(format!("shard {shard} {secs:.2} s ({rss:.0} MiB)"));
         shard_dirs.push(out);
@@ -409,25 +415,7 @@ fn main() {
         let mut times = Vec::new();
         for &th in threads {
             let out = dir_path.join(format!("out-{count}-{th}"));
-            let (secs, rss, summary) = run(&[
-                "run",
-                "--dem",
-                dem.to_str().unwrap(),
-                "--paths",
-                pf.to_str().unwrap(),
-                "--split-points",
-                sf.to_str().unwrap(),
-                "--p",
-                "0.5,0.8,0.9,0.95,0.99",
-                "--zone-width",
-                "60",
-                "--plots",
-                "false",
-                "--threads",
-                &th.to_string(),
-                "--out",
-                out.to_str().unwrap(),
-            ]);
+            let (secs, rss, summary) = run_case(&dem, &pf, &sf, th, &[], &out);
             println!(
                 "{count} paths, {th} threads: {secs:.2} s ({:.0} paths/s), peak memory {rss:.0} MiB; {summary}",
                 paths.len() as f64 / secs
@@ -454,27 +442,7 @@ fn main() {
             );
             geopackage_floor(out, &dir_path);
             let geojson_out = dir_path.join(format!("out-{count}-geojson"));
-            let (secs, rss, _) = run(&[
-                "run",
-                "--dem",
-                dem.to_str().unwrap(),
-                "--paths",
-                pf.to_str().unwrap(),
-                "--split-points",
-                sf.to_str().unwrap(),
-                "--p",
-                "0.5,0.8,0.9,0.95,0.99",
-                "--zone-width",
-                "60",
-                "--plots",
-                "false",
-                "--threads",
-                "2",
-                "--vector-format",
-                "geojson",
-                "--out",
-                geojson_out.to_str().unwrap(),
-            ]);
+            let (secs, rss, _) = run_case(&dem, &pf, &sf, 2, &["--vector-format", "geojson"], &geojson_out);
             println!(
                 "{count} paths, 2 threads, map layers as GeoJSON only (no runout.gpkg, so no project): {secs:.2} s ({:.0} paths/s), peak memory {rss:.0} MiB",
                 count as f64 / secs

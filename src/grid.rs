@@ -48,13 +48,49 @@ impl GridGeometry {
     }
 }
 
+/// A tile's cells, row-major: as 32-bit floats where they are exactly
+/// that (a Float32 or integer DEM, unscaled), which halves what a tile
+/// holds; else as 64-bit.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cells {
+    F32(Vec<f32>),
+    F64(Vec<f64>),
+}
+
+impl Cells {
+    pub fn len(&self) -> usize {
+        match self {
+            Cells::F32(v) => v.len(),
+            Cells::F64(v) => v.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    pub fn bytes(&self) -> usize {
+        match self {
+            Cells::F32(v) => v.len() * 4,
+            Cells::F64(v) => v.len() * 8,
+        }
+    }
+
+    fn get(&self, i: usize) -> f64 {
+        match self {
+            Cells::F32(v) => v[i] as f64,
+            Cells::F64(v) => v[i],
+        }
+    }
+}
+
 /// Tiles of cells keyed by tile column and row.
 #[derive(Debug, Clone)]
 pub struct TiledGrid {
     pub geometry: GridGeometry,
     pub nodata: Option<f64>,
     pub tile: usize,
-    tiles: HashMap<(usize, usize), Arc<Vec<f64>>>,
+    tiles: HashMap<(usize, usize), Arc<Cells>>,
 }
 
 impl TiledGrid {
@@ -91,11 +127,11 @@ impl TiledGrid {
 
     /// Stores a tile's cells, row-major over its window.
     pub fn insert_tile(&mut self, key: (usize, usize), cells: Vec<f64>) {
-        self.insert_shared(key, Arc::new(cells));
+        self.insert_shared(key, Arc::new(Cells::F64(cells)));
     }
 
     /// As `insert_tile`, a tile other grids may hold too.
-    pub fn insert_shared(&mut self, key: (usize, usize), cells: Arc<Vec<f64>>) {
+    pub fn insert_shared(&mut self, key: (usize, usize), cells: Arc<Cells>) {
         let (_, _, w, h) = self.tile_window(key);
         assert_eq!(cells.len(), w * h, "tile {key:?} has the wrong number of cells");
         self.tiles.insert(key, cells);
@@ -114,7 +150,7 @@ impl TiledGrid {
         let key = (col / self.tile, row / self.tile);
         let (c0, r0, w, _) = self.tile_window(key);
         let tile = self.tiles.get(&key).expect("tile was loaded before sampling");
-        let v = tile[(row - r0) * w + (col - c0)];
+        let v = tile.get((row - r0) * w + (col - c0));
         let is_nodata = v.is_nan()
             || self.nodata.is_some_and(|nd| v == nd || (nd.abs() > 1e30 && (v - nd).abs() <= nd.abs() * 1e-6));
         if is_nodata {

@@ -19,6 +19,7 @@ macro_rules! plugin_files {
 pub const FILES: &[(&str, &[u8])] = plugin_files![
     "metadata.txt",
     "__init__.py",
+    "base.py",
     "plugin.py",
     "provider.py",
     "binary.py",

@@ -9,31 +9,20 @@
 
 mod common;
 
-use common::{read_csv, run, s};
+use common::{qgis_present, read_csv, run, s, QGIS_PYTHON};
 use serde_json::Value;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const PYTHON: &str = "/usr/bin/python3";
-
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn qgis_present() -> bool {
-    if std::env::var_os("RUNOUT_SKIP_QGIS").is_some() {
-        return false;
-    }
-    let ok = Command::new(PYTHON).args(["-c", "import qgis.core"]).output().is_ok_and(|o| o.status.success());
-    assert!(ok, "QGIS's Python bindings are missing: run `bash .ci/setup` (Debian: qgis, python3-qgis, qgis-providers), or set RUNOUT_SKIP_QGIS=1");
-    true
 }
 
 /// What QGIS makes of the run in `run_dir` (check.json of the script).
 fn check(run_dir: &Path, check_dir: &Path) -> Value {
     std::fs::create_dir_all(check_dir).unwrap();
-    let o = Command::new(PYTHON)
+    let o = Command::new(QGIS_PYTHON)
         .arg(root().join("tests/qgis/check_project.py"))
         .arg(run_dir)
         .arg(check_dir)
@@ -128,7 +117,7 @@ fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str) {
     assert_eq!(r["plots"], paths.len());
 
     // GDAL's own GeoPackage validator, with its extra checks.
-    let v = Command::new(PYTHON)
+    let v = Command::new(QGIS_PYTHON)
         .args(["-m", "osgeo_utils.samples.validate_gpkg", "--extra"])
         .arg(out.join("runout.gpkg"))
         .output()

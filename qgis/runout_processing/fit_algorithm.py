@@ -8,7 +8,6 @@ import shutil
 
 from qgis.core import (
     QgsProcessing,
-    QgsProcessingAlgorithm,
     QgsProcessingOutputFile,
     QgsProcessingOutputNumber,
     QgsProcessingParameterBoolean,
@@ -19,6 +18,7 @@ from qgis.core import (
     QgsProcessingParameterRasterLayer,
 )
 
+from .base import AvalancheAlgorithm
 from . import binary, inputs, runner
 
 HELP = """Fits a mountain range's Gumbel run-out-ratio distribution (u, b) and its alpha-beta regression from observed extreme run-outs: one point per path, where the largest avalanche on record stopped.
@@ -26,27 +26,13 @@ HELP = """Fits a mountain range's Gumbel run-out-ratio distribution (u, b) and i
 The output folder receives fit.json (give it as FIT to "Avalanche run-out and speeds" to map the range's own scenarios: Gumbel from the fit, or the fitted regression with ab-fit), fit_paths.csv and the Gumbel plot fit_gumbel.svg. Paths whose run-out lies above their beta point or off the path are left out and listed in the log; a fit needs at least 5 paths."""
 
 
-class RunoutFitAlgorithm(QgsProcessingAlgorithm):
+class RunoutFitAlgorithm(AvalancheAlgorithm):
     DEM, PATHS, RUNOUTS, ID_FIELD, SPLIT_POINTS = "DEM", "PATHS", "RUNOUTS", "ID_FIELD", "SPLIT_POINTS"
     MATCH_MAX_DIST, WITH_ZPP, OUTPUT = "MATCH_MAX_DIST", "WITH_ZPP", "OUTPUT"
 
-    def createInstance(self):  # noqa: N802
-        return RunoutFitAlgorithm()
-
-    def name(self):
-        return "runout_fit"
-
-    def displayName(self):  # noqa: N802
-        return "Calibrate a range from observed run-outs (runout fit)"
-
-    def group(self):
-        return "Snow avalanches"
-
-    def groupId(self):  # noqa: N802
-        return "avalanches"
-
-    def shortHelpString(self):  # noqa: N802
-        return HELP
+    NAME = "runout_fit"
+    TITLE = "Calibrate a range from observed run-outs (runout fit)"
+    HELP = HELP
 
     def initAlgorithm(self, config=None):  # noqa: N802
         self.addParameter(QgsProcessingParameterRasterLayer(self.DEM, "DEM (projected CRS in metres)"))

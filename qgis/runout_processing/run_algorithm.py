@@ -8,7 +8,6 @@ import tempfile
 
 from qgis.core import (
     QgsProcessing,
-    QgsProcessingAlgorithm,
     QgsProcessingException,
     QgsProcessingOutputFile,
     QgsProcessingOutputFolder,
@@ -26,6 +25,7 @@ from qgis.core import (
     QgsProject,
 )
 
+from .base import AvalancheAlgorithm
 from . import binary, inputs, job, models, results, runner
 
 HELP = """Runs runout on the layers of the project: each path's long profile from the DEM, its beta point (where the slope first declines to the beta angle), the extreme run-out of each scenario (Gumbel run-out ratio for the probabilities given, or the alpha-beta regression's 0, -1, -2 and +1 SD), design speeds and impact pressures along the whole path and their hazard envelope.
@@ -37,7 +37,7 @@ The run's layers are added to the project in a group named after the job; a path
 Paths that fail, and scenarios without a result, are listed in the log with their reasons; the run still gives the others (exit code 2)."""
 
 
-class RunoutRunAlgorithm(QgsProcessingAlgorithm):
+class RunoutRunAlgorithm(AvalancheAlgorithm):
     DEM, PATHS, ID_FIELD, SPLIT_POINTS = "DEM", "PATHS", "ID_FIELD", "SPLIT_POINTS"
     MODEL, PROBABILITIES, FIT = "MODEL", "PROBABILITIES", "FIT"
     DS, BETA_ANGLE, BETA_MIN_RUN = "DS", "BETA_ANGLE", "BETA_MIN_RUN"
@@ -59,23 +59,9 @@ class RunoutRunAlgorithm(QgsProcessingAlgorithm):
         self._choices = None
         self._loaded = None
 
-    def createInstance(self):  # noqa: N802
-        return RunoutRunAlgorithm()
-
-    def name(self):
-        return "runout_run"
-
-    def displayName(self):  # noqa: N802
-        return "Avalanche run-out and speeds (McClung 1990)"
-
-    def group(self):
-        return "Snow avalanches"
-
-    def groupId(self):  # noqa: N802
-        return "avalanches"
-
-    def shortHelpString(self):  # noqa: N802
-        return HELP
+    NAME = "runout_run"
+    TITLE = "Avalanche run-out and speeds (McClung 1990)"
+    HELP = HELP
 
     def choices(self):
         if self._choices is None:

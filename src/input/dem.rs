@@ -3,7 +3,7 @@
 
 use super::{crs, fatal, FatalError};
 use crate::error::{bad_input, Input};
-use crate::grid::{GridGeometry, TiledGrid};
+use crate::grid::{Cells, GridGeometry, TiledGrid};
 use gdal::spatial_ref::SpatialRef;
 use gdal::Dataset;
 use geo::Coord;
@@ -26,7 +26,7 @@ pub struct TileCache {
 }
 
 /// A tile's cells, and when it was last used.
-type Held = (std::sync::Arc<Vec<f64>>, u64);
+type Held = (std::sync::Arc<Cells>, u64);
 
 #[derive(Debug, Default)]
 struct CacheState {
@@ -40,7 +40,7 @@ impl TileCache {
         TileCache { budget: budget_bytes, held: std::sync::Mutex::new(CacheState::default()) }
     }
 
-    fn get(&self, key: (usize, usize)) -> Option<std::sync::Arc<Vec<f64>>> {
+    fn get(&self, key: (usize, usize)) -> Option<std::sync::Arc<Cells>> {
         let mut s = self.held.lock().unwrap_or_else(|e| e.into_inner());
         s.clock += 1;
         let now = s.clock;
@@ -50,8 +50,8 @@ impl TileCache {
         })
     }
 
-    fn put(&self, key: (usize, usize), tile: std::sync::Arc<Vec<f64>>) {
-        let size = tile.len() * std::mem::size_of::<f64>();
+    fn put(&self, key: (usize, usize), tile: std::sync::Arc<Cells>) {
+        let size = tile.bytes();
         if size > self.budget {
             return;
         }
@@ -59,7 +59,7 @@ impl TileCache {
         while s.bytes + size > self.budget {
             let Some(oldest) = s.tiles.iter().min_by_key(|(_, (_, used))| *used).map(|(k, _)| *k) else { break };
             if let Some((t, _)) = s.tiles.remove(&oldest) {
-                s.bytes -= t.len() * std::mem::size_of::<f64>();
+                s.bytes -= t.bytes();
             }
         }
         s.clock += 1;
@@ -78,6 +78,9 @@ pub struct DemInfo {
     pub nodata: Option<f64>,
     scale: f64,
     offset: f64,
+    /// The cells are exactly 32-bit floats (a Float32 or integer band of
+    /// up to 16 bits, unscaled): tiles hold them so.
+    f32_exact: bool,
     /// The DEM's CRS as WKT (given by `--dem-crs` where the file has none).
     pub crs_wkt: String,
     pub crs_name: String,
@@ -167,6 +170,15 @@ impl DemInfo {
             nodata: band.no_data_value(),
             scale: band.scale().unwrap_or(1.0),
             offset: band.offset().unwrap_or(0.0),
+            f32_exact: band.scale().unwrap_or(1.0) == 1.0
+                && band.offset().unwrap_or(0.0) == 0.0
+                && matches!(
+                    band.band_type(),
+                    gdal::raster::GdalDataType::Float32
+                        | gdal::raster::GdalDataType::UInt8
+                        | gdal::raster::GdalDataType::UInt16
+                        | gdal::raster::GdalDataType::Int16
+                ),
             crs_wkt: srs.to_wkt().map_err(|e| fatal(format!("DEM {path}: cannot write its CRS as WKT: {e}")))?,
             crs_name: crs::describe(&srs),
             warnings,
@@ -257,14 +269,21 @@ impl DemReader {
                 continue;
             }
             let (c0, r0, w, h) = grid.tile_window(key);
-            let buf = band
-                .read_as::<f64>((c0 as isize, r0 as isize), (w, h), (w, h), None)
-                .map_err(|e| format!("cannot read DEM {} at cells {c0},{r0}: {e}", self.info.path))?;
-            let (_, data) = buf.into_shape_and_vec();
-            let cells = if self.info.scale != 1.0 || self.info.offset != 0.0 {
-                data.into_iter().map(|v| v * self.info.scale + self.info.offset).collect()
+            let failed =
+                |e: gdal::errors::GdalError| format!("cannot read DEM {} at cells {c0},{r0}: {e}", self.info.path);
+            let window = ((c0 as isize, r0 as isize), (w, h), (w, h));
+            let cells = if self.info.f32_exact {
+                let buf = band.read_as::<f32>(window.0, window.1, window.2, None).map_err(failed)?;
+                Cells::F32(buf.into_shape_and_vec().1)
             } else {
-                data
+                let buf = band.read_as::<f64>(window.0, window.1, window.2, None).map_err(failed)?;
+                let (_, data) = buf.into_shape_and_vec();
+                let (scale, offset) = (self.info.scale, self.info.offset);
+                Cells::F64(if scale != 1.0 || offset != 0.0 {
+                    data.into_iter().map(|v| v * scale + offset).collect()
+                } else {
+                    data
+                })
             };
             let tile = std::sync::Arc::new(cells);
             self.info.cache.put(key, tile.clone());
@@ -279,8 +298,8 @@ mod tests {
     use super::*;
     use std::sync::Arc;
 
-    fn tile(v: f64) -> Arc<Vec<f64>> {
-        Arc::new(vec![v; 1000])
+    fn tile(v: f64) -> Arc<Cells> {
+        Arc::new(Cells::F64(vec![v; 1000]))
     }
 
     /// Room for two tiles of 8000 bytes: the least recently used goes.
@@ -289,11 +308,12 @@ mod tests {
         let cache = TileCache::new(16_000);
         cache.put((0, 0), tile(1.0));
         cache.put((1, 0), tile(2.0));
-        assert_eq!(cache.get((0, 0)).map(|t| t[0]), Some(1.0), "(0, 0) used again");
+        let first = |c: &TileCache, k| c.get(k).map(|t| t.as_ref().clone());
+        assert_eq!(first(&cache, (0, 0)), Some(Cells::F64(vec![1.0; 1000])), "(0, 0) used again");
         cache.put((2, 0), tile(3.0));
         assert!(cache.get((1, 0)).is_none(), "the least recently used went");
-        assert_eq!(cache.get((0, 0)).map(|t| t[0]), Some(1.0));
-        assert_eq!(cache.get((2, 0)).map(|t| t[0]), Some(3.0));
+        assert_eq!(first(&cache, (0, 0)), Some(Cells::F64(vec![1.0; 1000])));
+        assert_eq!(first(&cache, (2, 0)), Some(Cells::F64(vec![3.0; 1000])));
         assert_eq!(cache.held.lock().unwrap().bytes, 16_000);
         // A tile larger than the budget is not held.
         let small = TileCache::new(100);

@@ -238,3 +238,40 @@ pub fn num(row: &HashMap<String, String>, key: &str) -> f64 {
 pub fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
+
+/// Every file under `dir` with its bytes, sorted by path, but those named
+/// in `skip` (a file, or a folder and all in it).
+pub fn files_in(dir: &Path, skip: &[&str]) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let e = e.unwrap();
+            let name = e.path().strip_prefix(dir).unwrap().display().to_string();
+            if skip.iter().any(|s| name == *s || name.starts_with(&format!("{s}/"))) {
+                continue;
+            }
+            if e.file_type().unwrap().is_dir() {
+                stack.push(e.path());
+            } else {
+                out.push((name, std::fs::read(e.path()).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Debian's own Python, the one QGIS's bindings load in.
+pub const QGIS_PYTHON: &str = "/usr/bin/python3";
+
+/// QGIS's Python bindings are here; false where RUNOUT_SKIP_QGIS is set,
+/// and a failure naming the setup command where they are missing.
+pub fn qgis_present() -> bool {
+    if std::env::var_os("RUNOUT_SKIP_QGIS").is_some() {
+        return false;
+    }
+    let ok = Command::new(QGIS_PYTHON).args(["-c", "import qgis.core"]).output().is_ok_and(|o| o.status.success());
+    assert!(ok, "QGIS's Python bindings are missing: run `bash .ci/setup --tests` (Debian: qgis, python3-qgis, qgis-providers), or set RUNOUT_SKIP_QGIS=1");
+    true
+}

@@ -1,0 +1,93 @@
+//! A DEM's cells as whatever type the file holds: a Float32 DEM (whose
+//! tiles are held as 32-bit floats) gives the results of a Float64 DEM of
+//! the same values, and an Int16 DEM with a scale and offset those of the
+//! Float64 DEM of its scaled values, byte for byte.
+
+mod common;
+
+use common::*;
+use gdal::raster::Buffer;
+use gdal::DriverManager;
+use std::path::Path;
+
+fn tan(d: f64) -> f64 {
+    d.to_radians().tan()
+}
+
+/// A parabolic slope with ripples, beta about 33 degrees.
+fn z(u: f64, v: f64) -> f64 {
+    let b = 2.0 * tan(33.0) - tan(10.0);
+    let a = (b - tan(10.0)) / 2000.0;
+    2400.0 - b * u + a * u * u + 2.0 * (v / 30.0).sin() + 0.7 * (u / 17.0).cos()
+}
+
+const COLS: usize = 480;
+const ROWS: usize = 300;
+const CELL: f64 = 5.0;
+
+/// Writes `cells` (row-major, COLS x ROWS) as a GeoTIFF of type T, with a
+/// scale and offset where given.
+fn write<T: gdal::raster::GdalType + Copy>(path: &Path, cells: Vec<T>, scale_offset: Option<(f64, f64)>) {
+    let driver = DriverManager::get_driver_by_name("GTiff").unwrap();
+    let mut ds = driver.create_with_band_type::<T, _>(path, COLS, ROWS, 1).unwrap();
+    ds.set_geo_transform(&[X0, CELL, 0.0, Y0, 0.0, -CELL]).unwrap();
+    ds.set_spatial_ref(&srs(EPSG)).unwrap();
+    let mut band = ds.rasterband(1).unwrap();
+    if let Some((scale, offset)) = scale_offset {
+        band.set_scale(scale).unwrap();
+        band.set_offset(offset).unwrap();
+    }
+    let mut buf = Buffer::new((COLS, ROWS), cells);
+    band.write((0, 0), (COLS, ROWS), &mut buf).unwrap();
+}
+
+fn cells(f: impl Fn(f64, f64) -> f64) -> Vec<f64> {
+    let mut v = Vec::with_capacity(COLS * ROWS);
+    for r in 0..ROWS {
+        for c in 0..COLS {
+            v.push(f((c as f64 + 0.5) * CELL, (r as f64 + 0.5) * CELL));
+        }
+    }
+    v
+}
+
+fn results(d: &Path, dem: &str) -> Vec<(String, Vec<u8>)> {
+    let out = d.join(format!("out-{dem}"));
+    let r = run(
+        &out,
+        &["--dem", s(&d.join(dem)), "--paths", s(&d.join("paths.gpkg")), "--p", "0.5,0.9,0.99", "--plots", "false"],
+    );
+    assert!(r.code == 0 || r.code == 2, "{dem}: {}", r.stderr);
+    ["paths.csv", "runout.csv", "profiles.csv", "speeds.csv"]
+        .iter()
+        .map(|f| (f.to_string(), std::fs::read(out.join(f)).unwrap()))
+        .collect()
+}
+
+#[test]
+fn float32_and_scaled_integer_dems_give_the_float64_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let feats: Vec<LineFeature> = (0..8)
+        .map(|i| line(&format!("p{i}"), &[(12.0, 30.0 + 170.0 * i as f64), (2300.0, 40.0 + 170.0 * i as f64)]))
+        .collect();
+    write_lines(&d.join("paths.gpkg"), Some(EPSG), &feats);
+    // Values a 32-bit float holds exactly, as Float32 and as Float64.
+    let exact: Vec<f64> = cells(z).into_iter().map(|v| v as f32 as f64).collect();
+    write(&d.join("f32.tif"), exact.iter().map(|&v| v as f32).collect(), None);
+    write(&d.join("f64.tif"), exact, None);
+    let (a, b) = (results(d, "f32.tif"), results(d, "f64.tif"));
+    assert!(a.iter().zip(&b).all(|((_, x), (_, y))| x == y), "Float32 and Float64 DEMs of the same values differ");
+    // Int16 decimetres above 1000 m, and the Float64 of what they stand for.
+    let raw: Vec<i16> = cells(z).into_iter().map(|v| ((v - 1000.0) / 0.1).round() as i16).collect();
+    let scaled: Vec<f64> = raw.iter().map(|&r| r as f64 * 0.1 + 1000.0).collect();
+    write(&d.join("i16.tif"), raw, Some((0.1, 1000.0)));
+    write(&d.join("scaled.tif"), scaled, None);
+    let (a, b) = (results(d, "i16.tif"), results(d, "scaled.tif"));
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{name}: the scaled Int16 DEM differs from the Float64 of its values");
+    }
+    // The run found its beta points: the comparison is of real results.
+    let rows = read_csv(&d.join("out-f32.tif/paths.csv"));
+    assert!(rows.iter().all(|r| r["status"] == "ok"), "{rows:?}");
+}
