@@ -110,7 +110,7 @@ pub struct Settings {
     /// Run only shard K of N: the paths whose id hashes to K-1 modulo N (a Slurm array task, a Kubernetes indexed Job), each shard into its own --out.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
-    /// The most of the DEM a run holds at once (MB): a quarter as GDAL's block cache, three quarters as the decoded tiles the workers share. [default: 256]
+    /// The most of the DEM a run holds at once (MB): three quarters as GDAL's block cache, a quarter as the decoded tiles the workers share. [default: 256]
     #[arg(long, value_name = "MB")]
     pub cache_mb: Option<usize>,
     /// Friction at the top, mu0 of eq. 16 (a path's `mu0` attribute wins). [default: 0.2, Table I]

@@ -164,10 +164,12 @@ pub fn profile_step(job_ds: Option<f64>, cell: f64, warnings: &mut Vec<String>) 
 /// Opens the DEM and reads the paths and split points. A fatal error is
 /// one that stops the run (unreadable DEM or layer, no paths).
 pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
-    // --cache-mb is shared: a quarter GDAL's cache of the file's blocks
-    // (read again only where the workers' tiles miss), three quarters the
-    // workers' decoded tiles. GDAL reads a number below 100 000 as megabytes.
-    let gdal_mb = (job.cache_mb / 4).max(1);
+    // --cache-mb is shared: three quarters GDAL's cache of the file's
+    // blocks, a quarter the workers' decoded tiles (each tile held is a
+    // tile not decoded again; on the regional bench a run's peak memory
+    // grows by what they hold, GDAL's by far less). GDAL reads a number
+    // below 100 000 as megabytes.
+    let gdal_mb = (job.cache_mb - job.cache_mb / 4).max(1);
     gdal::config::set_config_option("GDAL_CACHEMAX", &gdal_mb.to_string())
         .map_err(|e| fatal(format!("cannot set GDAL's cache: {e}")))?;
     let dem = DemInfo::open(&job.dem, job.dem_crs.as_deref())?.with_tile_cache((job.cache_mb - gdal_mb) << 20);
