@@ -14,39 +14,6 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const PYTHON: &str = "/usr/bin/python3";
-
-fn qgis_present() -> bool {
-    if std::env::var_os("RUNOUT_SKIP_QGIS").is_some() {
-        return false;
-    }
-    let ok = Command::new(PYTHON).args(["-c", "import qgis.core"]).output().is_ok_and(|o| o.status.success());
-    assert!(ok, "QGIS's Python bindings are missing: run `bash .ci/setup --tests` (Debian: qgis, python3-qgis, qgis-providers), or set RUNOUT_SKIP_QGIS=1");
-    true
-}
-
-/// Every file under `dir` with its bytes, but those named in `skip`.
-fn files(dir: &Path, skip: &[&str]) -> Vec<(String, Vec<u8>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let e = e.unwrap();
-            let name = e.path().strip_prefix(dir).unwrap().display().to_string();
-            if skip.iter().any(|s| name == *s || name.starts_with(&format!("{s}/"))) {
-                continue;
-            }
-            if e.file_type().unwrap().is_dir() {
-                stack.push(e.path());
-            } else {
-                out.push((name, std::fs::read(e.path()).unwrap()));
-            }
-        }
-    }
-    out.sort();
-    out
-}
-
 /// The command line run with the job file the plugin left in `plugin_out`,
 /// into `cli_out`: the same files, byte for byte, but the manifest, the
 /// job itself and those in `differ` (checked by the caller).
@@ -56,7 +23,7 @@ fn same_as_command_line(plugin_out: &Path, cli_out: &Path, differ: &[&str]) {
     assert!(r.code == 0 || r.code == 2, "{}", r.stderr);
     let mut skip = vec!["runout-run.json", "job"];
     skip.extend(differ);
-    let (a, b) = (files(plugin_out, &skip), files(cli_out, &skip));
+    let (a, b) = (files_in(plugin_out, &skip), files_in(cli_out, &skip));
     let names = |v: &[(String, Vec<u8>)]| v.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
     assert_eq!(names(&a), names(&b));
     for ((name, x), (_, y)) in a.iter().zip(&b) {
@@ -83,7 +50,7 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     std::fs::create_dir_all(&fit_case).unwrap();
     common::fit_case::setup(&fit_case, true);
     let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let o = Command::new(PYTHON)
+    let o = Command::new(QGIS_PYTHON)
         .arg(repo.join("tests/qgis/check_plugin.py"))
         .arg(dir.path().join("runout_processing.zip"))
         .arg(env!("CARGO_BIN_EXE_runout"))

@@ -10,17 +10,18 @@ fn tan(d: f64) -> f64 {
     d.to_radians().tan()
 }
 
+/// A parabolic slope, beta about 35 degrees, 1000 m to the 10 degree point.
+fn slope(u: f64, v: f64) -> f64 {
+    let b = 2.0 * tan(35.0) - tan(10.0);
+    let a = (b - tan(10.0)) / 2000.0;
+    2500.0 - b * u + a * u * u + 3.0 * (v / 40.0).sin()
+}
+
 #[test]
 fn three_shards_hold_the_rows_of_one_run() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    // A parabolic slope, beta about 35 degrees, 1000 m to the 10 degree point.
-    let z = |u: f64, v: f64| {
-        let b = 2.0 * tan(35.0) - tan(10.0);
-        let a = (b - tan(10.0)) / 2000.0;
-        2500.0 - b * u + a * u * u + 3.0 * (v / 40.0).sin()
-    };
-    write_dem(&d.join("dem.tif"), &DemSpec { rows: 200, ..DemSpec::default() }, z);
+    write_dem(&d.join("dem.tif"), &DemSpec { rows: 200, ..DemSpec::default() }, slope);
     let feats: Vec<LineFeature> = (0..30)
         .map(|i| line(&format!("p{i}"), &[(10.0, 20.0 + 30.0 * i as f64), (2000.0, 25.0 + 30.0 * i as f64)]))
         .collect();
@@ -59,21 +60,7 @@ fn three_shards_hold_the_rows_of_one_run() {
 /// Every file of a run's folder with its bytes, but the manifest (which
 /// records when and how the run was made) and a shard's own files.
 fn files(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let e = e.unwrap();
-            let name = e.path().strip_prefix(dir).unwrap().display().to_string();
-            if e.file_type().unwrap().is_dir() {
-                stack.push(e.path());
-            } else if !["runout-run.json", "runout-shard.json", "runout-shard.bin"].contains(&name.as_str()) {
-                out.push((name, std::fs::read(e.path()).unwrap()));
-            }
-        }
-    }
-    out.sort();
-    out
+    files_in(dir, &["runout-run.json", "runout-shard.json", "runout-shard.bin"])
 }
 
 fn merge(out: &std::path::Path, dirs: &[std::path::PathBuf]) -> Run {
@@ -109,12 +96,7 @@ fn assert_same_run(whole: &Run, merged: &Run) {
 fn three_shards_merged_are_the_single_run_byte_for_byte() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let z = |u: f64, v: f64| {
-        let b = 2.0 * tan(35.0) - tan(10.0);
-        let a = (b - tan(10.0)) / 2000.0;
-        2500.0 - b * u + a * u * u + 3.0 * (v / 40.0).sin()
-    };
-    write_dem(&d.join("dem.tif"), &DemSpec { rows: 400, ..DemSpec::default() }, z);
+    write_dem(&d.join("dem.tif"), &DemSpec { rows: 400, ..DemSpec::default() }, slope);
     let n = runout::pipeline::CHUNK + 30;
     let mut feats: Vec<LineFeature> = (0..n)
         .map(|i| {
