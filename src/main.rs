@@ -218,8 +218,7 @@ fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> Resul
     if let (Some(o), Some(shard)) = (outcomes, job.shard) {
         o.finish(shard, prepared.layer, settings_json(&settings)).map_err(shard_file)?;
     }
-    let mut inputs = vec![job.dem.clone(), job.paths.clone()];
-    inputs.extend(job.split_points.clone());
+    let mut inputs = job_inputs(&job);
     inputs.extend(job_file.map(|p| p.display().to_string()));
     let done = output.finish(folder, Manifest::new(settings_json(&settings), inputs, 0))?;
     reporter.end(done.code, done.tally_json(), &job.out);
@@ -277,9 +276,7 @@ fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter: &Re
                 }
             }
             output.write_chunk(outcomes, reporter)?;
-            for _ in chunk {
-                reporter.path_done();
-            }
+            reporter.paths_done(chunk.len());
         }
         reporter.finish_paths();
         Ok(())
@@ -291,8 +288,7 @@ fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter: &Re
             job.paths
         )));
     }
-    let mut inputs = vec![job.dem.clone(), job.paths.clone()];
-    inputs.extend(job.split_points.clone());
+    let mut inputs = job_inputs(&job);
     inputs.extend(dirs.iter().map(|d| d.display().to_string()));
     let done = output.finish(folder, Manifest::new(settings_json(&settings), inputs, 0))?;
     reporter.end(done.code, done.tally_json(), &job.out);
@@ -407,6 +403,13 @@ impl Done {
             "scenarios": t.scenarios, "scenarios_complete": t.scenarios - t.failed_scenarios,
         })
     }
+}
+
+/// The DEM, paths and split points a job reads, for the manifest.
+fn job_inputs(job: &Job) -> Vec<String> {
+    let mut inputs = vec![job.dem.clone(), job.paths.clone()];
+    inputs.extend(job.split_points.clone());
+    inputs
 }
 
 /// The run's scenarios by name, for the start event.

@@ -50,6 +50,9 @@ pub struct Reporter {
     total: AtomicU64,
     done: AtomicU64,
     started: Instant,
+    /// When the paths began (`start`): the rate counts from here, not from
+    /// the reading of the inputs.
+    began: Mutex<Instant>,
     /// When the last `progress` line was written.
     last: Mutex<Option<Instant>>,
 }
@@ -79,6 +82,7 @@ impl Reporter {
             total: AtomicU64::new(0),
             done: AtomicU64::new(0),
             started: Instant::now(),
+            began: Mutex::new(Instant::now()),
             last: Mutex::new(None),
         }
     }
@@ -103,6 +107,7 @@ impl Reporter {
         self.total.store(paths as u64, Ordering::Relaxed);
         self.bar.set_length(paths as u64);
         self.bar.reset_elapsed();
+        *self.began.lock().unwrap_or_else(|e| e.into_inner()) = Instant::now();
         if self.is_json() {
             self.json(json!({
                 "event": "start", "command": command, "paths": paths, "scenarios": scenarios,
@@ -113,8 +118,13 @@ impl Reporter {
 
     /// One more path done.
     pub fn path_done(&self) {
-        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
-        self.bar.inc(1);
+        self.paths_done(1);
+    }
+
+    /// `n` more paths done.
+    pub fn paths_done(&self, n: usize) {
+        let done = self.done.fetch_add(n as u64, Ordering::Relaxed) + n as u64;
+        self.bar.inc(n as u64);
         if !self.is_json() {
             return;
         }
@@ -123,7 +133,7 @@ impl Reporter {
         let due = last.is_none_or(|t| t.elapsed() >= JSON_EVERY);
         if done == total || due {
             *last = Some(Instant::now());
-            let secs = self.started.elapsed().as_secs_f64();
+            let secs = self.began.lock().unwrap_or_else(|e| e.into_inner()).elapsed().as_secs_f64();
             let rate = if secs > 0.0 { done as f64 / secs } else { 0.0 };
             self.json(json!({
                 "event": "progress", "done": done, "total": total,

@@ -1,6 +1,8 @@
 """runout's job file (runout.toml): the run's settings, so that the run can
 be made again from the command line (`runout run runout.toml`)."""
 
+from qgis.core import QgsProcessingException
+
 
 def _value(v):
     if isinstance(v, bool):
@@ -29,6 +31,4 @@ def numbers(text, what):
     try:
         return [float(x) for x in text.replace(";", ",").split(",") if x.strip()]
     except ValueError:
-        from qgis.core import QgsProcessingException
-
         raise QgsProcessingException(f"{what}: give numbers separated by commas, not {text!r}")

@@ -2,6 +2,7 @@
 into the Processing dialog's progress bar and log."""
 
 import json
+import shlex
 import subprocess
 import threading
 import time
@@ -19,7 +20,7 @@ def run(args, feedback):
     code, end event or None, stdout). Cancel in the dialog stops the run
     with SIGTERM: runout removes its partial folder, --out keeps the previous
     run, and QgsProcessingException says so."""
-    feedback.pushCommandInfo(" ".join(_quote(a) for a in args))
+    feedback.pushCommandInfo(" ".join(shlex.quote(a) for a in args))
     with subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, bufsize=1) as proc:
         return _follow(proc, feedback)
 
@@ -76,6 +77,3 @@ def _follow(proc, feedback):
         feedback.pushInfo(stdout.strip())
     return code, end, stdout
 
-
-def _quote(a):
-    return a if a and all(c.isalnum() or c in "-_./=:,+" for c in a) else "'" + a.replace("'", "'\\''") + "'"
