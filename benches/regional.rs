@@ -214,14 +214,29 @@ fn write_layers(paths_file: &Path, split_file: &Path, paths: &[PathLine]) {
 /// kernel's max RSS of a child counts the parent's memory at the fork, and
 /// this bench's own memory (the case) is large.
 fn run(args: &[&str]) -> (f64, f64, String) {
+    let (secs, rss, stdout, _) = run_timed(args, false);
+    (secs, rss, stdout)
+}
+
+/// As `run`; with `timing`, runout's `RUNOUT_TIMING` lines are kept too
+/// (its stderr, the last item).
+fn run_timed(args: &[&str], timing: bool) -> (f64, f64, String, String) {
     let t = Instant::now();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_runout"))
-        .args(args)
-        .env("CI", "1")
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut command = Command::new(env!("CARGO_BIN_EXE_runout"));
+    command.args(args).env("CI", "1").stdout(std::process::Stdio::piped());
+    if timing {
+        command.env("RUNOUT_TIMING", "1").stderr(std::process::Stdio::piped());
+    } else {
+        command.stderr(std::process::Stdio::null());
+    }
+    let mut child = command.spawn().unwrap();
+    let stderr = child.stderr.take().map(|mut e| {
+        std::thread::spawn(move || {
+            let mut text = String::new();
+            let _ = std::io::Read::read_to_string(&mut e, &mut text);
+            text
+        })
+    });
     let status_file = format!("/proc/{}/status", child.id());
     let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let flag = done.clone();
@@ -247,7 +262,8 @@ fn run(args: &[&str]) -> (f64, f64, String) {
     let secs = t.elapsed().as_secs_f64();
     done.store(true, std::sync::atomic::Ordering::Relaxed);
     let peak_kb = poll.join().unwrap();
-    (secs, peak_kb as f64 / 1024.0, text.trim().to_string())
+    let stderr = stderr.map(|h| h.join().unwrap()).unwrap_or_default();
+    (secs, peak_kb as f64 / 1024.0, text.trim().to_string(), stderr)
 }
 
 /// Reads every DEM block (256 x 256) that some path's bounding box touches, once.
@@ -275,7 +291,16 @@ fn read_touched_blocks(dem: &Path, paths: &[PathLine]) -> (f64, usize) {
 
 /// `runout run` on the case: 5 probabilities, both drag bounds, zone
 /// polygons 60 m wide, all outputs but plots, with `extra` flags.
-fn run_case(dem: &Path, paths: &Path, split: &Path, threads: usize, extra: &[&str], out: &Path) -> (f64, f64, String) {
+/// One run of the case; its wall seconds, peak MiB, summary line and
+/// `RUNOUT_TIMING` lines.
+fn run_case(
+    dem: &Path,
+    paths: &Path,
+    split: &Path,
+    threads: usize,
+    extra: &[&str],
+    out: &Path,
+) -> (f64, f64, String, String) {
     let threads = threads.to_string();
     let mut args = vec![
         "run",
@@ -296,30 +321,73 @@ fn run_case(dem: &Path, paths: &Path, split: &Path, threads: usize, extra: &[&st
     ];
     args.extend(extra);
     args.extend(["--out", out.to_str().unwrap()]);
-    run(&args)
+    run_timed(&args, true)
 }
 
 /// GDAL's own time to write the run's GeoPackage, every feature and its
-/// spatial index: `ogr2ogr` copying it (one SQLite writer, as the run has).
-fn geopackage_floor(out: &Path, dir: &Path) {
-    let copy = dir.join("floor.gpkg");
-    let t = Instant::now();
-    let ok = Command::new("ogr2ogr")
-        .args(["-f", "GPKG"])
-        .arg(&copy)
-        .arg(out.join("runout.gpkg"))
-        .status()
-        .is_ok_and(|s| s.success());
-    let secs = t.elapsed().as_secs_f64();
-    if ok {
+/// spatial index: the GDAL runout links (3.6 in the system build, 3.12 in
+/// the bundled one) copying it in this process, as `ogr2ogr` does (one
+/// SQLite writer, as the run has). From GDAL 3.8 the copy goes through
+/// GDAL's Arrow batches; it is timed both ways. `runout_s` is the run's
+/// own GeoPackage time (inserts and closing), printed beside.
+fn geopackage_floor(out: &Path, dir: &Path, runout_s: Option<f64>) {
+    let version = gdal::version::version_info("RELEASE_NAME");
+    let mut best = f64::INFINITY;
+    for arrow in ["YES", "NO"] {
+        let copy = dir.join(format!("floor-{arrow}.gpkg"));
+        gdal::config::set_config_option("OGR2OGR_USE_ARROW_API", arrow).unwrap();
+        let t = Instant::now();
+        let ok = gdal_copy(&out.join("runout.gpkg"), &copy);
+        let secs = t.elapsed().as_secs_f64();
+        if !ok {
+            println!("GeoPackage floor: GDAL {version} could not copy runout.gpkg");
+            return;
+        }
+        best = best.min(secs);
         println!(
-            "GeoPackage floor: GDAL (ogr2ogr) writes the run's runout.gpkg, its {:.0} MiB and spatial indexes, in {secs:.2} s",
-            std::fs::metadata(&copy).map_or(0.0, |m| m.len() as f64 / 1048576.0)
+            "GeoPackage floor: GDAL {version} writes the run's runout.gpkg ({:.0} MiB) with its spatial indexes in {secs:.2} s ({})",
+            std::fs::metadata(&copy).map_or(0.0, |m| m.len() as f64 / 1048576.0),
+            if arrow == "YES" { "Arrow batches where GDAL takes them" } else { "feature by feature" }
         );
-    } else {
-        println!("GeoPackage floor: not measured (ogr2ogr, from gdal-bin, is not here)");
+        let _ = std::fs::remove_file(copy);
     }
-    let _ = std::fs::remove_file(copy);
+    if let Some(r) = runout_s {
+        println!("runout's own GeoPackage time (inserts and closing): {r:.2} s, {:.2} times GDAL's best", r / best);
+    }
+}
+
+/// `src` copied into a new GeoPackage `dst` by GDAL's ogr2ogr library.
+fn gdal_copy(src: &Path, dst: &Path) -> bool {
+    use std::ffi::CString;
+    let src_ds = gdal::Dataset::open(src).unwrap();
+    let args: Vec<CString> = ["-f", "GPKG"].iter().map(|a| CString::new(*a).unwrap()).collect();
+    let mut argv: Vec<*mut std::ffi::c_char> = args.iter().map(|a| a.as_ptr() as *mut _).collect();
+    argv.push(std::ptr::null_mut());
+    let dst_c = CString::new(dst.to_str().unwrap()).unwrap();
+    // SAFETY: NULL-terminated arguments that outlive the calls; one source
+    // dataset handle that stays open; the result is closed here.
+    unsafe {
+        let opts = gdal_sys::GDALVectorTranslateOptionsNew(argv.as_mut_ptr(), std::ptr::null_mut());
+        let mut src_h = src_ds.c_dataset();
+        let mut usage = 0;
+        let out = gdal_sys::GDALVectorTranslate(dst_c.as_ptr(), std::ptr::null_mut(), 1, &mut src_h, opts, &mut usage);
+        gdal_sys::GDALVectorTranslateOptionsFree(opts);
+        if out.is_null() {
+            return false;
+        }
+        gdal_sys::GDALClose(out);
+    }
+    true
+}
+
+/// The run's own GeoPackage seconds from its `RUNOUT_TIMING` lines.
+fn runout_gpkg_seconds(stderr: &str) -> Option<f64> {
+    let secs: Vec<f64> = stderr
+        .lines()
+        .filter(|l| l.starts_with("timing: runout.gpkg"))
+        .filter_map(|l| l.rsplit(": ").next()?.trim_end_matches(" s writing").parse().ok())
+        .collect();
+    (secs.len() == 2).then(|| secs.iter().sum())
 }
 
 /// The same run as 2 shards, one after the other on this machine (on a
@@ -333,7 +401,7 @@ fn shards_and_merge(dem: &Path, paths: &Path, split: &Path, dir: &Path, whole: &
     for k in 1..=2 {
         let out = dir.join(format!("shard-{k}"));
         let shard = format!("{k}/2");
-        let (secs, rss, _) = run_case(dem, paths, split, 2, &["--shard", &shard], &out);
+        let (secs, rss, _, _) = run_case(dem, paths, split, 2, &["--shard", &shard], &out);
         kept += std::fs::metadata(out.join("runout-shard.bin")).unwrap().len();
         line.push(format!("shard {shard} {secs:.2} s ({rss:.0} MiB)"));
         shard_dirs.push(out);
@@ -415,14 +483,14 @@ fn main() {
         let mut times = Vec::new();
         for &th in threads {
             let out = dir_path.join(format!("out-{count}-{th}"));
-            let (secs, rss, summary) = run_case(&dem, &pf, &sf, th, &[], &out);
+            let (secs, rss, summary, timing) = run_case(&dem, &pf, &sf, th, &[], &out);
             println!(
                 "{count} paths, {th} threads: {secs:.2} s ({:.0} paths/s), peak memory {rss:.0} MiB; {summary}",
                 paths.len() as f64 / secs
             );
-            times.push((th, secs, out));
+            times.push((th, secs, out, timing));
         }
-        let (_, secs, out) = times.last().unwrap();
+        let (_, secs, out, timed_stderr) = times.last().unwrap();
         per_path.push((count, secs / count as f64));
         if count == largest {
             let (one, two) = (times[0].1, times[1].1);
@@ -440,9 +508,9 @@ fn main() {
                 read_s + write_s,
                 secs / (read_s + write_s)
             );
-            geopackage_floor(out, &dir_path);
+            geopackage_floor(out, &dir_path, runout_gpkg_seconds(timed_stderr));
             let geojson_out = dir_path.join(format!("out-{count}-geojson"));
-            let (secs, rss, _) = run_case(&dem, &pf, &sf, 2, &["--vector-format", "geojson"], &geojson_out);
+            let (secs, rss, _, _) = run_case(&dem, &pf, &sf, 2, &["--vector-format", "geojson"], &geojson_out);
             println!(
                 "{count} paths, 2 threads, map layers as GeoJSON only (no runout.gpkg, so no project): {secs:.2} s ({:.0} paths/s), peak memory {rss:.0} MiB",
                 count as f64 / secs

@@ -13,6 +13,7 @@ pub mod analysis;
 pub mod beta;
 pub mod error;
 pub mod fit;
+pub mod gdal_env;
 pub mod grid;
 pub mod input;
 pub mod job;

@@ -76,6 +76,19 @@ enum Command {
         /// Folder to write runout_processing.zip into.
         #[arg(long, value_name = "DIR", default_value = ".")]
         out: PathBuf,
+        /// Pack this runout executable and its data folder into the zip
+        /// (bundled build only), as runout_processing-PLATFORM.zip: the
+        /// plugin then runs it with nothing else installed.
+        #[arg(long)]
+        with_binary: bool,
+    },
+    /// Writes a folder that runs anywhere on this platform with nothing
+    /// else installed: the executable and its data (share/proj/proj.db).
+    /// Bundled build only (`cargo build --release --features bundled`).
+    Dist {
+        /// Folder to write into (made if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
     },
     /// Joins the shards of one run (`runout run --shard K/N`, each into its
     /// own --out) into the outputs of the single run, byte for byte.
@@ -111,7 +124,14 @@ const EXIT_PARTIAL: u8 = 2;
 fn main() -> ExitCode {
     // clap's usage errors exit 2, which here means "partly failed": they
     // are fatal errors (1); --help and --version are not errors (0).
-    let cli = match Cli::try_parse() {
+    let data_warning = runout::gdal_env::init();
+    let version: &'static str =
+        Box::leak(format!("{} ({})", env!("CARGO_PKG_VERSION"), runout::gdal_env::versions()).into_boxed_str());
+    let parsed = <Cli as clap::CommandFactory>::command()
+        .version(version)
+        .try_get_matches()
+        .and_then(|m| <Cli as clap::FromArgMatches>::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => {
             let _ = e.print();
@@ -120,9 +140,12 @@ fn main() -> ExitCode {
     };
     let mode = match &cli.command {
         Command::Run { progress, .. } | Command::Fit { progress, .. } | Command::Merge { progress, .. } => *progress,
-        Command::Ranges { .. } | Command::QgisPlugin { .. } => ProgressMode::Off,
+        Command::Ranges { .. } | Command::QgisPlugin { .. } | Command::Dist { .. } => ProgressMode::Off,
     };
     let reporter = Reporter::new(mode);
+    if let Some(w) = data_warning {
+        reporter.say("warning", &w);
+    }
     runout::output::folder::remove_partial_on_signal(reporter.is_json());
     let result = match cli.command {
         Command::Ranges { json } => {
@@ -136,7 +159,13 @@ fn main() -> ExitCode {
         Command::Run { job, settings, .. } => run(job, *settings, &reporter),
         Command::Fit { settings, .. } => fit(*settings, &reporter),
         Command::Merge { dirs, out, threads, .. } => merge(dirs, out, threads, &reporter),
-        Command::QgisPlugin { out } => runout::qgis_plugin::write_zip(&out)
+        Command::Dist { out } => runout::gdal_env::write_dist(&out)
+            .map(|exe| {
+                println!("wrote {} and its data folder: copy the folder {} anywhere and run it from there", exe.display(), out.display());
+                EXIT_COMPLETE
+            })
+            .map_err(FatalError::Output),
+        Command::QgisPlugin { out, with_binary } => runout::qgis_plugin::write_zip(&out, with_binary)
             .map(|path| {
                 println!(
                     "wrote {}: in QGIS, Plugins > Manage and Install Plugins > Install from ZIP; the algorithms are in the Processing Toolbox under runout",

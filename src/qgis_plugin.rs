@@ -33,12 +33,35 @@ pub const FILES: &[(&str, &[u8])] = plugin_files![
     "icon.svg",
 ];
 
+/// Where the plugin keeps a packed binary, relative to its folder:
+/// `bin/PLATFORM/runout` with `bin/PLATFORM/share/proj/proj.db`.
+pub fn binary_folder(platform: &str) -> String {
+    format!("bin/{platform}")
+}
+
 /// Writes `runout_processing.zip` into `dir` (made if missing) and returns
-/// its path. The same binary writes the same bytes (fixed times).
-pub fn write_zip(dir: &Path) -> Result<std::path::PathBuf, String> {
+/// its path. The same binary writes the same bytes (fixed times). With
+/// `with_binary` (bundled build only) the zip is
+/// `runout_processing-PLATFORM.zip` and also holds this executable and its
+/// data folder, which the plugin runs when its setting names no other.
+pub fn write_zip(dir: &Path, with_binary: bool) -> Result<std::path::PathBuf, String> {
+    use crate::gdal_env;
     let words = |e: std::io::Error| crate::output::folder::io_words(&e);
+    if with_binary && !gdal_env::BUNDLED {
+        return Err("--with-binary packs a binary that runs with nothing else installed, and this runout links the system's GDAL: \
+                    build with `cargo build --release --features bundled` and run its `runout qgis-plugin --with-binary`"
+            .into());
+    }
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {}", dir.display(), words(e)))?;
-    let path = dir.join(format!("{FOLDER}.zip"));
+    let platform = gdal_env::platform();
+    let name = if with_binary { format!("{FOLDER}-{platform}.zip") } else { format!("{FOLDER}.zip") };
+    let path = dir.join(name);
+    let exe = if with_binary {
+        let exe = std::env::current_exe().map_err(|e| format!("cannot tell where this runout is: {}", words(e)))?;
+        Some(std::fs::read(&exe).map_err(|e| format!("cannot read {}: {}", exe.display(), words(e)))?)
+    } else {
+        None
+    };
     let file = std::fs::File::create(&path).map_err(|e| format!("cannot write {}: {}", path.display(), words(e)))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
@@ -46,10 +69,23 @@ pub fn write_zip(dir: &Path) -> Result<std::path::PathBuf, String> {
         .last_modified_time(zip::DateTime::default())
         .unix_permissions(0o644);
     let failed = |e: zip::result::ZipError| format!("cannot write {}: {e}", path.display());
+    let write = |zip: &mut zip::ZipWriter<std::fs::File>, bytes: &[u8]| {
+        zip.write_all(bytes).map_err(|e| format!("cannot write {}: {}", path.display(), words(e)))
+    };
     zip.add_directory(format!("{FOLDER}/"), options.unix_permissions(0o755)).map_err(failed)?;
     for (name, bytes) in FILES {
         zip.start_file(format!("{FOLDER}/{name}"), options).map_err(failed)?;
-        zip.write_all(bytes).map_err(|e| format!("cannot write {}: {}", path.display(), words(e)))?;
+        write(&mut zip, bytes)?;
+    }
+    if let Some(exe) = exe {
+        // Level 6: level 9 takes several times as long on a 40 MB binary
+        // for a zip a few per cent smaller.
+        let big = options.compression_level(Some(6));
+        let bin = format!("{FOLDER}/{}", binary_folder(&platform));
+        zip.start_file(format!("{bin}/{}", gdal_env::exe_name()), big.unix_permissions(0o755)).map_err(failed)?;
+        write(&mut zip, &exe)?;
+        zip.start_file(format!("{bin}/{}/proj.db", gdal_env::PROJ_DATA_REL), big).map_err(failed)?;
+        write(&mut zip, gdal_env::proj_db())?;
     }
     zip.finish().map_err(failed)?;
     Ok(path)
@@ -78,13 +114,18 @@ mod tests {
         let metadata = std::str::from_utf8(FILES.iter().find(|(n, _)| *n == "metadata.txt").unwrap().1).unwrap();
         assert!(metadata.contains(&format!("version={}", env!("CARGO_PKG_VERSION"))), "{metadata}");
         let dir = tempfile::tempdir().unwrap();
-        let a = std::fs::read(write_zip(dir.path()).unwrap()).unwrap();
-        let b = std::fs::read(write_zip(&dir.path().join("again")).unwrap()).unwrap();
+        let a = std::fs::read(write_zip(dir.path(), false).unwrap()).unwrap();
+        let b = std::fs::read(write_zip(&dir.path().join("again"), false).unwrap()).unwrap();
         assert!(a == b, "the same bytes each time");
         let mut archive = zip::ZipArchive::new(std::io::Cursor::new(a)).unwrap();
         assert_eq!(archive.len(), FILES.len() + 1);
         let mut text = String::new();
         std::io::Read::read_to_string(&mut archive.by_name("runout_processing/runner.py").unwrap(), &mut text).unwrap();
         assert!(text.contains("--progress json"));
+        // Only the bundled build packs itself.
+        if !crate::gdal_env::BUNDLED {
+            let e = write_zip(dir.path(), true).unwrap_err();
+            assert!(e.contains("--features bundled"), "{e}");
+        }
     }
 }

@@ -11,6 +11,8 @@ const T30: f64 = 0.577_350_269_189_625_8;
 
 struct Fixture {
     dir: tempfile::TempDir,
+    /// Set in runout's environment for every run.
+    env: Vec<(&'static str, &'static str)>,
 }
 
 impl Fixture {
@@ -20,7 +22,7 @@ impl Fixture {
             2000.0 - T30 * u.min(1000.0)
         });
         write_lines(&dir.path().join("paths.gpkg"), Some(EPSG), &[line("a", &[(20.0, 50.0), (2300.0, 50.0)])]);
-        Fixture { dir }
+        Fixture { dir, env: Vec::new() }
     }
 
     fn p(&self, name: &str) -> PathBuf {
@@ -37,7 +39,7 @@ impl Fixture {
 
     fn run_in(&self, out: &str, args: &[String]) -> Run {
         let a: Vec<&str> = args.iter().map(|a| a.as_str()).collect();
-        run(&self.p(out), &a)
+        run_env(&self.p(out), &a, &self.env)
     }
 
     /// A GeoJSON paths layer written by hand: `features` are the features'
@@ -251,7 +253,32 @@ fn a_multi_layer_source_warns_and_takes_a_layer_by_name() {
 
 #[test]
 fn the_output_folder_holds_one_whole_run() {
-    let f = Fixture::new();
+    one_whole_run(Fixture::new());
+}
+
+/// The same guarantees where the folder swap is two renames (macOS, the
+/// BSDs, Windows; forced here on Linux), with the same outputs.
+#[test]
+fn the_output_folder_holds_one_whole_run_with_the_portable_fallbacks() {
+    let mut f = Fixture::new();
+    let native = f.run_in("native", &f.base());
+    assert_eq!(native.code, 0, "{}", native.stderr);
+    f.env.push(("RUNOUT_PORTABLE_FALLBACKS", "1"));
+    let first = f.run_in("again", &f.base());
+    assert_eq!(first.code, 0, "{}", first.stderr);
+    let before = files_in(&f.p("again"), &["runout-run.json"]);
+    // The second run replaces the first by the two renames, and says the same.
+    let second = f.run_in("again", &f.base());
+    assert_eq!(second.code, 0, "{}", second.stderr);
+    assert!(before == files_in(&f.p("again"), &["runout-run.json"]));
+    no_leftovers(f.dir.path());
+    for csv in ["paths.csv", "runout.csv", "speeds.csv", "profiles.csv"] {
+        assert!(std::fs::read(f.p("native").join(csv)).unwrap() == std::fs::read(f.p("again").join(csv)).unwrap());
+    }
+    one_whole_run(f);
+}
+
+fn one_whole_run(f: Fixture) {
     // A run with zone polygons, then one without: nothing stale remains.
     let wide = f.run_in("out", &with(&f.base(), &["--zone-width", "50"]));
     assert_eq!(wide.code, 0, "{}", wide.stderr);

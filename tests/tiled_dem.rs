@@ -5,43 +5,12 @@
 
 mod common;
 
-use common::{read_csv, run, s};
-use gdal::raster::Buffer;
-use gdal::{Dataset, DriverManager};
+use common::{cut_tiles as cut, read_csv, run, s};
+use gdal::Dataset;
 use std::path::{Path, PathBuf};
 
 fn sample() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("samples/avakot")
-}
-
-/// Cuts the DEM into `n` x `n` GeoTIFF tiles in `dir`, named by row and column.
-fn cut(dem: &Path, dir: &Path, n: usize) {
-    std::fs::create_dir_all(dir).unwrap();
-    let src = Dataset::open(dem).unwrap();
-    let (cols, rows) = src.raster_size();
-    let gt = src.geo_transform().unwrap();
-    let band = src.rasterband(1).unwrap();
-    let nodata = band.no_data_value();
-    let driver = DriverManager::get_driver_by_name("GTiff").unwrap();
-    for r in 0..n {
-        for c in 0..n {
-            let (c0, c1) = (c * cols / n, (c + 1) * cols / n);
-            let (r0, r1) = (r * rows / n, (r + 1) * rows / n);
-            let (w, h) = (c1 - c0, r1 - r0);
-            let data: Buffer<f32> = band.read_as((c0 as isize, r0 as isize), (w, h), (w, h), None).unwrap();
-            let path = dir.join(format!("tile_{r}{c}.tif"));
-            let mut ds = driver.create_with_band_type::<f32, _>(&path, w, h, 1).unwrap();
-            ds.set_geo_transform(&[gt[0] + c0 as f64 * gt[1], gt[1], 0.0, gt[3] + r0 as f64 * gt[5], 0.0, gt[5]])
-                .unwrap();
-            ds.set_spatial_ref(&src.spatial_ref().unwrap()).unwrap();
-            let mut b = ds.rasterband(1).unwrap();
-            if let Some(nd) = nodata {
-                b.set_no_data_value(Some(nd)).unwrap();
-            }
-            let mut data = data;
-            b.write((0, 0), (w, h), &mut data).unwrap();
-        }
-    }
 }
 
 fn args(dem: &str) -> Vec<String> {

@@ -9,6 +9,8 @@ import time
 
 from qgis.core import QgsProcessingException
 
+from . import binary
+
 
 def label(event):
     pid, name = event.get("path_id", ""), event.get("name", "")
@@ -69,10 +71,11 @@ def _follow(proc, feedback):
             feedback.pushInfo(f"{kind}: {event.get('message', '')}")
     stdout = proc.stdout.read()
     code = proc.wait()
+    which = binary.describe(proc.args[0])
     if stopped.is_set():
         raise QgsProcessingException("cancelled: the run stopped and its partial output was removed; the output folder keeps the previous run")
     if code == 1:
-        raise QgsProcessingException(error or f"runout failed (exit code 1): {stdout.strip()}")
+        raise QgsProcessingException(f"{error or 'runout failed (exit code 1)'} [ran {which}]" + (f": {stdout.strip()}" if not error and stdout.strip() else ""))
     if stdout.strip():
         feedback.pushInfo(stdout.strip())
     return code, end, stdout

@@ -49,13 +49,32 @@ pub fn remove_partial_on_signal(json: bool) {
         } else {
             say("interrupted".into());
         }
-        // Not `exit`: its atexit handlers tear GDAL down while worker
-        // threads may still be inside it, which can crash the process
-        // (killed by a signal instead of exit 1). Nothing is left to
-        // flush: stderr is unbuffered and the partial folder is gone.
-        // SAFETY: _exit ends the process at once; no Rust state is touched.
-        unsafe { libc::_exit(1) };
+        end_now(1);
     });
+}
+
+/// Ends the process at once with `code`. Not `exit`: its atexit handlers
+/// tear GDAL down while worker threads may still be inside it, which can
+/// crash the process (killed by a signal instead of exit 1). Nothing is
+/// left to flush: stderr is unbuffered and the partial folder is gone.
+/// `_exit` is in the C runtime of Unix systems and of Windows alike.
+fn end_now(code: i32) -> ! {
+    #[cfg(any(unix, windows))]
+    // SAFETY: _exit ends the process at once; no Rust state is touched.
+    unsafe {
+        libc::_exit(code)
+    }
+    #[cfg(not(any(unix, windows)))]
+    std::process::exit(code)
+}
+
+/// Set (to anything but `0`) in the environment, `RUNOUT_PORTABLE_FALLBACKS`
+/// makes runout take the paths it takes where the Linux-only calls do not
+/// exist (the folder swap by two renames), so that the tests run them on
+/// Linux too.
+pub fn portable_fallbacks_forced() -> bool {
+    static FORCED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *FORCED.get_or_init(|| std::env::var_os("RUNOUT_PORTABLE_FALLBACKS").is_some_and(|v| v != "0" && !v.is_empty()))
 }
 
 /// An I/O error in words, for messages.
@@ -244,15 +263,27 @@ impl Drop for RunFolder {
 }
 
 /// Swaps two folders in one step (Linux renameat2 RENAME_EXCHANGE); false
-/// where the file system cannot.
+/// where the file system or the system cannot, and the caller then swaps
+/// them by two renames (the previous run moved aside, the new one moved
+/// in; a run killed between the two is put right by the next `begin`).
+#[cfg(target_os = "linux")]
 fn exchange(a: &Path, b: &Path) -> std::io::Result<bool> {
     use std::ffi::CString;
     use std::os::unix::ffi::OsStrExt;
+    if portable_fallbacks_forced() {
+        return Ok(false);
+    }
     let (ca, cb) = (CString::new(a.as_os_str().as_bytes())?, CString::new(b.as_os_str().as_bytes())?);
     // SAFETY: both are valid NUL-terminated paths; renameat2 reads them only.
     let rc =
         unsafe { libc::renameat2(libc::AT_FDCWD, ca.as_ptr(), libc::AT_FDCWD, cb.as_ptr(), libc::RENAME_EXCHANGE) };
     Ok(rc == 0)
+}
+
+/// macOS, the BSDs and Windows: the two renames.
+#[cfg(not(target_os = "linux"))]
+fn exchange(_a: &Path, _b: &Path) -> std::io::Result<bool> {
+    Ok(false)
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -331,9 +362,9 @@ mod tests {
 
     #[test]
     fn io_errors_in_words() {
-        let full = std::io::Error::from_raw_os_error(libc::ENOSPC);
+        let full = std::io::Error::from(ErrorKind::StorageFull);
         assert_eq!(io_words(&full), "the disk is full");
-        let long = std::io::Error::from_raw_os_error(libc::ENAMETOOLONG);
+        let long = std::io::Error::from(ErrorKind::InvalidFilename);
         assert_eq!(io_words(&long), "the file name is too long or not allowed");
         // GDAL's GeoPackage writer says it in its message, behind a code.
         let gpkg = "OGR method 'GDALDatasetCommitTransaction' returned error: '6' (GDAL: sqlite3_exec(COMMIT) failed: database or disk is full)";

@@ -2,7 +2,7 @@
 
 use super::table::{rounded, Kind, Shape, ShapeKind, Table, Value};
 use gdal::spatial_ref::SpatialRef;
-use gdal::vector::{Feature, FieldDefn, Geometry, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType};
+use gdal::vector::{FieldDefn, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType};
 use gdal::DriverManager;
 use std::path::Path;
 
@@ -10,6 +10,9 @@ use std::path::Path;
 /// (GeoPackage records a modification time per layer otherwise), in the
 /// form the GeoPackage standard asks (requirement 15: with milliseconds).
 pub const FIXED_DATE: &str = "2000-01-01T00:00:00.000Z";
+
+/// The GeoPackage version written (see `GeoPackage::create_with`).
+pub const GPKG_VERSION: &str = "1.2";
 
 /// A DATETIME field defaulting to the time of writing: QGIS gives no
 /// `update_time` when it saves a style into `layer_styles`, and its own
@@ -72,7 +75,17 @@ impl GeoPackage {
         let err = with_gdal_message;
         gdal::config::set_config_option("OGR_CURRENT_DATE", FIXED_DATE).map_err(err)?;
         let transactions = driver == "GPKG";
-        let ds = DriverManager::get_driver_by_name(driver).map_err(err)?.create_vector_only(path).map_err(err)?;
+        // GeoPackage 1.2, which every GDAL since 2.2 reads without a word:
+        // GDAL 3.12 writes 1.4 by default, and QGIS 3.22's GDAL 3.6 warns
+        // that 1.4 "may only be partially supported".
+        let mut options = gdal::cpl::CslStringList::new();
+        if transactions {
+            options.set_name_value("VERSION", GPKG_VERSION).map_err(err)?;
+        }
+        let ds = DriverManager::get_driver_by_name(driver)
+            .map_err(err)?
+            .create_with_band_type_with_options::<u8, _>(path, 0, 0, 0, &options)
+            .map_err(err)?;
         let mut g = GeoPackage { ds, transactions };
         if transactions {
             let mut txn = g.ds.start_transaction().map_err(err)?;
@@ -114,34 +127,130 @@ impl GeoPackage {
     }
 }
 
-/// The rows of each table, into its layer of `ds`.
+/// The rows of each table, into its layer of `ds`. One OGR feature per
+/// layer is filled again for each row, and each geometry goes in as WKB
+/// in one call: the calls per row are one per field, not one per vertex.
 fn append_rows(ds: &gdal::Dataset, tables: &[&Table]) -> Result<(), String> {
     let err = with_gdal_message;
+    let mut wkb = Vec::new();
     for table in tables.iter().filter(|t| !t.rows.is_empty()) {
         let layer = ds.layer_by_name(table.name).map_err(err)?;
+        let feature = OwnedFeature::new(&layer)?;
+        let f = feature.0;
         for (values, shape) in &table.rows {
-            let mut feature = Feature::new(layer.defn()).map_err(err)?;
-            for (i, (v, f)) in values.iter().zip(&table.fields).enumerate() {
-                match (v, f.kind) {
-                    (Value::Text(s), _) => feature.set_field_string(i, s).map_err(err)?,
-                    (Value::Int(n), _) => feature.set_field_integer64(i, *n).map_err(err)?,
-                    (Value::Bool(b), _) => feature.set_field_integer64(i, *b as i64).map_err(err)?,
-                    (Value::Real(r), kind) => {
-                        let d = if let Kind::Real(d) = kind { d } else { 6 };
-                        match rounded(*r, d) {
-                            Some(x) => feature.set_field_double(i, x).map_err(err)?,
-                            None => feature.set_field_null(i).map_err(err)?,
+            // SAFETY (this block): `f` is a live feature of `layer`'s
+            // definition, field indexes are those the layer was made with,
+            // and every pointer passed lives for the call.
+            unsafe {
+                // OGRNullFID: the layer gives the row its id.
+                gdal_sys::OGR_F_SetFID(f, -1);
+                for (i, (v, field)) in values.iter().zip(&table.fields).enumerate() {
+                    let i = i as i32;
+                    match (v, field.kind) {
+                        (Value::Text(s), _) => {
+                            let c = std::ffi::CString::new(s.as_str()).map_err(|e| e.to_string())?;
+                            gdal_sys::OGR_F_SetFieldString(f, i, c.as_ptr());
+                        }
+                        (Value::Int(n), _) => gdal_sys::OGR_F_SetFieldInteger64(f, i, *n),
+                        (Value::Bool(b), _) => gdal_sys::OGR_F_SetFieldInteger64(f, i, *b as i64),
+                        (Value::Real(r), kind) => {
+                            let d = if let Kind::Real(d) = kind { d } else { 6 };
+                            match rounded(*r, d) {
+                                Some(x) => gdal_sys::OGR_F_SetFieldDouble(f, i, x),
+                                None => gdal_sys::OGR_F_SetFieldNull(f, i),
+                            }
                         }
                     }
                 }
+                if let Some(shape) = shape {
+                    wkb.clear();
+                    write_wkb(shape, &mut wkb);
+                    let mut g: gdal_sys::OGRGeometryH = std::ptr::null_mut();
+                    let rv = gdal_sys::OGR_G_CreateFromWkb(
+                        wkb.as_ptr() as *const std::ffi::c_void,
+                        std::ptr::null_mut(),
+                        &mut g,
+                        wkb.len() as i32,
+                    );
+                    if rv != gdal_sys::OGRErr::OGRERR_NONE {
+                        return Err(err(gdal::errors::GdalError::OgrError {
+                            err: rv,
+                            method_name: "OGR_G_CreateFromWkb",
+                        }));
+                    }
+                    // The feature takes the geometry (no copy).
+                    gdal_sys::OGR_F_SetGeometryDirectly(f, g);
+                } else {
+                    gdal_sys::OGR_F_SetGeometryDirectly(f, std::ptr::null_mut());
+                }
+                let rv = gdal_sys::OGR_L_CreateFeature(layer.c_layer(), f);
+                if rv != gdal_sys::OGRErr::OGRERR_NONE {
+                    return Err(err(gdal::errors::GdalError::OgrError { err: rv, method_name: "OGR_L_CreateFeature" }));
+                }
             }
-            if let Some(shape) = shape {
-                feature.set_geometry(geometry(shape).map_err(err)?).map_err(err)?;
-            }
-            feature.create(&layer).map_err(err)?;
         }
     }
     Ok(())
+}
+
+/// An OGR feature of a layer's definition, destroyed on drop.
+struct OwnedFeature(gdal_sys::OGRFeatureH);
+
+impl OwnedFeature {
+    fn new(layer: &gdal::vector::Layer) -> Result<OwnedFeature, String> {
+        // SAFETY: the layer's definition is live while the layer is.
+        let f = unsafe { gdal_sys::OGR_F_Create(gdal_sys::OGR_L_GetLayerDefn(layer.c_layer())) };
+        if f.is_null() {
+            return Err("cannot create an OGR feature".into());
+        }
+        Ok(OwnedFeature(f))
+    }
+}
+
+impl Drop for OwnedFeature {
+    fn drop(&mut self) {
+        // SAFETY: made by OGR_F_Create and destroyed once, here.
+        unsafe { gdal_sys::OGR_F_Destroy(self.0) };
+    }
+}
+
+/// `shape` as little-endian 2D WKB (ISO 19125: 1 point, 2 line string,
+/// 6 multipolygon), appended to `out`.
+fn write_wkb(shape: &Shape, out: &mut Vec<u8>) {
+    fn head(out: &mut Vec<u8>, ty: u32) {
+        out.push(1);
+        out.extend_from_slice(&ty.to_le_bytes());
+    }
+    fn count(out: &mut Vec<u8>, n: usize) {
+        out.extend_from_slice(&(n as u32).to_le_bytes());
+    }
+    fn xy(out: &mut Vec<u8>, c: &geo::Coord) {
+        out.extend_from_slice(&c.x.to_le_bytes());
+        out.extend_from_slice(&c.y.to_le_bytes());
+    }
+    match shape {
+        Shape::Point(c) => {
+            head(out, 1);
+            xy(out, c);
+        }
+        Shape::Line(cs) => {
+            head(out, 2);
+            count(out, cs.len());
+            cs.iter().for_each(|c| xy(out, c));
+        }
+        Shape::MultiPolygon(polys) => {
+            head(out, 6);
+            count(out, polys.len());
+            for rings in polys {
+                head(out, 3);
+                count(out, rings.len());
+                for ring in rings {
+                    count(out, ring.len());
+                    ring.iter().for_each(|c| xy(out, c));
+                }
+            }
+        }
+    }
 }
 
 /// An empty layer for `table` (its fields, its geometry in `srs`).
@@ -176,36 +285,4 @@ pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), Str
     let mut g = GeoPackage::create(path, srs, tables)?;
     g.append(tables)?;
     g.finish()
-}
-
-fn geometry(shape: &Shape) -> gdal::errors::Result<Geometry> {
-    Ok(match shape {
-        Shape::Point(c) => {
-            let mut g = Geometry::empty(OGRwkbGeometryType::wkbPoint)?;
-            g.add_point_2d((c.x, c.y));
-            g
-        }
-        Shape::Line(cs) => {
-            let mut g = Geometry::empty(OGRwkbGeometryType::wkbLineString)?;
-            for c in cs {
-                g.add_point_2d((c.x, c.y));
-            }
-            g
-        }
-        Shape::MultiPolygon(polys) => {
-            let mut m = Geometry::empty(OGRwkbGeometryType::wkbMultiPolygon)?;
-            for rings in polys {
-                let mut g = Geometry::empty(OGRwkbGeometryType::wkbPolygon)?;
-                for ring in rings {
-                    let mut r = Geometry::empty(OGRwkbGeometryType::wkbLinearRing)?;
-                    for c in ring {
-                        r.add_point_2d((c.x, c.y));
-                    }
-                    g.add_geometry(r)?;
-                }
-                m.add_geometry(g)?;
-            }
-            m
-        }
-    })
 }

@@ -468,11 +468,11 @@ impl<'a> RunWriter<'a> {
         let styles: Vec<(&str, String)> =
             gpkg_names.iter().filter_map(|name| style::qml(name, opts).map(|q| (*name, q))).collect();
         let style_table = style::layer_styles(&styles);
-        let closing = std::time::Instant::now();
         let has_gpkg = gpkg.is_some();
         if let Some(g) = gpkg {
             let (mut gpkg, inserting) = g.join().map_err(failed("runout.gpkg"))?;
             timing.lock().unwrap().push(("runout.gpkg (inserts, on a thread of its own)".into(), inserting));
+            let closing = std::time::Instant::now();
             gpkg.add_table(&style_table).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
             gpkg.finish().map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
             timing

@@ -134,24 +134,30 @@ pub fn file_names(ids: &[&str]) -> Vec<String> {
         .map(|id| {
             let mut c: String =
                 id.chars().map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '_' }).collect();
-            // No hidden files, no empty names.
-            if c.is_empty() || c.starts_with('.') {
+            // No hidden files, no empty names, no name Windows keeps for
+            // a device (CON, aux.x, ...).
+            if c.is_empty() || c.starts_with('.') || windows_device(&c) {
                 c.insert(0, '_');
             }
             c.truncate(MAX_STEM);
+            // Windows drops a name's trailing dots.
+            if c.ends_with('.') {
+                c.push('_');
+            }
             c
         })
         .collect();
-    // How many distinct ids share each cleaned name.
-    let mut counts: std::collections::HashMap<&str, std::collections::HashSet<&str>> = Default::default();
+    // How many distinct ids share each cleaned name, letter case aside:
+    // the file systems of Windows and macOS do not tell `A` from `a`.
+    let mut counts: std::collections::HashMap<String, std::collections::HashSet<&str>> = Default::default();
     for (id, c) in ids.iter().zip(&clean) {
-        counts.entry(c.as_str()).or_default().insert(id);
+        counts.entry(c.to_ascii_lowercase()).or_default().insert(id);
     }
     let mut names: Vec<String> = ids
         .iter()
         .zip(&clean)
         .map(|(id, c)| {
-            if counts[c.as_str()].len() > 1 || c != id {
+            if counts[&c.to_ascii_lowercase()].len() > 1 || c != id {
                 format!("{c}_{:016x}.svg", crate::shard::stable_hash(id))
             } else {
                 format!("{c}.svg")
@@ -161,11 +167,21 @@ pub fn file_names(ids: &[&str]) -> Vec<String> {
     // Equal ids (reported as duplicates) still get files of their own.
     let mut seen = std::collections::HashSet::new();
     for (i, n) in names.iter_mut().enumerate() {
-        if !seen.insert(n.clone()) {
+        if !seen.insert(n.to_ascii_lowercase()) {
             *n = format!("{}_{i}.svg", n.trim_end_matches(".svg"));
         }
     }
     names
+}
+
+/// Whether Windows reserves `stem` for a device: CON, PRN, AUX, NUL, COM0
+/// to COM9 and LPT0 to LPT9, in any case, alone or before a dot.
+fn windows_device(stem: &str) -> bool {
+    let base = stem.split('.').next().unwrap_or("").to_ascii_uppercase();
+    matches!(base.as_str(), "CON" | "PRN" | "AUX" | "NUL")
+        || (base.len() == 4
+            && (base.starts_with("COM") || base.starts_with("LPT"))
+            && base.as_bytes()[3].is_ascii_digit())
 }
 
 #[cfg(test)]
@@ -214,6 +230,16 @@ mod tests {
         assert!(names[5].len() <= MAX_STEM + 21, "{}", names[5]);
         let unique: std::collections::HashSet<_> = names.iter().collect();
         assert_eq!(unique.len(), names.len());
+        // Names Windows and macOS take: no device names, no trailing dot,
+        // none that differ only by letter case.
+        let ids = ["CON", "aux.x", "com1", "COM10", "trail.", "Gar", "gar", "Kot"];
+        let names = file_names(&ids);
+        assert!(names[0].starts_with("_CON_") && names[1].starts_with("_aux.x_") && names[2].starts_with("_com1_"));
+        assert_eq!(names[3], "COM10.svg");
+        assert!(names[4].starts_with("trail._") && !names[4].contains(".."), "{}", names[4]);
+        assert!(names[5].starts_with("Gar_") && names[6].starts_with("gar_"));
+        assert_ne!(names[5].to_lowercase(), names[6].to_lowercase());
+        assert_eq!(names[7], "Kot.svg");
         // FNV-1a of "a" (the published test vector).
         assert_eq!(crate::shard::stable_hash("a"), 0xaf63dc4c8601ec8c);
     }

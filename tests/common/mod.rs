@@ -207,12 +207,18 @@ impl Run {
 
 /// Runs `runout run` with these arguments, writing into `out`.
 pub fn run(out: &Path, args: &[&str]) -> Run {
+    run_env(out, args, &[])
+}
+
+/// As `run`, with these variables set in runout's environment.
+pub fn run_env(out: &Path, args: &[&str], env: &[(&str, &str)]) -> Run {
     let o = Command::new(env!("CARGO_BIN_EXE_runout"))
         .arg("run")
         .args(args)
         .arg("--out")
         .arg(out)
         .env("CI", "1")
+        .envs(env.iter().copied())
         .output()
         .expect("runout runs");
     Run {
@@ -274,4 +280,35 @@ pub fn qgis_present() -> bool {
     let ok = Command::new(QGIS_PYTHON).args(["-c", "import qgis.core"]).output().is_ok_and(|o| o.status.success());
     assert!(ok, "QGIS's Python bindings are missing: run `bash .ci/setup --tests` (Debian: qgis, python3-qgis, qgis-providers), or set RUNOUT_SKIP_QGIS=1");
     true
+}
+
+/// Cuts the DEM into `n` x `n` GeoTIFF tiles in `dir`, named by row and column.
+pub fn cut_tiles(dem: &Path, dir: &Path, n: usize) {
+    std::fs::create_dir_all(dir).unwrap();
+    let src = gdal::Dataset::open(dem).unwrap();
+    let (cols, rows) = src.raster_size();
+    let gt = src.geo_transform().unwrap();
+    let band = src.rasterband(1).unwrap();
+    let nodata = band.no_data_value();
+    let driver = gdal::DriverManager::get_driver_by_name("GTiff").unwrap();
+    for r in 0..n {
+        for c in 0..n {
+            let (c0, c1) = (c * cols / n, (c + 1) * cols / n);
+            let (r0, r1) = (r * rows / n, (r + 1) * rows / n);
+            let (w, h) = (c1 - c0, r1 - r0);
+            let data: gdal::raster::Buffer<f32> =
+                band.read_as((c0 as isize, r0 as isize), (w, h), (w, h), None).unwrap();
+            let path = dir.join(format!("tile_{r}{c}.tif"));
+            let mut ds = driver.create_with_band_type::<f32, _>(&path, w, h, 1).unwrap();
+            ds.set_geo_transform(&[gt[0] + c0 as f64 * gt[1], gt[1], 0.0, gt[3] + r0 as f64 * gt[5], 0.0, gt[5]])
+                .unwrap();
+            ds.set_spatial_ref(&src.spatial_ref().unwrap()).unwrap();
+            let mut b = ds.rasterband(1).unwrap();
+            if let Some(nd) = nodata {
+                b.set_no_data_value(Some(nd)).unwrap();
+            }
+            let mut data = data;
+            b.write((0, 0), (w, h), &mut data).unwrap();
+        }
+    }
 }

@@ -42,7 +42,8 @@ from qgis.core import (  # noqa: E402
     QgsVectorLayer,
 )
 
-app = QgsApplication([], False)
+# A settings profile of the test's own: the user's QGIS settings are never touched.
+app = QgsApplication([], False, os.path.join(work, "profile"))
 app.initQgis()
 report = {"errors": []}
 

@@ -32,7 +32,8 @@ from qgis.PyQt.QtGui import QColor, QImage, QPainter  # noqa: E402
 
 run, check = sys.argv[1:3]
 pdf, png, page_png = (os.path.join(check, f) for f in ("atlas.pdf", "map.png", "page.png"))
-app = QgsApplication([], False)
+# A settings profile of the test's own: the user's QGIS settings are never touched.
+app = QgsApplication([], False, os.path.join(check, "profile"))
 app.initQgis()
 report = {"layers": {}, "errors": []}
 project = QgsProject.instance()

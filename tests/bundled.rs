@@ -1,0 +1,224 @@
+//! The bundled build (`--features bundled`): a folder written by `runout
+//! dist` runs in a root that holds nothing but that folder and the system
+//! libraries `ldd` names (no GDAL, PROJ, SQLite, curl or OpenSSL), and gives
+//! the system-GDAL build's CSVs byte for byte, on the sample and on a tiled
+//! DEM. The plugin's zip made `--with-binary` runs the sample in QGIS with
+//! no runout on PATH.
+//!
+//! The system build's binary is `RUNOUT_SYSTEM_BINARY`, else
+//! `target/debug/runout` or `target/release/runout` of this checkout (the
+//! README's test command builds it first). The root needs chroot, so root:
+//! as another user the tests say so and pass, and under `CI=true` fail.
+
+#![cfg(feature = "bundled")]
+
+mod common;
+
+use common::{cut_tiles, qgis_present, s, QGIS_PYTHON};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_runout");
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Whether the tests that need root can run; says why not, and fails
+/// under CI=true.
+fn as_root() -> bool {
+    // SAFETY: getuid has no preconditions.
+    let root = unsafe { libc::getuid() } == 0;
+    if !root {
+        let why = "the bundled build's root-folder test needs root (chroot)";
+        assert!(std::env::var("CI").map(|v| v != "true").unwrap_or(true), "{why}, and CI must run it");
+        eprintln!("skipped: {why}");
+    }
+    root
+}
+
+/// The system build's binary, for the comparison.
+fn system_binary() -> PathBuf {
+    if let Some(p) = std::env::var_os("RUNOUT_SYSTEM_BINARY") {
+        return PathBuf::from(p);
+    }
+    let found = ["target/debug/runout", "target/release/runout"].iter().map(|p| repo().join(p)).find(|p| p.is_file());
+    found.unwrap_or_else(|| {
+        panic!("no system-GDAL build to compare with: run `cargo build` (or set RUNOUT_SYSTEM_BINARY) first")
+    })
+}
+
+/// The shared libraries `ldd` lists for `exe`, with the loader.
+fn shared_libraries(exe: &Path) -> Vec<PathBuf> {
+    let o = Command::new("ldd").arg(exe).output().expect("ldd runs");
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    text.lines().filter_map(|l| l.split_whitespace().find(|w| w.starts_with('/'))).map(PathBuf::from).collect()
+}
+
+/// A root holding the dist folder in /opt/runout, the libraries and their
+/// loader at their paths, and /work for the inputs and outputs.
+fn make_root(root: &Path) -> Vec<PathBuf> {
+    let o = Command::new(BIN).args(["dist", "--out"]).arg(root.join("opt/runout")).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let exe = root.join("opt/runout/runout");
+    assert!(root.join("opt/runout/share/proj/proj.db").is_file());
+    let libs = shared_libraries(&exe);
+    for lib in &libs {
+        let name = lib.file_name().unwrap().to_string_lossy().to_lowercase();
+        for banned in ["gdal", "proj", "sqlite", "geos", "curl", "ssl", "crypto", "tiff"] {
+            assert!(!name.contains(banned), "the bundled binary links {} from the system", lib.display());
+        }
+        let at = root.join(lib.strip_prefix("/").unwrap());
+        std::fs::create_dir_all(at.parent().unwrap()).unwrap();
+        std::fs::copy(lib, &at).unwrap();
+    }
+    std::fs::create_dir_all(root.join("work")).unwrap();
+    libs
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        if e.file_type().unwrap().is_file() {
+            std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+        }
+    }
+}
+
+/// Runs the dist folder's runout inside the root; `args` use the root's
+/// paths.
+fn in_root(root: &Path, args: &[&str]) -> std::process::Output {
+    Command::new("chroot").arg(root).arg("/opt/runout/runout").args(args).env_clear().env("CI", "1").output().unwrap()
+}
+
+/// Every CSV the two runs wrote, byte for byte.
+fn same_csvs(bundled: &Path, system: &Path) -> usize {
+    let csvs: Vec<_> = std::fs::read_dir(system)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".csv"))
+        .collect();
+    assert!(csvs.len() >= 4, "{csvs:?}");
+    for name in &csvs {
+        let (a, b) = (std::fs::read(bundled.join(name)).unwrap(), std::fs::read(system.join(name)).unwrap());
+        assert!(a == b, "{name} differs between the bundled and the system build");
+    }
+    csvs.len()
+}
+
+#[test]
+fn version_names_the_bundled_libraries() {
+    let o = Command::new(BIN).arg("--version").output().unwrap();
+    let v = String::from_utf8_lossy(&o.stdout);
+    assert!(v.starts_with(&format!("runout {} (GDAL 3.12.", env!("CARGO_PKG_VERSION"))), "{v}");
+    assert!(v.contains("PROJ 9.6.") && v.contains("bundled build"), "{v}");
+}
+
+#[test]
+fn the_dist_folder_runs_in_a_root_without_gdal_and_matches_the_system_build() {
+    if !as_root() {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("root");
+    let libs = make_root(&root);
+    assert!(libs.iter().any(|l| l.to_string_lossy().contains("libc.so")), "{libs:?}");
+
+    let v = in_root(&root, &["--version"]);
+    assert!(String::from_utf8_lossy(&v.stdout).contains("GDAL 3.12."), "{v:?}");
+
+    // The sample job, from its folder; the system build on a copy of it.
+    copy_dir(&repo().join("samples/avakot"), &root.join("work/avakot"));
+    let o = in_root(&root, &["run", "/work/avakot/runout.toml", "--out", "/work/sample", "--progress", "off"]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("proj.db") && !stderr.contains("ERROR"), "{stderr}");
+    let sys_out = tmp.path().join("system-sample");
+    let so = Command::new(system_binary())
+        .args(["run", s(&root.join("work/avakot/runout.toml")), "--out", s(&sys_out), "--progress", "off"])
+        .output()
+        .unwrap();
+    assert_eq!(so.status.code(), Some(0), "{}", String::from_utf8_lossy(&so.stderr));
+    same_csvs(&root.join("work/sample"), &sys_out);
+    // Its GeoPackage is one that QGIS 3.22's GDAL 3.6 reads as a version it knows.
+    let gpkg = std::fs::read(root.join("work/sample/runout.gpkg")).unwrap();
+    assert_eq!(&gpkg[68..72], b"GPKG", "application_id");
+    let user_version = u32::from_be_bytes(gpkg[60..64].try_into().unwrap());
+    assert_eq!(user_version, 10200, "GeoPackage 1.2");
+
+    // A tiled DEM (a folder of tiles, mosaicked by GDAL's VRT driver), with
+    // the sample's paths given in another CRS (reprojected by PROJ).
+    let tiles = root.join("work/tiles");
+    cut_tiles(&repo().join("samples/avakot/dem.tif"), &tiles, 2);
+    let args = |out: &str, tiles: &str, avakot: &str| -> Vec<String> {
+        [
+            "run",
+            "--dem",
+            tiles,
+            "--paths",
+            &format!("{avakot}/paths.geojson"),
+            "--split-points",
+            &format!("{avakot}/split_points.geojson"),
+            "--model",
+            "ab-austria",
+            "--zone-width",
+            "80",
+            "--out",
+            out,
+            "--progress",
+            "off",
+        ]
+        .iter()
+        .map(|a| a.to_string())
+        .collect()
+    };
+    let a = args("/work/tiled", "/work/tiles", "/work/avakot");
+    let o = in_root(&root, &a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let sys_tiled = tmp.path().join("system-tiled");
+    let a = args(s(&sys_tiled), s(&tiles), s(&root.join("work/avakot")));
+    let so = Command::new(system_binary()).args(&a).output().unwrap();
+    assert_eq!(so.status.code(), Some(0), "{}", String::from_utf8_lossy(&so.stderr));
+    same_csvs(&root.join("work/tiled"), &sys_tiled);
+    assert!(std::fs::read_to_string(root.join("work/tiled/dem.vrt")).unwrap().contains("tile_00.tif"));
+}
+
+/// The plugin's zip with the binary, installed into a QGIS profile of the
+/// test's own, runs the sample with no runout on PATH and none set.
+#[test]
+fn the_plugin_zip_with_the_binary_runs_in_qgis_with_nothing_else_installed() {
+    if !qgis_present() {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let o = Command::new(BIN).args(["qgis-plugin", "--with-binary", "--out"]).arg(tmp.path()).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let zip = tmp.path().join(format!("runout_processing-{}.zip", runout::gdal_env::platform()));
+    let work = tmp.path().join("work");
+    std::fs::create_dir_all(&work).unwrap();
+    let o = Command::new(QGIS_PYTHON)
+        .arg(repo().join("tests/qgis/check_plugin_binary.py"))
+        .arg(&zip)
+        .arg(repo().join("samples/avakot"))
+        .arg(&work)
+        .env("QT_QPA_PLATFORM", "offscreen")
+        .env("XDG_RUNTIME_DIR", &work)
+        .env("PATH", "/usr/bin:/bin")
+        .output()
+        .unwrap();
+    let text = std::fs::read_to_string(work.join("check.json"))
+        .unwrap_or_else(|_| panic!("the QGIS script wrote nothing: {}", String::from_utf8_lossy(&o.stderr)));
+    let c: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(c["errors"], serde_json::json!([]), "{}", c["errors"]);
+    assert_eq!(c["runout_on_path"], false, "the test's PATH has no runout");
+    assert!(c["binary"].as_str().unwrap().contains("the plugin's own runout"), "{}", c["binary"]);
+    assert!(c["version"].as_str().unwrap().contains("GDAL 3.12."), "{}", c["version"]);
+    assert!(c["error"].is_null(), "{}", c["error"]);
+    assert_eq!(c["result"]["EXIT_CODE"], 0, "{}", c["result"]);
+    let paths = common::read_csv(&work.join("out/paths.csv"));
+    assert_eq!(paths.len(), 1);
+    assert_eq!(paths[0]["status"], "ok");
+    // The test's QGIS profile is its own: the user's is never touched.
+    assert!(work.join("profile").is_dir());
+}
