@@ -17,6 +17,8 @@
 //!     cargo bench --bench regional                      # about 1.5 minutes: 4000 x 4000 cells, 500 to 2000 paths
 //!     RUNOUT_BENCH_FULL=1 cargo bench --bench regional  # about 6 minutes: 10 000 x 10 000 cells of 5 m, 2 500 / 5 000 / 10 000 paths
 //!     RUNOUT_BENCH_KEEP=1 ...                            # keep the case and the outputs (path printed)
+//!     RUNOUT_BENCH_ROOT=1 cargo bench --bench regional --features bundled   # as root: every run in a root
+//!                                                        # folder holding only `runout dist` and the C runtime
 
 use gdal::raster::Buffer;
 use gdal::spatial_ref::SpatialRef;
@@ -218,12 +220,57 @@ fn run(args: &[&str]) -> (f64, f64, String) {
     (secs, rss, stdout)
 }
 
+/// With `RUNOUT_BENCH_ROOT` set: the root folder every run happens in,
+/// holding `runout dist`'s folder in /opt/runout, the shared libraries
+/// `ldd` lists and, in /work, the case. None: runs are plain.
+static ROOT: std::sync::OnceLock<Option<std::path::PathBuf>> = std::sync::OnceLock::new();
+
+/// Makes the root folder under `dir` (see ROOT) and returns where the case goes.
+fn make_root(dir: &Path) -> std::path::PathBuf {
+    let root = dir.join("root");
+    let o = Command::new(env!("CARGO_BIN_EXE_runout"))
+        .args(["dist", "--out"])
+        .arg(root.join("opt/runout"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "runout dist: {}", String::from_utf8_lossy(&o.stderr));
+    let ldd = Command::new("ldd").arg(root.join("opt/runout/runout")).output().unwrap();
+    for lib in
+        String::from_utf8_lossy(&ldd.stdout).lines().filter_map(|l| l.split_whitespace().find(|w| w.starts_with('/')))
+    {
+        let at = root.join(&lib[1..]);
+        std::fs::create_dir_all(at.parent().unwrap()).unwrap();
+        std::fs::copy(lib, at).unwrap();
+    }
+    let work = root.join("work");
+    std::fs::create_dir_all(&work).unwrap();
+    println!(
+        "every run in the root folder {} (runout dist and the shared libraries ldd lists, nothing else)",
+        root.display()
+    );
+    ROOT.set(Some(root)).unwrap();
+    work
+}
+
 /// As `run`; with `timing`, runout's `RUNOUT_TIMING` lines are kept too
 /// (its stderr, the last item).
 fn run_timed(args: &[&str], timing: bool) -> (f64, f64, String, String) {
     let t = Instant::now();
-    let mut command = Command::new(env!("CARGO_BIN_EXE_runout"));
-    command.args(args).env("CI", "1").stdout(std::process::Stdio::piped());
+    let mut command = match ROOT.get().cloned().flatten() {
+        Some(root) => {
+            let mut c = Command::new("chroot");
+            c.arg(&root).arg("/opt/runout/runout").env_clear();
+            let inside = |a: &&str| a.strip_prefix(root.to_str().unwrap()).unwrap_or(a).to_string();
+            c.args(args.iter().map(inside));
+            c
+        }
+        None => {
+            let mut c = Command::new(env!("CARGO_BIN_EXE_runout"));
+            c.args(args);
+            c
+        }
+    };
+    command.env("CI", "1").stdout(std::process::Stdio::piped());
     if timing {
         command.env("RUNOUT_TIMING", "1").stderr(std::process::Stdio::piped());
     } else {
@@ -459,6 +506,12 @@ fn main() {
         if full { (10_000, vec![2500, 5000, 10_000]) } else { (4000, vec![500, 1000, 2000]) };
     let dir = tempfile::tempdir().unwrap();
     let dir_path = if std::env::var_os("RUNOUT_BENCH_KEEP").is_some() { dir.keep() } else { dir.path().to_path_buf() };
+    let dir_path = if std::env::var_os("RUNOUT_BENCH_ROOT").is_some() { make_root(&dir_path) } else { dir_path };
+    println!(
+        "runout: {}",
+        String::from_utf8_lossy(&Command::new(env!("CARGO_BIN_EXE_runout")).arg("--version").output().unwrap().stdout)
+            .trim()
+    );
     let dem = dir_path.join("dem.tif");
     let mut rng = Rng(20_261_213);
     let t = Instant::now();

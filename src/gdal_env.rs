@@ -8,7 +8,8 @@
 //!
 //! ```text
 //! runout            (runout.exe on Windows)
-//! share/proj/proj.db
+//! share/proj/       PROJ's database, proj.db, and proj.ini
+//! share/gdal/       GDAL's data files (tile matrix sets, schemas)
 //! ```
 //!
 //! (`bin/runout` with `share/` beside `bin/` works too.) `runout dist`
@@ -21,13 +22,15 @@ use std::path::{Path, PathBuf};
 /// Whether this binary has GDAL and PROJ linked in (`--features bundled`).
 pub const BUNDLED: bool = cfg!(feature = "bundled");
 
-/// PROJ's database, built into the bundled binary so that `runout dist`
-/// can always write the data folder, wherever the binary was copied to.
-#[cfg(feature = "bundled")]
-pub const PROJ_DB: &[u8] = include_bytes!(concat!(env!("RUNOUT_BUILD_PROJ_DATA"), "/proj.db"));
+// The bundled libraries' data files, built into the binary so that `runout
+// dist` can always write the data folder, wherever the binary was copied
+// to (build.rs lists them; empty in the system build).
+include!(concat!(env!("OUT_DIR"), "/bundled_data.rs"));
 
-/// The data folder's place, relative to the folder of the executable.
+/// The data folder's place, relative to the folder of the executable: PROJ's
+/// files in `share/proj`, GDAL's in `share/gdal`.
 pub const PROJ_DATA_REL: &str = "share/proj";
+pub const GDAL_DATA_REL: &str = "share/gdal";
 
 /// Tells GDAL and PROJ where their data is. Called once, before any other
 /// GDAL call. Returns a warning to show where the bundled build's PROJ
@@ -35,8 +38,13 @@ pub const PROJ_DATA_REL: &str = "share/proj";
 pub fn init() -> Option<String> {
     if BUNDLED {
         set_ca_bundle();
+        if std::env::var_os("GDAL_DATA").is_none() {
+            if let Some(dir) = data_dir(GDAL_DATA_REL, option_env!("RUNOUT_BUILD_GDAL_DATA"), "gdalvrt.xsd") {
+                let _ = gdal::config::set_config_option("GDAL_DATA", &dir.to_string_lossy());
+            }
+        }
         if std::env::var_os("PROJ_DATA").is_none() && std::env::var_os("PROJ_LIB").is_none() {
-            match proj_data_dir() {
+            match data_dir(PROJ_DATA_REL, option_env!("RUNOUT_BUILD_PROJ_DATA"), "proj.db") {
                 Some(dir) => set_proj_search_path(&dir),
                 None => {
                     return Some(format!(
@@ -69,20 +77,18 @@ fn exe_from_argv0() -> Option<PathBuf> {
     std::env::split_paths(&std::env::var_os("PATH")?).map(|d| d.join(&arg0)).find(|p| p.is_file())
 }
 
-/// Where the data folder is: beside the executable, one folder up (a
-/// `bin/` layout), or where cargo built PROJ.
-pub fn proj_data_dir() -> Option<PathBuf> {
+/// Where a data folder (`rel`, holding `probe`) is: beside the executable,
+/// one folder up (a `bin/` layout), or where cargo built it (`built`).
+fn data_dir(rel: &str, built: Option<&str>, probe: &str) -> Option<PathBuf> {
     let mut candidates = Vec::new();
     if let Some(dir) = exe_dir() {
-        candidates.push(dir.join(PROJ_DATA_REL));
+        candidates.push(dir.join(rel));
         if let Some(up) = dir.parent() {
-            candidates.push(up.join(PROJ_DATA_REL));
+            candidates.push(up.join(rel));
         }
     }
-    if let Some(built) = option_env!("RUNOUT_BUILD_PROJ_DATA") {
-        candidates.push(PathBuf::from(built));
-    }
-    candidates.into_iter().find(|d| d.join("proj.db").is_file())
+    candidates.extend(built.map(PathBuf::from));
+    candidates.into_iter().find(|d| d.join(probe).is_file())
 }
 
 fn set_proj_search_path(dir: &Path) {
@@ -124,11 +130,7 @@ pub fn versions() -> String {
 /// The platform this binary was built for, as the plugin names it:
 /// `linux-x86_64`, `macos-aarch64`, `windows-x86_64`, ...
 pub fn platform() -> String {
-    let os = match std::env::consts::OS {
-        "macos" => "macos",
-        other => other,
-    };
-    format!("{os}-{}", std::env::consts::ARCH)
+    format!("{}-{}", std::env::consts::OS, std::env::consts::ARCH)
 }
 
 /// The executable's file name on this platform.
@@ -137,7 +139,7 @@ pub fn exe_name() -> String {
 }
 
 /// Writes a folder that runs anywhere on this platform with nothing else
-/// installed: the executable and its data (`share/proj/proj.db`).
+/// installed: the executable and its data (`share/proj/`, `share/gdal/`).
 /// The system build refuses: its binary needs the system's GDAL.
 pub fn write_dist(dir: &Path) -> Result<PathBuf, String> {
     if !BUNDLED {
@@ -146,25 +148,20 @@ pub fn write_dist(dir: &Path) -> Result<PathBuf, String> {
             .into());
     }
     let words = |e: std::io::Error| crate::output::folder::io_words(&e);
-    let data = dir.join(PROJ_DATA_REL);
-    std::fs::create_dir_all(&data).map_err(|e| format!("cannot create {}: {}", data.display(), words(e)))?;
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {}", dir.display(), words(e)))?;
     let exe =
         std::env::current_exe().ok().or_else(exe_from_argv0).ok_or("cannot tell where this runout's executable is")?;
     let target = dir.join(exe_name());
     if exe.canonicalize().ok() != target.canonicalize().ok() {
         std::fs::copy(&exe, &target).map_err(|e| format!("cannot write {}: {}", target.display(), words(e)))?;
     }
-    let db = data.join("proj.db");
-    std::fs::write(&db, proj_db()).map_err(|e| format!("cannot write {}: {}", db.display(), words(e)))?;
+    for (name, bytes) in DATA {
+        let path = dir.join("share").join(name);
+        std::fs::create_dir_all(path.parent().unwrap())
+            .and_then(|_| std::fs::write(&path, bytes))
+            .map_err(|e| format!("cannot write {}: {}", path.display(), words(e)))?;
+    }
     Ok(target)
-}
-
-/// PROJ's database as built into the binary (empty in the system build).
-pub fn proj_db() -> &'static [u8] {
-    #[cfg(feature = "bundled")]
-    return PROJ_DB;
-    #[cfg(not(feature = "bundled"))]
-    return &[];
 }
 
 #[cfg(test)]
@@ -177,6 +174,18 @@ mod tests {
         assert!(p.contains('-') && !p.contains(' '), "{p}");
         #[cfg(all(target_os = "linux", target_arch = "x86_64"))]
         assert_eq!(p, "linux-x86_64");
+    }
+
+    #[test]
+    fn the_bundled_build_carries_its_data() {
+        let names: Vec<&str> = DATA.iter().map(|(n, _)| *n).collect();
+        if BUNDLED {
+            assert!(names.contains(&"proj/proj.db") && names.contains(&"gdal/gdalvrt.xsd"), "{names:?}");
+            let db = DATA.iter().find(|(n, _)| *n == "proj/proj.db").unwrap().1;
+            assert_eq!(&db[..16], b"SQLite format 3\0");
+        } else {
+            assert!(names.is_empty());
+        }
     }
 
     #[test]

@@ -84,8 +84,10 @@ pub fn write_zip(dir: &Path, with_binary: bool) -> Result<std::path::PathBuf, St
         let bin = format!("{FOLDER}/{}", binary_folder(&platform));
         zip.start_file(format!("{bin}/{}", gdal_env::exe_name()), big.unix_permissions(0o755)).map_err(failed)?;
         write(&mut zip, &exe)?;
-        zip.start_file(format!("{bin}/{}/proj.db", gdal_env::PROJ_DATA_REL), big).map_err(failed)?;
-        write(&mut zip, gdal_env::proj_db())?;
+        for (name, bytes) in gdal_env::DATA {
+            zip.start_file(format!("{bin}/share/{name}"), big).map_err(failed)?;
+            write(&mut zip, bytes)?;
+        }
     }
     zip.finish().map_err(failed)?;
     Ok(path)

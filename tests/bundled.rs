@@ -1,6 +1,7 @@
 //! The bundled build (`--features bundled`): a folder written by `runout
 //! dist` runs in a root that holds nothing but that folder and the system
-//! libraries `ldd` names (no GDAL, PROJ, SQLite, curl or OpenSSL), and gives
+//! libraries `ldd` names (the C and C++ runtimes: no GDAL, PROJ, SQLite,
+//! curl, OpenSSL or zlib), and gives
 //! the system-GDAL build's CSVs byte for byte, on the sample and on a tiled
 //! DEM. The plugin's zip made `--with-binary` runs the sample in QGIS with
 //! no runout on PATH.
@@ -62,10 +63,11 @@ fn make_root(root: &Path) -> Vec<PathBuf> {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let exe = root.join("opt/runout/runout");
     assert!(root.join("opt/runout/share/proj/proj.db").is_file());
+    assert!(root.join("opt/runout/share/gdal/gdalvrt.xsd").is_file());
     let libs = shared_libraries(&exe);
     for lib in &libs {
         let name = lib.file_name().unwrap().to_string_lossy().to_lowercase();
-        for banned in ["gdal", "proj", "sqlite", "geos", "curl", "ssl", "crypto", "tiff"] {
+        for banned in ["gdal", "proj", "sqlite", "geos", "curl", "ssl", "crypto", "tiff", "libz."] {
             assert!(!name.contains(banned), "the bundled binary links {} from the system", lib.display());
         }
         let at = root.join(lib.strip_prefix("/").unwrap());
@@ -89,7 +91,12 @@ fn copy_dir(from: &Path, to: &Path) {
 /// Runs the dist folder's runout inside the root; `args` use the root's
 /// paths.
 fn in_root(root: &Path, args: &[&str]) -> std::process::Output {
-    Command::new("chroot").arg(root).arg("/opt/runout/runout").args(args).env_clear().env("CI", "1").output().unwrap()
+    in_root_as(root, "/opt/runout/runout", args)
+}
+
+/// As `in_root`, the executable at `exe` (in the root).
+fn in_root_as(root: &Path, exe: &str, args: &[&str]) -> std::process::Output {
+    Command::new("chroot").arg(root).arg(exe).args(args).env_clear().env("CI", "1").output().unwrap()
 }
 
 /// Every CSV the two runs wrote, byte for byte.
@@ -133,7 +140,9 @@ fn the_dist_folder_runs_in_a_root_without_gdal_and_matches_the_system_build() {
     let o = in_root(&root, &["run", "/work/avakot/runout.toml", "--out", "/work/sample", "--progress", "off"]);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(0), "{stderr}");
-    assert!(!stderr.contains("proj.db") && !stderr.contains("ERROR"), "{stderr}");
+    // Neither PROJ nor GDAL misses a data file (GDAL would say "Warning 3:
+    // Cannot find tms_NZTM2000.json (GDAL_DATA is not defined)").
+    assert!(!stderr.contains("proj.db") && !stderr.contains("ERROR") && !stderr.contains("Warning"), "{stderr}");
     let sys_out = tmp.path().join("system-sample");
     let so = Command::new(system_binary())
         .args(["run", s(&root.join("work/avakot/runout.toml")), "--out", s(&sys_out), "--progress", "off"])
@@ -173,14 +182,33 @@ fn the_dist_folder_runs_in_a_root_without_gdal_and_matches_the_system_build() {
         .map(|a| a.to_string())
         .collect()
     };
+    // The executable in bin/, its share/ one folder up: found too.
+    std::fs::create_dir_all(root.join("opt/runout/bin")).unwrap();
+    std::fs::copy(root.join("opt/runout/runout"), root.join("opt/runout/bin/runout")).unwrap();
     let a = args("/work/tiled", "/work/tiles", "/work/avakot");
-    let o = in_root(&root, &a.iter().map(String::as_str).collect::<Vec<_>>());
+    let o = in_root_as(&root, "/opt/runout/bin/runout", &a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("Warning"), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     let sys_tiled = tmp.path().join("system-tiled");
     let a = args(s(&sys_tiled), s(&tiles), s(&root.join("work/avakot")));
     let so = Command::new(system_binary()).args(&a).output().unwrap();
     assert_eq!(so.status.code(), Some(0), "{}", String::from_utf8_lossy(&so.stderr));
     same_csvs(&root.join("work/tiled"), &sys_tiled);
+
+    // Copied without its data folder, the binary says what is missing and
+    // how to make it.
+    std::fs::create_dir_all(root.join("bare")).unwrap();
+    std::fs::copy(root.join("opt/runout/runout"), root.join("bare/runout")).unwrap();
+    let o = in_root_as(
+        &root,
+        "/bare/runout",
+        &["run", "/work/avakot/runout.toml", "--out", "/work/bare", "--progress", "off"],
+    );
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("PROJ's database is not beside this runout") && stderr.contains("runout dist --out DIR"),
+        "{stderr}"
+    );
     assert!(std::fs::read_to_string(root.join("work/tiled/dem.vrt")).unwrap().contains("tile_00.tif"));
 }
 

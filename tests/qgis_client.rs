@@ -128,6 +128,23 @@ fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str) {
         String::from_utf8_lossy(&v.stdout),
         String::from_utf8_lossy(&v.stderr)
     );
+    // QGIS 3.22's GDAL (3.6) reads every layer without a word: the version
+    // written is one it knows (a GDAL 3.12 build writes 1.2, not its 1.4).
+    let said = Command::new(QGIS_PYTHON)
+        .args([
+            "-c",
+            "import sys\nfrom osgeo import gdal\nsaid = []\ngdal.PushErrorHandler(lambda c, n, m: said.append(m))\n\
+             ds = gdal.OpenEx(sys.argv[1], gdal.OF_VECTOR)\n\
+             n = sum(ds.GetLayer(i).GetFeatureCount() for i in range(ds.GetLayerCount()))\n\
+             print(gdal.VersionInfo('RELEASE_NAME'), n, '|'.join(said), sep=';')",
+        ])
+        .arg(out.join("runout.gpkg"))
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&said.stdout).into_owned();
+    let words: Vec<&str> = said.trim_end_matches('\n').splitn(3, ';').collect();
+    assert!(words.len() == 3 && words[0].starts_with("3.") && words[1].parse::<u64>().unwrap() > 0, "{said}");
+    assert_eq!(words[2], "", "GDAL {} warns opening runout.gpkg", words[0]);
 }
 
 #[test]

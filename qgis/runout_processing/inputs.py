@@ -18,7 +18,10 @@ def raster_file(layer, what):
     if not isinstance(layer, QgsRasterLayer) or layer.providerType() != "gdal":
         raise QgsProcessingException(f"the {what} must be a raster layer GDAL reads (a GeoTIFF, a VRT, ...): save it as a GeoTIFF first")
     parts = QgsProviderRegistry.instance().decodeUri("gdal", layer.source())
-    return parts.get("path") or layer.source()
+    path = parts.get("path") or layer.source()
+    # A local file made absolute (the job file is written elsewhere); a
+    # GDAL path such as /vsicurl/... as it is.
+    return os.path.abspath(path) if os.path.exists(path) else path
 
 
 def _selected_only(parameters, name):
@@ -35,7 +38,9 @@ def vector_file(alg, parameters, name, context, folder, stem):
     layer = alg.parameterAsVectorLayer(parameters, name, context)
     if layer is not None and layer.providerType() == "ogr" and not _selected_only(parameters, name):
         parts = QgsProviderRegistry.instance().decodeUri("ogr", layer.source())
-        path = parts.get("path", "")
+        # Absolute: the job file is written elsewhere (a layer loaded by a
+        # script from a relative path keeps it relative).
+        path = os.path.abspath(parts["path"]) if parts.get("path") else ""
         if path and os.path.exists(path) and not parts.get("subset"):
             return path, parts.get("layerName") or None
     source = alg.parameterAsSource(parameters, name, context)

@@ -2,7 +2,9 @@
 into the Processing dialog's progress bar and log."""
 
 import json
+import os
 import shlex
+import signal
 import subprocess
 import threading
 import time
@@ -23,8 +25,20 @@ def run(args, feedback):
     with SIGTERM: runout removes its partial folder, --out keeps the previous
     run, and QgsProcessingException says so."""
     feedback.pushCommandInfo(" ".join(shlex.quote(a) for a in args))
-    with subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, bufsize=1) as proc:
+    # On Windows a process of its own group, so that Cancel can send it
+    # CTRL_BREAK (terminate() there would kill it before it tidies up).
+    group = {"creationflags": subprocess.CREATE_NEW_PROCESS_GROUP} if os.name == "nt" else {}
+    with subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, bufsize=1, **group) as proc:
         return _follow(proc, feedback)
+
+
+def _stop(proc):
+    """Asks runout to stop: SIGTERM on Unix, CTRL_BREAK on Windows; runout
+    removes its partial folder either way."""
+    if os.name == "nt":
+        proc.send_signal(signal.CTRL_BREAK_EVENT)
+    else:
+        proc.terminate()
 
 
 def _follow(proc, feedback):
@@ -34,7 +48,7 @@ def _follow(proc, feedback):
         while proc.poll() is None:
             if feedback.isCanceled():
                 stopped.set()
-                proc.terminate()
+                _stop(proc)
                 return
             time.sleep(0.05)
 
