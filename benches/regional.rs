@@ -258,7 +258,8 @@ fn run_timed(args: &[&str], timing: bool) -> (f64, f64, String, String) {
     let t = Instant::now();
     let mut command = match ROOT.get().cloned().flatten() {
         Some(root) => {
-            let mut c = Command::new("chroot");
+            let chroot = ["/usr/sbin/chroot", "/usr/bin/chroot"].into_iter().find(|p| Path::new(p).is_file()).unwrap();
+            let mut c = Command::new(chroot);
             c.arg(&root).arg("/opt/runout/runout").env_clear();
             let inside = |a: &&str| a.strip_prefix(root.to_str().unwrap()).unwrap_or(a).to_string();
             c.args(args.iter().map(inside));

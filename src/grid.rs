@@ -155,6 +155,11 @@ impl TiledGrid {
             || self.nodata.is_some_and(|nd| v == nd || (nd.abs() > 1e30 && (v - nd).abs() <= nd.abs() * 1e-6));
         if is_nodata {
             Err(SampleError::NoData)
+        } else if !crate::profile::plausible_elevation(v) {
+            let g = &self.geometry;
+            let cell =
+                Coord { x: g.origin_x + (col as f64 + 0.5) * g.cell_x, y: g.origin_y + (row as f64 + 0.5) * g.cell_y };
+            Err(SampleError::Implausible { value: v, cell })
         } else {
             Ok(v)
         }

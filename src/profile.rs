@@ -10,6 +10,42 @@ pub enum SampleError {
     OffTerrain,
     /// A cell needed for interpolation holds nodata.
     NoData,
+    /// A cell needed for interpolation holds a value no terrain has
+    /// (`plausible_elevation`): an undeclared nodata value or a spike. The
+    /// cell's centre in map coordinates.
+    Implausible { value: f64, cell: Coord<f64> },
+}
+
+/// Elevations that terrain has, in metres (MODEL.md section 1): the Dead
+/// Sea shore lies near -430 m and Everest's top near 8 850 m, so a value
+/// outside -500 to 9 000 m (an undeclared nodata value such as -9999,
+/// -32768 or the float maximum among them) is an artefact.
+pub const PLAUSIBLE_Z: std::ops::RangeInclusive<f64> = -500.0..=9000.0;
+
+/// The steepest step between neighbouring profile points that terrain has
+/// (MODEL.md section 1): steeper is a spike or a hole in the DEM.
+pub const MAX_STEP_DEG: f64 = 80.0;
+
+/// Whether `z` is an elevation terrain can have (see `PLAUSIBLE_Z`).
+pub fn plausible_elevation(z: f64) -> bool {
+    PLAUSIBLE_Z.contains(&z)
+}
+
+/// Values that DEMs use for "no data" without always declaring it.
+fn common_nodata(v: f64) -> bool {
+    [-9999.0, -32768.0, -32767.0, 32767.0, 65535.0, f32::MAX as f64, f32::MIN as f64, f64::MAX, f64::MIN].contains(&v)
+}
+
+/// A value as it reads in a message: whole numbers as they are, huge ones
+/// in scientific notation.
+fn value_words(v: f64) -> String {
+    if v.abs() >= 1e7 {
+        format!("{v:e}")
+    } else if v.fract() == 0.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.2}")
+    }
 }
 
 /// Terrain elevation at a map position, in the terrain's CRS (metres).
@@ -20,8 +56,24 @@ pub trait Elevation {
 /// Why a profile could not be built.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum ProfileError {
-    TooShort { length_m: f64 },
-    Sample { error: SampleError, at: Coord<f64>, x_m: f64 },
+    TooShort {
+        length_m: f64,
+    },
+    Sample {
+        error: SampleError,
+        at: Coord<f64>,
+        x_m: f64,
+    },
+    /// Two neighbouring profile points farther apart in height than
+    /// terrain can be (`MAX_STEP_DEG`): from `from` to `to`, `x_m` along the
+    /// path where the step ends.
+    Step {
+        from: Coord<f64>,
+        to: Coord<f64>,
+        x_m: f64,
+        dz: f64,
+        dx: f64,
+    },
 }
 
 impl std::error::Error for ProfileError {}
@@ -42,6 +94,35 @@ impl std::fmt::Display for ProfileError {
                 f,
                 "DEM has nodata under the path at ({:.1}, {:.1}), {x_m:.0} m along the path: fill the DEM's holes or redraw the path",
                 at.x, at.y
+            ),
+            ProfileError::Sample { error: SampleError::Implausible { value, cell }, x_m, .. } => {
+                let v = value_words(*value);
+                let what = if common_nodata(*value) {
+                    format!("a common nodata value the DEM does not declare: declare it with `gdal_edit -a_nodata {v} DEM` and fill the hole, or redraw the path around it")
+                } else {
+                    format!(
+                        "no terrain lies outside {:.0} to {:.0} m: an undeclared nodata value or a spike; declare it with `gdal_edit -a_nodata {v} DEM`, or fill the cell",
+                        PLAUSIBLE_Z.start(),
+                        PLAUSIBLE_Z.end()
+                    )
+                };
+                write!(
+                    f,
+                    "the DEM cell at ({:.1}, {:.1}) under the path, {x_m:.0} m along it, holds {v}, which is no elevation ({what})",
+                    cell.x, cell.y
+                )
+            }
+            ProfileError::Step { from, to, x_m, dz, dx } => write!(
+                f,
+                "the DEM {} {:.0} m over one {dx:.1} m step ({:.1} degrees) from ({:.1}, {:.1}) to ({:.1}, {:.1}), {x_m:.0} m along the path: \
+                 no terrain is steeper than {MAX_STEP_DEG:.0} degrees there, so it is a spike or a hole in the DEM; fill or mask those cells",
+                if *dz > 0.0 { "rises" } else { "falls" },
+                dz.abs(),
+                (dz.abs() / dx).atan().to_degrees(),
+                from.x,
+                from.y,
+                to.x,
+                to.y
             ),
         }
     }
@@ -146,7 +227,28 @@ impl Profile {
         }
         let x: Vec<f64> = st.iter().map(|s| s.0).collect();
         let map = st.iter().map(|s| s.1).collect();
-        Ok(Profile::from_parts(x, z, map))
+        let p = Profile::from_parts(x, z, map);
+        match p.first_impossible_step() {
+            Some(i) => Err(p.step_error(i)),
+            None => Ok(p),
+        }
+    }
+
+    /// The first point i whose step from point i - 1 is steeper than
+    /// terrain (`MAX_STEP_DEG`), if any.
+    pub fn first_impossible_step(&self) -> Option<usize> {
+        let limit = MAX_STEP_DEG.to_radians().tan();
+        (1..self.len()).find(|&i| (self.z[i] - self.z[i - 1]).abs() > limit * (self.x[i] - self.x[i - 1]))
+    }
+
+    fn step_error(&self, i: usize) -> ProfileError {
+        ProfileError::Step {
+            from: self.map[i - 1],
+            to: self.map[i],
+            x_m: self.x[i],
+            dz: self.z[i] - self.z[i - 1],
+            dx: self.x[i] - self.x[i - 1],
+        }
     }
 
     /// As `extract`, and the path continued straight beyond its last vertex
@@ -161,8 +263,15 @@ impl Profile {
         let mut p = Profile::extract(line, ds, terrain)?;
         let drawn_end = p.x_end();
         let (mut x, mut z, mut map) = (p.x.clone(), p.z.clone(), p.map.clone());
+        // As far as the terrain has elevations, and believable ones: the
+        // extension stops before nodata, an artefact or an impossible step.
+        let limit = MAX_STEP_DEG.to_radians().tan();
         for (xk, at) in extension_stations(line, ds, extend_m) {
             let Ok(zk) = terrain.elevation(at) else { break };
+            let (xl, zl) = (*x.last().unwrap(), *z.last().unwrap());
+            if (zk - zl).abs() > limit * (xk - xl) {
+                break;
+            }
             x.push(xk);
             z.push(zk);
             map.push(at);

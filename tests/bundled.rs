@@ -94,9 +94,19 @@ fn in_root(root: &Path, args: &[&str]) -> std::process::Output {
     in_root_as(root, "/opt/runout/runout", args)
 }
 
-/// As `in_root`, the executable at `exe` (in the root).
+/// As `in_root`, the executable at `exe` (in the root). Nothing of this
+/// process's environment goes in.
 fn in_root_as(root: &Path, exe: &str, args: &[&str]) -> std::process::Output {
-    Command::new("chroot").arg(root).arg(exe).args(args).env_clear().env("CI", "1").output().unwrap()
+    Command::new(chroot()).arg(root).arg(exe).args(args).env_clear().env("CI", "1").output().unwrap()
+}
+
+/// The chroot command (coreutils), found before the environment is cleared.
+fn chroot() -> PathBuf {
+    ["/usr/sbin/chroot", "/usr/bin/chroot", "/sbin/chroot"]
+        .iter()
+        .map(PathBuf::from)
+        .find(|p| p.is_file())
+        .expect("chroot (coreutils) is installed")
 }
 
 /// Every CSV the two runs wrote, byte for byte.

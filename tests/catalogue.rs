@@ -492,3 +492,46 @@ fn a_path_too_long_for_its_step_is_its_own_error() {
     let st = &r.path("long")["status"];
     assert!(st.contains("profile points (at most 1000000): check its coordinates and --ds"), "{st}");
 }
+
+/// One bad cell on a path (MODEL.md section 1): an undeclared nodata value,
+/// the float maximum, a spike within the plausible range. The path gets an
+/// error naming the cell and the fix, never a result; a path beside it is
+/// unharmed; the run is partly done (exit 2).
+#[test]
+fn terrain_that_cannot_be_is_that_paths_error_naming_the_place() {
+    let f = Fixture::new();
+    // The fixture's slope, 200 cells by 5 m; paths along v = 50 and v = 500.
+    let spec = DemSpec { rows: 200, nodata: None, ..DemSpec::default() };
+    let slope = |u: f64| 2000.0 - T30 * u.min(1000.0);
+    write_lines(
+        &f.p("two.gpkg"),
+        Some(EPSG),
+        &[line("bad", &[(20.0, 50.0), (2300.0, 50.0)]), line("good", &[(20.0, 500.0), (2300.0, 500.0)])],
+    );
+    for (value, words) in [
+        (-9999.0, vec!["holds -9999, which is no elevation", "gdal_edit -a_nodata -9999"]),
+        (f32::MAX as f64, vec!["holds 3.4028234663852886e38, which is no elevation", "gdal_edit -a_nodata"]),
+        (-32768.0, vec!["holds -32768", "common nodata value"]),
+        (0.0, vec!["over one 10.0 m step", "spike or a hole in the DEM"]),
+    ] {
+        // The cell at u = 602.5 (column 120) on the bad path's row; 0 is a
+        // 1650 m deep pit on the 1650 m slope there: in range, too steep.
+        write_dem(&f.p("dem-bad.tif"), &spec, |u, v| {
+            if (u - 602.5).abs() < 1.0 && (v - 52.5).abs() < 1.0 {
+                value
+            } else {
+                slope(u)
+            }
+        });
+        let r = f.run_in("out", &["--dem".into(), f.s("dem-bad.tif"), "--paths".into(), f.s("two.gpkg")]);
+        assert_eq!(r.code, 2, "{value}: {}", r.stderr);
+        let bad = r.path("bad");
+        assert!(bad["runouts_ok"].is_empty() || bad["runouts_ok"] == "0", "{value}: {bad:?}");
+        for w in &words {
+            assert!(bad["status"].contains(w), "{value}: {}", bad["status"]);
+        }
+        assert!(bad["status"].contains("(500602.5, 5199947.5)") || words[0].contains("step"), "{}", bad["status"]);
+        assert_eq!(r.path("good")["status"], "ok", "{value}");
+        assert!(r.csv("runout.csv").iter().filter(|s| s["path_id"] == "bad").all(|s| s["status"] != "ok"));
+    }
+}

@@ -98,3 +98,76 @@ proptest! {
         }
     }
 }
+
+/// The kinds of bad cell a DEM can hold under a path.
+#[derive(Debug, Clone, Copy)]
+enum Artefact {
+    /// A hole the DEM declares (its nodata value).
+    Hole,
+    /// An undeclared nodata value or an absurd elevation.
+    Value(f64),
+    /// A spike of this height (m) above the slope, within the plausible range.
+    Spike(f64),
+}
+
+fn artefact() -> impl Strategy<Value = Artefact> {
+    prop_oneof![
+        Just(Artefact::Hole),
+        prop::sample::select(vec![-9999.0, -32768.0, f32::MAX as f64, 1e38, -1e6, 12_000.0]).prop_map(Artefact::Value),
+        (300.0f64..5000.0).prop_map(Artefact::Spike),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 120, ..ProptestConfig::default() })]
+
+    /// A spike or a hole on a path's profile (MODEL.md section 1) is never
+    /// terrain: the path gets an error naming the place, and so no scenario
+    /// of it is `ok`. A path beside it, clear of it, is unharmed.
+    #[test]
+    fn no_result_rests_on_a_spike_or_a_hole(
+        slope_deg in 20.0f64..45.0,
+        at in 0.05f64..0.95,
+        kind in artefact(),
+        cell in prop::sample::select(vec![5.0, 10.0, 25.0]),
+    ) {
+        use geo::Coord;
+        use runout::grid::{GridGeometry, TiledGrid};
+        // A plane falling along x; the path runs along the middle row, its
+        // stations on cell centres.
+        let (cols, rows) = (200usize, 9usize);
+        let g = GridGeometry { origin_x: 0.0, origin_y: rows as f64 * cell, cell_x: cell, cell_y: -cell, cols, rows };
+        let fall = slope_deg.to_radians().tan();
+        let mut cells: Vec<f64> = (0..rows * cols).map(|i| 8000.0 - fall * cell * (i % cols) as f64).collect();
+        let row = rows / 2;
+        let col = 1 + (at * (cols - 3) as f64) as usize;
+        let nodata = -1.0e5;
+        let bad = &mut cells[row * cols + col];
+        *bad = match kind {
+            Artefact::Hole => nodata,
+            Artefact::Value(v) => v,
+            Artefact::Spike(h) => *bad + h,
+        };
+        let grid = TiledGrid::from_cells(g, Some(nodata), &cells);
+        let y = g.origin_y - (row as f64 + 0.5) * cell;
+        let line = [Coord { x: 0.5 * cell, y }, Coord { x: (cols as f64 - 1.5) * cell, y }];
+        let e = Profile::extract(&line, cell, &grid);
+        let spike_x = (col as f64 + 0.5) * cell;
+        match &e {
+            Err(err) => {
+                let words = err.to_string();
+                prop_assert!(words.contains("along the path") || words.contains("along it"), "{}", words);
+            }
+            Ok(p) => {
+                // No scenario may be placed on such a profile.
+                let a = analyse(p, None, &Config::with_model(model(true, 0.14, 0.08)), PathOverrides::default());
+                prop_assert!(a.is_err(), "{:?} at x = {}: a profile was accepted", kind, spike_x);
+            }
+        }
+        // A path three rows away never reads the bad cell.
+        let y_clear = g.origin_y - 0.5 * cell;
+        let clear = [Coord { x: 0.5 * cell, y: y_clear }, Coord { x: (cols as f64 - 1.5) * cell, y: y_clear }];
+        let ok = Profile::extract(&clear, cell, &grid);
+        prop_assert!(ok.is_ok(), "{:?}", ok.err());
+    }
+}
