@@ -160,7 +160,10 @@ fn make_paths(cells: usize, count: usize, terrain: &Terrain, rng: &mut Rng) -> V
                 break 'all;
             }
             let v = 100.0 + spacing * (j as f64 + 0.5);
-            let start = rng.range(0.0, 300.0);
+            // At least 50 m into the column: its top edge is a cliff down to
+            // the column before, which no profile may cross (MODEL.md
+            // section 1: steps over 80 degrees are not terrain).
+            let start = rng.range(50.0, 300.0);
             // Down past the beta point into the run-out zone, 2 to 5 km long.
             // Far enough past beta for the p = 0.99 run-out (about half of X_beta).
             let end = (c.x_beta + rng.range(1500.0, 2000.0)).clamp(start + 2000.0, start + 5000.0).min(COLUMN - 50.0);
@@ -400,7 +403,7 @@ fn geopackage_floor(out: &Path, dir: &Path, runout_s: Option<f64>) {
         let _ = std::fs::remove_file(copy);
     }
     if let Some(r) = runout_s {
-        println!("runout's own GeoPackage time (inserts and closing): {r:.2} s, {:.2} times GDAL's best", r / best);
+        println!("runout's own GeoPackage time (its thread's CPU time on the inserts, and closing): {r:.2} s, {:.2} times GDAL's best", r / best);
     }
 }
 
@@ -428,14 +431,16 @@ fn gdal_copy(src: &Path, dst: &Path) -> bool {
     true
 }
 
-/// The run's own GeoPackage seconds from its `RUNOUT_TIMING` lines.
+/// The run's own GeoPackage seconds from its `RUNOUT_TIMING` lines: the
+/// CPU time of the thread's inserts (its wall time on 2 cores includes
+/// waiting for a core while the workers compute) and the closing (the
+/// spatial indexes, built when every other writer is done).
 fn runout_gpkg_seconds(stderr: &str) -> Option<f64> {
-    let secs: Vec<f64> = stderr
-        .lines()
-        .filter(|l| l.starts_with("timing: runout.gpkg"))
-        .filter_map(|l| l.rsplit(": ").next()?.trim_end_matches(" s writing").parse().ok())
-        .collect();
-    (secs.len() == 2).then(|| secs.iter().sum())
+    let secs = |what: &str| -> Option<f64> {
+        let line = stderr.lines().find(|l| l.starts_with(&format!("timing: runout.gpkg ({what}")))?;
+        line.rsplit(": ").next()?.trim_end_matches(" s writing").parse().ok()
+    };
+    Some(secs("inserts, that thread's CPU time")? + secs("closed")?)
 }
 
 /// The same run as 2 shards, one after the other on this machine (on a

@@ -56,12 +56,26 @@ fn with_gdal_message(e: gdal::errors::GdalError) -> String {
 
 /// A vector file being written through OGR (a GeoPackage of all the map
 /// layers, or a FlatGeobuf file of one): its layers are made at the start,
-/// and each chunk of paths is appended (in one transaction where the
-/// format has them).
+/// and each chunk of paths is appended (in transactions of
+/// `ROWS_PER_TRANSACTION` rows where the format has them).
+///
+/// Rows go in feature by feature. GDAL 3.8 and later also take Arrow
+/// batches (`OGR_L_WriteArrowBatch`), but for a GeoPackage GDAL turns each
+/// batch back into one feature per row (`OGRLayer::WriteArrowBatch`), so a
+/// batch saves only the calls per field; the regional bench measures
+/// GDAL's own copy of the file both ways.
 pub struct GeoPackage {
     ds: gdal::Dataset,
     transactions: bool,
+    /// Rows written in the transaction still open (None: none is open).
+    open_rows: Option<usize>,
 }
+
+/// Rows per GeoPackage transaction, as `ogr2ogr` groups them: at each
+/// commit GDAL adds the rows' bounding boxes to the layers' R-trees, and
+/// one commit per chunk of paths (40 on 10 000 paths, each touching a dozen
+/// layers) made those updates 1.4 times GDAL's own time for the file.
+const ROWS_PER_TRANSACTION: usize = 100_000;
 
 impl GeoPackage {
     /// Creates the file with an empty layer for each table (name, fields,
@@ -86,7 +100,7 @@ impl GeoPackage {
             .map_err(err)?
             .create_with_band_type_with_options::<u8, _>(path, 0, 0, 0, &options)
             .map_err(err)?;
-        let mut g = GeoPackage { ds, transactions };
+        let mut g = GeoPackage { ds, transactions, open_rows: None };
         if transactions {
             let mut txn = g.ds.start_transaction().map_err(err)?;
             for table in tables {
@@ -103,6 +117,7 @@ impl GeoPackage {
 
     /// Adds a table of its own (layer_styles), in one go.
     pub fn add_table(&mut self, table: &Table) -> Result<(), String> {
+        self.commit()?;
         {
             let mut txn = self.ds.start_transaction().map_err(with_gdal_message)?;
             create_layer(&mut txn, table, None)?;
@@ -111,19 +126,50 @@ impl GeoPackage {
         self.append(&[table])
     }
 
-    /// Appends the rows of each table to its layer, all in one transaction.
+    /// Appends the rows of each table to its layer, in the open
+    /// transaction (one is opened where none is, and committed once it holds
+    /// `ROWS_PER_TRANSACTION` rows).
     pub fn append(&mut self, tables: &[&Table]) -> Result<(), String> {
-        let err = with_gdal_message;
         if !self.transactions {
             return append_rows(&self.ds, tables);
         }
-        let txn = self.ds.start_transaction().map_err(err)?;
-        append_rows(&txn, tables)?;
-        txn.commit().map_err(err)
+        if self.open_rows.is_none() {
+            // SAFETY: a live dataset handle.
+            let rv = unsafe { gdal_sys::GDALDatasetStartTransaction(self.ds.c_dataset(), 0) };
+            ogr_result(rv, "GDALDatasetStartTransaction")?;
+            self.open_rows = Some(0);
+        }
+        append_rows(&self.ds, tables)?;
+        let rows = self.open_rows.unwrap_or(0) + tables.iter().map(|t| t.rows.len()).sum::<usize>();
+        self.open_rows = Some(rows);
+        if rows >= ROWS_PER_TRANSACTION {
+            self.commit()?;
+        }
+        Ok(())
     }
 
-    pub fn finish(self) -> Result<(), String> {
+    /// Commits the open transaction, if any.
+    fn commit(&mut self) -> Result<(), String> {
+        if self.open_rows.take().is_some() {
+            // SAFETY: a live dataset handle with a transaction open.
+            let rv = unsafe { gdal_sys::GDALDatasetCommitTransaction(self.ds.c_dataset()) };
+            ogr_result(rv, "GDALDatasetCommitTransaction")?;
+        }
+        Ok(())
+    }
+
+    pub fn finish(mut self) -> Result<(), String> {
+        self.commit()?;
         self.ds.close().map_err(with_gdal_message)
+    }
+}
+
+/// An OGR return code as a result, with GDAL's message.
+fn ogr_result(rv: gdal_sys::OGRErr::Type, method_name: &'static str) -> Result<(), String> {
+    if rv == gdal_sys::OGRErr::OGRERR_NONE {
+        Ok(())
+    } else {
+        Err(with_gdal_message(gdal::errors::GdalError::OgrError { err: rv, method_name }))
     }
 }
 
@@ -133,6 +179,8 @@ impl GeoPackage {
 fn append_rows(ds: &gdal::Dataset, tables: &[&Table]) -> Result<(), String> {
     let err = with_gdal_message;
     let mut wkb = Vec::new();
+    // One buffer for every text value, NUL-terminated for OGR in place.
+    let mut text: Vec<u8> = Vec::new();
     for table in tables.iter().filter(|t| !t.rows.is_empty()) {
         let layer = ds.layer_by_name(table.name).map_err(err)?;
         let feature = OwnedFeature::new(&layer)?;
@@ -148,8 +196,11 @@ fn append_rows(ds: &gdal::Dataset, tables: &[&Table]) -> Result<(), String> {
                     let i = i as i32;
                     match (v, field.kind) {
                         (Value::Text(s), _) => {
-                            let c = std::ffi::CString::new(s.as_str()).map_err(|e| e.to_string())?;
-                            gdal_sys::OGR_F_SetFieldString(f, i, c.as_ptr());
+                            text.clear();
+                            // A NUL inside would end OGR's string there: cut it as OGR would.
+                            text.extend_from_slice(s.split('\0').next().unwrap_or("").as_bytes());
+                            text.push(0);
+                            gdal_sys::OGR_F_SetFieldString(f, i, text.as_ptr() as *const std::ffi::c_char);
                         }
                         (Value::Int(n), _) => gdal_sys::OGR_F_SetFieldInteger64(f, i, *n),
                         (Value::Bool(b), _) => gdal_sys::OGR_F_SetFieldInteger64(f, i, *b as i64),
@@ -172,21 +223,13 @@ fn append_rows(ds: &gdal::Dataset, tables: &[&Table]) -> Result<(), String> {
                         &mut g,
                         wkb.len() as i32,
                     );
-                    if rv != gdal_sys::OGRErr::OGRERR_NONE {
-                        return Err(err(gdal::errors::GdalError::OgrError {
-                            err: rv,
-                            method_name: "OGR_G_CreateFromWkb",
-                        }));
-                    }
+                    ogr_result(rv, "OGR_G_CreateFromWkb")?;
                     // The feature takes the geometry (no copy).
                     gdal_sys::OGR_F_SetGeometryDirectly(f, g);
                 } else {
                     gdal_sys::OGR_F_SetGeometryDirectly(f, std::ptr::null_mut());
                 }
-                let rv = gdal_sys::OGR_L_CreateFeature(layer.c_layer(), f);
-                if rv != gdal_sys::OGRErr::OGRERR_NONE {
-                    return Err(err(gdal::errors::GdalError::OgrError { err: rv, method_name: "OGR_L_CreateFeature" }));
-                }
+                ogr_result(gdal_sys::OGR_L_CreateFeature(layer.c_layer(), f), "OGR_L_CreateFeature")?;
             }
         }
     }

@@ -108,10 +108,25 @@ impl ChunkTables {
         v
     }
 
-    /// The layers of runout.gpkg.
+    /// The layers of runout.gpkg. The layer with the most rows comes
+    /// first: GDAL builds the R-tree of a GeoPackage's first layer on a
+    /// thread of its own while the rows go in, and the others' when the
+    /// file closes.
     fn gpkg_layers(&self, w: Wanted) -> Vec<&Table> {
         let mut v = vec![&self.paths, &self.beta, &self.runouts.points, &self.runouts.lines, &self.runouts.csv];
         v.extend(self.map_layers(w));
+        let z = &self.zones;
+        let largest = if w.polygons && w.zones {
+            Some(&z.speed_polygons)
+        } else if w.zones {
+            Some(&z.speed_lines)
+        } else {
+            None
+        };
+        if let Some(pos) = largest.and_then(|l| v.iter().position(|t| std::ptr::eq(*t, l))) {
+            let first = v.remove(pos);
+            v.insert(0, first);
+        }
         v
     }
 
@@ -138,20 +153,43 @@ struct Wanted {
 /// bounded.
 struct GpkgThread {
     queue: Option<std::sync::mpsc::SyncSender<std::sync::Arc<ChunkTables>>>,
-    thread: Option<std::thread::JoinHandle<Result<(gpkg::GeoPackage, f64), String>>>,
+    thread: Option<std::thread::JoinHandle<Result<(gpkg::GeoPackage, GpkgTime), String>>>,
+}
+
+/// The GeoPackage thread's time on its inserts: wall, and CPU (where the
+/// system tells a thread's CPU time; 0 elsewhere). On 2 cores the wall
+/// time includes waiting for a core while the workers compute.
+struct GpkgTime {
+    wall: f64,
+    cpu: f64,
+}
+
+/// This thread's CPU time so far (s), where the system tells it.
+fn thread_cpu_seconds() -> Option<f64> {
+    #[cfg(unix)]
+    {
+        let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+        // SAFETY: a valid out-pointer; CLOCK_THREAD_CPUTIME_ID is POSIX.
+        let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+        (rc == 0).then(|| t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9)
+    }
+    #[cfg(not(unix))]
+    None
 }
 
 impl GpkgThread {
     fn start(mut file: gpkg::GeoPackage, wanted: Wanted, dir: PathBuf) -> GpkgThread {
         let (queue, chunks) = std::sync::mpsc::sync_channel::<std::sync::Arc<ChunkTables>>(1);
         let thread = std::thread::Builder::new().name("runout-gpkg".into()).spawn(move || {
-            let mut busy = 0.0;
+            let (mut busy, mut cpu) = (0.0, 0.0);
             for chunk in chunks {
                 let started = std::time::Instant::now();
+                let cpu_started = thread_cpu_seconds();
                 file.append(&chunk.gpkg_layers(wanted)).map_err(|e| folder::diagnose(&dir, &e))?;
                 busy += started.elapsed().as_secs_f64();
+                cpu += thread_cpu_seconds().zip(cpu_started).map_or(0.0, |(b, a)| b - a);
             }
-            Ok((file, busy))
+            Ok((file, GpkgTime { wall: busy, cpu }))
         });
         // Without a thread of its own (none to be had), the file is not
         // written: the run says so when it joins it.
@@ -165,11 +203,11 @@ impl GpkgThread {
 
     /// The file once every chunk is in, and the seconds its inserts took;
     /// or the error that stopped it.
-    fn join(mut self) -> Result<(gpkg::GeoPackage, f64), String> {
+    fn join(mut self) -> Result<(gpkg::GeoPackage, GpkgTime), String> {
         self.wait()
     }
 
-    fn wait(&mut self) -> Result<(gpkg::GeoPackage, f64), String> {
+    fn wait(&mut self) -> Result<(gpkg::GeoPackage, GpkgTime), String> {
         drop(self.queue.take());
         match self.thread.take() {
             Some(t) => t.join().unwrap_or_else(|_| Err("the GeoPackage writer stopped (internal error)".into())),
@@ -471,7 +509,8 @@ impl<'a> RunWriter<'a> {
         let has_gpkg = gpkg.is_some();
         if let Some(g) = gpkg {
             let (mut gpkg, inserting) = g.join().map_err(failed("runout.gpkg"))?;
-            timing.lock().unwrap().push(("runout.gpkg (inserts, on a thread of its own)".into(), inserting));
+            timing.lock().unwrap().push(("runout.gpkg (inserts, on a thread of its own)".into(), inserting.wall));
+            timing.lock().unwrap().push(("runout.gpkg (inserts, that thread's CPU time)".into(), inserting.cpu));
             let closing = std::time::Instant::now();
             gpkg.add_table(&style_table).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
             gpkg.finish().map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;

@@ -252,8 +252,11 @@ fn push_digits(out: &mut String, n: u64, width: usize) {
 /// A real value rounded to the field's decimals, for typed outputs (the
 /// same figure as the CSV's but for ties at the last decimal).
 pub fn rounded(v: Option<f64>, decimals: usize) -> Option<f64> {
+    // Powers of ten as exact constants: `powi` costs a call per value, and
+    // the writers round millions of them.
+    const POW10: [f64; 16] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15];
     let v = v.filter(|v| v.is_finite())?;
-    let scale = 10f64.powi(decimals as i32);
+    let scale = POW10.get(decimals).copied().unwrap_or_else(|| 10f64.powi(decimals as i32));
     let r = (v * scale).round() / scale;
     // Huge values would overflow the scaling: keep them as they are.
     Some(if r.is_finite() { r + 0.0 } else { v })
