@@ -192,5 +192,8 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
         old.contains("is runout 0.0.9; this plugin needs 0.1.0 or later") && old.contains("cargo install"),
         "{old}"
     );
+    // The message names which binary it ran, and where it came from.
+    assert!(old.starts_with("the runout set in the Processing options ("), "{old}");
+    assert!(missing.contains("runout_processing-PLATFORM.zip"), "{missing}");
     assert!(!work.join("e").exists(), "nothing was run");
 }
