@@ -17,13 +17,13 @@ Run with QT_QPA_PLATFORM=offscreen; leaves with os._exit (QGIS 3.22 may
 crash in exitQgis()).
 """
 import hashlib
-import json
 import os
 import sys
 import traceback
 import zipfile
 
-os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import harness  # noqa: E402
 plugin_zip, runout_bin, repo, fit_case, work = sys.argv[1:6]
 plugins = os.path.join(work, "plugins")
 with zipfile.ZipFile(plugin_zip) as z:
@@ -42,9 +42,7 @@ from qgis.core import (  # noqa: E402
     QgsVectorLayer,
 )
 
-# A settings profile of the test's own: the user's QGIS settings are never touched.
-app = QgsApplication([], False, os.path.join(work, "profile"))
-app.initQgis()
+app = harness.start_qgis(work)
 report = {"errors": []}
 
 
@@ -236,7 +234,4 @@ try:
 except Exception:  # noqa: BLE001 (the report says what broke)
     report["errors"].append(traceback.format_exc())
 
-with open(os.path.join(work, "check.json"), "w") as f:
-    json.dump(report, f, indent=1)
-sys.stdout.flush()
-os._exit(0)
+harness.finish(report, work)

@@ -7,14 +7,14 @@ Run by tests/bundled.rs with Debian's /usr/bin/python3:
 Writes WORK/check.json. QGIS's settings live in WORK/profile.
 """
 
-import json
 import os
 import shutil
 import sys
 import traceback
 import zipfile
 
-os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import harness  # noqa: E402
 plugin_zip, sample, work = sys.argv[1:4]
 plugins = os.path.join(work, "plugins")
 with zipfile.ZipFile(plugin_zip) as z:
@@ -24,8 +24,7 @@ sys.path.append("/usr/share/qgis/python/plugins")
 
 from qgis.core import QgsApplication, QgsProcessingException, QgsProcessingFeedback, QgsProject, QgsRasterLayer, QgsVectorLayer  # noqa: E402
 
-app = QgsApplication([], False, os.path.join(work, "profile"))
-app.initQgis()
+app = harness.start_qgis(work)
 report = {"errors": [], "runout_on_path": shutil.which("runout") is not None}
 
 try:
@@ -66,7 +65,4 @@ try:
 except Exception:  # noqa: BLE001 (the report says what broke)
     report["errors"].append(traceback.format_exc())
 
-with open(os.path.join(work, "check.json"), "w") as f:
-    json.dump(report, f, indent=1)
-sys.stdout.flush()
-os._exit(0)
+harness.finish(report, work)

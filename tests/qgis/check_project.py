@@ -10,15 +10,14 @@ Usage: /usr/bin/python3 check_project.py RUN_FOLDER CHECK_DIR
 Run with QT_QPA_PLATFORM=offscreen. QGIS 3.22 may crash in exitQgis(), so
 the script leaves with os._exit after writing its report.
 """
-import json
 import os
 import re
 import sys
 import xml.etree.ElementTree as ET
 
-os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import harness  # noqa: E402
 from qgis.core import (  # noqa: E402
-    QgsApplication,
     QgsLayoutExporter,
     QgsMapRendererCustomPainterJob,
     QgsGeometry,
@@ -32,9 +31,7 @@ from qgis.PyQt.QtGui import QColor, QImage, QPainter  # noqa: E402
 
 run, check = sys.argv[1:3]
 pdf, png, page_png = (os.path.join(check, f) for f in ("atlas.pdf", "map.png", "page.png"))
-# A settings profile of the test's own: the user's QGIS settings are never touched.
-app = QgsApplication([], False, os.path.join(check, "profile"))
-app.initQgis()
+app = harness.start_qgis(check)
 report = {"layers": {}, "errors": []}
 project = QgsProject.instance()
 report["read"] = project.read(os.path.join(run, "runout.qgs"))
@@ -129,6 +126,4 @@ if labeling is not None:
     for lab in labeling.allLabels():
         placed[lab.layerID] = placed.get(lab.layerID, 0) + 1
 report["labels_placed"] = placed
-with open(os.path.join(check, "check.json"), "w") as f:
-    json.dump(report, f, indent=1)
-os._exit(0)
+harness.finish(report, check)

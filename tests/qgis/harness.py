@@ -1,0 +1,26 @@
+"""What every QGIS check script here shares: a QGIS with a settings profile
+of its own (the user's QGIS settings are never touched), and the end that
+writes the report and leaves before QGIS 3.22 can crash in exitQgis()."""
+
+import json
+import os
+import sys
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+
+def start_qgis(folder):
+    """A headless QgsApplication whose settings live in FOLDER/profile."""
+    from qgis.core import QgsApplication
+
+    app = QgsApplication([], False, os.path.join(folder, "profile"))
+    app.initQgis()
+    return app
+
+
+def finish(report, folder):
+    """Writes `report` as FOLDER/check.json and ends the process."""
+    with open(os.path.join(folder, "check.json"), "w") as f:
+        json.dump(report, f, indent=1)
+    sys.stdout.flush()
+    os._exit(0)
