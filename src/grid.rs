@@ -76,12 +76,23 @@ impl Cells {
         }
     }
 
+    /// The value of cell `i`, row-major.
+    pub fn value(&self, i: usize) -> f64 {
+        self.get(i)
+    }
+
     fn get(&self, i: usize) -> f64 {
         match self {
             Cells::F32(v) => v[i] as f64,
             Cells::F64(v) => v[i],
         }
     }
+}
+
+/// Whether a cell's value is the DEM's declared nodata (or NaN). A huge
+/// nodata value (a float maximum) matches within its float precision.
+pub fn is_nodata(v: f64, nodata: Option<f64>) -> bool {
+    v.is_nan() || nodata.is_some_and(|nd| v == nd || (nd.abs() > 1e30 && (v - nd).abs() <= nd.abs() * 1e-6))
 }
 
 /// Tiles of cells keyed by tile column and row.
@@ -151,9 +162,7 @@ impl TiledGrid {
         let (c0, r0, w, _) = self.tile_window(key);
         let tile = self.tiles.get(&key).expect("tile was loaded before sampling");
         let v = tile.get((row - r0) * w + (col - c0));
-        let is_nodata = v.is_nan()
-            || self.nodata.is_some_and(|nd| v == nd || (nd.abs() > 1e30 && (v - nd).abs() <= nd.abs() * 1e-6));
-        if is_nodata {
+        if is_nodata(v, self.nodata) {
             Err(SampleError::NoData)
         } else if !crate::profile::plausible_elevation(v) {
             let g = &self.geometry;

@@ -244,6 +244,9 @@ fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> Resul
         }
         output.write_chunk(chunk, messages)
     })?;
+    if let Some(w) = prepared.dem.artefact_warning() {
+        reporter.say("warning", &w);
+    }
     if let (Some(o), Some(shard)) = (outcomes, job.shard) {
         o.finish(shard, prepared.layer, settings_json(&settings)).map_err(shard_file)?;
     }

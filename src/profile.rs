@@ -38,7 +38,7 @@ fn common_nodata(v: f64) -> bool {
 
 /// A value as it reads in a message: whole numbers as they are, huge ones
 /// in scientific notation.
-fn value_words(v: f64) -> String {
+pub fn value_words(v: f64) -> String {
     if v.abs() >= 1e7 {
         format!("{v:e}")
     } else if v.fract() == 0.0 {

@@ -532,6 +532,12 @@ fn terrain_that_cannot_be_is_that_paths_error_naming_the_place() {
         }
         assert!(bad["status"].contains("(500602.5, 5199947.5)") || words[0].contains("step"), "{}", bad["status"]);
         assert_eq!(r.path("good")["status"], "ok", "{value}");
+        // One warning for the whole DEM, where its cells hold no elevation.
+        let warned = r.stderr.matches("holds 1 cell outside -500 to 9000 m in the tiles the paths cross").count();
+        assert_eq!(warned, usize::from(value != 0.0), "{value}: {}", r.stderr);
+        if value != 0.0 {
+            assert!(r.stderr.contains("the first at (500602.5, 5199947.5)"), "{}", r.stderr);
+        }
         assert!(r.csv("runout.csv").iter().filter(|s| s["path_id"] == "bad").all(|s| s["status"] != "ok"));
     }
 }

@@ -70,6 +70,51 @@ impl TileCache {
     }
 }
 
+/// The cells of the tiles read that hold no elevation terrain has (MODEL.md
+/// section 1: `crate::profile::plausible_elevation`), each tile counted
+/// once, for one warning about the whole DEM; the paths over them have
+/// their own errors.
+#[derive(Debug, Default)]
+pub struct ArtefactTally {
+    state: std::sync::Mutex<TallyState>,
+}
+
+#[derive(Debug, Default)]
+struct TallyState {
+    tiles: std::collections::HashSet<(usize, usize)>,
+    cells: u64,
+    /// The first such cell in row, then column order (the same whatever
+    /// order the workers read the tiles in): row, column, value.
+    first: Option<(usize, usize, f64)>,
+}
+
+impl ArtefactTally {
+    /// Counts the implausible cells of a tile read for the first time.
+    fn count(&self, key: (usize, usize), origin: (usize, usize), width: usize, cells: &Cells, nodata: Option<f64>) {
+        let mut found = 0u64;
+        let mut first = None;
+        for i in 0..cells.len() {
+            let v = cells.value(i);
+            if !crate::grid::is_nodata(v, nodata) && !crate::profile::plausible_elevation(v) {
+                found += 1;
+                if first.is_none() {
+                    first = Some((origin.1 + i / width, origin.0 + i % width, v));
+                }
+            }
+        }
+        let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        if !s.tiles.insert(key) || found == 0 {
+            return;
+        }
+        s.cells += found;
+        if let Some(f) = first {
+            if s.first.is_none_or(|(r, c, _)| (f.0, f.1) < (r, c)) {
+                s.first = Some(f);
+            }
+        }
+    }
+}
+
 /// What is known of the DEM once opened; shared by all workers.
 #[derive(Debug, Clone)]
 pub struct DemInfo {
@@ -91,6 +136,8 @@ pub struct DemInfo {
     pub tiles: Option<std::sync::Arc<super::mosaic::TileIndex>>,
     /// The tiles read so far, shared by the workers' readers.
     pub cache: std::sync::Arc<TileCache>,
+    /// Cells that are no terrain in the tiles read.
+    pub artefacts: std::sync::Arc<ArtefactTally>,
 }
 
 impl DemInfo {
@@ -114,6 +161,26 @@ impl DemInfo {
         })?;
         info.tiles = tiles;
         Ok(info)
+    }
+
+    /// The warning about the whole DEM's impossible cells in the tiles the
+    /// paths crossed, where there are any.
+    pub fn artefact_warning(&self) -> Option<String> {
+        let s = self.artefacts.state.lock().unwrap_or_else(|e| e.into_inner());
+        let (row, col, v) = s.first?;
+        let g = &self.geometry;
+        let (x, y) = (g.origin_x + (col as f64 + 0.5) * g.cell_x, g.origin_y + (row as f64 + 0.5) * g.cell_y);
+        let range = crate::profile::PLAUSIBLE_Z;
+        Some(format!(
+            "the DEM {} holds {} {} outside {:.0} to {:.0} m in the tiles the paths cross, the first at ({x:.1}, {y:.1}) with {}: \
+             undeclared nodata or spikes; the paths over them have errors; declare the nodata value with `gdal_edit -a_nodata VALUE DEM`, or fill the cells",
+            self.path,
+            s.cells,
+            if s.cells == 1 { "cell" } else { "cells" },
+            range.start(),
+            range.end(),
+            crate::profile::value_words(v)
+        ))
     }
 
     /// Holds at most `bytes` of decoded tiles for the workers to share.
@@ -184,6 +251,7 @@ impl DemInfo {
             warnings,
             tiles: None,
             cache: std::sync::Arc::new(TileCache::new(DEFAULT_TILE_CACHE)),
+            artefacts: Default::default(),
         })
     }
 
@@ -285,6 +353,7 @@ impl DemReader {
                     data
                 })
             };
+            self.info.artefacts.count(key, (c0, r0), w, &cells, grid.nodata);
             let tile = std::sync::Arc::new(cells);
             self.info.cache.put(key, tile.clone());
             grid.insert_shared(key, tile);
