@@ -188,6 +188,21 @@ mod tests {
         }
     }
 
+    /// The system build's binary needs the system's GDAL: it writes no
+    /// folder that claims to run anywhere, and says which build does.
+    #[test]
+    fn only_the_bundled_build_writes_a_dist_folder() {
+        let dir = tempfile::tempdir().unwrap();
+        match write_dist(dir.path()) {
+            Ok(exe) => {
+                assert!(BUNDLED && exe.is_file());
+                assert!(dir.path().join(PROJ_DATA_REL).join("proj.db").is_file());
+                assert!(dir.path().join(GDAL_DATA_REL).join("gdalvrt.xsd").is_file());
+            }
+            Err(e) => assert!(!BUNDLED && e.contains("--features bundled"), "{e}"),
+        }
+    }
+
     #[test]
     fn versions_name_both_libraries() {
         let v = versions();
