@@ -214,15 +214,6 @@ fn write_layers(paths_file: &Path, split_file: &Path, paths: &[PathLine]) {
     }
 }
 
-/// Runs the binary; returns wall seconds, its peak memory (MiB) and its
-/// stdout. The peak is the child's VmHWM in /proc, polled while it runs: the
-/// kernel's max RSS of a child counts the parent's memory at the fork, and
-/// this bench's own memory (the case) is large.
-fn run(args: &[&str]) -> (f64, f64, String) {
-    let (secs, rss, stdout, _) = run_timed(args, false);
-    (secs, rss, stdout)
-}
-
 /// With `RUNOUT_BENCH_ROOT` set: the root folder every run happens in,
 /// holding `runout dist`'s folder in /opt/runout, the shared libraries
 /// `ldd` lists and, in /work, the case. None: runs are plain.
@@ -255,8 +246,11 @@ fn make_root(dir: &Path) -> std::path::PathBuf {
     work
 }
 
-/// As `run`; with `timing`, runout's `RUNOUT_TIMING` lines are kept too
-/// (its stderr, the last item).
+/// Runs the binary; returns wall seconds, its peak memory (MiB), its
+/// stdout and, with `timing`, its stderr with the `RUNOUT_TIMING` lines.
+/// The peak is the child's VmHWM in /proc, polled while it runs: the
+/// kernel's max RSS of a child counts the parent's memory at the fork, and
+/// this bench's own memory (the case) is large.
 fn run_timed(args: &[&str], timing: bool) -> (f64, f64, String, String) {
     let t = Instant::now();
     let mut command = match ROOT.get().cloned().flatten() {
@@ -381,7 +375,7 @@ fn run_case(
 /// SQLite writer, as the run has). From GDAL 3.8 the copy goes through
 /// GDAL's Arrow batches; it is timed both ways. `runout_s` is the run's
 /// own GeoPackage time (inserts and closing), printed beside.
-fn geopackage_floor(out: &Path, dir: &Path, runout_s: Option<f64>) {
+fn geopackage_floor(out: &Path, dir: &Path, runout_s: Option<f64>) -> f64 {
     let version = gdal::version::version_info("RELEASE_NAME");
     let mut best = f64::INFINITY;
     for arrow in ["YES", "NO"] {
@@ -392,7 +386,7 @@ fn geopackage_floor(out: &Path, dir: &Path, runout_s: Option<f64>) {
         let secs = t.elapsed().as_secs_f64();
         if !ok {
             println!("GeoPackage floor: GDAL {version} could not copy runout.gpkg");
-            return;
+            return f64::NAN;
         }
         best = best.min(secs);
         println!(
@@ -403,8 +397,9 @@ fn geopackage_floor(out: &Path, dir: &Path, runout_s: Option<f64>) {
         let _ = std::fs::remove_file(copy);
     }
     if let Some(r) = runout_s {
-        println!("runout's own GeoPackage time (its thread's CPU time on the inserts, and closing): {r:.2} s, {:.2} times GDAL's best", r / best);
+        println!("runout's own GeoPackage time in the run (its thread's CPU time on the inserts beside 2 computing workers, and closing): {r:.2} s, {:.2} times GDAL's best", r / best);
     }
+    best
 }
 
 /// `src` copied into a new GeoPackage `dst` by GDAL's ogr2ogr library.
@@ -447,7 +442,9 @@ fn runout_gpkg_seconds(stderr: &str) -> Option<f64> {
 /// cluster they run side by side), then merged: the time of each, the
 /// bytes a shard keeps per path for the merge, and whether the merged run
 /// is the single run.
-fn shards_and_merge(dem: &Path, paths: &Path, split: &Path, dir: &Path, whole: &Path, count: usize) {
+/// `gdal_best`: GDAL's own time for the run's GeoPackage, printed beside
+/// the merge's (which writes the same file with no science beside it).
+fn shards_and_merge(dem: &Path, paths: &Path, split: &Path, dir: &Path, whole: &Path, count: usize, gdal_best: f64) {
     let mut shard_dirs = Vec::new();
     let mut kept = 0;
     let mut line = Vec::new();
@@ -463,7 +460,13 @@ fn shards_and_merge(dem: &Path, paths: &Path, split: &Path, dir: &Path, whole: &
     let mut args = vec!["merge"];
     args.extend(shard_dirs.iter().map(|d| d.to_str().unwrap()));
     args.extend(["--threads", "2", "--out", merged.to_str().unwrap()]);
-    let (secs, rss, _) = run(&args);
+    let (secs, rss, _, timing) = run_timed(&args, true);
+    if let Some(r) = runout_gpkg_seconds(&timing) {
+        println!(
+            "runout's own GeoPackage time in the merge (the same file, no science beside it; its thread's CPU time on the inserts, and closing): {r:.2} s, {:.2} times GDAL's best",
+            r / gdal_best
+        );
+    }
     let same = ["paths.csv", "runout.csv", "speeds.csv", "profiles.csv", "runout.gpkg", "report.html"]
         .iter()
         .all(|f| std::fs::read(whole.join(f)).unwrap() == std::fs::read(merged.join(f)).unwrap());
@@ -567,14 +570,14 @@ fn main() {
                 read_s + write_s,
                 secs / (read_s + write_s)
             );
-            geopackage_floor(out, &dir_path, runout_gpkg_seconds(timed_stderr));
+            let gdal_best = geopackage_floor(out, &dir_path, runout_gpkg_seconds(timed_stderr));
             let geojson_out = dir_path.join(format!("out-{count}-geojson"));
             let (secs, rss, _, _) = run_case(&dem, &pf, &sf, 2, &["--vector-format", "geojson"], &geojson_out);
             println!(
                 "{count} paths, 2 threads, map layers as GeoJSON only (no runout.gpkg, so no project): {secs:.2} s ({:.0} paths/s), peak memory {rss:.0} MiB",
                 count as f64 / secs
             );
-            shards_and_merge(&dem, &pf, &sf, &dir_path, out, count);
+            shards_and_merge(&dem, &pf, &sf, &dir_path, out, count, gdal_best);
         }
     }
     let line: Vec<String> = per_path.iter().map(|(n, s)| format!("{n}: {:.2} ms", s * 1000.0)).collect();
