@@ -64,9 +64,14 @@ pub fn init() -> Option<String> {
 /// Linux), else from how it was called (`argv[0]`, as in a root without
 /// `/proc`).
 pub fn exe_dir() -> Option<PathBuf> {
-    let exe = std::env::current_exe().ok().or_else(exe_from_argv0)?;
+    let exe = exe_path()?;
     let exe = exe.canonicalize().unwrap_or(exe);
     exe.parent().map(Path::to_path_buf)
+}
+
+/// The running executable's path, as `exe_dir` finds it.
+pub fn exe_path() -> Option<PathBuf> {
+    std::env::current_exe().ok().or_else(exe_from_argv0)
 }
 
 fn exe_from_argv0() -> Option<PathBuf> {
@@ -149,8 +154,7 @@ pub fn write_dist(dir: &Path) -> Result<PathBuf, String> {
     }
     let words = |e: std::io::Error| crate::output::folder::io_words(&e);
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {}", dir.display(), words(e)))?;
-    let exe =
-        std::env::current_exe().ok().or_else(exe_from_argv0).ok_or("cannot tell where this runout's executable is")?;
+    let exe = exe_path().ok_or("cannot tell where this runout's executable is")?;
     let target = dir.join(exe_name());
     if exe.canonicalize().ok() != target.canonicalize().ok() {
         std::fs::copy(&exe, &target).map_err(|e| format!("cannot write {}: {}", target.display(), words(e)))?;

@@ -43,6 +43,14 @@ impl GridGeometry {
         Some(Stencil { col, row, tx: cc - col as f64, ty: cr - row as f64 })
     }
 
+    /// The centre of cell (col, row) in map coordinates.
+    pub fn cell_centre(&self, col: usize, row: usize) -> Coord<f64> {
+        Coord {
+            x: self.origin_x + (col as f64 + 0.5) * self.cell_x,
+            y: self.origin_y + (row as f64 + 0.5) * self.cell_y,
+        }
+    }
+
     pub fn cell_size(&self) -> f64 {
         self.cell_x.abs().max(self.cell_y.abs())
     }
@@ -77,11 +85,7 @@ impl Cells {
     }
 
     /// The value of cell `i`, row-major.
-    pub fn value(&self, i: usize) -> f64 {
-        self.get(i)
-    }
-
-    fn get(&self, i: usize) -> f64 {
+    pub fn get(&self, i: usize) -> f64 {
         match self {
             Cells::F32(v) => v[i] as f64,
             Cells::F64(v) => v[i],
@@ -165,10 +169,7 @@ impl TiledGrid {
         if is_nodata(v, self.nodata) {
             Err(SampleError::NoData)
         } else if !crate::profile::plausible_elevation(v) {
-            let g = &self.geometry;
-            let cell =
-                Coord { x: g.origin_x + (col as f64 + 0.5) * g.cell_x, y: g.origin_y + (row as f64 + 0.5) * g.cell_y };
-            Err(SampleError::Implausible { value: v, cell })
+            Err(SampleError::Implausible { value: v, cell: self.geometry.cell_centre(col, row) })
         } else {
             Ok(v)
         }

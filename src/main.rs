@@ -83,7 +83,7 @@ enum Command {
         with_binary: bool,
     },
     /// Writes a folder that runs anywhere on this platform with nothing
-    /// else installed: the executable and its data (share/proj/proj.db).
+    /// else installed: the executable and its data (share/proj, share/gdal).
     /// Bundled build only (`cargo build --release --features bundled`).
     Dist {
         /// Folder to write into (made if missing).

@@ -26,6 +26,12 @@ pub const PLAUSIBLE_Z: std::ops::RangeInclusive<f64> = -500.0..=9000.0;
 /// (MODEL.md section 1): steeper is a spike or a hole in the DEM.
 pub const MAX_STEP_DEG: f64 = 80.0;
 
+/// Whether a step of `dz` over `dx` horizontal metres is steeper than
+/// terrain (`MAX_STEP_DEG`).
+fn impossible_step(dz: f64, dx: f64) -> bool {
+    dz.abs() > MAX_STEP_DEG.to_radians().tan() * dx
+}
+
 /// Whether `z` is an elevation terrain can have (see `PLAUSIBLE_Z`).
 pub fn plausible_elevation(z: f64) -> bool {
     PLAUSIBLE_Z.contains(&z)
@@ -237,8 +243,7 @@ impl Profile {
     /// The first point i whose step from point i - 1 is steeper than
     /// terrain (`MAX_STEP_DEG`), if any.
     pub fn first_impossible_step(&self) -> Option<usize> {
-        let limit = MAX_STEP_DEG.to_radians().tan();
-        (1..self.len()).find(|&i| (self.z[i] - self.z[i - 1]).abs() > limit * (self.x[i] - self.x[i - 1]))
+        (1..self.len()).find(|&i| impossible_step(self.z[i] - self.z[i - 1], self.x[i] - self.x[i - 1]))
     }
 
     fn step_error(&self, i: usize) -> ProfileError {
@@ -265,11 +270,10 @@ impl Profile {
         let (mut x, mut z, mut map) = (p.x.clone(), p.z.clone(), p.map.clone());
         // As far as the terrain has elevations, and believable ones: the
         // extension stops before nodata, an artefact or an impossible step.
-        let limit = MAX_STEP_DEG.to_radians().tan();
         for (xk, at) in extension_stations(line, ds, extend_m) {
             let Ok(zk) = terrain.elevation(at) else { break };
             let (xl, zl) = (*x.last().unwrap(), *z.last().unwrap());
-            if (zk - zl).abs() > limit * (xk - xl) {
+            if impossible_step(zk - zl, xk - xl) {
                 break;
             }
             x.push(xk);

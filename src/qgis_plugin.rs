@@ -57,7 +57,7 @@ pub fn write_zip(dir: &Path, with_binary: bool) -> Result<std::path::PathBuf, St
     let name = if with_binary { format!("{FOLDER}-{platform}.zip") } else { format!("{FOLDER}.zip") };
     let path = dir.join(name);
     let exe = if with_binary {
-        let exe = std::env::current_exe().map_err(|e| format!("cannot tell where this runout is: {}", words(e)))?;
+        let exe = gdal_env::exe_path().ok_or("cannot tell where this runout's executable is")?;
         Some(std::fs::read(&exe).map_err(|e| format!("cannot read {}: {}", exe.display(), words(e)))?)
     } else {
         None

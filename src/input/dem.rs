@@ -89,12 +89,16 @@ struct TallyState {
 }
 
 impl ArtefactTally {
-    /// Counts the implausible cells of a tile read for the first time.
+    /// Counts the implausible cells of a tile read for the first time (a
+    /// tile read again after the cache let it go is not scanned again).
     fn count(&self, key: (usize, usize), origin: (usize, usize), width: usize, cells: &Cells, nodata: Option<f64>) {
+        if self.state.lock().unwrap_or_else(|e| e.into_inner()).tiles.contains(&key) {
+            return;
+        }
         let mut found = 0u64;
         let mut first = None;
         for i in 0..cells.len() {
-            let v = cells.value(i);
+            let v = cells.get(i);
             if !crate::grid::is_nodata(v, nodata) && !crate::profile::plausible_elevation(v) {
                 found += 1;
                 if first.is_none() {
@@ -168,8 +172,7 @@ impl DemInfo {
     pub fn artefact_warning(&self) -> Option<String> {
         let s = self.artefacts.state.lock().unwrap_or_else(|e| e.into_inner());
         let (row, col, v) = s.first?;
-        let g = &self.geometry;
-        let (x, y) = (g.origin_x + (col as f64 + 0.5) * g.cell_x, g.origin_y + (row as f64 + 0.5) * g.cell_y);
+        let Coord { x, y } = self.geometry.cell_centre(col, row);
         let range = crate::profile::PLAUSIBLE_Z;
         Some(format!(
             "the DEM {} holds {} {} outside {:.0} to {:.0} m in the tiles the paths cross, the first at ({x:.1}, {y:.1}) with {}: \
