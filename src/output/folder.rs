@@ -199,9 +199,16 @@ impl RunFolder {
             }
         }
         let staging = hidden(&parent, &name, &format!("new-{}", std::process::id()));
-        fs::create_dir(&staging).map_err(|e| fail(format!("cannot create {}: {}", staging.display(), io_words(&e))))?;
+        // Known to the signal handler before it exists: a signal that comes
+        // once the folder is there always finds it to remove.
         if let Ok(mut a) = ACTIVE.lock() {
             *a = Some((staging.clone(), out.display().to_string()));
+        }
+        if let Err(e) = fs::create_dir(&staging) {
+            if let Ok(mut a) = ACTIVE.lock() {
+                *a = None;
+            }
+            return Err(fail(format!("cannot create {}: {}", staging.display(), io_words(&e))));
         }
         Ok(RunFolder { out: out.to_path_buf(), staging, _lock: lock, committed: false })
     }
