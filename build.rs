@@ -1,6 +1,6 @@
 //! The bundled build (`--features bundled`) needs PROJ's and GDAL's data
 //! files at run time (PROJ's database `proj.db` above all). This lists the
-//! files that proj-sys and gdal-src installed, for `src/gdal_env.rs` to
+//! files that proj-sys and gdal-src installed, for `src/io/gdal_env.rs` to
 //! build them into the binary (`runout dist` writes them out beside it)
 //! and to find them where cargo built them.
 

@@ -2,9 +2,9 @@
 //! paths for beta 20 to 50 degrees and p 0.5 to 0.99, beside the paper's
 //! Fig. 4 limits (MODEL.md section 4). `cargo run --example paper_checks`
 
-use runout::analysis::{analyse, Bound, Config, PathOverrides, RunoutModel, SpeedConfig};
-use runout::profile::Profile;
-use runout::runout::gumbel::Gumbel;
+use runout::science::analysis::{analyse, Bound, Config, PathOverrides, RunoutModel, SpeedConfig};
+use runout::science::profile::Profile;
+use runout::science::runout::gumbel::Gumbel;
 
 fn main() {
     let probabilities = vec![0.5, 0.8, 0.9, 0.95, 0.99];

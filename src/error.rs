@@ -2,8 +2,8 @@
 //! stops only that path; a scenario's (`RunoutError`, `SpeedError`) only
 //! that scenario. Messages say what is wrong and what to do.
 
-use crate::beta::BetaError;
-use crate::profile::ProfileError;
+use crate::science::beta::BetaError;
+use crate::science::profile::ProfileError;
 use thiserror::Error;
 
 /// Which input a message is about.

@@ -2,12 +2,12 @@
 
 use clap::{Parser, Subcommand};
 use runout::error::FatalError;
-use runout::job::{Job, Settings};
-use runout::merge::{OutcomeWriter, Shards, OUTCOMES};
-use runout::output::folder::{Manifest, RunFolder};
-use runout::output::{RunStart, RunWriter};
-use runout::pipeline::Tally;
-use runout::progress::{ProgressMode, Reporter};
+use runout::app::settings::{Job, Settings};
+use runout::app::merge::{OutcomeWriter, Shards, OUTCOMES};
+use runout::io::output::folder::{Manifest, RunFolder};
+use runout::io::output::{RunStart, RunWriter};
+use runout::app::engine::Tally;
+use runout::app::progress::{ProgressMode, Reporter};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -67,7 +67,7 @@ enum Command {
         #[arg(long, value_enum, default_value_t = ProgressMode::Auto, value_name = "HOW")]
         progress: ProgressMode,
         #[command(flatten)]
-        settings: Box<runout::fit::FitSettings>,
+        settings: Box<runout::app::fit::FitSettings>,
     },
     /// Writes the QGIS plugin (a Processing provider that runs this binary)
     /// as runout_processing.zip into DIR, for QGIS's Plugins > Manage and
@@ -124,9 +124,9 @@ const EXIT_PARTIAL: u8 = 2;
 fn main() -> ExitCode {
     // clap's usage errors exit 2, which here means "partly failed": they
     // are fatal errors (1); --help and --version are not errors (0).
-    let data_warning = runout::gdal_env::init();
+    let data_warning = runout::io::gdal_env::init();
     let version: &'static str =
-        Box::leak(format!("{} ({})", env!("CARGO_PKG_VERSION"), runout::gdal_env::versions()).into_boxed_str());
+        Box::leak(format!("{} ({})", env!("CARGO_PKG_VERSION"), runout::io::gdal_env::versions()).into_boxed_str());
     let parsed = <Cli as clap::CommandFactory>::command()
         .version(version)
         .try_get_matches()
@@ -146,26 +146,26 @@ fn main() -> ExitCode {
     if let Some(w) = data_warning {
         reporter.say("warning", &w);
     }
-    runout::output::folder::remove_partial_on_signal(reporter.is_json());
+    runout::io::output::folder::remove_partial_on_signal(reporter.is_json());
     let result = match cli.command {
         Command::Ranges { json } => {
             if json {
-                println!("{}", runout::ranges::describe_json());
+                println!("{}", runout::science::ranges::describe_json());
             } else {
-                print!("{}", runout::ranges::describe());
+                print!("{}", runout::science::ranges::describe());
             }
             Ok(EXIT_COMPLETE)
         }
         Command::Run { job, settings, .. } => run(job, *settings, &reporter),
         Command::Fit { settings, .. } => fit(*settings, &reporter),
         Command::Merge { dirs, out, threads, .. } => merge(dirs, out, threads, &reporter),
-        Command::Dist { out } => runout::gdal_env::write_dist(&out)
+        Command::Dist { out } => runout::io::gdal_env::write_dist(&out)
             .map(|exe| {
                 println!("wrote {} and its data folder: copy the folder {} anywhere and run it from there", exe.display(), out.display());
                 EXIT_COMPLETE
             })
             .map_err(FatalError::Output),
-        Command::QgisPlugin { out, with_binary } => runout::qgis_plugin::write_zip(&out, with_binary)
+        Command::QgisPlugin { out, with_binary } => runout::app::qgis_plugin::write_zip(&out, with_binary)
             .map(|path| {
                 println!(
                     "wrote {}: in QGIS, Plugins > Manage and Install Plugins > Install from ZIP; the algorithms are in the Processing Toolbox under runout",
@@ -227,7 +227,7 @@ fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> Resul
     // The lock first, so that a second run into the same folder stops at once.
     let folder = RunFolder::begin(&job.out)?;
     let started = std::time::Instant::now();
-    let prepared = runout::pipeline::prepare(&job)?;
+    let prepared = runout::app::engine::prepare(&job)?;
     let read = started.elapsed().as_secs_f64();
     reporter.start("run", prepared.features.len(), &scenario_names(&job), &job.out);
     let mut output = Output::create(&job, &prepared, &folder, reporter)?;
@@ -278,7 +278,7 @@ fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter: &Re
     let job = Job::from_settings(settings.clone())?;
     let folder = RunFolder::begin(&job.out)?;
     let started = std::time::Instant::now();
-    let prepared = runout::pipeline::prepare(&job)?;
+    let prepared = runout::app::engine::prepare(&job)?;
     if prepared.layer != shards.layer {
         return Err(runout::error::fatal(format!(
             "{} holds {} paths now, not the {} the shards ran on (or other ids): merge before the layer changes, or run the shards again",
@@ -292,7 +292,7 @@ fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter: &Re
         .build()
         .map_err(|e| runout::error::fatal(format!("cannot start {} worker threads: {e}", job.threads)))?;
     pool.install(|| -> Result<(), FatalError> {
-        for chunk in prepared.features.chunks(runout::pipeline::CHUNK) {
+        for chunk in prepared.features.chunks(runout::app::engine::CHUNK) {
             let mut outcomes = Vec::with_capacity(chunk.len());
             for f in chunk {
                 match shards.next_outcome()? {
@@ -300,7 +300,7 @@ fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter: &Re
                     found => {
                         return Err(runout::error::fatal(format!(
                             "the shards lack {} (feature {}){}: run every shard of the job again",
-                            runout::input::paths::label(&f.id, &f.name),
+                            runout::io::input::paths::label(&f.id, &f.name),
                             f.index,
                             found.map_or(String::new(), |r| format!(", and give {} in its place", r.label()))
                         )))
@@ -355,7 +355,7 @@ struct Done {
 impl<'a> Output<'a> {
     fn create(
         job: &'a Job,
-        prepared: &'a runout::pipeline::Prepared,
+        prepared: &'a runout::app::engine::Prepared,
         folder: &RunFolder,
         reporter: &Reporter,
     ) -> Result<Output<'a>, FatalError> {
@@ -379,7 +379,7 @@ impl<'a> Output<'a> {
     /// Says what went wrong with the chunk's paths and writes them.
     fn write_chunk(
         &mut self,
-        chunk: Vec<runout::pipeline::PathOutcome>,
+        chunk: Vec<runout::app::engine::PathOutcome>,
         reporter: &Reporter,
     ) -> Result<(), FatalError> {
         for r in &chunk {
@@ -449,16 +449,16 @@ fn scenario_names(job: &Job) -> Vec<String> {
     job.outputs.levels.iter().map(|l| l.label()).collect()
 }
 
-fn fit(settings: runout::fit::FitSettings, reporter: &Reporter) -> Result<u8, FatalError> {
+fn fit(settings: runout::app::fit::FitSettings, reporter: &Reporter) -> Result<u8, FatalError> {
     let folder = RunFolder::begin(&settings.out)?;
-    let report = runout::fit::fit(&settings, reporter)?;
+    let report = runout::app::fit::fit(&settings, reporter)?;
     for w in &report.warnings {
         reporter.warning(w);
     }
     for l in &report.left_out {
         reporter.say("left out", l);
     }
-    runout::fit::write(&report, folder.path(), folder.out()).map_err(FatalError::Output)?;
+    runout::app::fit::write(&report, folder.path(), folder.out()).map_err(FatalError::Output)?;
     let code = if report.left_out.is_empty() { EXIT_COMPLETE } else { EXIT_PARTIAL };
     let mut inputs = vec![settings.dem.clone(), settings.paths.clone(), settings.runouts.clone()];
     inputs.extend(settings.split_points.clone());

@@ -240,7 +240,7 @@ fn outputs_are_byte_identical_with_one_and_two_threads() {
     let par = Parabola::new();
     let spec = DemSpec { rows: 400, ..DemSpec::default() };
     write_dem(&dir.path().join("dem.tif"), &spec, move |u, v| par.at(u) + 0.1 * (v / 50.0).sin() * 10.0);
-    let n = runout::pipeline::CHUNK + 44;
+    let n = runout::app::engine::CHUNK + 44;
     let feats: Vec<LineFeature> = (0..n)
         .map(|i| {
             let v = 50.0 + 6.0 * i as f64;

@@ -232,7 +232,7 @@ fn the_plugin_zip_with_the_binary_runs_in_qgis_with_nothing_else_installed() {
     let tmp = tempfile::tempdir().unwrap();
     let o = Command::new(BIN).args(["qgis-plugin", "--with-binary", "--out"]).arg(tmp.path()).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let zip = tmp.path().join(format!("runout_processing-{}.zip", runout::gdal_env::platform()));
+    let zip = tmp.path().join(format!("runout_processing-{}.zip", runout::io::gdal_env::platform()));
     let work = tmp.path().join("work");
     std::fs::create_dir_all(&work).unwrap();
     let o = Command::new(QGIS_PYTHON)

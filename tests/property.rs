@@ -3,10 +3,10 @@
 //! is computed obeys the model's invariants (MODEL.md sections 1 to 4).
 
 use proptest::prelude::*;
-use runout::analysis::{analyse, Bound, Config, PathOverrides, RunoutModel, SpeedConfig};
-use runout::profile::Profile;
-use runout::runout::gumbel::Gumbel;
-use runout::runout::regression::Regression;
+use runout::science::analysis::{analyse, Bound, Config, PathOverrides, RunoutModel, SpeedConfig};
+use runout::science::profile::Profile;
+use runout::science::runout::gumbel::Gumbel;
+use runout::science::runout::regression::Regression;
 
 /// A falling profile: a concave fall, random waves and random benches.
 fn terrain(fall: f64, curve: f64, waves: &[(f64, f64)], len: f64, ds: f64) -> Profile {
@@ -132,7 +132,7 @@ proptest! {
         cell in prop::sample::select(vec![5.0, 10.0, 25.0]),
     ) {
         use geo::Coord;
-        use runout::grid::{GridGeometry, TiledGrid};
+        use runout::science::grid::{GridGeometry, TiledGrid};
         // A plane falling along x; the path runs along the middle row, its
         // stations on cell centres.
         let (cols, rows) = (200usize, 9usize);

@@ -97,7 +97,7 @@ fn three_shards_merged_are_the_single_run_byte_for_byte() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     write_dem(&d.join("dem.tif"), &DemSpec { rows: 400, ..DemSpec::default() }, slope);
-    let n = runout::pipeline::CHUNK + 30;
+    let n = runout::app::engine::CHUNK + 30;
     let mut feats: Vec<LineFeature> = (0..n)
         .map(|i| {
             let v = 20.0 + 7.0 * i as f64;

@@ -2,8 +2,8 @@
 //! with the default class breaks, and every style is well-formed QML.
 //! `RUNOUT_BLESS=1 cargo test --test styles` rewrites them.
 
-use runout::job::{Job, Settings};
-use runout::output::{layers, style};
+use runout::app::settings::{Job, Settings};
+use runout::io::output::{layers, style};
 use std::path::PathBuf;
 
 const LAYERS: [&str; 12] = [

@@ -7,7 +7,7 @@ from qgis.core import QgsAction, QgsVectorLayer
 from qgis.PyQt.QtCore import QUrl
 
 # Top to bottom, grouped, titled and shown as in the run's runout.qgs
-# (runout's src/output/project.rs): (table, title, subgroup, shown).
+# (runout's src/io/output/project.rs): (table, title, subgroup, shown).
 TREE = [
     ("runout_lines", "run-out lines", "Run-out", True),
     ("runout_points", "run-out points", "Run-out", False),

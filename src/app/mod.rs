@@ -1,0 +1,10 @@
+//! The commands: settings and their checks, the engine that runs the paths
+//! in parallel, `run`, `fit` and `merge`, progress, and the QGIS plugin.
+
+pub mod engine;
+pub mod fit;
+pub mod merge;
+pub mod progress;
+pub mod qgis_plugin;
+pub mod settings;
+pub mod shard;

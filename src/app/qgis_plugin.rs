@@ -1,0 +1,133 @@
+//! The QGIS plugin (`qgis/runout_processing/`, a Processing provider that
+//! runs this binary), packed into the zip QGIS installs (Plugins > Manage
+//! and Install Plugins > Install from ZIP): `runout qgis-plugin --out DIR`.
+//! The files are built into the binary, so the plugin always matches it.
+
+use std::io::Write;
+use std::path::Path;
+
+/// The plugin's folder in the zip: QGIS's name for the plugin.
+pub const FOLDER: &str = "runout_processing";
+
+macro_rules! plugin_files {
+    ($($name:literal),* $(,)?) => {
+        &[$(($name, include_bytes!(concat!("../../qgis/runout_processing/", $name)) as &[u8])),*]
+    };
+}
+
+/// Every file of the plugin, by name.
+pub const FILES: &[(&str, &[u8])] = plugin_files![
+    "metadata.txt",
+    "__init__.py",
+    "base.py",
+    "plugin.py",
+    "provider.py",
+    "binary.py",
+    "runner.py",
+    "inputs.py",
+    "job.py",
+    "models.py",
+    "results.py",
+    "run_algorithm.py",
+    "fit_algorithm.py",
+    "icon.svg",
+];
+
+/// Where the plugin keeps a packed binary, relative to its folder:
+/// `bin/PLATFORM/runout` with `bin/PLATFORM/share/proj/proj.db`.
+pub fn binary_folder(platform: &str) -> String {
+    format!("bin/{platform}")
+}
+
+/// Writes `runout_processing.zip` into `dir` (made if missing) and returns
+/// its path. The same binary writes the same bytes (fixed times). With
+/// `with_binary` (bundled build only) the zip is
+/// `runout_processing-PLATFORM.zip` and also holds this executable and its
+/// data folder, which the plugin runs when its setting names no other.
+pub fn write_zip(dir: &Path, with_binary: bool) -> Result<std::path::PathBuf, String> {
+    use crate::io::gdal_env;
+    let words = |e: std::io::Error| crate::io::output::folder::io_words(&e);
+    if with_binary && !gdal_env::BUNDLED {
+        return Err("--with-binary packs a binary that runs with nothing else installed, and this runout links the system's GDAL: \
+                    build with `cargo build --release --features bundled` and run its `runout qgis-plugin --with-binary`"
+            .into());
+    }
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {}", dir.display(), words(e)))?;
+    let platform = gdal_env::platform();
+    let name = if with_binary { format!("{FOLDER}-{platform}.zip") } else { format!("{FOLDER}.zip") };
+    let path = dir.join(name);
+    let exe = if with_binary {
+        let exe = gdal_env::exe_path().ok_or("cannot tell where this runout's executable is")?;
+        Some(std::fs::read(&exe).map_err(|e| format!("cannot read {}: {}", exe.display(), words(e)))?)
+    } else {
+        None
+    };
+    let file = std::fs::File::create(&path).map_err(|e| format!("cannot write {}: {}", path.display(), words(e)))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default())
+        .unix_permissions(0o644);
+    let failed = |e: zip::result::ZipError| format!("cannot write {}: {e}", path.display());
+    let write = |zip: &mut zip::ZipWriter<std::fs::File>, bytes: &[u8]| {
+        zip.write_all(bytes).map_err(|e| format!("cannot write {}: {}", path.display(), words(e)))
+    };
+    zip.add_directory(format!("{FOLDER}/"), options.unix_permissions(0o755)).map_err(failed)?;
+    for (name, bytes) in FILES {
+        zip.start_file(format!("{FOLDER}/{name}"), options).map_err(failed)?;
+        write(&mut zip, bytes)?;
+    }
+    if let Some(exe) = exe {
+        // Level 6: level 9 takes several times as long on a 40 MB binary
+        // for a zip a few per cent smaller.
+        let big = options.compression_level(Some(6));
+        let bin = format!("{FOLDER}/{}", binary_folder(&platform));
+        zip.start_file(format!("{bin}/{}", gdal_env::exe_name()), big.unix_permissions(0o755)).map_err(failed)?;
+        write(&mut zip, &exe)?;
+        for (name, bytes) in gdal_env::DATA {
+            zip.start_file(format!("{bin}/share/{name}"), big).map_err(failed)?;
+            write(&mut zip, bytes)?;
+        }
+    }
+    zip.finish().map_err(failed)?;
+    Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every file in qgis/runout_processing/ is packed (none forgotten when
+    /// one is added), and metadata.txt names the binary's version.
+    #[test]
+    fn the_zip_holds_every_file_of_the_plugin() {
+        let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("qgis").join(FOLDER);
+        let mut on_disk: Vec<String> = std::fs::read_dir(&folder)
+            .unwrap()
+            .map(|e| e.unwrap())
+            .filter(|e| e.file_type().unwrap().is_file())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| !n.ends_with(".pyc"))
+            .collect();
+        on_disk.sort();
+        let mut packed: Vec<String> = FILES.iter().map(|(n, _)| n.to_string()).collect();
+        packed.sort();
+        assert_eq!(packed, on_disk);
+        let metadata = std::str::from_utf8(FILES.iter().find(|(n, _)| *n == "metadata.txt").unwrap().1).unwrap();
+        assert!(metadata.contains(&format!("version={}", env!("CARGO_PKG_VERSION"))), "{metadata}");
+        let dir = tempfile::tempdir().unwrap();
+        let a = std::fs::read(write_zip(dir.path(), false).unwrap()).unwrap();
+        let b = std::fs::read(write_zip(&dir.path().join("again"), false).unwrap()).unwrap();
+        assert!(a == b, "the same bytes each time");
+        let mut archive = zip::ZipArchive::new(std::io::Cursor::new(a)).unwrap();
+        assert_eq!(archive.len(), FILES.len() + 1);
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut archive.by_name("runout_processing/runner.py").unwrap(), &mut text).unwrap();
+        assert!(text.contains("--progress json"));
+        // Only the bundled build packs itself.
+        if !crate::io::gdal_env::BUNDLED {
+            let e = write_zip(dir.path(), true).unwrap_err();
+            assert!(e.contains("--features bundled"), "{e}");
+        }
+    }
+}

@@ -1,0 +1,108 @@
+//! Coordinate reference systems, always in the traditional GIS axis order
+//! (x = easting or longitude), whatever the CRS's own axis order.
+
+use crate::error::{fatal, FatalError};
+use gdal::spatial_ref::{AxisMappingStrategy, CoordTransform, SpatialRef};
+
+/// Parses "EPSG:N", WKT, PROJ strings or anything `SetFromUserInput` takes.
+pub fn parse(definition: &str) -> Result<SpatialRef, FatalError> {
+    let srs = SpatialRef::from_definition(definition)
+        .map_err(|e| fatal(format!("cannot understand the CRS '{definition}': {e}; give it as EPSG:N")))?;
+    Ok(traditional(srs))
+}
+
+pub fn traditional(mut srs: SpatialRef) -> SpatialRef {
+    srs.set_axis_mapping_strategy(AxisMappingStrategy::TraditionalGisOrder);
+    srs
+}
+
+pub fn wgs84() -> SpatialRef {
+    traditional(SpatialRef::from_epsg(4326).expect("EPSG:4326 is known to GDAL"))
+}
+
+pub fn transform(from: &SpatialRef, to: &SpatialRef) -> Result<CoordTransform, FatalError> {
+    CoordTransform::new(from, to)
+        .map_err(|e| fatal(format!("no transformation from {} to {}: {e}", describe(from), describe(to))))
+}
+
+/// A short name for messages: "EPSG:31287 (MGI / Austria Lambert)".
+pub fn describe(srs: &SpatialRef) -> String {
+    let name = srs.name().unwrap_or_else(|| "unnamed CRS".into());
+    match (srs.auth_name(), srs.auth_code()) {
+        (Some(a), Ok(c)) => format!("{a}:{c} ({name})"),
+        _ => name,
+    }
+}
+
+/// Transforms x/y in place; a point that fails becomes NaN.
+pub fn apply(t: &CoordTransform, xs: &mut [f64], ys: &mut [f64]) -> Result<(), String> {
+    if xs.is_empty() {
+        return Ok(());
+    }
+    t.transform_coords(xs, ys, &mut []).map_err(|e| e.to_string())?;
+    if xs.iter().chain(ys.iter()).any(|v| !v.is_finite()) {
+        return Err("coordinates could not be transformed".into());
+    }
+    Ok(())
+}
+
+/// Where a CRS is valid (its area of use, in degrees), widened by a
+/// margin: a CRS used a little beyond its area is still exact, but a
+/// vertex far outside it is a wrong CRS or a wrong coordinate.
+pub struct Area {
+    west: f64,
+    east: f64,
+    south: f64,
+    north: f64,
+    to_lonlat: CoordTransform,
+}
+
+/// Degrees by which the area of use is widened.
+const AREA_MARGIN_DEG: f64 = 5.0;
+
+impl Area {
+    /// The area of use of `srs`, where GDAL knows one.
+    pub fn of(srs: &SpatialRef) -> Option<Area> {
+        let a = srs.area_of_use()?;
+        let to_lonlat = CoordTransform::new(srs, &wgs84()).ok()?;
+        Some(Area {
+            west: a.west_lon_degree,
+            east: a.east_lon_degree,
+            south: a.south_lat_degree,
+            north: a.north_lat_degree,
+            to_lonlat,
+        })
+    }
+
+    fn contains(&self, lon: f64, lat: f64) -> bool {
+        let m = AREA_MARGIN_DEG;
+        let lon_ok = if self.west <= self.east {
+            lon >= self.west - m && lon <= self.east + m
+        } else {
+            // An area across the antimeridian.
+            lon >= self.west - m || lon <= self.east + m
+        };
+        lon_ok && lat >= self.south - m && lat <= self.north + m
+    }
+
+    /// Every vertex (in the CRS) inside the area.
+    pub fn check(&self, coords: &[geo::Coord<f64>], crs_name: &str) -> Result<(), crate::error::GeometryError> {
+        let mut xs: Vec<f64> = coords.iter().map(|p| p.x).collect();
+        let mut ys: Vec<f64> = coords.iter().map(|p| p.y).collect();
+        let ok = self.to_lonlat.transform_coords(&mut xs, &mut ys, &mut []).is_ok();
+        for (k, p) in coords.iter().enumerate() {
+            if !ok || !xs[k].is_finite() || !ys[k].is_finite() || !self.contains(xs[k], ys[k]) {
+                return Err(crate::error::GeometryError::OutsideArea {
+                    x: p.x,
+                    y: p.y,
+                    crs: crs_name.to_string(),
+                    west: self.west,
+                    east: self.east,
+                    south: self.south,
+                    north: self.north,
+                });
+            }
+        }
+        Ok(())
+    }
+}

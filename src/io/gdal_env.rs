@@ -1,0 +1,216 @@
+//! The GDAL and PROJ that runout runs on, and the data they need.
+//!
+//! The system build (the default) links the system's GDAL, which knows
+//! where its PROJ database is. The bundled build (`--features bundled`)
+//! has GDAL 3.12 and PROJ 9.6 linked in; PROJ still reads its database,
+//! `proj.db`, from a file. That file travels with the binary in a fixed
+//! layout, found relative to the executable:
+//!
+//! ```text
+//! runout            (runout.exe on Windows)
+//! share/proj/       PROJ's database, proj.db, and proj.ini
+//! share/gdal/       GDAL's data files (tile matrix sets, schemas)
+//! ```
+//!
+//! (`bin/runout` with `share/` beside `bin/` works too.) `runout dist`
+//! writes that folder. A binary run where cargo built it also finds the
+//! database in cargo's build folder. `PROJ_DATA` (or the older `PROJ_LIB`)
+//! set by the user wins over both.
+
+use std::path::{Path, PathBuf};
+
+/// Whether this binary has GDAL and PROJ linked in (`--features bundled`).
+pub const BUNDLED: bool = cfg!(feature = "bundled");
+
+// The bundled libraries' data files, built into the binary so that `runout
+// dist` can always write the data folder, wherever the binary was copied
+// to (build.rs lists them; empty in the system build).
+include!(concat!(env!("OUT_DIR"), "/bundled_data.rs"));
+
+/// The data folder's place, relative to the folder of the executable: PROJ's
+/// files in `share/proj`, GDAL's in `share/gdal`.
+pub const PROJ_DATA_REL: &str = "share/proj";
+pub const GDAL_DATA_REL: &str = "share/gdal";
+
+/// Tells GDAL and PROJ where their data is. Called once, before any other
+/// GDAL call. Returns a warning to show where the bundled build's PROJ
+/// database cannot be found (CRS look-ups would then fail).
+pub fn init() -> Option<String> {
+    if BUNDLED {
+        set_ca_bundle();
+        if std::env::var_os("GDAL_DATA").is_none() {
+            if let Some(dir) = data_dir(GDAL_DATA_REL, option_env!("RUNOUT_BUILD_GDAL_DATA"), "gdalvrt.xsd") {
+                let _ = gdal::config::set_config_option("GDAL_DATA", &dir.to_string_lossy());
+            }
+        }
+        if std::env::var_os("PROJ_DATA").is_none() && std::env::var_os("PROJ_LIB").is_none() {
+            match data_dir(PROJ_DATA_REL, option_env!("RUNOUT_BUILD_PROJ_DATA"), "proj.db") {
+                Some(dir) => set_proj_search_path(&dir),
+                None => {
+                    return Some(format!(
+                        "PROJ's database is not beside this runout (looked for {} next to {}): CRS codes cannot be resolved; \
+                         run `runout dist --out DIR` and use DIR/runout, or set PROJ_DATA to a folder holding proj.db",
+                        PROJ_DATA_REL,
+                        exe_dir().map(|d| d.display().to_string()).unwrap_or_else(|| "the executable".into())
+                    ));
+                }
+            }
+        }
+    }
+    None
+}
+
+/// The folder of the running executable: from the system (`/proc` on
+/// Linux), else from how it was called (`argv[0]`, as in a root without
+/// `/proc`).
+pub fn exe_dir() -> Option<PathBuf> {
+    let exe = exe_path()?;
+    let exe = exe.canonicalize().unwrap_or(exe);
+    exe.parent().map(Path::to_path_buf)
+}
+
+/// The running executable's path, as `exe_dir` finds it.
+pub fn exe_path() -> Option<PathBuf> {
+    std::env::current_exe().ok().or_else(exe_from_argv0)
+}
+
+fn exe_from_argv0() -> Option<PathBuf> {
+    let arg0 = PathBuf::from(std::env::args_os().next()?);
+    if arg0.components().count() > 1 {
+        return Some(if arg0.is_absolute() { arg0 } else { std::env::current_dir().ok()?.join(arg0) });
+    }
+    std::env::split_paths(&std::env::var_os("PATH")?).map(|d| d.join(&arg0)).find(|p| p.is_file())
+}
+
+/// Where a data folder (`rel`, holding `probe`) is: beside the executable,
+/// one folder up (a `bin/` layout), or where cargo built it (`built`).
+fn data_dir(rel: &str, built: Option<&str>, probe: &str) -> Option<PathBuf> {
+    let mut candidates = Vec::new();
+    if let Some(dir) = exe_dir() {
+        candidates.push(dir.join(rel));
+        if let Some(up) = dir.parent() {
+            candidates.push(up.join(rel));
+        }
+    }
+    candidates.extend(built.map(PathBuf::from));
+    candidates.into_iter().find(|d| d.join(probe).is_file())
+}
+
+fn set_proj_search_path(dir: &Path) {
+    let Ok(dir) = std::ffi::CString::new(dir.to_string_lossy().as_bytes()) else { return };
+    let list = [dir.as_ptr(), std::ptr::null()];
+    // SAFETY: a NULL-terminated list of valid C strings, which PROJ copies.
+    unsafe { gdal_sys::OSRSetPROJSearchPaths(list.as_ptr()) };
+}
+
+/// The bundled libcurl (with its own OpenSSL) knows no certificate store:
+/// GDAL's `CURL_CA_BUNDLE` is set to the system's bundle where there is one
+/// and the user has set neither it nor `SSL_CERT_FILE`.
+fn set_ca_bundle() {
+    if std::env::var_os("CURL_CA_BUNDLE").is_some() || std::env::var_os("SSL_CERT_FILE").is_some() {
+        return;
+    }
+    const BUNDLES: [&str; 5] = [
+        "/etc/ssl/certs/ca-certificates.crt", // Debian, Ubuntu, Alpine, Arch
+        "/etc/pki/tls/certs/ca-bundle.crt",   // Fedora, RHEL
+        "/etc/ssl/ca-bundle.pem",             // openSUSE
+        "/etc/ssl/cert.pem",                  // macOS, the BSDs
+        "/opt/homebrew/etc/ca-certificates/cert.pem",
+    ];
+    if let Some(found) = BUNDLES.iter().find(|p| Path::new(p).is_file()) {
+        let _ = gdal::config::set_config_option("CURL_CA_BUNDLE", found);
+    }
+}
+
+/// "GDAL 3.12.1, PROJ 9.6.2, bundled": what `runout --version` adds.
+pub fn versions() -> String {
+    let gdal = gdal::version::version_info("RELEASE_NAME");
+    let (mut major, mut minor, mut patch) = (0, 0, 0);
+    // SAFETY: three valid out-pointers; GDAL writes the linked PROJ's version.
+    unsafe { gdal_sys::OSRGetPROJVersion(&mut major, &mut minor, &mut patch) };
+    let build = if BUNDLED { "bundled" } else { "system" };
+    format!("GDAL {gdal}, PROJ {major}.{minor}.{patch}, {build} build")
+}
+
+/// The platform this binary was built for, as the plugin names it:
+/// `linux-x86_64`, `macos-aarch64`, `windows-x86_64`, ...
+pub fn platform() -> String {
+    format!("{}-{}", std::env::consts::OS, std::env::consts::ARCH)
+}
+
+/// The executable's file name on this platform.
+pub fn exe_name() -> String {
+    format!("runout{}", std::env::consts::EXE_SUFFIX)
+}
+
+/// Writes a folder that runs anywhere on this platform with nothing else
+/// installed: the executable and its data (`share/proj/`, `share/gdal/`).
+/// The system build refuses: its binary needs the system's GDAL.
+pub fn write_dist(dir: &Path) -> Result<PathBuf, String> {
+    if !BUNDLED {
+        return Err("this runout links the system's GDAL, so a copy of it needs GDAL installed wherever it runs: \
+             build with `cargo build --release --features bundled` for a folder that runs anywhere"
+            .into());
+    }
+    let words = |e: std::io::Error| crate::io::output::folder::io_words(&e);
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {}", dir.display(), words(e)))?;
+    let exe = exe_path().ok_or("cannot tell where this runout's executable is")?;
+    let target = dir.join(exe_name());
+    if exe.canonicalize().ok() != target.canonicalize().ok() {
+        std::fs::copy(&exe, &target).map_err(|e| format!("cannot write {}: {}", target.display(), words(e)))?;
+    }
+    for (name, bytes) in DATA {
+        let path = dir.join("share").join(name);
+        std::fs::create_dir_all(path.parent().unwrap())
+            .and_then(|_| std::fs::write(&path, bytes))
+            .map_err(|e| format!("cannot write {}: {}", path.display(), words(e)))?;
+    }
+    Ok(target)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_platform_is_named_as_the_plugin_looks_for_it() {
+        let p = platform();
+        assert!(p.contains('-') && !p.contains(' '), "{p}");
+        #[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+        assert_eq!(p, "linux-x86_64");
+    }
+
+    #[test]
+    fn the_bundled_build_carries_its_data() {
+        let names: Vec<&str> = DATA.iter().map(|(n, _)| *n).collect();
+        if BUNDLED {
+            assert!(names.contains(&"proj/proj.db") && names.contains(&"gdal/gdalvrt.xsd"), "{names:?}");
+            let db = DATA.iter().find(|(n, _)| *n == "proj/proj.db").unwrap().1;
+            assert_eq!(&db[..16], b"SQLite format 3\0");
+        } else {
+            assert!(names.is_empty());
+        }
+    }
+
+    /// The system build's binary needs the system's GDAL: it writes no
+    /// folder that claims to run anywhere, and says which build does.
+    #[test]
+    fn only_the_bundled_build_writes_a_dist_folder() {
+        let dir = tempfile::tempdir().unwrap();
+        match write_dist(dir.path()) {
+            Ok(exe) => {
+                assert!(BUNDLED && exe.is_file());
+                assert!(dir.path().join(PROJ_DATA_REL).join("proj.db").is_file());
+                assert!(dir.path().join(GDAL_DATA_REL).join("gdalvrt.xsd").is_file());
+            }
+            Err(e) => assert!(!BUNDLED && e.contains("--features bundled"), "{e}"),
+        }
+    }
+
+    #[test]
+    fn versions_name_both_libraries() {
+        let v = versions();
+        assert!(v.starts_with("GDAL 3.") && v.contains(", PROJ "), "{v}");
+        assert!(v.ends_with(if BUNDLED { "bundled build" } else { "system build" }), "{v}");
+    }
+}

@@ -1,0 +1,397 @@
+//! The terrain model: any raster GDAL opens, read only in the tiles that the
+//! paths cross.
+
+use super::{fatal, FatalError};
+use crate::io::crs;
+use crate::error::{bad_input, Input};
+use crate::science::grid::{Cells, GridGeometry, TiledGrid};
+use gdal::spatial_ref::SpatialRef;
+use gdal::Dataset;
+use geo::Coord;
+
+/// Cells per tile side when reading the DEM.
+const TILE: usize = 256;
+
+/// Bytes of decoded tiles held where a run sets no budget (`runout fit`).
+const DEFAULT_TILE_CACHE: usize = 128 << 20;
+
+/// The DEM's tiles as read, shared by every worker: neighbouring paths
+/// cross the same tiles, and each is decoded once while it is held, not once
+/// per path. Least recently used tiles go first once `budget` bytes are
+/// held; a tile is the same read from here or from the file, so results do
+/// not depend on what is held.
+#[derive(Debug)]
+pub struct TileCache {
+    budget: usize,
+    held: std::sync::Mutex<CacheState>,
+}
+
+/// A tile's cells, and when it was last used.
+type Held = (std::sync::Arc<Cells>, u64);
+
+#[derive(Debug, Default)]
+struct CacheState {
+    tiles: std::collections::HashMap<(usize, usize), Held>,
+    bytes: usize,
+    clock: u64,
+}
+
+impl TileCache {
+    pub fn new(budget_bytes: usize) -> TileCache {
+        TileCache { budget: budget_bytes, held: std::sync::Mutex::new(CacheState::default()) }
+    }
+
+    fn get(&self, key: (usize, usize)) -> Option<std::sync::Arc<Cells>> {
+        let mut s = self.held.lock().unwrap_or_else(|e| e.into_inner());
+        s.clock += 1;
+        let now = s.clock;
+        s.tiles.get_mut(&key).map(|(t, used)| {
+            *used = now;
+            t.clone()
+        })
+    }
+
+    fn put(&self, key: (usize, usize), tile: std::sync::Arc<Cells>) {
+        let size = tile.bytes();
+        if size > self.budget {
+            return;
+        }
+        let mut s = self.held.lock().unwrap_or_else(|e| e.into_inner());
+        while s.bytes + size > self.budget {
+            let Some(oldest) = s.tiles.iter().min_by_key(|(_, (_, used))| *used).map(|(k, _)| *k) else { break };
+            if let Some((t, _)) = s.tiles.remove(&oldest) {
+                s.bytes -= t.bytes();
+            }
+        }
+        s.clock += 1;
+        let now = s.clock;
+        if s.tiles.insert(key, (tile, now)).is_none() {
+            s.bytes += size;
+        }
+    }
+}
+
+/// The cells of the tiles read that hold no elevation terrain has (MODEL.md
+/// section 1: `crate::science::profile::plausible_elevation`), each tile counted
+/// once, for one warning about the whole DEM; the paths over them have
+/// their own errors.
+#[derive(Debug, Default)]
+pub struct ArtefactTally {
+    state: std::sync::Mutex<TallyState>,
+}
+
+#[derive(Debug, Default)]
+struct TallyState {
+    tiles: std::collections::HashSet<(usize, usize)>,
+    cells: u64,
+    /// The first such cell in row, then column order (the same whatever
+    /// order the workers read the tiles in): row, column, value.
+    first: Option<(usize, usize, f64)>,
+}
+
+impl ArtefactTally {
+    /// Counts the implausible cells of a tile read for the first time (a
+    /// tile read again after the cache let it go is not scanned again).
+    fn count(&self, key: (usize, usize), origin: (usize, usize), width: usize, cells: &Cells, nodata: Option<f64>) {
+        if self.state.lock().unwrap_or_else(|e| e.into_inner()).tiles.contains(&key) {
+            return;
+        }
+        let mut found = 0u64;
+        let mut first = None;
+        for i in 0..cells.len() {
+            let v = cells.get(i);
+            if !crate::science::grid::is_nodata(v, nodata) && !crate::science::profile::plausible_elevation(v) {
+                found += 1;
+                if first.is_none() {
+                    first = Some((origin.1 + i / width, origin.0 + i % width, v));
+                }
+            }
+        }
+        let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        if !s.tiles.insert(key) || found == 0 {
+            return;
+        }
+        s.cells += found;
+        if let Some(f) = first {
+            if s.first.is_none_or(|(r, c, _)| (f.0, f.1) < (r, c)) {
+                s.first = Some(f);
+            }
+        }
+    }
+}
+
+/// What is known of the DEM once opened; shared by all workers.
+#[derive(Debug, Clone)]
+pub struct DemInfo {
+    pub path: String,
+    pub geometry: GridGeometry,
+    pub nodata: Option<f64>,
+    scale: f64,
+    offset: f64,
+    /// The cells are exactly 32-bit floats (a Float32 or integer band of
+    /// up to 16 bits, unscaled): tiles hold them so.
+    f32_exact: bool,
+    /// The DEM's CRS as WKT (given by `--dem-crs` where the file has none).
+    pub crs_wkt: String,
+    pub crs_name: String,
+    /// What opening it found worth saying (a CRS overridden by --dem-crs).
+    pub warnings: Vec<String>,
+    /// A DEM given as a folder or glob of tiles: their index. `path` is
+    /// then their mosaic, a VRT in memory.
+    pub tiles: Option<std::sync::Arc<super::mosaic::TileIndex>>,
+    /// The tiles read so far, shared by the workers' readers.
+    pub cache: std::sync::Arc<TileCache>,
+    /// Cells that are no terrain in the tiles read.
+    pub artefacts: std::sync::Arc<ArtefactTally>,
+}
+
+impl DemInfo {
+    /// Opens the DEM and checks that it can serve as a terrain model in metres.
+    pub fn open(given: &str, dem_crs: Option<&str>) -> Result<DemInfo, FatalError> {
+        let (path, tiles) = if super::mosaic::is_mosaic(given) {
+            static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+            let n = COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let vrt = format!("/vsimem/runout/dem-{}-{n}.vrt", std::process::id());
+            let index = super::mosaic::build(given, &vrt)?;
+            (vrt, Some(std::sync::Arc::new(index)))
+        } else {
+            (given.to_string(), None)
+        };
+        let mut info = DemInfo::open_raster(&path, dem_crs).map_err(|e| match (&tiles, e) {
+            // Errors name the tiles as given, not their mosaic in memory.
+            (Some(_), FatalError::Input { input, problem, .. }) => {
+                FatalError::Input { input, path: given.to_string(), problem }
+            }
+            (_, e) => e,
+        })?;
+        info.tiles = tiles;
+        Ok(info)
+    }
+
+    /// The warning about the whole DEM's impossible cells in the tiles the
+    /// paths crossed, where there are any.
+    pub fn artefact_warning(&self) -> Option<String> {
+        let s = self.artefacts.state.lock().unwrap_or_else(|e| e.into_inner());
+        let (row, col, v) = s.first?;
+        let Coord { x, y } = self.geometry.cell_centre(col, row);
+        let range = crate::science::profile::PLAUSIBLE_Z;
+        Some(format!(
+            "the DEM {} holds {} {} outside {:.0} to {:.0} m in the tiles the paths cross, the first at ({x:.1}, {y:.1}) with {}: \
+             undeclared nodata or spikes; the paths over them have errors; declare the nodata value with `gdal_edit -a_nodata VALUE DEM`, or fill the cells",
+            self.path,
+            s.cells,
+            if s.cells == 1 { "cell" } else { "cells" },
+            range.start(),
+            range.end(),
+            crate::science::profile::value_words(v)
+        ))
+    }
+
+    /// Holds at most `bytes` of decoded tiles for the workers to share.
+    pub fn with_tile_cache(mut self, bytes: usize) -> DemInfo {
+        self.cache = std::sync::Arc::new(TileCache::new(bytes));
+        self
+    }
+
+    fn open_raster(path: &str, dem_crs: Option<&str>) -> Result<DemInfo, FatalError> {
+        let ds = open_dataset(path)?;
+        let gt = ds.geo_transform().map_err(|_| {
+            bad_input(
+                Input::Dem,
+                path,
+                "has no georeferencing: give it a geotransform (a world file, or gdal_translate -a_ullr)",
+            )
+        })?;
+        if gt[2] != 0.0 || gt[4] != 0.0 {
+            return Err(bad_input(Input::Dem, path, "is rotated: warp it north-up first (gdalwarp)"));
+        }
+        let (cols, rows) = ds.raster_size();
+        if cols < 2 || rows < 2 {
+            return Err(bad_input(Input::Dem, path, format!("has only {cols} x {rows} cells")));
+        }
+        let band = ds.rasterband(1).map_err(|_| bad_input(Input::Dem, path, "has no raster band"))?;
+        let mut warnings = Vec::new();
+        let srs = match dem_crs {
+            Some(def) => {
+                let given = crs::parse(def)?;
+                if let Ok(own) = ds.spatial_ref() {
+                    let own = crs::traditional(own);
+                    if own.to_wkt().ok() != given.to_wkt().ok() {
+                        warnings.push(format!(
+                            "DEM {path} carries {}, but --dem-crs {def} was given: using {}",
+                            crs::describe(&own),
+                            crs::describe(&given)
+                        ));
+                    }
+                }
+                given
+            }
+            None => ds.spatial_ref().map(crs::traditional).map_err(|_| {
+                bad_input(
+                    Input::Dem,
+                    path,
+                    "has no CRS (an .asc without .prj?): give it with --dem-crs EPSG:N (or dem_crs in the job file)",
+                )
+            })?,
+        };
+        check_metric(&srs, path)?;
+        Ok(DemInfo {
+            path: path.to_string(),
+            geometry: GridGeometry { origin_x: gt[0], origin_y: gt[3], cell_x: gt[1], cell_y: gt[5], cols, rows },
+            nodata: band.no_data_value(),
+            scale: band.scale().unwrap_or(1.0),
+            offset: band.offset().unwrap_or(0.0),
+            f32_exact: band.scale().unwrap_or(1.0) == 1.0
+                && band.offset().unwrap_or(0.0) == 0.0
+                && matches!(
+                    band.band_type(),
+                    gdal::raster::GdalDataType::Float32
+                        | gdal::raster::GdalDataType::UInt8
+                        | gdal::raster::GdalDataType::UInt16
+                        | gdal::raster::GdalDataType::Int16
+                ),
+            crs_wkt: srs.to_wkt().map_err(|e| fatal(format!("DEM {path}: cannot write its CRS as WKT: {e}")))?,
+            crs_name: crs::describe(&srs),
+            warnings,
+            tiles: None,
+            cache: std::sync::Arc::new(TileCache::new(DEFAULT_TILE_CACHE)),
+            artefacts: Default::default(),
+        })
+    }
+
+    pub fn srs(&self) -> SpatialRef {
+        crs::traditional(SpatialRef::from_wkt(&self.crs_wkt).expect("the DEM's own CRS parses"))
+    }
+
+    /// The DEM's extent as (min x, min y, max x, max y).
+    pub fn extent(&self) -> (f64, f64, f64, f64) {
+        let g = &self.geometry;
+        let (x0, x1) = (g.origin_x, g.origin_x + g.cell_x * g.cols as f64);
+        let (y0, y1) = (g.origin_y, g.origin_y + g.cell_y * g.rows as f64);
+        (x0.min(x1), y0.min(y1), x0.max(x1), y0.max(y1))
+    }
+}
+
+fn open_dataset(path: &str) -> Result<Dataset, FatalError> {
+    super::check_file(Input::Dem, path)?;
+    let options = gdal::DatasetOptions { open_flags: gdal::GdalOpenFlags::GDAL_OF_RASTER, ..Default::default() };
+    Dataset::open_ex(path, options).map_err(|e| {
+        let what = if std::path::Path::new(path).is_dir() {
+            "is a folder, not a raster file".to_string()
+        } else {
+            format!("not a raster format GDAL reads{}", super::gdal_reason(&e))
+        };
+        bad_input(Input::Dem, path, what)
+    })
+}
+
+fn check_metric(srs: &SpatialRef, path: &str) -> Result<(), FatalError> {
+    if srs.is_geographic() || !srs.is_projected() {
+        return Err(bad_input(
+            Input::Dem,
+            path,
+            format!(
+                "is in {} with coordinates in degrees: reproject it to a projected CRS in metres (gdalwarp -t_srs EPSG:N)",
+                crs::describe(srs)
+            ),
+        ));
+    }
+    let unit = srs.linear_units();
+    if (unit - 1.0).abs() > 1e-9 {
+        return Err(bad_input(
+            Input::Dem,
+            path,
+            format!(
+                "is in {} whose unit is {} ({unit} m), not metres: reproject it to a CRS in metres",
+                crs::describe(srs),
+                srs.linear_units_name().unwrap_or_default()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// One worker's handle on the DEM (GDAL datasets are not shared between
+/// threads).
+pub struct DemReader {
+    info: DemInfo,
+    ds: Dataset,
+}
+
+impl DemReader {
+    pub fn open(info: &DemInfo) -> Result<DemReader, FatalError> {
+        Ok(DemReader { info: info.clone(), ds: open_dataset(&info.path)? })
+    }
+
+    pub fn info(&self) -> &DemInfo {
+        &self.info
+    }
+
+    /// Reads the tiles that interpolation at `points` needs.
+    pub fn grid_for(&self, points: impl IntoIterator<Item = Coord<f64>>) -> Result<TiledGrid, String> {
+        let mut grid = TiledGrid::new(
+            self.info.geometry,
+            self.info.nodata.map(|nd| nd * self.info.scale + self.info.offset),
+            TILE,
+        );
+        let band = self.ds.rasterband(1).map_err(|e| e.to_string())?;
+        for key in grid.tiles_needed(points) {
+            if let Some(tile) = self.info.cache.get(key) {
+                grid.insert_shared(key, tile);
+                continue;
+            }
+            let (c0, r0, w, h) = grid.tile_window(key);
+            let failed =
+                |e: gdal::errors::GdalError| format!("cannot read DEM {} at cells {c0},{r0}: {e}", self.info.path);
+            let window = ((c0 as isize, r0 as isize), (w, h), (w, h));
+            let cells = if self.info.f32_exact {
+                let buf = band.read_as::<f32>(window.0, window.1, window.2, None).map_err(failed)?;
+                Cells::F32(buf.into_shape_and_vec().1)
+            } else {
+                let buf = band.read_as::<f64>(window.0, window.1, window.2, None).map_err(failed)?;
+                let (_, data) = buf.into_shape_and_vec();
+                let (scale, offset) = (self.info.scale, self.info.offset);
+                Cells::F64(if scale != 1.0 || offset != 0.0 {
+                    data.into_iter().map(|v| v * scale + offset).collect()
+                } else {
+                    data
+                })
+            };
+            self.info.artefacts.count(key, (c0, r0), w, &cells, grid.nodata);
+            let tile = std::sync::Arc::new(cells);
+            self.info.cache.put(key, tile.clone());
+            grid.insert_shared(key, tile);
+        }
+        Ok(grid)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Arc;
+
+    fn tile(v: f64) -> Arc<Cells> {
+        Arc::new(Cells::F64(vec![v; 1000]))
+    }
+
+    /// Room for two tiles of 8000 bytes: the least recently used goes.
+    #[test]
+    fn the_tile_cache_keeps_the_recently_used_within_its_budget() {
+        let cache = TileCache::new(16_000);
+        cache.put((0, 0), tile(1.0));
+        cache.put((1, 0), tile(2.0));
+        let first = |c: &TileCache, k| c.get(k).map(|t| t.as_ref().clone());
+        assert_eq!(first(&cache, (0, 0)), Some(Cells::F64(vec![1.0; 1000])), "(0, 0) used again");
+        cache.put((2, 0), tile(3.0));
+        assert!(cache.get((1, 0)).is_none(), "the least recently used went");
+        assert_eq!(first(&cache, (0, 0)), Some(Cells::F64(vec![1.0; 1000])));
+        assert_eq!(first(&cache, (2, 0)), Some(Cells::F64(vec![3.0; 1000])));
+        assert_eq!(cache.held.lock().unwrap().bytes, 16_000);
+        // A tile larger than the budget is not held.
+        let small = TileCache::new(100);
+        small.put((0, 0), tile(1.0));
+        assert!(small.get((0, 0)).is_none());
+        assert_eq!(small.held.lock().unwrap().bytes, 0);
+    }
+}

@@ -1,0 +1,37 @@
+//! Reading the inputs through GDAL: the terrain model, the path lines and
+//! the split points, all brought into the DEM's CRS.
+
+
+pub mod dem;
+pub mod mosaic;
+pub mod paths;
+pub mod split;
+
+use crate::error::{bad_input, Input};
+pub use crate::error::{fatal, FatalError};
+
+/// Checks that a local input exists and holds something, so that the
+/// message says so in words rather than GDAL's. GDAL's virtual file systems
+/// (`/vsicurl/...`) and connection strings are left to GDAL.
+pub fn check_file(input: Input, source: &str) -> Result<(), FatalError> {
+    if source.starts_with("/vsi") || source.contains(':') && !std::path::Path::new(source).exists() {
+        return Ok(());
+    }
+    match std::fs::metadata(source) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(bad_input(input, source, "no such file")),
+        Err(e) => Err(bad_input(input, source, format!("cannot be read: {}", crate::io::output::folder::io_words(&e)))),
+        Ok(m) if m.is_file() && m.len() == 0 => Err(bad_input(input, source, "is empty (0 bytes)")),
+        Ok(_) => Ok(()),
+    }
+}
+
+/// GDAL's own words on a failed open, where it has any.
+pub fn gdal_reason(e: &gdal::errors::GdalError) -> String {
+    let text = e.to_string();
+    let msg = text.split("Error msg: ").nth(1).unwrap_or("").trim().trim_matches('\'').trim();
+    if msg.is_empty() {
+        String::new()
+    } else {
+        format!(" (GDAL: {msg})")
+    }
+}

@@ -1,0 +1,171 @@
+//! A DEM given as tiles: a folder of rasters, or a glob (`tiles/*.tif`), in
+//! one CRS and one cell size. GDAL's own mosaic, a VRT built in memory
+//! (`gdalbuildvrt`), reads them as one raster, so a path across tile
+//! borders gets exactly the profile it gets from the merged DEM; the tiles'
+//! extents in an R-tree tell a path over a missing tile which gap it fell in.
+
+use super::{bad_input, FatalError, Input};
+use gdal::Dataset;
+use geo::Coord;
+use rstar::{RTree, RTreeObject, AABB};
+use std::path::{Path, PathBuf};
+
+/// Raster files a tile folder may hold.
+const EXTENSIONS: [&str; 6] = ["tif", "tiff", "asc", "img", "vrt", "bil"];
+
+/// A tile's extent.
+#[derive(Debug, Clone, PartialEq)]
+struct Tile {
+    bbox: AABB<[f64; 2]>,
+}
+
+impl RTreeObject for Tile {
+    type Envelope = AABB<[f64; 2]>;
+    fn envelope(&self) -> Self::Envelope {
+        self.bbox
+    }
+}
+
+/// The tiles of a DEM mosaic.
+#[derive(Debug)]
+pub struct TileIndex {
+    /// The folder or glob given.
+    pub source: String,
+    /// Where the mosaic's VRT was built.
+    vrt: String,
+    tree: RTree<Tile>,
+}
+
+impl TileIndex {
+    /// Does some tile cover `p`?
+    pub fn covers(&self, p: Coord<f64>) -> bool {
+        self.tree.locate_in_envelope_intersecting(AABB::from_point([p.x, p.y])).next().is_some()
+    }
+}
+
+/// Is `source` a folder or a glob of tiles rather than one raster?
+pub fn is_mosaic(source: &str) -> bool {
+    !source.starts_with("/vsi") && (Path::new(source).is_dir() || source.contains('*') || source.contains('?'))
+}
+
+/// `name` matches `pattern` with `*` (any run) and `?` (any one character).
+fn matches(pattern: &[char], name: &[char]) -> bool {
+    match (pattern.first(), name.first()) {
+        (None, None) => true,
+        (Some('*'), _) => matches(&pattern[1..], name) || (!name.is_empty() && matches(pattern, &name[1..])),
+        (Some('?'), Some(_)) => matches(&pattern[1..], &name[1..]),
+        (Some(p), Some(n)) if p == n => matches(&pattern[1..], &name[1..]),
+        _ => false,
+    }
+}
+
+/// The tile files of a folder (its rasters) or a glob (in its last part).
+fn tile_files(source: &str) -> Result<Vec<PathBuf>, FatalError> {
+    let bad = |what: String| bad_input(Input::Dem, source, what);
+    let (dir, pattern): (PathBuf, Option<Vec<char>>) = if Path::new(source).is_dir() {
+        (PathBuf::from(source), None)
+    } else {
+        let p = Path::new(source);
+        let dir = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let name = p.file_name().map(|n| n.to_string_lossy().chars().collect()).unwrap_or_default();
+        if dir.to_string_lossy().contains(['*', '?']) {
+            return Err(bad("has a wildcard in a folder name: only the file name may have one".into()));
+        }
+        (dir.to_path_buf(), Some(name))
+    };
+    let entries = std::fs::read_dir(&dir)
+        .map_err(|e| bad(format!("cannot list {}: {}", dir.display(), crate::io::output::folder::io_words(&e))))?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_file())
+        .filter(|p| {
+            let name: Vec<char> = p.file_name().unwrap_or_default().to_string_lossy().chars().collect();
+            match &pattern {
+                Some(pat) => matches(pat, &name),
+                None => {
+                    p.extension().is_some_and(|e| EXTENSIONS.contains(&e.to_string_lossy().to_lowercase().as_str()))
+                }
+            }
+        })
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(bad(format!("holds no raster tiles ({})", EXTENSIONS.map(|e| format!(".{e}")).join(", "))));
+    }
+    Ok(files)
+}
+
+/// Builds the mosaic of the tiles of `source` as a VRT at `vrt` (a
+/// /vsimem/ path or a file), checking that they share one CRS and one cell
+/// size; returns their index.
+pub fn build(source: &str, vrt: &str) -> Result<TileIndex, FatalError> {
+    let files = tile_files(source)?;
+    let mut datasets = Vec::with_capacity(files.len());
+    let mut tiles = Vec::with_capacity(files.len());
+    let mut first: Option<(String, f64, f64)> = None;
+    for f in &files {
+        let name = std::fs::canonicalize(f).unwrap_or_else(|_| f.clone()).to_string_lossy().into_owned();
+        let ds = Dataset::open(&name).map_err(|e| {
+            bad_input(Input::Dem, &name, format!("is a tile GDAL cannot read{}", super::gdal_reason(&e)))
+        })?;
+        let gt = ds.geo_transform().map_err(|_| bad_input(Input::Dem, &name, "is a tile without georeferencing"))?;
+        let wkt = ds.spatial_ref().and_then(|s| s.to_wkt()).unwrap_or_default();
+        match &first {
+            None => first = Some((wkt, gt[1], gt[5])),
+            Some((w, cx, cy)) => {
+                if *w != wkt {
+                    return Err(bad_input(
+                        Input::Dem,
+                        &name,
+                        "is in another CRS than the first tile: reproject the tiles to one CRS (gdalwarp)",
+                    ));
+                }
+                if (gt[1] - cx).abs() > 1e-9 * cx.abs() || (gt[5] - cy).abs() > 1e-9 * cy.abs() {
+                    return Err(bad_input(
+                        Input::Dem,
+                        &name,
+                        format!("has {} m cells, the first tile {cx} m: resample the tiles to one cell size", gt[1]),
+                    ));
+                }
+            }
+        }
+        let (cols, rows) = ds.raster_size();
+        let (x0, y0) = (gt[0], gt[3]);
+        let (x1, y1) = (x0 + gt[1] * cols as f64, y0 + gt[5] * rows as f64);
+        tiles.push(Tile { bbox: AABB::from_corners([x0.min(x1), y0.min(y1)], [x0.max(x1), y0.max(y1)]) });
+        datasets.push(ds);
+    }
+    write_vrt(&datasets, vrt).map_err(|e| bad_input(Input::Dem, source, format!("cannot be mosaicked: {e}")))?;
+    Ok(TileIndex { source: source.to_string(), vrt: vrt.to_string(), tree: RTree::bulk_load(tiles) })
+}
+
+/// GDAL's VRT of `datasets` at `vrt`. Where no tile lies the mosaic holds
+/// nodata (the tiles' own value, else -9999), never a made-up 0.
+fn write_vrt(datasets: &[Dataset], vrt: &str) -> Result<(), String> {
+    let nodata = datasets[0].rasterband(1).ok().and_then(|b| b.no_data_value()).unwrap_or(-9999.0);
+    let options =
+        gdal::programs::raster::BuildVRTOptions::new(["-vrtnodata", &nodata.to_string()]).map_err(|e| e.to_string())?;
+    let out =
+        gdal::programs::raster::build_vrt(Some(Path::new(vrt)), datasets, Some(options)).map_err(|e| e.to_string())?;
+    drop(out);
+    Ok(())
+}
+
+/// The mosaic's VRT as a file at `path` (for the QGIS project): a copy of
+/// the one built in memory, its tiles named by their absolute paths.
+pub fn write_vrt_file(index: &TileIndex, path: &Path) -> Result<(), String> {
+    let bytes = gdal::vsi::call_on_mem_file_bytes(&index.vrt, |b| b.to_vec()).map_err(|e| e.to_string())?;
+    std::fs::write(path, bytes).map_err(|e| crate::io::output::folder::io_words(&e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::matches;
+
+    #[test]
+    fn globs_match_file_names() {
+        let m = |p: &str, n: &str| matches(&p.chars().collect::<Vec<_>>(), &n.chars().collect::<Vec<_>>());
+        assert!(m("*.tif", "a.tif") && m("dem_??.tif", "dem_01.tif") && m("*", "x"));
+        assert!(!m("*.tif", "a.tiff") && !m("dem_??.tif", "dem_1.tif") && !m("a*b", "ac"));
+    }
+}

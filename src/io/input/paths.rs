@@ -1,0 +1,268 @@
+//! Path centrelines (and other vector layers): any layer GDAL opens,
+//! brought into the DEM's CRS.
+
+use crate::io::crs;
+use crate::error::{bad_input, AttributeError, FatalError, GeometryError, Input};
+use gdal::spatial_ref::{CoordTransform, SpatialRef};
+use gdal::vector::{Feature, LayerAccess};
+use gdal::{Dataset, DatasetOptions, GdalOpenFlags};
+use geo::Coord;
+
+/// Per-path model parameters that a path's attributes may carry; a path
+/// without one takes the run's value.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PathAttributes {
+    pub mu0: Option<f64>,
+    pub n: Option<f64>,
+    pub width: Option<f64>,
+}
+
+/// One feature of a vector layer, its geometry in the DEM's CRS.
+#[derive(Debug, Clone)]
+pub struct VectorFeature {
+    /// Position in the layer (0-based), the order outputs keep.
+    pub index: usize,
+    pub id: String,
+    /// The id came from the id attribute (not the feature id).
+    pub id_from_field: bool,
+    pub name: String,
+    /// The attributes, or why one cannot be used.
+    pub attributes: Result<PathAttributes, AttributeError>,
+    /// The vertices, or why they cannot be used.
+    pub coords: Result<Vec<Coord<f64>>, GeometryError>,
+}
+
+/// "path 3 (Gar23)", or "path 3" without a name, for messages.
+pub fn label(id: &str, name: &str) -> String {
+    if name.is_empty() {
+        format!("path {id}")
+    } else {
+        format!("path {id} ({name})")
+    }
+}
+
+/// What a layer's reading found besides its features.
+#[derive(Debug, Default)]
+pub struct LayerReport {
+    pub warnings: Vec<String>,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Shape {
+    Line,
+    Point,
+}
+
+/// Which layer to read and how to name its features.
+#[derive(Debug, Clone, Copy)]
+pub struct LayerSpec<'a> {
+    pub input: Input,
+    /// The file (or any source GDAL opens).
+    pub source: &'a str,
+    /// The layer's name, for a source of several layers.
+    pub layer: Option<&'a str>,
+    /// Attribute holding the id; the feature id where a feature lacks it.
+    pub id_field: &'a str,
+    /// The id field was asked for by name: a layer without it is an error.
+    pub id_field_required: bool,
+    /// The flag that chooses the layer, for messages ("--paths-layer").
+    pub layer_flag: &'a str,
+}
+
+/// Reads path lines.
+pub fn read_paths(
+    spec: &LayerSpec,
+    dem_srs: &SpatialRef,
+    report: &mut LayerReport,
+) -> Result<Vec<VectorFeature>, FatalError> {
+    read_layer(spec, dem_srs, Shape::Line, report)
+}
+
+/// Reads points (split points, observed run-outs).
+pub fn read_points(
+    spec: &LayerSpec,
+    dem_srs: &SpatialRef,
+    report: &mut LayerReport,
+) -> Result<Vec<VectorFeature>, FatalError> {
+    read_layer(spec, dem_srs, Shape::Point, report)
+}
+
+/// Opens a vector source, or says in words why it cannot be.
+pub fn open_vector(input: Input, source: &str) -> Result<Dataset, FatalError> {
+    super::check_file(input, source)?;
+    let options = DatasetOptions { open_flags: GdalOpenFlags::GDAL_OF_VECTOR, ..Default::default() };
+    Dataset::open_ex(source, options).map_err(|e| {
+        let what = if std::path::Path::new(source).is_dir() {
+            "is a folder that holds no vector layer GDAL reads".to_string()
+        } else {
+            format!("not a vector format GDAL reads{}", super::gdal_reason(&e))
+        };
+        bad_input(input, source, what)
+    })
+}
+
+/// A number attribute: absent or empty is None; text that is no number is
+/// an error.
+fn number_attribute(feature: &Feature, idx: Option<usize>, name: &'static str) -> Result<Option<f64>, AttributeError> {
+    let Some(i) = idx else { return Ok(None) };
+    let text = feature.field_as_string(i).ok().flatten().unwrap_or_default();
+    let text = text.trim();
+    if text.is_empty() {
+        return Ok(None);
+    }
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(Some(v)),
+        _ => Err(AttributeError { name: name.into(), value: format!("'{text}'"), problem: "is not a number".into() }),
+    }
+}
+
+/// The attributes checked against their physical sense (MODEL.md section 4).
+fn attributes(feature: &Feature, idx: [Option<usize>; 3]) -> Result<PathAttributes, AttributeError> {
+    let a = PathAttributes {
+        mu0: number_attribute(feature, idx[0], "mu0")?,
+        n: number_attribute(feature, idx[1], "n")?,
+        width: number_attribute(feature, idx[2], "width")?,
+    };
+    let bad = |name: &str, v: f64, problem: &str| {
+        Err(AttributeError { name: name.into(), value: v.to_string(), problem: problem.into() })
+    };
+    if let Some(v) = a.mu0.filter(|v| !(0.0..1.0).contains(v)) {
+        return bad("mu0", v, "must lie from 0 up to (not including) 1");
+    }
+    if let Some(v) = a.n.filter(|v| !(0.0..=1.0).contains(v)) {
+        return bad("n", v, "must lie between 0 and 1 (McClung 1990, eq. 16)");
+    }
+    if let Some(v) = a.width.filter(|v| !(*v > 0.0 && *v <= 10_000.0)) {
+        return bad("width", v, "must be more than 0 and at most 10 000 m");
+    }
+    Ok(a)
+}
+
+fn read_layer(
+    spec: &LayerSpec,
+    dem_srs: &SpatialRef,
+    shape: Shape,
+    report: &mut LayerReport,
+) -> Result<Vec<VectorFeature>, FatalError> {
+    let path = spec.source;
+    let ds = open_vector(spec.input, path)?;
+    let names: Vec<String> = ds.layers().map(|l| l.name()).collect();
+    if names.is_empty() {
+        return Err(bad_input(spec.input, path, "holds no vector layer"));
+    }
+    let mut layer = match spec.layer {
+        Some(want) => ds.layer_by_name(want).map_err(|_| {
+            bad_input(spec.input, path, format!("has no layer '{want}'; its layers are {}", names.join(", ")))
+        })?,
+        None => {
+            if names.len() > 1 {
+                report.warnings.push(format!(
+                    "{} {path} holds {} layers ({}): reading the first, {}; choose one with {} NAME",
+                    spec.input,
+                    names.len(),
+                    names.join(", "),
+                    names[0],
+                    spec.layer_flag
+                ));
+            }
+            ds.layer(0).map_err(|e| bad_input(spec.input, path, format!("cannot read its layer: {e}")))?
+        }
+    };
+    let source = match layer.spatial_ref() {
+        Some(s) => crs::traditional(s),
+        None => {
+            report
+                .warnings
+                .push(format!("{} {path} has no CRS: taking its coordinates to be in the DEM's CRS", spec.input));
+            dem_srs.clone()
+        }
+    };
+    let to_dem = crs::transform(&source, dem_srs)?;
+    let area = crs::Area::of(&source);
+    let field_names: Vec<String> = layer.defn().fields().map(|f| f.name()).collect();
+    let find = |want: &str| field_names.iter().position(|n| n == want);
+    let find_ci = |want: &str| field_names.iter().position(|n| n.eq_ignore_ascii_case(want));
+    let id_idx = find(spec.id_field);
+    if id_idx.is_none() && spec.id_field_required {
+        return Err(bad_input(
+            spec.input,
+            path,
+            format!(
+                "has no field '{}' for the id; its fields are {}: give --id-field one of them",
+                spec.id_field,
+                if field_names.is_empty() { "none".to_string() } else { field_names.join(", ") }
+            ),
+        ));
+    }
+    let name_idx = find("name").or_else(|| find("Name")).or_else(|| find_ci("name"));
+    let attr_idx = [find_ci("mu0"), find_ci("n"), find_ci("width")];
+    let geographic = source.is_geographic();
+    let source_name = crs::describe(&source);
+
+    let mut out = Vec::new();
+    for (index, feature) in layer.features().enumerate() {
+        let fid = feature.fid().unwrap_or(index as u64);
+        let field_id = id_idx
+            .and_then(|i| feature.field_as_string(i).ok().flatten())
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty());
+        let id_from_field = field_id.is_some();
+        let id = field_id.unwrap_or_else(|| fid.to_string());
+        let name = name_idx.and_then(|i| feature.field_as_string(i).ok().flatten()).unwrap_or_default();
+        let attributes = attributes(&feature, attr_idx);
+        let coords = geometry_coords(&feature, shape).and_then(|mut c| {
+            if geographic {
+                if let Some(bad) = c.iter().find(|p| p.x.abs() > 180.0 || p.y.abs() > 90.0) {
+                    return Err(GeometryError::NotLonLat { x: bad.x, y: bad.y, crs: source_name.clone() });
+                }
+            }
+            if let Some(area) = &area {
+                area.check(&c, &source_name)?;
+            }
+            to_dem_crs(&to_dem, &mut c)?;
+            Ok(c)
+        });
+        out.push(VectorFeature { index, id, id_from_field, name, attributes, coords });
+    }
+    Ok(out)
+}
+
+fn to_dem_crs(t: &CoordTransform, c: &mut [Coord<f64>]) -> Result<(), GeometryError> {
+    let mut xs: Vec<f64> = c.iter().map(|p| p.x).collect();
+    let mut ys: Vec<f64> = c.iter().map(|p| p.y).collect();
+    crs::apply(t, &mut xs, &mut ys).map_err(GeometryError::Transform)?;
+    for (p, (x, y)) in c.iter_mut().zip(xs.into_iter().zip(ys)) {
+        *p = Coord { x, y };
+    }
+    Ok(())
+}
+
+fn geometry_coords(feature: &Feature, shape: Shape) -> Result<Vec<Coord<f64>>, GeometryError> {
+    let geom = feature.geometry().ok_or(GeometryError::Missing)?;
+    let name = geom.geometry_name();
+    let (single, multi, what) = match shape {
+        Shape::Line => ("LINESTRING", "MULTILINESTRING", "a line"),
+        Shape::Point => ("POINT", "MULTIPOINT", "a point"),
+    };
+    let part = if name == single {
+        geom.clone()
+    } else if name == multi {
+        match geom.geometry_count() {
+            1 => geom.get_geometry(0).clone(),
+            0 => return Err(GeometryError::Empty),
+            parts => return Err(GeometryError::MultiPart { multi: multi.into(), parts }),
+        }
+    } else {
+        return Err(GeometryError::WrongType { found: name, want: what.into() });
+    };
+    let mut pts = Vec::new();
+    part.get_points(&mut pts);
+    let coords: Vec<Coord<f64>> = pts.into_iter().map(|(x, y, _)| Coord { x, y }).collect();
+    if coords.is_empty() {
+        return Err(GeometryError::Empty);
+    }
+    if coords.iter().any(|p| !p.x.is_finite() || !p.y.is_finite()) {
+        return Err(GeometryError::NonFinite);
+    }
+    Ok(coords)
+}

@@ -1,0 +1,107 @@
+//! Snapping points onto paths through an R-tree over the paths' segments:
+//! split points (MODEL.md section 1) and observed run-outs.
+
+use crate::io::input::paths::{read_points, LayerReport, LayerSpec, VectorFeature};
+use crate::io::input::FatalError;
+use gdal::spatial_ref::SpatialRef;
+use geo::Coord;
+use rstar::primitives::{GeomWithData, Line};
+use rstar::{PointDistance, RTree};
+
+/// The segments of every usable path, indexed by path position.
+pub struct SegmentIndex {
+    tree: RTree<GeomWithData<Line<[f64; 2]>, usize>>,
+}
+
+impl SegmentIndex {
+    pub fn new(paths: &[VectorFeature]) -> SegmentIndex {
+        let segments: Vec<GeomWithData<Line<[f64; 2]>, usize>> = paths
+            .iter()
+            .enumerate()
+            .filter_map(|(i, f)| f.coords.as_deref().ok().map(|l| (i, l)))
+            .flat_map(|(i, l)| {
+                l.windows(2).map(move |w| GeomWithData::new(Line::new([w[0].x, w[0].y], [w[1].x, w[1].y]), i))
+            })
+            .collect();
+        SegmentIndex { tree: RTree::bulk_load(segments) }
+    }
+
+    /// The nearest path and its distance.
+    pub fn nearest(&self, at: Coord<f64>) -> Option<(usize, f64)> {
+        let q = [at.x, at.y];
+        self.tree.nearest_neighbor(q).map(|seg| (seg.data, seg.distance_2(&q).sqrt()))
+    }
+
+    /// Every path within `max_dist`, ascending.
+    pub fn within(&self, at: Coord<f64>, max_dist: f64) -> Vec<usize> {
+        let mut near: Vec<usize> =
+            self.tree.locate_within_distance([at.x, at.y], max_dist * max_dist).map(|s| s.data).collect();
+        near.sort_unstable();
+        near.dedup();
+        near
+    }
+}
+
+/// The split points that landed on each path (by path position), and the
+/// points that were left out, with the reason.
+#[derive(Debug, Default)]
+pub struct SplitAssignment {
+    pub per_path: Vec<Vec<Coord<f64>>>,
+    pub warnings: Vec<String>,
+}
+
+/// Assigns each split point to every path within `max_dist` metres of it,
+/// not only the nearest: paths that share a track (as AvaFrame's avaGar
+/// paths do) share its split point.
+pub fn assign(points: &[VectorFeature], paths: &[VectorFeature], max_dist: f64, source: &str) -> SplitAssignment {
+    let index = SegmentIndex::new(paths);
+    let mut out = SplitAssignment { per_path: vec![Vec::new(); paths.len()], warnings: Vec::new() };
+    for p in points {
+        let at = match &p.coords {
+            Ok(c) => c[0],
+            Err(e) => {
+                out.warnings.push(format!("split point {} in {source}: {e}; ignored", p.id));
+                continue;
+            }
+        };
+        let near = index.within(at, max_dist);
+        if !near.is_empty() {
+            for i in near {
+                out.per_path[i].push(at);
+            }
+            continue;
+        }
+        match index.nearest(at) {
+            Some((_, d)) => out.warnings.push(format!(
+                "split point {} in {source} at ({:.1}, {:.1}) lies {d:.0} m from the nearest path, farther than --split-max-dist {max_dist} m; ignored",
+                p.id, at.x, at.y
+            )),
+            None => out.warnings.push(format!("split point {} in {source}: no path to snap it to; ignored", p.id)),
+        }
+    }
+    out
+}
+
+/// Reads a split-point layer (if any) and assigns its points to the paths.
+pub fn read_and_assign(
+    source: Option<&str>,
+    layer: Option<&str>,
+    paths: &[VectorFeature],
+    max_dist: f64,
+    srs: &SpatialRef,
+    report: &mut LayerReport,
+) -> Result<Vec<Vec<Coord<f64>>>, FatalError> {
+    let Some(source) = source else { return Ok(vec![Vec::new(); paths.len()]) };
+    let spec = LayerSpec {
+        input: crate::error::Input::SplitPoints,
+        source,
+        layer,
+        id_field: "id",
+        id_field_required: false,
+        layer_flag: "--split-points-layer",
+    };
+    let points = read_points(&spec, srs, report)?;
+    let a = assign(&points, paths, max_dist, source);
+    report.warnings.extend(a.warnings);
+    Ok(a.per_path)
+}

@@ -1,0 +1,8 @@
+//! Reading the inputs ([`input`]) and writing the outputs ([`output`])
+//! through GDAL, with what both sides share: the CRS helpers and GDAL's
+//! environment.
+
+pub mod crs;
+pub mod gdal_env;
+pub mod input;
+pub mod output;

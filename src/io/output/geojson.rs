@@ -1,0 +1,195 @@
+//! GeoJSON per RFC 7946: WGS84 longitude/latitude, one feature per line.
+//! Features are written as text straight from the table: a run writes
+//! millions of them, and building a JSON tree for each costs more than the
+//! rest of the file.
+
+use super::table::{rounded, Kind, Shape, Table, Value};
+use crate::io::crs;
+use gdal::spatial_ref::SpatialRef;
+use geo::Coord;
+use std::io::Write;
+use std::path::Path;
+
+/// Decimals of a degree kept: 1e-7 degrees is about 1 cm.
+const DEGREE_DECIMALS: usize = 7;
+
+/// A number as JSON writes it (serde_json's shortest form, `5.0`, `0.25`).
+fn push_number(out: &mut Vec<u8>, v: f64) {
+    // Writing a finite f64 into a Vec cannot fail.
+    let _ = serde_json::to_writer(&mut *out, &v);
+}
+
+fn push_string(out: &mut Vec<u8>, s: &str) {
+    // Writing a str into a Vec cannot fail.
+    let _ = serde_json::to_writer(&mut *out, s);
+}
+
+/// Every vertex of a table's shapes, in the order they are written.
+fn vertices(table: &Table) -> Vec<Coord<f64>> {
+    let mut v = Vec::new();
+    for shape in table.rows.iter().filter_map(|(_, s)| s.as_ref()) {
+        match shape {
+            Shape::Point(c) => v.push(*c),
+            Shape::Line(cs) => v.extend_from_slice(cs),
+            Shape::MultiPolygon(polys) => v.extend(polys.iter().flatten().flatten().copied()),
+        }
+    }
+    v
+}
+
+/// `[lon,lat]` of the next vertex.
+fn push_position(out: &mut Vec<u8>, lonlat: &mut impl Iterator<Item = (f64, f64)>) {
+    let (lon, lat) = lonlat.next().unwrap_or((f64::NAN, f64::NAN));
+    let r = |v: f64| rounded(Some(v), DEGREE_DECIMALS).unwrap_or(f64::NAN);
+    out.push(b'[');
+    push_number(out, r(lon));
+    out.push(b',');
+    push_number(out, r(lat));
+    out.push(b']');
+}
+
+fn push_positions(out: &mut Vec<u8>, n: usize, lonlat: &mut impl Iterator<Item = (f64, f64)>) {
+    out.push(b'[');
+    for i in 0..n {
+        if i > 0 {
+            out.push(b',');
+        }
+        push_position(out, lonlat);
+    }
+    out.push(b']');
+}
+
+fn push_geometry(out: &mut Vec<u8>, shape: &Shape, lonlat: &mut impl Iterator<Item = (f64, f64)>) {
+    match shape {
+        Shape::Point(_) => {
+            out.extend_from_slice(b"{\"type\":\"Point\",\"coordinates\":");
+            push_position(out, lonlat);
+        }
+        Shape::Line(cs) => {
+            out.extend_from_slice(b"{\"type\":\"LineString\",\"coordinates\":");
+            push_positions(out, cs.len(), lonlat);
+        }
+        Shape::MultiPolygon(polys) => {
+            out.extend_from_slice(b"{\"type\":\"MultiPolygon\",\"coordinates\":[");
+            for (i, rings) in polys.iter().enumerate() {
+                if i > 0 {
+                    out.push(b',');
+                }
+                out.push(b'[');
+                for (j, ring) in rings.iter().enumerate() {
+                    if j > 0 {
+                        out.push(b',');
+                    }
+                    push_positions(out, ring.len(), lonlat);
+                }
+                out.push(b']');
+            }
+            out.push(b']');
+        }
+    }
+    out.push(b'}');
+}
+
+/// A GeoJSON layer being written: its header is out, features follow,
+/// one per line, as the run's paths finish.
+pub struct GeoJsonFile {
+    out: std::io::BufWriter<std::fs::File>,
+    /// `"name":` of each of the table's fields, where it is written: those
+    /// that apply to the run.
+    keys: Vec<Option<Vec<u8>>>,
+    /// The CRS of the features, to build the transform each chunk (GDAL's
+    /// transforms do not move between threads).
+    crs_wkt: String,
+    written: usize,
+}
+
+fn io(e: std::io::Error) -> String {
+    super::folder::io_words(&e)
+}
+
+impl GeoJsonFile {
+    /// `omit`: properties that do not apply to this run (`p` of a
+    /// regression run, `sd` of a Gumbel run), left out: QGIS would type a
+    /// property null in every feature as text.
+    pub fn create(
+        name: &str,
+        fields: &[super::table::Field],
+        omit: &[&str],
+        crs_wkt: &str,
+        path: &Path,
+    ) -> Result<GeoJsonFile, String> {
+        let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+        write!(out, "{{\"type\":\"FeatureCollection\",\"name\":\"{name}\",\"features\":[").map_err(io)?;
+        let keys = fields
+            .iter()
+            .map(|f| {
+                (!omit.contains(&f.name)).then(|| {
+                    let mut k = Vec::new();
+                    push_string(&mut k, f.name);
+                    k.push(b':');
+                    k
+                })
+            })
+            .collect();
+        Ok(GeoJsonFile { out, keys, crs_wkt: crs_wkt.to_string(), written: 0 })
+    }
+
+    pub fn append(&mut self, table: &Table) -> Result<(), String> {
+        if table.rows.is_empty() {
+            return Ok(());
+        }
+        // One transform for the whole chunk (GDAL's transforms do not move
+        // between threads, so it is made here).
+        let srs = crs::traditional(SpatialRef::from_wkt(&self.crs_wkt).map_err(|e| e.to_string())?);
+        let transform = crs::transform(&srs, &crs::wgs84()).map_err(|e| e.to_string())?;
+        let all = vertices(table);
+        let mut xs: Vec<f64> = all.iter().map(|c| c.x).collect();
+        let mut ys: Vec<f64> = all.iter().map(|c| c.y).collect();
+        crs::apply(&transform, &mut xs, &mut ys)?;
+        let mut lonlat = xs.into_iter().zip(ys);
+        let mut line = Vec::with_capacity(4096);
+        for (values, shape) in &table.rows {
+            line.clear();
+            line.extend_from_slice(if self.written == 0 { b"\n" } else { b",\n" });
+            line.extend_from_slice(b"{\"type\":\"Feature\",\"geometry\":");
+            match shape {
+                Some(shape) => push_geometry(&mut line, shape, &mut lonlat),
+                None => line.extend_from_slice(b"null"),
+            }
+            line.extend_from_slice(b",\"properties\":{");
+            let mut first = true;
+            for ((v, f), key) in values.iter().zip(&table.fields).zip(&self.keys) {
+                let Some(key) = key else { continue };
+                if !first {
+                    line.push(b',');
+                }
+                first = false;
+                line.extend_from_slice(key);
+                match (v, f.kind) {
+                    (Value::Text(s), _) => push_string(&mut line, s),
+                    (Value::Int(i), _) => line.extend_from_slice(itoa::Buffer::new().format(*i).as_bytes()),
+                    (Value::Bool(b), _) => line.extend_from_slice(if *b { b"true" } else { b"false" }),
+                    (Value::Real(r), kind) => {
+                        let r = match kind {
+                            Kind::Real(d) => rounded(*r, d),
+                            _ => r.filter(|v| v.is_finite()),
+                        };
+                        match r {
+                            Some(v) => push_number(&mut line, v),
+                            None => line.extend_from_slice(b"null"),
+                        }
+                    }
+                }
+            }
+            line.extend_from_slice(b"}}");
+            self.out.write_all(&line).map_err(io)?;
+            self.written += 1;
+        }
+        Ok(())
+    }
+
+    pub fn finish(mut self) -> Result<(), String> {
+        writeln!(self.out, "\n]}}").map_err(io)?;
+        self.out.flush().map_err(io)
+    }
+}

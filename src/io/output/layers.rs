@@ -1,0 +1,585 @@
+//! The run's tables and map layers, built from the path outcomes. Each
+//! column is bound to the function that fills it, once for CSV, GeoJSON and
+//! GeoPackage alike.
+
+use super::csv::Emit;
+use super::table::{col, fields, values, values_into, Column, Field, Kind, Shape, ShapeKind, Table, Value};
+use super::OutputOptions;
+use crate::science::analysis::{Analysis, Bound, Placed, Scenario, Speeds};
+use crate::app::engine::PathOutcome;
+use crate::science::profile::Profile;
+use crate::science::runout::Level;
+use crate::science::zones::{Classes, Stretch};
+use geo::Coord;
+
+const TEXT: Kind = Kind::Text;
+const INT: Kind = Kind::Int;
+const BOOL: Kind = Kind::Bool;
+const fn real(decimals: usize) -> Kind {
+    Kind::Real(decimals)
+}
+
+/// Impact pressure P = rho u^2 in kPa (MODEL.md section 4).
+pub fn kpa(rho: f64, u2: f64) -> f64 {
+    rho * u2 / 1000.0
+}
+
+fn analysed(r: &PathOutcome) -> Option<(&Profile, &Analysis)> {
+    r.profile.as_ref().zip(r.analysis.as_ref().ok())
+}
+
+/// One path, with the file name of its long-profile plot.
+pub struct PathRow<'a> {
+    pub path: &'a PathOutcome,
+    /// `profiles/NAME.svg`, or empty where no plot was written.
+    pub plot: String,
+}
+
+impl std::ops::Deref for PathRow<'_> {
+    type Target = PathOutcome;
+    fn deref(&self) -> &PathOutcome {
+        self.path
+    }
+}
+
+/// paths.csv, and with the centrelines the `paths` map layer.
+pub fn path_columns<'a>() -> Vec<Column<PathRow<'a>>> {
+    vec![
+        col("path_id", TEXT, |r| r.id.clone().into()),
+        col("name", TEXT, |r| r.name.clone().into()),
+        col("status", TEXT, |r| r.status().into()),
+        col("runouts_ok", INT, |r| r.scenario_counts().map(|c| c.0).into()),
+        col("runouts_failed", INT, |r| r.scenario_counts().map(|c| c.1).into()),
+        col("reversed", BOOL, |r| r.reversed.into()),
+        col("length_m", real(2), |r| r.line.as_deref().map(crate::science::profile::length).into()),
+        col("drop_m", real(2), |r| r.profile.as_ref().map(|p| p.z_top() - p.z.last().unwrap()).into()),
+        col("z_top_m", real(2), |r| r.profile.as_ref().map(|p| p.z_top()).into()),
+        col("x_beta_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.beta.x).into()),
+        col("s_beta_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.beta.s).into()),
+        col("z_beta_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.beta.z).into()),
+        col("beta_deg", real(4), |r| r.analysis.as_ref().ok().map(|a| a.beta.beta_deg).into()),
+        col("beta_x", real(3), |r| analysed(r).map(|(p, a)| p.map[a.beta.index].x).into()),
+        col("beta_y", real(3), |r| analysed(r).map(|(p, a)| p.map[a.beta.index].y).into()),
+        col("zpp_per_m", real(8), |r| r.analysis.as_ref().ok().map(|a| a.zpp).into()),
+        col("h0_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.h0).into()),
+        col("x_split_m", real(2), |r| r.split_x.into()),
+        col("plot", TEXT, |r| r.plot.clone().into()),
+    ]
+}
+
+/// `plots`: each path's plot file name (relative to the run folder), empty
+/// where none is written.
+pub fn paths(results: &[PathOutcome], plots: &[String]) -> Table {
+    let columns = path_columns();
+    let mut t = Table::of("paths", &columns, Some(ShapeKind::Line));
+    for (r, plot) in results.iter().zip(plots) {
+        t.push(values(&columns, &PathRow { path: r, plot: plot.clone() }), r.line.clone().map(Shape::Line));
+    }
+    t
+}
+
+/// One scenario of one path, for runout.csv and the run-out layers.
+#[derive(Clone, Copy)]
+pub struct ScenarioRow<'a> {
+    pub path: &'a PathOutcome,
+    pub profile: &'a Profile,
+    pub scenario: &'a Scenario,
+    pub opts: &'a OutputOptions,
+}
+
+impl<'a> ScenarioRow<'a> {
+    fn placed(&self) -> Option<&'a Placed> {
+        self.scenario.placed()
+    }
+
+    fn speeds(&self) -> Option<&'a Speeds> {
+        self.scenario.speeds()
+    }
+
+    /// Map position of the run-out point.
+    pub fn at(&self) -> Option<Coord<f64>> {
+        self.placed().and_then(|p| self.profile.map_at(p.runout.x_m))
+    }
+
+    /// S0 of the speed model: from the release point to the run-out point.
+    fn s0_speed(&self) -> Option<f64> {
+        Some(self.placed()?.runout.s0_m - self.speeds()?.s_release)
+    }
+
+    /// The scenario's rank among the run's, 1 for the shortest run-out.
+    pub fn rank(&self) -> usize {
+        self.opts.rank(self.scenario.level)
+    }
+
+    fn design_max(&self) -> Option<(usize, f64)> {
+        self.speeds().map(|s| s.max(Bound::Design))
+    }
+}
+
+fn level_p(level: Level) -> Value {
+    match level {
+        Level::P(p) => p.into(),
+        _ => Value::Real(None),
+    }
+}
+
+fn level_sd(level: Level) -> Value {
+    match level {
+        Level::Sd(j) => Value::Int(j as i64),
+        _ => Value::Real(None),
+    }
+}
+
+pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
+    vec![
+        col("path_id", TEXT, |r| r.path.id.clone().into()),
+        col("model", TEXT, |r| r.opts.model.clone().into()),
+        col("scenario", TEXT, |r| r.scenario.level.label().into()),
+        col("scenario_rank", INT, |r| r.rank().into()),
+        col("p", real(4), |r| level_p(r.scenario.level)),
+        col("sd", INT, |r| level_sd(r.scenario.level)),
+        col("status", TEXT, |r| r.scenario.status().into()),
+        col("x_p", real(5), |r| r.placed().map(|p| p.runout.ratio).into()),
+        col("dx_m", real(2), |r| r.placed().map(|p| p.runout.dx_m).into()),
+        col("x_runout_m", real(2), |r| r.placed().map(|p| p.runout.x_m).into()),
+        col("s0_m", real(2), |r| r.placed().map(|p| p.runout.s0_m).into()),
+        col("extended_m", real(2), |r| {
+            r.placed().map(|p| (p.runout.x_m - r.profile.x_drawn_end).max(0.0)).filter(|e| *e > 0.0).into()
+        }),
+        col("alpha_deg", real(4), |r| r.placed().map(|p| p.runout.alpha_deg).into()),
+        col("delta_deg", real(4), |r| r.placed().and_then(|p| p.runout.delta_deg).into()),
+        col("z_runout_m", real(2), |r| r.placed().map(|p| p.runout.z_m).into()),
+        col("runout_x", real(3), |r| r.at().map(|c| c.x).into()),
+        col("runout_y", real(3), |r| r.at().map(|c| c.y).into()),
+        col("speed_status", TEXT, |r| {
+            match r.placed().map(|p| &p.speeds) {
+                None => String::new(),
+                Some(Ok(_)) => "ok".into(),
+                Some(Err(e)) => e.to_string(),
+            }
+            .into()
+        }),
+        col("s_release_m", real(2), |r| r.speeds().map(|s| s.s_release).into()),
+        col("mu_bar", real(5), |r| r.speeds().map(|s| s.design.run.friction.mu_bar).into()),
+        col("mu_bar_drag", real(5), |r| r.speeds().map(|s| s.drag.run.friction.mu_bar).into()),
+        col("mu0", real(4), |r| r.speeds().map(|s| s.mu0).into()),
+        col("n", real(4), |r| r.speeds().map(|s| s.n).into()),
+        col("d0_per_m", real(7), |r| r.speeds().map(|s| s.design.run.d0).into()),
+        col("d0_drag_per_m", real(7), |r| r.speeds().map(|s| s.drag.run.d0).into()),
+        col("stop_gap_m", real(2), |r| r.speeds().map(|s| s.design.stop_gap).into()),
+        col("stop_gap_drag_m", real(2), |r| r.speeds().map(|s| s.drag.stop_gap).into()),
+        col("umax_ms", real(2), |r| r.design_max().map(|(_, u2)| u2.sqrt()).into()),
+        col("umax_drag_ms", real(2), |r| r.speeds().map(|s| s.max(Bound::Drag).1.sqrt()).into()),
+        col("s_umax_m", real(2), |r| r.design_max().map(|(i, _)| r.profile.s[i]).into()),
+        col("umax_x", real(3), |r| r.design_max().map(|(i, _)| r.profile.map[i].x).into()),
+        col("umax_y", real(3), |r| r.design_max().map(|(i, _)| r.profile.map[i].y).into()),
+        col("umax_over_sqrt_s0", real(4), |r| {
+            r.design_max().zip(r.s0_speed()).map(|((_, u2), s0)| u2.sqrt() / s0.sqrt()).into()
+        }),
+        col("pmax_kpa", real(2), |r| r.design_max().map(|(_, u2)| kpa(r.opts.rho, u2)).into()),
+    ]
+}
+
+/// Every scenario of every analysed path, in input and model order.
+pub fn scenario_rows<'a>(results: &'a [PathOutcome], opts: &'a OutputOptions) -> impl Iterator<Item = ScenarioRow<'a>> {
+    results.iter().filter_map(move |r| analysed(r).map(|(p, a)| (r, p, a))).flat_map(move |(r, p, a)| {
+        a.scenarios.iter().map(move |scenario| ScenarioRow { path: r, profile: p, scenario, opts })
+    })
+}
+
+/// The run-out tables of a run, each row's values computed once.
+pub struct RunoutTables {
+    /// runout.csv: one row per requested scenario, placed or not.
+    pub csv: Table,
+    /// The placed run-outs as points.
+    pub points: Table,
+    /// ... and as lines across the path, `line_width` long, perpendicular
+    /// to the path there.
+    pub lines: Table,
+}
+
+pub fn runouts(results: &[PathOutcome], opts: &OutputOptions) -> RunoutTables {
+    let columns = runout_columns();
+    let mut t = RunoutTables {
+        csv: Table::of("runout", &columns, None),
+        points: Table::of("runout_points", &columns, Some(ShapeKind::Point)),
+        lines: Table::of("runout_lines", &columns, Some(ShapeKind::Line)),
+    };
+    for row in scenario_rows(results, opts) {
+        let values = values(&columns, &row);
+        if let (Some(placed), Some(at)) = (row.placed(), row.at()) {
+            if let Some(d) = row.profile.direction_at(placed.runout.x_m) {
+                let n = Coord { x: -d.y, y: d.x };
+                let h = opts.line_width / 2.0;
+                t.lines.push(values.clone(), Some(Shape::Line(vec![at - n * h, at + n * h])));
+            }
+            t.points.push(values.clone(), Some(Shape::Point(at)));
+        }
+        t.csv.push(values, None);
+    }
+    t
+}
+
+/// The beta point of each analysed path.
+pub struct BetaRow<'a> {
+    pub path: &'a PathOutcome,
+    pub analysis: &'a Analysis,
+}
+
+pub fn beta_points(results: &[PathOutcome]) -> Table {
+    let columns: Vec<Column<BetaRow>> = vec![
+        col("path_id", TEXT, |r| r.path.id.clone().into()),
+        col("name", TEXT, |r| r.path.name.clone().into()),
+        col("x_beta_m", real(2), |r| r.analysis.beta.x.into()),
+        col("s_beta_m", real(2), |r| r.analysis.beta.s.into()),
+        col("z_beta_m", real(2), |r| r.analysis.beta.z.into()),
+        col("beta_deg", real(4), |r| r.analysis.beta.beta_deg.into()),
+        col("zpp_per_m", real(8), |r| r.analysis.zpp.into()),
+        col("h0_m", real(2), |r| r.analysis.h0.into()),
+    ];
+    let mut t = Table::of("beta_points", &columns, Some(ShapeKind::Point));
+    for r in results {
+        if let Some((p, a)) = analysed(r) {
+            let row = BetaRow { path: r, analysis: a };
+            t.push(values(&columns, &row), Some(Shape::Point(p.map[a.beta.index])));
+        }
+    }
+    t
+}
+
+/// One profile point of one path, for profiles.csv.
+pub struct ProfileRow<'a> {
+    pub path: &'a PathOutcome,
+    pub profile: &'a Profile,
+    pub i: usize,
+}
+
+/// profiles.csv's columns of a path, the same on each of its rows.
+fn profile_head<'a>() -> Vec<Column<&'a PathOutcome>> {
+    vec![col("path_id", TEXT, |r: &&PathOutcome| r.id.clone().into())]
+}
+
+/// profiles.csv's columns of one profile point.
+fn profile_point<'a>() -> Vec<Column<ProfileRow<'a>>> {
+    vec![
+        col("i", INT, |r| r.i.into()),
+        col("x_m", real(2), |r| r.profile.x[r.i].into()),
+        col("s_m", real(2), |r| r.profile.s[r.i].into()),
+        col("z_m", real(3), |r| r.profile.z[r.i].into()),
+        col("map_x", real(3), |r| r.profile.map[r.i].x.into()),
+        col("map_y", real(3), |r| r.profile.map[r.i].y.into()),
+        col("slope_deg", real(3), |r| (r.i > 0).then(|| r.profile.slope_deg(r.i)).into()),
+    ]
+}
+
+pub fn profile_fields() -> Vec<Field> {
+    [fields(&profile_head()), fields(&profile_point())].concat()
+}
+
+/// profiles.csv rows, straight to `emit`: one per path and profile point.
+pub fn profile_rows(results: &[PathOutcome], emit: &mut Emit) -> Result<(), String> {
+    let (head, point) = (profile_head(), profile_point());
+    let (mut head_values, mut point_values) = (Vec::new(), Vec::new());
+    for r in results {
+        if let Some(p) = &r.profile {
+            values_into(&head, &r, &mut head_values);
+            for i in 0..p.len() {
+                values_into(&point, &ProfileRow { path: r, profile: p, i }, &mut point_values);
+                emit(&[&head_values, &point_values])?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One point of one scenario's speed profile, for speeds.csv.
+pub struct SpeedRow<'a> {
+    pub scenario: ScenarioRow<'a>,
+    pub speeds: &'a Speeds,
+    /// Profile index; None for the run-out point itself.
+    pub i: Option<usize>,
+    pub x: f64,
+    pub s: f64,
+    pub z: f64,
+    pub u2: f64,
+    pub u2_drag: f64,
+}
+
+/// speeds.csv's columns of a scenario, the same on each of its rows.
+fn speed_head<'a>() -> Vec<Column<ScenarioRow<'a>>> {
+    vec![
+        col("path_id", TEXT, |r: &ScenarioRow| r.path.id.clone().into()),
+        col("model", TEXT, |r: &ScenarioRow| r.opts.model.clone().into()),
+        col("scenario", TEXT, |r: &ScenarioRow| r.scenario.level.label().into()),
+        col("p", real(4), |r: &ScenarioRow| level_p(r.scenario.level)),
+        col("sd", INT, |r: &ScenarioRow| level_sd(r.scenario.level)),
+    ]
+}
+
+/// speeds.csv's columns of one profile point.
+fn speed_point<'a>() -> Vec<Column<SpeedRow<'a>>> {
+    vec![
+        col("i", INT, |r| r.i.into()),
+        col("x_m", real(2), |r| r.x.into()),
+        col("s_m", real(2), |r| r.s.into()),
+        col("z_m", real(2), |r| r.z.into()),
+        col("mu", real(5), |r| r.speeds.mu_at(r.s).into()),
+        col("u_ms", real(3), |r| r.u2.sqrt().into()),
+        col("u_drag_ms", real(3), |r| r.u2_drag.sqrt().into()),
+        col("p_kpa", real(3), |r| kpa(r.scenario.opts.rho, r.u2).into()),
+        col("p_drag_kpa", real(3), |r| kpa(r.scenario.opts.rho, r.u2_drag).into()),
+    ]
+}
+
+pub fn speed_fields() -> Vec<Field> {
+    [fields(&speed_head()), fields(&speed_point())].concat()
+}
+
+/// speeds.csv: for each scenario with speeds, the speeds at every profile
+/// point from the top down to the run-out point, and the run-out point
+/// itself (u = 0). Rows go straight to `emit`: this is the largest table.
+pub fn speed_rows(results: &[PathOutcome], opts: &OutputOptions, emit: &mut Emit) -> Result<(), String> {
+    let (head, point) = (speed_head(), speed_point());
+    let (mut head_values, mut point_values) = (Vec::new(), Vec::new());
+    for row in scenario_rows(results, opts) {
+        let (Some(placed), Some(sp)) = (row.placed(), row.speeds()) else { continue };
+        values_into(&head, &row, &mut head_values);
+        let prof = row.profile;
+        for i in (0..prof.len()).take_while(|&i| prof.s[i] < placed.runout.s0_m) {
+            let r = SpeedRow {
+                scenario: row,
+                speeds: sp,
+                i: Some(i),
+                x: prof.x[i],
+                s: prof.s[i],
+                z: prof.z[i],
+                u2: sp.u2_at(Bound::Design, i),
+                u2_drag: sp.u2_at(Bound::Drag, i),
+            };
+            values_into(&point, &r, &mut point_values);
+            emit(&[&head_values, &point_values])?;
+        }
+        let ro = &placed.runout;
+        let end =
+            SpeedRow { scenario: row, speeds: sp, i: None, x: ro.x_m, s: ro.s0_m, z: ro.z_m, u2: 0.0, u2_drag: 0.0 };
+        values_into(&point, &end, &mut point_values);
+        emit(&[&head_values, &point_values])?;
+    }
+    Ok(())
+}
+
+/// Speed and pressure zones (MODEL.md section 5), per scenario and as the
+/// envelope of the scenarios, as lines, and as polygons of the path's width
+/// where it has one (`width` attribute, else `--zone-width`).
+pub struct Zones {
+    pub speed_lines: Table,
+    pub pressure_lines: Table,
+    pub speed_polygons: Table,
+    pub pressure_polygons: Table,
+    pub speed_envelope: Table,
+    pub pressure_envelope: Table,
+    pub speed_envelope_polygons: Table,
+    pub pressure_envelope_polygons: Table,
+}
+
+/// Zone names of the Swiss convention, for pressure zones of three classes.
+const SWISS_ZONES: [&str; 3] = ["yellow", "blue", "red"];
+
+/// One stretch of one scenario's zones, or of the envelope, where
+/// `scenario` is the scenario governing the stretch.
+pub struct ZoneRow<'a> {
+    pub scenario: ScenarioRow<'a>,
+    pub stretch: &'a Stretch,
+    pub classes: &'a Classes,
+    pub bound: &'static str,
+}
+
+fn zone_head<'a>(envelope: bool) -> Vec<Column<ZoneRow<'a>>> {
+    let mut c = vec![
+        col("path_id", TEXT, |r: &ZoneRow| r.scenario.path.id.clone().into()),
+        col("model", TEXT, |r: &ZoneRow| r.scenario.opts.model.clone().into()),
+    ];
+    if envelope {
+        c.extend([
+            col("scenario", TEXT, |_: &ZoneRow| "envelope".into()),
+            col("governing", TEXT, |r: &ZoneRow| r.scenario.scenario.level.label().into()),
+            col("governing_rank", INT, |r: &ZoneRow| r.scenario.rank().into()),
+        ]);
+    } else {
+        c.extend([
+            col("scenario", TEXT, |r: &ZoneRow| r.scenario.scenario.level.label().into()),
+            col("scenario_rank", INT, |r: &ZoneRow| r.scenario.rank().into()),
+            col("p", real(4), |r: &ZoneRow| level_p(r.scenario.scenario.level)),
+            col("sd", INT, |r: &ZoneRow| level_sd(r.scenario.scenario.level)),
+        ]);
+    }
+    c.extend([
+        col("bound", TEXT, |r: &ZoneRow| r.bound.into()),
+        col("class_index", INT, |r: &ZoneRow| r.stretch.class.into()),
+    ]);
+    c
+}
+
+fn zone_tail<'a>() -> Vec<Column<ZoneRow<'a>>> {
+    vec![
+        col("s_from_m", real(2), |r| r.stretch.s_from.into()),
+        col("s_to_m", real(2), |r| r.stretch.s_to.into()),
+        col("u_max_ms", real(2), |r| r.stretch.u2_max.sqrt().into()),
+        col("p_max_kpa", real(2), |r| kpa(r.scenario.opts.rho, r.stretch.u2_max).into()),
+    ]
+}
+
+pub fn speed_zone_columns<'a>(envelope: bool) -> Vec<Column<ZoneRow<'a>>> {
+    let mut c = zone_head(envelope);
+    c.extend([
+        col("class", TEXT, |r: &ZoneRow| r.classes.label(r.stretch.class, "m/s").into()),
+        col("u_from", real(2), |r: &ZoneRow| r.classes.bounds(r.stretch.class).0.into()),
+        col("u_to", real(2), |r: &ZoneRow| r.classes.bounds(r.stretch.class).1.into()),
+    ]);
+    c.extend(zone_tail());
+    c
+}
+
+pub fn pressure_zone_columns<'a>(envelope: bool) -> Vec<Column<ZoneRow<'a>>> {
+    let mut c = zone_head(envelope);
+    c.extend([
+        col("class", TEXT, |r: &ZoneRow| r.classes.label(r.stretch.class, "kPa").into()),
+        col("zone", TEXT, |r: &ZoneRow| swiss_name(r.classes, r.stretch.class).into()),
+        col("p_from_kpa", real(2), |r: &ZoneRow| r.classes.bounds(r.stretch.class).0.into()),
+        col("p_to_kpa", real(2), |r: &ZoneRow| r.classes.bounds(r.stretch.class).1.into()),
+    ]);
+    c.extend(zone_tail());
+    c
+}
+
+fn swiss_name(classes: &Classes, k: usize) -> String {
+    if classes.count() == SWISS_ZONES.len() {
+        SWISS_ZONES[k].to_string()
+    } else {
+        format!("zone {k}")
+    }
+}
+
+/// A path's centreline as drawn, continued to the end of its profile's
+/// extension (`--extend-runout`), straight on as the extension runs.
+fn centreline(path: &PathOutcome, profile: &Profile) -> Vec<Coord<f64>> {
+    let mut line = path.line.clone().unwrap_or_default();
+    if profile.x_end() > profile.x_drawn_end + 1e-6 {
+        line.extend(profile.map.last());
+    }
+    line
+}
+
+/// One kind of zone layer: its lines, its polygons and their columns.
+struct ZoneLayer<'a> {
+    lines: Table,
+    polygons: Table,
+    columns: Vec<Column<ZoneRow<'a>>>,
+    classes: &'a Classes,
+}
+
+impl<'a> ZoneLayer<'a> {
+    fn new(
+        name: &'static str,
+        polygons: &'static str,
+        columns: Vec<Column<ZoneRow<'a>>>,
+        classes: &'a Classes,
+    ) -> Self {
+        ZoneLayer {
+            lines: Table::of(name, &columns, Some(ShapeKind::Line)),
+            polygons: Table::of(polygons, &columns, Some(ShapeKind::MultiPolygon)),
+            columns,
+            classes,
+        }
+    }
+
+    /// Adds a stretch of the path in `row`, along `line` (its centreline),
+    /// with a polygon where the path has a width.
+    fn push(
+        &mut self,
+        row: ScenarioRow<'a>,
+        st: &'a Stretch,
+        line: &[Coord<f64>],
+        width: Option<f64>,
+        bound: &'static str,
+    ) {
+        let (x0, x1) = (row.profile.x_at_s(st.s_from), row.profile.x_at_s(st.s_to));
+        let Some((x0, x1)) = x0.zip(x1) else { return };
+        let Some(part) = crate::science::profile::sub_line(line, x0, x1) else { return };
+        let vals = values(&self.columns, &ZoneRow { scenario: row, stretch: st, classes: self.classes, bound });
+        if let Some(ring) = width.and_then(|w| super::band::band(line, x0, x1, w)) {
+            self.polygons.push(vals.clone(), Some(Shape::MultiPolygon(vec![vec![ring]])));
+        }
+        self.lines.push(vals, Some(Shape::Line(part)));
+    }
+}
+
+pub fn zones(results: &[PathOutcome], opts: &OutputOptions, zone_cfg: &crate::science::analysis::ZoneConfig) -> Zones {
+    let bound = zone_cfg.bound.name();
+    let mut speed = ZoneLayer::new("speed_zones", "speed_zone_polygons", speed_zone_columns(false), &zone_cfg.speed);
+    let mut pressure =
+        ZoneLayer::new("pressure_zones", "pressure_zone_polygons", pressure_zone_columns(false), &zone_cfg.pressure);
+    let mut speed_env =
+        ZoneLayer::new("speed_envelope", "speed_envelope_polygons", speed_zone_columns(true), &zone_cfg.speed);
+    let mut pressure_env = ZoneLayer::new(
+        "pressure_envelope",
+        "pressure_envelope_polygons",
+        pressure_zone_columns(true),
+        &zone_cfg.pressure,
+    );
+    for r in results {
+        let Some((profile, a)) = analysed(r) else { continue };
+        let line = centreline(r, profile);
+        let width = r.attributes.width.or(opts.zone_width);
+        let row = |scenario| ScenarioRow { path: r, profile, scenario, opts };
+        for scenario in &a.scenarios {
+            let Some(sp) = scenario.speeds() else { continue };
+            for st in &sp.speed_zones {
+                speed.push(row(scenario), st, &line, width, bound);
+            }
+            for st in &sp.pressure_zones {
+                pressure.push(row(scenario), st, &line, width, bound);
+            }
+        }
+        for e in &a.envelope.speed {
+            speed_env.push(row(&a.scenarios[e.governing]), &e.stretch, &line, width, bound);
+        }
+        for e in &a.envelope.pressure {
+            pressure_env.push(row(&a.scenarios[e.governing]), &e.stretch, &line, width, bound);
+        }
+    }
+    Zones {
+        speed_lines: speed.lines,
+        pressure_lines: pressure.lines,
+        speed_polygons: speed.polygons,
+        pressure_polygons: pressure.polygons,
+        speed_envelope: speed_env.lines,
+        pressure_envelope: pressure_env.lines,
+        speed_envelope_polygons: speed_env.polygons,
+        pressure_envelope_polygons: pressure_env.polygons,
+    }
+}
+
+/// The class names of a zone layer, in class order; empty for other layers.
+pub fn class_labels(layer: &str, opts: &OutputOptions) -> Vec<String> {
+    let (classes, unit) = match layer {
+        "speed_zones" | "speed_zone_polygons" | "speed_envelope" | "speed_envelope_polygons" => {
+            (Classes::speed(&opts.speed_breaks), "m/s")
+        }
+        "pressure_zones" | "pressure_zone_polygons" | "pressure_envelope" | "pressure_envelope_polygons" => {
+            (Classes::pressure(&opts.pressure_breaks, opts.rho), "kPa")
+        }
+        _ => return Vec::new(),
+    };
+    let swiss = unit == "kPa" && classes.count() == SWISS_ZONES.len();
+    (0..classes.count())
+        .map(|k| {
+            let label = classes.label(k, unit);
+            if swiss {
+                format!("{} ({label})", SWISS_ZONES[k])
+            } else {
+                label
+            }
+        })
+        .collect()
+}

@@ -1,0 +1,484 @@
+//! One path's science from its profile on: beta point, the fitted parabola,
+//! and for each scenario of the run-out model (one p, or one SD level) its
+//! run-out point, its speeds and its zones. Pure: no files, no GDAL.
+
+use crate::science::beta::{find_beta, BetaError, BetaParams, BetaPoint};
+use crate::science::parabola::Parabola;
+use crate::science::profile::Profile;
+use crate::science::runout::gumbel::Gumbel;
+use crate::science::runout::regression::{Regression, SD_LEVELS};
+use crate::science::runout::{Level, Runout, RunoutError};
+use crate::science::speed::{self, Drag, Run, SpeedError, Track};
+use crate::science::zones::{envelope, stretches_from, Classes, EnvelopeStretch, Stretch};
+
+/// The speed model's settings for a run (MODEL.md section 4); None takes
+/// Table I's value for the path's beta.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedConfig {
+    pub mu0: Option<f64>,
+    pub n: Option<f64>,
+    /// D_air of the maximum-drag bound (1/m).
+    pub d_air: f64,
+    /// Add the centripetal drag mu_bar / r of the fitted parabola.
+    pub centripetal: bool,
+}
+
+impl Default for SpeedConfig {
+    fn default() -> Self {
+        SpeedConfig { mu0: None, n: None, d_air: speed::D_AIR_MAX, centripetal: false }
+    }
+}
+
+/// Which speed bound the zones map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bound {
+    /// No air drag: the design (upper) bound.
+    Design,
+    /// Maximum air drag: the lower bound.
+    Drag,
+}
+
+impl Bound {
+    pub fn name(self) -> &'static str {
+        match self {
+            Bound::Design => "no-drag",
+            Bound::Drag => "max-drag",
+        }
+    }
+}
+
+/// Zone classes of a run (MODEL.md section 5).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ZoneConfig {
+    pub speed: Classes,
+    pub pressure: Classes,
+    pub bound: Bound,
+}
+
+impl Default for ZoneConfig {
+    fn default() -> Self {
+        ZoneConfig {
+            speed: Classes::speed(&[5.0, 10.0, 20.0, 30.0, 40.0]),
+            pressure: Classes::pressure(&[3.0, 30.0], 300.0),
+            bound: Bound::Design,
+        }
+    }
+}
+
+/// Everything the science of one path needs besides its profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    pub beta: BetaParams,
+    pub model: RunoutModel,
+    pub speed: SpeedConfig,
+    pub zones: ZoneConfig,
+}
+
+impl Config {
+    /// The defaults of `runout run` with this model.
+    pub fn with_model(model: RunoutModel) -> Config {
+        Config { beta: BetaParams::default(), model, speed: SpeedConfig::default(), zones: ZoneConfig::default() }
+    }
+}
+
+/// One speed bound of a run-out: the run that stops at S0, and how far from
+/// S0 it stops (0 within the tolerance; see `speed::solve`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BoundRun {
+    pub run: Run,
+    pub stop_gap: f64,
+}
+
+/// The speeds of one run-out: both bounds, each stopping at S0, released at
+/// the release point (MODEL.md section 4), and the zones of the bound mapped.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Speeds {
+    pub mu0: f64,
+    pub n: f64,
+    /// Profile index of the release point; speeds are zero above it.
+    pub release: usize,
+    /// Slope distance of the release point from the top (m).
+    pub s_release: f64,
+    pub design: BoundRun,
+    pub drag: BoundRun,
+    pub speed_zones: Vec<Stretch>,
+    pub pressure_zones: Vec<Stretch>,
+}
+
+impl Speeds {
+    /// u^2 of a bound at profile point i (0 above the release point and
+    /// past the stop).
+    pub fn u2_at(&self, bound: Bound, i: usize) -> f64 {
+        let run = &self.bound(bound).run;
+        i.checked_sub(self.release).and_then(|k| run.u2.get(k)).copied().unwrap_or(0.0)
+    }
+
+    pub fn bound(&self, bound: Bound) -> &BoundRun {
+        match bound {
+            Bound::Design => &self.design,
+            Bound::Drag => &self.drag,
+        }
+    }
+
+    /// Profile index and u^2 of a bound's highest speed.
+    pub fn max(&self, bound: Bound) -> (usize, f64) {
+        let run = &self.bound(bound).run;
+        run.u2
+            .iter()
+            .enumerate()
+            .fold((self.release, 0.0), |a, (k, &u2)| if u2 > a.1 { (self.release + k, u2) } else { a })
+    }
+
+    /// mu(S) of eq. 16 (design bound) at slope distance `s` from the top;
+    /// None above the release point, where the mass is at rest.
+    pub fn mu_at(&self, s: f64) -> Option<f64> {
+        (s >= self.s_release).then(|| self.design.run.friction.at(s - self.s_release))
+    }
+}
+
+/// A scenario whose run-out point was found.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Placed {
+    pub runout: Runout,
+    pub speeds: Result<Speeds, SpeedError>,
+}
+
+/// One scenario of the run-out model and what became of it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Scenario {
+    pub level: Level,
+    pub outcome: Result<Placed, RunoutError>,
+}
+
+impl Scenario {
+    pub fn placed(&self) -> Option<&Placed> {
+        self.outcome.as_ref().ok()
+    }
+
+    pub fn speeds(&self) -> Option<&Speeds> {
+        self.placed().and_then(|p| p.speeds.as_ref().ok())
+    }
+
+    /// Every result this scenario asks for was computed.
+    pub fn complete(&self) -> bool {
+        self.speeds().is_some()
+    }
+
+    /// "ok", or why the scenario lacks a result: its run-out, else its speeds.
+    pub fn status(&self) -> String {
+        match &self.outcome {
+            Err(e) => e.to_string(),
+            Ok(Placed { speeds: Err(e), .. }) => format!("{}: {e}", self.level),
+            Ok(_) => "ok".into(),
+        }
+    }
+}
+
+/// Where the design avalanche of a path starts (MODEL.md section 4): the
+/// release point and the speed model's track from it down. The same for
+/// every scenario of the path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Released {
+    /// Profile index of the release point.
+    pub index: usize,
+    /// Its slope distance from the top (m).
+    pub s: f64,
+    pub track: Track,
+}
+
+impl Released {
+    /// The release point above the beta point for friction `mu0`.
+    pub fn find(profile: &Profile, mu0: f64, beta: &BetaPoint) -> Result<Released, SpeedError> {
+        let index = speed::release_point(profile, mu0, beta.index).ok_or(SpeedError::NoRelease { mu0 })?;
+        Ok(Released { index, s: profile.s[index], track: Track::from_point(profile, index) })
+    }
+}
+
+/// Speeds for one run-out of a path released at `released`: mu_bar found
+/// for each bound so that the mass stops at the run-out point.
+pub fn runout_speeds(
+    profile: &Profile,
+    released: &Released,
+    parabola: &Parabola,
+    runout: &Runout,
+    (mu0, n): (f64, f64),
+    cfg: &Config,
+) -> Result<Speeds, SpeedError> {
+    let (release, s_release, track) = (released.index, released.s, &released.track);
+    let s0 = runout.s0_m - s_release;
+    if s0 <= 0.0 {
+        return Err(SpeedError::AboveRelease { s0: runout.s0_m, s_release });
+    }
+    let radius = cfg.speed.centripetal.then(|| parabola.radius(0.5 * profile.x_drawn_end));
+    let start = runout.alpha_deg.to_radians().tan();
+    // One profile step: how far the stop may fall from S0 where it jumps.
+    let step = profile.x.get(1).map_or(0.0, |x1| x1 - profile.x[0]);
+    let from_top = |e: SpeedError| match e {
+        SpeedError::Stalls { s_stall, s_beyond, s0 } => {
+            SpeedError::Stalls { s_stall: s_stall + s_release, s_beyond: s_beyond + s_release, s0: s0 + s_release }
+        }
+        e => e,
+    };
+    let solve = |d_air: f64| {
+        speed::solve(track, s0, mu0, n, Drag { d_air, radius_m: radius }, start, step)
+            .map(|s| BoundRun { run: s.run, stop_gap: s.stop_gap })
+            .map_err(from_top)
+    };
+    let design = solve(0.0)?;
+    let drag = solve(cfg.speed.d_air)?;
+    let mapped = match cfg.zones.bound {
+        Bound::Design => &design.run,
+        Bound::Drag => &drag.run,
+    };
+    let speed_zones = stretches_from(mapped, track, &cfg.zones.speed, s_release);
+    let pressure_zones = stretches_from(mapped, track, &cfg.zones.pressure, s_release);
+    Ok(Speeds { mu0, n, release, s_release, design, drag, speed_zones, pressure_zones })
+}
+
+/// The run-out model of a run (MODEL.md sections 2 and 3).
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunoutModel {
+    Gumbel { name: String, distribution: Gumbel, probabilities: Vec<f64> },
+    Regression { name: String, coefficients: Regression },
+}
+
+impl RunoutModel {
+    pub fn name(&self) -> &str {
+        match self {
+            RunoutModel::Gumbel { .. } => "gumbel",
+            RunoutModel::Regression { name, .. } => name,
+        }
+    }
+
+    /// The scenarios the model asks for, in output order.
+    pub fn levels(&self) -> Vec<Level> {
+        match self {
+            RunoutModel::Gumbel { probabilities, .. } => probabilities.iter().map(|&p| Level::P(p)).collect(),
+            RunoutModel::Regression { .. } => SD_LEVELS.iter().map(|&j| Level::Sd(j)).collect(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Analysis {
+    pub beta: BetaPoint,
+    pub parabola: Parabola,
+    /// z'' of the fitted parabola (1/m).
+    pub zpp: f64,
+    /// Height range of the fitted parabola over the profile (m).
+    pub h0: f64,
+    /// One per scenario of the model, in model order.
+    pub scenarios: Vec<Scenario>,
+    /// The envelope of the scenarios' zones.
+    pub envelope: Envelope,
+}
+
+impl Analysis {
+    /// The scenarios whose run-out point was found, with it.
+    pub fn placed(&self) -> impl Iterator<Item = (&Scenario, &Placed)> {
+        self.scenarios.iter().filter_map(|s| s.placed().map(|p| (s, p)))
+    }
+
+    pub fn complete(&self) -> usize {
+        self.scenarios.iter().filter(|s| s.complete()).count()
+    }
+}
+
+/// Per-path values of mu0 and n (from the path's attributes) win over the
+/// run's.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PathOverrides {
+    pub mu0: Option<f64>,
+    pub n: Option<f64>,
+}
+
+/// The science of one path. Only the beta point (and the parabola, which
+/// always fits a profile) can fail the path; each scenario has its own
+/// outcome.
+pub fn analyse(
+    profile: &Profile,
+    split_x: Option<f64>,
+    cfg: &Config,
+    overrides: PathOverrides,
+) -> Result<Analysis, BetaError> {
+    place(profile, split_x, cfg, overrides).map(|placement| with_speeds(profile, placement, cfg))
+}
+
+/// A path's beta point and the run-out of each scenario (MODEL.md
+/// sections 1 to 3): the first stage of `analyse`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placement {
+    pub beta: BetaPoint,
+    pub parabola: Parabola,
+    pub zpp: f64,
+    pub h0: f64,
+    /// The speed model's mu0 and n for this path (its attributes, the
+    /// run's, or Table I).
+    pub mu0: f64,
+    pub n: f64,
+    /// One per scenario of the model, in model order.
+    pub runouts: Vec<(Level, Result<Runout, RunoutError>)>,
+}
+
+/// The first stage of `analyse`: beta point and run-outs.
+pub fn place(
+    profile: &Profile,
+    split_x: Option<f64>,
+    cfg: &Config,
+    overrides: PathOverrides,
+) -> Result<Placement, BetaError> {
+    let beta_point = find_beta(profile, &cfg.beta, split_x)?;
+    // The parabola of section 3 is the drawn path's, whatever extension the
+    // profile carries.
+    let drawn = profile.x.partition_point(|&x| x <= profile.x_drawn_end + 1e-9).max(3);
+    let parabola =
+        Parabola::fit(&profile.x[..drawn], &profile.z[..drawn]).expect("a profile has at least three distinct points");
+    let zpp = parabola.zpp();
+    let h0 = parabola.height_range(0.0, profile.x_drawn_end);
+    let mu0 = overrides.mu0.or(cfg.speed.mu0).unwrap_or(speed::TABLE_I_MU0);
+    let n = overrides.n.or(cfg.speed.n).unwrap_or_else(|| speed::table_i_n(beta_point.beta_deg));
+    let place = |level: Level| -> Result<Runout, RunoutError> {
+        match (&cfg.model, level) {
+            (RunoutModel::Gumbel { distribution, .. }, Level::P(p)) => {
+                distribution.runout(profile, &beta_point, p, split_x)
+            }
+            (RunoutModel::Regression { coefficients, .. }, Level::Sd(j)) => {
+                let alpha = coefficients.alpha_deg(beta_point.beta_deg, zpp, h0, j);
+                coefficients.runout(profile, &beta_point, alpha, j, split_x)
+            }
+            _ => unreachable!("a model's levels are its own"),
+        }
+    };
+    let runouts = cfg.model.levels().into_iter().map(|level| (level, place(level))).collect();
+    Ok(Placement { beta: beta_point, parabola, zpp, h0, mu0, n, runouts })
+}
+
+/// The second stage of `analyse`: from the release point (MODEL.md
+/// section 4), each placed run-out's speeds and zones, and their envelope
+/// (section 5).
+pub fn with_speeds(profile: &Profile, placement: Placement, cfg: &Config) -> Analysis {
+    let Placement { beta, parabola, zpp, h0, mu0, n, runouts } = placement;
+    let released = Released::find(profile, mu0, &beta);
+    let speeds = |runout: &Runout| {
+        released
+            .as_ref()
+            .map_err(Clone::clone)
+            .and_then(|r| runout_speeds(profile, r, &parabola, runout, (mu0, n), cfg))
+    };
+    let scenarios: Vec<Scenario> = runouts
+        .into_iter()
+        .map(|(level, placed)| Scenario {
+            level,
+            outcome: placed.map(|runout| Placed { speeds: speeds(&runout), runout }),
+        })
+        .collect();
+    let envelope =
+        released.as_ref().map_or_else(|_| Envelope::default(), |r| Envelope::of(&scenarios, r, cfg.zones.bound));
+    Analysis { beta, parabola, zpp, h0, scenarios, envelope }
+}
+
+/// The hazard envelope of a path's scenarios (MODEL.md section 5), for
+/// speed and for pressure; `governing` indexes `Analysis::scenarios`.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Envelope {
+    pub speed: Vec<EnvelopeStretch>,
+    pub pressure: Vec<EnvelopeStretch>,
+}
+
+impl Envelope {
+    /// Over every scenario with speeds, from the zones of the bound mapped.
+    fn of(scenarios: &[Scenario], released: &Released, bound: Bound) -> Envelope {
+        let mapped: Vec<(usize, &Speeds)> =
+            scenarios.iter().enumerate().filter_map(|(i, s)| s.speeds().map(|sp| (i, sp))).collect();
+        let u2_max = |k: usize, a: f64, b: f64| {
+            let (rel, run) = (released.s, &mapped[k].1.bound(bound).run);
+            run.u2_max_between(&released.track, (a - rel).max(0.0), (b - rel).max(0.0))
+        };
+        let one = |zones: &dyn Fn(&Speeds) -> &[Stretch]| -> Vec<EnvelopeStretch> {
+            let z: Vec<&[Stretch]> = mapped.iter().map(|(_, sp)| zones(sp)).collect();
+            let mut e = envelope(&z, u2_max);
+            for st in &mut e {
+                st.governing = mapped[st.governing].0;
+            }
+            e
+        };
+        Envelope { speed: one(&|sp| &sp.speed_zones), pressure: one(&|sp| &sp.pressure_zones) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::science::runout::Level;
+
+    fn profile(z: impl Fn(f64) -> f64, len: f64, ds: f64) -> Profile {
+        Profile::along_x(z, len, ds)
+    }
+
+    fn tan(d: f64) -> f64 {
+        d.to_radians().tan()
+    }
+
+    /// Equation (1), dx / X_beta = (tan beta - tan alpha) / (tan alpha - tan delta),
+    /// is an identity of the geometry: it holds on every run-out, above the
+    /// beta point (x_p < 0) as below it, on curved and on broken profiles.
+    #[test]
+    fn equation_1_is_an_identity() {
+        let model = RunoutModel::Gumbel {
+            name: "custom".into(),
+            distribution: Gumbel { u: 0.05, b: 0.1 },
+            probabilities: vec![0.01, 0.05, 0.2, 0.5, 0.8, 0.9, 0.95, 0.99],
+        };
+        let shapes: Vec<Box<dyn Fn(f64) -> f64>> = vec![
+            Box::new(|x| 2000.0 - 0.84 * x + 2.76e-4 * x * x),
+            Box::new(|x| 2000.0 - tan(35.0) * x.min(900.0) - tan(5.0) * (x - 900.0).max(0.0)),
+            Box::new(|x| 1800.0 - 0.7 * x + 2.0e-4 * x * x + 3.0 * (x / 40.0).sin()),
+        ];
+        let mut checked = 0;
+        for z in shapes {
+            let p = profile(z, 2600.0, 10.0);
+            let a = analyse(&p, None, &Config::with_model(model.clone()), PathOverrides::default()).unwrap();
+            let tb = tan(a.beta.beta_deg);
+            for r in a.placed().map(|(_, p)| &p.runout) {
+                let (ta, td) = (tan(r.alpha_deg), tan(r.delta_deg.unwrap()));
+                let eq1 = (tb - ta) / (ta - td);
+                assert!((eq1 - r.ratio).abs() < 1e-9, "{:?}: eq. 1 gives {eq1}, ratio {}", r.level, r.ratio);
+                assert!(
+                    (r.ratio
+                        - Gumbel { u: 0.05, b: 0.1 }.quantile(match r.level {
+                            Level::P(p) => p,
+                            _ => unreachable!(),
+                        }))
+                    .abs()
+                        < 1e-12
+                );
+                checked += 1;
+            }
+            assert!(a.placed().any(|(_, p)| p.runout.ratio < 0.0), "small p puts the run-out above the beta point");
+        }
+        assert_eq!(checked, 24);
+    }
+
+    /// Without a split point, a gentle top that dips below the alpha line is
+    /// not taken for the run-out: the search starts at the steepest sight line.
+    #[test]
+    fn regression_ignores_a_gentle_top() {
+        // 100 m at 5 degrees, then 35 degrees to 1000 m, then a 3 degree run-out.
+        let z = |x: f64| {
+            2000.0
+                - tan(5.0) * x.min(100.0)
+                - tan(35.0) * (x.min(1000.0) - 100.0).max(0.0)
+                - tan(3.0) * (x - 1000.0).max(0.0)
+        };
+        let p = profile(z, 2000.0, 10.0);
+        let set = crate::science::ranges::regression("ab-norway").unwrap();
+        let model = RunoutModel::Regression { name: set.name.into(), coefficients: set.coefficients };
+        let a = analyse(&p, None, &Config::with_model(model), PathOverrides::default()).unwrap();
+        assert!(a.scenarios.iter().all(|s| s.placed().is_some()), "{:?}", a.scenarios);
+        for r in a.placed().map(|(_, p)| &p.runout) {
+            assert!(r.x_m > a.beta.x, "run-out at {} above beta {}", r.x_m, a.beta.x);
+            let tan_from_top = (p.z_top() - p.z_at(r.x_m).unwrap()) / r.x_m;
+            assert!((tan_from_top - tan(r.alpha_deg)).abs() < 1e-12);
+        }
+    }
+}

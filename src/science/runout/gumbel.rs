@@ -1,0 +1,67 @@
+//! Run-out from the Gumbel run-out-ratio distribution (MODEL.md section 2).
+
+use super::{Level, Runout, RunoutError};
+use crate::science::beta::BetaPoint;
+use crate::science::profile::Profile;
+
+/// Gumbel (extreme value type I) distribution of the run-out ratio.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Gumbel {
+    /// Location u.
+    pub u: f64,
+    /// Scale b.
+    pub b: f64,
+}
+
+impl Gumbel {
+    /// F(x) = exp(-exp(-(x - u) / b))  (eq. 2, corrected).
+    pub fn cdf(&self, x: f64) -> f64 {
+        (-(-(x - self.u) / self.b).exp()).exp()
+    }
+
+    /// x_p = u - b ln(-ln p)  (eq. 3).
+    pub fn quantile(&self, p: f64) -> f64 {
+        self.u - self.b * (-p.ln()).ln()
+    }
+
+    /// The run-out point for non-exceedance probability p:
+    /// X_p = X_beta (1 + x_p) on the profile.
+    pub fn runout(
+        &self,
+        profile: &Profile,
+        beta: &BetaPoint,
+        p: f64,
+        split_x: Option<f64>,
+    ) -> Result<Runout, RunoutError> {
+        let level = Level::P(p);
+        let x = beta.x * (1.0 + self.quantile(p));
+        if x > profile.x_end() + 1e-9 {
+            return Err(RunoutError::PastEnd {
+                level,
+                missing_m: x - profile.x_end(),
+                extension_m: profile.x_end() - profile.x_drawn_end,
+            });
+        }
+        if let Some(sx) = split_x {
+            if x < sx {
+                return Err(RunoutError::AboveSplit { level, x_m: x, split_x_m: sx });
+            }
+        }
+        Ok(Runout::at(profile, beta, level, x).expect("x lies on the profile"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantile_inverts_cdf() {
+        let g = Gumbel { u: 0.14, b: 0.08 };
+        for p in [0.01, 0.5, 0.8, 0.9, 0.95, 0.99] {
+            assert!((g.cdf(g.quantile(p)) - p).abs() < 1e-12);
+        }
+        // The paper: x_0.99 = u + 4.6 b.
+        assert!((g.quantile(0.99) - (0.14 + 4.6 * 0.08)).abs() < 0.001);
+    }
+}
