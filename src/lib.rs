@@ -18,7 +18,8 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 pub mod app;
-pub mod error;
+
+pub mod outcome;
 pub mod io;
 
 pub mod science;

@@ -101,6 +101,20 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     for l in layers {
         assert_eq!(l["valid"], true, "{l}");
     }
+    // The plugin's layer tree is runout's own (`runout layers --json`): the
+    // GeoPackage's map layers of this run, in that order and with those titles.
+    let listed = std::process::Command::new(env!("CARGO_BIN_EXE_runout")).args(["layers", "--json"]).output().unwrap();
+    let listed: Value = serde_json::from_slice(&listed.stdout).unwrap();
+    let in_gpkg = gdal::Dataset::open(out_a.join("runout.gpkg")).unwrap();
+    let expected: Vec<String> = listed
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|l| l["source"] == "gpkg" && l["geometry"] != "none" && in_gpkg.layer_by_name(l["name"].as_str().unwrap()).is_ok())
+        .map(|l| l["title"].as_str().unwrap().to_string())
+        .collect();
+    let titles: Vec<String> = layers.iter().map(|l| l["name"].as_str().unwrap().to_string()).collect();
+    assert_eq!(titles, expected);
     // Styled as the run styled them (the GeoPackage's default styles).
     for (name, renderer) in [
         ("paths", "RuleRenderer"),

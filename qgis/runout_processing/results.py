@@ -1,27 +1,33 @@
 """A run's layers into the project, in a group named after the job, styled
 as the run styled them (the GeoPackage's default styles)."""
 
+import json
 import os
+import subprocess
 
 from qgis.core import QgsAction, QgsVectorLayer
 from qgis.PyQt.QtCore import QUrl
 
-# Top to bottom, grouped, titled and shown as in the run's runout.qgs
-# (runout's src/io/output/project.rs): (table, title, subgroup, shown).
-TREE = [
-    ("runout_lines", "run-out lines", "Run-out", True),
-    ("runout_points", "run-out points", "Run-out", False),
-    ("beta_points", "beta points", "Paths", True),
-    ("paths", "paths", "Paths", True),
-    ("pressure_envelope_polygons", "pressure (envelope)", "Hazard envelope", True),
-    ("speed_envelope_polygons", "speed (envelope)", "Hazard envelope", False),
-    ("pressure_envelope", "pressure along the path (envelope)", "Hazard envelope", True),
-    ("speed_envelope", "speed along the path (envelope)", "Hazard envelope", False),
-    ("pressure_zone_polygons", "pressure zones", "Zones per scenario", False),
-    ("speed_zone_polygons", "speed zones", "Zones per scenario", False),
-    ("pressure_zones", "pressure zones along the path", "Zones per scenario", False),
-    ("speed_zones", "speed zones along the path", "Zones per scenario", False),
-]
+# The group runout.qgs hides when it opens.
+ZONES_GROUP = "Zones per scenario"
+
+
+def tree(exe):
+    """The run's map layers, top to bottom, as runout itself lists them
+    (`runout layers --json`: the GeoPackage's tables with their title,
+    group and whether shown): [(table, title, group, shown)]. The terrain
+    and the scenarios' table stay in runout.qgs."""
+    try:
+        done = subprocess.run([exe, "layers", "--json"], capture_output=True, text=True, timeout=60)
+        listed = json.loads(done.stdout)
+    except (OSError, ValueError, subprocess.SubprocessError) as e:
+        raise RuntimeError(f"{exe} layers --json did not list the layers ({e}): is runout {exe} a runout of this plugin's version?")
+    return [
+        (l["name"], l["title"], l["group"], l["shown"])
+        for l in listed
+        if l["source"] == "gpkg" and l["geometry"] in ("point", "line", "polygon")
+    ]
+
 
 def _layer(gpkg, table, title):
     layer = QgsVectorLayer(f"{gpkg}|layername={table}", title, "ogr")
@@ -36,14 +42,15 @@ def _link_plots(layer, out):
     layer.actions().addAction(action)
 
 
-def add_to_project(out, name, project):
+def add_to_project(out, name, project, exe):
     """Adds the map layers of the run in `out` to `project` in a group
     `name` at the top, with runout.qgs's subgroups (the per-scenario zones
     hidden, the envelope's lines shown only where it has no polygons);
-    returns the layers added."""
+    `exe` is the runout that lists them. Returns the layers added."""
     gpkg = os.path.join(out, "runout.gpkg")
+    listed = tree(exe)
     group = project.layerTreeRoot().insertGroup(0, name)
-    found = [(t, title, sub, shown, _layer(gpkg, t, title)) for t, title, sub, shown in TREE]
+    found = [(t, title, sub, shown, _layer(gpkg, t, title)) for t, title, sub, shown in listed]
     found = [f for f in found if f[4] is not None]
     polygons = any(t == "pressure_envelope_polygons" for t, *_ in found)
     added, subgroups = [], {}
@@ -52,7 +59,7 @@ def add_to_project(out, name, project):
             _link_plots(layer, out)
         if sub not in subgroups:
             subgroups[sub] = group.addGroup(sub)
-            subgroups[sub].setItemVisibilityChecked(sub != "Zones per scenario")
+            subgroups[sub].setItemVisibilityChecked(sub != ZONES_GROUP)
         project.addMapLayer(layer, False)
         node = subgroups[sub].addLayer(layer)
         node.setItemVisibilityChecked(shown and not (table == "pressure_envelope" and polygons))

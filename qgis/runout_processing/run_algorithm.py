@@ -184,7 +184,7 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             f.write(text.replace(staging + os.sep, ""))
         end = end or {}
         name = self.parameterAsString(parameters, self.JOB_NAME, context) or os.path.basename(out.rstrip(os.sep))
-        self._loaded = (out, name) if self.parameterAsBool(parameters, self.LOAD, context) else None
+        self._loaded = (out, name, exe) if self.parameterAsBool(parameters, self.LOAD, context) else None
         feedback.setProgress(100)
         return {
             self.OUTPUT: out,
@@ -199,8 +199,8 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
     def postProcessAlgorithm(self, context, feedback):  # noqa: N802
         # On the main thread: the layers go into the project here.
         if self._loaded:
-            out, name = self._loaded
+            out, name, exe = self._loaded
             project = context.project() or QgsProject.instance()
-            added = results.add_to_project(out, name, project)
+            added = results.add_to_project(out, name, project, exe)
             feedback.pushInfo(f"added {len(added)} layers to the group '{name}'")
         return {}

@@ -1,11 +1,13 @@
 //! The run: inputs in, every path through profile, beta point and run-out
 //! model in parallel, results in input order.
 
-use crate::science::analysis::{place, with_speeds, Analysis, PathOverrides};
-use crate::error::{bad_input, Input, PathError};
+use crate::science::analysis::{place, with_speeds, PathOverrides};
+use crate::app::error::{fatal, FatalError};
+use crate::io::input::{bad_input, Input, InputError};
+use crate::outcome::{PathError, PathOutcome};
 use crate::io::input::dem::{DemInfo, DemReader};
-use crate::io::input::paths::{read_paths, LayerReport, LayerSpec, PathAttributes, VectorFeature};
-use crate::io::input::{fatal, split, FatalError};
+use crate::io::input::paths::{read_paths, LayerReport, LayerSpec, VectorFeature};
+use crate::io::input::split;
 use crate::app::settings::Job;
 use crate::science::profile::{project_onto, stations, Elevation, Profile, ProfileError, SampleError};
 use crate::app::progress::Reporter;
@@ -17,60 +19,21 @@ use std::collections::HashMap;
 /// allocate, whatever its coordinates or the step.
 pub const MAX_PROFILE_POINTS: usize = 1_000_000;
 
-/// One path's outcome: what could be had of its line and profile, and its
-/// analysis or the error that stopped it. Each scenario of the analysis
-/// carries its own outcome.
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
-pub struct PathOutcome {
-    pub index: usize,
-    pub id: String,
-    pub name: String,
-    /// The path's own mu0, n and width (none where they could not be read).
-    pub attributes: PathAttributes,
-    /// The path was drawn uphill and has been turned round.
-    pub reversed: bool,
-    /// The centreline in the DEM's CRS, top first.
-    pub line: Option<Vec<Coord<f64>>>,
-    pub profile: Option<Profile>,
-    /// Horizontal distance of the (lowest) split point from the top.
-    pub split_x: Option<f64>,
-    pub analysis: Result<Analysis, PathError>,
+/// The outcome of a path that stopped at `error`.
+fn failed(f: &VectorFeature, error: PathError) -> PathOutcome {
+    PathOutcome {
+        index: f.index,
+        id: f.id.clone(),
+        name: f.name.clone(),
+        attributes: f.attributes.clone().unwrap_or_default(),
+        reversed: false,
+        line: None,
+        profile: None,
+        split_x: None,
+        analysis: Err(error),
 }
-
-impl PathOutcome {
-    fn failed(f: &VectorFeature, error: PathError) -> PathOutcome {
-        PathOutcome {
-            index: f.index,
-            id: f.id.clone(),
-            name: f.name.clone(),
-            attributes: f.attributes.clone().unwrap_or_default(),
-            reversed: false,
-            line: None,
-            profile: None,
-            split_x: None,
-            analysis: Err(error),
-        }
     }
 
-    /// "ok", or the path's own error, for paths.csv.
-    pub fn status(&self) -> String {
-        match &self.analysis {
-            Ok(_) => "ok".into(),
-            Err(e) => e.to_string(),
-        }
-    }
-
-    /// "path 3 (Gar23)" for messages.
-    pub fn label(&self) -> String {
-        crate::io::input::paths::label(&self.id, &self.name)
-    }
-
-    /// Scenarios with every result, and scenarios without.
-    pub fn scenario_counts(&self) -> Option<(usize, usize)> {
-        let a = self.analysis.as_ref().ok()?;
-        Some((a.complete(), a.scenarios.len() - a.complete()))
-    }
-}
 
 /// What a run found before its paths: the DEM, the profile step, the
 /// paths and their split points, and what is worth a warning.
@@ -83,7 +46,7 @@ pub struct Prepared {
     duplicate_of: std::collections::HashMap<usize, usize>,
     pub warnings: Vec<String>,
     /// The whole layer's paths (every shard's), for `runout merge`.
-    pub layer: crate::app::merge::LayerPrint,
+    pub layer: crate::app::shard_file::LayerPrint,
     /// Time spent in each stage of the science, summed over the threads.
     pub stages: StageTimes,
 }
@@ -107,33 +70,6 @@ impl StageTimes {
     pub fn seconds(&self) -> (f64, f64, f64) {
         let s = |c: &std::sync::atomic::AtomicU64| c.load(std::sync::atomic::Ordering::Relaxed) as f64 * 1e-9;
         (s(&self.profile_ns), s(&self.runout_ns), s(&self.speed_ns))
-    }
-}
-
-/// How many paths and scenarios of a run have their results.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Tally {
-    pub paths: usize,
-    pub failed_paths: usize,
-    pub scenarios: usize,
-    pub failed_scenarios: usize,
-}
-
-impl Tally {
-    pub fn add(&mut self, r: &PathOutcome) {
-        self.paths += 1;
-        match r.scenario_counts() {
-            Some((ok, failed)) => {
-                self.scenarios += ok + failed;
-                self.failed_scenarios += failed;
-            }
-            None => self.failed_paths += 1,
-        }
-    }
-
-    /// Every requested result was computed.
-    pub fn complete(&self) -> bool {
-        self.failed_paths == 0 && self.failed_scenarios == 0
     }
 }
 
@@ -185,7 +121,7 @@ pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
     };
     let features = read_paths(&spec, &srs, &mut layer_report)?;
     if features.is_empty() {
-        return Err(bad_input(Input::Paths, &job.paths, "holds no features: there is no path to run"));
+        return Err(bad_input(Input::Paths, &job.paths, "holds no features: there is no path to run").into());
     }
     let ds = profile_step(job.ds, dem.geometry.cell_size(), &mut layer_report.warnings)?;
     let splits = split::read_and_assign(
@@ -197,7 +133,7 @@ pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
         &mut layer_report,
     )?;
     let duplicate_of = duplicates(&features);
-    let layer = crate::app::merge::LayerPrint::of(features.iter().map(|f| f.id.as_str()));
+    let layer = crate::app::shard_file::LayerPrint::of(features.iter().map(|f| f.id.as_str()));
     // Duplicates are found over the whole layer; a shard keeps its share.
     let features = match job.shard {
         Some(shard) => features.into_iter().filter(|f| shard.contains(&f.id)).collect(),
@@ -226,13 +162,13 @@ impl Prepared {
         reporter: &Reporter,
         sink: impl FnMut(Vec<PathOutcome>, &Reporter) -> Result<(), FatalError> + Send,
     ) -> Result<f64, FatalError> {
-        let work = |f: &VectorFeature, reader: Result<&DemReader, &FatalError>| match (
+        let work = |f: &VectorFeature, reader: Result<&DemReader, &InputError>| match (
             reader,
             self.duplicate_of.get(&f.index),
         ) {
-            (_, Some(&first)) => PathOutcome::failed(f, PathError::DuplicateId { id: f.id.clone(), first }),
+            (_, Some(&first)) => failed(f, PathError::DuplicateId { id: f.id.clone(), first }),
             (Ok(reader), None) => guarded(f, || process(f, &self.splits[f.index], reader, self.ds, job, &self.stages)),
-            (Err(e), None) => PathOutcome::failed(f, PathError::Dem(e.to_string())),
+            (Err(e), None) => failed(f, PathError::Dem(e.to_string())),
         };
         for_each_chunk(&self.features, &self.dem, job.threads, reporter, work, sink)
     }
@@ -249,7 +185,7 @@ fn guarded(f: &VectorFeature, work: impl FnOnce() -> PathOutcome) -> PathOutcome
                 .cloned()
                 .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
                 .unwrap_or_else(|| "a panic".into());
-            PathOutcome::failed(f, PathError::Internal(what))
+            failed(f, PathError::Internal(what))
         }
     }
 }
@@ -261,7 +197,7 @@ pub fn for_each_path<T: Send>(
     dem: &DemInfo,
     threads: usize,
     reporter: &Reporter,
-    work: impl Fn(&VectorFeature, Result<&DemReader, &FatalError>) -> T + Sync,
+    work: impl Fn(&VectorFeature, Result<&DemReader, &InputError>) -> T + Sync,
 ) -> Result<Vec<T>, FatalError> {
     let mut all = Vec::with_capacity(features.len());
     for_each_chunk(features, dem, threads, reporter, work, |chunk, _| {
@@ -287,7 +223,7 @@ pub fn for_each_chunk<T: Send>(
     dem: &DemInfo,
     threads: usize,
     reporter: &Reporter,
-    work: impl Fn(&VectorFeature, Result<&DemReader, &FatalError>) -> T + Sync,
+    work: impl Fn(&VectorFeature, Result<&DemReader, &InputError>) -> T + Sync,
     mut sink: impl FnMut(Vec<T>, &Reporter) -> Result<(), FatalError> + Send,
 ) -> Result<f64, FatalError> {
     let computing = std::sync::Mutex::new(0.0);
@@ -492,7 +428,7 @@ fn process(
 ) -> PathOutcome {
     let attributes = match &f.attributes {
         Ok(a) => *a,
-        Err(e) => return PathOutcome::failed(f, e.clone().into()),
+        Err(e) => return failed(f, e.clone().into()),
     };
     let started = std::time::Instant::now();
     let on = on_terrain(f, reader, ds, job.extend_runout);
@@ -500,7 +436,7 @@ fn process(
     let OnTerrain { line, reversed, profile } = match on {
         Ok(t) => t,
         Err(TerrainError { line, error }) => {
-            let mut r = PathOutcome::failed(f, in_a_gap(error, reader.info()));
+            let mut r = failed(f, in_a_gap(error, reader.info()));
             if let Some((line, reversed)) = line {
                 r.line = Some(line);
                 r.reversed = reversed;
@@ -532,6 +468,7 @@ fn process(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::outcome::PathAttributes;
 
     #[test]
     fn a_panic_in_one_path_becomes_its_internal_error() {

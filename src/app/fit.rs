@@ -6,11 +6,14 @@
 
 use crate::io::output::gumbel_plot;
 use crate::science::calibration;
+use crate::io::output::error::OutputError;
+use crate::io::input::fit_file::{FitFile, GumbelSummary, RegressionSummary};
 use crate::science::beta::{find_beta, BetaParams};
-use crate::error::{bad_input, Input};
+use crate::app::error::{fatal, FatalError};
+use crate::io::input::{bad_input, Input};
 use crate::io::input::dem::DemInfo;
 use crate::io::input::paths::{read_paths, read_points, LayerReport, LayerSpec, VectorFeature};
-use crate::io::input::{fatal, split, FatalError};
+use crate::io::input::split;
 use crate::science::parabola::Parabola;
 use crate::app::engine::{for_each_path, on_terrain};
 use crate::science::profile::project_onto;
@@ -18,7 +21,7 @@ use crate::science::runout::gumbel::Gumbel;
 use crate::science::runout::{Level, Runout};
 use clap::Args;
 use geo::Coord;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -87,81 +90,6 @@ pub struct Observed {
     pub x_beta_m: f64,
     pub zpp: f64,
     pub runout: Runout,
-}
-
-/// The fitted range, as written to fit.json and read back by `runout run --fit`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FitFile {
-    pub gumbel: GumbelSummary,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gumbel_mle: Option<Gumbel>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub goodness_of_fit: Option<calibration::GoodnessOfFit>,
-    pub regression: RegressionSummary,
-    pub inputs: BTreeMap<String, String>,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct GumbelSummary {
-    pub u: f64,
-    pub b: f64,
-    pub n: usize,
-    pub r: f64,
-    pub method: String,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RegressionSummary {
-    pub k1: f64,
-    pub k2: f64,
-    pub k3: f64,
-    pub k4: f64,
-    pub sd: f64,
-    pub r: f64,
-    pub n: usize,
-    pub with_zpp: bool,
-}
-
-impl FitFile {
-    /// Reads a fit.json, checking each value `runout run` uses: a missing
-    /// or non-finite one is named.
-    pub fn read(path: &std::path::Path) -> Result<FitFile, FatalError> {
-        let name = path.display().to_string();
-        let bad = |problem: String| bad_input(Input::FitFile, &name, problem);
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            bad(if e.kind() == std::io::ErrorKind::NotFound {
-                "no such file".into()
-            } else {
-                format!("cannot be read: {}", crate::io::output::folder::io_words(&e))
-            })
-        })?;
-        let json: serde_json::Value = serde_json::from_str(&text)
-            .map_err(|e| bad(format!("is not JSON ({e}): give a fit.json from `runout fit`")))?;
-        for (key, positive) in [
-            ("gumbel.u", false),
-            ("gumbel.b", true),
-            ("regression.k1", false),
-            ("regression.k2", false),
-            ("regression.k3", false),
-            ("regression.k4", false),
-            ("regression.sd", false),
-        ] {
-            let v = key.split('.').try_fold(&json, |j, k| j.get(k));
-            match v.map(|v| v.as_f64()) {
-                None => return Err(bad(format!("has no {key}: give a fit.json from `runout fit`"))),
-                Some(None) => return Err(bad(format!("{key} = {} is not a number", v.unwrap()))),
-                Some(Some(x)) if !x.is_finite() || (positive && x <= 0.0) || (key == "regression.sd" && x < 0.0) => {
-                    return Err(bad(format!("{key} = {x} is out of range")))
-                }
-                _ => {}
-            }
-        }
-        serde_json::from_value(json).map_err(|e| bad(format!("is not a fit.json written by `runout fit`: {e}")))
-    }
-
-    pub fn gumbel_distribution(&self) -> Gumbel {
-        Gumbel { u: self.gumbel.u, b: self.gumbel.b }
-    }
 }
 
 pub struct FitReport {
@@ -262,7 +190,7 @@ pub fn fit(settings: &FitSettings, reporter: &crate::app::progress::Reporter) ->
         &mut report,
     )?;
     if paths.is_empty() {
-        return Err(bad_input(Input::Paths, &settings.paths, "holds no features: there is no path to fit"));
+        return Err(bad_input(Input::Paths, &settings.paths, "holds no features: there is no path to fit").into());
     }
     let points = read_points(
         &spec(Input::Runouts, &settings.runouts, settings.runouts_layer.as_deref(), "--runouts-layer"),
@@ -283,9 +211,9 @@ pub fn fit(settings: &FitSettings, reporter: &crate::app::progress::Reporter) ->
         &mut report,
     )?;
     let beta = BetaParams { angle_deg: settings.beta_angle, min_run_m: settings.beta_min_run };
-    let label = |f: &VectorFeature| crate::io::input::paths::label(&f.id, &f.name);
+    let label = |f: &VectorFeature| crate::outcome::label(&f.id, &f.name);
     let work = |f: &VectorFeature,
-                reader: Result<&crate::io::input::dem::DemReader, &FatalError>|
+                reader: Result<&crate::io::input::dem::DemReader, &crate::io::input::InputError>|
      -> Option<Result<Observed, String>> {
         let at = matched[f.index]?;
         let reader = match reader {
@@ -417,7 +345,7 @@ fn observe(
 
 /// Writes fit.json, fit_paths.csv and fit_gumbel.svg into `dir` (the
 /// staging folder of the run); `out` is where they will be, for messages.
-pub fn write(report: &FitReport, dir: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
+pub fn write(report: &FitReport, dir: &std::path::Path, out: &std::path::Path) -> Result<(), OutputError> {
     use crate::io::output::table::{int, real, text, Table};
     let fields = [
         text("path_id"),
@@ -462,12 +390,64 @@ pub fn write(report: &FitReport, dir: &std::path::Path, out: &std::path::Path) -
             None,
         );
     }
-    let json = serde_json::to_string_pretty(&report.fit).map_err(|e| e.to_string())? + "\n";
     let svg = gumbel_plot::gumbel_paper(&report.least_squares);
-    let failed = |name: &str, e: String| format!("cannot write {}: {e}", out.join(name).display());
-    let words = |e: std::io::Error| crate::io::output::folder::io_words(&e);
+    let failed = |name: &str, e: String| OutputError::write(out.join(name), e);
+    let json = serde_json::to_string_pretty(&report.fit).map_err(|e| failed("fit.json", e.to_string()))? + "\n";
+    let words = |e: std::io::Error| crate::io::words::io_words(&e);
     std::fs::write(dir.join("fit.json"), &json).map_err(|e| failed("fit.json", words(e)))?;
     crate::io::output::csv::write(&table, &dir.join("fit_paths.csv")).map_err(|e| failed("fit_paths.csv", e))?;
     std::fs::write(dir.join("fit_gumbel.svg"), &svg).map_err(|e| failed("fit_gumbel.svg", words(e)))?;
     Ok(())
+}
+
+/// `runout fit`: fits, writes fit.json, fit_paths.csv and fit_gumbel.svg,
+/// and says the fit in words. Returns the exit code.
+pub fn command(settings: FitSettings, reporter: &crate::app::progress::Reporter) -> Result<u8, FatalError> {
+    use crate::app::exit;
+    use crate::io::output::folder::{Manifest, RunFolder};
+    let folder = RunFolder::begin(&settings.out)?;
+    let report = fit(&settings, reporter)?;
+    for w in &report.warnings {
+        reporter.warning(w);
+    }
+    for l in &report.left_out {
+        reporter.say("left out", l);
+    }
+    write(&report, folder.path(), folder.out())?;
+    let code = if report.left_out.is_empty() { exit::COMPLETE } else { exit::PARTIAL };
+    let mut inputs = vec![settings.dem.clone(), settings.paths.clone(), settings.runouts.clone()];
+    inputs.extend(settings.split_points.clone());
+    folder.commit(Manifest::new(crate::app::run_output::settings_json(&settings), inputs, code as i32))?;
+    let f = &report.fit;
+    reporter.end(
+        code,
+        serde_json::json!({"paths": f.gumbel.n + report.left_out.len(), "paths_fitted": f.gumbel.n, "paths_left_out": report.left_out.len()}),
+        &settings.out,
+    );
+    println!(
+        "fitted {} paths: Gumbel u = {:.4}, b = {:.4}, r = {:.4} (least squares, Weibull positions); maximum likelihood u = {}, b = {}",
+        f.gumbel.n,
+        f.gumbel.u,
+        f.gumbel.b,
+        f.gumbel.r,
+        f.gumbel_mle.map_or("-".into(), |g| format!("{:.4}", g.u)),
+        f.gumbel_mle.map_or("-".into(), |g| format!("{:.4}", g.b)),
+    );
+    if let Some(g) = f.goodness_of_fit {
+        println!(
+            "goodness of fit: Kolmogorov-Smirnov D = {:.4} (p ~ {:.3}), Anderson-Darling A2 = {:.4}",
+            g.ks_d, g.ks_p, g.anderson_darling
+        );
+    }
+    let r = &f.regression;
+    println!(
+        "regression: alpha = {:.4} beta{} {:+.4}, SD = {:.3} deg, R = {:.4}; wrote fit.json, fit_paths.csv, fit_gumbel.svg to {}",
+        r.k1,
+        if r.with_zpp { format!(" {:+.1} z''", r.k2) } else { String::new() },
+        r.k4,
+        r.sd,
+        r.r,
+        settings.out.display()
+    );
+    Ok(code)
 }

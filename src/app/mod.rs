@@ -1,10 +1,16 @@
 //! The commands: settings and their checks, the engine that runs the paths
 //! in parallel, `run`, `fit` and `merge`, progress, and the QGIS plugin.
 
+pub mod commands;
 pub mod engine;
+pub mod exit;
+pub mod error;
 pub mod fit;
 pub mod merge;
 pub mod progress;
 pub mod qgis_plugin;
+pub mod run;
+pub mod run_output;
 pub mod settings;
 pub mod shard;
+pub mod shard_file;

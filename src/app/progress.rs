@@ -153,7 +153,7 @@ impl Reporter {
     pub fn note(&self, id: &str, name: &str, message: &str) {
         match self.shown {
             Shown::Json => self.json(json!({"event": "note", "path_id": id, "name": name, "message": message})),
-            _ => self.words(&format!("note: {} {message}", crate::io::input::paths::label(id, name))),
+            _ => self.words(&format!("note: {} {message}", crate::outcome::label(id, name))),
         }
     }
 
@@ -163,7 +163,7 @@ impl Reporter {
             Shown::Json => self.json(json!({
                 "event": "path_error", "path_id": id, "name": name, "scenario": scenario, "message": message,
             })),
-            _ => self.words(&format!("error: {}: {message}", crate::io::input::paths::label(id, name))),
+            _ => self.words(&format!("error: {}: {message}", crate::outcome::label(id, name))),
         }
     }
 

@@ -46,7 +46,7 @@ pub fn binary_folder(platform: &str) -> String {
 /// data folder, which the plugin runs when its setting names no other.
 pub fn write_zip(dir: &Path, with_binary: bool) -> Result<std::path::PathBuf, String> {
     use crate::io::gdal_env;
-    let words = |e: std::io::Error| crate::io::output::folder::io_words(&e);
+    let words = |e: std::io::Error| crate::io::words::io_words(&e);
     if with_binary && !gdal_env::BUNDLED {
         return Err("--with-binary packs a binary that runs with nothing else installed, and this runout links the system's GDAL: \
                     build with `cargo build --release --features bundled` and run its `runout qgis-plugin --with-binary`"

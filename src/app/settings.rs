@@ -3,9 +3,10 @@
 
 use crate::science::analysis::{Bound, Config, RunoutModel, SpeedConfig, ZoneConfig};
 use crate::science::beta::BetaParams;
-use crate::io::input::{fatal, FatalError};
+use crate::app::error::{fatal, FatalError};
 use crate::science::ranges;
 use crate::science::runout::gumbel::Gumbel;
+use crate::io::output::options::{OutputKind, OutputOptions, PlotFormat, VectorFormat};
 use crate::science::runout::Level;
 use crate::science::zones::Classes;
 use clap::{Args, ValueEnum};
@@ -172,57 +173,6 @@ pub struct Settings {
     pub project: Option<bool>,
 }
 
-/// An output a run can write (`--outputs`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum, Deserialize, Serialize)]
-pub enum OutputKind {
-    #[value(name = "paths.csv")]
-    #[serde(rename = "paths.csv")]
-    PathsCsv,
-    #[value(name = "runout.csv")]
-    #[serde(rename = "runout.csv")]
-    RunoutCsv,
-    #[value(name = "profiles.csv")]
-    #[serde(rename = "profiles.csv")]
-    ProfilesCsv,
-    #[value(name = "speeds.csv")]
-    #[serde(rename = "speeds.csv")]
-    SpeedsCsv,
-    /// The per-scenario speed and pressure zone layers.
-    #[value(name = "zones")]
-    #[serde(rename = "zones")]
-    Zones,
-    /// The hazard envelope layers.
-    #[value(name = "envelope")]
-    #[serde(rename = "envelope")]
-    Envelope,
-    #[value(name = "plots")]
-    #[serde(rename = "plots")]
-    Plots,
-    #[value(name = "report")]
-    #[serde(rename = "report")]
-    Report,
-    #[value(name = "project")]
-    #[serde(rename = "project")]
-    Project,
-}
-
-/// A vector format of the map layers (`--vector-format`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum VectorFormat {
-    Gpkg,
-    Geojson,
-    Fgb,
-}
-
-/// A file format of the long-profile plots.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum PlotFormat {
-    Svg,
-    Png,
-}
-
 /// The speed bound that speed and pressure zones are drawn from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -339,7 +289,7 @@ pub struct Job {
     pub cache_mb: usize,
     /// Only this shard of the paths.
     pub shard: Option<crate::app::shard::Shard>,
-    pub outputs: crate::io::output::OutputOptions,
+    pub outputs: OutputOptions,
 }
 
 fn positive(name: &str, v: f64) -> Result<f64, FatalError> {
@@ -425,7 +375,7 @@ impl Job {
                 mb @ 16..=65_536 => mb,
                 mb => return Err(fatal(format!("--cache-mb must lie between 16 and 65 536 MB, not {mb}"))),
             },
-            outputs: crate::io::output::OutputOptions {
+            outputs: OutputOptions {
                 model: science.model.name().to_string(),
                 line_width: bounded("line-width", s.line_width.unwrap_or(200.0), 10_000.0, "m")?,
                 rho,
@@ -564,7 +514,7 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
             }
             let (name, distribution) = match (&s.fit, s.u, s.b, &s.range) {
                 (Some(path), None, None, None) => {
-                    ("fitted".to_string(), crate::app::fit::FitFile::read(path)?.gumbel_distribution())
+                    ("fitted".to_string(), crate::io::input::fit_file::FitFile::read(path)?.gumbel_distribution())
                 }
                 (Some(_), _, _, _) => {
                     return Err(fatal("--fit gives the Gumbel range: give no --range, --u or --b with it"))
@@ -588,7 +538,7 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
                 .fit
                 .as_deref()
                 .ok_or_else(|| fatal("--model ab-fit needs --fit FILE, a fit.json from `runout fit`"))?;
-            let r = crate::app::fit::FitFile::read(path)?.regression;
+            let r = crate::io::input::fit_file::FitFile::read(path)?.regression;
             RunoutModel::Regression {
                 name: "ab-fit".into(),
                 coefficients: crate::science::runout::regression::Regression {

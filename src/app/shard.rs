@@ -18,16 +18,10 @@ pub struct Shard {
     pub n: u64,
 }
 
-/// FNV-1a, 64 bits: a small hash that is the same on every platform (for
-/// shards, and for the plots' file names).
-pub fn stable_hash(s: &str) -> u64 {
-    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
-}
-
 impl Shard {
     /// Is the path with this id in the shard?
     pub fn contains(&self, id: &str) -> bool {
-        stable_hash(id) % self.n == self.k - 1
+        crate::outcome::stable_hash(id) % self.n == self.k - 1
     }
 }
 
@@ -68,6 +62,6 @@ mod tests {
         }
         assert!(sizes.iter().all(|&s| (900..=1100).contains(&s)), "{sizes:?}");
         // FNV-1a's published value for "a".
-        assert_eq!(stable_hash("a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(crate::outcome::stable_hash("a"), 0xaf63_dc4c_8601_ec8c);
     }
 }

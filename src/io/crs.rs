@@ -1,13 +1,17 @@
 //! Coordinate reference systems, always in the traditional GIS axis order
 //! (x = easting or longitude), whatever the CRS's own axis order.
 
-use crate::error::{fatal, FatalError};
 use gdal::spatial_ref::{AxisMappingStrategy, CoordTransform, SpatialRef};
 
+/// A CRS that cannot be understood, or two with no transformation between.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct CrsError(pub String);
+
 /// Parses "EPSG:N", WKT, PROJ strings or anything `SetFromUserInput` takes.
-pub fn parse(definition: &str) -> Result<SpatialRef, FatalError> {
+pub fn parse(definition: &str) -> Result<SpatialRef, CrsError> {
     let srs = SpatialRef::from_definition(definition)
-        .map_err(|e| fatal(format!("cannot understand the CRS '{definition}': {e}; give it as EPSG:N")))?;
+        .map_err(|e| CrsError(format!("cannot understand the CRS '{definition}': {e}; give it as EPSG:N")))?;
     Ok(traditional(srs))
 }
 
@@ -20,9 +24,9 @@ pub fn wgs84() -> SpatialRef {
     traditional(SpatialRef::from_epsg(4326).expect("EPSG:4326 is known to GDAL"))
 }
 
-pub fn transform(from: &SpatialRef, to: &SpatialRef) -> Result<CoordTransform, FatalError> {
+pub fn transform(from: &SpatialRef, to: &SpatialRef) -> Result<CoordTransform, CrsError> {
     CoordTransform::new(from, to)
-        .map_err(|e| fatal(format!("no transformation from {} to {}: {e}", describe(from), describe(to))))
+        .map_err(|e| CrsError(format!("no transformation from {} to {}: {e}", describe(from), describe(to))))
 }
 
 /// A short name for messages: "EPSG:31287 (MGI / Austria Lambert)".
@@ -86,13 +90,13 @@ impl Area {
     }
 
     /// Every vertex (in the CRS) inside the area.
-    pub fn check(&self, coords: &[geo::Coord<f64>], crs_name: &str) -> Result<(), crate::error::GeometryError> {
+    pub fn check(&self, coords: &[geo::Coord<f64>], crs_name: &str) -> Result<(), crate::outcome::GeometryError> {
         let mut xs: Vec<f64> = coords.iter().map(|p| p.x).collect();
         let mut ys: Vec<f64> = coords.iter().map(|p| p.y).collect();
         let ok = self.to_lonlat.transform_coords(&mut xs, &mut ys, &mut []).is_ok();
         for (k, p) in coords.iter().enumerate() {
             if !ok || !xs[k].is_finite() || !ys[k].is_finite() || !self.contains(xs[k], ys[k]) {
-                return Err(crate::error::GeometryError::OutsideArea {
+                return Err(crate::outcome::GeometryError::OutsideArea {
                     x: p.x,
                     y: p.y,
                     crs: crs_name.to_string(),

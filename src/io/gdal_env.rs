@@ -152,7 +152,7 @@ pub fn write_dist(dir: &Path) -> Result<PathBuf, String> {
              build with `cargo build --release --features bundled` for a folder that runs anywhere"
             .into());
     }
-    let words = |e: std::io::Error| crate::io::output::folder::io_words(&e);
+    let words = |e: std::io::Error| crate::io::words::io_words(&e);
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {}", dir.display(), words(e)))?;
     let exe = exe_path().ok_or("cannot tell where this runout's executable is")?;
     let target = dir.join(exe_name());

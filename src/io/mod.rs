@@ -6,3 +6,4 @@ pub mod crs;
 pub mod gdal_env;
 pub mod input;
 pub mod output;
+pub mod words;

@@ -1,9 +1,8 @@
 //! The terrain model: any raster GDAL opens, read only in the tiles that the
 //! paths cross.
 
-use super::{fatal, FatalError};
+use super::{bad_input, Input, InputError};
 use crate::io::crs;
-use crate::error::{bad_input, Input};
 use crate::science::grid::{Cells, GridGeometry, TiledGrid};
 use gdal::spatial_ref::SpatialRef;
 use gdal::Dataset;
@@ -147,7 +146,7 @@ pub struct DemInfo {
 
 impl DemInfo {
     /// Opens the DEM and checks that it can serve as a terrain model in metres.
-    pub fn open(given: &str, dem_crs: Option<&str>) -> Result<DemInfo, FatalError> {
+    pub fn open(given: &str, dem_crs: Option<&str>) -> Result<DemInfo, InputError> {
         let (path, tiles) = if super::mosaic::is_mosaic(given) {
             static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
             let n = COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
@@ -159,8 +158,8 @@ impl DemInfo {
         };
         let mut info = DemInfo::open_raster(&path, dem_crs).map_err(|e| match (&tiles, e) {
             // Errors name the tiles as given, not their mosaic in memory.
-            (Some(_), FatalError::Input { input, problem, .. }) => {
-                FatalError::Input { input, path: given.to_string(), problem }
+            (Some(_), InputError::Unusable { input, problem, .. }) => {
+                InputError::Unusable { input, path: given.to_string(), problem }
             }
             (_, e) => e,
         })?;
@@ -193,7 +192,7 @@ impl DemInfo {
         self
     }
 
-    fn open_raster(path: &str, dem_crs: Option<&str>) -> Result<DemInfo, FatalError> {
+    fn open_raster(path: &str, dem_crs: Option<&str>) -> Result<DemInfo, InputError> {
         let ds = open_dataset(path)?;
         let gt = ds.geo_transform().map_err(|_| {
             bad_input(
@@ -250,7 +249,7 @@ impl DemInfo {
                         | gdal::raster::GdalDataType::UInt16
                         | gdal::raster::GdalDataType::Int16
                 ),
-            crs_wkt: srs.to_wkt().map_err(|e| fatal(format!("DEM {path}: cannot write its CRS as WKT: {e}")))?,
+            crs_wkt: srs.to_wkt().map_err(|e| bad_input(Input::Dem, path, format!("cannot write its CRS as WKT: {e}")))?,
             crs_name: crs::describe(&srs),
             warnings,
             tiles: None,
@@ -272,7 +271,7 @@ impl DemInfo {
     }
 }
 
-fn open_dataset(path: &str) -> Result<Dataset, FatalError> {
+fn open_dataset(path: &str) -> Result<Dataset, InputError> {
     super::check_file(Input::Dem, path)?;
     let options = gdal::DatasetOptions { open_flags: gdal::GdalOpenFlags::GDAL_OF_RASTER, ..Default::default() };
     Dataset::open_ex(path, options).map_err(|e| {
@@ -285,7 +284,7 @@ fn open_dataset(path: &str) -> Result<Dataset, FatalError> {
     })
 }
 
-fn check_metric(srs: &SpatialRef, path: &str) -> Result<(), FatalError> {
+fn check_metric(srs: &SpatialRef, path: &str) -> Result<(), InputError> {
     if srs.is_geographic() || !srs.is_projected() {
         return Err(bad_input(
             Input::Dem,
@@ -319,7 +318,7 @@ pub struct DemReader {
 }
 
 impl DemReader {
-    pub fn open(info: &DemInfo) -> Result<DemReader, FatalError> {
+    pub fn open(info: &DemInfo) -> Result<DemReader, InputError> {
         Ok(DemReader { info: info.clone(), ds: open_dataset(&info.path)? })
     }
 

@@ -3,23 +3,24 @@
 
 
 pub mod dem;
+pub mod error;
+pub mod fit_file;
 pub mod mosaic;
 pub mod paths;
 pub mod split;
 
-use crate::error::{bad_input, Input};
-pub use crate::error::{fatal, FatalError};
+pub use error::{bad_input, Input, InputError};
 
 /// Checks that a local input exists and holds something, so that the
 /// message says so in words rather than GDAL's. GDAL's virtual file systems
 /// (`/vsicurl/...`) and connection strings are left to GDAL.
-pub fn check_file(input: Input, source: &str) -> Result<(), FatalError> {
+pub fn check_file(input: Input, source: &str) -> Result<(), InputError> {
     if source.starts_with("/vsi") || source.contains(':') && !std::path::Path::new(source).exists() {
         return Ok(());
     }
     match std::fs::metadata(source) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(bad_input(input, source, "no such file")),
-        Err(e) => Err(bad_input(input, source, format!("cannot be read: {}", crate::io::output::folder::io_words(&e)))),
+        Err(e) => Err(bad_input(input, source, format!("cannot be read: {}", crate::io::words::io_words(&e)))),
         Ok(m) if m.is_file() && m.len() == 0 => Err(bad_input(input, source, "is empty (0 bytes)")),
         Ok(_) => Ok(()),
     }

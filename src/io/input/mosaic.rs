@@ -4,7 +4,7 @@
 //! borders gets exactly the profile it gets from the merged DEM; the tiles'
 //! extents in an R-tree tell a path over a missing tile which gap it fell in.
 
-use super::{bad_input, FatalError, Input};
+use super::{bad_input, Input, InputError};
 use gdal::Dataset;
 use geo::Coord;
 use rstar::{RTree, RTreeObject, AABB};
@@ -60,7 +60,7 @@ fn matches(pattern: &[char], name: &[char]) -> bool {
 }
 
 /// The tile files of a folder (its rasters) or a glob (in its last part).
-fn tile_files(source: &str) -> Result<Vec<PathBuf>, FatalError> {
+fn tile_files(source: &str) -> Result<Vec<PathBuf>, InputError> {
     let bad = |what: String| bad_input(Input::Dem, source, what);
     let (dir, pattern): (PathBuf, Option<Vec<char>>) = if Path::new(source).is_dir() {
         (PathBuf::from(source), None)
@@ -74,7 +74,7 @@ fn tile_files(source: &str) -> Result<Vec<PathBuf>, FatalError> {
         (dir.to_path_buf(), Some(name))
     };
     let entries = std::fs::read_dir(&dir)
-        .map_err(|e| bad(format!("cannot list {}: {}", dir.display(), crate::io::output::folder::io_words(&e))))?;
+        .map_err(|e| bad(format!("cannot list {}: {}", dir.display(), crate::io::words::io_words(&e))))?;
     let mut files: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.is_file())
@@ -98,7 +98,7 @@ fn tile_files(source: &str) -> Result<Vec<PathBuf>, FatalError> {
 /// Builds the mosaic of the tiles of `source` as a VRT at `vrt` (a
 /// /vsimem/ path or a file), checking that they share one CRS and one cell
 /// size; returns their index.
-pub fn build(source: &str, vrt: &str) -> Result<TileIndex, FatalError> {
+pub fn build(source: &str, vrt: &str) -> Result<TileIndex, InputError> {
     let files = tile_files(source)?;
     let mut datasets = Vec::with_capacity(files.len());
     let mut tiles = Vec::with_capacity(files.len());
@@ -151,11 +151,10 @@ fn write_vrt(datasets: &[Dataset], vrt: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// The mosaic's VRT as a file at `path` (for the QGIS project): a copy of
-/// the one built in memory, its tiles named by their absolute paths.
-pub fn write_vrt_file(index: &TileIndex, path: &Path) -> Result<(), String> {
-    let bytes = gdal::vsi::call_on_mem_file_bytes(&index.vrt, |b| b.to_vec()).map_err(|e| e.to_string())?;
-    std::fs::write(path, bytes).map_err(|e| crate::io::output::folder::io_words(&e))
+/// The mosaic's VRT (for the QGIS project's dem.vrt): a copy of the one
+/// built in memory, its tiles named by their absolute paths.
+pub fn vrt_bytes(index: &TileIndex) -> Result<Vec<u8>, String> {
+    gdal::vsi::call_on_mem_file_bytes(&index.vrt, |b| b.to_vec()).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]

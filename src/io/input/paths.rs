@@ -2,20 +2,12 @@
 //! brought into the DEM's CRS.
 
 use crate::io::crs;
-use crate::error::{bad_input, AttributeError, FatalError, GeometryError, Input};
+use crate::io::input::{bad_input, Input, InputError};
+use crate::outcome::{AttributeError, GeometryError, PathAttributes};
 use gdal::spatial_ref::{CoordTransform, SpatialRef};
 use gdal::vector::{Feature, LayerAccess};
 use gdal::{Dataset, DatasetOptions, GdalOpenFlags};
 use geo::Coord;
-
-/// Per-path model parameters that a path's attributes may carry; a path
-/// without one takes the run's value.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct PathAttributes {
-    pub mu0: Option<f64>,
-    pub n: Option<f64>,
-    pub width: Option<f64>,
-}
 
 /// One feature of a vector layer, its geometry in the DEM's CRS.
 #[derive(Debug, Clone)]
@@ -30,15 +22,6 @@ pub struct VectorFeature {
     pub attributes: Result<PathAttributes, AttributeError>,
     /// The vertices, or why they cannot be used.
     pub coords: Result<Vec<Coord<f64>>, GeometryError>,
-}
-
-/// "path 3 (Gar23)", or "path 3" without a name, for messages.
-pub fn label(id: &str, name: &str) -> String {
-    if name.is_empty() {
-        format!("path {id}")
-    } else {
-        format!("path {id} ({name})")
-    }
 }
 
 /// What a layer's reading found besides its features.
@@ -74,7 +57,7 @@ pub fn read_paths(
     spec: &LayerSpec,
     dem_srs: &SpatialRef,
     report: &mut LayerReport,
-) -> Result<Vec<VectorFeature>, FatalError> {
+) -> Result<Vec<VectorFeature>, InputError> {
     read_layer(spec, dem_srs, Shape::Line, report)
 }
 
@@ -83,12 +66,12 @@ pub fn read_points(
     spec: &LayerSpec,
     dem_srs: &SpatialRef,
     report: &mut LayerReport,
-) -> Result<Vec<VectorFeature>, FatalError> {
+) -> Result<Vec<VectorFeature>, InputError> {
     read_layer(spec, dem_srs, Shape::Point, report)
 }
 
 /// Opens a vector source, or says in words why it cannot be.
-pub fn open_vector(input: Input, source: &str) -> Result<Dataset, FatalError> {
+pub fn open_vector(input: Input, source: &str) -> Result<Dataset, InputError> {
     super::check_file(input, source)?;
     let options = DatasetOptions { open_flags: GdalOpenFlags::GDAL_OF_VECTOR, ..Default::default() };
     Dataset::open_ex(source, options).map_err(|e| {
@@ -143,7 +126,7 @@ fn read_layer(
     dem_srs: &SpatialRef,
     shape: Shape,
     report: &mut LayerReport,
-) -> Result<Vec<VectorFeature>, FatalError> {
+) -> Result<Vec<VectorFeature>, InputError> {
     let path = spec.source;
     let ds = open_vector(spec.input, path)?;
     let names: Vec<String> = ds.layers().map(|l| l.name()).collect();

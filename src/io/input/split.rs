@@ -2,7 +2,7 @@
 //! split points (MODEL.md section 1) and observed run-outs.
 
 use crate::io::input::paths::{read_points, LayerReport, LayerSpec, VectorFeature};
-use crate::io::input::FatalError;
+use crate::io::input::InputError;
 use gdal::spatial_ref::SpatialRef;
 use geo::Coord;
 use rstar::primitives::{GeomWithData, Line};
@@ -90,10 +90,10 @@ pub fn read_and_assign(
     max_dist: f64,
     srs: &SpatialRef,
     report: &mut LayerReport,
-) -> Result<Vec<Vec<Coord<f64>>>, FatalError> {
+) -> Result<Vec<Vec<Coord<f64>>>, InputError> {
     let Some(source) = source else { return Ok(vec![Vec::new(); paths.len()]) };
     let spec = LayerSpec {
-        input: crate::error::Input::SplitPoints,
+        input: crate::io::input::Input::SplitPoints,
         source,
         layer,
         id_field: "id",

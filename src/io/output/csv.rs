@@ -12,7 +12,7 @@ pub type Emit<'e> = dyn FnMut(&[&[Value]]) -> Result<(), String> + 'e;
 
 fn words(e: ::csv::Error) -> String {
     match e.into_kind() {
-        ::csv::ErrorKind::Io(io) => super::folder::io_words(&io),
+        ::csv::ErrorKind::Io(io) => crate::io::words::io_words(&io),
         other => format!("{other:?}"),
     }
 }
@@ -59,7 +59,7 @@ impl CsvFile {
     }
 
     pub fn finish(mut self) -> Result<(), String> {
-        self.w.flush().map_err(|e| super::folder::io_words(&e))
+        self.w.flush().map_err(|e| crate::io::words::io_words(&e))
     }
 }
 

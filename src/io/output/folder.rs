@@ -4,12 +4,26 @@
 //! A lock beside it keeps two runs apart; leftovers of a killed run are
 //! removed by the next; a folder runout did not write is never replaced.
 
-use crate::error::FatalError;
 use serde::Serialize;
 use std::fs::{self, File};
-use std::io::{ErrorKind, Read, Seek, Write};
+use crate::io::words::io_words;
+use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+
+/// Why the output folder cannot be taken.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FolderError {
+    /// Another run holds the output folder.
+    #[error("another runout run (process {pid}) is writing to {out}: wait for it to end, or choose another --out")]
+    Locked { out: String, pid: String },
+    /// SIGINT or SIGTERM.
+    #[error("interrupted: the partial output was removed; {out} holds the previous run, if there was one")]
+    Interrupted { out: String },
+    /// The folder cannot be made, read, replaced or moved into place.
+    #[error("{0}")]
+    Unusable(String),
+}
 
 /// The manifest that marks a folder as runout's own.
 pub const MANIFEST: &str = "runout-run.json";
@@ -45,7 +59,7 @@ pub fn remove_partial_on_signal(json: bool) {
                     break;
                 }
             }
-            say(FatalError::Interrupted { out }.to_string());
+            say(FolderError::Interrupted { out }.to_string());
         } else {
             say("interrupted".into());
         }
@@ -75,19 +89,6 @@ fn end_now(code: i32) -> ! {
 pub fn portable_fallbacks_forced() -> bool {
     static FORCED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *FORCED.get_or_init(|| std::env::var_os("RUNOUT_PORTABLE_FALLBACKS").is_some_and(|v| v != "0" && !v.is_empty()))
-}
-
-/// An I/O error in words, for messages.
-pub fn io_words(e: &std::io::Error) -> String {
-    match e.kind() {
-        ErrorKind::StorageFull => "the disk is full".into(),
-        ErrorKind::PermissionDenied => "permission denied".into(),
-        ErrorKind::ReadOnlyFilesystem => "the file system is read-only".into(),
-        ErrorKind::InvalidFilename => "the file name is too long or not allowed".into(),
-        ErrorKind::NotFound => "no such file or folder".into(),
-        ErrorKind::QuotaExceeded => "the disk quota is used up".into(),
-        _ => e.to_string(),
-    }
 }
 
 /// Why writing in `dir` failed, in words, where the writer (GDAL) gave
@@ -120,8 +121,8 @@ fn hidden(parent: &Path, name: &str, what: &str) -> PathBuf {
 impl RunFolder {
     /// Takes the lock on `out`, tidies what a killed run left, checks that
     /// `out` is runout's to replace, and makes the staging folder.
-    pub fn begin(out: &Path) -> Result<RunFolder, FatalError> {
-        let fail = |m: String| FatalError::Output(m);
+    pub fn begin(out: &Path) -> Result<RunFolder, FolderError> {
+        let fail = FolderError::Unusable;
         let name = out
             .file_name()
             .and_then(|n| n.to_str())
@@ -146,7 +147,7 @@ impl RunFolder {
             let mut pid = String::new();
             let _ = lock.read_to_string(&mut pid);
             let pid = if pid.trim().is_empty() { "unknown".into() } else { pid.trim().to_string() };
-            return Err(FatalError::Locked { out: out.display().to_string(), pid });
+            return Err(FolderError::Locked { out: out.display().to_string(), pid });
         }
         let _ = lock.set_len(0);
         let _ = lock.rewind();
@@ -223,8 +224,8 @@ impl RunFolder {
     }
 
     /// Writes the manifest and swaps the finished run into place.
-    pub fn commit(mut self, mut manifest: Manifest) -> Result<(), FatalError> {
-        let fail = |m: String| FatalError::Output(m);
+    pub fn commit(mut self, mut manifest: Manifest) -> Result<(), FolderError> {
+        let fail = FolderError::Unusable;
         manifest.files = list_files(&self.staging, Path::new(""));
         manifest.files.sort_by(|a, b| a.name.cmp(&b.name));
         let json = serde_json::to_string_pretty(&manifest).expect("a manifest serialises") + "\n";
@@ -368,11 +369,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn io_errors_in_words() {
-        let full = std::io::Error::from(ErrorKind::StorageFull);
-        assert_eq!(io_words(&full), "the disk is full");
-        let long = std::io::Error::from(ErrorKind::InvalidFilename);
-        assert_eq!(io_words(&long), "the file name is too long or not allowed");
+    fn a_full_disk_is_said_in_words() {
         // GDAL's GeoPackage writer says it in its message, behind a code.
         let gpkg = "OGR method 'GDALDatasetCommitTransaction' returned error: '6' (GDAL: sqlite3_exec(COMMIT) failed: database or disk is full)";
         assert_eq!(diagnose(Path::new("/nonexistent"), gpkg), "the disk is full");

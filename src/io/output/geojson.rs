@@ -104,7 +104,7 @@ pub struct GeoJsonFile {
 }
 
 fn io(e: std::io::Error) -> String {
-    super::folder::io_words(&e)
+    crate::io::words::io_words(&e)
 }
 
 impl GeoJsonFile {

@@ -4,9 +4,10 @@
 
 use super::csv::Emit;
 use super::table::{col, fields, values, values_into, Column, Field, Kind, Shape, ShapeKind, Table, Value};
-use super::OutputOptions;
+use crate::io::output::layer::{Layer, Quantity};
+use crate::io::output::options::OutputOptions;
 use crate::science::analysis::{Analysis, Bound, Placed, Scenario, Speeds};
-use crate::app::engine::PathOutcome;
+use crate::outcome::PathOutcome;
 use crate::science::profile::Profile;
 use crate::science::runout::Level;
 use crate::science::zones::{Classes, Stretch};
@@ -71,7 +72,7 @@ pub fn path_columns<'a>() -> Vec<Column<PathRow<'a>>> {
 /// where none is written.
 pub fn paths(results: &[PathOutcome], plots: &[String]) -> Table {
     let columns = path_columns();
-    let mut t = Table::of("paths", &columns, Some(ShapeKind::Line));
+    let mut t = Table::of(Layer::Paths.name(), &columns, Some(ShapeKind::Line));
     for (r, plot) in results.iter().zip(plots) {
         t.push(values(&columns, &PathRow { path: r, plot: plot.clone() }), r.line.clone().map(Shape::Line));
     }
@@ -201,9 +202,9 @@ pub struct RunoutTables {
 pub fn runouts(results: &[PathOutcome], opts: &OutputOptions) -> RunoutTables {
     let columns = runout_columns();
     let mut t = RunoutTables {
-        csv: Table::of("runout", &columns, None),
-        points: Table::of("runout_points", &columns, Some(ShapeKind::Point)),
-        lines: Table::of("runout_lines", &columns, Some(ShapeKind::Line)),
+        csv: Table::of(Layer::Runout.name(), &columns, None),
+        points: Table::of(Layer::RunoutPoints.name(), &columns, Some(ShapeKind::Point)),
+        lines: Table::of(Layer::RunoutLines.name(), &columns, Some(ShapeKind::Line)),
     };
     for row in scenario_rows(results, opts) {
         let values = values(&columns, &row);
@@ -237,7 +238,7 @@ pub fn beta_points(results: &[PathOutcome]) -> Table {
         col("zpp_per_m", real(8), |r| r.analysis.zpp.into()),
         col("h0_m", real(2), |r| r.analysis.h0.into()),
     ];
-    let mut t = Table::of("beta_points", &columns, Some(ShapeKind::Point));
+    let mut t = Table::of(Layer::BetaPoints.name(), &columns, Some(ShapeKind::Point));
     for r in results {
         if let Some((p, a)) = analysed(r) {
             let row = BetaRow { path: r, analysis: a };
@@ -480,14 +481,14 @@ struct ZoneLayer<'a> {
 
 impl<'a> ZoneLayer<'a> {
     fn new(
-        name: &'static str,
-        polygons: &'static str,
+        lines: Layer,
+        polygons: Layer,
         columns: Vec<Column<ZoneRow<'a>>>,
         classes: &'a Classes,
     ) -> Self {
         ZoneLayer {
-            lines: Table::of(name, &columns, Some(ShapeKind::Line)),
-            polygons: Table::of(polygons, &columns, Some(ShapeKind::MultiPolygon)),
+            lines: Table::of(lines.name(), &columns, Some(ShapeKind::Line)),
+            polygons: Table::of(polygons.name(), &columns, Some(ShapeKind::MultiPolygon)),
             columns,
             classes,
         }
@@ -516,14 +517,14 @@ impl<'a> ZoneLayer<'a> {
 
 pub fn zones(results: &[PathOutcome], opts: &OutputOptions, zone_cfg: &crate::science::analysis::ZoneConfig) -> Zones {
     let bound = zone_cfg.bound.name();
-    let mut speed = ZoneLayer::new("speed_zones", "speed_zone_polygons", speed_zone_columns(false), &zone_cfg.speed);
+    let mut speed = ZoneLayer::new(Layer::SpeedZones, Layer::SpeedZonePolygons, speed_zone_columns(false), &zone_cfg.speed);
     let mut pressure =
-        ZoneLayer::new("pressure_zones", "pressure_zone_polygons", pressure_zone_columns(false), &zone_cfg.pressure);
+        ZoneLayer::new(Layer::PressureZones, Layer::PressureZonePolygons, pressure_zone_columns(false), &zone_cfg.pressure);
     let mut speed_env =
-        ZoneLayer::new("speed_envelope", "speed_envelope_polygons", speed_zone_columns(true), &zone_cfg.speed);
+        ZoneLayer::new(Layer::SpeedEnvelope, Layer::SpeedEnvelopePolygons, speed_zone_columns(true), &zone_cfg.speed);
     let mut pressure_env = ZoneLayer::new(
-        "pressure_envelope",
-        "pressure_envelope_polygons",
+        Layer::PressureEnvelope,
+        Layer::PressureEnvelopePolygons,
         pressure_zone_columns(true),
         &zone_cfg.pressure,
     );
@@ -562,14 +563,10 @@ pub fn zones(results: &[PathOutcome], opts: &OutputOptions, zone_cfg: &crate::sc
 
 /// The class names of a zone layer, in class order; empty for other layers.
 pub fn class_labels(layer: &str, opts: &OutputOptions) -> Vec<String> {
-    let (classes, unit) = match layer {
-        "speed_zones" | "speed_zone_polygons" | "speed_envelope" | "speed_envelope_polygons" => {
-            (Classes::speed(&opts.speed_breaks), "m/s")
-        }
-        "pressure_zones" | "pressure_zone_polygons" | "pressure_envelope" | "pressure_envelope_polygons" => {
-            (Classes::pressure(&opts.pressure_breaks, opts.rho), "kPa")
-        }
-        _ => return Vec::new(),
+    let (classes, unit) = match Layer::named(layer).and_then(Layer::quantity) {
+        Some(Quantity::Speed) => (Classes::speed(&opts.speed_breaks), "m/s"),
+        Some(Quantity::Pressure) => (Classes::pressure(&opts.pressure_breaks, opts.rho), "kPa"),
+        None => return Vec::new(),
     };
     let swiss = unit == "kPa" && classes.count() == SWISS_ZONES.len();
     (0..classes.count())

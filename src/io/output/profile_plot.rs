@@ -4,7 +4,7 @@
 
 use super::svg::{document, Axis, Chart};
 use crate::science::analysis::Bound;
-use crate::app::engine::PathOutcome;
+use crate::outcome::PathOutcome;
 
 /// Colours of the run-out levels, in model order.
 const LEVEL_COLOURS: [&str; 8] =
@@ -89,7 +89,7 @@ pub fn long_profile(r: &PathOutcome, model: &str) -> Option<String> {
         legend.push(("stroke=\"#555\" stroke-dasharray=\"2 3\"".into(), "maximum drag".into()));
         draw_legend(&mut speed, &legend);
     }
-    let title = format!("{}: long profile, model {model}", crate::io::input::paths::label(&r.id, &r.name));
+    let title = format!("{}: long profile, model {model}", crate::outcome::label(&r.id, &r.name));
     Some(document(W, H, &title, &[terrain, speed]))
 }
 
@@ -158,7 +158,7 @@ pub fn file_names(ids: &[&str]) -> Vec<String> {
         .zip(&clean)
         .map(|(id, c)| {
             if counts[&c.to_ascii_lowercase()].len() > 1 || c != id {
-                format!("{c}_{:016x}.svg", crate::app::shard::stable_hash(id))
+                format!("{c}_{:016x}.svg", crate::outcome::stable_hash(id))
             } else {
                 format!("{c}.svg")
             }
@@ -241,6 +241,6 @@ mod tests {
         assert_ne!(names[5].to_lowercase(), names[6].to_lowercase());
         assert_eq!(names[7], "Kot.svg");
         // FNV-1a of "a" (the published test vector).
-        assert_eq!(crate::app::shard::stable_hash("a"), 0xaf63dc4c8601ec8c);
+        assert_eq!(crate::outcome::stable_hash("a"), 0xaf63dc4c8601ec8c);
     }
 }

@@ -4,8 +4,9 @@
 //! long-profile plot, the scenarios' table, scale bar, north arrow, legend).
 //! Every source is relative to the project, so the folder can be moved.
 
-use super::style::{self, xml, Style};
-use super::OutputOptions;
+use crate::io::output::layer::{Geometry, Layer, ZONES_GROUP};
+use crate::io::output::style::{self, xml, Style};
+use crate::io::output::options::OutputOptions;
 use std::fmt::Write;
 use std::path::{Component, Path, PathBuf};
 
@@ -44,43 +45,9 @@ pub fn relative_source(target: &str, base: &Path) -> String {
     rel.to_string_lossy().into_owned()
 }
 
-/// A map layer of the project: its id (also its name), its group, whether it
-/// is shown when the project opens.
-struct Layer {
-    name: &'static str,
-    title: &'static str,
-    group: &'static str,
-    shown: bool,
-}
-
-/// The layer tree, top (drawn last) to bottom.
-const TREE: [Layer; 15] = [
-    Layer { name: "runout_lines", title: "run-out lines", group: "Run-out", shown: true },
-    Layer { name: "runout_points", title: "run-out points", group: "Run-out", shown: false },
-    Layer { name: "beta_points", title: "beta points", group: "Paths", shown: true },
-    Layer { name: "paths", title: "paths", group: "Paths", shown: true },
-    Layer { name: "pressure_envelope_polygons", title: "pressure (envelope)", group: "Hazard envelope", shown: true },
-    Layer { name: "speed_envelope_polygons", title: "speed (envelope)", group: "Hazard envelope", shown: false },
-    Layer {
-        name: "pressure_envelope",
-        title: "pressure along the path (envelope)",
-        group: "Hazard envelope",
-        shown: true,
-    },
-    Layer { name: "speed_envelope", title: "speed along the path (envelope)", group: "Hazard envelope", shown: false },
-    Layer { name: "pressure_zone_polygons", title: "pressure zones", group: "Zones per scenario", shown: false },
-    Layer { name: "speed_zone_polygons", title: "speed zones", group: "Zones per scenario", shown: false },
-    Layer { name: "pressure_zones", title: "pressure zones along the path", group: "Zones per scenario", shown: false },
-    Layer { name: "speed_zones", title: "speed zones along the path", group: "Zones per scenario", shown: false },
-    Layer { name: "hillshade", title: "hillshade", group: "Terrain", shown: true },
-    Layer { name: "elevation", title: "DEM", group: "Terrain", shown: true },
-    // The scenarios of every path, failed ones too: the atlas page's table.
-    Layer { name: "runout", title: "scenarios (table)", group: "Tables", shown: true },
-];
-
 /// The layers this run has, in tree order.
-fn layers<'a>(input: &ProjectInput) -> Vec<&'a Layer> {
-    TREE.iter().filter(|l| matches!(l.name, "hillshade" | "elevation") || input.layers.contains(&l.name)).collect()
+fn layers(input: &ProjectInput) -> Vec<Layer> {
+    Layer::ALL.into_iter().filter(|l| l.from_dem() || input.layers.contains(&l.name())).collect()
 }
 
 /// A layer's id in the project: QGIS gives a new id to a layer whose id is
@@ -97,47 +64,48 @@ fn checked(on: bool) -> &'static str {
     }
 }
 
-fn source(layer: &Layer, input: &ProjectInput) -> (String, &'static str) {
-    match layer.name {
-        "hillshade" | "elevation" => (input.dem_source.clone(), "gdal"),
-        name => (format!("./runout.gpkg|layername={name}"), "ogr"),
+fn source(layer: Layer, input: &ProjectInput) -> (String, &'static str) {
+    if layer.from_dem() {
+        (input.dem_source.clone(), "gdal")
+    } else {
+        (format!("./runout.gpkg|layername={}", layer.name()), "ogr")
     }
 }
 
 /// Is `layer` shown when the project opens: the envelope's lines only
 /// where it has no polygons.
-fn shown(layer: &Layer, input: &ProjectInput) -> bool {
-    let polygons = input.layers.contains(&"pressure_envelope_polygons");
-    match layer.name {
-        "pressure_envelope" => !polygons,
-        _ => layer.shown,
+fn shown(layer: Layer, input: &ProjectInput) -> bool {
+    let polygons = input.layers.contains(&Layer::PressureEnvelopePolygons.name());
+    match layer {
+        Layer::PressureEnvelope => !polygons,
+        _ => layer.shown(),
     }
 }
 
-fn layer_tree(input: &ProjectInput, list: &[&Layer]) -> String {
+fn layer_tree(input: &ProjectInput, list: &[Layer]) -> String {
     let mut out = String::from("  <layer-tree-group>\n");
     let mut group = "";
     for l in list {
-        if l.group != group {
+        if l.group() != group {
             if !group.is_empty() {
                 out.push_str("    </layer-tree-group>\n");
             }
-            group = l.group;
-            let expanded = if group == "Zones per scenario" || group == "Terrain" { "0" } else { "1" };
+            group = l.group();
+            let expanded = if group == ZONES_GROUP || group == Layer::Hillshade.group() { "0" } else { "1" };
             let _ = writeln!(
                 out,
                 "    <layer-tree-group name=\"{group}\" checked=\"Qt::Checked\" expanded=\"{expanded}\">"
             );
         }
-        let (src, provider) = source(l, input);
+        let (src, provider) = source(*l, input);
         let _ = writeln!(
             out,
             "      <layer-tree-layer id=\"{}\" name=\"{}\" source=\"{}\" providerKey=\"{provider}\" checked=\"{}\" expanded=\"{}\"/>",
-            id(l.name),
-            xml(l.title),
+            id(l.name()),
+            xml(l.title()),
             xml(&src),
-            checked(shown(l, input)),
-            (l.group != "Zones per scenario") as u8
+            checked(shown(*l, input)),
+            (l.group() != ZONES_GROUP) as u8
         );
     }
     out.push_str("    </layer-tree-group>\n  </layer-tree-group>\n");
@@ -148,34 +116,35 @@ fn srs(wkt: &str) -> String {
     format!("<srs><spatialrefsys nativeFormat=\"Wkt\"><wkt>{}</wkt></spatialrefsys></srs>", xml(wkt))
 }
 
-fn geometry_of(name: &str) -> (&'static str, &'static str) {
-    match name {
-        "beta_points" | "runout_points" => ("Point", "Point"),
-        "runout" => ("No geometry", "NoGeometry"),
-        n if n.ends_with("polygons") => ("Polygon", "MultiPolygon"),
-        _ => ("Line", "LineString"),
+fn geometry_of(layer: Layer) -> (&'static str, &'static str) {
+    match layer.geometry() {
+        Geometry::Point => ("Point", "Point"),
+        Geometry::None | Geometry::Raster => ("No geometry", "NoGeometry"),
+        Geometry::Polygon => ("Polygon", "MultiPolygon"),
+        Geometry::Line => ("Line", "LineString"),
     }
 }
 
-fn map_layer(l: &Layer, input: &ProjectInput) -> String {
+fn map_layer(l: Layer, input: &ProjectInput) -> String {
     let (src, provider) = source(l, input);
     let head = |kind: &str, extra: &str| {
         format!(
             "    <maplayer type=\"{kind}\"{extra}>\n      <id>{}</id>\n      <datasource>{}</datasource>\n      <layername>{}</layername>\n      {}\n      <provider encoding=\"UTF-8\">{provider}</provider>\n",
-            id(l.name),
+            id(l.name()),
             xml(&src),
-            xml(l.title),
+            xml(l.title()),
             srs(input.crs_wkt)
         )
     };
-    match l.name {
+    match l {
         // Multiplied over the DEM below it, the shading shows the relief.
-        "hillshade" => head("raster", "")
+        Layer::Hillshade => head("raster", "")
             + "      <pipe>\n        <rasterrenderer type=\"hillshade\" band=\"1\" opacity=\"1\" alphaBand=\"-1\" azimuth=\"315\" angle=\"45\" zfactor=\"1\" multidirection=\"1\"/>\n        <brightnesscontrast brightness=\"0\" contrast=\"0\" gamma=\"1\"/>\n      </pipe>\n      <blendMode>13</blendMode>\n    </maplayer>\n",
-        "elevation" => head("raster", "")
+        Layer::Elevation => head("raster", "")
             + "      <pipe>\n        <rasterrenderer type=\"singlebandgray\" grayBand=\"1\" gradient=\"BlackToWhite\" opacity=\"0.35\" alphaBand=\"-1\">\n          <contrastEnhancement><algorithm>StretchToMinimumMaximum</algorithm></contrastEnhancement>\n        </rasterrenderer>\n      </pipe>\n      <blendMode>0</blendMode>\n    </maplayer>\n",
-        name => {
-            let (geometry, wkb) = geometry_of(name);
+        _ => {
+            let name = l.name();
+            let (geometry, wkb) = geometry_of(l);
             let st: Style = style::style(name, input.opts).unwrap_or(Style { renderer: String::new(), labeling: String::new() });
             let extra = format!(" geometry=\"{geometry}\" wkbType=\"{wkb}\" labelsEnabled=\"{}\"", st.labels_enabled() as u8);
             let opacity = if name.ends_with("polygons") { "0.7" } else { "1" };
@@ -238,7 +207,7 @@ const TABLE_COLUMNS: [(&str, &str, f64); 7] = [
     ("format_number(\"pmax_kpa\", 0)", "p max (kPa)", 12.0),
 ];
 
-fn layout(input: &ProjectInput, list: &[&Layer]) -> String {
+fn layout(input: &ProjectInput, list: &[Layer]) -> String {
     let mut items = String::new();
     let sans = |size: u32, weight: u32| format!("DejaVu Sans,{size},-1,5,{weight},0,0,0,0,0");
     // The page: A4 landscape.
@@ -292,7 +261,7 @@ fn layout(input: &ProjectInput, list: &[&Layer]) -> String {
         .map(|(f, h, w)| format!("          <column attribute=\"{}\" heading=\"{}\" hAlignment=\"1\" vAlignment=\"128\" width=\"{w}\" sortByRank=\"0\" sortOrder=\"0\"/>\n", xml(f), xml(h)))
         .collect();
     let filter = xml("\"path_id\" = attribute(@atlas_feature, 'path_id')");
-    let runout = id("runout");
+    let runout = id(Layer::Runout.name());
     let table = format!(
         "    <LayoutMultiFrame type=\"{ATTRIBUTE_TABLE}\" uuid=\"{{runout-table}}\" templateUuid=\"{{runout-table}}\" source=\"0\" vectorLayer=\"{runout}\" vectorLayerName=\"runout\" vectorLayerSource=\"./runout.gpkg|layername=runout\" vectorLayerProvider=\"ogr\" filterFeatures=\"true\" featureFilter=\"{filter}\" maxFeatures=\"30\" showGrid=\"1\" gridStrokeWidth=\"0.2\" cellMargin=\"1\" resizeMode=\"0\" emptyTableMode=\"0\" headerMode=\"0\" wrapBehavior=\"1\" showEmptyRows=\"0\">\n        <childFrame uuid=\"{{runout-table-frame}}\" templateUuid=\"{{runout-table-frame}}\"/>\n        <headerTextFormat><text-style fontFamily=\"DejaVu Sans\" fontSize=\"6.5\" fontWeight=\"75\" textColor=\"0,0,0,255\"/></headerTextFormat>\n        <contentTextFormat><text-style fontFamily=\"DejaVu Sans\" fontSize=\"6.5\" textColor=\"0,0,0,255\"/></contentTextFormat>\n        <displayColumns>\n{columns}        </displayColumns>\n    </LayoutMultiFrame>\n"
     );
@@ -308,8 +277,8 @@ fn layout(input: &ProjectInput, list: &[&Layer]) -> String {
     // The legend: the layers shown, as the map filters them.
     let legend_layers: String = list
         .iter()
-        .filter(|l| shown(l, input) && !matches!(l.name, "hillshade" | "elevation"))
-        .map(|l| format!("          <layer-tree-layer id=\"{}\" name=\"{}\" providerKey=\"ogr\" checked=\"Qt::Checked\" expanded=\"1\"/>\n", id(l.name), xml(l.title)))
+        .filter(|l| shown(**l, input) && !l.from_dem())
+        .map(|l| format!("          <layer-tree-layer id=\"{}\" name=\"{}\" providerKey=\"ogr\" checked=\"Qt::Checked\" expanded=\"1\"/>\n", id(l.name()), xml(l.title())))
         .collect();
     items += &item(
         LEGEND,
@@ -320,7 +289,7 @@ fn layout(input: &ProjectInput, list: &[&Layer]) -> String {
         &format!(" map_uuid=\"{{{MAP_UUID}}}\" title=\"\" columnCount=\"2\" splitLayer=\"1\" equalColumnWidth=\"0\" symbolWidth=\"6\" symbolHeight=\"3\" resizeToContents=\"0\" legendFilterByMap=\"1\" legendFilterByAtlas=\"1\" wrapChar=\"\" columnSpace=\"3\""),
         &format!("        <styles>\n          <style name=\"title\"><styleFont description=\"{}\" style=\"\"/></style>\n          <style name=\"group\"><styleFont description=\"{}\" style=\"\"/></style>\n          <style name=\"subgroup\"><styleFont description=\"{}\" style=\"\"/></style>\n          <style name=\"symbol\"><styleFont description=\"{}\" style=\"\"/></style>\n          <style name=\"symbolLabel\" marginTop=\"1\" marginLeft=\"1.5\"><styleFont description=\"{}\" style=\"\"/></style>\n        </styles>\n        <layer-tree-group>\n{legend_layers}        </layer-tree-group>\n", sans(9, 75), sans(8, 75), sans(7, 75), sans(7, 50), sans(7, 50)),
     );
-    let paths = id("paths");
+    let paths = id(Layer::Paths.name());
     format!(
         "  <Layouts>\n    <Layout name=\"Atlas of paths\" units=\"mm\" printResolution=\"300\" worldFileMap=\"\">\n      <PageCollection>\n{page}      </PageCollection>\n{items}{table}      <Atlas enabled=\"1\" coverageLayer=\"{paths}\" coverageLayerName=\"paths\" coverageLayerSource=\"./runout.gpkg|layername=paths\" coverageLayerProvider=\"ogr\" hideCoverage=\"0\" pageNameExpression=\"&quot;name&quot;\" filenamePattern=\"'runout_' || &quot;path_id&quot;\" sortFeatures=\"0\" filterFeatures=\"0\"/>\n    </Layout>\n  </Layouts>\n"
     )
@@ -329,7 +298,7 @@ fn layout(input: &ProjectInput, list: &[&Layer]) -> String {
 /// The project's XML.
 pub fn project(input: &ProjectInput) -> String {
     let list = layers(input);
-    let maplayers: String = list.iter().map(|l| map_layer(l, input)).collect();
+    let maplayers: String = list.iter().map(|l| map_layer(*l, input)).collect();
     format!(
         "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n<qgis version=\"3.22.0\" projectname=\"{title}\">\n  <homePath path=\"\"/>\n  <title>{title}</title>\n  <projectCrs>\n    <spatialrefsys nativeFormat=\"Wkt\"><wkt>{wkt}</wkt></spatialrefsys>\n  </projectCrs>\n{tree}  <projectlayers>\n{maplayers}  </projectlayers>\n  <properties>\n    <Paths>\n      <Absolute type=\"bool\">false</Absolute>\n    </Paths>\n  </properties>\n{layout}</qgis>\n",
         title = xml(input.title),

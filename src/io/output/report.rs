@@ -55,7 +55,7 @@ struct Part {
 }
 
 fn io(e: std::io::Error) -> String {
-    super::folder::io_words(&e)
+    crate::io::words::io_words(&e)
 }
 
 impl Part {

@@ -2,8 +2,9 @@
 //! beside each GeoJSON file (QGIS loads `name.qml` with `name.geojson`) and
 //! into the GeoPackage's `layer_styles` table (QGIS's default style there).
 
+use crate::io::output::layer::{Geometry, Layer, Quantity, Styling};
 use super::table::{boolean, text, timestamp, Table};
-use super::OutputOptions;
+use crate::io::output::options::OutputOptions;
 
 /// Colours for ordered classes, light to dark (RGB).
 const RAMP: [(u8, u8, u8); 6] =
@@ -243,7 +244,7 @@ pub fn qml(layer: &str, opts: &OutputOptions) -> Option<String> {
 
 /// The style of a map layer of the run with these options.
 pub fn style(layer: &str, opts: &OutputOptions) -> Option<Style> {
-    let class_labels = super::layers::class_labels(layer, opts);
+    let class_labels = crate::io::output::layers::class_labels(layer, opts);
     let n = class_labels.len();
     let zone_colors = |swiss: bool| -> Vec<(u8, u8, u8)> {
         if swiss && n == 3 {
@@ -267,22 +268,19 @@ pub fn style(layer: &str, opts: &OutputOptions) -> Option<Style> {
         0.5,
         true,
     );
-    Some(match layer {
-        "speed_envelope" => by_class(&class_labels, &zone_colors(false), Geom::Line),
-        "pressure_envelope" => by_class(&class_labels, &zone_colors(true), Geom::Line),
-        "speed_envelope_polygons" => by_class(&class_labels, &zone_colors(false), Geom::Fill),
-        "pressure_envelope_polygons" => by_class(&class_labels, &zone_colors(true), Geom::Fill),
-        "speed_zones" => zones(false, Geom::Line),
-        "pressure_zones" => zones(true, Geom::Line),
-        "speed_zone_polygons" => zones(false, Geom::Fill),
-        "pressure_zone_polygons" => zones(true, Geom::Fill),
-        "runout_lines" => by_scenario(&scenarios, Geom::Line, &runout_label),
-        "runout_points" => by_scenario(&scenarios, Geom::Marker, ""),
-        "beta_points" => {
+    let layer = Layer::named(layer)?;
+    let pressure = layer.quantity() == Some(Quantity::Pressure);
+    let fill_or_line = if layer.geometry() == Geometry::Polygon { Geom::Fill } else { Geom::Line };
+    Some(match layer.styling() {
+        Styling::Class => by_class(&class_labels, &zone_colors(pressure), fill_or_line),
+        Styling::ScenarioAndClass => zones(pressure, fill_or_line),
+        Styling::Scenario if layer.geometry() == Geometry::Point => by_scenario(&scenarios, Geom::Marker, ""),
+        Styling::Scenario => by_scenario(&scenarios, Geom::Line, &runout_label),
+        Styling::BetaPoint => {
             single(Geom::Marker, (0, 90, 200), &[("name", "triangle")], &labels("name", false, 0, 0, 1.5, true))
         }
-        "paths" => paths(),
-        _ => return None,
+        Styling::Path => paths(),
+        Styling::Hillshade | Styling::Elevation | Styling::None => return None,
     })
 }
 

@@ -1,64 +1,10 @@
-//! The errors of a run: a fatal error stops it (exit 1); a path's own error
-//! stops only that path; a scenario's (`RunoutError`, `SpeedError`) only
-//! that scenario. Messages say what is wrong and what to do.
+//! Why a path, or a scenario of it, has no result. A path's own error
+//! stops only that path; a scenario's (`RunoutError`, `SpeedError` of the
+//! science) only that scenario. Messages say what is wrong and what to do.
 
 use crate::science::beta::BetaError;
 use crate::science::profile::ProfileError;
 use thiserror::Error;
-
-/// Which input a message is about.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Input {
-    Dem,
-    Paths,
-    SplitPoints,
-    Runouts,
-    FitFile,
-    JobFile,
-}
-
-impl std::fmt::Display for Input {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            Input::Dem => "DEM",
-            Input::Paths => "paths layer",
-            Input::SplitPoints => "split-point layer",
-            Input::Runouts => "run-out layer",
-            Input::FitFile => "fit file",
-            Input::JobFile => "job file",
-        })
-    }
-}
-
-/// An error that stops the whole run.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum FatalError {
-    /// A flag or job key without physical or practical sense.
-    #[error("{0}")]
-    Setting(String),
-    /// An input that cannot be used at all.
-    #[error("{input} {path}: {problem}")]
-    Input { input: Input, path: String, problem: String },
-    /// The outputs cannot be written.
-    #[error("{0}")]
-    Output(String),
-    /// Another run holds the output folder.
-    #[error("another runout run (process {pid}) is writing to {out}: wait for it to end, or choose another --out")]
-    Locked { out: String, pid: String },
-    /// SIGINT or SIGTERM.
-    #[error("interrupted: the partial output was removed; {out} holds the previous run, if there was one")]
-    Interrupted { out: String },
-}
-
-/// A setting that cannot be used.
-pub fn fatal(msg: impl Into<String>) -> FatalError {
-    FatalError::Setting(msg.into())
-}
-
-/// An input that cannot be used.
-pub fn bad_input(input: Input, path: &str, problem: impl Into<String>) -> FatalError {
-    FatalError::Input { input, path: path.to_string(), problem: problem.into() }
-}
 
 /// Why a feature's geometry cannot be a path (or a point).
 #[derive(Debug, Clone, PartialEq, Error, serde::Serialize, serde::Deserialize)]

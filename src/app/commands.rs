@@ -1,0 +1,161 @@
+//! Each command's arguments (with its `--help`), and the small commands
+//! that need no engine: `ranges`, `layers`, `dist` and `qgis-plugin`.
+
+use crate::app::error::FatalError;
+use crate::app::exit;
+use crate::app::progress::ProgressMode;
+use clap::Args;
+use std::path::PathBuf;
+
+/// Runs a job: profiles, beta points and run-out for every path.
+///
+/// Settings come from JOB (a runout.toml) and from flags, the flags
+/// winning; job-file keys are the flag names with '_' for '-', and input
+/// paths in a job file are relative to its folder. With neither a job nor
+/// --dem/--paths, the bundled sample job runs into out/.
+///
+/// Exit code: 0 when every requested result was computed; 2 when the
+/// run finished but some paths or scenarios have none (their status in
+/// paths.csv and runout.csv says why); 1 when nothing usable came of it
+/// (bad flags or job, unreadable inputs, no paths, outputs not
+/// written). --out then keeps the previous run whole.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Job file (runout.toml).
+    pub job: Option<PathBuf>,
+    /// How the run shows its progress: a bar on a terminal (auto), JSON lines on stderr for a program (json: start, progress, warning, note, path_error, error, end), or worded lines only (off).
+    #[arg(long, value_enum, default_value_t = ProgressMode::Auto, value_name = "HOW")]
+    pub progress: ProgressMode,
+    #[command(flatten)]
+    pub settings: Box<crate::app::settings::Settings>,
+}
+
+/// Calibrates a mountain range from observed extreme run-outs.
+///
+/// Fits the Gumbel run-out-ratio distribution (u, b) by least squares
+/// through Weibull plotting positions, with the maximum-likelihood fit
+/// and goodness of fit for comparison, and the alpha-beta regression.
+///
+/// Writes fit.json (use it with `runout run --fit fit.json`),
+/// fit_paths.csv and fit_gumbel.svg. Paths whose observed run-out lies
+/// above their beta point or off the path are reported and left out; a
+/// fit needs at least 5 paths. Exit code: 0, 2 when some were left out,
+/// 1 on a fatal error (or degenerate data).
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    /// As for `run`: auto, bar, json or off.
+    #[arg(long, value_enum, default_value_t = ProgressMode::Auto, value_name = "HOW")]
+    pub progress: ProgressMode,
+    #[command(flatten)]
+    pub settings: Box<crate::app::fit::FitSettings>,
+}
+
+/// Joins the shards of one run (`runout run --shard K/N`, each into its
+/// own --out) into the outputs of the single run, byte for byte.
+///
+/// Give the output folders of all N shards, in any order. Each holds
+/// runout-shard.json (the shard's settings) and runout-shard.bin (its
+/// paths' results). The DEM, the paths and split points are read again
+/// (from where the shards read them: run merge where the shards ran, or
+/// give them absolute paths or URLs), the science is not. Exit code as
+/// for `run`: 0, 2 when some paths or scenarios have no result, 1 when
+/// the shards are not the whole of one run.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shards' output folders.
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Output directory of the merged run.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Worker threads for the writers; 0 means one per core. [default: 0]
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// As for `run`: auto, bar, json or off.
+    #[arg(long, value_enum, default_value_t = ProgressMode::Auto, value_name = "HOW")]
+    pub progress: ProgressMode,
+}
+
+/// Lists the Gumbel range presets and the alpha-beta regression sets,
+/// with their coefficients and sources.
+#[derive(Debug, Args)]
+pub struct RangesArgs {
+    /// As JSON: one object per preset or set, with its --model (and --range).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Lists the map layers a run can write: name, title, geometry, group and
+/// style, as the GeoPackage, the project and the QGIS plugin name them.
+#[derive(Debug, Args)]
+pub struct LayersArgs {
+    /// As JSON: one object per layer.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Writes the QGIS plugin (a Processing provider that runs this binary)
+/// as runout_processing.zip into DIR, for QGIS's Plugins > Manage and
+/// Install Plugins > Install from ZIP.
+#[derive(Debug, Args)]
+pub struct QgisPluginArgs {
+    /// Folder to write runout_processing.zip into.
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    pub out: PathBuf,
+    /// Pack this runout executable and its data folder into the zip
+    /// (bundled build only), as runout_processing-PLATFORM.zip: the
+    /// plugin then runs it with nothing else installed.
+    #[arg(long)]
+    pub with_binary: bool,
+}
+
+/// Writes a folder that runs anywhere on this platform with nothing
+/// else installed: the executable and its data (share/proj, share/gdal).
+/// Bundled build only (`cargo build --release --features bundled`).
+#[derive(Debug, Args)]
+pub struct DistArgs {
+    /// Folder to write into (made if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+/// `runout ranges`.
+pub fn ranges(args: RangesArgs) -> Result<u8, FatalError> {
+    if args.json {
+        println!("{}", crate::science::ranges::describe_json());
+    } else {
+        print!("{}", crate::science::ranges::describe());
+    }
+    Ok(exit::COMPLETE)
+}
+
+/// `runout dist`.
+pub fn dist(args: DistArgs) -> Result<u8, FatalError> {
+    let exe = crate::io::gdal_env::write_dist(&args.out).map_err(FatalError::Package)?;
+    println!(
+        "wrote {} and its data folder: copy the folder {} anywhere and run it from there",
+        exe.display(),
+        args.out.display()
+    );
+    Ok(exit::COMPLETE)
+}
+
+/// `runout qgis-plugin`.
+pub fn qgis_plugin(args: QgisPluginArgs) -> Result<u8, FatalError> {
+    let path = crate::app::qgis_plugin::write_zip(&args.out, args.with_binary).map_err(FatalError::Package)?;
+    println!(
+        "wrote {}: in QGIS, Plugins > Manage and Install Plugins > Install from ZIP; the algorithms are in the Processing Toolbox under runout",
+        path.display()
+    );
+    Ok(exit::COMPLETE)
+}
+
+/// `runout layers`.
+pub fn layers(args: LayersArgs) -> Result<u8, FatalError> {
+    if args.json {
+        println!("{}", crate::io::output::layer::describe_json());
+    } else {
+        print!("{}", crate::io::output::layer::describe());
+    }
+    Ok(exit::COMPLETE)
+}

@@ -1,0 +1,138 @@
+//! A run's outputs as its paths come, and the tally of their results:
+//! what `runout run` and `runout merge` share.
+
+use crate::app::engine::Prepared;
+use crate::app::error::FatalError;
+use crate::app::exit;
+use crate::app::progress::Reporter;
+use crate::app::settings::Job;
+use crate::io::output::error::OutputError;
+use crate::io::output::folder::{Manifest, RunFolder};
+use crate::io::output::run_writer::{RunStart, RunWriter};
+use crate::outcome::{PathOutcome, Tally};
+
+/// A run's writers, the tally of its paths' results, and its time writing.
+pub struct RunOutput<'a> {
+    writer: RunWriter<'a>,
+    tally: Tally,
+    ds: f64,
+    model: &'a str,
+    writing: f64,
+}
+
+/// What a finished run tells its caller.
+pub struct Done {
+    pub code: u8,
+    /// "N paths (...), M of K scenarios complete; profile step ..., model ..."
+    pub counts: String,
+    /// Seconds the writers took (in part beside the computing).
+    pub writing: f64,
+    tally: Tally,
+}
+
+impl<'a> RunOutput<'a> {
+    /// Says the inputs' warnings and opens every output file in `folder`.
+    pub fn create(
+        job: &'a Job,
+        prepared: &'a Prepared,
+        folder: &RunFolder,
+        reporter: &Reporter,
+    ) -> Result<RunOutput<'a>, FatalError> {
+        for w in &prepared.warnings {
+            reporter.warning(w);
+        }
+        let summary = job.summary(prepared.ds);
+        let start = RunStart {
+            crs_wkt: prepared.dem.crs_wkt.clone(),
+            dem_path: &prepared.dem.path,
+            ids: prepared.features.iter().map(|f| f.id.as_str()).collect(),
+            dem_vrt: match &prepared.dem.tiles {
+                Some(index) => Some(crate::io::input::mosaic::vrt_bytes(index).map_err(|e| {
+                    OutputError::write(folder.out().join("dem.vrt"), format!("the mosaic's VRT cannot be read ({e})"))
+                })?),
+                None => None,
+            },
+            polygons: job.outputs.zone_width.is_some()
+                || prepared.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),
+        };
+        let writer = RunWriter::create(&job.outputs, &job.science.zones, &summary, start, folder.path(), folder.out())?;
+        Ok(RunOutput { writer, tally: Tally::default(), ds: prepared.ds, model: job.science.model.name(), writing: 0.0 })
+    }
+
+    /// Says what went wrong with the chunk's paths and writes them.
+    pub fn write_chunk(&mut self, chunk: Vec<PathOutcome>, reporter: &Reporter) -> Result<(), FatalError> {
+        for r in &chunk {
+            self.tally.add(r);
+            if r.reversed {
+                reporter.note(&r.id, &r.name, "was drawn uphill and has been turned round");
+            }
+            match &r.analysis {
+                Err(e) => reporter.path_error(&r.id, &r.name, None, &e.to_string()),
+                Ok(a) => {
+                    for s in a.scenarios.iter().filter(|s| !s.complete()) {
+                        reporter.path_error(&r.id, &r.name, Some(&s.level.label()), &s.status());
+                    }
+                }
+            }
+        }
+        let t = std::time::Instant::now();
+        let written = self.writer.write_chunk(&chunk);
+        self.writing += t.elapsed().as_secs_f64();
+        Ok(written?)
+    }
+
+    /// Closes the files and puts the run in place, its manifest with the
+    /// exit code.
+    pub fn finish(self, folder: RunFolder, mut manifest: Manifest) -> Result<Done, FatalError> {
+        let t = std::time::Instant::now();
+        self.writer.finish()?;
+        let writing = self.writing + t.elapsed().as_secs_f64();
+        let tally = self.tally;
+        let code = if tally.complete() { exit::COMPLETE } else { exit::PARTIAL };
+        manifest.exit_code = code as i32;
+        folder.commit(manifest)?;
+        let counts = format!(
+            "{} paths ({} ok, {} failed), {} of {} scenarios complete; profile step {} m, model {}",
+            tally.paths,
+            tally.paths - tally.failed_paths,
+            tally.failed_paths,
+            tally.scenarios - tally.failed_scenarios,
+            tally.scenarios,
+            self.ds,
+            self.model,
+        );
+        Ok(Done { code, counts, writing, tally })
+    }
+}
+
+impl Done {
+    /// The counts of `--progress json`'s end event.
+    pub fn tally_json(&self) -> serde_json::Value {
+        let t = &self.tally;
+        serde_json::json!({
+            "paths": t.paths, "paths_ok": t.paths - t.failed_paths, "paths_failed": t.failed_paths,
+            "scenarios": t.scenarios, "scenarios_complete": t.scenarios - t.failed_scenarios,
+        })
+    }
+}
+
+/// Settings as JSON for the manifest, unset ones left out.
+pub fn settings_json(s: &impl serde::Serialize) -> serde_json::Value {
+    let mut v = serde_json::to_value(s).unwrap_or_default();
+    if let Some(m) = v.as_object_mut() {
+        m.retain(|_, v| !v.is_null());
+    }
+    v
+}
+
+/// The DEM, paths and split points a job reads, for the manifest.
+pub fn job_inputs(job: &Job) -> Vec<String> {
+    let mut inputs = vec![job.dem.clone(), job.paths.clone()];
+    inputs.extend(job.split_points.clone());
+    inputs
+}
+
+/// The run's scenarios by name, for the start event.
+pub fn scenario_names(job: &Job) -> Vec<String> {
+    job.outputs.levels.iter().map(|l| l.label()).collect()
+}

@@ -1,0 +1,270 @@
+//! The shards of one run (`--shard K/N`) joined into the outputs of a
+//! single run. Each shard keeps its paths' outcomes, exactly, in
+//! `runout-shard.bin` beside its outputs, and what it was run with in
+//! `runout-shard.json`. `runout merge` reads them back in input order and
+//! hands them to the same writers a single run uses, in the same chunks:
+//! the merged folder is the single run's, byte for byte.
+
+use crate::app::error::{fatal, FatalError};
+use crate::outcome::PathOutcome;
+use crate::app::shard::Shard;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{BufReader, BufWriter, Read, Write};
+use std::path::{Path, PathBuf};
+
+/// The outcomes of a shard's paths, in input order.
+pub const OUTCOMES: &str = "runout-shard.bin";
+/// What a shard was run with.
+pub const SHARD_INFO: &str = "runout-shard.json";
+/// The layout of `runout-shard.bin`; merge refuses any other.
+const FORMAT: u32 = 1;
+/// No outcome is larger: a bound on what reading a damaged file allocates
+/// (a path of `MAX_PROFILE_POINTS` points is far below it).
+const MAX_RECORD: usize = 1 << 30;
+
+/// What the paths layer held when the shard ran: merge checks that it
+/// reads the same.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct LayerPrint {
+    /// Features in the whole layer (every shard's).
+    pub paths: usize,
+    /// `outcome::stable_hash` of their ids, in input order, one per line.
+    pub ids_hash: u64,
+}
+
+impl LayerPrint {
+    pub fn of<'a>(ids: impl Iterator<Item = &'a str>) -> LayerPrint {
+        let mut joined = String::new();
+        let mut paths = 0;
+        for id in ids {
+            joined.push_str(id);
+            joined.push('\n');
+            paths += 1;
+        }
+        LayerPrint { paths, ids_hash: crate::outcome::stable_hash(&joined) }
+    }
+}
+
+/// `runout-shard.json`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ShardInfo {
+    pub format: u32,
+    pub version: String,
+    /// "K/N".
+    pub shard: String,
+    pub layer: LayerPrint,
+    /// The run's settings as given (the job file's and the flags, merged).
+    pub settings: serde_json::Value,
+    /// Paths in this shard.
+    pub outcomes: usize,
+}
+
+/// Writes a shard's outcomes as its chunks come, each a length and its
+/// postcard encoding.
+pub struct OutcomeWriter {
+    file: BufWriter<File>,
+    dir: PathBuf,
+    count: usize,
+}
+
+impl OutcomeWriter {
+    pub fn create(dir: &Path) -> Result<OutcomeWriter, String> {
+        let file = File::create(dir.join(OUTCOMES)).map_err(|e| crate::io::words::io_words(&e))?;
+        Ok(OutcomeWriter { file: BufWriter::with_capacity(1 << 20, file), dir: dir.to_path_buf(), count: 0 })
+    }
+
+    pub fn append(&mut self, chunk: &[PathOutcome]) -> Result<(), String> {
+        for r in chunk {
+            let bytes = postcard::to_stdvec(r).map_err(|e| format!("cannot encode {}: {e}", r.label()))?;
+            self.file
+                .write_all(&(bytes.len() as u64).to_le_bytes())
+                .map_err(|e| crate::io::words::io_words(&e))?;
+            self.file.write_all(&bytes).map_err(|e| crate::io::words::io_words(&e))?;
+            self.count += 1;
+        }
+        Ok(())
+    }
+
+    /// Closes the outcomes and writes `runout-shard.json` beside them.
+    pub fn finish(self, shard: Shard, layer: LayerPrint, settings: serde_json::Value) -> Result<(), String> {
+        let words = |e: std::io::Error| crate::io::words::io_words(&e);
+        let mut file = self.file.into_inner().map_err(|e| words(e.into_error()))?;
+        file.flush().map_err(words)?;
+        let info = ShardInfo {
+            format: FORMAT,
+            version: env!("CARGO_PKG_VERSION").into(),
+            shard: shard.to_string(),
+            layer,
+            settings,
+            outcomes: self.count,
+        };
+        let text = serde_json::to_string_pretty(&info).map_err(|e| e.to_string())?;
+        std::fs::write(self.dir.join(SHARD_INFO), text + "\n").map_err(words)
+    }
+}
+
+/// Reads a shard's outcomes back, one at a time.
+pub struct OutcomeReader {
+    file: BufReader<File>,
+    path: PathBuf,
+    left: usize,
+}
+
+impl OutcomeReader {
+    fn open(dir: &Path, count: usize) -> Result<OutcomeReader, FatalError> {
+        let path = dir.join(OUTCOMES);
+        let file = File::open(&path)
+            .map_err(|e| fatal(format!("cannot read {}: {}", path.display(), crate::io::words::io_words(&e))))?;
+        Ok(OutcomeReader { file: BufReader::with_capacity(1 << 20, file), path, left: count })
+    }
+
+    fn next_outcome(&mut self) -> Result<Option<PathOutcome>, FatalError> {
+        if self.left == 0 {
+            return Ok(None);
+        }
+        let damaged = |what: String| fatal(format!("{} is damaged ({what}): run the shard again", self.path.display()));
+        let mut len = [0u8; 8];
+        self.file.read_exact(&mut len).map_err(|e| damaged(e.to_string()))?;
+        let len = u64::from_le_bytes(len) as usize;
+        if len > MAX_RECORD {
+            return Err(damaged(format!("a record of {len} bytes")));
+        }
+        let mut bytes = vec![0u8; len];
+        self.file.read_exact(&mut bytes).map_err(|e| damaged(e.to_string()))?;
+        self.left -= 1;
+        postcard::from_bytes(&bytes).map(Some).map_err(|e| damaged(e.to_string()))
+    }
+}
+
+/// The shards of one run, checked to be whole and alike.
+pub struct Shards {
+    /// The run's settings, without the shard's own (`without_shard`).
+    pub settings: serde_json::Value,
+    pub layer: LayerPrint,
+    readers: Vec<(OutcomeReader, Option<PathOutcome>)>,
+}
+
+impl Shards {
+    /// Opens the shards in `dirs`: all N of one run, each once, run with
+    /// the same settings on the same paths.
+    pub fn open(dirs: &[PathBuf]) -> Result<Shards, FatalError> {
+        if dirs.is_empty() {
+            return Err(fatal("give the output folders of the shards to merge"));
+        }
+        let mut found: BTreeMap<u64, (PathBuf, ShardInfo)> = BTreeMap::new();
+        let mut n = None;
+        for dir in dirs {
+            let info = read_info(dir)?;
+            let shard: Shard =
+                info.shard.parse().map_err(|e| fatal(format!("{}: {e}", dir.join(SHARD_INFO).display())))?;
+            match n {
+                None => n = Some(shard.n),
+                Some(n) if n != shard.n => {
+                    return Err(fatal(format!(
+                        "{} is shard {shard} but {} is of {n} shards: merge the shards of one run",
+                        dir.display(),
+                        found.values().next().map_or(String::new(), |(d, _)| d.display().to_string()),
+                    )))
+                }
+                Some(_) => {}
+            }
+            if let Some((other, _)) = found.get(&shard.k) {
+                return Err(fatal(format!(
+                    "{} and {} are both shard {shard}: give each shard once",
+                    other.display(),
+                    dir.display()
+                )));
+            }
+            found.insert(shard.k, (dir.clone(), info));
+        }
+        let n = n.unwrap_or(0);
+        let missing: Vec<String> = (1..=n).filter(|k| !found.contains_key(k)).map(|k| format!("{k}/{n}")).collect();
+        if !missing.is_empty() {
+            return Err(fatal(format!(
+                "shard {} missing: give the folders of all {n} shards (a shard that failed must be run again)",
+                missing.join(", ")
+            )));
+        }
+        let (first_dir, first) = found.values().next().map(|(d, i)| (d.clone(), i.clone())).unwrap();
+        let bare = without_shard(&first.settings);
+        for (dir, info) in found.values() {
+            if info.layer != first.layer {
+                return Err(fatal(format!(
+                    "{} and {} were run on different path layers: run every shard on the same one",
+                    first_dir.display(),
+                    dir.display()
+                )));
+            }
+            if without_shard(&info.settings) != bare {
+                return Err(fatal(format!(
+                    "{} and {} were run with different settings ({}): run every shard with the same job",
+                    first_dir.display(),
+                    dir.display(),
+                    differences(&bare, &without_shard(&info.settings)).join(", ")
+                )));
+            }
+        }
+        let mut readers = Vec::with_capacity(found.len());
+        for (dir, info) in found.values() {
+            let mut r = OutcomeReader::open(dir, info.outcomes)?;
+            let head = r.next_outcome()?;
+            readers.push((r, head));
+        }
+        Ok(Shards { settings: bare, layer: first.layer, readers })
+    }
+
+    /// The next path in input order, from whichever shard holds it.
+    pub fn next_outcome(&mut self) -> Result<Option<PathOutcome>, FatalError> {
+        let lowest =
+            self.readers.iter().enumerate().filter_map(|(i, (_, head))| head.as_ref().map(|h| (h.index, i))).min();
+        let Some((_, i)) = lowest else { return Ok(None) };
+        let (reader, head) = &mut self.readers[i];
+        let next = reader.next_outcome()?;
+        Ok(std::mem::replace(head, next))
+    }
+}
+
+fn read_info(dir: &Path) -> Result<ShardInfo, FatalError> {
+    let path = dir.join(SHARD_INFO);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        let why = if e.kind() == std::io::ErrorKind::NotFound {
+            "not there: is this the --out of a `runout run --shard K/N` that finished?".to_string()
+        } else {
+            crate::io::words::io_words(&e)
+        };
+        fatal(format!("cannot read {}: {why}", path.display()))
+    })?;
+    let info: ShardInfo = serde_json::from_str(&text)
+        .map_err(|e| fatal(format!("{} is damaged ({e}): run the shard again", path.display())))?;
+    if info.format != FORMAT {
+        return Err(fatal(format!(
+            "{} was written by runout {} in another layout: run the shards and merge with one version",
+            path.display(),
+            info.version
+        )));
+    }
+    Ok(info)
+}
+
+/// The settings that make the run's results: all but the shard and what
+/// belongs to the machine a shard ran on (its folder, threads, cache).
+fn without_shard(settings: &serde_json::Value) -> serde_json::Value {
+    let mut s = settings.clone();
+    if let Some(m) = s.as_object_mut() {
+        for key in ["shard", "out", "threads", "cache_mb"] {
+            m.remove(key);
+        }
+    }
+    s
+}
+
+/// The settings that differ between two shards, by name.
+fn differences(a: &serde_json::Value, b: &serde_json::Value) -> Vec<String> {
+    let (Some(a), Some(b)) = (a.as_object(), b.as_object()) else { return vec![] };
+    let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter().filter(|k| a.get(*k) != b.get(*k)).map(|k| k.replace('_', "-")).collect()
+}

@@ -1,0 +1,104 @@
+//! What the writers need of a run's settings, and the choices of outputs
+//! and formats (`--outputs`, `--vector-format`, `--plot-format`).
+
+use clap::ValueEnum;
+use serde::{Deserialize, Serialize};
+
+/// What the writers need of a run's settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputOptions {
+    /// The run-out model's name, for the `model` column.
+    pub model: String,
+    /// Length of the run-out lines across the path (m).
+    pub line_width: f64,
+    /// Flow density of the impact pressure (kg/m^3).
+    pub rho: f64,
+    pub speed_breaks: Vec<f64>,
+    pub pressure_breaks: Vec<f64>,
+    /// Zone polygon width for paths without a `width` attribute.
+    pub zone_width: Option<f64>,
+    pub plots: bool,
+    pub plot_formats: Vec<PlotFormat>,
+    /// The run's scenarios, in model order.
+    pub levels: Vec<crate::science::runout::Level>,
+    /// The scenario the zone layers show by default.
+    pub map_scenario: crate::science::runout::Level,
+    /// Write runout.qgs.
+    pub project: bool,
+    /// The outputs to write (`--outputs`).
+    pub outputs: Vec<OutputKind>,
+    /// The map layers' formats (`--vector-format`).
+    pub vector_formats: Vec<VectorFormat>,
+    /// Columns that do not apply to this run (`p` of a regression run,
+    /// `sd` of a Gumbel run), left out of the GeoJSON files.
+    pub inapplicable: Vec<&'static str>,
+}
+
+impl OutputOptions {
+    pub fn wants(&self, kind: OutputKind) -> bool {
+        self.outputs.contains(&kind)
+    }
+
+    pub fn writes(&self, format: VectorFormat) -> bool {
+        self.vector_formats.contains(&format)
+    }
+
+    /// A scenario's rank among the run's (`runout::ranks`): 1 for the
+    /// shortest run-out, the most extreme last.
+    pub fn rank(&self, level: crate::science::runout::Level) -> usize {
+        let ranks = crate::science::runout::ranks(&self.levels);
+        self.levels.iter().position(|l| *l == level).map_or(0, |i| ranks[i])
+    }
+}
+
+/// An output a run can write (`--outputs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum, Deserialize, Serialize)]
+pub enum OutputKind {
+    #[value(name = "paths.csv")]
+    #[serde(rename = "paths.csv")]
+    PathsCsv,
+    #[value(name = "runout.csv")]
+    #[serde(rename = "runout.csv")]
+    RunoutCsv,
+    #[value(name = "profiles.csv")]
+    #[serde(rename = "profiles.csv")]
+    ProfilesCsv,
+    #[value(name = "speeds.csv")]
+    #[serde(rename = "speeds.csv")]
+    SpeedsCsv,
+    /// The per-scenario speed and pressure zone layers.
+    #[value(name = "zones")]
+    #[serde(rename = "zones")]
+    Zones,
+    /// The hazard envelope layers.
+    #[value(name = "envelope")]
+    #[serde(rename = "envelope")]
+    Envelope,
+    #[value(name = "plots")]
+    #[serde(rename = "plots")]
+    Plots,
+    #[value(name = "report")]
+    #[serde(rename = "report")]
+    Report,
+    #[value(name = "project")]
+    #[serde(rename = "project")]
+    Project,
+}
+
+/// A vector format of the map layers (`--vector-format`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum VectorFormat {
+    Gpkg,
+    Geojson,
+    Fgb,
+}
+
+/// A file format of the long-profile plots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlotFormat {
+    Svg,
+    Png,
+}
+

@@ -1,0 +1,29 @@
+//! I/O errors in words, for messages.
+
+use std::io::ErrorKind;
+
+/// An I/O error in words: "the disk is full" rather than an OS code.
+pub fn io_words(e: &std::io::Error) -> String {
+    match e.kind() {
+        ErrorKind::StorageFull => "the disk is full".into(),
+        ErrorKind::PermissionDenied => "permission denied".into(),
+        ErrorKind::ReadOnlyFilesystem => "the file system is read-only".into(),
+        ErrorKind::InvalidFilename => "the file name is too long or not allowed".into(),
+        ErrorKind::NotFound => "no such file or folder".into(),
+        ErrorKind::QuotaExceeded => "the disk quota is used up".into(),
+        _ => e.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn io_errors_in_words() {
+        let full = std::io::Error::from(ErrorKind::StorageFull);
+        assert_eq!(io_words(&full), "the disk is full");
+        let long = std::io::Error::from(ErrorKind::InvalidFilename);
+        assert_eq!(io_words(&long), "the file name is too long or not allowed");
+    }
+}
