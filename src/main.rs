@@ -58,7 +58,7 @@ fn main() -> ExitCode {
     runout::io::output::folder::remove_partial_on_signal(reporter.is_json());
     let result = match cli.command {
         Command::Run(a) => runout::app::run::run(a.job, *a.settings, &reporter),
-        Command::Fit(a) => runout::app::fit::command(*a.settings, &reporter),
+        Command::Fit(a) => runout::app::fit::command(a.job, *a.settings, &reporter),
         Command::Merge(a) => runout::app::merge::merge(a.dirs, a.out, a.threads, &reporter),
         Command::Ranges(a) => runout::app::commands::ranges(a),
         Command::Layers(a) => runout::app::commands::layers(a),

@@ -149,15 +149,19 @@ fn bad_observations_are_reported_and_left_out() {
     assert!(!d.join("fit").join("fit.json").exists());
 
     // Run-outs that reach farther the steeper the path, so much that alpha
-    // falls as beta grows: no alpha-beta regression (exit 1).
+    // falls as beta grows: no alpha-beta regression, the Gumbel range kept
+    // (exit 2: partly done).
     let falling: Vec<(String, (f64, f64))> =
         (3..N).map(|i| (format!("p{i}"), map(U0 + (1.05 + 1.2 * i as f64 / N as f64) * xb(i), v_of(i)))).collect();
     let refs: Vec<(&str, (f64, f64))> = falling.iter().map(|(i, p)| (i.as_str(), *p)).collect();
     write_points(&d.join("observed.gpkg"), Some(EPSG), &refs);
     let r = fit(d, &[]);
-    assert_eq!(r.code, 1, "{}", r.stderr);
-    assert!(r.stderr.contains("the alpha-beta regression does not hold on these paths"), "{}", r.stderr);
-    assert!(!d.join("fit").join("fit.json").exists());
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("the alpha-beta regression of these paths is unusable: alpha falls as beta grows (k1 = -"), "{}", r.stderr);
+    let f = json(&r.out.join("fit.json"));
+    assert!(f["regression"]["k1"].as_f64().unwrap() < 0.0, "the statistics are kept: {}", f["regression"]);
+    assert!(f["regression"]["unusable"].as_str().unwrap().starts_with("alpha falls as beta grows"));
+    assert!(f["gumbel"]["b"].as_f64().unwrap() > 0.0);
 }
 
 /// `runout fit --progress json`: every path counted, the end says how many
@@ -178,4 +182,70 @@ fn fit_says_its_progress_as_json_lines() {
     assert_eq!((end["event"].as_str(), end["exit_code"].as_u64()), (Some("end"), Some(0)));
     assert_eq!(end["paths_fitted"], N);
     assert!(end["files"].as_array().unwrap().iter().any(|f| f == "fit.json"));
+}
+
+/// Paths that share one slope give a clean Gumbel range and no regression
+/// (every beta alike): the fit keeps the range, marks the regression
+/// unusable and says why (exit 2); the regression then refuses to run.
+#[test]
+fn a_degenerate_regression_keeps_the_gumbel_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup_on(d, true, one_slope);
+    let r = fit(d, &[]);
+    assert_eq!(r.code, 2, "{}\n{}", r.stdout, r.stderr);
+    // Their beta angles agree to the last digits: R is nil.
+    assert!(r.stderr.contains("the alpha-beta regression of these paths is unusable: R = 0.000, below the 0.3"), "{}", r.stderr);
+    let f = json(&r.out.join("fit.json"));
+    let (u, b) = (f["gumbel"]["u"].as_f64().unwrap(), f["gumbel"]["b"].as_f64().unwrap());
+    // As for the fit on many slopes: within three sampling errors.
+    assert!((u - U).abs() < 0.03 && (b - B).abs() < 0.025, "u = {u}, b = {b}");
+    let reg = &f["regression"];
+    assert!(reg["unusable"].as_str().unwrap().contains("beta angles are too alike"), "{reg}");
+    assert!(reg["r"].as_f64().unwrap().abs() < 5e-4, "the statistics are kept: {reg}");
+    assert_eq!(reg["n"], N);
+
+    let (dem, paths, fit_json) = (d.join("dem.tif"), d.join("paths.gpkg"), r.out.join("fit.json"));
+    let base = ["--dem", s(&dem), "--paths", s(&paths), "--fit", s(&fit_json)];
+    // The range runs: x_p from the fitted u and b.
+    let gumbel = run(&d.join("gumbel"), &[&base[..], &["--p", "0.5"]].concat());
+    assert!(gumbel.code == 0 || gumbel.code == 2, "{}", gumbel.stderr);
+    let x50 = u - b * (-(0.5f64).ln()).ln();
+    let rows = gumbel.csv("runout.csv");
+    assert_eq!(rows.len(), N);
+    assert!(rows.iter().all(|ro| (num(ro, "x_p") - x50).abs() < 1e-4));
+    // The regression does not: exit 1, naming why, nothing written.
+    let reg_run = run(&d.join("regression"), &[&base[..], &["--model", "ab-fit"]].concat());
+    assert_eq!(reg_run.code, 1, "{}", reg_run.stderr);
+    assert!(reg_run.stderr.contains("its alpha-beta regression is unusable (R = 0.000, below the 0.3"), "{}", reg_run.stderr);
+    assert!(!d.join("regression").exists());
+}
+
+/// `runout fit` takes the run's own checks of the inputs it shares with it,
+/// in the same words, and leaves out a path whose id another has.
+#[test]
+fn fit_checks_its_inputs_as_run_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(d, true);
+    let (dem, paths) = (d.join("dem.tif"), d.join("paths.gpkg"));
+    for (flag, value, words) in [
+        ("--split-max-dist", "0", "--split-max-dist must be a positive number, not 0"),
+        ("--beta-min-run", "NaN", "--beta-min-run must be 0 or more metres, not NaN"),
+        ("--ds", "NaN", "--ds must be a positive number, not NaN"),
+        ("--beta-angle", "95", "--beta-angle must lie between 0 and 90 degrees, not 95"),
+    ] {
+        let f = fit(d, &[flag, value]);
+        let r = run(&d.join("run"), &["--dem", s(&dem), "--paths", s(&paths), flag, value]);
+        assert_eq!((f.code, r.code), (1, 1), "{flag} {value}: {}\n{}", f.stderr, r.stderr);
+        assert!(f.stderr.contains(words) && r.stderr.contains(words), "{flag}: {}\n{}", f.stderr, r.stderr);
+    }
+    // A second path named p3 is left out as run fails it.
+    let mut feats: Vec<LineFeature> =
+        (0..N).map(|i| line(&format!("p{i}"), &[(U0, v_of(i)), (U0 + 1500.0, v_of(i))])).collect();
+    feats[10] = line("p3", &[(U0, v_of(10)), (U0 + 1500.0, v_of(10))]);
+    write_lines(&d.join("paths.gpkg"), Some(EPSG), &feats);
+    let f = fit(d, &["--match-max-dist", "100"]);
+    assert_eq!(f.code, 2, "{}", f.stderr);
+    assert!(f.stderr.contains("duplicate path id p3 (feature 3 has it too)"), "{}", f.stderr);
 }

@@ -2,7 +2,7 @@
 //! with the default class breaks, and every style is well-formed QML.
 //! `RUNOUT_BLESS=1 cargo test --test styles` rewrites them.
 
-use runout::app::settings::{Job, Settings};
+use runout::app::{job::Job, settings::{InputSettings, Settings}};
 use runout::io::output::{layers, style};
 use std::path::PathBuf;
 
@@ -23,11 +23,12 @@ const LAYERS: [&str; 12] = [
 
 #[test]
 fn shipped_styles_match_the_default_styles() {
-    let settings = Settings { dem: Some("dem.tif".into()), paths: Some("paths.gpkg".into()), ..Settings::default() };
+    let inputs = InputSettings { dem: Some("dem.tif".into()), paths: Some("paths.gpkg".into()), ..InputSettings::default() };
+    let settings = Settings { inputs, ..Settings::default() };
     let job = Job::from_settings(settings).unwrap();
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("styles");
     for layer in LAYERS {
-        let qml = style::qml(layer, &job.outputs).unwrap();
+        let qml = style::qml(layer, &job.outputs, &job.science.zones).unwrap();
         assert!(qml.starts_with("<!DOCTYPE qgis") && qml.trim_end().ends_with("</qgis>"));
         // Balanced elements: every opened tag is closed.
         let opens = qml.matches("<symbol ").count() + qml.matches("<layer ").count();
@@ -48,7 +49,7 @@ fn shipped_styles_match_the_default_styles() {
         let shipped = std::fs::read_to_string(&path).unwrap_or_else(|_| panic!("{} missing", path.display()));
         assert_eq!(shipped, qml, "{layer}: styles/ is out of date; RUNOUT_BLESS=1 cargo test --test styles");
     }
-    let zones = layers::class_labels("pressure_zones", &job.outputs);
+    let zones = layers::class_labels("pressure_zones", &job.science.zones);
     assert_eq!(zones, ["yellow (0-3 kPa)", "blue (3-30 kPa)", "red (30+ kPa)"]);
-    assert_eq!(layers::class_labels("speed_zones", &job.outputs).len(), 6);
+    assert_eq!(layers::class_labels("speed_zones", &job.science.zones).len(), 6);
 }

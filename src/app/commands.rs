@@ -43,6 +43,9 @@ pub struct RunArgs {
 /// 1 on a fatal error (or degenerate data).
 #[derive(Debug, Args)]
 pub struct FitArgs {
+    /// A run's job file (runout.toml): its inputs, profile step, beta
+    /// point and output folder, under the flags.
+    pub job: Option<PathBuf>,
     /// As for `run`: auto, bar, json or off.
     #[arg(long, value_enum, default_value_t = ProgressMode::Auto, value_name = "HOW")]
     pub progress: ProgressMode,

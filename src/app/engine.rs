@@ -8,7 +8,8 @@ use crate::outcome::{PathError, PathOutcome};
 use crate::io::input::dem::{DemInfo, DemReader};
 use crate::io::input::paths::{read_paths, LayerReport, LayerSpec, VectorFeature};
 use crate::io::input::split;
-use crate::app::settings::Job;
+use crate::app::inputs::Inputs;
+use crate::app::job::Job;
 use crate::science::profile::{project_onto, stations, Elevation, Profile, ProfileError, SampleError};
 use crate::app::progress::Reporter;
 use geo::Coord;
@@ -43,7 +44,7 @@ pub struct Prepared {
     pub ds: f64,
     pub features: Vec<VectorFeature>,
     splits: Vec<Vec<Coord<f64>>>,
-    duplicate_of: std::collections::HashMap<usize, usize>,
+    duplicate_of: HashMap<usize, usize>,
     pub warnings: Vec<String>,
     /// The whole layer's paths (every shard's), for `runout merge`.
     pub layer: crate::app::shard_file::LayerPrint,
@@ -97,58 +98,73 @@ pub fn profile_step(job_ds: Option<f64>, cell: f64, warnings: &mut Vec<String>) 
     }
 }
 
-/// Opens the DEM and reads the paths and split points. A fatal error is
-/// one that stops the run (unreadable DEM or layer, no paths).
-pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
+/// The inputs opened: the DEM, the profile step fixed from it, the paths
+/// (every feature of the layer) and their split points, the duplicate ids,
+/// and what is worth a warning. `runout run` and `runout fit` open them
+/// the same way, with the same checks.
+pub struct Opened {
+    pub dem: DemInfo,
+    /// The profile step used (m): fixed here, once.
+    pub ds: f64,
+    pub features: Vec<VectorFeature>,
+    /// Each feature's split points, by its index.
+    pub splits: Vec<Vec<Coord<f64>>>,
+    /// Later features whose id an earlier one has, with that one's index.
+    pub duplicate_of: HashMap<usize, usize>,
+    pub warnings: Vec<String>,
+}
+
+/// Opens the DEM and reads the paths and split points; `to` says what the
+/// paths are for ("run", "fit"). A fatal error is one that stops the
+/// command (unreadable DEM or layer, no paths).
+pub fn open_inputs(inputs: &Inputs, cache_mb: usize, to: &str) -> Result<Opened, FatalError> {
     // --cache-mb is shared: three quarters GDAL's cache of the file's
     // blocks, a quarter the workers' decoded tiles (each tile held is a
     // tile not decoded again; on the regional bench a run's peak memory
     // grows by what they hold, GDAL's by far less). GDAL reads a number
     // below 100 000 as megabytes.
-    let gdal_mb = (job.cache_mb - job.cache_mb / 4).max(1);
+    let gdal_mb = (cache_mb - cache_mb / 4).max(1);
     gdal::config::set_config_option("GDAL_CACHEMAX", &gdal_mb.to_string())
         .map_err(|e| fatal(format!("cannot set GDAL's cache: {e}")))?;
-    let dem = DemInfo::open(&job.dem, job.dem_crs.as_deref())?.with_tile_cache((job.cache_mb - gdal_mb) << 20);
+    let dem =
+        DemInfo::open(&inputs.dem, inputs.dem_crs.as_deref())?.with_tile_cache((cache_mb - gdal_mb) << 20);
     let srs = dem.srs();
     let mut layer_report = LayerReport { warnings: dem.warnings.clone() };
     let spec = LayerSpec {
         input: Input::Paths,
-        source: &job.paths,
-        layer: job.paths_layer.as_deref(),
-        id_field: &job.id_field,
-        id_field_required: job.id_field_given,
+        source: &inputs.paths,
+        layer: inputs.paths_layer.as_deref(),
+        id_field: &inputs.id_field,
+        id_field_required: inputs.id_field_given,
         layer_flag: "--paths-layer",
     };
     let features = read_paths(&spec, &srs, &mut layer_report)?;
     if features.is_empty() {
-        return Err(bad_input(Input::Paths, &job.paths, "holds no features: there is no path to run").into());
+        return Err(bad_input(Input::Paths, &inputs.paths, format!("holds no features: there is no path to {to}")).into());
     }
-    let ds = profile_step(job.ds, dem.geometry.cell_size(), &mut layer_report.warnings)?;
+    let ds = profile_step(inputs.ds_asked, dem.geometry.cell_size(), &mut layer_report.warnings)?;
     let splits = split::read_and_assign(
-        job.split_points.as_deref(),
-        job.split_points_layer.as_deref(),
+        inputs.split_points.as_deref(),
+        inputs.split_points_layer.as_deref(),
         &features,
-        job.split_max_dist,
+        inputs.split_max_dist,
         &srs,
         &mut layer_report,
     )?;
     let duplicate_of = duplicates(&features);
+    Ok(Opened { dem, ds, features, splits, duplicate_of, warnings: layer_report.warnings })
+}
+
+/// Opens a run's inputs and keeps its shard's paths.
+pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
+    let Opened { dem, ds, features, splits, duplicate_of, warnings } = open_inputs(&job.inputs, job.cache_mb, "run")?;
     let layer = crate::app::shard_file::LayerPrint::of(features.iter().map(|f| f.id.as_str()));
     // Duplicates are found over the whole layer; a shard keeps its share.
     let features = match job.shard {
         Some(shard) => features.into_iter().filter(|f| shard.contains(&f.id)).collect(),
         None => features,
     };
-    Ok(Prepared {
-        dem,
-        ds,
-        features,
-        splits,
-        duplicate_of,
-        warnings: layer_report.warnings,
-        layer,
-        stages: StageTimes::default(),
-    })
+    Ok(Prepared { dem, ds, features, splits, duplicate_of, warnings, layer, stages: StageTimes::default() })
 }
 
 impl Prepared {

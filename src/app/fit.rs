@@ -4,18 +4,19 @@
 
 
 
-use crate::io::output::gumbel_plot;
-use crate::science::calibration;
-use crate::io::output::error::OutputError;
-use crate::io::input::fit_file::{FitFile, GumbelSummary, RegressionSummary};
-use crate::science::beta::{find_beta, BetaParams};
+use crate::app::engine::{for_each_path, on_terrain, open_inputs, Opened};
 use crate::app::error::{fatal, FatalError};
-use crate::io::input::{bad_input, Input};
-use crate::io::input::dem::DemInfo;
-use crate::io::input::paths::{read_paths, read_points, LayerReport, LayerSpec, VectorFeature};
-use crate::io::input::split;
+use crate::app::inputs::Inputs;
+use crate::app::settings::InputSettings;
+use crate::io::input::fit_file::{FitFile, GumbelSummary, RegressionSummary};
+use crate::io::input::paths::{read_points, LayerReport, LayerSpec, VectorFeature};
+use crate::io::input::{split, Input};
+use crate::io::output::error::OutputError;
+use crate::io::output::gumbel_plot;
+use crate::outcome::PathError;
+use crate::science::beta::{find_beta, BetaParams};
+use crate::science::calibration;
 use crate::science::parabola::Parabola;
-use crate::app::engine::{for_each_path, on_terrain};
 use crate::science::profile::project_onto;
 use crate::science::runout::gumbel::Gumbel;
 use crate::science::runout::{Level, Runout};
@@ -23,62 +24,29 @@ use clap::Args;
 use geo::Coord;
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 
-/// Settings of `runout fit`.
+/// Settings of `runout fit`: the inputs, profile and beta settings of
+/// `runout run` (from flags, or a run's job file), and the observations.
 #[derive(Debug, Clone, Args, Serialize)]
 pub struct FitSettings {
-    /// DEM: any raster GDAL opens, in a projected CRS in metres.
-    #[arg(long, value_name = "RASTER")]
-    pub dem: String,
-    /// CRS of a DEM that carries none, e.g. EPSG:31287.
-    #[arg(long, value_name = "CRS")]
-    pub dem_crs: Option<String>,
-    /// Path centrelines: any line layer GDAL opens.
-    #[arg(long, value_name = "LAYER")]
-    pub paths: String,
-    /// The layer of --paths to read, where the source holds several. [default: the first]
-    #[arg(long, value_name = "NAME")]
-    pub paths_layer: Option<String>,
-    /// Observed extreme run-out positions (the farthest reach seen): a point layer.
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub inputs: InputSettings,
+    /// Observed extreme run-out positions (the farthest reach seen): a point layer. Where it and the paths both carry --id-field, points match paths by it.
     #[arg(long, value_name = "LAYER")]
     pub runouts: String,
     /// The layer of --runouts to read, where the source holds several. [default: the first]
     #[arg(long, value_name = "NAME")]
     pub runouts_layer: Option<String>,
-    /// Attribute holding the path id, in both layers; where both have it, points match paths by it.
-    #[arg(long, value_name = "FIELD", default_value = "id")]
-    pub id_field: String,
     /// Farthest an observed run-out may lie from its path (m); points are snapped to the nearest path within it when the layers share no id.
     #[arg(long, value_name = "M", default_value_t = 100.0)]
     pub match_max_dist: f64,
-    /// Split points: above a path's split point no beta point is taken.
-    #[arg(long, value_name = "LAYER")]
-    pub split_points: Option<String>,
-    /// The layer of --split-points to read, where the source holds several. [default: the first]
-    #[arg(long, value_name = "NAME")]
-    pub split_points_layer: Option<String>,
-    /// Farthest a split point may lie from its path (m).
-    #[arg(long, value_name = "M", default_value_t = 100.0)]
-    pub split_max_dist: f64,
-    /// Horizontal profile step (m). [default: 10, or the DEM cell size where larger]
-    #[arg(long, value_name = "M")]
-    pub ds: Option<f64>,
-    /// Beta-point threshold slope (degrees).
-    #[arg(long, value_name = "DEG", default_value_t = 10.0)]
-    pub beta_angle: f64,
-    /// Shortest unbroken run below the threshold for the beta point (m).
-    #[arg(long, value_name = "M", default_value_t = 30.0)]
-    pub beta_min_run: f64,
     /// Also fit z'' in the regression: alpha = k1 beta + k2 z'' + k4.
     #[arg(long)]
     pub with_zpp: bool,
-    /// Output directory for fit.json, fit_paths.csv and fit_gumbel.svg.
-    #[arg(long, value_name = "DIR", default_value = "out")]
-    pub out: PathBuf,
-    /// Worker threads; 0 means one per core.
-    #[arg(long, value_name = "N", default_value_t = 0)]
-    pub threads: usize,
+    /// Worker threads; 0 means one per core. [default: 0]
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
 }
 
 /// One path's observed extreme run-out.
@@ -166,56 +134,41 @@ fn match_points(
     (out, notes)
 }
 
-pub fn fit(settings: &FitSettings, reporter: &crate::app::progress::Reporter) -> Result<FitReport, FatalError> {
-    if settings.beta_angle <= 0.0 || settings.beta_angle >= 90.0 {
-        return Err(fatal(format!("--beta-angle must lie between 0 and 90 degrees, not {}", settings.beta_angle)));
+pub fn fit(
+    inputs: &Inputs,
+    settings: &FitSettings,
+    reporter: &crate::app::progress::Reporter,
+) -> Result<FitReport, FatalError> {
+    if !(settings.match_max_dist > 0.0 && settings.match_max_dist.is_finite()) {
+        return Err(fatal(format!("--match-max-dist must be a positive number of metres, not {}", settings.match_max_dist)));
     }
-    if !(settings.match_max_dist > 0.0) {
-        return Err(fatal("--match-max-dist must be a positive number of metres"));
-    }
-    let dem = DemInfo::open(&settings.dem, settings.dem_crs.as_deref())?;
-    let srs = dem.srs();
-    let mut report = LayerReport { warnings: dem.warnings.clone() };
-    let spec = |input, source, layer, flag| LayerSpec {
-        input,
-        source,
-        layer,
-        id_field: &settings.id_field,
-        id_field_required: false,
-        layer_flag: flag,
-    };
-    let paths = read_paths(
-        &spec(Input::Paths, &settings.paths, settings.paths_layer.as_deref(), "--paths-layer"),
-        &srs,
-        &mut report,
-    )?;
-    if paths.is_empty() {
-        return Err(bad_input(Input::Paths, &settings.paths, "holds no features: there is no path to fit").into());
-    }
+    let threads = crate::app::checks::threads(settings.threads)?;
+    let Opened { dem, ds, features: paths, splits, duplicate_of, mut warnings } = open_inputs(inputs, crate::app::checks::cache_mb(None)?, "fit")?;
+    let mut report = LayerReport { warnings: Vec::new() };
     let points = read_points(
-        &spec(Input::Runouts, &settings.runouts, settings.runouts_layer.as_deref(), "--runouts-layer"),
-        &srs,
+        &LayerSpec {
+            input: Input::Runouts,
+            source: &settings.runouts,
+            layer: settings.runouts_layer.as_deref(),
+            id_field: &inputs.id_field,
+            id_field_required: false,
+            layer_flag: "--runouts-layer",
+        },
+        &dem.srs(),
         &mut report,
     )?;
-    if let Some(ds) = settings.ds.filter(|ds| !(*ds > 0.0 && ds.is_finite())) {
-        return Err(fatal(format!("--ds must be a positive number, not {ds}")));
-    }
-    let ds = crate::app::engine::profile_step(settings.ds, dem.geometry.cell_size(), &mut report.warnings)?;
+    warnings.extend(report.warnings);
     let (matched, mut left_out) = match_points(&paths, &points, settings.match_max_dist);
-    let splits = split::read_and_assign(
-        settings.split_points.as_deref(),
-        settings.split_points_layer.as_deref(),
-        &paths,
-        settings.split_max_dist,
-        &srs,
-        &mut report,
-    )?;
-    let beta = BetaParams { angle_deg: settings.beta_angle, min_run_m: settings.beta_min_run };
+    let beta = inputs.beta;
     let label = |f: &VectorFeature| crate::outcome::label(&f.id, &f.name);
     let work = |f: &VectorFeature,
                 reader: Result<&crate::io::input::dem::DemReader, &crate::io::input::InputError>|
      -> Option<Result<Observed, String>> {
         let at = matched[f.index]?;
+        if let Some(&first) = duplicate_of.get(&f.index) {
+            let e = PathError::DuplicateId { id: f.id.clone(), first };
+            return Some(Err(format!("{}: {e}; left out", label(f))));
+        }
         let reader = match reader {
             Ok(r) => r,
             Err(e) => return Some(Err(format!("{}: {e}", label(f)))),
@@ -225,8 +178,8 @@ pub fn fit(settings: &FitSettings, reporter: &crate::app::progress::Reporter) ->
                 .map_err(|e| format!("{}: {e}; left out", label(f))),
         )
     };
-    reporter.start("fit", paths.len(), &[], &settings.out);
-    let results = for_each_path(&paths, &dem, settings.threads, reporter, work)?;
+    reporter.start("fit", paths.len(), &[], &inputs.out);
+    let results = for_each_path(&paths, &dem, threads, reporter, work)?;
     let mut observed = Vec::new();
     for r in results.into_iter().flatten() {
         match r {
@@ -235,7 +188,7 @@ pub fn fit(settings: &FitSettings, reporter: &crate::app::progress::Reporter) ->
         }
     }
     if observed.len() < 5 {
-        return Err(fatal(format!(
+        return Err(FatalError::Fit(format!(
             "a fit needs at least 5 paths with an observed run-out below their beta point; {} qualify{}",
             observed.len(),
             if left_out.is_empty() { String::new() } else { format!(" ({})", left_out.join("; ")) }
@@ -246,7 +199,7 @@ pub fn fit(settings: &FitSettings, reporter: &crate::app::progress::Reporter) ->
     distinct.sort_by(f64::total_cmp);
     distinct.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * b.abs().max(1.0));
     if distinct.len() < 3 {
-        return Err(fatal(format!(
+        return Err(FatalError::Fit(format!(
             "the {} observed run-out ratios take only {} distinct value{}: a Gumbel range needs at least 3 (check that the points are the paths' own extreme run-outs)",
             ratios.len(),
             distinct.len(),
@@ -255,50 +208,20 @@ pub fn fit(settings: &FitSettings, reporter: &crate::app::progress::Reporter) ->
     }
     let ls = calibration::least_squares(&ratios).expect("five ratios fit a line");
     if !(ls.u.is_finite() && ls.b.is_finite() && ls.b > 0.0) {
-        return Err(fatal(format!("the Gumbel fit gives no usable range (u = {}, b = {})", ls.u, ls.b)));
+        return Err(FatalError::Fit(format!("the Gumbel fit gives no usable range (u = {}, b = {})", ls.u, ls.b)));
     }
     let finite = |g: &Gumbel| g.u.is_finite() && g.b.is_finite() && g.b > 0.0;
     let mle = calibration::maximum_likelihood(&ratios).filter(finite);
     let gof = Some(calibration::goodness_of_fit(&ratios, &Gumbel { u: ls.u, b: ls.b }))
         .filter(|g| g.ks_d.is_finite() && g.ks_p.is_finite() && g.anderson_darling.is_finite());
-    let betas: Vec<f64> = observed.iter().map(|o| o.beta_deg).collect();
-    let alphas: Vec<f64> = observed.iter().map(|o| o.runout.alpha_deg).collect();
-    let regression = if settings.with_zpp {
-        let zpps: Vec<f64> = observed.iter().map(|o| o.zpp).collect();
-        let (c, sd, r) = calibration::multiple(&[betas, zpps], &alphas).ok_or_else(|| {
-            fatal("the regression on beta and z'' is degenerate: the paths' beta and z'' are collinear")
-        })?;
-        RegressionSummary { k1: c[0], k2: c[1], k3: 0.0, k4: c[2], sd, r, n: alphas.len(), with_zpp: true }
-    } else {
-        let l = calibration::linear(&betas, &alphas)
-            .ok_or_else(|| fatal("the regression is degenerate: every path has the same beta"))?;
-        RegressionSummary {
-            k1: l.slope,
-            k2: 0.0,
-            k3: 0.0,
-            k4: l.intercept,
-            sd: l.sd,
-            r: l.r,
-            n: alphas.len(),
-            with_zpp: false,
-        }
-    };
-    if !(regression.r.is_finite() && regression.r >= 0.3 && regression.k1 > 0.0) {
-        return Err(fatal(format!(
-            "the alpha-beta regression does not hold on these paths: alpha = {:.3} beta {:+.2}, R = {:.3} (a fit needs R of at least 0.3 and alpha growing with beta); check the observed run-outs",
-            regression.k1, regression.k4, regression.r
-        )));
-    }
-    if ![regression.k1, regression.k2, regression.k4, regression.sd].iter().all(|v| v.is_finite()) {
-        return Err(fatal("the alpha-beta regression gives non-finite coefficients"));
-    }
-    let mut inputs = BTreeMap::new();
-    inputs.insert("dem".into(), settings.dem.clone());
-    inputs.insert("paths".into(), settings.paths.clone());
-    inputs.insert("runouts".into(), settings.runouts.clone());
-    inputs.insert("ds".into(), ds.to_string());
-    inputs.insert("beta_angle".into(), settings.beta_angle.to_string());
-    inputs.insert("beta_min_run".into(), settings.beta_min_run.to_string());
+    let regression = regression(&observed, settings.with_zpp);
+    let mut inputs_used = BTreeMap::new();
+    inputs_used.insert("dem".into(), inputs.dem.clone());
+    inputs_used.insert("paths".into(), inputs.paths.clone());
+    inputs_used.insert("runouts".into(), settings.runouts.clone());
+    inputs_used.insert("ds".into(), ds.to_string());
+    inputs_used.insert("beta_angle".into(), beta.angle_deg.to_string());
+    inputs_used.insert("beta_min_run".into(), beta.min_run_m.to_string());
     let fit = FitFile {
         gumbel: GumbelSummary {
             u: ls.u,
@@ -310,9 +233,68 @@ pub fn fit(settings: &FitSettings, reporter: &crate::app::progress::Reporter) ->
         gumbel_mle: mle,
         goodness_of_fit: gof,
         regression,
-        inputs,
+        inputs: inputs_used,
     };
-    Ok(FitReport { fit, observed, left_out, warnings: report.warnings, least_squares: ls })
+    Ok(FitReport { fit, observed, left_out, warnings, least_squares: ls })
+}
+
+/// The alpha-beta regression of the observed paths (docs/science.md
+/// section 3): alpha = k1 beta + k4, or with `with_zpp` alpha = k1 beta +
+/// k2 z'' + k4, by least squares. Where it is degenerate it says why in
+/// `unusable`, with what statistics there are; it never voids the Gumbel
+/// range fitted beside it (section 2).
+fn regression(observed: &[Observed], with_zpp: bool) -> RegressionSummary {
+    let betas: Vec<f64> = observed.iter().map(|o| o.beta_deg).collect();
+    let alphas: Vec<f64> = observed.iter().map(|o| o.runout.alpha_deg).collect();
+    let n = alphas.len();
+    let none = |why: &str| RegressionSummary {
+        k1: f64::NAN,
+        k2: if with_zpp { f64::NAN } else { 0.0 },
+        k3: 0.0,
+        k4: f64::NAN,
+        sd: f64::NAN,
+        r: f64::NAN,
+        n,
+        with_zpp,
+        unusable: Some(why.into()),
+    };
+    let mut fitted = if with_zpp {
+        let zpps: Vec<f64> = observed.iter().map(|o| o.zpp).collect();
+        match calibration::multiple(&[betas, zpps], &alphas) {
+            Some((c, sd, r)) => {
+                RegressionSummary { k1: c[0], k2: c[1], k3: 0.0, k4: c[2], sd, r, n, with_zpp, unusable: None }
+            }
+            None => return none("the paths' beta and z'' are collinear: no regression on both can be fitted"),
+        }
+    } else {
+        match calibration::linear(&betas, &alphas) {
+            Some(l) => RegressionSummary {
+                k1: l.slope,
+                k2: 0.0,
+                k3: 0.0,
+                k4: l.intercept,
+                sd: l.sd,
+                r: l.r,
+                n,
+                with_zpp,
+                unusable: None,
+            },
+            None => return none("every path has the same beta: no line through alpha and beta can be fitted"),
+        }
+    };
+    fitted.unusable = if ![fitted.k1, fitted.k2, fitted.k4, fitted.sd, fitted.r].iter().all(|v| v.is_finite()) {
+        Some("its coefficients are not finite numbers".into())
+    } else if fitted.k1 <= 0.0 {
+        Some(format!("alpha falls as beta grows (k1 = {:.3}): check the observed run-outs", fitted.k1))
+    } else if fitted.r < 0.3 {
+        Some(format!(
+            "R = {:.3}, below the 0.3 a regression needs: the paths' beta angles are too alike to tell alpha from them",
+            fitted.r
+        ))
+    } else {
+        None
+    };
+    fitted
 }
 
 /// Profile, beta point and the observed run-out of one path.
@@ -402,11 +384,20 @@ pub fn write(report: &FitReport, dir: &std::path::Path, out: &std::path::Path) -
 
 /// `runout fit`: fits, writes fit.json, fit_paths.csv and fit_gumbel.svg,
 /// and says the fit in words. Returns the exit code.
-pub fn command(settings: FitSettings, reporter: &crate::app::progress::Reporter) -> Result<u8, FatalError> {
+pub fn command(
+    job_file: Option<std::path::PathBuf>,
+    mut settings: FitSettings,
+    reporter: &crate::app::progress::Reporter,
+) -> Result<u8, FatalError> {
     use crate::app::exit;
     use crate::io::output::folder::{Manifest, RunFolder};
-    let folder = RunFolder::begin(&settings.out)?;
-    let report = fit(&settings, reporter)?;
+    if let Some(job) = &job_file {
+        let from_job = crate::app::settings::Settings::from_job_file(job)?;
+        settings.inputs = settings.inputs.clone().over(from_job.inputs);
+    }
+    let inputs = Inputs::from_settings(settings.inputs.clone(), "fit")?;
+    let folder = RunFolder::begin(&inputs.out)?;
+    let report = fit(&inputs, &settings, reporter)?;
     for w in &report.warnings {
         reporter.warning(w);
     }
@@ -414,15 +405,22 @@ pub fn command(settings: FitSettings, reporter: &crate::app::progress::Reporter)
         reporter.say("left out", l);
     }
     write(&report, folder.path(), folder.out())?;
-    let code = if report.left_out.is_empty() { exit::COMPLETE } else { exit::PARTIAL };
-    let mut inputs = vec![settings.dem.clone(), settings.paths.clone(), settings.runouts.clone()];
-    inputs.extend(settings.split_points.clone());
-    folder.commit(Manifest::new(crate::app::run_output::settings_json(&settings), inputs, code as i32))?;
+    let unusable = report.fit.regression.unusable.clone();
+    if let Some(why) = &unusable {
+        reporter.warning(&format!(
+            "the alpha-beta regression of these paths is unusable: {why}; fit.json holds the Gumbel range (use it with `runout run --fit`) and the regression marked unusable"
+        ));
+    }
+    let code = if report.left_out.is_empty() && unusable.is_none() { exit::COMPLETE } else { exit::PARTIAL };
+    let mut files = inputs.files();
+    files.insert(2, settings.runouts.clone());
+    files.extend(job_file.map(|p| p.display().to_string()));
+    folder.commit(Manifest::new(crate::app::run_output::settings_json(&settings), files, code as i32))?;
     let f = &report.fit;
     reporter.end(
         code,
         serde_json::json!({"paths": f.gumbel.n + report.left_out.len(), "paths_fitted": f.gumbel.n, "paths_left_out": report.left_out.len()}),
-        &settings.out,
+        &inputs.out,
     );
     println!(
         "fitted {} paths: Gumbel u = {:.4}, b = {:.4}, r = {:.4} (least squares, Weibull positions); maximum likelihood u = {}, b = {}",
@@ -440,14 +438,17 @@ pub fn command(settings: FitSettings, reporter: &crate::app::progress::Reporter)
         );
     }
     let r = &f.regression;
-    println!(
-        "regression: alpha = {:.4} beta{} {:+.4}, SD = {:.3} deg, R = {:.4}; wrote fit.json, fit_paths.csv, fit_gumbel.svg to {}",
-        r.k1,
-        if r.with_zpp { format!(" {:+.1} z''", r.k2) } else { String::new() },
-        r.k4,
-        r.sd,
-        r.r,
-        settings.out.display()
-    );
+    let regression = match &r.unusable {
+        Some(why) => format!("regression unusable: {why}"),
+        None => format!(
+            "regression: alpha = {:.4} beta{} {:+.4}, SD = {:.3} deg, R = {:.4}",
+            r.k1,
+            if r.with_zpp { format!(" {:+.1} z''", r.k2) } else { String::new() },
+            r.k4,
+            r.sd,
+            r.r,
+        ),
+    };
+    println!("{regression}; wrote fit.json, fit_paths.csv, fit_gumbel.svg to {}", inputs.out.display());
     Ok(code)
 }

@@ -5,8 +5,8 @@
 
 use crate::app::error::FatalError;
 use crate::app::progress::Reporter;
-use crate::app::run_output::{job_inputs, scenario_names, settings_json, RunOutput};
-use crate::app::settings::{Job, Settings};
+use crate::app::run_output::{scenario_names, settings_json, RunOutput};
+use crate::app::{job::Job, settings::Settings};
 use crate::app::shard_file::Shards;
 use crate::io::output::folder::{Manifest, RunFolder};
 use std::path::PathBuf;
@@ -17,19 +17,19 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
     let mut settings: Settings = serde_json::from_value(shards.settings.clone()).map_err(|e| {
         FatalError::Shard(format!("the shards' settings cannot be read ({e}): run the shards and merge with one version"))
     })?;
-    settings.out = Some(out);
+    settings.inputs.out = Some(out);
     settings.threads = threads;
     let job = Job::from_settings(settings.clone())?;
-    let folder = RunFolder::begin(&job.out)?;
+    let folder = RunFolder::begin(&job.inputs.out)?;
     let started = std::time::Instant::now();
     let prepared = crate::app::engine::prepare(&job)?;
     if prepared.layer != shards.layer {
         return Err(FatalError::Shard(format!(
             "{} holds {} paths now, not the {} the shards ran on (or other ids): merge before the layer changes, or run the shards again",
-            job.paths, prepared.layer.paths, shards.layer.paths
+            job.inputs.paths, prepared.layer.paths, shards.layer.paths
         )));
     }
-    reporter.start("merge", prepared.features.len(), &scenario_names(&job), &job.out);
+    reporter.start("merge", prepared.features.len(), &scenario_names(&job), &job.inputs.out);
     let mut output = RunOutput::create(&job, &prepared, &folder, reporter)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(job.threads)
@@ -61,18 +61,18 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
         return Err(FatalError::Shard(format!(
             "the shards hold {} beyond the paths of {}: run every shard of the job again",
             extra.label(),
-            job.paths
+            job.inputs.paths
         )));
     }
-    let mut inputs = job_inputs(&job);
+    let mut inputs = job.inputs.files();
     inputs.extend(dirs.iter().map(|d| d.display().to_string()));
     let done = output.finish(folder, Manifest::new(settings_json(&settings), inputs, 0))?;
-    reporter.end(done.code, done.tally_json(), &job.out);
+    reporter.end(done.code, done.tally_json(), &job.inputs.out);
     println!(
         "{}; merged {} shards into {} in {:.2} s",
         done.counts,
         dirs.len(),
-        job.out.display(),
+        job.inputs.out.display(),
         started.elapsed().as_secs_f64()
     );
     Ok(done.code)

@@ -1,11 +1,14 @@
 //! The commands: settings and their checks, the engine that runs the paths
 //! in parallel, `run`, `fit` and `merge`, progress, and the QGIS plugin.
 
+pub mod checks;
 pub mod commands;
 pub mod engine;
 pub mod exit;
 pub mod error;
 pub mod fit;
+pub mod inputs;
+pub mod job;
 pub mod merge;
 pub mod progress;
 pub mod qgis_plugin;

@@ -2,8 +2,8 @@
 
 use crate::app::error::{fatal, FatalError};
 use crate::app::progress::Reporter;
-use crate::app::run_output::{job_inputs, scenario_names, settings_json, RunOutput};
-use crate::app::settings::{Job, Settings};
+use crate::app::run_output::{scenario_names, settings_json, RunOutput};
+use crate::app::{job::Job, settings::Settings};
 use crate::app::shard_file::{OutcomeWriter, OUTCOMES};
 use crate::io::output::folder::{Manifest, RunFolder};
 use crate::io::output::error::OutputError;
@@ -43,11 +43,11 @@ pub fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> R
     };
     let job = Job::from_settings(settings.clone())?;
     // The lock first, so that a second run into the same folder stops at once.
-    let folder = RunFolder::begin(&job.out)?;
+    let folder = RunFolder::begin(&job.inputs.out)?;
     let started = std::time::Instant::now();
     let prepared = crate::app::engine::prepare(&job)?;
     let read = started.elapsed().as_secs_f64();
-    reporter.start("run", prepared.features.len(), &scenario_names(&job), &job.out);
+    reporter.start("run", prepared.features.len(), &scenario_names(&job), &job.inputs.out);
     let mut output = RunOutput::create(&job, &prepared, &folder, reporter)?;
     // A shard also keeps its paths' outcomes, for `runout merge`.
     let shard_file = |e: String| FatalError::Output(OutputError::write(folder.out().join(OUTCOMES), e));
@@ -67,16 +67,16 @@ pub fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> R
     if let (Some(o), Some(shard)) = (outcomes, job.shard) {
         o.finish(shard, prepared.layer, settings_json(&settings)).map_err(shard_file)?;
     }
-    let mut inputs = job_inputs(&job);
+    let mut inputs = job.inputs.files();
     inputs.extend(job_file.map(|p| p.display().to_string()));
     let done = output.finish(folder, Manifest::new(settings_json(&settings), inputs, 0))?;
-    reporter.end(done.code, done.tally_json(), &job.out);
+    reporter.end(done.code, done.tally_json(), &job.inputs.out);
     let total = started.elapsed().as_secs_f64();
     let (profiles, runouts, speeds) = prepared.stages.seconds();
     println!(
         "{}; wrote {} in {total:.2} s (reading {read:.2} s; computing {computing:.2} s, of thread time {profiles:.2} s on profiles, {runouts:.2} s on beta points and run-outs, {speeds:.2} s on speeds and zones; writing {:.2} s beside it)",
         done.counts,
-        job.out.display(),
+        job.inputs.out.display(),
         done.writing,
     );
     Ok(done.code)

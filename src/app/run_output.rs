@@ -5,7 +5,7 @@ use crate::app::engine::Prepared;
 use crate::app::error::FatalError;
 use crate::app::exit;
 use crate::app::progress::Reporter;
-use crate::app::settings::Job;
+use crate::app::job::Job;
 use crate::io::output::error::OutputError;
 use crate::io::output::folder::{Manifest, RunFolder};
 use crate::io::output::run_writer::{RunStart, RunWriter};
@@ -123,13 +123,6 @@ pub fn settings_json(s: &impl serde::Serialize) -> serde_json::Value {
         m.retain(|_, v| !v.is_null());
     }
     v
-}
-
-/// The DEM, paths and split points a job reads, for the manifest.
-pub fn job_inputs(job: &Job) -> Vec<String> {
-    let mut inputs = vec![job.dem.clone(), job.paths.clone()];
-    inputs.extend(job.split_points.clone());
-    inputs
 }
 
 /// The run's scenarios by name, for the start event.

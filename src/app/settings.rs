@@ -1,14 +1,8 @@
 //! A run's settings: from a job file (`runout.toml`) and from flags, the
 //! flags winning. Every job-file key is the flag's name with `_` for `-`.
 
-use crate::science::analysis::{Bound, Config, RunoutModel, SpeedConfig, ZoneConfig};
-use crate::science::beta::BetaParams;
 use crate::app::error::{fatal, FatalError};
-use crate::science::ranges;
-use crate::science::runout::gumbel::Gumbel;
-use crate::io::output::options::{OutputKind, OutputOptions, PlotFormat, VectorFormat};
-use crate::science::runout::Level;
-use crate::science::zones::Classes;
+use crate::io::output::options::{OutputKind, PlotFormat, VectorFormat};
 use clap::{Args, ValueEnum};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -40,11 +34,12 @@ impl ModelName {
     }
 }
 
-/// Everything a run needs. Each field is a flag of `runout run` and a key of
-/// the job file; unset fields take the defaults documented here.
+/// What `runout run` and `runout fit` both read: the inputs, the profile
+/// step, the beta point and the output folder. Each field is a
+/// flag and a key of the job file; unset fields take the defaults
+/// documented here.
 #[derive(Debug, Clone, Default, Args, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct Settings {
+pub struct InputSettings {
     /// DEM: any raster GDAL opens (GeoTIFF, .asc, VRT, /vsicurl/...), in a projected CRS in metres.
     #[arg(long, value_name = "RASTER")]
     pub dem: Option<PathBuf>,
@@ -81,6 +76,16 @@ pub struct Settings {
     /// Shortest unbroken run below the threshold for the beta point (m). [default: 30]
     #[arg(long, value_name = "M")]
     pub beta_min_run: Option<f64>,
+}
+
+/// Everything a run needs. Each field is a flag of `runout run` and a key of
+/// the job file; unset fields take the defaults documented here.
+#[derive(Debug, Clone, Default, Args, Deserialize, Serialize)]
+pub struct Settings {
+    /// The inputs, the profile and the beta point: shared with `runout fit`.
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub inputs: InputSettings,
     /// Run-out model. [default: gumbel]
     #[arg(long, value_enum)]
     pub model: Option<ModelName>,
@@ -184,9 +189,37 @@ pub enum ZoneBound {
 }
 
 macro_rules! overlay {
-    ($hi:expr, $lo:expr, $($f:ident),*) => {
-        Settings { $($f: $hi.$f.or($lo.$f)),* }
+    ($ty:ident, $hi:expr, $lo:expr, { $($extra:tt)* }, $($f:ident),*) => {
+        $ty { $($extra)* $($f: $hi.$f.or($lo.$f)),* }
     };
+}
+
+impl InputSettings {
+    /// These settings, with `lower`'s filling what these leave unset.
+    pub fn over(self, lower: InputSettings) -> InputSettings {
+        overlay!(
+            InputSettings,
+            self,
+            lower,
+            {},
+            dem,
+            dem_crs,
+            paths,
+            paths_layer,
+            id_field,
+            split_points,
+            split_points_layer,
+            split_max_dist,
+            out,
+            ds,
+            beta_angle,
+            beta_min_run
+        )
+    }
+
+    pub fn has_inputs(&self) -> bool {
+        self.dem.is_some() || self.paths.is_some()
+    }
 }
 
 impl Settings {
@@ -194,9 +227,23 @@ impl Settings {
     pub fn from_job_file(path: &Path) -> Result<Settings, FatalError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| fatal(format!("cannot read job file {}: {e}", path.display())))?;
-        let mut s: Settings = toml::from_str(&text).map_err(|e| fatal(format!("job file {}: {e}", path.display())))?;
+        let table: toml::Table =
+            toml::from_str(&text).map_err(|e| fatal(format!("job file {}: {e}", path.display())))?;
+        check_keys(&table, path)?;
+        let mut s: Settings = table.clone().try_into().map_err(|e| {
+            // Named by its key: the value that cannot be read.
+            let culprit = table.iter().find(|(k, v)| {
+                let mut one = toml::Table::new();
+                one.insert(k.to_string(), (*v).clone());
+                one.try_into::<Settings>().is_err()
+            });
+            match culprit {
+                Some((k, v)) => fatal(format!("job file {}: {k} = {v}: {e}", path.display())),
+                None => fatal(format!("job file {}: {e}", path.display())),
+            }
+        })?;
         let base = path.parent().unwrap_or(Path::new(""));
-        for p in [&mut s.dem, &mut s.paths, &mut s.split_points, &mut s.fit].into_iter().flatten() {
+        for p in [&mut s.inputs.dem, &mut s.inputs.paths, &mut s.inputs.split_points, &mut s.fit].into_iter().flatten() {
             if p.is_relative() && !p.to_string_lossy().starts_with("/vsi") {
                 *p = base.join(&*p);
             }
@@ -212,21 +259,12 @@ impl Settings {
         if self.range.is_some() || self.fit.is_some() || self.u.is_some() || self.b.is_some() {
             (lower.range, lower.fit, lower.u, lower.b) = (None, None, None, None);
         }
+        let inputs = self.inputs.over(lower.inputs);
         overlay!(
+            Settings,
             self,
             lower,
-            dem,
-            dem_crs,
-            paths,
-            paths_layer,
-            id_field,
-            split_points,
-            split_points_layer,
-            split_max_dist,
-            out,
-            ds,
-            beta_angle,
-            beta_min_run,
+            { inputs, },
             model,
             p,
             range,
@@ -261,390 +299,32 @@ impl Settings {
     }
 
     pub fn has_inputs(&self) -> bool {
-        self.dem.is_some() || self.paths.is_some()
+        self.inputs.has_inputs()
     }
 }
 
-/// Settings checked and with their defaults in place.
-#[derive(Debug, Clone)]
-pub struct Job {
-    pub dem: String,
-    pub dem_crs: Option<String>,
-    pub paths: String,
-    pub paths_layer: Option<String>,
-    pub id_field: String,
-    /// --id-field was given: a layer without that field is an error.
-    pub id_field_given: bool,
-    pub split_points: Option<String>,
-    pub split_points_layer: Option<String>,
-    pub split_max_dist: f64,
-    pub out: PathBuf,
-    /// None: 10 m or the DEM cell size where larger, decided once the DEM is open.
-    pub ds: Option<f64>,
-    /// Beta point, run-out model, speeds and zones.
-    pub science: Config,
-    pub extend_runout: f64,
-    pub threads: usize,
-    /// GDAL's block cache (MB).
-    pub cache_mb: usize,
-    /// Only this shard of the paths.
-    pub shard: Option<crate::app::shard::Shard>,
-    pub outputs: OutputOptions,
+/// The keys a job file may hold: the flags of `runout run`, `_` for `-`.
+pub fn job_keys() -> Vec<String> {
+    let cmd = <Settings as Args>::augment_args(clap::Command::new("run"));
+    cmd.get_arguments().map(|a| a.get_id().to_string()).collect()
 }
 
-fn positive(name: &str, v: f64) -> Result<f64, FatalError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(fatal(format!("--{name} must be a positive number, not {v}")))
-    }
-}
-
-/// A positive number no larger than `max`.
-fn bounded(name: &str, v: f64, max: f64, unit: &str) -> Result<f64, FatalError> {
-    let v = positive(name, v)?;
-    if v > max {
-        return Err(fatal(format!("--{name} {v} {unit} has no physical sense: at most {max} {unit}")));
-    }
-    Ok(v)
-}
-
-impl Job {
-    pub fn from_settings(s: Settings) -> Result<Job, FatalError> {
-        let d_air = d_air(&s)?;
-        let model = model(&s)?;
-        let path_str = |p: PathBuf| p.to_string_lossy().into_owned();
-        let dem =
-            s.dem.map(path_str).ok_or_else(|| fatal("no DEM: give --dem RASTER or dem = \"...\" in the job file"))?;
-        let paths = s
-            .paths
-            .map(path_str)
-            .ok_or_else(|| fatal("no paths: give --paths LAYER or paths = \"...\" in the job file"))?;
-        let beta_angle = s.beta_angle.unwrap_or(10.0);
-        if !(beta_angle > 0.0 && beta_angle < 90.0) {
-            return Err(fatal(format!("--beta-angle must lie between 0 and 90 degrees, not {beta_angle}")));
-        }
-        let min_run = s.beta_min_run.unwrap_or(30.0);
-        if !(min_run >= 0.0 && min_run.is_finite()) {
-            return Err(fatal(format!("--beta-min-run must be 0 or more metres, not {min_run}")));
-        }
-        let rho = bounded("rho", s.rho.unwrap_or(300.0), 1000.0, "kg/m3")?;
-        let speed_breaks = breaks("speed-breaks", s.speed_breaks.unwrap_or_else(|| vec![5.0, 10.0, 20.0, 30.0, 40.0]))?;
-        let pressure_breaks = breaks("pressure-breaks", s.pressure_breaks.unwrap_or_else(|| vec![3.0, 30.0]))?;
-        let zone_bound = s.zone_bound.unwrap_or(ZoneBound::NoDrag);
-        let mu0 = s.mu0.map(check_mu0).transpose()?;
-        let science = Config {
-            beta: BetaParams { angle_deg: beta_angle, min_run_m: min_run },
-            model,
-            speed: SpeedConfig {
-                mu0,
-                n: s.n.map(check_n).transpose()?,
-                d_air,
-                centripetal: s.centripetal.unwrap_or(false),
-            },
-            zones: ZoneConfig {
-                speed: Classes::speed(&speed_breaks),
-                pressure: Classes::pressure(&pressure_breaks, rho),
-                bound: match zone_bound {
-                    ZoneBound::NoDrag => Bound::Design,
-                    ZoneBound::MaxDrag => Bound::Drag,
-                },
-            },
-        };
-        let extend_runout = s.extend_runout.unwrap_or(0.0);
-        if !(0.0..=100_000.0).contains(&extend_runout) {
-            return Err(fatal(format!("--extend-runout must lie between 0 and 100 000 m, not {extend_runout}")));
-        }
-        let out = s.out.unwrap_or_else(|| PathBuf::from("out"));
-        let has_split_points = s.split_points.is_some();
-        Ok(Job {
-            dem,
-            dem_crs: s.dem_crs,
-            paths,
-            paths_layer: s.paths_layer,
-            id_field_given: s.id_field.is_some(),
-            id_field: s.id_field.unwrap_or_else(|| "id".into()),
-            split_points: s.split_points.map(path_str),
-            split_points_layer: s.split_points_layer,
-            split_max_dist: positive("split-max-dist", s.split_max_dist.unwrap_or(100.0))?,
-            ds: s.ds.map(|v| positive("ds", v)).transpose()?,
-            extend_runout,
-            threads: s.threads.unwrap_or(0),
-            shard: s.shard.as_deref().map(str::parse).transpose().map_err(fatal)?,
-            cache_mb: match s.cache_mb.unwrap_or(256) {
-                mb @ 16..=65_536 => mb,
-                mb => return Err(fatal(format!("--cache-mb must lie between 16 and 65 536 MB, not {mb}"))),
-            },
-            outputs: OutputOptions {
-                model: science.model.name().to_string(),
-                line_width: bounded("line-width", s.line_width.unwrap_or(200.0), 10_000.0, "m")?,
-                rho,
-                speed_breaks,
-                pressure_breaks,
-                zone_width: s.zone_width.map(|w| bounded("zone-width", w, 10_000.0, "m")).transpose()?,
-                plots: s.plots.unwrap_or(true) && wanted(&s.outputs, OutputKind::Plots),
-                plot_formats: plot_formats(s.plot_format)?,
-                map_scenario: map_scenario(s.map_scenario.as_deref(), &science.model.levels())?,
-                levels: science.model.levels(),
-                project: s.project.unwrap_or(true) && wanted(&s.outputs, OutputKind::Project),
-                outputs: s.outputs.clone().unwrap_or_else(|| OutputKind::value_variants().to_vec()),
-                vector_formats: vector_formats(s.vector_format.clone(), &s.outputs, s.project)?,
-                inapplicable: inapplicable(&science.model, has_split_points, extend_runout),
-            },
-            out,
-            science,
-        })
-    }
-}
-
-/// Is `kind` among the outputs asked for (all, where none are named)?
-fn wanted(outputs: &Option<Vec<OutputKind>>, kind: OutputKind) -> bool {
-    outputs.as_ref().is_none_or(|o| o.contains(&kind))
-}
-
-/// The vector formats, checked: the project reads runout.gpkg.
-fn vector_formats(
-    formats: Option<Vec<VectorFormat>>,
-    outputs: &Option<Vec<OutputKind>>,
-    project: Option<bool>,
-) -> Result<Vec<VectorFormat>, FatalError> {
-    let mut f = formats.unwrap_or_else(|| vec![VectorFormat::Gpkg, VectorFormat::Geojson]);
-    f.sort_by_key(|v| *v as u8);
-    f.dedup();
-    let explicit_project = outputs.as_ref().is_some_and(|o| o.contains(&OutputKind::Project)) || project == Some(true);
-    if !f.contains(&VectorFormat::Gpkg) && explicit_project {
-        return Err(fatal("the project (runout.qgs) reads runout.gpkg: add gpkg to --vector-format, or leave project out of --outputs"));
-    }
-    Ok(f)
-}
-
-/// Columns without a value in any row of this run: left out of GeoJSON.
-fn inapplicable(model: &RunoutModel, split_points: bool, extend_runout: f64) -> Vec<&'static str> {
-    let mut v = vec![match model {
-        RunoutModel::Gumbel { .. } => "sd",
-        RunoutModel::Regression { .. } => "p",
-    }];
-    if !split_points {
-        v.push("x_split_m");
-    }
-    if extend_runout == 0.0 {
-        v.push("extended_m");
-    }
-    v
-}
-
-fn plot_formats(formats: Option<Vec<PlotFormat>>) -> Result<Vec<PlotFormat>, FatalError> {
-    let mut f = formats.unwrap_or_else(|| vec![PlotFormat::Svg]);
-    if f.is_empty() {
-        return Err(fatal("--plot-format needs at least one of svg, png (or give --plots false)"));
-    }
-    f.sort_by_key(|p| *p as u8);
-    f.dedup();
-    Ok(f)
-}
-
-impl Job {
-    /// The run's settings in effect, for the run report: (name, value).
-    pub fn summary(&self, ds: f64) -> Vec<(String, String)> {
-        let c = &self.science;
-        let o = &self.outputs;
-        let list = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ");
-        let model = match &c.model {
-            RunoutModel::Gumbel { name, distribution, .. } => {
-                format!("Gumbel run-out ratio, range {name} (u = {}, b = {})", distribution.u, distribution.b)
-            }
-            RunoutModel::Regression { name, coefficients } => format!(
-                "alpha-beta regression {name}: alpha = {} beta + {} z'' + {} H0 + {} (SD {})",
-                coefficients.k1, coefficients.k2, coefficients.k3, coefficients.k4, coefficients.sd
-            ),
-        };
-        let table_i = |v: Option<f64>, what: &str| v.map_or(format!("Table I ({what})"), |v| v.to_string());
-        let mut out = vec![
-            ("DEM".into(), self.dem.clone()),
-            ("paths".into(), self.paths.clone()),
-            ("split points".into(), self.split_points.clone().unwrap_or_else(|| "none".into())),
-            ("profile step".into(), format!("{ds} m")),
-            ("beta point".into(), format!("slope first below {} degrees for {} m", c.beta.angle_deg, c.beta.min_run_m)),
-            ("run-out model".into(), model),
-            ("scenarios".into(), o.levels.iter().map(|l| l.label()).collect::<Vec<_>>().join(", ")),
-            ("mu0".into(), table_i(c.speed.mu0, "0.2")),
-            ("n".into(), table_i(c.speed.n, "by beta")),
-            ("D_air of the maximum-drag bound".into(), format!("{:.3e} 1/m", c.speed.d_air)),
-            ("flow density".into(), format!("{} kg/m3", o.rho)),
-            ("speed zone breaks".into(), format!("{} m/s", list(&o.speed_breaks))),
-            ("pressure zone breaks".into(), format!("{} kPa", list(&o.pressure_breaks))),
-            ("zones map".into(), format!("the {} bound", c.zones.bound.name())),
-            ("zone layers show".into(), o.map_scenario.label()),
-        ];
-        if self.extend_runout > 0.0 {
-            out.push(("path extension".into(), format!("{} m", self.extend_runout)));
-        }
-        out
-    }
-}
-
-/// The scenario named by --map-scenario among the run's, else the most
-/// extreme of them.
-fn map_scenario(name: Option<&str>, levels: &[Level]) -> Result<Level, FatalError> {
-    let most = crate::science::runout::most_extreme(levels).ok_or_else(|| fatal("the model asks for no scenario"))?;
-    let Some(name) = name else { return Ok(most) };
-    let bare = name.trim().trim_start_matches("p=").trim_end_matches("SD").trim();
-    let found = levels.iter().copied().find(|l| match (l, bare.parse::<f64>()) {
-        (Level::P(p), Ok(v)) => (p - v).abs() < 1e-12,
-        (Level::Sd(j), Ok(v)) => *j as f64 == v,
-        _ => false,
-    });
-    found.ok_or_else(|| {
-        let names: Vec<String> = levels.iter().map(|l| l.label()).collect();
-        fatal(format!("--map-scenario {name} is not one of this run's scenarios: {}", names.join(", ")))
-    })
-}
-
-/// The run-out model: a Gumbel range (a preset, a fit file, or u and b) or
-/// a regression set.
-fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
-    Ok(match s.model.unwrap_or(ModelName::Gumbel) {
-        ModelName::Gumbel => {
-            let probabilities = s.p.clone().unwrap_or_else(|| vec![0.5, 0.8, 0.9, 0.95, 0.99]);
-            if probabilities.is_empty() {
-                return Err(fatal("--p needs at least one probability"));
-            }
-            if let Some(bad) = probabilities.iter().find(|p| !(**p > 0.0 && **p < 1.0)) {
-                return Err(fatal(format!("--p: probability {bad} must lie strictly between 0 and 1")));
-            }
-            let (name, distribution) = match (&s.fit, s.u, s.b, &s.range) {
-                (Some(path), None, None, None) => {
-                    ("fitted".to_string(), crate::io::input::fit_file::FitFile::read(path)?.gumbel_distribution())
-                }
-                (Some(_), _, _, _) => {
-                    return Err(fatal("--fit gives the Gumbel range: give no --range, --u or --b with it"))
-                }
-                (None, _, _, _) => gumbel_parameters(s.range.as_deref(), s.u, s.b)?,
-            };
-            // x_p <= -1 would put the run-out at or above the top.
-            for &p in &probabilities {
-                let x = distribution.quantile(p);
-                if !(x > -1.0) {
-                    return Err(fatal(format!(
-                        "the Gumbel range u = {}, b = {} gives x_p = {x:.3} at p = {p}: a run-out at or above the top; u must be larger",
-                        distribution.u, distribution.b
-                    )));
-                }
-            }
-            RunoutModel::Gumbel { name, distribution, probabilities }
-        }
-        ModelName::AbFit => {
-            let path = s
-                .fit
-                .as_deref()
-                .ok_or_else(|| fatal("--model ab-fit needs --fit FILE, a fit.json from `runout fit`"))?;
-            let r = crate::io::input::fit_file::FitFile::read(path)?.regression;
-            RunoutModel::Regression {
-                name: "ab-fit".into(),
-                coefficients: crate::science::runout::regression::Regression {
-                    k1: r.k1,
-                    k2: r.k2,
-                    k3: r.k3,
-                    k4: r.k4,
-                    sd: r.sd,
-                },
-            }
-        }
-        other => {
-            let set = ranges::regression(other.key()).expect("every regression model has a set");
-            RunoutModel::Regression { name: set.name.to_string(), coefficients: set.coefficients }
-        }
-    })
-}
-
-/// mu0 of eq. 16: friction at rest, 0 up to (not including) 1.
-fn check_mu0(v: f64) -> Result<f64, FatalError> {
-    if v.is_finite() && (0.0..1.0).contains(&v) {
-        Ok(v)
-    } else {
-        Err(fatal(format!("--mu0 {v} has no physical sense: it must lie from 0 up to (not including) 1")))
-    }
-}
-
-fn non_negative(name: &str, v: f64) -> Result<f64, FatalError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(fatal(format!("--{name} must be 0 or more, not {v}")))
-    }
-}
-
-/// n of eq. 16: the paper's conditions d mu / dS >= 0 and d2 mu / dS2 <= 0
-/// give 0 <= n <= 1.
-pub fn check_n(n: f64) -> Result<f64, FatalError> {
-    if (0.0..=1.0).contains(&n) {
-        Ok(n)
-    } else {
-        Err(fatal(format!("--n must lie between 0 and 1 (McClung 1990, eq. 16), not {n}")))
-    }
-}
-
-fn breaks(name: &str, b: Vec<f64>) -> Result<Vec<f64>, FatalError> {
-    if b.is_empty() || b.iter().any(|v| !(v.is_finite() && *v > 0.0)) || b.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(fatal(format!("--{name} must be positive numbers in ascending order, not {b:?}")));
-    }
-    Ok(b)
-}
-
-/// D_air of the maximum-drag bound: eq. 10 from the flow when its inputs
-/// are given, else --d-air (default 1/3333 per m).
-fn d_air(s: &Settings) -> Result<f64, FatalError> {
-    match (s.flow_depth, s.density_ratio, s.roughness) {
-        (None, None, None) => {
-            let d = non_negative("d-air", s.d_air.unwrap_or(crate::science::speed::D_AIR_MAX))?;
-            if d > 0.0 && d < f64::MIN_POSITIVE {
-                return Err(fatal(format!(
-                    "--d-air {d:e} underflows (below {:e}): give 0 for no drag",
-                    f64::MIN_POSITIVE
-                )));
-            }
-            Ok(d)
-        }
-        (Some(h), Some(r), Some(k)) => {
-            if s.d_air.is_some() {
-                return Err(fatal(
-                    "give either --d-air or the flow (--flow-depth, --density-ratio, --roughness), not both",
-                ));
-            }
-            let (h, r, k) = (positive("flow-depth", h)?, positive("density-ratio", r)?, positive("roughness", k)?);
-            let l0 = positive("flow-length", s.flow_length.unwrap_or(100.0))?;
-            if l0 <= 4.0 * k {
-                return Err(fatal(format!("--flow-length {l0} m must exceed 4 x --roughness ({k} m) for eq. 10")));
-            }
-            Ok(crate::science::speed::d_air_from_flow(r, h, l0, k))
-        }
-        _ => Err(fatal("D_air from the flow (eq. 10) needs all of --flow-depth, --density-ratio and --roughness")),
-    }
-}
-
-fn gumbel_parameters(range: Option<&str>, u: Option<f64>, b: Option<f64>) -> Result<(String, Gumbel), FatalError> {
-    match (u, b) {
-        (Some(_), Some(_)) if range.is_some() => {
-            Err(fatal("--range and --u/--b both choose the Gumbel range: give one of them"))
-        }
-        (Some(u), Some(b)) => {
-            let b = positive("b", b)?;
-            if !u.is_finite() {
-                return Err(fatal(format!("--u must be a number, not {u}")));
-            }
-            Ok(("custom".into(), Gumbel { u, b }))
-        }
-        (Some(_), None) | (None, Some(_)) => Err(fatal("--u and --b go together: give both, or a --range preset")),
-        (None, None) => {
-            let name = range.unwrap_or("western-norway");
-            let preset = ranges::range(name).ok_or_else(|| {
-                let known: Vec<&str> = ranges::RANGES.iter().map(|r| r.name).collect();
-                fatal(format!(
-                    "unknown range '{name}': known ranges are {} (see `runout ranges`), or give --u and --b",
-                    known.join(", ")
-                ))
-            })?;
-            Ok((preset.name.into(), preset.gumbel))
+/// A key no flag has is a typo: named, with the nearest key.
+fn check_keys(table: &toml::Table, path: &Path) -> Result<(), FatalError> {
+    let known = job_keys();
+    for key in table.keys() {
+        if !known.iter().any(|k| k == key) {
+            let nearest = known
+                .iter()
+                .map(|k| (strsim::levenshtein(k, key), k))
+                .min()
+                .filter(|(d, _)| *d <= 3)
+                .map_or(String::new(), |(_, k)| format!(" (did you mean `{k}`?)"));
+            return Err(fatal(format!(
+                "job file {}: unknown field `{key}`{nearest}: job-file keys are the flags of `runout run --help` with '_' for '-'",
+                path.display()
+            )));
         }
     }
+    Ok(())
 }

@@ -52,6 +52,8 @@ impl Bound {
 pub struct ZoneConfig {
     pub speed: Classes,
     pub pressure: Classes,
+    /// Flow density of the impact pressure (kg/m^3).
+    pub rho: f64,
     pub bound: Bound,
 }
 
@@ -60,6 +62,7 @@ impl Default for ZoneConfig {
         ZoneConfig {
             speed: Classes::speed(&[5.0, 10.0, 20.0, 30.0, 40.0]),
             pressure: Classes::pressure(&[3.0, 30.0], 300.0),
+            rho: 300.0,
             bound: Bound::Design,
         }
     }

@@ -21,7 +21,7 @@ impl Classes {
 
     /// Pressure classes from breaks in kPa, with P = rho u^2.
     pub fn pressure(breaks_kpa: &[f64], rho: f64) -> Classes {
-        Classes { breaks: breaks_kpa.to_vec(), u2_breaks: breaks_kpa.iter().map(|b| b * 1000.0 / rho).collect() }
+        Classes { breaks: breaks_kpa.to_vec(), u2_breaks: breaks_kpa.iter().map(|&p| u2_at_kpa(rho, p)).collect() }
     }
 
     pub fn count(&self) -> usize {
@@ -47,6 +47,22 @@ impl Classes {
             (lo, None) => format!("{lo}+ {unit}"),
         }
     }
+}
+
+/// Impact pressure `P = rho u^2` in kPa, of a flow of density `rho`
+/// (kg/m^3) at speed squared `u2` (m^2/s^2) (docs/science.md section 5).
+///
+/// ```
+/// // 300 kg/m3 at 10 m/s: 30 kPa, the Swiss red zone's lower bound.
+/// assert_eq!(runout::science::zones::pressure_kpa(300.0, 100.0), 30.0);
+/// ```
+pub fn pressure_kpa(rho: f64, u2: f64) -> f64 {
+    rho * u2 / 1000.0
+}
+
+/// The speed squared at which a flow of density `rho` presses `p_kpa`.
+pub fn u2_at_kpa(rho: f64, p_kpa: f64) -> f64 {
+    p_kpa * 1000.0 / rho
 }
 
 /// One stretch of a path in one class, by slope distance from the top.

@@ -46,6 +46,11 @@ pub struct Sample {
 /// DEM, paths, and observed run-outs at X_beta (1 + x_i) with x_i drawn
 /// from Gumbel(U, B) by the inverse distribution function.
 pub fn setup(d: &Path, with_ids: bool) -> Sample {
+    setup_on(d, with_ids, terrain)
+}
+
+/// As `setup`, on the slopes of `terrain` (its 10 degree point 800 m down).
+pub fn setup_on(d: &Path, with_ids: bool, terrain: fn(f64, f64) -> f64) -> Sample {
     let spec = DemSpec { cols: 420, rows: (N as f64 * SPACING / 5.0) as usize + 10, ..DemSpec::default() };
     write_dem(&d.join("dem.tif"), &spec, terrain);
     let feats: Vec<LineFeature> =
@@ -67,4 +72,13 @@ pub fn setup(d: &Path, with_ids: bool) -> Sample {
         points.iter().map(|(id, p)| (if with_ids { id.as_str() } else { "" }, *p)).collect();
     write_points(&d.join("observed.gpkg"), Some(EPSG), &pts);
     Sample { ratios }
+}
+
+/// One slope across the whole map: every path has the same profile, so the
+/// same beta point and angle.
+pub fn one_slope(u: f64, _v: f64) -> f64 {
+    let b = 0.8;
+    let a = (b - tan(10.0)) / 1600.0;
+    let x = u - U0;
+    2500.0 - b * x + a * x * x
 }

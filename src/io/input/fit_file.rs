@@ -28,16 +28,47 @@ pub struct GumbelSummary {
     pub method: String,
 }
 
+/// The alpha-beta regression fitted on the same paths. Where it is
+/// degenerate (every beta alike, R below 0.3, alpha falling with beta) it
+/// is kept with what statistics it has, and `unusable` says why: the
+/// Gumbel range beside it still holds. A statistic that cannot be computed
+/// is written as null.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RegressionSummary {
+    #[serde(with = "nan_as_null")]
     pub k1: f64,
+    #[serde(with = "nan_as_null")]
     pub k2: f64,
+    #[serde(with = "nan_as_null")]
     pub k3: f64,
+    #[serde(with = "nan_as_null")]
     pub k4: f64,
+    #[serde(with = "nan_as_null")]
     pub sd: f64,
+    #[serde(with = "nan_as_null")]
     pub r: f64,
     pub n: usize,
     pub with_zpp: bool,
+    /// Why the regression cannot be used, in words; absent where it can.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unusable: Option<String>,
+}
+
+/// JSON has no NaN: a statistic that could not be computed is null.
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_finite() {
+            s.serialize_f64(*v)
+        } else {
+            s.serialize_none()
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
 }
 
 impl FitFile {
@@ -55,6 +86,9 @@ impl FitFile {
         })?;
         let json: serde_json::Value = serde_json::from_str(&text)
             .map_err(|e| bad(format!("is not JSON ({e}): give a fit.json from `runout fit`")))?;
+        // An unusable regression is kept for the record: its values are
+        // checked only where it is used (`--model ab-fit`, `usable`).
+        let regression_unusable = json.pointer("/regression/unusable").is_some_and(|v| v.is_string());
         for (key, positive) in [
             ("gumbel.u", false),
             ("gumbel.b", true),
@@ -64,6 +98,9 @@ impl FitFile {
             ("regression.k4", false),
             ("regression.sd", false),
         ] {
+            if regression_unusable && key.starts_with("regression.") {
+                continue;
+            }
             let v = key.split('.').try_fold(&json, |j, k| j.get(k));
             match v.map(|v| v.as_f64()) {
                 None => return Err(bad(format!("has no {key}: give a fit.json from `runout fit`"))),
@@ -75,6 +112,14 @@ impl FitFile {
             }
         }
         serde_json::from_value(json).map_err(|e| bad(format!("is not a fit.json written by `runout fit`: {e}")))
+    }
+
+    /// The regression, where it can be used; else why not, in words.
+    pub fn usable_regression(&self) -> Result<&RegressionSummary, String> {
+        match &self.regression.unusable {
+            Some(why) => Err(format!("its alpha-beta regression is unusable ({why}): use --model gumbel with this fit, or a regression set (`runout ranges`)")),
+            None => Ok(&self.regression),
+        }
     }
 
     pub fn gumbel_distribution(&self) -> Gumbel {

@@ -6,11 +6,11 @@ use super::csv::Emit;
 use super::table::{col, fields, values, values_into, Column, Field, Kind, Shape, ShapeKind, Table, Value};
 use crate::io::output::layer::{Layer, Quantity};
 use crate::io::output::options::OutputOptions;
-use crate::science::analysis::{Analysis, Bound, Placed, Scenario, Speeds};
+use crate::science::analysis::{Analysis, Bound, Placed, Scenario, Speeds, ZoneConfig};
 use crate::outcome::PathOutcome;
 use crate::science::profile::Profile;
 use crate::science::runout::Level;
-use crate::science::zones::{Classes, Stretch};
+use crate::science::zones::{pressure_kpa, Classes, Stretch};
 use geo::Coord;
 
 const TEXT: Kind = Kind::Text;
@@ -20,10 +20,6 @@ const fn real(decimals: usize) -> Kind {
     Kind::Real(decimals)
 }
 
-/// Impact pressure P = rho u^2 in kPa (MODEL.md section 4).
-pub fn kpa(rho: f64, u2: f64) -> f64 {
-    rho * u2 / 1000.0
-}
 
 fn analysed(r: &PathOutcome) -> Option<(&Profile, &Analysis)> {
     r.profile.as_ref().zip(r.analysis.as_ref().ok())
@@ -86,6 +82,7 @@ pub struct ScenarioRow<'a> {
     pub profile: &'a Profile,
     pub scenario: &'a Scenario,
     pub opts: &'a OutputOptions,
+    pub zones: &'a ZoneConfig,
 }
 
 impl<'a> ScenarioRow<'a> {
@@ -177,14 +174,18 @@ pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
         col("umax_over_sqrt_s0", real(4), |r| {
             r.design_max().zip(r.s0_speed()).map(|((_, u2), s0)| u2.sqrt() / s0.sqrt()).into()
         }),
-        col("pmax_kpa", real(2), |r| r.design_max().map(|(_, u2)| kpa(r.opts.rho, u2)).into()),
+        col("pmax_kpa", real(2), |r| r.design_max().map(|(_, u2)| pressure_kpa(r.zones.rho, u2)).into()),
     ]
 }
 
 /// Every scenario of every analysed path, in input and model order.
-pub fn scenario_rows<'a>(results: &'a [PathOutcome], opts: &'a OutputOptions) -> impl Iterator<Item = ScenarioRow<'a>> {
+pub fn scenario_rows<'a>(
+    results: &'a [PathOutcome],
+    opts: &'a OutputOptions,
+    zones: &'a ZoneConfig,
+) -> impl Iterator<Item = ScenarioRow<'a>> {
     results.iter().filter_map(move |r| analysed(r).map(|(p, a)| (r, p, a))).flat_map(move |(r, p, a)| {
-        a.scenarios.iter().map(move |scenario| ScenarioRow { path: r, profile: p, scenario, opts })
+        a.scenarios.iter().map(move |scenario| ScenarioRow { path: r, profile: p, scenario, opts, zones })
     })
 }
 
@@ -199,14 +200,14 @@ pub struct RunoutTables {
     pub lines: Table,
 }
 
-pub fn runouts(results: &[PathOutcome], opts: &OutputOptions) -> RunoutTables {
+pub fn runouts(results: &[PathOutcome], opts: &OutputOptions, zones: &ZoneConfig) -> RunoutTables {
     let columns = runout_columns();
     let mut t = RunoutTables {
         csv: Table::of(Layer::Runout.name(), &columns, None),
         points: Table::of(Layer::RunoutPoints.name(), &columns, Some(ShapeKind::Point)),
         lines: Table::of(Layer::RunoutLines.name(), &columns, Some(ShapeKind::Line)),
     };
-    for row in scenario_rows(results, opts) {
+    for row in scenario_rows(results, opts, zones) {
         let values = values(&columns, &row);
         if let (Some(placed), Some(at)) = (row.placed(), row.at()) {
             if let Some(d) = row.profile.direction_at(placed.runout.x_m) {
@@ -327,8 +328,8 @@ fn speed_point<'a>() -> Vec<Column<SpeedRow<'a>>> {
         col("mu", real(5), |r| r.speeds.mu_at(r.s).into()),
         col("u_ms", real(3), |r| r.u2.sqrt().into()),
         col("u_drag_ms", real(3), |r| r.u2_drag.sqrt().into()),
-        col("p_kpa", real(3), |r| kpa(r.scenario.opts.rho, r.u2).into()),
-        col("p_drag_kpa", real(3), |r| kpa(r.scenario.opts.rho, r.u2_drag).into()),
+        col("p_kpa", real(3), |r| pressure_kpa(r.scenario.zones.rho, r.u2).into()),
+        col("p_drag_kpa", real(3), |r| pressure_kpa(r.scenario.zones.rho, r.u2_drag).into()),
     ]
 }
 
@@ -339,10 +340,15 @@ pub fn speed_fields() -> Vec<Field> {
 /// speeds.csv: for each scenario with speeds, the speeds at every profile
 /// point from the top down to the run-out point, and the run-out point
 /// itself (u = 0). Rows go straight to `emit`: this is the largest table.
-pub fn speed_rows(results: &[PathOutcome], opts: &OutputOptions, emit: &mut Emit) -> Result<(), String> {
+pub fn speed_rows(
+    results: &[PathOutcome],
+    opts: &OutputOptions,
+    zones: &ZoneConfig,
+    emit: &mut Emit,
+) -> Result<(), String> {
     let (head, point) = (speed_head(), speed_point());
     let (mut head_values, mut point_values) = (Vec::new(), Vec::new());
-    for row in scenario_rows(results, opts) {
+    for row in scenario_rows(results, opts, zones) {
         let (Some(placed), Some(sp)) = (row.placed(), row.speeds()) else { continue };
         values_into(&head, &row, &mut head_values);
         let prof = row.profile;
@@ -426,7 +432,7 @@ fn zone_tail<'a>() -> Vec<Column<ZoneRow<'a>>> {
         col("s_from_m", real(2), |r| r.stretch.s_from.into()),
         col("s_to_m", real(2), |r| r.stretch.s_to.into()),
         col("u_max_ms", real(2), |r| r.stretch.u2_max.sqrt().into()),
-        col("p_max_kpa", real(2), |r| kpa(r.scenario.opts.rho, r.stretch.u2_max).into()),
+        col("p_max_kpa", real(2), |r| pressure_kpa(r.scenario.zones.rho, r.stretch.u2_max).into()),
     ]
 }
 
@@ -515,7 +521,7 @@ impl<'a> ZoneLayer<'a> {
     }
 }
 
-pub fn zones(results: &[PathOutcome], opts: &OutputOptions, zone_cfg: &crate::science::analysis::ZoneConfig) -> Zones {
+pub fn zones(results: &[PathOutcome], opts: &OutputOptions, zone_cfg: &ZoneConfig) -> Zones {
     let bound = zone_cfg.bound.name();
     let mut speed = ZoneLayer::new(Layer::SpeedZones, Layer::SpeedZonePolygons, speed_zone_columns(false), &zone_cfg.speed);
     let mut pressure =
@@ -532,7 +538,7 @@ pub fn zones(results: &[PathOutcome], opts: &OutputOptions, zone_cfg: &crate::sc
         let Some((profile, a)) = analysed(r) else { continue };
         let line = centreline(r, profile);
         let width = r.attributes.width.or(opts.zone_width);
-        let row = |scenario| ScenarioRow { path: r, profile, scenario, opts };
+        let row = |scenario| ScenarioRow { path: r, profile, scenario, opts, zones: zone_cfg };
         for scenario in &a.scenarios {
             let Some(sp) = scenario.speeds() else { continue };
             for st in &sp.speed_zones {
@@ -562,10 +568,10 @@ pub fn zones(results: &[PathOutcome], opts: &OutputOptions, zone_cfg: &crate::sc
 }
 
 /// The class names of a zone layer, in class order; empty for other layers.
-pub fn class_labels(layer: &str, opts: &OutputOptions) -> Vec<String> {
+pub fn class_labels(layer: &str, zones: &ZoneConfig) -> Vec<String> {
     let (classes, unit) = match Layer::named(layer).and_then(Layer::quantity) {
-        Some(Quantity::Speed) => (Classes::speed(&opts.speed_breaks), "m/s"),
-        Some(Quantity::Pressure) => (Classes::pressure(&opts.pressure_breaks, opts.rho), "kPa"),
+        Some(Quantity::Speed) => (&zones.speed, "m/s"),
+        Some(Quantity::Pressure) => (&zones.pressure, "kPa"),
         None => return Vec::new(),
     };
     let swiss = unit == "kPa" && classes.count() == SWISS_ZONES.len();

@@ -11,10 +11,6 @@ pub struct OutputOptions {
     pub model: String,
     /// Length of the run-out lines across the path (m).
     pub line_width: f64,
-    /// Flow density of the impact pressure (kg/m^3).
-    pub rho: f64,
-    pub speed_breaks: Vec<f64>,
-    pub pressure_breaks: Vec<f64>,
     /// Zone polygon width for paths without a `width` attribute.
     pub zone_width: Option<f64>,
     pub plots: bool,

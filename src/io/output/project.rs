@@ -7,6 +7,7 @@
 use crate::io::output::layer::{Geometry, Layer, ZONES_GROUP};
 use crate::io::output::style::{self, xml, Style};
 use crate::io::output::options::OutputOptions;
+use crate::science::analysis::ZoneConfig;
 use std::fmt::Write;
 use std::path::{Component, Path, PathBuf};
 
@@ -20,6 +21,7 @@ pub struct ProjectInput<'a> {
     /// Layers of runout.gpkg that exist in this run, by name.
     pub layers: &'a [&'a str],
     pub opts: &'a OutputOptions,
+    pub zones: &'a ZoneConfig,
     /// The run's title: the job's name or the model.
     pub title: &'a str,
 }
@@ -145,7 +147,7 @@ fn map_layer(l: Layer, input: &ProjectInput) -> String {
         _ => {
             let name = l.name();
             let (geometry, wkb) = geometry_of(l);
-            let st: Style = style::style(name, input.opts).unwrap_or(Style { renderer: String::new(), labeling: String::new() });
+            let st: Style = style::style(name, input.opts, input.zones).unwrap_or(Style { renderer: String::new(), labeling: String::new() });
             let extra = format!(" geometry=\"{geometry}\" wkbType=\"{wkb}\" labelsEnabled=\"{}\"", st.labels_enabled() as u8);
             let opacity = if name.ends_with("polygons") { "0.7" } else { "1" };
             head("vector", &extra)

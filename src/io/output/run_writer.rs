@@ -25,7 +25,7 @@ impl ChunkTables {
     fn of(results: &[PathOutcome], plots: &[String], opts: &OutputOptions, zone_cfg: &ZoneConfig) -> ChunkTables {
         ChunkTables {
             paths: layers::paths(results, plots),
-            runouts: layers::runouts(results, opts),
+            runouts: layers::runouts(results, opts, zone_cfg),
             beta: layers::beta_points(results),
             zones: layers::zones(results, opts, zone_cfg),
         }
@@ -366,13 +366,14 @@ impl<'a> RunWriter<'a> {
             }
             timing.lock().unwrap().push((name.to_string(), started.elapsed().as_secs_f64()));
         };
+        let zone_cfg = self.zone_cfg;
         let RunWriter { geojson, fgb, paths_csv, runout_csv, profiles_csv, speeds_csv, report, .. } = self;
         let tables: &ChunkTables = &tables;
         let file_layers = tables.file_layers(wanted);
         rayon::scope(|s| {
             let (svgs, plots, run) = (&svgs, &plots, &run);
             if let Some(f) = speeds_csv {
-                s.spawn(move |_| run("speeds.csv", &mut || f.rows(|emit| layers::speed_rows(results, opts, emit))));
+                s.spawn(move |_| run("speeds.csv", &mut || f.rows(|emit| layers::speed_rows(results, opts, zone_cfg, emit))));
             }
             if let Some(f) = profiles_csv {
                 s.spawn(move |_| run("profiles.csv", &mut || f.rows(|emit| layers::profile_rows(results, emit))));
@@ -424,6 +425,7 @@ impl<'a> RunWriter<'a> {
     pub fn finish(self) -> Result<(), OutputError> {
         let RunWriter {
             opts,
+            zone_cfg,
             dir,
             out,
             crs_wkt,
@@ -448,7 +450,7 @@ impl<'a> RunWriter<'a> {
         };
         // QGIS styles: inside the GeoPackage, and beside each GeoJSON layer.
         let styles: Vec<(&str, String)> =
-            gpkg_names.iter().filter_map(|name| style::qml(name, opts).map(|q| (*name, q))).collect();
+            gpkg_names.iter().filter_map(|name| style::qml(name, opts, zone_cfg).map(|q| (*name, q))).collect();
         let style_table = style::layer_styles(&styles);
         let has_gpkg = gpkg.is_some();
         if let Some(g) = gpkg {
@@ -496,7 +498,14 @@ impl<'a> RunWriter<'a> {
                 None => project::relative_source(&dem_path, &dir),
             };
             let input =
-                project::ProjectInput { dem_source, crs_wkt: &crs_wkt, layers: &gpkg_names, opts, title: &title };
+                project::ProjectInput {
+                dem_source,
+                crs_wkt: &crs_wkt,
+                layers: &gpkg_names,
+                opts,
+                zones: zone_cfg,
+                title: &title,
+            };
             std::fs::write(dir.join("runout.qgs"), project::project(&input))
                 .map_err(|e| crate::io::words::io_words(&e))
                 .map_err(failed("runout.qgs"))?;

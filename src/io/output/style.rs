@@ -3,6 +3,7 @@
 //! into the GeoPackage's `layer_styles` table (QGIS's default style there).
 
 use crate::io::output::layer::{Geometry, Layer, Quantity, Styling};
+use crate::science::analysis::ZoneConfig;
 use super::table::{boolean, text, timestamp, Table};
 use crate::io::output::options::OutputOptions;
 
@@ -238,13 +239,13 @@ pub(super) fn xml(s: &str) -> String {
 
 /// The QML of a map layer of the run with these options; None for a layer
 /// without a style.
-pub fn qml(layer: &str, opts: &OutputOptions) -> Option<String> {
-    style(layer, opts).map(|s| s.qml())
+pub fn qml(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<String> {
+    style(layer, opts, zones).map(|s| s.qml())
 }
 
 /// The style of a map layer of the run with these options.
-pub fn style(layer: &str, opts: &OutputOptions) -> Option<Style> {
-    let class_labels = crate::io::output::layers::class_labels(layer, opts);
+pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<Style> {
+    let class_labels = crate::io::output::layers::class_labels(layer, zones);
     let n = class_labels.len();
     let zone_colors = |swiss: bool| -> Vec<(u8, u8, u8)> {
         if swiss && n == 3 {

@@ -1,0 +1,317 @@
+//! A run's settings checked, their defaults in place and the model built:
+//! the plan that every stage reads and none recomputes. The profile step,
+//! which needs the DEM's cell size, is fixed once when the inputs are
+//! opened (`engine::prepare`).
+
+use crate::app::checks::{bounded, breaks, check_mu0, check_n, non_negative, positive};
+use crate::app::error::{fatal, FatalError};
+use crate::app::inputs::Inputs;
+use crate::app::settings::{ModelName, Settings, ZoneBound};
+use crate::io::output::options::{OutputKind, OutputOptions, PlotFormat, VectorFormat};
+use crate::science::analysis::{Bound, Config, RunoutModel, SpeedConfig, ZoneConfig};
+use crate::science::ranges;
+use crate::science::runout::gumbel::Gumbel;
+use crate::science::runout::Level;
+use crate::science::zones::Classes;
+use clap::ValueEnum;
+
+/// A run's settings checked and with their defaults in place.
+#[derive(Debug, Clone)]
+pub struct Job {
+    /// The inputs, the profile step asked for, the beta point, the output
+    /// folder and the threads (shared with `runout fit`).
+    pub inputs: Inputs,
+    /// Beta point, run-out model, speeds and zones.
+    pub science: Config,
+    pub extend_runout: f64,
+    /// Worker threads; 0: one per core.
+    pub threads: usize,
+    /// The most of the DEM held at once (MB).
+    pub cache_mb: usize,
+    /// Only this shard of the paths.
+    pub shard: Option<crate::app::shard::Shard>,
+    pub outputs: OutputOptions,
+}
+
+impl Job {
+    pub fn from_settings(s: Settings) -> Result<Job, FatalError> {
+        let inputs = Inputs::from_settings(s.inputs.clone(), "run")?;
+        let d_air = d_air(&s)?;
+        let model = model(&s)?;
+        let rho = bounded("rho", s.rho.unwrap_or(300.0), 1000.0, "kg/m3")?;
+        let speed_breaks = breaks("speed-breaks", s.speed_breaks.unwrap_or_else(|| vec![5.0, 10.0, 20.0, 30.0, 40.0]))?;
+        let pressure_breaks = breaks("pressure-breaks", s.pressure_breaks.unwrap_or_else(|| vec![3.0, 30.0]))?;
+        let zone_bound = s.zone_bound.unwrap_or(ZoneBound::NoDrag);
+        let mu0 = s.mu0.map(check_mu0).transpose()?;
+        let science = Config {
+            beta: inputs.beta,
+            model,
+            speed: SpeedConfig {
+                mu0,
+                n: s.n.map(check_n).transpose()?,
+                d_air,
+                centripetal: s.centripetal.unwrap_or(false),
+            },
+            zones: ZoneConfig {
+                speed: Classes::speed(&speed_breaks),
+                pressure: Classes::pressure(&pressure_breaks, rho),
+                rho,
+                bound: match zone_bound {
+                    ZoneBound::NoDrag => Bound::Design,
+                    ZoneBound::MaxDrag => Bound::Drag,
+                },
+            },
+        };
+        let extend_runout = s.extend_runout.unwrap_or(0.0);
+        if !(0.0..=100_000.0).contains(&extend_runout) {
+            return Err(fatal(format!("--extend-runout must lie between 0 and 100 000 m, not {extend_runout}")));
+        }
+        let has_split_points = inputs.split_points.is_some();
+        Ok(Job {
+            inputs,
+            extend_runout,
+            threads: crate::app::checks::threads(s.threads)?,
+            cache_mb: crate::app::checks::cache_mb(s.cache_mb)?,
+            shard: s.shard.as_deref().map(str::parse).transpose().map_err(fatal)?,
+            outputs: OutputOptions {
+                model: science.model.name().to_string(),
+                line_width: bounded("line-width", s.line_width.unwrap_or(200.0), 10_000.0, "m")?,
+                zone_width: s.zone_width.map(|w| bounded("zone-width", w, 10_000.0, "m")).transpose()?,
+                plots: s.plots.unwrap_or(true) && wanted(&s.outputs, OutputKind::Plots),
+                plot_formats: plot_formats(s.plot_format)?,
+                map_scenario: map_scenario(s.map_scenario.as_deref(), &science.model.levels())?,
+                levels: science.model.levels(),
+                project: s.project.unwrap_or(true) && wanted(&s.outputs, OutputKind::Project),
+                outputs: s.outputs.clone().unwrap_or_else(|| OutputKind::value_variants().to_vec()),
+                vector_formats: vector_formats(s.vector_format.clone(), &s.outputs, s.project)?,
+                inapplicable: inapplicable(&science.model, has_split_points, extend_runout),
+            },
+            science,
+        })
+    }
+}
+
+/// Is `kind` among the outputs asked for (all, where none are named)?
+fn wanted(outputs: &Option<Vec<OutputKind>>, kind: OutputKind) -> bool {
+    outputs.as_ref().is_none_or(|o| o.contains(&kind))
+}
+
+/// The vector formats, checked: the project reads runout.gpkg.
+fn vector_formats(
+    formats: Option<Vec<VectorFormat>>,
+    outputs: &Option<Vec<OutputKind>>,
+    project: Option<bool>,
+) -> Result<Vec<VectorFormat>, FatalError> {
+    let mut f = formats.unwrap_or_else(|| vec![VectorFormat::Gpkg, VectorFormat::Geojson]);
+    f.sort_by_key(|v| *v as u8);
+    f.dedup();
+    let explicit_project = outputs.as_ref().is_some_and(|o| o.contains(&OutputKind::Project)) || project == Some(true);
+    if !f.contains(&VectorFormat::Gpkg) && explicit_project {
+        return Err(fatal("the project (runout.qgs) reads runout.gpkg: add gpkg to --vector-format, or leave project out of --outputs"));
+    }
+    Ok(f)
+}
+
+/// Columns without a value in any row of this run: left out of GeoJSON.
+fn inapplicable(model: &RunoutModel, split_points: bool, extend_runout: f64) -> Vec<&'static str> {
+    let mut v = vec![match model {
+        RunoutModel::Gumbel { .. } => "sd",
+        RunoutModel::Regression { .. } => "p",
+    }];
+    if !split_points {
+        v.push("x_split_m");
+    }
+    if extend_runout == 0.0 {
+        v.push("extended_m");
+    }
+    v
+}
+
+fn plot_formats(formats: Option<Vec<PlotFormat>>) -> Result<Vec<PlotFormat>, FatalError> {
+    let mut f = formats.unwrap_or_else(|| vec![PlotFormat::Svg]);
+    if f.is_empty() {
+        return Err(fatal("--plot-format needs at least one of svg, png (or give --plots false)"));
+    }
+    f.sort_by_key(|p| *p as u8);
+    f.dedup();
+    Ok(f)
+}
+
+impl Job {
+    /// The run's settings in effect, for the run report: (name, value).
+    pub fn summary(&self, ds: f64) -> Vec<(String, String)> {
+        let c = &self.science;
+        let o = &self.outputs;
+        let list = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ");
+        let model = match &c.model {
+            RunoutModel::Gumbel { name, distribution, .. } => {
+                format!("Gumbel run-out ratio, range {name} (u = {}, b = {})", distribution.u, distribution.b)
+            }
+            RunoutModel::Regression { name, coefficients } => format!(
+                "alpha-beta regression {name}: alpha = {} beta + {} z'' + {} H0 + {} (SD {})",
+                coefficients.k1, coefficients.k2, coefficients.k3, coefficients.k4, coefficients.sd
+            ),
+        };
+        let table_i = |v: Option<f64>, what: &str| v.map_or(format!("Table I ({what})"), |v| v.to_string());
+        let mut out = vec![
+            ("DEM".into(), self.inputs.dem.clone()),
+            ("paths".into(), self.inputs.paths.clone()),
+            ("split points".into(), self.inputs.split_points.clone().unwrap_or_else(|| "none".into())),
+            ("profile step".into(), format!("{ds} m")),
+            ("beta point".into(), format!("slope first below {} degrees for {} m", c.beta.angle_deg, c.beta.min_run_m)),
+            ("run-out model".into(), model),
+            ("scenarios".into(), o.levels.iter().map(|l| l.label()).collect::<Vec<_>>().join(", ")),
+            ("mu0".into(), table_i(c.speed.mu0, "0.2")),
+            ("n".into(), table_i(c.speed.n, "by beta")),
+            ("D_air of the maximum-drag bound".into(), format!("{:.3e} 1/m", c.speed.d_air)),
+            ("flow density".into(), format!("{} kg/m3", c.zones.rho)),
+            ("speed zone breaks".into(), format!("{} m/s", list(&c.zones.speed.breaks))),
+            ("pressure zone breaks".into(), format!("{} kPa", list(&c.zones.pressure.breaks))),
+            ("zones map".into(), format!("the {} bound", c.zones.bound.name())),
+            ("zone layers show".into(), o.map_scenario.label()),
+        ];
+        if self.extend_runout > 0.0 {
+            out.push(("path extension".into(), format!("{} m", self.extend_runout)));
+        }
+        out
+    }
+}
+
+/// The scenario named by --map-scenario among the run's, else the most
+/// extreme of them.
+fn map_scenario(name: Option<&str>, levels: &[Level]) -> Result<Level, FatalError> {
+    let most = crate::science::runout::most_extreme(levels).ok_or_else(|| fatal("the model asks for no scenario"))?;
+    let Some(name) = name else { return Ok(most) };
+    let bare = name.trim().trim_start_matches("p=").trim_end_matches("SD").trim();
+    let found = levels.iter().copied().find(|l| match (l, bare.parse::<f64>()) {
+        (Level::P(p), Ok(v)) => (p - v).abs() < 1e-12,
+        (Level::Sd(j), Ok(v)) => *j as f64 == v,
+        _ => false,
+    });
+    found.ok_or_else(|| {
+        let names: Vec<String> = levels.iter().map(|l| l.label()).collect();
+        fatal(format!("--map-scenario {name} is not one of this run's scenarios: {}", names.join(", ")))
+    })
+}
+
+/// The run-out model: a Gumbel range (a preset, a fit file, or u and b) or
+/// a regression set.
+fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
+    Ok(match s.model.unwrap_or(ModelName::Gumbel) {
+        ModelName::Gumbel => {
+            let probabilities = s.p.clone().unwrap_or_else(|| vec![0.5, 0.8, 0.9, 0.95, 0.99]);
+            if probabilities.is_empty() {
+                return Err(fatal("--p needs at least one probability"));
+            }
+            if let Some(bad) = probabilities.iter().find(|p| !(**p > 0.0 && **p < 1.0)) {
+                return Err(fatal(format!("--p: probability {bad} must lie strictly between 0 and 1")));
+            }
+            let (name, distribution) = match (&s.fit, s.u, s.b, &s.range) {
+                (Some(path), None, None, None) => {
+                    ("fitted".to_string(), crate::io::input::fit_file::FitFile::read(path)?.gumbel_distribution())
+                }
+                (Some(_), _, _, _) => {
+                    return Err(fatal("--fit gives the Gumbel range: give no --range, --u or --b with it"))
+                }
+                (None, _, _, _) => gumbel_parameters(s.range.as_deref(), s.u, s.b)?,
+            };
+            // x_p <= -1 would put the run-out at or above the top.
+            for &p in &probabilities {
+                let x = distribution.quantile(p);
+                if !(x > -1.0) {
+                    return Err(fatal(format!(
+                        "the Gumbel range u = {}, b = {} gives x_p = {x:.3} at p = {p}: a run-out at or above the top; u must be larger",
+                        distribution.u, distribution.b
+                    )));
+                }
+            }
+            RunoutModel::Gumbel { name, distribution, probabilities }
+        }
+        ModelName::AbFit => {
+            let path = s
+                .fit
+                .as_deref()
+                .ok_or_else(|| fatal("--model ab-fit needs --fit FILE, a fit.json from `runout fit`"))?;
+            let file = crate::io::input::fit_file::FitFile::read(path)?;
+            let r = file.usable_regression().map_err(|why| {
+                crate::io::input::bad_input(crate::io::input::Input::FitFile, &path.display().to_string(), why)
+            })?;
+            RunoutModel::Regression {
+                name: "ab-fit".into(),
+                coefficients: crate::science::runout::regression::Regression {
+                    k1: r.k1,
+                    k2: r.k2,
+                    k3: r.k3,
+                    k4: r.k4,
+                    sd: r.sd,
+                },
+            }
+        }
+        other => {
+            let set = ranges::regression(other.key()).expect("every regression model has a set");
+            RunoutModel::Regression { name: set.name.to_string(), coefficients: set.coefficients }
+        }
+    })
+}
+
+
+
+
+
+/// D_air of the maximum-drag bound: eq. 10 from the flow when its inputs
+/// are given, else --d-air (default 1/3333 per m).
+fn d_air(s: &Settings) -> Result<f64, FatalError> {
+    match (s.flow_depth, s.density_ratio, s.roughness) {
+        (None, None, None) => {
+            let d = non_negative("d-air", s.d_air.unwrap_or(crate::science::speed::D_AIR_MAX))?;
+            if d > 0.0 && d < f64::MIN_POSITIVE {
+                return Err(fatal(format!(
+                    "--d-air {d:e} underflows (below {:e}): give 0 for no drag",
+                    f64::MIN_POSITIVE
+                )));
+            }
+            Ok(d)
+        }
+        (Some(h), Some(r), Some(k)) => {
+            if s.d_air.is_some() {
+                return Err(fatal(
+                    "give either --d-air or the flow (--flow-depth, --density-ratio, --roughness), not both",
+                ));
+            }
+            let (h, r, k) = (positive("flow-depth", h)?, positive("density-ratio", r)?, positive("roughness", k)?);
+            let l0 = positive("flow-length", s.flow_length.unwrap_or(100.0))?;
+            if l0 <= 4.0 * k {
+                return Err(fatal(format!("--flow-length {l0} m must exceed 4 x --roughness ({k} m) for eq. 10")));
+            }
+            Ok(crate::science::speed::d_air_from_flow(r, h, l0, k))
+        }
+        _ => Err(fatal("D_air from the flow (eq. 10) needs all of --flow-depth, --density-ratio and --roughness")),
+    }
+}
+
+fn gumbel_parameters(range: Option<&str>, u: Option<f64>, b: Option<f64>) -> Result<(String, Gumbel), FatalError> {
+    match (u, b) {
+        (Some(_), Some(_)) if range.is_some() => {
+            Err(fatal("--range and --u/--b both choose the Gumbel range: give one of them"))
+        }
+        (Some(u), Some(b)) => {
+            let b = positive("b", b)?;
+            if !u.is_finite() {
+                return Err(fatal(format!("--u must be a number, not {u}")));
+            }
+            Ok(("custom".into(), Gumbel { u, b }))
+        }
+        (Some(_), None) | (None, Some(_)) => Err(fatal("--u and --b go together: give both, or a --range preset")),
+        (None, None) => {
+            let name = range.unwrap_or("western-norway");
+            let preset = ranges::range(name).ok_or_else(|| {
+                let known: Vec<&str> = ranges::RANGES.iter().map(|r| r.name).collect();
+                fatal(format!(
+                    "unknown range '{name}': known ranges are {} (see `runout ranges`), or give --u and --b",
+                    known.join(", ")
+                ))
+            })?;
+            Ok((preset.name.into(), preset.gumbel))
+        }
+    }
+}
