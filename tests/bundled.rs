@@ -25,19 +25,6 @@ fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Whether the tests that need root can run; says why not, and fails
-/// under CI=true.
-fn as_root() -> bool {
-    // SAFETY: getuid has no preconditions.
-    let root = unsafe { libc::getuid() } == 0;
-    if !root {
-        let why = "the bundled build's root-folder test needs root (chroot)";
-        assert!(std::env::var("CI").map(|v| v != "true").unwrap_or(true), "{why}, and CI must run it");
-        eprintln!("skipped: {why}");
-    }
-    root
-}
-
 /// The system build's binary, for the comparison.
 fn system_binary() -> PathBuf {
     if let Some(p) = std::env::var_os("RUNOUT_SYSTEM_BINARY") {
@@ -134,7 +121,7 @@ fn version_names_the_bundled_libraries() {
 
 #[test]
 fn the_dist_folder_runs_in_a_root_without_gdal_and_matches_the_system_build() {
-    if !as_root() {
+    if !as_root("the bundled build's root-folder test (chroot)") {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();

@@ -440,6 +440,9 @@ fn a_path_keeps_its_result_when_one_scenario_fails() {
 /// as CI does).
 #[test]
 fn a_full_disk_is_said_in_words_and_keeps_the_previous_run() {
+    if !as_root("the full-disk test (it mounts a small tmpfs)") {
+        return;
+    }
     let f = Fixture::new();
     let disk = f.p("disk");
     std::fs::create_dir(&disk).unwrap();

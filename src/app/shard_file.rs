@@ -5,7 +5,12 @@
 //! hands them to the same writers a single run uses, in the same chunks:
 //! the merged folder is the single run's, byte for byte.
 
-use crate::app::error::{fatal, FatalError};
+use crate::app::error::FatalError;
+
+/// A shard that cannot be merged.
+fn shard_error(msg: impl Into<String>) -> FatalError {
+    FatalError::Shard(msg.into())
+}
 use crate::outcome::PathOutcome;
 use crate::app::shard::Shard;
 use serde::{Deserialize, Serialize};
@@ -116,7 +121,7 @@ impl OutcomeReader {
     fn open(dir: &Path, count: usize) -> Result<OutcomeReader, FatalError> {
         let path = dir.join(OUTCOMES);
         let file = File::open(&path)
-            .map_err(|e| fatal(format!("cannot read {}: {}", path.display(), crate::io::words::io_words(&e))))?;
+            .map_err(|e| shard_error(format!("cannot read {}: {}", path.display(), crate::io::words::io_words(&e))))?;
         Ok(OutcomeReader { file: BufReader::with_capacity(1 << 20, file), path, left: count })
     }
 
@@ -124,7 +129,7 @@ impl OutcomeReader {
         if self.left == 0 {
             return Ok(None);
         }
-        let damaged = |what: String| fatal(format!("{} is damaged ({what}): run the shard again", self.path.display()));
+        let damaged = |what: String| shard_error(format!("{} is damaged ({what}): run the shard again", self.path.display()));
         let mut len = [0u8; 8];
         self.file.read_exact(&mut len).map_err(|e| damaged(e.to_string()))?;
         let len = u64::from_le_bytes(len) as usize;
@@ -151,18 +156,18 @@ impl Shards {
     /// the same settings on the same paths.
     pub fn open(dirs: &[PathBuf]) -> Result<Shards, FatalError> {
         if dirs.is_empty() {
-            return Err(fatal("give the output folders of the shards to merge"));
+            return Err(shard_error("give the output folders of the shards to merge"));
         }
         let mut found: BTreeMap<u64, (PathBuf, ShardInfo)> = BTreeMap::new();
         let mut n = None;
         for dir in dirs {
             let info = read_info(dir)?;
             let shard: Shard =
-                info.shard.parse().map_err(|e| fatal(format!("{}: {e}", dir.join(SHARD_INFO).display())))?;
+                info.shard.parse().map_err(|e| shard_error(format!("{}: {e}", dir.join(SHARD_INFO).display())))?;
             match n {
                 None => n = Some(shard.n),
                 Some(n) if n != shard.n => {
-                    return Err(fatal(format!(
+                    return Err(shard_error(format!(
                         "{} is shard {shard} but {} is of {n} shards: merge the shards of one run",
                         dir.display(),
                         found.values().next().map_or(String::new(), |(d, _)| d.display().to_string()),
@@ -171,7 +176,7 @@ impl Shards {
                 Some(_) => {}
             }
             if let Some((other, _)) = found.get(&shard.k) {
-                return Err(fatal(format!(
+                return Err(shard_error(format!(
                     "{} and {} are both shard {shard}: give each shard once",
                     other.display(),
                     dir.display()
@@ -182,7 +187,7 @@ impl Shards {
         let n = n.unwrap_or(0);
         let missing: Vec<String> = (1..=n).filter(|k| !found.contains_key(k)).map(|k| format!("{k}/{n}")).collect();
         if !missing.is_empty() {
-            return Err(fatal(format!(
+            return Err(shard_error(format!(
                 "shard {} missing: give the folders of all {n} shards (a shard that failed must be run again)",
                 missing.join(", ")
             )));
@@ -191,14 +196,14 @@ impl Shards {
         let bare = without_shard(&first.settings);
         for (dir, info) in found.values() {
             if info.layer != first.layer {
-                return Err(fatal(format!(
+                return Err(shard_error(format!(
                     "{} and {} were run on different path layers: run every shard on the same one",
                     first_dir.display(),
                     dir.display()
                 )));
             }
             if without_shard(&info.settings) != bare {
-                return Err(fatal(format!(
+                return Err(shard_error(format!(
                     "{} and {} were run with different settings ({}): run every shard with the same job",
                     first_dir.display(),
                     dir.display(),
@@ -234,12 +239,12 @@ fn read_info(dir: &Path) -> Result<ShardInfo, FatalError> {
         } else {
             crate::io::words::io_words(&e)
         };
-        fatal(format!("cannot read {}: {why}", path.display()))
+        shard_error(format!("cannot read {}: {why}", path.display()))
     })?;
     let info: ShardInfo = serde_json::from_str(&text)
-        .map_err(|e| fatal(format!("{} is damaged ({e}): run the shard again", path.display())))?;
+        .map_err(|e| shard_error(format!("{} is damaged ({e}): run the shard again", path.display())))?;
     if info.format != FORMAT {
-        return Err(fatal(format!(
+        return Err(shard_error(format!(
             "{} was written by runout {} in another layout: run the shards and merge with one version",
             path.display(),
             info.version

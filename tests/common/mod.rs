@@ -271,11 +271,29 @@ pub fn files_in(dir: &Path, skip: &[&str]) -> Vec<(String, Vec<u8>)> {
 /// Debian's own Python, the one QGIS's bindings load in.
 pub const QGIS_PYTHON: &str = "/usr/bin/python3";
 
-/// QGIS's Python bindings are here; false where RUNOUT_SKIP_QGIS is set,
+/// A test that cannot run here says so on stderr and is skipped; under
+/// CI=true a skip is a failure (CI must run every test).
+pub fn skip(why: &str) -> bool {
+    assert!(std::env::var("CI").map_or(true, |v| v != "true"), "{why}, and CI (CI=true) must run this test");
+    // Past the test harness's capture (which takes only the print macros):
+    // a skip is seen in the plain `cargo test` output.
+    let _ = std::io::Write::write_all(&mut std::io::stderr(), format!("skipped: {why}\n").as_bytes());
+    false
+}
+
+/// Whether this test, which needs root (`mount`, `chroot`), can run: it
+/// is skipped, saying so, where it cannot.
+pub fn as_root(what: &str) -> bool {
+    // SAFETY: getuid has no preconditions.
+    let root = unsafe { libc::getuid() == 0 };
+    root || skip(&format!("{what} needs root"))
+}
+
+/// QGIS's Python bindings are here; a skip where RUNOUT_SKIP_QGIS is set,
 /// and a failure naming the setup command where they are missing.
 pub fn qgis_present() -> bool {
     if std::env::var_os("RUNOUT_SKIP_QGIS").is_some() {
-        return false;
+        return skip("RUNOUT_SKIP_QGIS is set: the test in real QGIS does not run");
     }
     let ok = Command::new(QGIS_PYTHON).args(["-c", "import qgis.core"]).output().is_ok_and(|o| o.status.success());
     assert!(ok, "QGIS's Python bindings are missing: run `bash .ci/setup --tests` (Debian: qgis, python3-qgis, qgis-providers), or set RUNOUT_SKIP_QGIS=1");
