@@ -10,15 +10,13 @@ use crate::io::input::paths::{read_paths, LayerReport, LayerSpec, VectorFeature}
 use crate::io::input::split;
 use crate::app::inputs::Inputs;
 use crate::app::job::Job;
-use crate::science::profile::{project_onto, stations, Elevation, Profile, ProfileError, SampleError};
+use crate::app::terrain::{on_terrain, OnTerrain, TerrainError};
+use crate::science::profile::{project_onto, ProfileError, SampleError};
 use crate::app::progress::Reporter;
 use geo::Coord;
 use rayon::prelude::*;
 use std::collections::HashMap;
 
-/// Most profile points a path may have: a bound on what one path can
-/// allocate, whatever its coordinates or the step.
-pub const MAX_PROFILE_POINTS: usize = 1_000_000;
 
 /// The outcome of a path that stopped at `error`.
 fn failed(f: &VectorFeature, error: PathError) -> PathOutcome {
@@ -280,129 +278,6 @@ pub fn for_each_chunk<T: Send>(
     });
     reporter.finish_paths();
     done.map(|()| computing.into_inner().unwrap())
-}
-
-/// A path brought onto the terrain: its centreline turned to run downhill,
-/// and its long profile (MODEL.md section 0).
-pub struct OnTerrain {
-    pub line: Vec<Coord<f64>>,
-    pub reversed: bool,
-    pub profile: Profile,
-}
-
-/// Why a path could not be brought onto the terrain; the line (oriented)
-/// where it got that far.
-pub struct TerrainError {
-    pub line: Option<(Vec<Coord<f64>>, bool)>,
-    pub error: PathError,
-}
-
-impl From<PathError> for TerrainError {
-    fn from(error: PathError) -> Self {
-        TerrainError { line: None, error }
-    }
-}
-
-/// Bends sharper than this between profile steps make a path that turns
-/// back on itself (degrees).
-const MAX_BEND_DEG: f64 = 120.0;
-/// A path longer than this many times its top-to-end distance winds.
-const MAX_WINDING: f64 = 3.0;
-
-/// Checks a line before anything is allocated for its profile: on the
-/// DEM, a bounded number of points (its extension included), not winding.
-fn check_size(line: &[Coord<f64>], ds: f64, extend_m: f64, dem: &DemInfo) -> Result<(), PathError> {
-    let (x0, y0, x1, y1) = dem.extent();
-    let mut along = 0.0;
-    for (k, p) in line.iter().enumerate() {
-        if k > 0 {
-            along += (*p - line[k - 1]).x.hypot((*p - line[k - 1]).y);
-        }
-        if !(p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1) {
-            return Err(
-                ProfileError::Sample { error: crate::science::profile::SampleError::OffTerrain, at: *p, x_m: along }.into()
-            );
-        }
-    }
-    let length = crate::science::profile::length(line);
-    let points = (length + extend_m) / ds + 2.0;
-    if !(points <= MAX_PROFILE_POINTS as f64) {
-        return Err(PathError::TooLong { length_m: length, ds, points, max: MAX_PROFILE_POINTS });
-    }
-    let (first, last) = (line[0], line[line.len() - 1]);
-    let straight = (last - first).x.hypot((last - first).y);
-    if length > MAX_WINDING * straight {
-        return Err(PathError::Winding { length_m: length, straight_m: straight });
-    }
-    Ok(())
-}
-
-/// A bend sharper than `MAX_BEND_DEG` between the steps of these stations;
-/// a step of (near) zero length has no direction.
-fn check_bends(stations: &[(f64, Coord<f64>)], ds: f64) -> Result<(), PathError> {
-    let mut prev: Option<Coord<f64>> = None;
-    for w in stations.windows(2) {
-        let d = w[1].1 - w[0].1;
-        let n = d.x.hypot(d.y);
-        if n < 1e-6 * ds {
-            continue;
-        }
-        let d = d / n;
-        if let Some(p) = prev {
-            let angle = (p.x * d.x + p.y * d.y).clamp(-1.0, 1.0).acos().to_degrees();
-            if angle > MAX_BEND_DEG {
-                return Err(PathError::TurnsBack { x_m: w[0].0, angle_deg: angle });
-            }
-        }
-        prev = Some(d);
-    }
-    Ok(())
-}
-
-/// The points a profile reads the DEM at, for either orientation of the
-/// line (`forward` holds its stations as drawn), with the stations of its
-/// straight extension beyond either end.
-fn needed_points(line: &[Coord<f64>], forward: &[(f64, Coord<f64>)], ds: f64, extend_m: f64) -> Vec<Coord<f64>> {
-    let mut reversed = line.to_vec();
-    reversed.reverse();
-    let mut pts: Vec<Coord<f64>> = forward.iter().map(|s| s.1).collect();
-    pts.extend(stations(&reversed, ds).into_iter().map(|s| s.1));
-    if extend_m > 0.0 {
-        for l in [line, &reversed[..]] {
-            pts.extend(crate::science::profile::extension_stations(l, ds, extend_m).into_iter().map(|s| s.1));
-        }
-    }
-    pts
-}
-
-pub fn on_terrain(f: &VectorFeature, reader: &DemReader, ds: f64, extend_m: f64) -> Result<OnTerrain, TerrainError> {
-    let mut line = f.coords.clone().map_err(PathError::from)?;
-    line.dedup();
-    if line.len() < 2 {
-        return Err(PathError::TooFewVertices.into());
-    }
-    check_size(&line, ds, extend_m, reader.info())?;
-    let forward = stations(&line, ds);
-    check_bends(&forward, ds)?;
-    let grid = reader.grid_for(needed_points(&line, &forward, ds, extend_m)).map_err(PathError::Dem)?;
-    let length = crate::science::profile::length(&line);
-    let z_end = |at: Coord<f64>, x_m: f64| {
-        grid.elevation(at).map_err(|error| PathError::from(ProfileError::Sample { error, at, x_m }))
-    };
-    let (z_first, z_last) = (z_end(line[0], 0.0)?, z_end(*line.last().unwrap(), length)?);
-    let reversed = z_first < z_last;
-    if reversed {
-        line.reverse();
-    }
-    let profile = if extend_m > 0.0 {
-        Profile::extract_extended(&line, ds, &grid, extend_m)
-    } else {
-        Profile::extract(&line, ds, &grid)
-    };
-    match profile {
-        Ok(profile) => Ok(OnTerrain { line, reversed, profile }),
-        Err(e) => Err(TerrainError { line: Some((line, reversed)), error: e.into() }),
-    }
 }
 
 /// Later features whose id an earlier one already has, with that one's index.

@@ -4,7 +4,8 @@
 
 
 
-use crate::app::engine::{for_each_path, on_terrain, open_inputs, Opened};
+use crate::app::engine::{for_each_path, open_inputs, Opened};
+use crate::app::terrain::on_terrain;
 use crate::app::error::{fatal, FatalError};
 use crate::app::inputs::Inputs;
 use crate::app::settings::InputSettings;

@@ -17,3 +17,4 @@ pub mod run_output;
 pub mod settings;
 pub mod shard;
 pub mod shard_file;
+pub mod terrain;
