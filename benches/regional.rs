@@ -161,7 +161,7 @@ fn make_paths(cells: usize, count: usize, terrain: &Terrain, rng: &mut Rng) -> V
             }
             let v = 100.0 + spacing * (j as f64 + 0.5);
             // At least 50 m into the column: its top edge is a cliff down to
-            // the column before, which no profile may cross (MODEL.md
+            // the column before, which no profile may cross (docs/science.md
             // section 1: steps over 80 degrees are not terrain).
             let start = rng.range(50.0, 300.0);
             // Down past the beta point into the run-out zone, 2 to 5 km long.

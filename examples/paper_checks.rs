@@ -1,6 +1,6 @@
 //! Prints u_max / sqrt(S0) on McClung and Lied's parabolic western-Norway
 //! paths for beta 20 to 50 degrees and p 0.5 to 0.99, beside the paper's
-//! Fig. 4 limits (MODEL.md section 4). `cargo run --example paper_checks`
+//! Fig. 4 limits (docs/science.md section 4). `cargo run --example paper_checks`
 
 use runout::science::analysis::{analyse, Bound, Config, PathOverrides, RunoutModel, SpeedConfig};
 use runout::science::profile::Profile;

@@ -14,7 +14,7 @@ fn tan(deg: f64) -> f64 {
     deg.to_radians().tan()
 }
 
-/// Gumbel x_p with western-Norway u, b (MODEL.md section 2).
+/// Gumbel x_p with western-Norway u, b (docs/science.md section 2).
 fn x_p(p: f64) -> f64 {
     0.14 - 0.08 * (-p.ln()).ln()
 }

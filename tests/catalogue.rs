@@ -496,7 +496,7 @@ fn a_path_too_long_for_its_step_is_its_own_error() {
     assert!(st.contains("profile points (at most 1000000): check its coordinates and --ds"), "{st}");
 }
 
-/// One bad cell on a path (MODEL.md section 1): an undeclared nodata value,
+/// One bad cell on a path (docs/science.md section 1): an undeclared nodata value,
 /// the float maximum, a spike within the plausible range. The path gets an
 /// error naming the cell and the fix, never a result; a path beside it is
 /// unharmed; the run is partly done (exit 2).

@@ -1,6 +1,6 @@
 //! Property test of the numeric core (profile, beta point, run-out, speed
 //! model) on random terrain and random settings: nothing panics, and what
-//! is computed obeys the model's invariants (MODEL.md sections 1 to 4).
+//! is computed obeys the model's invariants (docs/science.md sections 1 to 4).
 
 use proptest::prelude::*;
 use runout::science::analysis::{analyse, Bound, Config, PathOverrides, RunoutModel, SpeedConfig};
@@ -121,7 +121,7 @@ fn artefact() -> impl Strategy<Value = Artefact> {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 120, ..ProptestConfig::default() })]
 
-    /// A spike or a hole on a path's profile (MODEL.md section 1) is never
+    /// A spike or a hole on a path's profile (docs/science.md section 1) is never
     /// terrain: the path gets an error naming the place, and so no scenario
     /// of it is `ok`. A path beside it, clear of it, is unharmed.
     #[test]

@@ -1,4 +1,4 @@
-//! The speed model (MODEL.md section 4) against exact and independent
+//! The speed model (docs/science.md section 4) against exact and independent
 //! solutions, and the paper's calibration checks.
 
 use runout::science::analysis::{analyse, Analysis, Bound, Config, PathOverrides, Released, RunoutModel, SpeedConfig, Speeds};
@@ -246,7 +246,7 @@ fn zones_tile_the_path_and_hold_their_class() {
     }
 }
 
-/// MODEL.md section 4, release point: a flat 20 m crest ahead of a path
+/// docs/science.md section 4, release point: a flat 20 m crest ahead of a path
 /// gives the same speeds as the path without it, shifted by the crest: the
 /// mass is released where the first step steeper than atan(mu0) begins.
 #[test]
@@ -295,7 +295,7 @@ fn a_flat_crest_gives_the_same_speeds_shifted() {
     assert!(err.to_string().contains("11.3 degrees"), "{err}");
 }
 
-/// MODEL.md section 4, a counter-slope at the run-out: the stop jumps over
+/// docs/science.md section 4, a counter-slope at the run-out: the stop jumps over
 /// S0 as mu_bar changes; within one profile step the nearer side is taken
 /// and its signed distance reported; farther, it is an error naming both.
 #[test]

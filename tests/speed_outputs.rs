@@ -258,7 +258,7 @@ fn drag_from_the_flow_and_centripetal_drag() {
     assert!(num(ro, "umax_ms") < num(p0, "umax_ms"));
 }
 
-/// The hazard envelope (MODEL.md section 5) against the scenarios' own
+/// The hazard envelope (docs/science.md section 5) against the scenarios' own
 /// speeds in speeds.csv: at every profile point, the envelope's class is the
 /// class of the highest design speed any scenario has there (pressure
 /// classes 3 and 30 kPa at rho = 300, speed classes 5 to 40 m/s); it tiles

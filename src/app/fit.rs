@@ -1,5 +1,5 @@
 //! `runout fit`: calibrate a mountain range from observed extreme run-outs
-//! (MODEL.md section 2, and section 3 for the regression).
+//! (docs/science.md section 2, and section 3 for the regression).
 
 
 

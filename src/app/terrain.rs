@@ -13,7 +13,7 @@ use geo::Coord;
 pub const MAX_PROFILE_POINTS: usize = 1_000_000;
 
 /// A path brought onto the terrain: its centreline turned to run downhill,
-/// and its long profile (MODEL.md section 0).
+/// and its long profile (docs/science.md section 0).
 pub struct OnTerrain {
     pub line: Vec<Coord<f64>>,
     pub reversed: bool,

@@ -11,7 +11,7 @@ use crate::science::runout::{Level, Runout, RunoutError};
 use crate::science::speed::{self, Drag, Run, SpeedError, Track};
 use crate::science::zones::{envelope, stretches_from, Classes, EnvelopeStretch, Stretch};
 
-/// The speed model's settings for a run (MODEL.md section 4); None takes
+/// The speed model's settings for a run (docs/science.md section 4); None takes
 /// Table I's value for the path's beta.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpeedConfig {
@@ -47,7 +47,7 @@ impl Bound {
     }
 }
 
-/// Zone classes of a run (MODEL.md section 5).
+/// Zone classes of a run (docs/science.md section 5).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ZoneConfig {
     pub speed: Classes,
@@ -93,7 +93,7 @@ pub struct BoundRun {
 }
 
 /// The speeds of one run-out: both bounds, each stopping at S0, released at
-/// the release point (MODEL.md section 4), and the zones of the bound mapped.
+/// the release point (docs/science.md section 4), and the zones of the bound mapped.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Speeds {
     pub mu0: f64,
@@ -177,7 +177,7 @@ impl Scenario {
     }
 }
 
-/// Where the design avalanche of a path starts (MODEL.md section 4): the
+/// Where the design avalanche of a path starts (docs/science.md section 4): the
 /// release point and the speed model's track from it down. The same for
 /// every scenario of the path.
 #[derive(Debug, Clone, PartialEq)]
@@ -238,7 +238,7 @@ pub fn runout_speeds(
     Ok(Speeds { mu0, n, release, s_release, design, drag, speed_zones, pressure_zones })
 }
 
-/// The run-out model of a run (MODEL.md sections 2 and 3).
+/// The run-out model of a run (docs/science.md sections 2 and 3).
 #[derive(Debug, Clone, PartialEq)]
 pub enum RunoutModel {
     Gumbel { name: String, distribution: Gumbel, probabilities: Vec<f64> },
@@ -307,7 +307,7 @@ pub fn analyse(
     place(profile, split_x, cfg, overrides).map(|placement| with_speeds(profile, placement, cfg))
 }
 
-/// A path's beta point and the run-out of each scenario (MODEL.md
+/// A path's beta point and the run-out of each scenario (docs/science.md
 /// sections 1 to 3): the first stage of `analyse`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Placement {
@@ -356,7 +356,7 @@ pub fn place(
     Ok(Placement { beta: beta_point, parabola, zpp, h0, mu0, n, runouts })
 }
 
-/// The second stage of `analyse`: from the release point (MODEL.md
+/// The second stage of `analyse`: from the release point (docs/science.md
 /// section 4), each placed run-out's speeds and zones, and their envelope
 /// (section 5).
 pub fn with_speeds(profile: &Profile, placement: Placement, cfg: &Config) -> Analysis {
@@ -380,7 +380,7 @@ pub fn with_speeds(profile: &Profile, placement: Placement, cfg: &Config) -> Ana
     Analysis { beta, parabola, zpp, h0, scenarios, envelope }
 }
 
-/// The hazard envelope of a path's scenarios (MODEL.md section 5), for
+/// The hazard envelope of a path's scenarios (docs/science.md section 5), for
 /// speed and for pressure; `governing` indexes `Analysis::scenarios`.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Envelope {

@@ -1,5 +1,5 @@
 //! The beta point: where the slope first declines to the threshold angle
-//! (MODEL.md section 1).
+//! (docs/science.md section 1).
 
 use crate::science::profile::Profile;
 
@@ -56,7 +56,7 @@ impl std::fmt::Display for BetaError {
 /// Finds the beta point: the first candidate (slope at or below the
 /// threshold) followed by an unbroken run of candidates at least
 /// `min_run_m` long, the run measured from its first point to its last
-/// (MODEL.md section 1). `split_x`: horizontal distance of the split point
+/// (docs/science.md section 1). `split_x`: horizontal distance of the split point
 /// from the top; candidates must lie at or below it. Without one, candidates
 /// lie below the first point steeper than the threshold.
 pub fn find_beta(profile: &Profile, params: &BetaParams, split_x: Option<f64>) -> Result<BetaPoint, BetaError> {

@@ -1,4 +1,4 @@
-//! Fitting a mountain range's run-out distribution (MODEL.md section 2) and
+//! Fitting a mountain range's run-out distribution (docs/science.md section 2) and
 //! an alpha-beta regression (section 3) to observed extreme run-outs.
 
 use crate::science::runout::gumbel::Gumbel;

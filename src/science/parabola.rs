@@ -1,5 +1,5 @@
 //! Least-squares parabola `z = a x^2 + b x + c` through a profile, for the
-//! regression's z'' and H0 (MODEL.md section 3) and the radius of curvature
+//! regression's z'' and H0 (docs/science.md section 3) and the radius of curvature
 //! of the centripetal drag (section 4, eq. 11).
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -51,7 +51,7 @@ impl Parabola {
         2.0 * self.a
     }
 
-    /// Height range of the parabola over [x0, x1] (m): H0 of MODEL.md section 3.
+    /// Height range of the parabola over [x0, x1] (m): H0 of docs/science.md section 3.
     pub fn height_range(&self, x0: f64, x1: f64) -> f64 {
         let mut zs = vec![self.z(x0), self.z(x1)];
         if self.a != 0.0 {

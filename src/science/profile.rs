@@ -1,5 +1,5 @@
 //! Long profile of a path: the centreline resampled at an even horizontal
-//! step with elevations from the terrain (MODEL.md section 0).
+//! step with elevations from the terrain (docs/science.md section 0).
 
 use geo::Coord;
 
@@ -16,14 +16,14 @@ pub enum SampleError {
     Implausible { value: f64, cell: Coord<f64> },
 }
 
-/// Elevations that terrain has, in metres (MODEL.md section 1): the Dead
+/// Elevations that terrain has, in metres (docs/science.md section 1): the Dead
 /// Sea shore lies near -430 m and Everest's top near 8 850 m, so a value
 /// outside -500 to 9 000 m (an undeclared nodata value such as -9999,
 /// -32768 or the float maximum among them) is an artefact.
 pub const PLAUSIBLE_Z: std::ops::RangeInclusive<f64> = -500.0..=9000.0;
 
 /// The steepest step between neighbouring profile points that terrain has
-/// (MODEL.md section 1): steeper is a spike or a hole in the DEM.
+/// (docs/science.md section 1): steeper is a spike or a hole in the DEM.
 pub const MAX_STEP_DEG: f64 = 80.0;
 
 /// Whether a step of `dz` over `dx` horizontal metres is steeper than
@@ -328,7 +328,7 @@ impl Profile {
     }
 
     /// Local slope at point i (degrees), downhill positive:
-    /// `atan((z[i-1] - z[i]) / dx)` (MODEL.md section 1); NaN at the top.
+    /// `atan((z[i-1] - z[i]) / dx)` (docs/science.md section 1); NaN at the top.
     pub fn slope_deg(&self, i: usize) -> f64 {
         if i == 0 {
             return f64::NAN;

@@ -1,4 +1,4 @@
-//! Published parameter sets: Gumbel run-out-ratio ranges (MODEL.md section 2)
+//! Published parameter sets: Gumbel run-out-ratio ranges (docs/science.md section 2)
 //! and alpha-beta regression sets (section 3), each with its source.
 
 use crate::science::runout::gumbel::Gumbel;

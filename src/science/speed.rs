@@ -1,8 +1,8 @@
-//! Design speeds along the incline (MODEL.md section 4): the mass starts at
+//! Design speeds along the incline (docs/science.md section 4): the mass starts at
 //! rest at the top and stops at the run-out point S0; friction grows down
 //! the path as eq. (16), its mean found by bisection; the speed is the exact
 //! solution of eq. (4) segment by segment (Perla, Cheng and McClung 1980, as
-//! corrected in MODEL.md).
+//! corrected in docs/science.md).
 
 use crate::science::profile::Profile;
 
@@ -59,7 +59,7 @@ impl Friction {
     }
 }
 
-/// Where the drag constant D0 comes from (MODEL.md section 4):
+/// Where the drag constant D0 comes from (docs/science.md section 4):
 /// `D0 = D_air + mu_bar / r`, never below 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Drag {
@@ -159,7 +159,7 @@ impl Track {
     }
 }
 
-/// The release point (MODEL.md section 4): the first profile point whose
+/// The release point (docs/science.md section 4): the first profile point whose
 /// next step is steeper than atan(mu0), a mass at rest moving only where
 /// `tan psi > mu0`. Searched above `before` (the beta point's index); None
 /// when no step there is steep enough.
@@ -274,7 +274,7 @@ impl Run {
     }
 }
 
-/// Why the speed model has no solution for a run-out (MODEL.md section 4).
+/// Why the speed model has no solution for a run-out (docs/science.md section 4).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum SpeedError {
     /// No step above the beta point is steeper than atan(mu0): a mass at

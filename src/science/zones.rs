@@ -1,4 +1,4 @@
-//! Zones for mapping (MODEL.md section 5): the stretches of a path in which
+//! Zones for mapping (docs/science.md section 5): the stretches of a path in which
 //! the design speed, or the impact pressure `P = rho u^2`, lies in one class.
 
 use crate::science::speed::{reach_length, segment_u2, Run, Track};
@@ -139,7 +139,7 @@ pub struct EnvelopeStretch {
     pub governing: usize,
 }
 
-/// The envelope of several scenarios' zones (MODEL.md section 5): at every
+/// The envelope of several scenarios' zones (docs/science.md section 5): at every
 /// point from the top to the farthest stop, the highest class that any
 /// scenario reaching that point is in there. `zones[k]` are scenario k's
 /// stretches (from the top, tiling its run); `u2_max(k, a, b)` is its

@@ -70,7 +70,7 @@ impl TileCache {
     }
 }
 
-/// The cells of the tiles read that hold no elevation terrain has (MODEL.md
+/// The cells of the tiles read that hold no elevation terrain has (docs/science.md
 /// section 1: `crate::science::profile::plausible_elevation`), each tile counted
 /// once, for one warning about the whole DEM; the paths over them have
 /// their own errors.

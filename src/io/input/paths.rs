@@ -99,7 +99,7 @@ fn number_attribute(feature: &Feature, idx: Option<usize>, name: &'static str) -
     }
 }
 
-/// The attributes checked against their physical sense (MODEL.md section 4).
+/// The attributes checked against their physical sense (docs/science.md section 4).
 fn attributes(feature: &Feature, idx: [Option<usize>; 3]) -> Result<PathAttributes, AttributeError> {
     let a = PathAttributes {
         mu0: number_attribute(feature, idx[0], "mu0")?,

@@ -1,5 +1,5 @@
 //! Snapping points onto paths through an R-tree over the paths' segments:
-//! split points (MODEL.md section 1) and observed run-outs.
+//! split points (docs/science.md section 1) and observed run-outs.
 
 use crate::io::input::paths::{read_points, LayerReport, LayerSpec, VectorFeature};
 use crate::io::input::InputError;

@@ -375,7 +375,7 @@ pub fn speed_rows(
     Ok(())
 }
 
-/// Speed and pressure zones (MODEL.md section 5), per scenario and as the
+/// Speed and pressure zones (docs/science.md section 5), per scenario and as the
 /// envelope of the scenarios, as lines, and as polygons of the path's width
 /// where it has one (`width` attribute, else `--zone-width`).
 pub struct Zones {

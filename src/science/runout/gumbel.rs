@@ -1,4 +1,4 @@
-//! Run-out from the Gumbel run-out-ratio distribution (MODEL.md section 2).
+//! Run-out from the Gumbel run-out-ratio distribution (docs/science.md section 2).
 
 use super::{Level, Runout, RunoutError};
 use crate::science::beta::BetaPoint;

@@ -1,5 +1,5 @@
 //! Run-out models: from a profile and its beta point to run-out points
-//! (MODEL.md sections 2 and 3).
+//! (docs/science.md sections 2 and 3).
 
 pub mod gumbel;
 pub mod regression;
@@ -38,7 +38,7 @@ impl Level {
     }
 
     /// Orders scenarios from the shortest run-out to the longest: a higher p
-    /// reaches farther (MODEL.md section 2), and so does a lower alpha, that
+    /// reaches farther (docs/science.md section 2), and so does a lower alpha, that
     /// is fewer SD (section 3).
     fn extremeness(self) -> f64 {
         match self {
@@ -87,7 +87,7 @@ pub struct Runout {
 
 impl Runout {
     /// The run-out at horizontal distance `x` on the profile: alpha, delta
-    /// and the ratio follow from the geometry (MODEL.md section 2).
+    /// and the ratio follow from the geometry (docs/science.md section 2).
     pub fn at(profile: &Profile, beta: &BetaPoint, level: Level, x: f64) -> Option<Runout> {
         let z = profile.z_at(x)?;
         let dx = x - beta.x;

@@ -1,4 +1,4 @@
-//! Run-out from an alpha-beta regression (MODEL.md section 3).
+//! Run-out from an alpha-beta regression (docs/science.md section 3).
 
 use super::{Level, Runout, RunoutError};
 use crate::science::beta::BetaPoint;
