@@ -215,7 +215,7 @@ pub fn runout_speeds(
     let radius = cfg.speed.centripetal.then(|| parabola.radius(0.5 * profile.x_drawn_end));
     let start = runout.alpha_deg.to_radians().tan();
     // One profile step: how far the stop may fall from S0 where it jumps.
-    let step = profile.x.get(1).map_or(0.0, |x1| x1 - profile.x[0]);
+    let step = profile.ds;
     let from_top = |e: SpeedError| match e {
         SpeedError::Stalls { s_stall, s_beyond, s0 } => {
             SpeedError::Stalls { s_stall: s_stall + s_release, s_beyond: s_beyond + s_release, s0: s0 + s_release }

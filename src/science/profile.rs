@@ -217,6 +217,8 @@ pub struct Profile {
     /// Horizontal distance of the drawn path's end; beyond it the profile is
     /// the straight extension of `--extend-runout`.
     pub x_drawn_end: f64,
+    /// The horizontal step it was sampled at (m): the run's, fixed once.
+    pub ds: f64,
 }
 
 impl Profile {
@@ -233,7 +235,7 @@ impl Profile {
         }
         let x: Vec<f64> = st.iter().map(|s| s.0).collect();
         let map = st.iter().map(|s| s.1).collect();
-        let p = Profile::from_parts(x, z, map);
+        let p = Profile::from_parts(x, z, map, ds);
         match p.first_impossible_step() {
             Some(i) => Err(p.step_error(i)),
             None => Ok(p),
@@ -280,14 +282,14 @@ impl Profile {
             z.push(zk);
             map.push(at);
         }
-        p = Profile::from_parts(x, z, map);
+        p = Profile::from_parts(x, z, map, ds);
         p.x_drawn_end = drawn_end;
         Ok(p)
     }
 
-    /// Builds a profile from horizontal distances, elevations and positions;
-    /// slope distance follows from them.
-    pub fn from_parts(x: Vec<f64>, z: Vec<f64>, map: Vec<Coord<f64>>) -> Profile {
+    /// Builds a profile from horizontal distances, elevations and positions
+    /// sampled every `ds` metres; slope distance follows from them.
+    pub fn from_parts(x: Vec<f64>, z: Vec<f64>, map: Vec<Coord<f64>>, ds: f64) -> Profile {
         assert!(x.len() == z.len() && x.len() == map.len());
         let mut s = Vec::with_capacity(x.len());
         let mut acc = 0.0;
@@ -298,7 +300,7 @@ impl Profile {
             s.push(acc);
         }
         let x_drawn_end = x.last().copied().unwrap_or(0.0);
-        Profile { x, z, s, map, x_drawn_end }
+        Profile { x, z, s, map, x_drawn_end, ds }
     }
 
     /// A straight profile along the map's x axis with elevations `z(x)`
@@ -308,7 +310,7 @@ impl Profile {
         let x: Vec<f64> = (0..n).map(|i| i as f64 * ds).collect();
         let zs = x.iter().map(|&x| z(x)).collect();
         let map = x.iter().map(|&x| Coord { x, y: 0.0 }).collect();
-        Profile::from_parts(x, zs, map)
+        Profile::from_parts(x, zs, map, ds)
     }
 
     pub fn len(&self) -> usize {
