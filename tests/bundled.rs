@@ -15,7 +15,7 @@
 
 mod common;
 
-use common::{cut_tiles, qgis_present, s, QGIS_PYTHON};
+use common::{as_root, cut_tiles, qgis_present, s, QGIS_PYTHON};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

@@ -12,7 +12,7 @@ use crate::app::settings::InputSettings;
 use crate::io::input::fit_file::{FitFile, GumbelSummary, RegressionSummary};
 use crate::io::input::paths::{read_points, LayerReport, LayerSpec, VectorFeature};
 use crate::io::input::{split, Input};
-use crate::io::output::error::OutputError;
+use crate::io::output::error::{OutputError, WriteError};
 use crate::io::output::gumbel_plot;
 use crate::outcome::PathError;
 use crate::science::beta::{find_beta, BetaParams};
@@ -374,12 +374,11 @@ pub fn write(report: &FitReport, dir: &std::path::Path, out: &std::path::Path) -
         );
     }
     let svg = gumbel_plot::gumbel_paper(&report.least_squares);
-    let failed = |name: &str, e: String| OutputError::write(out.join(name), e);
-    let json = serde_json::to_string_pretty(&report.fit).map_err(|e| failed("fit.json", e.to_string()))? + "\n";
-    let words = |e: std::io::Error| crate::io::words::io_words(&e);
-    std::fs::write(dir.join("fit.json"), &json).map_err(|e| failed("fit.json", words(e)))?;
+    let failed = |name: &str, e: WriteError| OutputError::write(out.join(name), e);
+    let json = serde_json::to_string_pretty(&report.fit).map_err(|e| failed("fit.json", WriteError::Content(e.to_string())))? + "\n";
+    std::fs::write(dir.join("fit.json"), &json).map_err(|e| failed("fit.json", e.into()))?;
     crate::io::output::csv::write(&table, &dir.join("fit_paths.csv")).map_err(|e| failed("fit_paths.csv", e))?;
-    std::fs::write(dir.join("fit_gumbel.svg"), &svg).map_err(|e| failed("fit_gumbel.svg", words(e)))?;
+    std::fs::write(dir.join("fit_gumbel.svg"), &svg).map_err(|e| failed("fit_gumbel.svg", e.into()))?;
     Ok(())
 }
 

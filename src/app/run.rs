@@ -6,7 +6,7 @@ use crate::app::run_output::{scenario_names, settings_json, RunOutput};
 use crate::app::{job::Job, settings::Settings};
 use crate::app::shard_file::{OutcomeWriter, OUTCOMES};
 use crate::io::output::folder::{Manifest, RunFolder};
-use crate::io::output::error::OutputError;
+use crate::io::output::error::{OutputError, WriteError};
 use std::path::{Path, PathBuf};
 
 /// The sample job shipped in samples/: found beside the working directory
@@ -50,7 +50,7 @@ pub fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> R
     reporter.start("run", prepared.features.len(), &scenario_names(&job), &job.inputs.out);
     let mut output = RunOutput::create(&job, &prepared, &folder, reporter)?;
     // A shard also keeps its paths' outcomes, for `runout merge`.
-    let shard_file = |e: String| FatalError::Output(OutputError::write(folder.out().join(OUTCOMES), e));
+    let shard_file = |e: WriteError| FatalError::Output(OutputError::write(folder.out().join(OUTCOMES), e));
     let mut outcomes = match job.shard {
         Some(_) => Some(OutcomeWriter::create(folder.path()).map_err(shard_file)?),
         None => None,

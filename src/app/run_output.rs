@@ -6,7 +6,7 @@ use crate::app::error::FatalError;
 use crate::app::exit;
 use crate::app::progress::Reporter;
 use crate::app::job::Job;
-use crate::io::output::error::OutputError;
+use crate::io::output::error::{OutputError, WriteError};
 use crate::io::output::folder::{Manifest, RunFolder};
 use crate::io::output::run_writer::{RunStart, RunWriter};
 use crate::outcome::{PathOutcome, Tally};
@@ -48,7 +48,10 @@ impl<'a> RunOutput<'a> {
             ids: prepared.features.iter().map(|f| f.id.as_str()).collect(),
             dem_vrt: match &prepared.dem.tiles {
                 Some(index) => Some(crate::io::input::mosaic::vrt_bytes(index).map_err(|e| {
-                    OutputError::write(folder.out().join("dem.vrt"), format!("the mosaic's VRT cannot be read ({e})"))
+                    OutputError::write(
+                        folder.out().join("dem.vrt"),
+                        WriteError::Gdal(format!("the mosaic's VRT cannot be read ({e})")),
+                    )
                 })?),
                 None => None,
             },

@@ -6,6 +6,7 @@
 //! the merged folder is the single run's, byte for byte.
 
 use crate::app::error::FatalError;
+use crate::io::output::error::WriteError;
 
 /// A shard that cannot be merged.
 fn shard_error(msg: impl Into<String>) -> FatalError {
@@ -75,28 +76,26 @@ pub struct OutcomeWriter {
 }
 
 impl OutcomeWriter {
-    pub fn create(dir: &Path) -> Result<OutcomeWriter, String> {
-        let file = File::create(dir.join(OUTCOMES)).map_err(|e| crate::io::words::io_words(&e))?;
+    pub fn create(dir: &Path) -> Result<OutcomeWriter, WriteError> {
+        let file = File::create(dir.join(OUTCOMES))?;
         Ok(OutcomeWriter { file: BufWriter::with_capacity(1 << 20, file), dir: dir.to_path_buf(), count: 0 })
     }
 
-    pub fn append(&mut self, chunk: &[PathOutcome]) -> Result<(), String> {
+    pub fn append(&mut self, chunk: &[PathOutcome]) -> Result<(), WriteError> {
         for r in chunk {
-            let bytes = postcard::to_stdvec(r).map_err(|e| format!("cannot encode {}: {e}", r.label()))?;
-            self.file
-                .write_all(&(bytes.len() as u64).to_le_bytes())
-                .map_err(|e| crate::io::words::io_words(&e))?;
-            self.file.write_all(&bytes).map_err(|e| crate::io::words::io_words(&e))?;
+            let bytes = postcard::to_stdvec(r)
+                .map_err(|e| WriteError::Content(format!("cannot encode {}: {e}", r.label())))?;
+            self.file.write_all(&(bytes.len() as u64).to_le_bytes())?;
+            self.file.write_all(&bytes)?;
             self.count += 1;
         }
         Ok(())
     }
 
     /// Closes the outcomes and writes `runout-shard.json` beside them.
-    pub fn finish(self, shard: Shard, layer: LayerPrint, settings: serde_json::Value) -> Result<(), String> {
-        let words = |e: std::io::Error| crate::io::words::io_words(&e);
-        let mut file = self.file.into_inner().map_err(|e| words(e.into_error()))?;
-        file.flush().map_err(words)?;
+    pub fn finish(self, shard: Shard, layer: LayerPrint, settings: serde_json::Value) -> Result<(), WriteError> {
+        let mut file = self.file.into_inner().map_err(|e| WriteError::from(e.into_error()))?;
+        file.flush()?;
         let info = ShardInfo {
             format: FORMAT,
             version: env!("CARGO_PKG_VERSION").into(),
@@ -105,8 +104,8 @@ impl OutcomeWriter {
             settings,
             outcomes: self.count,
         };
-        let text = serde_json::to_string_pretty(&info).map_err(|e| e.to_string())?;
-        std::fs::write(self.dir.join(SHARD_INFO), text + "\n").map_err(words)
+        let text = serde_json::to_string_pretty(&info).map_err(|e| WriteError::Content(e.to_string()))?;
+        Ok(std::fs::write(self.dir.join(SHARD_INFO), text + "\n")?)
     }
 }
 

@@ -1,6 +1,7 @@
 //! CSV tables: a header row of field names, then one row per record,
 //! appended as the run's paths finish, never held whole in memory.
 
+use crate::io::output::error::WriteError;
 use super::table::{push_cell, Field, Table, Value};
 use std::fs::File;
 use std::path::Path;
@@ -8,12 +9,12 @@ use std::path::Path;
 /// A sink for rows, fed by a producer. A row comes in parts, one after the
 /// other, so that what a run of rows shares (the path, the scenario) is
 /// computed once for all of them.
-pub type Emit<'e> = dyn FnMut(&[&[Value]]) -> Result<(), String> + 'e;
+pub type Emit<'e> = dyn FnMut(&[&[Value]]) -> Result<(), WriteError> + 'e;
 
-fn words(e: ::csv::Error) -> String {
+fn words(e: ::csv::Error) -> WriteError {
     match e.into_kind() {
-        ::csv::ErrorKind::Io(io) => crate::io::words::io_words(&io),
-        other => format!("{other:?}"),
+        ::csv::ErrorKind::Io(io) => io.into(),
+        other => WriteError::Content(format!("{other:?}")),
     }
 }
 
@@ -26,18 +27,18 @@ pub struct CsvFile {
 }
 
 impl CsvFile {
-    pub fn create(fields: &[Field], path: &Path) -> Result<CsvFile, String> {
+    pub fn create(fields: &[Field], path: &Path) -> Result<CsvFile, WriteError> {
         let mut w = ::csv::Writer::from_path(path).map_err(words)?;
         w.write_record(fields.iter().map(|f| f.name)).map_err(words)?;
         Ok(CsvFile { w, fields: fields.to_vec(), buf: String::with_capacity(64) })
     }
 
-    pub fn row(&mut self, values: &[Value]) -> Result<(), String> {
+    pub fn row(&mut self, values: &[Value]) -> Result<(), WriteError> {
         self.row_of_parts(&[values])
     }
 
     /// A row given in parts, written as one.
-    pub fn row_of_parts(&mut self, parts: &[&[Value]]) -> Result<(), String> {
+    pub fn row_of_parts(&mut self, parts: &[&[Value]]) -> Result<(), WriteError> {
         let n: usize = parts.iter().map(|p| p.len()).sum();
         assert_eq!(n, self.fields.len(), "row has the wrong number of values");
         for (v, f) in parts.iter().flat_map(|p| p.iter()).zip(&self.fields) {
@@ -49,22 +50,22 @@ impl CsvFile {
         self.w.write_record(None::<&[u8]>).map_err(words)
     }
 
-    pub fn table(&mut self, table: &Table) -> Result<(), String> {
+    pub fn table(&mut self, table: &Table) -> Result<(), WriteError> {
         table.rows.iter().try_for_each(|(values, _)| self.row(values))
     }
 
     /// Rows from a producer, straight to the file.
-    pub fn rows(&mut self, produce: impl FnOnce(&mut Emit) -> Result<(), String>) -> Result<(), String> {
+    pub fn rows(&mut self, produce: impl FnOnce(&mut Emit) -> Result<(), WriteError>) -> Result<(), WriteError> {
         produce(&mut |parts: &[&[Value]]| self.row_of_parts(parts))
     }
 
-    pub fn finish(mut self) -> Result<(), String> {
-        self.w.flush().map_err(|e| crate::io::words::io_words(&e))
+    pub fn finish(mut self) -> Result<(), WriteError> {
+        Ok(self.w.flush()?)
     }
 }
 
 /// A whole table as one CSV file.
-pub fn write(table: &Table, path: &Path) -> Result<(), String> {
+pub fn write(table: &Table, path: &Path) -> Result<(), WriteError> {
     let mut f = CsvFile::create(&table.fields, path)?;
     f.table(table)?;
     f.finish()

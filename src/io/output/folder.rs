@@ -6,6 +6,7 @@
 
 use serde::Serialize;
 use std::fs::{self, File};
+use crate::io::output::error::WriteError;
 use crate::io::words::io_words;
 use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
@@ -93,16 +94,17 @@ pub fn portable_fallbacks_forced() -> bool {
 
 /// Why writing in `dir` failed, in words, where the writer (GDAL) gave
 /// only a code: a full disk or a folder that cannot be written.
-pub fn diagnose(dir: &Path, what: &str) -> String {
-    if what.contains("disk is full") || what.contains("No space left") {
-        return "the disk is full".into();
+pub fn diagnose(dir: &Path, what: &WriteError) -> WriteError {
+    let text = what.to_string();
+    if text.contains("disk is full") || text.contains("No space left") {
+        return WriteError::Disk("the disk is full".into());
     }
     let probe = dir.join(".runout-probe");
     let written = File::create(&probe).and_then(|mut f| f.write_all(&[0u8; 65536]).and_then(|_| f.sync_all()));
     let _ = fs::remove_file(&probe);
     match written {
-        Err(e) => io_words(&e),
-        Ok(()) => what.to_string(),
+        Err(e) => e.into(),
+        Ok(()) => what.clone(),
     }
 }
 
@@ -371,8 +373,9 @@ mod tests {
     #[test]
     fn a_full_disk_is_said_in_words() {
         // GDAL's GeoPackage writer says it in its message, behind a code.
-        let gpkg = "OGR method 'GDALDatasetCommitTransaction' returned error: '6' (GDAL: sqlite3_exec(COMMIT) failed: database or disk is full)";
-        assert_eq!(diagnose(Path::new("/nonexistent"), gpkg), "the disk is full");
-        assert_eq!(diagnose(&std::env::temp_dir(), "something else"), "something else");
+        let gpkg = WriteError::Gdal("OGR method 'GDALDatasetCommitTransaction' returned error: '6' (GDAL: sqlite3_exec(COMMIT) failed: database or disk is full)".into());
+        assert_eq!(diagnose(Path::new("/nonexistent"), &gpkg), WriteError::Disk("the disk is full".into()));
+        let other = WriteError::Gdal("something else".into());
+        assert_eq!(diagnose(&std::env::temp_dir(), &other), other);
     }
 }

@@ -3,6 +3,7 @@
 //! millions of them, and building a JSON tree for each costs more than the
 //! rest of the file.
 
+use crate::io::output::error::WriteError;
 use super::table::{rounded, Kind, Shape, Table, Value};
 use crate::io::crs;
 use gdal::spatial_ref::SpatialRef;
@@ -103,8 +104,8 @@ pub struct GeoJsonFile {
     written: usize,
 }
 
-fn io(e: std::io::Error) -> String {
-    crate::io::words::io_words(&e)
+fn io(e: std::io::Error) -> WriteError {
+    e.into()
 }
 
 impl GeoJsonFile {
@@ -117,7 +118,7 @@ impl GeoJsonFile {
         omit: &[&str],
         crs_wkt: &str,
         path: &Path,
-    ) -> Result<GeoJsonFile, String> {
+    ) -> Result<GeoJsonFile, WriteError> {
         let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
         write!(out, "{{\"type\":\"FeatureCollection\",\"name\":\"{name}\",\"features\":[").map_err(io)?;
         let keys = fields
@@ -134,18 +135,18 @@ impl GeoJsonFile {
         Ok(GeoJsonFile { out, keys, crs_wkt: crs_wkt.to_string(), written: 0 })
     }
 
-    pub fn append(&mut self, table: &Table) -> Result<(), String> {
+    pub fn append(&mut self, table: &Table) -> Result<(), WriteError> {
         if table.rows.is_empty() {
             return Ok(());
         }
         // One transform for the whole chunk (GDAL's transforms do not move
         // between threads, so it is made here).
-        let srs = crs::traditional(SpatialRef::from_wkt(&self.crs_wkt).map_err(|e| e.to_string())?);
-        let transform = crs::transform(&srs, &crs::wgs84()).map_err(|e| e.to_string())?;
+        let srs = crs::traditional(SpatialRef::from_wkt(&self.crs_wkt).map_err(|e| WriteError::Gdal(e.to_string()))?);
+        let transform = crs::transform(&srs, &crs::wgs84()).map_err(|e| WriteError::Gdal(e.to_string()))?;
         let all = vertices(table);
         let mut xs: Vec<f64> = all.iter().map(|c| c.x).collect();
         let mut ys: Vec<f64> = all.iter().map(|c| c.y).collect();
-        crs::apply(&transform, &mut xs, &mut ys)?;
+        crs::apply(&transform, &mut xs, &mut ys).map_err(WriteError::Gdal)?;
         let mut lonlat = xs.into_iter().zip(ys);
         let mut line = Vec::with_capacity(4096);
         for (values, shape) in &table.rows {
@@ -188,7 +189,7 @@ impl GeoJsonFile {
         Ok(())
     }
 
-    pub fn finish(mut self) -> Result<(), String> {
+    pub fn finish(mut self) -> Result<(), WriteError> {
         writeln!(self.out, "\n]}}").map_err(io)?;
         self.out.flush().map_err(io)
     }

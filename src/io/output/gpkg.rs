@@ -1,5 +1,6 @@
 //! A GeoPackage holding the map layers in the DEM's CRS.
 
+use crate::io::output::error::WriteError;
 use super::table::{rounded, Kind, Shape, ShapeKind, Table, Value};
 use gdal::spatial_ref::SpatialRef;
 use gdal::vector::{FieldDefn, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType};
@@ -17,15 +18,15 @@ pub const GPKG_VERSION: &str = "1.2";
 /// A DATETIME field defaulting to the time of writing: QGIS gives no
 /// `update_time` when it saves a style into `layer_styles`, and its own
 /// table has this default.
-fn add_timestamp_field(layer: &impl LayerAccess, name: &str) -> Result<(), String> {
-    let name = std::ffi::CString::new(name).map_err(|e| e.to_string())?;
+fn add_timestamp_field(layer: &impl LayerAccess, name: &str) -> Result<(), WriteError> {
+    let name = std::ffi::CString::new(name).map_err(|e| WriteError::Content(e.to_string()))?;
     let now = std::ffi::CString::new("CURRENT_TIMESTAMP").unwrap();
     // SAFETY: the field definition is created, used and destroyed here; OGR
     // copies it into the layer, whose handle outlives this call.
     unsafe {
         let defn = gdal_sys::OGR_Fld_Create(name.as_ptr(), OGRFieldType::OFTDateTime);
         if defn.is_null() {
-            return Err("cannot create a DATETIME field".into());
+            return Err(WriteError::Gdal("cannot create a DATETIME field".into()));
         }
         gdal_sys::OGR_Fld_SetDefault(defn, now.as_ptr());
         let rv = gdal_sys::OGR_L_CreateField(layer.c_layer(), defn, 1);
@@ -43,7 +44,12 @@ fn add_timestamp_field(layer: &impl LayerAccess, name: &str) -> Result<(), Strin
 /// An OGR error with GDAL's own last message on this thread: OGR calls
 /// return only a code ("returned error: '6'"), the cause is in the message
 /// (a full disk: "database or disk is full").
-fn with_gdal_message(e: gdal::errors::GdalError) -> String {
+fn with_gdal_message(e: gdal::errors::GdalError) -> WriteError {
+    WriteError::Gdal(gdal_words(e))
+}
+
+/// GDAL's error with its last message, where it left one.
+fn gdal_words(e: gdal::errors::GdalError) -> String {
     // SAFETY: CPLGetLastErrorMsg returns GDAL's thread-local, NUL-terminated
     // message buffer, which stays valid until the next GDAL call here.
     let msg = unsafe { std::ffi::CStr::from_ptr(gdal_sys::CPLGetLastErrorMsg()) }.to_string_lossy().into_owned();
@@ -80,12 +86,12 @@ const ROWS_PER_TRANSACTION: usize = 100_000;
 impl GeoPackage {
     /// Creates the file with an empty layer for each table (name, fields,
     /// geometry); `srs` is the layers' CRS.
-    pub fn create(path: &Path, srs: &SpatialRef, tables: &[&Table]) -> Result<GeoPackage, String> {
+    pub fn create(path: &Path, srs: &SpatialRef, tables: &[&Table]) -> Result<GeoPackage, WriteError> {
         GeoPackage::create_with("GPKG", path, srs, tables)
     }
 
     /// As `create`, with OGR's driver `driver` ("GPKG", "FlatGeobuf").
-    pub fn create_with(driver: &str, path: &Path, srs: &SpatialRef, tables: &[&Table]) -> Result<GeoPackage, String> {
+    pub fn create_with(driver: &str, path: &Path, srs: &SpatialRef, tables: &[&Table]) -> Result<GeoPackage, WriteError> {
         let err = with_gdal_message;
         gdal::config::set_config_option("OGR_CURRENT_DATE", FIXED_DATE).map_err(err)?;
         let transactions = driver == "GPKG";
@@ -116,7 +122,7 @@ impl GeoPackage {
     }
 
     /// Adds a table of its own (layer_styles), in one go.
-    pub fn add_table(&mut self, table: &Table) -> Result<(), String> {
+    pub fn add_table(&mut self, table: &Table) -> Result<(), WriteError> {
         self.commit()?;
         {
             let mut txn = self.ds.start_transaction().map_err(with_gdal_message)?;
@@ -129,7 +135,7 @@ impl GeoPackage {
     /// Appends the rows of each table to its layer, in the open
     /// transaction (one is opened where none is, and committed once it holds
     /// `ROWS_PER_TRANSACTION` rows).
-    pub fn append(&mut self, tables: &[&Table]) -> Result<(), String> {
+    pub fn append(&mut self, tables: &[&Table]) -> Result<(), WriteError> {
         if !self.transactions {
             return append_rows(&self.ds, tables);
         }
@@ -149,7 +155,7 @@ impl GeoPackage {
     }
 
     /// Commits the open transaction, if any.
-    fn commit(&mut self) -> Result<(), String> {
+    fn commit(&mut self) -> Result<(), WriteError> {
         if self.open_rows.take().is_some() {
             // SAFETY: a live dataset handle with a transaction open.
             let rv = unsafe { gdal_sys::GDALDatasetCommitTransaction(self.ds.c_dataset()) };
@@ -158,14 +164,14 @@ impl GeoPackage {
         Ok(())
     }
 
-    pub fn finish(mut self) -> Result<(), String> {
+    pub fn finish(mut self) -> Result<(), WriteError> {
         self.commit()?;
         self.ds.close().map_err(with_gdal_message)
     }
 }
 
 /// An OGR return code as a result, with GDAL's message.
-fn ogr_result(rv: gdal_sys::OGRErr::Type, method_name: &'static str) -> Result<(), String> {
+fn ogr_result(rv: gdal_sys::OGRErr::Type, method_name: &'static str) -> Result<(), WriteError> {
     if rv == gdal_sys::OGRErr::OGRERR_NONE {
         Ok(())
     } else {
@@ -176,7 +182,7 @@ fn ogr_result(rv: gdal_sys::OGRErr::Type, method_name: &'static str) -> Result<(
 /// The rows of each table, into its layer of `ds`. One OGR feature per
 /// layer is filled again for each row, and each geometry goes in as WKB
 /// in one call: the calls per row are one per field, not one per vertex.
-fn append_rows(ds: &gdal::Dataset, tables: &[&Table]) -> Result<(), String> {
+fn append_rows(ds: &gdal::Dataset, tables: &[&Table]) -> Result<(), WriteError> {
     let err = with_gdal_message;
     let mut wkb = Vec::new();
     // One buffer for every text value, NUL-terminated for OGR in place.
@@ -240,11 +246,11 @@ fn append_rows(ds: &gdal::Dataset, tables: &[&Table]) -> Result<(), String> {
 struct OwnedFeature(gdal_sys::OGRFeatureH);
 
 impl OwnedFeature {
-    fn new(layer: &gdal::vector::Layer) -> Result<OwnedFeature, String> {
+    fn new(layer: &gdal::vector::Layer) -> Result<OwnedFeature, WriteError> {
         // SAFETY: the layer's definition is live while the layer is.
         let f = unsafe { gdal_sys::OGR_F_Create(gdal_sys::OGR_L_GetLayerDefn(layer.c_layer())) };
         if f.is_null() {
-            return Err("cannot create an OGR feature".into());
+            return Err(WriteError::Gdal("cannot create an OGR feature".into()));
         }
         Ok(OwnedFeature(f))
     }
@@ -297,7 +303,7 @@ fn write_wkb(shape: &Shape, out: &mut Vec<u8>) {
 }
 
 /// An empty layer for `table` (its fields, its geometry in `srs`).
-fn create_layer(ds: &mut gdal::Dataset, table: &Table, srs: Option<&SpatialRef>) -> Result<(), String> {
+fn create_layer(ds: &mut gdal::Dataset, table: &Table, srs: Option<&SpatialRef>) -> Result<(), WriteError> {
     let err = with_gdal_message;
     let ty = match table.shape {
         Some(ShapeKind::Point) => OGRwkbGeometryType::wkbPoint,
@@ -324,7 +330,7 @@ fn create_layer(ds: &mut gdal::Dataset, table: &Table, srs: Option<&SpatialRef>)
 }
 
 /// Tables as one GeoPackage.
-pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), String> {
+pub fn write(tables: &[&Table], srs: &SpatialRef, path: &Path) -> Result<(), WriteError> {
     let mut g = GeoPackage::create(path, srs, tables)?;
     g.append(tables)?;
     g.finish()

@@ -2,6 +2,7 @@
 //! column is bound to the function that fills it, once for CSV, GeoJSON and
 //! GeoPackage alike.
 
+use crate::io::output::error::WriteError;
 use super::csv::Emit;
 use super::table::{col, fields, values, values_into, Column, Field, Kind, Shape, ShapeKind, Table, Value};
 use crate::io::output::layer::{Layer, Quantity};
@@ -279,7 +280,7 @@ pub fn profile_fields() -> Vec<Field> {
 }
 
 /// profiles.csv rows, straight to `emit`: one per path and profile point.
-pub fn profile_rows(results: &[PathOutcome], emit: &mut Emit) -> Result<(), String> {
+pub fn profile_rows(results: &[PathOutcome], emit: &mut Emit) -> Result<(), WriteError> {
     let (head, point) = (profile_head(), profile_point());
     let (mut head_values, mut point_values) = (Vec::new(), Vec::new());
     for r in results {
@@ -345,7 +346,7 @@ pub fn speed_rows(
     opts: &OutputOptions,
     zones: &ZoneConfig,
     emit: &mut Emit,
-) -> Result<(), String> {
+) -> Result<(), WriteError> {
     let (head, point) = (speed_head(), speed_point());
     let (mut head_values, mut point_values) = (Vec::new(), Vec::new());
     for row in scenario_rows(results, opts, zones) {

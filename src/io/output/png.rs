@@ -1,5 +1,6 @@
 //! PNG copies of the SVG plots, rendered by resvg with the system's fonts.
 
+use crate::io::output::error::WriteError;
 use resvg::{tiny_skia, usvg};
 use std::sync::{Arc, OnceLock};
 
@@ -28,19 +29,21 @@ fn fonts() -> Option<Arc<usvg::fontdb::Database>> {
 const SCALE: f32 = 2.0;
 
 /// The SVG `svg` as a PNG, `SCALE` times its size.
-pub fn render(svg: &str) -> Result<Vec<u8>, String> {
-    pixmap(svg)?.encode_png().map_err(|e| format!("cannot encode the PNG: {e}"))
+pub fn render(svg: &str) -> Result<Vec<u8>, WriteError> {
+    pixmap(svg)?.encode_png().map_err(|e| WriteError::Content(format!("cannot encode the PNG: {e}")))
 }
 
-fn pixmap(svg: &str) -> Result<tiny_skia::Pixmap, String> {
-    let fontdb = fonts().ok_or(
-        "no system fonts for the plots' text: install some (Debian: apt-get install fonts-dejavu-core) or give --plot-format svg",
-    )?;
+fn pixmap(svg: &str) -> Result<tiny_skia::Pixmap, WriteError> {
+    let fontdb = fonts().ok_or_else(|| {
+        WriteError::Content(
+            "no system fonts for the plots' text: install some (Debian: apt-get install fonts-dejavu-core) or give --plot-format svg".into(),
+        )
+    })?;
     let opts = usvg::Options { fontdb, ..usvg::Options::default() };
-    let tree = usvg::Tree::from_str(svg, &opts).map_err(|e| format!("cannot read the plot's SVG: {e}"))?;
+    let tree = usvg::Tree::from_str(svg, &opts).map_err(|e| WriteError::Content(format!("cannot read the plot's SVG: {e}")))?;
     let size = tree.size();
     let (w, h) = ((size.width() * SCALE).ceil() as u32, (size.height() * SCALE).ceil() as u32);
-    let mut pixmap = tiny_skia::Pixmap::new(w, h).ok_or("the plot has no size")?;
+    let mut pixmap = tiny_skia::Pixmap::new(w, h).ok_or_else(|| WriteError::Content("the plot has no size".into()))?;
     resvg::render(&tree, tiny_skia::Transform::from_scale(SCALE, SCALE), &mut pixmap.as_mut());
     Ok(pixmap)
 }

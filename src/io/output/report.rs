@@ -6,6 +6,7 @@
 //!
 //! The page is well-formed XML (polyglot HTML5), so any XML parser reads it.
 
+use crate::io::output::error::WriteError;
 use super::svg::escape as esc;
 use super::table::{format_real, Table, Value};
 use std::collections::HashMap;
@@ -54,21 +55,21 @@ struct Part {
     out: BufWriter<File>,
 }
 
-fn io(e: std::io::Error) -> String {
-    crate::io::words::io_words(&e)
+fn io(e: std::io::Error) -> WriteError {
+    e.into()
 }
 
 impl Part {
-    fn create(path: PathBuf) -> Result<Part, String> {
+    fn create(path: PathBuf) -> Result<Part, WriteError> {
         Ok(Part { out: BufWriter::new(File::create(&path).map_err(io)?), path })
     }
 
-    fn push(&mut self, s: &str) -> Result<(), String> {
+    fn push(&mut self, s: &str) -> Result<(), WriteError> {
         self.out.write_all(s.as_bytes()).map_err(io)
     }
 
     /// Appends the part to `to`, and removes it.
-    fn copy_into(self, to: &mut impl std::io::Write) -> Result<(), String> {
+    fn copy_into(self, to: &mut impl std::io::Write) -> Result<(), WriteError> {
         let Part { path, out } = self;
         drop(out.into_inner().map_err(|e| io(e.into_error()))?);
         std::io::copy(&mut File::open(&path).map_err(io)?, to).map_err(io)?;
@@ -88,7 +89,7 @@ struct Tally {
 impl ReportFile {
     /// `settings` are (name, value) pairs; `inline`: the plots go into the
     /// page (a run of at most `MAX_INLINE_PLOTS` paths), else they are linked.
-    pub fn create(path: &Path, title: &str, settings: &[(String, String)], inline: bool) -> Result<ReportFile, String> {
+    pub fn create(path: &Path, title: &str, settings: &[(String, String)], inline: bool) -> Result<ReportFile, WriteError> {
         let part = |k: &str| Part::create(path.with_extension(format!("html.{k}.part")));
         Ok(ReportFile {
             path: path.to_path_buf(),
@@ -111,7 +112,7 @@ impl ReportFile {
         runouts: &Table,
         svgs: &[String],
         plot_files: &[String],
-    ) -> Result<(), String> {
+    ) -> Result<(), WriteError> {
         let mut s = String::new();
         let mut by_path: HashMap<String, Vec<usize>> = HashMap::new();
         for j in 0..runouts.rows.len() {
@@ -191,7 +192,7 @@ impl ReportFile {
     }
 
     /// Joins the page: head, summary, settings, paths, failures, figures.
-    pub fn finish(self) -> Result<(), String> {
+    pub fn finish(self) -> Result<(), WriteError> {
         let ReportFile { path, title, settings, inline, rows, failures, figures, tally } = self;
         let mut out = BufWriter::new(File::create(&path).map_err(io)?);
         let mut s = String::new();

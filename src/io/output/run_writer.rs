@@ -8,7 +8,7 @@ use crate::outcome::PathOutcome;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use crate::io::output::error::OutputError;
+use crate::io::output::error::{OutputError, WriteError};
 use crate::io::output::layer::Layer;
 use crate::io::output::table::{self, Table};
 use crate::io::output::{csv, folder, geojson, gpkg, layers, png, profile_plot, project, report, style};
@@ -96,7 +96,7 @@ struct Wanted {
 /// bounded.
 struct GpkgThread {
     queue: Option<std::sync::mpsc::SyncSender<std::sync::Arc<ChunkTables>>>,
-    thread: Option<std::thread::JoinHandle<Result<(gpkg::GeoPackage, GpkgTime), String>>>,
+    thread: Option<std::thread::JoinHandle<Result<(gpkg::GeoPackage, GpkgTime), WriteError>>>,
 }
 
 /// The GeoPackage thread's time on its inserts: wall, and CPU (where the
@@ -146,15 +146,15 @@ impl GpkgThread {
 
     /// The file once every chunk is in, and the seconds its inserts took;
     /// or the error that stopped it.
-    fn join(mut self) -> Result<(gpkg::GeoPackage, GpkgTime), String> {
+    fn join(mut self) -> Result<(gpkg::GeoPackage, GpkgTime), WriteError> {
         self.wait()
     }
 
-    fn wait(&mut self) -> Result<(gpkg::GeoPackage, GpkgTime), String> {
+    fn wait(&mut self) -> Result<(gpkg::GeoPackage, GpkgTime), WriteError> {
         drop(self.queue.take());
         match self.thread.take() {
-            Some(t) => t.join().unwrap_or_else(|_| Err("the GeoPackage writer stopped (internal error)".into())),
-            None => Err("the GeoPackage writer has already stopped".into()),
+            Some(t) => t.join().unwrap_or_else(|_| Err(WriteError::Gdal("the GeoPackage writer stopped (internal error)".into()))),
+            None => Err(WriteError::Gdal("the GeoPackage writer has already stopped".into())),
         }
     }
 }
@@ -231,12 +231,12 @@ impl<'a> RunWriter<'a> {
     ) -> Result<RunWriter<'a>, OutputError> {
         let failed = |name: &str| {
             let o = out.join(name);
-            move |e: String| OutputError::write(o, e)
+            move |e: WriteError| OutputError::write(o, e)
         };
         use crate::io::output::options::{OutputKind as K, VectorFormat as F};
         let empty = ChunkTables::of(&[], &[], opts, zone_cfg);
         let srs = crate::io::crs::traditional(
-            gdal::spatial_ref::SpatialRef::from_wkt(&start.crs_wkt).map_err(|e| OutputError::write(out, format!("the DEM's CRS cannot be written ({e})")))?,
+            gdal::spatial_ref::SpatialRef::from_wkt(&start.crs_wkt).map_err(|e| OutputError::write(out, WriteError::Gdal(format!("the DEM's CRS cannot be written ({e})"))))?,
         );
         let wanted =
             Wanted { polygons: start.polygons, zones: opts.wants(K::Zones), envelope: opts.wants(K::Envelope) };
@@ -293,7 +293,7 @@ impl<'a> RunWriter<'a> {
         };
         if opts.plots {
             std::fs::create_dir_all(dir.join("profiles"))
-                .map_err(|e| OutputError::Create { path: out.join("profiles"), problem: crate::io::words::io_words(&e) })?;
+                .map_err(|e| OutputError::Create { path: out.join("profiles"), problem: e.into() })?;
         }
         let plot_stems = profile_plot::file_names(&start.ids)
             .into_iter()
@@ -342,7 +342,12 @@ impl<'a> RunWriter<'a> {
         if let Some(g) = &self.gpkg {
             if !g.send(tables.clone()) {
                 // The writer stopped on an error: it says which.
-                let e = self.gpkg.take().map(GpkgThread::join).and_then(Result::err).unwrap_or_default();
+                let e = self
+                    .gpkg
+                    .take()
+                    .map(GpkgThread::join)
+                    .and_then(Result::err)
+                    .unwrap_or_else(|| WriteError::Gdal("the GeoPackage writer stopped".into()));
                 return Err(OutputError::write(self.out.join("runout.gpkg"), e));
             }
         }
@@ -359,7 +364,7 @@ impl<'a> RunWriter<'a> {
         let (dir, out, wanted) = (&self.dir, &self.out, self.wanted);
         let errors: Mutex<Vec<OutputError>> = Mutex::new(Vec::new());
         let timing = &self.timing;
-        let run = |name: &str, f: &mut dyn FnMut() -> Result<(), String>| {
+        let run = |name: &str, f: &mut dyn FnMut() -> Result<(), WriteError>| {
             let started = std::time::Instant::now();
             if let Err(e) = f() {
                 errors.lock().unwrap().push(OutputError::write(out.join(name), e));
@@ -403,11 +408,8 @@ impl<'a> RunWriter<'a> {
                         let p = dir.join(plot);
                         run(plot, &mut || {
                             opts.plot_formats.iter().try_for_each(|f| match f {
-                                PlotFormat::Svg => {
-                                    std::fs::write(p.with_extension("svg"), svg).map_err(|e| crate::io::words::io_words(&e))
-                                }
-                                PlotFormat::Png => std::fs::write(p.with_extension("png"), png::render(svg)?)
-                                    .map_err(|e| crate::io::words::io_words(&e)),
+                                PlotFormat::Svg => Ok(std::fs::write(p.with_extension("svg"), svg)?),
+                                PlotFormat::Png => Ok(std::fs::write(p.with_extension("png"), png::render(svg)?)?),
                             })
                         })
                     });
@@ -446,7 +448,7 @@ impl<'a> RunWriter<'a> {
         } = self;
         let failed = |name: &str| {
             let o = out.join(name);
-            move |e: String| OutputError::write(o, e)
+            move |e: WriteError| OutputError::write(o, e)
         };
         // QGIS styles: inside the GeoPackage, and beside each GeoJSON layer.
         let styles: Vec<(&str, String)> =
@@ -475,7 +477,7 @@ impl<'a> RunWriter<'a> {
         // Beside each layer file, QGIS finds NAME.qml and loads it with it.
         for (name, qml) in styles.iter().filter(|(n, _)| *n != Layer::Paths.name() && sidecars) {
             let file = format!("{name}.qml");
-            std::fs::write(dir.join(&file), qml).map_err(|e| crate::io::words::io_words(&e)).map_err(failed(&file))?;
+            std::fs::write(dir.join(&file), qml).map_err(WriteError::from).map_err(failed(&file))?;
         }
         let close = |f: Option<csv::CsvFile>, name: &str| f.map_or(Ok(()), |f| f.finish().map_err(failed(name)));
         close(paths_csv, "paths.csv")?;
@@ -491,7 +493,7 @@ impl<'a> RunWriter<'a> {
             let dem_source = match &dem_vrt {
                 Some(bytes) => {
                     std::fs::write(dir.join("dem.vrt"), bytes)
-                        .map_err(|e| crate::io::words::io_words(&e))
+                        .map_err(WriteError::from)
                         .map_err(failed("dem.vrt"))?;
                     "./dem.vrt".to_string()
                 }
@@ -507,7 +509,7 @@ impl<'a> RunWriter<'a> {
                 title: &title,
             };
             std::fs::write(dir.join("runout.qgs"), project::project(&input))
-                .map_err(|e| crate::io::words::io_words(&e))
+                .map_err(WriteError::from)
                 .map_err(failed("runout.qgs"))?;
         }
         if std::env::var_os("RUNOUT_TIMING").is_some() {
