@@ -544,3 +544,77 @@ fn terrain_that_cannot_be_is_that_paths_error_naming_the_place() {
         assert!(r.csv("runout.csv").iter().filter(|s| s["path_id"] == "bad").all(|s| s["status"] != "ok"));
     }
 }
+
+/// `--out` through a symbolic link: the run is swapped in at the target
+/// (the link stays a link), and a run through the other name is locked out.
+#[cfg(unix)]
+#[test]
+fn an_out_that_is_a_link_is_run_and_locked_at_its_target() {
+    let f = Fixture::new();
+    let first = f.run_in("real", &f.base());
+    assert_eq!(first.code, 0, "{}", first.stderr);
+    std::os::unix::fs::symlink("real", f.p("link")).unwrap();
+    let through = f.run_in("link", &with(&f.base(), &["--plots", "false"]));
+    assert_eq!(through.code, 0, "{}", through.stderr);
+    assert!(std::fs::symlink_metadata(f.p("link")).unwrap().file_type().is_symlink(), "the link is kept");
+    let manifest = std::fs::read_to_string(f.p("real/runout-run.json")).unwrap();
+    assert!(manifest.contains("\"plots\": false"), "the new run is at the target: {manifest}");
+    assert!(!f.p("real/profiles").exists());
+    no_leftovers(f.dir.path());
+    // The lock is the target's: held by one name, the other waits not.
+    let lock =
+        std::fs::OpenOptions::new().create(true).truncate(true).write(true).open(f.p(".real.runout-lock")).unwrap();
+    lock.lock().unwrap();
+    let locked = f.run_in("link", &f.base());
+    assert_eq!(locked.code, 1);
+    assert!(locked.stderr.contains("another runout run"), "{}", locked.stderr);
+}
+
+/// The guard trusts a manifest only when it parses and lists every file:
+/// a forged `{}` beside a user's file, a user's note inside an old run,
+/// and `run` and `fit` writing over each other's folders are all refused,
+/// naming what is in the way, and nothing is deleted.
+#[test]
+fn only_a_whole_run_of_the_same_kind_is_replaced() {
+    let f = Fixture::new();
+    // A folder with a forged manifest.
+    std::fs::create_dir_all(f.p("docs/sub")).unwrap();
+    std::fs::write(f.p("docs/runout-run.json"), "{}").unwrap();
+    std::fs::write(f.p("docs/sub/important.txt"), "mine").unwrap();
+    let r = f.run_in("docs", &f.base());
+    assert_eq!(r.code, 1);
+    assert!(r.stderr.contains("holds files that runout did not write (runout-run.json, sub/important.txt)"), "{}", r.stderr);
+    assert_eq!(std::fs::read_to_string(f.p("docs/sub/important.txt")).unwrap(), "mine");
+    // A user's note added to a run folder.
+    assert_eq!(f.run_in("out", &f.base()).code, 0);
+    std::fs::write(f.p("out/notes.txt"), "field notes").unwrap();
+    let r = f.run_in("out", &f.base());
+    assert_eq!(r.code, 1);
+    assert!(r.stderr.contains("holds files its run did not write (notes.txt)"), "{}", r.stderr);
+    assert_eq!(std::fs::read_to_string(f.p("out/notes.txt")).unwrap(), "field notes");
+    std::fs::remove_file(f.p("out/notes.txt")).unwrap();
+    // A fit into a run's folder, and a run into a fit's.
+    let fit = |out: &str| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
+            .args(["fit", "--dem", &f.s("dem.tif"), "--paths", &f.s("paths.gpkg"), "--runouts", &f.s("paths.gpkg")])
+            .args(["--out", &f.s(out)])
+            .env("CI", "1")
+            .output()
+            .unwrap();
+        (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())
+    };
+    let before = snapshot(&f.p("out"));
+    let (code, stderr) = fit("out");
+    assert_eq!(code, Some(1));
+    assert!(stderr.contains("holds the output of `runout run`, and `runout fit` replaces only its own"), "{stderr}");
+    assert_eq!(snapshot(&f.p("out")), before);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(f.p("out/runout-run.json")).unwrap()).unwrap();
+    assert_eq!(manifest["kind"], "run");
+    let mut as_fit = manifest.clone();
+    as_fit["kind"] = "fit".into();
+    std::fs::write(f.p("out/runout-run.json"), as_fit.to_string()).unwrap();
+    let r = f.run_in("out", &f.base());
+    assert_eq!(r.code, 1);
+    assert!(r.stderr.contains("holds the output of `runout fit`, and `runout run` replaces only its own"), "{}", r.stderr);
+}

@@ -169,6 +169,10 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             if threads:
                 args += ["--threads", str(threads)]
             args += shlex.split(self.parameterAsString(parameters, self.EXTRA, context) or "")
+            # The job this plugin left beside an earlier run in the folder is
+            # its own: runout replaces a folder only when it holds nothing
+            # but runout's files.
+            shutil.rmtree(os.path.join(out, "job"), ignore_errors=True)
             code, end, _ = runner.run(args, feedback)
             # The job goes with the run: job/ beside its outputs, inputs
             # exported for it relative to it.

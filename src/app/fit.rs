@@ -396,7 +396,7 @@ pub fn command(
         settings.inputs = settings.inputs.clone().over(from_job.inputs);
     }
     let inputs = Inputs::from_settings(settings.inputs.clone(), "fit")?;
-    let folder = RunFolder::begin(&inputs.out)?;
+    let folder = RunFolder::begin(&inputs.out, "fit")?;
     let report = fit(&inputs, &settings, reporter)?;
     for w in &report.warnings {
         reporter.warning(w);

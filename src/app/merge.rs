@@ -20,7 +20,7 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
     settings.inputs.out = Some(out);
     settings.threads = threads;
     let job = Job::from_settings(settings.clone())?;
-    let folder = RunFolder::begin(&job.inputs.out)?;
+    let folder = RunFolder::begin(&job.inputs.out, "run")?;
     let started = std::time::Instant::now();
     let prepared = crate::app::engine::prepare(&job)?;
     if prepared.layer != shards.layer {

@@ -43,7 +43,7 @@ pub fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> R
     };
     let job = Job::from_settings(settings.clone())?;
     // The lock first, so that a second run into the same folder stops at once.
-    let folder = RunFolder::begin(&job.inputs.out)?;
+    let folder = RunFolder::begin(&job.inputs.out, "run")?;
     let started = std::time::Instant::now();
     let prepared = crate::app::engine::prepare(&job)?;
     let read = started.elapsed().as_secs_f64();

@@ -108,12 +108,85 @@ pub fn diagnose(dir: &Path, what: &WriteError) -> WriteError {
     }
 }
 
+/// `out`, or the folder its symbolic link names (relative to the link's
+/// folder), followed to the end of a chain of links.
+fn resolve_link(out: &Path) -> std::io::Result<PathBuf> {
+    let mut at = out.to_path_buf();
+    for _ in 0..40 {
+        match fs::symlink_metadata(&at) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let target = fs::read_link(&at)?;
+                at = match at.parent() {
+                    Some(p) if target.is_relative() => p.join(target),
+                    _ => target,
+                };
+            }
+            _ => return Ok(at),
+        }
+    }
+    Err(std::io::Error::other("too many levels of symbolic links"))
+}
+
+/// `out` may be replaced by a run of `kind` only if it is empty, or holds a
+/// runout manifest (one that parses, of a run of the same kind) and
+/// nothing that manifest does not list: a user's file is never deleted.
+fn check_replaceable(out: &Path, kind: &str) -> Result<(), FolderError> {
+    let fail = FolderError::Unusable;
+    if !out.is_dir() {
+        return Err(fail(format!("--out {} is a file, not a folder", out.display())));
+    }
+    let mut present: Vec<String> = list_files(out, Path::new("")).into_iter().map(|f| f.name).collect();
+    present.sort();
+    if present.is_empty() {
+        return Ok(());
+    }
+    let shown = |names: &[String]| {
+        let mut v: Vec<&str> = names.iter().take(5).map(|s| s.as_str()).collect();
+        if names.len() > 5 {
+            v.push("...");
+        }
+        v.join(", ")
+    };
+    let manifest = fs::read_to_string(out.join(MANIFEST))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .filter(|m| m["tool"] == "runout" && m["files"].is_array());
+    let Some(manifest) = manifest else {
+        return Err(fail(format!(
+            "--out {} holds files that runout did not write ({}): it replaces only its own output folders; choose an empty or new folder",
+            out.display(),
+            shown(&present)
+        )));
+    };
+    // Manifests before "kind" was written: a fit's command is `runout fit`.
+    let theirs = manifest["kind"].as_str().unwrap_or(if manifest["command"][1] == "fit" { "fit" } else { "run" });
+    if theirs != kind {
+        return Err(fail(format!(
+            "--out {} holds the output of `runout {theirs}`, and `runout {kind}` replaces only its own: choose another --out",
+            out.display()
+        )));
+    }
+    let listed: std::collections::HashSet<&str> =
+        manifest["files"].as_array().into_iter().flatten().filter_map(|f| f["name"].as_str()).collect();
+    let strangers: Vec<String> = present.into_iter().filter(|f| f != MANIFEST && !listed.contains(f.as_str())).collect();
+    if !strangers.is_empty() {
+        return Err(fail(format!(
+            "--out {} holds files its run did not write ({}): runout replaces a folder only when it holds nothing but its own files; move them away, or choose another --out",
+            out.display(),
+            shown(&strangers)
+        )));
+    }
+    Ok(())
+}
+
 /// A run's output folder while it is being built.
 pub struct RunFolder {
     out: PathBuf,
     staging: PathBuf,
     _lock: File,
     committed: bool,
+    /// "run" or "fit": recorded in the manifest, checked by the next run.
+    kind: &'static str,
 }
 
 fn hidden(parent: &Path, name: &str, what: &str) -> PathBuf {
@@ -122,14 +195,22 @@ fn hidden(parent: &Path, name: &str, what: &str) -> PathBuf {
 
 impl RunFolder {
     /// Takes the lock on `out`, tidies what a killed run left, checks that
-    /// `out` is runout's to replace, and makes the staging folder.
-    pub fn begin(out: &Path) -> Result<RunFolder, FolderError> {
+    /// `out` is runout's to replace (a folder of `kind`: "run" or "fit"),
+    /// and makes the staging folder. An `out` that is a symbolic link is
+    /// taken at its target: the run is swapped in there, and locked there,
+    /// so that a run through another name of it is locked out too.
+    pub fn begin(out: &Path, kind: &'static str) -> Result<RunFolder, FolderError> {
         let fail = FolderError::Unusable;
+        let given = out;
+        let resolved = resolve_link(out).map_err(|e| {
+            fail(format!("--out {} is a link that cannot be followed: {}", out.display(), io_words(&e)))
+        })?;
+        let out = resolved.as_path();
         let name = out
             .file_name()
             .and_then(|n| n.to_str())
             .filter(|n| *n != "..")
-            .ok_or_else(|| fail(format!("--out {} names no folder: give a folder name", out.display())))?
+            .ok_or_else(|| fail(format!("--out {} names no folder: give a folder name", given.display())))?
             .to_string();
         let parent = match out.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -181,25 +262,7 @@ impl RunFolder {
         }
 
         if out.exists() {
-            if !out.is_dir() {
-                return Err(fail(format!("--out {} is a file, not a folder", out.display())));
-            }
-            let entries: Vec<String> = fs::read_dir(out)
-                .map_err(|e| fail(format!("cannot read {}: {}", out.display(), io_words(&e))))?
-                .filter_map(|e| e.ok())
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .collect();
-            if !entries.is_empty() && !entries.iter().any(|e| e == MANIFEST) {
-                let mut shown: Vec<&str> = entries.iter().map(|s| s.as_str()).collect();
-                shown.sort();
-                shown.truncate(5);
-                return Err(fail(format!(
-                    "--out {} holds files that runout did not write ({}{}): it replaces only its own output folders; choose an empty or new folder",
-                    out.display(),
-                    shown.join(", "),
-                    if entries.len() > 5 { ", ..." } else { "" }
-                )));
-            }
+            check_replaceable(out, kind)?;
         }
         let staging = hidden(&parent, &name, &format!("new-{}", std::process::id()));
         // Known to the signal handler before it exists: a signal that comes
@@ -213,7 +276,7 @@ impl RunFolder {
             }
             return Err(fail(format!("cannot create {}: {}", staging.display(), io_words(&e))));
         }
-        Ok(RunFolder { out: out.to_path_buf(), staging, _lock: lock, committed: false })
+        Ok(RunFolder { out: out.to_path_buf(), staging, _lock: lock, committed: false, kind })
     }
 
     /// Where the run's files are written until `commit`.
@@ -228,6 +291,7 @@ impl RunFolder {
     /// Writes the manifest and swaps the finished run into place.
     pub fn commit(mut self, mut manifest: Manifest) -> Result<(), FolderError> {
         let fail = FolderError::Unusable;
+        manifest.kind = self.kind;
         manifest.files = list_files(&self.staging, Path::new(""));
         manifest.files.sort_by(|a, b| a.name.cmp(&b.name));
         let json = serde_json::to_string_pretty(&manifest).expect("a manifest serialises") + "\n";
@@ -324,6 +388,8 @@ fn list_files(root: &Path, rel: &Path) -> Vec<FileEntry> {
 #[derive(Debug, Clone, Serialize)]
 pub struct Manifest {
     pub tool: &'static str,
+    /// "run" (`runout run`, `runout merge`) or "fit" (`runout fit`).
+    pub kind: &'static str,
     pub version: &'static str,
     pub command: Vec<String>,
     pub time_utc: String,
@@ -338,6 +404,7 @@ impl Manifest {
     pub fn new(settings: serde_json::Value, inputs: Vec<String>, exit_code: i32) -> Manifest {
         Manifest {
             tool: "runout",
+            kind: "run",
             version: env!("CARGO_PKG_VERSION"),
             command: std::env::args().collect(),
             time_utc: utc_now(),
