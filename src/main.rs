@@ -38,11 +38,22 @@ fn main() -> ExitCode {
         .and_then(|m| <Cli as clap::FromArgMatches>::from_arg_matches(&m));
     let cli = match parsed {
         Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version.
+            let _ = e.print();
+            return ExitCode::from(exit::COMPLETE);
+        }
         Err(e) => {
             // clap's usage errors exit 2, which here means "partly failed":
-            // they are fatal errors (1); --help and --version are not errors.
-            let _ = e.print();
-            return ExitCode::from(if e.use_stderr() { exit::FATAL } else { exit::COMPLETE });
+            // they are fatal errors (1). A program that asked for JSON
+            // lines gets them as its error and end events.
+            if runout::app::progress::json_asked(std::env::args()) {
+                Reporter::new(ProgressMode::Json)
+                    .fatal(e.render().to_string().trim().trim_start_matches("error: "), exit::FATAL);
+            } else {
+                let _ = e.print();
+            }
+            return ExitCode::from(exit::FATAL);
         }
     };
     let mode = match &cli.command {
@@ -52,6 +63,7 @@ fn main() -> ExitCode {
         _ => ProgressMode::Off,
     };
     let reporter = Reporter::new(mode);
+    reporter.route_gdal_messages();
     if let Some(w) = data_warning {
         reporter.say("warning", &w);
     }
@@ -67,6 +79,7 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(code) => ExitCode::from(code),
+        Err(_) if runout::io::output::folder::interrupted() => runout::io::output::folder::await_the_signal_handler(),
         Err(e) => {
             reporter.fatal(&e.to_string(), exit::FATAL);
             ExitCode::from(exit::FATAL)

@@ -292,6 +292,7 @@ fn one_whole_run(f: Fixture) {
     assert!(!f.p("out/speed_zone_polygons.geojson").exists(), "a stale layer of the earlier run");
     assert!(!f.p("out/profiles").exists(), "stale plots of the earlier run");
     no_leftovers(f.dir.path());
+    assert!(!f.p(".out.runout-lock").exists(), "no lock file stays beside --out once the run is done");
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(f.p("out/runout-run.json")).unwrap()).unwrap();
     let listed: Vec<&str> = manifest["files"].as_array().unwrap().iter().map(|e| e["name"].as_str().unwrap()).collect();
@@ -617,4 +618,74 @@ fn only_a_whole_run_of_the_same_kind_is_replaced() {
     let r = f.run_in("out", &f.base());
     assert_eq!(r.code, 1);
     assert!(r.stderr.contains("holds the output of `runout fit`, and `runout run` replaces only its own"), "{}", r.stderr);
+}
+
+/// With no job and no inputs, the sample runs where it is found from the
+/// current folder, never from where the binary was built.
+#[test]
+fn no_job_runs_the_sample_only_from_its_own_folder() {
+    let f = Fixture::new();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
+        .args(["run", "--out", &f.s("out")])
+        .current_dir(f.dir.path())
+        .env("CI", "1")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("the sample job samples/avakot/runout.toml is not in this folder"), "{stderr}");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
+        .args(["run", "--out", &f.s("sample"), "--progress", "off"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("CI", "1")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(f.p("sample/runout.qgs").exists());
+}
+
+/// A DEM whose cells cannot be read at all (a VRT whose source is gone),
+/// or that holds more than one band, stops the run before anything is
+/// written (exit 1), and the previous run stays.
+#[test]
+fn a_dem_that_cannot_serve_is_fatal_before_anything_is_written() {
+    let f = Fixture::new();
+    assert_eq!(f.run_in("out", &f.base()).code, 0);
+    let before = snapshot(&f.p("out"));
+    let dem = gdal::Dataset::open(f.p("dem.tif")).unwrap();
+    let (cols, rows) = dem.raster_size();
+    let gt = dem.geo_transform().unwrap();
+    let wkt = dem.spatial_ref().unwrap().to_wkt().unwrap().replace('"', "&quot;");
+    let band = |n: usize| {
+        format!(
+            r#"<VRTRasterBand dataType="Float32" band="{n}"><SimpleSource><SourceFilename relativeToVRT="1">gone.tif</SourceFilename><SourceBand>1</SourceBand></SimpleSource></VRTRasterBand>"#
+        )
+    };
+    let vrt = |bands: usize| {
+        format!(
+            r#"<VRTDataset rasterXSize="{cols}" rasterYSize="{rows}"><SRS>{wkt}</SRS><GeoTransform>{}, {}, 0, {}, 0, {}</GeoTransform>{}</VRTDataset>"#,
+            gt[0],
+            gt[1],
+            gt[3],
+            gt[5],
+            (1..=bands).map(band).collect::<String>()
+        )
+    };
+    std::fs::write(f.p("gone.vrt"), vrt(1)).unwrap();
+    let args = vec!["--dem".to_string(), f.s("gone.vrt"), "--paths".into(), f.s("paths.gpkg")];
+    let r = f.run_in("out", &args);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains(&format!("error: DEM {}: its cells cannot be read", f.s("gone.vrt"))), "{}", r.stderr);
+    assert_eq!(snapshot(&f.p("out")), before);
+    // Three bands: which holds the elevations is the user's to say.
+    let mut three =
+        gdal::DriverManager::get_driver_by_name("GTiff").unwrap().create_with_band_type::<f32, _>(f.p("rgb.tif"), 4, 4, 3).unwrap();
+    three.set_geo_transform(&gt).unwrap();
+    three.set_spatial_ref(&dem.spatial_ref().unwrap()).unwrap();
+    drop(three);
+    let r = f.run_in("out", &["--dem".to_string(), f.s("rgb.tif"), "--paths".into(), f.s("paths.gpkg")]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("has 3 bands, and a DEM has one"), "{}", r.stderr);
+    assert_eq!(snapshot(&f.p("out")), before);
+    no_leftovers(f.dir.path());
 }

@@ -73,3 +73,18 @@ fn the_project_needs_the_geopackage() {
     assert!(!r.out.join("runout.qgs").exists() && !r.out.join("runout.gpkg").exists());
     assert!(r.out.join("pressure_envelope.geojson").exists() && r.out.join("report.html").exists());
 }
+
+/// runout.qgs and report.html are XML a strict parser takes (no attribute
+/// twice, every entity closed), for tools other than QGIS.
+#[test]
+fn the_project_and_the_report_are_well_formed_xml() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = run(&dir.path().join("out"), &[s(&job())]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    for name in ["runout.qgs", "report.html"] {
+        let text = std::fs::read_to_string(r.out.join(name)).unwrap();
+        let options = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
+        let doc = roxmltree::Document::parse_with_options(&text, options).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(doc.root_element().descendants().count() > 100, "{name} holds its content");
+    }
+}

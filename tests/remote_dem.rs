@@ -127,3 +127,41 @@ fn a_cog_over_http_gives_the_results_of_the_local_file() {
     // The project and the report name the DEM as it was given.
     assert!(read(&remote.out.join("runout.qgs")).contains(&url));
 }
+
+/// A server that takes the connection and never answers: the run gives up
+/// within GDAL_HTTP_TIMEOUT per try (runout's default: 15 s, so about a
+/// minute in all; 2 s here, to be quick), exit 1, naming the address, and
+/// nothing is written.
+#[test]
+fn a_server_that_never_answers_is_an_error_naming_it() {
+    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = listener.local_addr().unwrap().port();
+    std::thread::spawn(move || {
+        let mut held = Vec::new();
+        for stream in listener.incoming().flatten() {
+            held.push(stream);
+        }
+    });
+    let dir = tempfile::tempdir().unwrap();
+    let url = format!("/vsicurl/http://127.0.0.1:{port}/dem.tif");
+    let paths = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("samples/avakot/paths.geojson");
+    let out = dir.path().join("out");
+    let started = std::time::Instant::now();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
+        .args(["run", "--dem", &url, "--paths", s(&paths), "--out", s(&out), "--progress", "json"])
+        .env("GDAL_HTTP_TIMEOUT", "2")
+        .env("GDAL_HTTP_MAX_RETRY", "1")
+        .output()
+        .unwrap();
+    let took = started.elapsed().as_secs_f64();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(took < 30.0, "gave up after {took:.0} s");
+    assert!(stderr.contains(&format!("DEM {url}: cannot be reached")), "{stderr}");
+    // Only JSON lines, GDAL's own words among them as warnings.
+    for line in stderr.lines() {
+        let v: serde_json::Value = serde_json::from_str(line).unwrap_or_else(|_| panic!("not JSON: {line}"));
+        assert!(["warning", "error", "end"].contains(&v["event"].as_str().unwrap()), "{line}");
+    }
+    assert!(!out.exists());
+}

@@ -169,11 +169,23 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             if threads:
                 args += ["--threads", str(threads)]
             args += shlex.split(self.parameterAsString(parameters, self.EXTRA, context) or "")
-            # The job this plugin left beside an earlier run in the folder is
-            # its own: runout replaces a folder only when it holds nothing
-            # but runout's files.
-            shutil.rmtree(os.path.join(out, "job"), ignore_errors=True)
-            code, end, _ = runner.run(args, feedback)
+            # The job this plugin left in the folder with an earlier run is
+            # not runout's file, and runout replaces a folder only when it
+            # holds nothing but its own: moved aside for the run, and back
+            # where the run fails and the folder keeps the earlier run.
+            earlier = os.path.join(out, "job")
+            aside = None
+            if os.path.isdir(earlier):
+                aside = tempfile.mkdtemp(prefix="runout-job-aside-")
+                shutil.move(earlier, os.path.join(aside, "job"))
+            code = 1
+            try:
+                code, end, _ = runner.run(args, feedback)
+            finally:
+                if aside:
+                    if code == 1 and os.path.isdir(out) and not os.path.exists(earlier):
+                        shutil.move(os.path.join(aside, "job"), earlier)
+                    shutil.rmtree(aside, ignore_errors=True)
             # The job goes with the run: job/ beside its outputs, inputs
             # exported for it relative to it.
             kept = os.path.join(out, "job")

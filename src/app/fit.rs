@@ -40,7 +40,7 @@ pub struct FitSettings {
     #[arg(long, value_name = "NAME")]
     pub runouts_layer: Option<String>,
     /// Farthest an observed run-out may lie from its path (m); points are snapped to the nearest path within it when the layers share no id.
-    #[arg(long, value_name = "M", default_value_t = 100.0)]
+    #[arg(long, value_name = "M", default_value_t = 100.0, allow_negative_numbers = true)]
     pub match_max_dist: f64,
     /// Also fit z'' in the regression: alpha = k1 beta + k2 z'' + k4.
     #[arg(long)]
@@ -61,11 +61,29 @@ pub struct Observed {
     pub runout: Runout,
 }
 
+/// A path or an observed point the fit left out, and why, in words.
+#[derive(Debug, Clone)]
+pub struct LeftOut {
+    /// The path's id and name, where it is a path (not a point) left out.
+    pub path: Option<(String, String)>,
+    pub message: String,
+}
+
+impl LeftOut {
+    fn point(message: String) -> LeftOut {
+        LeftOut { path: None, message }
+    }
+
+    fn path(f: &VectorFeature, message: String) -> LeftOut {
+        LeftOut { path: Some((f.id.clone(), f.name.clone())), message }
+    }
+}
+
 pub struct FitReport {
     pub fit: FitFile,
     pub observed: Vec<Observed>,
     /// Paths and points left out, with the reason.
-    pub left_out: Vec<String>,
+    pub left_out: Vec<LeftOut>,
     pub warnings: Vec<String>,
     pub least_squares: calibration::LeastSquaresFit,
 }
@@ -77,7 +95,7 @@ fn match_points(
     paths: &[VectorFeature],
     points: &[VectorFeature],
     max_dist: f64,
-) -> (Vec<Option<Coord<f64>>>, Vec<String>) {
+) -> (Vec<Option<Coord<f64>>>, Vec<LeftOut>) {
     let mut per_path: Vec<Vec<(String, Coord<f64>)>> = vec![Vec::new(); paths.len()];
     let mut notes = Vec::new();
     let by_id = paths.iter().any(|p| p.id_from_field) && points.iter().any(|p| p.id_from_field);
@@ -87,7 +105,7 @@ fn match_points(
         let at = match &pt.coords {
             Ok(c) => c[0],
             Err(e) => {
-                notes.push(format!("observed run-out {}: {e}; left out", pt.id));
+                notes.push(LeftOut::point(format!("observed run-out {}: {e}; left out", pt.id)));
                 continue;
             }
         };
@@ -95,7 +113,7 @@ fn match_points(
             match index.get(pt.id.as_str()) {
                 Some(&i) => Some(i),
                 None => {
-                    notes.push(format!("observed run-out {}: no path has id {}; left out", pt.id, pt.id));
+                    notes.push(LeftOut::point(format!("observed run-out {}: no path has id {}; left out", pt.id, pt.id)));
                     None
                 }
             }
@@ -103,10 +121,10 @@ fn match_points(
             match segments.nearest(at) {
                 Some((i, d)) if d <= max_dist => Some(i),
                 Some((_, d)) => {
-                    notes.push(format!(
+                    notes.push(LeftOut::point(format!(
                         "observed run-out {} lies {d:.0} m from the nearest path, farther than --match-max-dist {max_dist} m; left out",
                         pt.id
-                    ));
+                    )));
                     None
                 }
                 None => None,
@@ -123,11 +141,14 @@ fn match_points(
             1 => out[i] = Some(pts[0].1),
             _ => {
                 let ids: Vec<&str> = pts.iter().map(|p| p.0.as_str()).collect();
-                notes.push(format!(
-                    "path {} has {} observed run-outs ({}): keep one, the farthest reach seen; path left out",
-                    paths[i].id,
-                    pts.len(),
-                    ids.join(", ")
+                notes.push(LeftOut::path(
+                    &paths[i],
+                    format!(
+                        "path {} has {} observed run-outs ({}): keep one, the farthest reach seen; path left out",
+                        paths[i].id,
+                        pts.len(),
+                        ids.join(", ")
+                    ),
                 ));
             }
         }
@@ -164,19 +185,19 @@ pub fn fit(
     let label = |f: &VectorFeature| crate::outcome::label(&f.id, &f.name);
     let work = |f: &VectorFeature,
                 reader: Result<&crate::io::input::dem::DemReader, &crate::io::input::InputError>|
-     -> Option<Result<Observed, String>> {
+     -> Option<Result<Observed, LeftOut>> {
         let at = matched[f.index]?;
         if let Some(&first) = duplicate_of.get(&f.index) {
             let e = PathError::DuplicateId { id: f.id.clone(), first };
-            return Some(Err(format!("{}: {e}; left out", label(f))));
+            return Some(Err(LeftOut::path(f, format!("{}: {e}; left out", label(f)))));
         }
         let reader = match reader {
             Ok(r) => r,
-            Err(e) => return Some(Err(format!("{}: {e}", label(f)))),
+            Err(e) => return Some(Err(LeftOut::path(f, format!("{}: {e}", label(f))))),
         };
         Some(
             observe(f, at, &splits[f.index], reader, ds, &beta, settings.match_max_dist)
-                .map_err(|e| format!("{}: {e}; left out", label(f))),
+                .map_err(|e| LeftOut::path(f, format!("{}: {e}; left out", label(f)))),
         )
     };
     reporter.start("fit", paths.len(), &[], &inputs.out);
@@ -192,7 +213,11 @@ pub fn fit(
         return Err(FatalError::Fit(format!(
             "a fit needs at least 5 paths with an observed run-out below their beta point; {} qualify{}",
             observed.len(),
-            if left_out.is_empty() { String::new() } else { format!(" ({})", left_out.join("; ")) }
+            if left_out.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", left_out.iter().map(|l| l.message.as_str()).collect::<Vec<_>>().join("; "))
+            }
         )));
     }
     let ratios: Vec<f64> = observed.iter().map(|o| o.runout.ratio).collect();
@@ -402,7 +427,7 @@ pub fn command(
         reporter.warning(w);
     }
     for l in &report.left_out {
-        reporter.say("left out", l);
+        reporter.left_out(l.path.as_ref().map(|(id, name)| (id.as_str(), name.as_str())), &l.message);
     }
     write(&report, folder.path(), folder.out())?;
     let unusable = report.fit.regression.unusable.clone();

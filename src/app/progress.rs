@@ -43,6 +43,13 @@ enum Shown {
     Words,
 }
 
+/// Whether these arguments ask for `--progress json`: read before they
+/// parse, so that even a usage error reaches a program as JSON lines.
+pub fn json_asked(args: impl IntoIterator<Item = String>) -> bool {
+    let args: Vec<String> = args.into_iter().collect();
+    args.iter().any(|a| a == "--progress=json") || args.windows(2).any(|w| w[0] == "--progress" && w[1] == "json")
+}
+
 /// Where a run's progress and messages go.
 pub struct Reporter {
     shown: Shown,
@@ -85,6 +92,31 @@ impl Reporter {
             began: Mutex::new(Instant::now()),
             last: Mutex::new(None),
         }
+    }
+
+    /// GDAL's own messages, from any thread, said as this reporter says
+    /// its warnings ("warning: GDAL: ...", or a JSON `warning` event), never
+    /// raw on stderr; GDAL's debug lines are left out, and so is everything
+    /// once an interrupted run is being removed.
+    pub fn route_gdal_messages(&self) {
+        let (json, bar) = (self.shown == Shown::Json, self.bar.clone());
+        gdal::config::set_error_handler(move |class, _number, message| {
+            use gdal::errors::CplErrType;
+            if crate::io::output::folder::interrupted() {
+                return;
+            }
+            let message = match class {
+                CplErrType::Warning => format!("GDAL: {}", message.trim()),
+                CplErrType::Failure | CplErrType::Fatal => format!("GDAL error: {}", message.trim()),
+                CplErrType::None | CplErrType::Debug => return,
+            };
+            if json {
+                let line = format!("{}\n", json!({"event": "warning", "message": message}));
+                let _ = std::io::stderr().lock().write_all(line.as_bytes());
+            } else {
+                bar.suspend(|| eprintln!("warning: {message}"));
+            }
+        });
     }
 
     /// Says JSON lines.
@@ -167,7 +199,19 @@ impl Reporter {
         }
     }
 
-    /// A line of the command's own (fit's left-out paths).
+    /// What `runout fit` left out: a path (a `path_error` event with its id
+    /// in JSON) or an observed point (a `warning`); "left out: ..." in words.
+    pub fn left_out(&self, path: Option<(&str, &str)>, message: &str) {
+        match (&self.shown, path) {
+            (Shown::Json, Some((id, name))) => self.json(json!({
+                "event": "path_error", "path_id": id, "name": name, "scenario": null, "message": message,
+            })),
+            (Shown::Json, None) => self.json(json!({"event": "warning", "message": message})),
+            _ => self.words(&format!("left out: {message}")),
+        }
+    }
+
+    /// A line of the command's own: a `warning` or a `note`.
     pub fn say(&self, event: &str, message: &str) {
         match self.shown {
             Shown::Json => self.json(json!({"event": event, "message": message})),

@@ -9,20 +9,18 @@ use crate::io::output::folder::{Manifest, RunFolder};
 use crate::io::output::error::{OutputError, WriteError};
 use std::path::{Path, PathBuf};
 
-/// The sample job shipped in samples/: found beside the working directory
-/// or the source tree it was built from.
+/// The sample job shipped in samples/, found from where runout runs (the
+/// source folder of a checkout, where README's quick start runs it).
 fn sample_job() -> Result<PathBuf, FatalError> {
-    let rel = Path::new("samples/avakot/runout.toml");
-    [PathBuf::from("."), PathBuf::from(env!("CARGO_MANIFEST_DIR"))]
-        .into_iter()
-        .map(|base| base.join(rel))
-        .find(|p| p.exists())
-        .ok_or_else(|| {
-            fatal(format!(
-                "no job given and the sample job {} is not here: give a JOB file or --dem and --paths",
-                rel.display()
-            ))
-        })
+    let sample = Path::new("samples/avakot/runout.toml");
+    if sample.exists() {
+        Ok(sample.to_path_buf())
+    } else {
+        Err(fatal(format!(
+            "no job given, and the sample job {} is not in this folder: give a JOB file, or --dem and --paths (runout run --help)",
+            sample.display()
+        )))
+    }
 }
 
 /// Runs a job: the job file's settings under the flags'. Returns the exit

@@ -62,19 +62,19 @@ pub struct InputSettings {
     #[arg(long, value_name = "NAME")]
     pub split_points_layer: Option<String>,
     /// Farthest a split point may lie from its path (m). [default: 100]
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub split_max_dist: Option<f64>,
     /// Output directory. [default: out]
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Horizontal profile step (m). [default: 10, or the DEM cell size where larger]
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub ds: Option<f64>,
     /// Beta-point threshold slope (degrees). [default: 10]
-    #[arg(long, value_name = "DEG")]
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     pub beta_angle: Option<f64>,
     /// Shortest unbroken run below the threshold for the beta point (m). [default: 30]
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub beta_min_run: Option<f64>,
 }
 
@@ -90,7 +90,7 @@ pub struct Settings {
     #[arg(long, value_enum)]
     pub model: Option<ModelName>,
     /// Non-exceedance probabilities for the Gumbel model, comma-separated. [default: 0.5,0.8,0.9,0.95,0.99]
-    #[arg(long, value_name = "P,...", value_delimiter = ',')]
+    #[arg(long, value_name = "P,...", value_delimiter = ',', allow_negative_numbers = true)]
     pub p: Option<Vec<f64>>,
     /// Gumbel range preset (see `runout ranges`). [default: western-norway]
     #[arg(long, value_name = "NAME")]
@@ -102,13 +102,13 @@ pub struct Settings {
     #[arg(long, value_name = "U", allow_negative_numbers = true)]
     pub u: Option<f64>,
     /// Gumbel scale b of the run-out ratio (with --u).
-    #[arg(long, value_name = "B")]
+    #[arg(long, value_name = "B", allow_negative_numbers = true)]
     pub b: Option<f64>,
     /// Continue each path straight beyond its last vertex by up to M metres (sampling the DEM), so that a run-out past the drawn end is found; rows that use it say so in extended_m. [default: 0]
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub extend_runout: Option<f64>,
     /// Length of each run-out line across the path (m), at most 10 km. [default: 200]
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub line_width: Option<f64>,
     /// Worker threads; 0 means one per core. [default: 0]
     #[arg(long, value_name = "N")]
@@ -120,40 +120,40 @@ pub struct Settings {
     #[arg(long, value_name = "MB")]
     pub cache_mb: Option<usize>,
     /// Friction at the top, mu0 of eq. 16 (a path's `mu0` attribute wins). [default: 0.2, Table I]
-    #[arg(long, value_name = "MU")]
+    #[arg(long, value_name = "MU", allow_negative_numbers = true)]
     pub mu0: Option<f64>,
     /// Exponent n of eq. 16, 0 to 1 (a path's `n` attribute wins). [default: Table I by beta: 1 at 20 deg or less, 0.5 at 30, 0 at 40 or more]
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub n: Option<f64>,
     /// Air drag D_air of the maximum-drag bound (1/m). [default: 0.0003, i.e. 1/3333]
-    #[arg(long, value_name = "PER_M")]
+    #[arg(long, value_name = "PER_M", allow_negative_numbers = true)]
     pub d_air: Option<f64>,
     /// Add centripetal drag mu_bar / r, r from the parabola fitted to the profile. [default: false]
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub centripetal: Option<bool>,
     /// Flow depth h (m): with --density-ratio and --roughness, D_air comes from eq. 10 instead of --d-air.
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub flow_depth: Option<f64>,
     /// Density ratio rho_t / rho of the turbulent air/dust layer to the flow, for eq. 10.
-    #[arg(long, value_name = "RATIO")]
+    #[arg(long, value_name = "RATIO", allow_negative_numbers = true)]
     pub density_ratio: Option<f64>,
     /// Roughness height k (m), for eq. 10.
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub roughness: Option<f64>,
     /// Length of the avalanche flow L0 (m), for eq. 10. [default: 100]
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub flow_length: Option<f64>,
     /// Flow density rho for impact pressure P = rho u^2 (kg/m^3). [default: 300]
-    #[arg(long, value_name = "KG_M3")]
+    #[arg(long, value_name = "KG_M3", allow_negative_numbers = true)]
     pub rho: Option<f64>,
     /// Speed class breaks for speed zones (m/s), comma-separated. [default: 5,10,20,30,40]
-    #[arg(long, value_name = "U,...", value_delimiter = ',')]
+    #[arg(long, value_name = "U,...", value_delimiter = ',', allow_negative_numbers = true)]
     pub speed_breaks: Option<Vec<f64>>,
     /// Pressure class breaks for pressure zones (kPa), comma-separated. [default: 3,30, the Swiss yellow/blue/red]
-    #[arg(long, value_name = "P,...", value_delimiter = ',')]
+    #[arg(long, value_name = "P,...", value_delimiter = ',', allow_negative_numbers = true)]
     pub pressure_breaks: Option<Vec<f64>>,
     /// Width of the zone polygons (m) for paths without a `width` attribute; without either, zones are lines only.
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub zone_width: Option<f64>,
     /// Which speed bound the zones map. [default: no-drag]
     #[arg(long, value_enum)]

@@ -208,7 +208,25 @@ impl DemInfo {
         if cols < 2 || rows < 2 {
             return Err(bad_input(Input::Dem, path, format!("has only {cols} x {rows} cells")));
         }
+        let bands = ds.raster_count();
+        if bands != 1 {
+            return Err(bad_input(
+                Input::Dem,
+                path,
+                format!("has {bands} bands, and a DEM has one, of elevations: take the band that holds them with gdal_translate -b N"),
+            ));
+        }
         let band = ds.rasterband(1).map_err(|_| bad_input(Input::Dem, path, "has no raster band"))?;
+        // One cell read now: a DEM whose cells cannot be read at all (a VRT
+        // whose source is missing) stops the run before anything is
+        // written, rather than failing every path.
+        if let Err(e) = band.read_as::<f64>(((cols / 2) as isize, (rows / 2) as isize), (1, 1), (1, 1), None) {
+            return Err(bad_input(
+                Input::Dem,
+                path,
+                format!("its cells cannot be read{}: check the files it refers to", super::gdal_reason(&e)),
+            ));
+        }
         let mut warnings = Vec::new();
         let srs = match dem_crs {
             Some(def) => {
@@ -275,10 +293,16 @@ fn open_dataset(path: &str) -> Result<Dataset, InputError> {
     super::check_file(Input::Dem, path)?;
     let options = gdal::DatasetOptions { open_flags: gdal::GdalOpenFlags::GDAL_OF_RASTER, ..Default::default() };
     Dataset::open_ex(path, options).map_err(|e| {
+        let reason = super::gdal_reason(&e);
         let what = if std::path::Path::new(path).is_dir() {
             "is a folder, not a raster file".to_string()
+        } else if super::unreachable(path, &reason) {
+            format!(
+                "cannot be reached{reason}: check the address and the network (GDAL_HTTP_TIMEOUT sets how long runout waits, {} s by default)",
+                crate::io::gdal_env::NETWORK_DEFAULTS[1].1
+            )
         } else {
-            format!("not a raster format GDAL reads{}", super::gdal_reason(&e))
+            format!("not a raster format GDAL reads{reason}")
         };
         bad_input(Input::Dem, path, what)
     })

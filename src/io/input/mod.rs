@@ -36,3 +36,18 @@ pub fn gdal_reason(e: &gdal::errors::GdalError) -> String {
         format!(" (GDAL: {msg})")
     }
 }
+
+/// A network source (`/vsicurl/`, `/vsis3/`, ...) whose server could not
+/// be reached or did not answer, by GDAL's words.
+pub fn unreachable(source: &str, gdal_words: &str) -> bool {
+    let network = ["/vsicurl", "/vsis3", "/vsigs", "/vsiaz", "/vsiadls", "/vsioss", "/vsiswift", "/vsiwebhdfs"];
+    let words = gdal_words.to_ascii_lowercase();
+    // HTTP code 0: no answer at all (curl gave up: a time-out, a refused
+    // connection, a host that does not resolve).
+    let no_answer = words.contains("http response code") && words.trim_end_matches(')').trim_end().ends_with(": 0");
+    network.iter().any(|n| source.starts_with(n))
+        && (no_answer
+            || ["timed out", "couldn't connect", "could not connect", "resolve host", "connection refused"]
+                .iter()
+                .any(|w| words.contains(w)))
+}

@@ -75,10 +75,13 @@ pub fn open_vector(input: Input, source: &str) -> Result<Dataset, InputError> {
     super::check_file(input, source)?;
     let options = DatasetOptions { open_flags: GdalOpenFlags::GDAL_OF_VECTOR, ..Default::default() };
     Dataset::open_ex(source, options).map_err(|e| {
+        let reason = super::gdal_reason(&e);
         let what = if std::path::Path::new(source).is_dir() {
             "is a folder that holds no vector layer GDAL reads".to_string()
+        } else if super::unreachable(source, &reason) {
+            format!("cannot be reached{reason}: check the address and the network")
         } else {
-            format!("not a vector format GDAL reads{}", super::gdal_reason(&e))
+            format!("not a vector format GDAL reads{reason}")
         };
         bad_input(input, source, what)
     })
@@ -206,6 +209,17 @@ fn read_layer(
             Ok(c)
         });
         out.push(VectorFeature { index, id, id_from_field, name, attributes, coords });
+    }
+    // No feature brought into the DEM's CRS: the layer's CRS is at fault,
+    // not its features, and nothing can run.
+    if let Some(Err(GeometryError::Transform(e))) = out.first().map(|f| &f.coords) {
+        if out.iter().all(|f| matches!(f.coords, Err(GeometryError::Transform(_)))) {
+            return Err(bad_input(
+                spec.input,
+                path,
+                format!("not one of its features can be brought from {source_name} into the DEM's CRS ({e}): check the layer's CRS"),
+            ));
+        }
     }
     Ok(out)
 }

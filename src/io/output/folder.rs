@@ -33,11 +33,31 @@ pub const MANIFEST: &str = "runout-run.json";
 /// SIGINT/SIGTERM handler to remove.
 static ACTIVE: Mutex<Option<(PathBuf, String)>> = Mutex::new(None);
 
+/// Set once SIGINT or SIGTERM has come: the handler is removing the
+/// partial folder and will end the process.
+static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// SIGINT or SIGTERM has come: what fails from now on fails because the
+/// partial folder is being removed, and the handler has the last word.
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst)
+}
+
+/// Waits for the signal handler to finish removing the partial folder and
+/// end the process: a writer that failed because its folder went away
+/// says nothing, and the process does not end before the folder is gone.
+pub fn await_the_signal_handler() -> ! {
+    loop {
+        std::thread::sleep(std::time::Duration::from_secs(1));
+    }
+}
+
 /// Installs the SIGINT/SIGTERM handler: the partial folder is removed
 /// before the process exits (exit 1). `json`: the words go out as
 /// `--progress json`'s error and end events.
 pub fn remove_partial_on_signal(json: bool) {
     let _ = ctrlc::set_handler(move || {
+        INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst);
         let say = |message: String| {
             if json {
                 eprintln!("{}", serde_json::json!({"event": "error", "message": message}));
@@ -55,10 +75,13 @@ pub fn remove_partial_on_signal(json: bool) {
             let mut aside = staging.clone().into_os_string();
             aside.push("-removing");
             let doomed = if fs::rename(&staging, &aside).is_ok() { PathBuf::from(aside) } else { staging };
-            for _ in 0..5 {
+            // Writers still running may hold files open in it; keep at it
+            // until it is gone (a leftover is removed by the next run).
+            for attempt in 0..50 {
                 if fs::remove_dir_all(&doomed).is_ok() || !doomed.exists() {
                     break;
                 }
+                std::thread::sleep(std::time::Duration::from_millis(20 * attempt.min(10)));
             }
             say(FolderError::Interrupted { out }.to_string());
         } else {
@@ -183,7 +206,8 @@ fn check_replaceable(out: &Path, kind: &str) -> Result<(), FolderError> {
 pub struct RunFolder {
     out: PathBuf,
     staging: PathBuf,
-    _lock: File,
+    /// The lock and its file, removed when the run ends.
+    lock: Option<(File, PathBuf)>,
     committed: bool,
     /// "run" or "fit": recorded in the manifest, checked by the next run.
     kind: &'static str,
@@ -219,19 +243,10 @@ impl RunFolder {
         fs::create_dir_all(&parent)
             .map_err(|e| fail(format!("cannot create {}: {}", parent.display(), io_words(&e))))?;
         let lock_path = hidden(&parent, &name, "lock");
-        let mut lock = fs::OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&lock_path)
-            .map_err(|e| fail(format!("cannot write the lock {}: {}", lock_path.display(), io_words(&e))))?;
-        if lock.try_lock().is_err() {
-            let mut pid = String::new();
-            let _ = lock.read_to_string(&mut pid);
-            let pid = if pid.trim().is_empty() { "unknown".into() } else { pid.trim().to_string() };
-            return Err(FolderError::Locked { out: out.display().to_string(), pid });
-        }
+        let mut lock = take_lock(&lock_path).map_err(|e| match e {
+            LockError::Held(pid) => FolderError::Locked { out: given.display().to_string(), pid },
+            LockError::Io(e) => fail(format!("cannot write the lock {}: {}", lock_path.display(), io_words(&e))),
+        })?;
         let _ = lock.set_len(0);
         let _ = lock.rewind();
         let _ = write!(lock, "{}", std::process::id());
@@ -276,7 +291,7 @@ impl RunFolder {
             }
             return Err(fail(format!("cannot create {}: {}", staging.display(), io_words(&e))));
         }
-        Ok(RunFolder { out: out.to_path_buf(), staging, _lock: lock, committed: false, kind })
+        Ok(RunFolder { out: out.to_path_buf(), staging, lock: Some((lock, lock_path)), committed: false, kind })
     }
 
     /// Where the run's files are written until `commit`.
@@ -333,7 +348,62 @@ impl Drop for RunFolder {
                 *a = None;
             }
         }
+        // The lock file goes while it is still held: a run that opened it
+        // meanwhile finds, once it holds it, that it is no longer the file
+        // at that path, and takes the new one (`take_lock`).
+        if let Some((file, path)) = self.lock.take() {
+            let _ = fs::remove_file(&path);
+            drop(file);
+        }
     }
+}
+
+enum LockError {
+    /// Another run holds it: its process id, as it wrote it.
+    Held(String),
+    Io(std::io::Error),
+}
+
+/// Takes the lock at `path` (made if missing) and writes this process's
+/// id in it; a lock file removed by the run that held it while this one
+/// waited is taken anew.
+fn take_lock(path: &Path) -> Result<File, LockError> {
+    for _ in 0..10 {
+        let mut lock = fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(path)
+            .map_err(LockError::Io)?;
+        if lock.try_lock().is_err() {
+            let mut pid = String::new();
+            let _ = lock.read_to_string(&mut pid);
+            let pid = if pid.trim().is_empty() { "unknown".into() } else { pid.trim().to_string() };
+            return Err(LockError::Held(pid));
+        }
+        if same_file(&lock, path) {
+            return Ok(lock);
+        }
+    }
+    Err(LockError::Io(std::io::Error::other("the lock file keeps being replaced")))
+}
+
+/// Is the open `file` still the file at `path`?
+#[cfg(unix)]
+fn same_file(file: &File, path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (file.metadata(), fs::metadata(path)) {
+        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+        _ => false,
+    }
+}
+
+/// Windows refuses to remove a file another process holds open, so the
+/// file at the path is the one held.
+#[cfg(not(unix))]
+fn same_file(_file: &File, path: &Path) -> bool {
+    path.exists()
 }
 
 /// Swaps two folders in one step (Linux renameat2 RENAME_EXCHANGE); false

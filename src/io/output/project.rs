@@ -160,8 +160,11 @@ fn map_layer(l: Layer, input: &ProjectInput) -> String {
 
 /// One layout item's common attributes: position and size in mm.
 fn item(kind: u32, uuid: &str, (x, y): (f64, f64), (w, h): (f64, f64), z: u32, attrs: &str, body: &str) -> String {
+    // No frame unless the item's own attributes ask for one: an attribute
+    // twice is not XML.
+    let frame = if attrs.contains(" frame=\"") { "" } else { " frame=\"false\"" };
     format!(
-        "      <LayoutItem type=\"{kind}\" uuid=\"{{{uuid}}}\" templateUuid=\"{{{uuid}}}\" id=\"{uuid}\" position=\"{x},{y},mm\" positionOnPage=\"{x},{y},mm\" size=\"{w},{h},mm\" zValue=\"{z}\" visibility=\"1\" frame=\"false\" background=\"false\" referencePoint=\"0\" positionLock=\"false\" opacity=\"1\"{attrs}>\n{body}      </LayoutItem>\n"
+        "      <LayoutItem type=\"{kind}\" uuid=\"{{{uuid}}}\" templateUuid=\"{{{uuid}}}\" id=\"{uuid}\" position=\"{x},{y},mm\" positionOnPage=\"{x},{y},mm\" size=\"{w},{h},mm\" zValue=\"{z}\" visibility=\"1\"{frame} background=\"false\" referencePoint=\"0\" positionLock=\"false\" opacity=\"1\"{attrs}>\n{body}      </LayoutItem>\n"
     )
 }
 
