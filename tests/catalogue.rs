@@ -176,11 +176,15 @@ fn each_bad_path_is_its_own_error_and_the_rest_run() {
             feature("turns_back", &[(20.0, 200.0), (1220.0, 200.0), (920.0, 200.0)], ""),
             feature("winds", &[(20.0, 230.0), (1000.0, 230.0), (1000.0, 250.0), (100.0, 250.0)], ""),
             feature("far_away", &[(20.0, 260.0), (1.0e300, 260.0)], ""),
+            // A geometry GDAL does not know reads as none.
+            r#"{"type":"Feature","properties":{"id":"no_shape"},"geometry":{"type":"Nonsense","coordinates":[]}}"#.into(),
         ],
     );
     let r = f.run_in("out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), layer]);
     assert_eq!(r.code, 2, "{}", r.stderr);
     let status = |id: &str| r.path(id)["status"].clone();
+    assert_eq!(status("no_shape"), "feature has no geometry");
+    assert!(!r.stderr.contains("ERROR"), "GDAL's words come through runout's own: {}", r.stderr);
     assert_eq!(status("with_mu0"), "ok");
     assert_eq!(status("without"), "ok");
     let ro = r.csv("runout.csv");
@@ -688,4 +692,48 @@ fn a_dem_that_cannot_serve_is_fatal_before_anything_is_written() {
     assert!(r.stderr.contains("has 3 bands, and a DEM has one"), "{}", r.stderr);
     assert_eq!(snapshot(&f.p("out")), before);
     no_leftovers(f.dir.path());
+}
+
+/// SIGTERM late in a run, while plots and the GeoPackage are written: the
+/// partial folder goes whole (no `...-removing` left), the last words are
+/// "interrupted", and no writer's failure is said before them.
+#[test]
+fn a_late_sigterm_leaves_nothing_and_says_interrupted() {
+    let f = Fixture::new();
+    let first = f.run_in("out", &f.base());
+    assert_eq!(first.code, 0, "{}", first.stderr);
+    let before = snapshot(&f.p("out"));
+    let feats: Vec<LineFeature> = (0..1500)
+        .map(|i| line(&format!("p{i}"), &[(20.0, 20.0 + 0.6 * i as f64), (2300.0, 25.0 + 0.6 * i as f64)]))
+        .collect();
+    write_lines(&f.p("many.gpkg"), Some(EPSG), &feats);
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
+        .args(["run", "--dem", &f.s("dem.tif"), "--paths", &f.s("many.gpkg"), "--threads", "2", "--out", &f.s("out")])
+        .env("CI", "1")
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Signal once a good part of the plots is written.
+    let plots = f.p(&format!(".out.runout-new-{}", child.id())).join("profiles");
+    let started = std::time::Instant::now();
+    let count = || std::fs::read_dir(&plots).map(|d| d.count()).unwrap_or(0);
+    while count() < 300 && started.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    assert!(count() >= 300, "the run never got to its plots");
+    // SAFETY: sending a signal to our own child.
+    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "only the last word: {stderr}");
+    assert!(lines[0].starts_with("error: interrupted: the partial output was removed"), "{stderr}");
+    assert_eq!(snapshot(&f.p("out")), before);
+    let stray: Vec<String> = std::fs::read_dir(f.dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".runout-"))
+        .collect();
+    assert!(stray.is_empty(), "left beside --out: {stray:?}");
 }

@@ -249,3 +249,29 @@ fn fit_checks_its_inputs_as_run_does() {
     assert_eq!(f.code, 2, "{}", f.stderr);
     assert!(f.stderr.contains("duplicate path id p3 (feature 3 has it too)"), "{}", f.stderr);
 }
+
+/// In JSON mode a path the fit leaves out is a `path_error` event naming
+/// it, and an observation matched to no path a `warning`.
+#[test]
+fn left_out_paths_are_path_error_events() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(d, true);
+    let mut pts: Vec<(String, (f64, f64))> = Vec::new();
+    for i in 0..N {
+        // The first path's observation lies above its beta point; one point
+        // names no path.
+        let x = if i == 0 { U0 + 100.0 } else { U0 + 800.0 * (1.1 + 0.002 * i as f64) };
+        pts.push((format!("p{i}"), map(x, v_of(i))));
+    }
+    pts.push(("nowhere".into(), map(U0 + 900.0, v_of(3))));
+    let refs: Vec<(&str, (f64, f64))> = pts.iter().map(|(i, p)| (i.as_str(), *p)).collect();
+    write_points(&d.join("observed.gpkg"), Some(EPSG), &refs);
+    let r = fit(d, &["--progress", "json"]);
+    let ev: Vec<serde_json::Value> =
+        r.stderr.lines().map(|l| serde_json::from_str(l).unwrap_or_else(|_| panic!("not JSON: {l}"))).collect();
+    let errors: Vec<&serde_json::Value> = ev.iter().filter(|e| e["event"] == "path_error").collect();
+    assert!(errors.iter().any(|e| e["path_id"] == "p0" && e["message"].as_str().unwrap().contains("lies above the beta point")), "{}", r.stderr);
+    assert!(ev.iter().any(|e| e["event"] == "warning" && e["message"].as_str().unwrap().contains("observed run-out nowhere")), "{}", r.stderr);
+    assert!(ev.iter().all(|e| e["event"] != "left out"));
+}

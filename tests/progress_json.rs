@@ -80,3 +80,43 @@ fn a_fatal_error_is_an_error_event_then_the_end() {
     assert!(ev[0]["message"].as_str().unwrap().contains("nothing.tif"), "{}", ev[0]);
     assert_eq!(ev[1], serde_json::json!({"event": "end", "exit_code": 1}));
 }
+
+/// Usage errors and GDAL's own messages reach a program as JSON lines too:
+/// every stderr line parses, a bad flag is an `error` and an `end`.
+#[test]
+fn usage_errors_and_gdals_words_are_json_lines() {
+    for args in [vec!["run", "--progress", "json", "--bogus"], vec!["run", "--progress=json", "--ds"]] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_runout")).args(&args).output().unwrap();
+        assert_eq!(o.status.code(), Some(1));
+        let ev = events(&String::from_utf8_lossy(&o.stderr));
+        assert_eq!(ev.len(), 2, "{args:?}: {ev:?}");
+        assert_eq!(ev[0]["event"], "error");
+        assert!(!ev[0]["message"].as_str().unwrap().starts_with("error:"), "{}", ev[0]);
+        assert_eq!(ev[1], serde_json::json!({"event": "end", "exit_code": 1}));
+    }
+    // A CRS PROJ does not know makes GDAL speak: its words come as a
+    // warning event, never raw.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write_dem(&d.join("dem.tif"), &DemSpec::default(), |u, _| 2000.0 - 0.5 * u.min(1200.0));
+    let (x0, y0) = map(20.0, 50.0);
+    let (x1, y1) = map(2300.0, 50.0);
+    std::fs::write(
+        d.join("paths.geojson"),
+        format!(
+            r#"{{"type":"FeatureCollection","crs":{{"type":"name","properties":{{"name":"urn:ogc:def:crs:EPSG::999999"}}}},"features":[
+            {{"type":"Feature","properties":{{"id":"a"}},"geometry":{{"type":"LineString","coordinates":[[{x0},{y0}],[{x1},{y1}]]}}}}]}}"#
+        ),
+    )
+    .unwrap();
+    let r = run(
+        &d.join("out"),
+        &["--dem", s(&d.join("dem.tif")), "--paths", s(&d.join("paths.geojson")), "--progress", "json", "--plots", "false"],
+    );
+    let ev = events(&r.stderr);
+    assert!(
+        ev.iter().any(|e| e["event"] == "warning" && e["message"].as_str().unwrap().contains("GDAL error: PROJ")),
+        "{}",
+        r.stderr
+    );
+}

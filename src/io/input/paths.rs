@@ -236,6 +236,11 @@ fn to_dem_crs(t: &CoordTransform, c: &mut [Coord<f64>]) -> Result<(), GeometryEr
 
 fn geometry_coords(feature: &Feature, shape: Shape) -> Result<Vec<Coord<f64>>, GeometryError> {
     let geom = feature.geometry().ok_or(GeometryError::Missing)?;
+    // SAFETY: reads the handle only, to tell a null geometry (a GeoJSON
+    // geometry GDAL does not know) from a real one.
+    if unsafe { geom.c_geometry() }.is_null() {
+        return Err(GeometryError::Missing);
+    }
     let name = geom.geometry_name();
     let (single, multi, what) = match shape {
         Shape::Line => ("LINESTRING", "MULTILINESTRING", "a line"),

@@ -31,7 +31,16 @@ pub const MANIFEST: &str = "runout-run.json";
 
 /// The staging folder of the run in progress and its `--out`, for the
 /// SIGINT/SIGTERM handler to remove.
-static ACTIVE: Mutex<Option<(PathBuf, String)>> = Mutex::new(None);
+static ACTIVE: Mutex<Option<Active>> = Mutex::new(None);
+
+/// The run in progress, for the signal handler.
+#[derive(Clone)]
+struct Active {
+    staging: PathBuf,
+    /// `--out` as given, for the message.
+    out: String,
+    lock: PathBuf,
+}
 
 /// Set once SIGINT or SIGTERM has come: the handler is removing the
 /// partial folder and will end the process.
@@ -67,7 +76,7 @@ pub fn remove_partial_on_signal(json: bool) {
             }
         };
         let active = ACTIVE.lock().map(|a| a.clone()).unwrap_or(None);
-        if let Some((staging, out)) = active {
+        if let Some(Active { staging, out, lock }) = active {
             // Writers may still be adding files. Moved aside first, the
             // folder gets no new ones (they are made by its old path), so
             // its removal is not outrun; a leftover of either name is
@@ -83,6 +92,8 @@ pub fn remove_partial_on_signal(json: bool) {
                 }
                 std::thread::sleep(std::time::Duration::from_millis(20 * attempt.min(10)));
             }
+            // Still held by this process, which ends now.
+            let _ = fs::remove_file(&lock);
             say(FolderError::Interrupted { out }.to_string());
         } else {
             say("interrupted".into());
@@ -283,7 +294,7 @@ impl RunFolder {
         // Known to the signal handler before it exists: a signal that comes
         // once the folder is there always finds it to remove.
         if let Ok(mut a) = ACTIVE.lock() {
-            *a = Some((staging.clone(), out.display().to_string()));
+            *a = Some(Active { staging: staging.clone(), out: given.display().to_string(), lock: lock_path.clone() });
         }
         if let Err(e) = fs::create_dir(&staging) {
             if let Ok(mut a) = ACTIVE.lock() {
