@@ -590,6 +590,7 @@ fn only_a_whole_run_of_the_same_kind_is_replaced() {
     assert_eq!(r.code, 1);
     assert!(r.stderr.contains("holds files that runout did not write (runout-run.json, sub/important.txt)"), "{}", r.stderr);
     assert_eq!(std::fs::read_to_string(f.p("docs/sub/important.txt")).unwrap(), "mine");
+    assert!(!f.p(".docs.runout-lock").exists(), "a refused run leaves no lock file");
     // A user's note added to a run folder.
     assert_eq!(f.run_in("out", &f.base()).code, 0);
     std::fs::write(f.p("out/notes.txt"), "field notes").unwrap();
@@ -736,4 +737,36 @@ fn a_late_sigterm_leaves_nothing_and_says_interrupted() {
         .filter(|n| n.contains(".runout-"))
         .collect();
     assert!(stray.is_empty(), "left beside --out: {stray:?}");
+}
+
+/// `--out` at a mount point (a container's volume at /out) cannot be
+/// swapped whole: refused with the sub-folder to use, before anything is
+/// written; the sub-folder works.
+#[test]
+fn an_out_at_a_mount_point_is_refused_with_the_sub_folder_to_use() {
+    if !as_root("the mount-point test (it mounts a tmpfs)") {
+        return;
+    }
+    let f = Fixture::new();
+    let volume = f.p("volume");
+    std::fs::create_dir(&volume).unwrap();
+    let mounted = std::process::Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=64m", "tmpfs", s(&volume)])
+        .status()
+        .is_ok_and(|st| st.success());
+    assert!(mounted, "mount a tmpfs");
+    struct Unmount(PathBuf);
+    impl Drop for Unmount {
+        fn drop(&mut self) {
+            let _ = std::process::Command::new("umount").arg(&self.0).status();
+        }
+    }
+    let _guard = Unmount(volume.clone());
+    let r = f.run_in("volume", &f.base());
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("is a mount point") && r.stderr.contains("volume/run"), "{}", r.stderr);
+    assert_eq!(std::fs::read_dir(&volume).unwrap().count(), 0, "nothing written in it");
+    let inside = f.run_in("volume/run", &f.base());
+    assert_eq!(inside.code, 0, "{}", inside.stderr);
+    assert!(volume.join("run/runout.qgs").exists());
 }

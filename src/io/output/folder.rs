@@ -161,6 +161,25 @@ fn resolve_link(out: &Path) -> std::io::Result<PathBuf> {
     Err(std::io::Error::other("too many levels of symbolic links"))
 }
 
+/// Is `dir` the root of a file system of its own (a volume mounted there)?
+#[cfg(unix)]
+fn is_mount_point(dir: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    let Ok(dir) = dir.canonicalize() else { return false };
+    match (fs::metadata(&dir), dir.parent().map(fs::metadata)) {
+        (Ok(a), Some(Ok(b))) => a.dev() != b.dev(),
+        // The root of the whole file system.
+        (Ok(_), None) => true,
+        _ => false,
+    }
+}
+
+/// Where the system does not say (Windows), a rename fails in words.
+#[cfg(not(unix))]
+fn is_mount_point(_dir: &Path) -> bool {
+    false
+}
+
 /// `out` may be replaced by a run of `kind` only if it is empty, or holds a
 /// runout manifest (one that parses, of a run of the same kind) and
 /// nothing that manifest does not list: a user's file is never deleted.
@@ -217,8 +236,9 @@ fn check_replaceable(out: &Path, kind: &str) -> Result<(), FolderError> {
 pub struct RunFolder {
     out: PathBuf,
     staging: PathBuf,
-    /// The lock and its file, removed when the run ends.
-    lock: Option<(File, PathBuf)>,
+    /// The lock, its file removed when the run ends (after the staging
+    /// folder: fields drop after `drop`).
+    _lock: HeldLock,
     committed: bool,
     /// "run" or "fit": recorded in the manifest, checked by the next run.
     kind: &'static str,
@@ -262,6 +282,8 @@ impl RunFolder {
         let _ = lock.rewind();
         let _ = write!(lock, "{}", std::process::id());
         let _ = lock.flush();
+        // From here on, however begin ends, the lock file goes with the lock.
+        let lock = HeldLock { file: lock, path: lock_path.clone() };
 
         // A run killed between the two renames of a swap left the previous
         // run aside: put it back, then remove every leftover.
@@ -288,6 +310,13 @@ impl RunFolder {
         }
 
         if out.exists() {
+            if is_mount_point(out) {
+                return Err(fail(format!(
+                    "--out {} is a mount point, and runout swaps a whole folder into place, which a mount point cannot be: give a folder inside it, e.g. --out {}",
+                    given.display(),
+                    given.join("run").display()
+                )));
+            }
             check_replaceable(out, kind)?;
         }
         let staging = hidden(&parent, &name, &format!("new-{}", std::process::id()));
@@ -302,7 +331,7 @@ impl RunFolder {
             }
             return Err(fail(format!("cannot create {}: {}", staging.display(), io_words(&e))));
         }
-        Ok(RunFolder { out: out.to_path_buf(), staging, lock: Some((lock, lock_path)), committed: false, kind })
+        Ok(RunFolder { out: out.to_path_buf(), staging, _lock: lock, committed: false, kind })
     }
 
     /// Where the run's files are written until `commit`.
@@ -359,13 +388,22 @@ impl Drop for RunFolder {
                 *a = None;
             }
         }
-        // The lock file goes while it is still held: a run that opened it
-        // meanwhile finds, once it holds it, that it is no longer the file
-        // at that path, and takes the new one (`take_lock`).
-        if let Some((file, path)) = self.lock.take() {
-            let _ = fs::remove_file(&path);
-            drop(file);
-        }
+    }
+}
+
+/// A lock held on the file at `path`.
+struct HeldLock {
+    file: File,
+    path: PathBuf,
+}
+
+impl Drop for HeldLock {
+    /// The lock file goes while it is still held: a run that opened it
+    /// meanwhile finds, once it holds it, that it is no longer the file at
+    /// that path, and takes the new one (`take_lock`).
+    fn drop(&mut self) {
+        let _ = fs::remove_file(&self.path);
+        let _ = &self.file;
     }
 }
 
