@@ -112,6 +112,10 @@ fn fatal_inputs_exit_1_with_words_and_keep_the_previous_run() {
     let cases: Vec<(Vec<String>, Vec<&str>)> = vec![
         (with(&f.base(), &["--bogus"]), vec!["unexpected argument '--bogus'"]),
         (with(&f.base(), &["--p", "abc"]), vec!["invalid value 'abc'"]),
+        (with(&f.base(), &["--p", "0.5,0.9,0.5"]), vec!["--p: probability 0.5 is given twice"]),
+        (with(&f.base(), &["--ds", "-1"]), vec!["--ds must be a positive number, not -1"]),
+        (with(&f.base(), &["--mu0", "-0.1"]), vec!["--mu0 -0.1 has no physical sense"]),
+        (with(&f.base(), &["--threads", "100000"]), vec!["--threads 100000 is more than runout starts"]),
         (
             vec!["--dem".into(), f.s("nothere.tif"), "--paths".into(), paths.clone()],
             vec!["DEM ", "nothere.tif: no such file"],

@@ -206,6 +206,9 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
             if let Some(bad) = probabilities.iter().find(|p| !(**p > 0.0 && **p < 1.0)) {
                 return Err(fatal(format!("--p: probability {bad} must lie strictly between 0 and 1")));
             }
+            if let Some(p) = probabilities.iter().enumerate().find(|(i, p)| probabilities[..*i].contains(p)).map(|x| x.1) {
+                return Err(fatal(format!("--p: probability {p} is given twice: each scenario once")));
+            }
             let (name, distribution) = match (&s.fit, s.u, s.b, &s.range) {
                 (Some(path), None, None, None) => {
                     ("fitted".to_string(), crate::io::input::fit_file::FitFile::read(path)?.gumbel_distribution())
