@@ -101,6 +101,11 @@ fn fatal_inputs_exit_1_with_words_and_keep_the_previous_run() {
     std::fs::write(f.p("empty.tif"), b"").unwrap();
     let empty_layer = f.geojson("none.geojson", &[]);
     std::fs::write(f.p("bad_b.json"), r#"{"gumbel": {"u": 0.1, "b": -1, "n": 9, "r": 0.9, "method": "x"}}"#).unwrap();
+    std::fs::write(
+        f.p("huge_k1.json"),
+        r#"{"gumbel": {"u": 0.1, "b": 0.1, "n": 9, "r": 0.9, "method": "x"}, "regression": {"k1": 1e6, "k2": 0, "k3": 0, "k4": 0, "sd": 1, "r": 0.9, "n": 9, "with_zpp": false}, "inputs": {}}"#,
+    )
+    .unwrap();
     std::fs::write(f.p("no_gumbel.json"), r#"{"regression": {}}"#).unwrap();
     std::fs::write(
         f.p("job.toml"),
@@ -144,6 +149,10 @@ fn fatal_inputs_exit_1_with_words_and_keep_the_previous_run() {
         (with(&f.base(), &["--u", "-0.5", "--b", "0.5", "--p", "0.01"]), vec!["a run-out at or above the top"]),
         (with(&f.base(), &["--range", "western-norway", "--u", "0.1", "--b", "0.1"]), vec!["give one of them"]),
         (with(&f.base(), &["--fit", &f.s("bad_b.json")]), vec!["fit file ", "gumbel.b = -1 is out of range"]),
+        (
+            with(&f.base(), &["--fit", &f.s("huge_k1.json"), "--model", "ab-fit"]),
+            vec!["fit file ", "regression.k1 = 1000000 is out of range for an alpha-beta regression (0 to 2)"],
+        ),
         (with(&f.base(), &["--fit", &f.s("no_gumbel.json")]), vec!["has no gumbel.u"]),
         (with(&f.base(), &["--extend-runout=-5"]), vec!["--extend-runout must lie between 0 and 100 000 m"]),
         (vec![f.s("job.toml")], vec!["job file", "unknown field `beta_angel`"]),

@@ -111,7 +111,27 @@ impl FitFile {
                 _ => {}
             }
         }
-        serde_json::from_value(json).map_err(|e| bad(format!("is not a fit.json written by `runout fit`: {e}")))
+        let file: FitFile =
+            serde_json::from_value(json).map_err(|e| bad(format!("is not a fit.json written by `runout fit`: {e}")))?;
+        if file.regression.unusable.is_none() {
+            let r = &file.regression;
+            // Far wider than any published set (docs/science.md section 3):
+            // values outside are no alpha-beta regression.
+            for (key, v, lo, hi) in [
+                ("regression.k1", r.k1, 0.0, 2.0),
+                ("regression.k2", r.k2, -1e5, 1e5),
+                ("regression.k3", r.k3, -1.0, 1.0),
+                ("regression.k4", r.k4, -45.0, 45.0),
+                ("regression.sd", r.sd, 0.0, 15.0),
+            ] {
+                if !(v > lo || (v == lo && key != "regression.k1")) || v > hi {
+                    return Err(bad(format!(
+                        "{key} = {v} is out of range for an alpha-beta regression ({lo} to {hi}): give a fit.json from `runout fit`"
+                    )));
+                }
+            }
+        }
+        Ok(file)
     }
 
     /// The regression, where it can be used; else why not, in words.

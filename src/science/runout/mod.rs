@@ -120,6 +120,12 @@ pub enum RunoutError {
         x_m: f64,
         split_x_m: f64,
     },
+    /// Without a split point: alpha is steeper than every line of sight
+    /// from the top.
+    SteeperThanThePath {
+        level: Level,
+        alpha_deg: f64,
+    },
     NoCrossing {
         level: Level,
         alpha_deg: f64,
@@ -152,6 +158,10 @@ impl std::fmt::Display for RunoutError {
             RunoutError::AboveSplit { level, x_m, split_x_m } => write!(
                 f,
                 "{level}: run-out at {x_m:.0} m lies above the split point at {split_x_m:.0} m"
+            ),
+            RunoutError::SteeperThanThePath { level, alpha_deg } => write!(
+                f,
+                "{level}: alpha = {alpha_deg:.2} degrees is steeper than every line of sight from the top of the path: no run-out lies on it (check the regression's coefficients)"
             ),
             RunoutError::NoCrossing { level, alpha_deg } => write!(
                 f,

@@ -56,7 +56,8 @@ impl Regression {
                         let m = (profile.z[i] - profile.z[i - 1]) / (x - xp);
                         (profile.z_top() - profile.z[i - 1] + m * xp) / (tan_a + m)
                     }
-                    _ => return Err(RunoutError::AboveSplit { level, x_m: x, split_x_m: start }),
+                    _ if split_x.is_some() => return Err(RunoutError::AboveSplit { level, x_m: x, split_x_m: start }),
+                    _ => return Err(RunoutError::SteeperThanThePath { level, alpha_deg }),
                 };
                 return Ok(
                     Runout::at(profile, beta, level, x_cross.clamp(start, x)).expect("crossing lies on the profile")
@@ -65,5 +66,33 @@ impl Regression {
             prev = Some((x, f));
         }
         Err(RunoutError::NoCrossing { level, alpha_deg })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::science::beta::{find_beta, BetaParams};
+
+    /// A 30 degree slope onto a flat: every line of sight from the top is
+    /// at most 30 degrees, so a 50 degree alpha meets the terrain nowhere
+    /// below the top, and the error says so in those words, not in a split
+    /// point's that was never given.
+    #[test]
+    fn an_alpha_steeper_than_the_path_is_said_as_such() {
+        let t30 = 30f64.to_radians().tan();
+        let profile = Profile::along_x(|x| 1000.0 - t30 * x.min(1000.0), 2000.0, 10.0);
+        let beta = find_beta(&profile, &BetaParams::default(), None).unwrap();
+        let steep = Regression { k1: 0.0, k2: 0.0, k3: 0.0, k4: 50.0, sd: 1.0 };
+        let e = steep.runout(&profile, &beta, 50.0, 0, None).unwrap_err();
+        assert!(matches!(e, RunoutError::SteeperThanThePath { alpha_deg, .. } if alpha_deg == 50.0), "{e}");
+        assert!(e.to_string().contains("steeper than every line of sight from the top"), "{e}");
+        let e = steep.runout(&profile, &beta, 50.0, 0, Some(500.0)).unwrap_err();
+        assert!(matches!(e, RunoutError::AboveSplit { .. }), "{e}");
+        // A gentler alpha meets the flat where the line of sight falls to it:
+        // tan(alpha) = 577.35 / x.
+        let r = steep.runout(&profile, &beta, 20.0, 0, None).unwrap();
+        let x = 1000.0 * t30 / 20f64.to_radians().tan();
+        assert!((r.x_m - x).abs() < 1e-6, "{} vs {x}", r.x_m);
     }
 }
