@@ -149,13 +149,54 @@ fn three_shards_merged_are_the_single_run_byte_for_byte() {
     let m = merge(&d.join("m4"), &[shards[0].clone(), shards[1].clone(), other.out.clone()]);
     assert_eq!(m.code, 1);
     assert!(m.stderr.contains("were run with different settings (rho)"), "{}", m.stderr);
+    // A shard's results damaged: one byte flipped in the middle.
+    let bin = shards[1].join("runout-shard.bin");
+    let good = std::fs::read(&bin).unwrap();
+    let mut bad = good.clone();
+    let mid = bad.len() / 2;
+    bad[mid] ^= 0x10;
+    std::fs::write(&bin, &bad).unwrap();
+    let m = merge(&d.join("m6"), &shards);
+    assert_eq!(m.code, 1);
+    assert!(m.stderr.contains("runout-shard.bin is damaged"), "{}", m.stderr);
+    std::fs::write(&bin, &good).unwrap();
+    // Settings edited by hand in every shard's json alike.
+    let infos: Vec<std::path::PathBuf> = shards.iter().map(|s| s.join("runout-shard.json")).collect();
+    let originals: Vec<String> = infos.iter().map(|i| std::fs::read_to_string(i).unwrap()).collect();
+    for (i, text) in infos.iter().zip(&originals) {
+        std::fs::write(i, text.replace("\"zone_width\": 40.0", "\"zone_width\": 80.0")).unwrap();
+    }
+    assert_ne!(std::fs::read_to_string(&infos[0]).unwrap(), originals[0], "the edit took");
+    let m = merge(&d.join("m7"), &shards);
+    assert_eq!(m.code, 1);
+    assert!(m.stderr.contains("holds settings other than the ones its shard ran with"), "{}", m.stderr);
+    for (i, text) in infos.iter().zip(&originals) {
+        std::fs::write(i, text).unwrap();
+    }
+    // Into one of the shards' folders.
+    let m = merge(&shards[0], &shards);
+    assert_eq!(m.code, 1);
+    assert!(m.stderr.contains("is one of the shards' folders: merge into a new folder"), "{}", m.stderr);
+    assert!(shards[0].join("runout-shard.bin").exists());
+    // The DEM changed after the shards ran (one metre higher everywhere).
+    write_dem(&dem, &DemSpec { rows: 400, ..DemSpec::default() }, |u, v| slope(u, v) + 1.0);
+    let m = merge(&d.join("m8"), &shards);
+    assert_eq!(m.code, 1);
+    assert!(m.stderr.contains("(the DEM changed)"), "{}", m.stderr);
+    write_dem(&dem, &DemSpec { rows: 400, ..DemSpec::default() }, slope);
+    // A path moved after the shards ran: same ids, other geometry.
+    feats[5] = line("p5", &[(10.0, 55.0), (2000.0, 59.0)]);
+    write_lines(&paths, Some(EPSG), &feats);
+    let m = merge(&d.join("m9"), &shards);
+    assert_eq!(m.code, 1);
+    assert!(m.stderr.contains("(the paths' geometry or attributes changed)"), "{}", m.stderr);
     // The layer changed after the shards ran.
     feats.pop();
     write_lines(&paths, Some(EPSG), &feats);
     let m = merge(&d.join("m5"), &shards);
     assert_eq!(m.code, 1);
-    assert!(m.stderr.contains(&format!("holds {} paths now, not the {n}", n - 1)), "{}", m.stderr);
-    for m in ["m1", "m2", "m3", "m4", "m5"] {
+    assert!(m.stderr.contains("the paths (their number or ids)"), "{}", m.stderr);
+    for m in ["m1", "m2", "m3", "m4", "m5", "m6", "m7", "m8", "m9"] {
         assert!(!d.join(m).exists(), "{m}: a merge that fails writes nothing");
     }
 }

@@ -156,7 +156,7 @@ pub fn open_inputs(inputs: &Inputs, cache_mb: usize, to: &str) -> Result<Opened,
 /// Opens a run's inputs and keeps its shard's paths.
 pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
     let Opened { dem, ds, features, splits, duplicate_of, warnings } = open_inputs(&job.inputs, job.cache_mb, "run")?;
-    let layer = crate::app::shard_file::LayerPrint::of(features.iter().map(|f| f.id.as_str()));
+    let layer = crate::app::shard_file::LayerPrint::of(&features, &splits, &dem);
     // Duplicates are found over the whole layer; a shard keeps its share.
     let features = match job.shard {
         Some(shard) => features.into_iter().filter(|f| shard.contains(&f.id)).collect(),

@@ -13,6 +13,17 @@ use std::path::PathBuf;
 
 /// Joins the shards in `dirs` into `out`. Returns the exit code.
 pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter: &Reporter) -> Result<u8, FatalError> {
+    // Merging into a shard's own folder would replace it before it is read.
+    let same = |a: &std::path::Path, b: &std::path::Path| match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    if let Some(shard) = dirs.iter().find(|d| same(d, &out)) {
+        return Err(FatalError::Shard(format!(
+            "--out {} is one of the shards' folders: merge into a new folder",
+            shard.display()
+        )));
+    }
     let mut shards = Shards::open(&dirs)?;
     let mut settings: Settings = serde_json::from_value(shards.settings.clone()).map_err(|e| {
         FatalError::Shard(format!("the shards' settings cannot be read ({e}): run the shards and merge with one version"))
@@ -25,8 +36,8 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
     let prepared = crate::app::engine::prepare(&job)?;
     if prepared.layer != shards.layer {
         return Err(FatalError::Shard(format!(
-            "{} holds {} paths now, not the {} the shards ran on (or other ids): merge before the layer changes, or run the shards again",
-            job.inputs.paths, prepared.layer.paths, shards.layer.paths
+            "the inputs are not the ones the shards ran on ({} changed): merge before they change, or run the shards again",
+            shards.layer.differences(&prepared.layer).join(", ")
         )));
     }
     reporter.start("merge", prepared.features.len(), &scenario_names(&job), &job.inputs.out);

@@ -12,8 +12,11 @@ use crate::io::output::error::WriteError;
 fn shard_error(msg: impl Into<String>) -> FatalError {
     FatalError::Shard(msg.into())
 }
-use crate::outcome::PathOutcome;
 use crate::app::shard::Shard;
+use crate::io::input::dem::DemInfo;
+use crate::io::input::paths::VectorFeature;
+use crate::outcome::{stable_hash, PathOutcome};
+use geo::Coord;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -25,31 +28,81 @@ pub const OUTCOMES: &str = "runout-shard.bin";
 /// What a shard was run with.
 pub const SHARD_INFO: &str = "runout-shard.json";
 /// The layout of `runout-shard.bin`; merge refuses any other.
-const FORMAT: u32 = 2;
+const FORMAT: u32 = 3;
 /// No outcome is larger: a bound on what reading a damaged file allocates
 /// (a path of `terrain::MAX_PROFILE_POINTS` points is far below it).
 const MAX_RECORD: usize = 1 << 30;
 
-/// What the paths layer held when the shard ran: merge checks that it
-/// reads the same.
+/// What the inputs were when the shard ran: merge checks that it reads
+/// the same, and names what differs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct LayerPrint {
     /// Features in the whole layer (every shard's).
     pub paths: usize,
     /// `outcome::stable_hash` of their ids, in input order, one per line.
     pub ids_hash: u64,
+    /// Of their geometry (in the DEM's CRS) and attributes, in input order.
+    pub geometry_hash: u64,
+    /// Of the split points each path took.
+    pub splits_hash: u64,
+    /// Of the DEM: its size, transform and CRS, and 25 of its cells.
+    pub dem_hash: u64,
 }
 
 impl LayerPrint {
-    pub fn of<'a>(ids: impl Iterator<Item = &'a str>) -> LayerPrint {
-        let mut joined = String::new();
-        let mut paths = 0;
-        for id in ids {
-            joined.push_str(id);
-            joined.push('\n');
-            paths += 1;
+    pub fn of(features: &[VectorFeature], splits: &[Vec<Coord<f64>>], dem: &DemInfo) -> LayerPrint {
+        let (mut ids, mut geometry, mut split_text) = (String::new(), String::new(), String::new());
+        for f in features {
+            ids.push_str(&f.id);
+            ids.push('\n');
+            match &f.coords {
+                Ok(c) => c.iter().for_each(|p| geometry.push_str(&format!("{:x} {:x};", p.x.to_bits(), p.y.to_bits()))),
+                Err(e) => geometry.push_str(&e.to_string()),
+            }
+            geometry.push_str(&format!("|{:?}|{}\n", f.attributes, f.name));
         }
-        LayerPrint { paths, ids_hash: crate::outcome::stable_hash(&joined) }
+        for (i, pts) in splits.iter().enumerate() {
+            for p in pts {
+                split_text.push_str(&format!("{i} {:x} {:x}\n", p.x.to_bits(), p.y.to_bits()));
+            }
+        }
+        let g = &dem.geometry;
+        let dem_text = format!(
+            "{} {} {:x} {:x} {:x} {:x} {:x} {}",
+            g.cols,
+            g.rows,
+            g.origin_x.to_bits(),
+            g.origin_y.to_bits(),
+            g.cell_x.to_bits(),
+            g.cell_y.to_bits(),
+            dem.cells_hash,
+            dem.crs_wkt
+        );
+        LayerPrint {
+            paths: features.len(),
+            ids_hash: stable_hash(&ids),
+            geometry_hash: stable_hash(&geometry),
+            splits_hash: stable_hash(&split_text),
+            dem_hash: stable_hash(&dem_text),
+        }
+    }
+
+    /// What differs between two prints, in words.
+    pub fn differences(&self, other: &LayerPrint) -> Vec<&'static str> {
+        let mut v = Vec::new();
+        if (self.paths, self.ids_hash) != (other.paths, other.ids_hash) {
+            v.push("the paths (their number or ids)");
+        }
+        if self.geometry_hash != other.geometry_hash {
+            v.push("the paths' geometry or attributes");
+        }
+        if self.splits_hash != other.splits_hash {
+            v.push("the split points");
+        }
+        if self.dem_hash != other.dem_hash {
+            v.push("the DEM");
+        }
+        v
     }
 }
 
@@ -63,8 +116,17 @@ pub struct ShardInfo {
     pub layer: LayerPrint,
     /// The run's settings as given (the job file's and the flags, merged).
     pub settings: serde_json::Value,
+    /// `settings_print` of them: a hand-edited setting is found out.
+    pub settings_hash: u64,
     /// Paths in this shard.
     pub outcomes: usize,
+    /// CRC-32 of runout-shard.bin: a damaged file is found out.
+    pub outcomes_crc32: u32,
+}
+
+/// The settings that make the results, hashed.
+fn settings_print(settings: &serde_json::Value) -> u64 {
+    stable_hash(&without_shard(settings).to_string())
 }
 
 /// Writes a shard's outcomes as its chunks come, each a length and its
@@ -73,20 +135,29 @@ pub struct OutcomeWriter {
     file: BufWriter<File>,
     dir: PathBuf,
     count: usize,
+    crc: crc32fast::Hasher,
 }
 
 impl OutcomeWriter {
     pub fn create(dir: &Path) -> Result<OutcomeWriter, WriteError> {
         let file = File::create(dir.join(OUTCOMES))?;
-        Ok(OutcomeWriter { file: BufWriter::with_capacity(1 << 20, file), dir: dir.to_path_buf(), count: 0 })
+        Ok(OutcomeWriter {
+            file: BufWriter::with_capacity(1 << 20, file),
+            dir: dir.to_path_buf(),
+            count: 0,
+            crc: crc32fast::Hasher::new(),
+        })
     }
 
     pub fn append(&mut self, chunk: &[PathOutcome]) -> Result<(), WriteError> {
         for r in chunk {
             let bytes = postcard::to_stdvec(r)
                 .map_err(|e| WriteError::Content(format!("cannot encode {}: {e}", r.label())))?;
-            self.file.write_all(&(bytes.len() as u64).to_le_bytes())?;
+            let len = (bytes.len() as u64).to_le_bytes();
+            self.file.write_all(&len)?;
             self.file.write_all(&bytes)?;
+            self.crc.update(&len);
+            self.crc.update(&bytes);
             self.count += 1;
         }
         Ok(())
@@ -101,8 +172,10 @@ impl OutcomeWriter {
             version: env!("CARGO_PKG_VERSION").into(),
             shard: shard.to_string(),
             layer,
+            settings_hash: settings_print(&settings),
             settings,
             outcomes: self.count,
+            outcomes_crc32: self.crc.finalize(),
         };
         let text = serde_json::to_string_pretty(&info).map_err(|e| WriteError::Content(e.to_string()))?;
         Ok(std::fs::write(self.dir.join(SHARD_INFO), text + "\n")?)
@@ -114,14 +187,23 @@ pub struct OutcomeReader {
     file: BufReader<File>,
     path: PathBuf,
     left: usize,
+    crc: crc32fast::Hasher,
+    /// The CRC-32 the shard wrote, checked once the last outcome is read.
+    expected_crc: u32,
 }
 
 impl OutcomeReader {
-    fn open(dir: &Path, count: usize) -> Result<OutcomeReader, FatalError> {
+    fn open(dir: &Path, count: usize, expected_crc: u32) -> Result<OutcomeReader, FatalError> {
         let path = dir.join(OUTCOMES);
         let file = File::open(&path)
             .map_err(|e| shard_error(format!("cannot read {}: {}", path.display(), crate::io::words::io_words(&e))))?;
-        Ok(OutcomeReader { file: BufReader::with_capacity(1 << 20, file), path, left: count })
+        Ok(OutcomeReader {
+            file: BufReader::with_capacity(1 << 20, file),
+            path,
+            left: count,
+            crc: crc32fast::Hasher::new(),
+            expected_crc,
+        })
     }
 
     fn next_outcome(&mut self) -> Result<Option<PathOutcome>, FatalError> {
@@ -137,7 +219,18 @@ impl OutcomeReader {
         }
         let mut bytes = vec![0u8; len];
         self.file.read_exact(&mut bytes).map_err(|e| damaged(e.to_string()))?;
+        self.crc.update(&(len as u64).to_le_bytes());
+        self.crc.update(&bytes);
         self.left -= 1;
+        if self.left == 0 {
+            // The whole file read: any byte changed since the shard wrote it
+            // shows here, before the merged run is put in place.
+            let crc = std::mem::take(&mut self.crc).finalize();
+            let mut rest = [0u8; 1];
+            if crc != self.expected_crc || self.file.read(&mut rest).map_err(|e| damaged(e.to_string()))? != 0 {
+                return Err(damaged("its checksum is not the one the shard wrote".into()));
+            }
+        }
         postcard::from_bytes(&bytes).map(Some).map_err(|e| damaged(e.to_string()))
     }
 }
@@ -194,11 +287,18 @@ impl Shards {
         let (first_dir, first) = found.values().next().map(|(d, i)| (d.clone(), i.clone())).unwrap();
         let bare = without_shard(&first.settings);
         for (dir, info) in found.values() {
+            if settings_print(&info.settings) != info.settings_hash {
+                return Err(shard_error(format!(
+                    "{} holds settings other than the ones its shard ran with (edited by hand?): run the shard again",
+                    dir.join(SHARD_INFO).display()
+                )));
+            }
             if info.layer != first.layer {
                 return Err(shard_error(format!(
-                    "{} and {} were run on different path layers: run every shard on the same one",
+                    "{} and {} were run on different inputs ({}): run every shard on the same ones",
                     first_dir.display(),
-                    dir.display()
+                    dir.display(),
+                    first.layer.differences(&info.layer).join(", ")
                 )));
             }
             if without_shard(&info.settings) != bare {
@@ -212,7 +312,7 @@ impl Shards {
         }
         let mut readers = Vec::with_capacity(found.len());
         for (dir, info) in found.values() {
-            let mut r = OutcomeReader::open(dir, info.outcomes)?;
+            let mut r = OutcomeReader::open(dir, info.outcomes, info.outcomes_crc32)?;
             let head = r.next_outcome()?;
             readers.push((r, head));
         }

@@ -133,6 +133,10 @@ pub struct DemInfo {
     /// The DEM's CRS as WKT (given by `--dem-crs` where the file has none).
     pub crs_wkt: String,
     pub crs_name: String,
+    /// The bits of 25 cells on a 5 x 5 grid over the raster, hashed: with
+    /// its size, transform and CRS, what tells this DEM from another
+    /// (`runout merge` checks that the shards read the same).
+    pub cells_hash: u64,
     /// What opening it found worth saying (a CRS overridden by --dem-crs).
     pub warnings: Vec<String>,
     /// A DEM given as a folder or glob of tiles: their index. `path` is
@@ -217,16 +221,24 @@ impl DemInfo {
             ));
         }
         let band = ds.rasterband(1).map_err(|_| bad_input(Input::Dem, path, "has no raster band"))?;
-        // One cell read now: a DEM whose cells cannot be read at all (a VRT
+        // Cells read now: a DEM whose cells cannot be read at all (a VRT
         // whose source is missing) stops the run before anything is
         // written, rather than failing every path.
-        if let Err(e) = band.read_as::<f64>(((cols / 2) as isize, (rows / 2) as isize), (1, 1), (1, 1), None) {
-            return Err(bad_input(
-                Input::Dem,
-                path,
-                format!("its cells cannot be read{}: check the files it refers to", super::gdal_reason(&e)),
-            ));
+        let mut cells = String::new();
+        for (i, j) in (1..=5).flat_map(|i| (1..=5).map(move |j| (i, j))) {
+            let at = ((cols * i / 6) as isize, (rows * j / 6) as isize);
+            match band.read_as::<f64>(at, (1, 1), (1, 1), None) {
+                Ok(b) => cells.push_str(&format!("{:016x}\n", b.data().first().copied().unwrap_or(f64::NAN).to_bits())),
+                Err(e) => {
+                    return Err(bad_input(
+                        Input::Dem,
+                        path,
+                        format!("its cells cannot be read{}: check the files it refers to", super::gdal_reason(&e)),
+                    ))
+                }
+            }
         }
+        let cells_hash = crate::outcome::stable_hash(&cells);
         let mut warnings = Vec::new();
         let srs = match dem_crs {
             Some(def) => {
@@ -269,6 +281,7 @@ impl DemInfo {
                 ),
             crs_wkt: srs.to_wkt().map_err(|e| bad_input(Input::Dem, path, format!("cannot write its CRS as WKT: {e}")))?,
             crs_name: crs::describe(&srs),
+            cells_hash,
             warnings,
             tiles: None,
             cache: std::sync::Arc::new(TileCache::new(DEFAULT_TILE_CACHE)),
