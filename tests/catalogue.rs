@@ -121,6 +121,7 @@ fn fatal_inputs_exit_1_with_words_and_keep_the_previous_run() {
         (with(&f.base(), &["--ds", "-1"]), vec!["--ds must be a positive number, not -1"]),
         (with(&f.base(), &["--mu0", "-0.1"]), vec!["--mu0 -0.1 has no physical sense"]),
         (with(&f.base(), &["--threads", "100000"]), vec!["--threads 100000 is more than runout starts"]),
+        (with(&f.base(), &["--rho", "1e308"]), vec!["--rho 1e308 kg/m3 has no physical sense: at most 1000 kg/m3"]),
         (
             vec!["--dem".into(), f.s("nothere.tif"), "--paths".into(), paths.clone()],
             vec!["DEM ", "nothere.tif: no such file"],
@@ -189,6 +190,8 @@ fn each_bad_path_is_its_own_error_and_the_rest_run() {
             feature("turns_back", &[(20.0, 200.0), (1220.0, 200.0), (920.0, 200.0)], ""),
             feature("winds", &[(20.0, 230.0), (1000.0, 230.0), (1000.0, 250.0), (100.0, 250.0)], ""),
             feature("far_away", &[(20.0, 260.0), (1.0e300, 260.0)], ""),
+            // 20 km long on a DEM 2.5 km across: it leaves at its edge, 2480 m on.
+            feature("too_long", &[(20.0, 290.0), (20020.0, 290.0)], ""),
             // A geometry GDAL does not know reads as none.
             r#"{"type":"Feature","properties":{"id":"no_shape"},"geometry":{"type":"Nonsense","coordinates":[]}}"#.into(),
         ],
@@ -215,6 +218,9 @@ fn each_bad_path_is_its_own_error_and_the_rest_run() {
     assert!(status("thin").contains("attribute width = -5 must be more than 0"), "{}", status("thin"));
     assert!(status("turns_back").contains("turns back on itself by 180 degrees"), "{}", status("turns_back"));
     assert!(status("winds").contains("more than 3 times"), "{}", status("winds"));
+    let long = status("too_long");
+    let along: f64 = long.split(" m along the path").next().unwrap().rsplit(' ').next().unwrap().parse().unwrap();
+    assert!(long.starts_with("path leaves the DEM at") && (along - 2480.0).abs() < 0.5, "{long}");
     let far = status("far_away");
     assert!(far.contains("outside the area where") || far.contains("leaves the DEM"), "{far}");
     // Each error names its path on stderr.

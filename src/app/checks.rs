@@ -3,11 +3,13 @@
 
 use crate::app::error::{fatal, FatalError};
 
+pub use crate::science::numbers::shown;
+
 pub fn positive(name: &str, v: f64) -> Result<f64, FatalError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(fatal(format!("--{name} must be a positive number, not {v}")))
+        Err(fatal(format!("--{name} must be a positive number, not {}", shown(v))))
     }
 }
 
@@ -15,7 +17,7 @@ pub fn positive(name: &str, v: f64) -> Result<f64, FatalError> {
 pub fn bounded(name: &str, v: f64, max: f64, unit: &str) -> Result<f64, FatalError> {
     let v = positive(name, v)?;
     if v > max {
-        return Err(fatal(format!("--{name} {v} {unit} has no physical sense: at most {max} {unit}")));
+        return Err(fatal(format!("--{name} {} {unit} has no physical sense: at most {max} {unit}", shown(v))));
     }
     Ok(v)
 }
@@ -25,7 +27,7 @@ pub fn check_mu0(v: f64) -> Result<f64, FatalError> {
     if v.is_finite() && (0.0..1.0).contains(&v) {
         Ok(v)
     } else {
-        Err(fatal(format!("--mu0 {v} has no physical sense: it must lie from 0 up to (not including) 1")))
+        Err(fatal(format!("--mu0 {} has no physical sense: it must lie from 0 up to (not including) 1", shown(v))))
     }
 }
 

@@ -204,7 +204,10 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
                 return Err(fatal("--p needs at least one probability"));
             }
             if let Some(bad) = probabilities.iter().find(|p| !(**p > 0.0 && **p < 1.0)) {
-                return Err(fatal(format!("--p: probability {bad} must lie strictly between 0 and 1")));
+                return Err(fatal(format!(
+                    "--p: probability {} must lie strictly between 0 and 1",
+                    crate::app::checks::shown(*bad)
+                )));
             }
             if let Some(p) = probabilities.iter().enumerate().find(|(i, p)| probabilities[..*i].contains(p)).map(|x| x.1) {
                 return Err(fatal(format!("--p: probability {p} is given twice: each scenario once")));

@@ -43,16 +43,32 @@ const MAX_WINDING: f64 = 3.0;
 /// DEM, a bounded number of points (its extension included), not winding.
 fn check_size(line: &[Coord<f64>], ds: f64, extend_m: f64, dem: &DemInfo) -> Result<(), PathError> {
     let (x0, y0, x1, y1) = dem.extent();
+    let inside = |p: Coord<f64>| p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1;
+    let off = |at: Coord<f64>, x_m: f64| -> PathError {
+        ProfileError::Sample { error: crate::science::profile::SampleError::OffTerrain, at, x_m }.into()
+    };
+    if !inside(line[0]) {
+        return Err(off(line[0], 0.0));
+    }
     let mut along = 0.0;
-    for (k, p) in line.iter().enumerate() {
-        if k > 0 {
-            along += (*p - line[k - 1]).x.hypot((*p - line[k - 1]).y);
+    for w in line.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = (b - a).x.hypot((b - a).y);
+        if !inside(b) {
+            // Where the segment crosses the DEM's edge: the largest t with
+            // a + t (b - a) still inside, each axis in turn.
+            let mut t: f64 = 1.0;
+            for (from, d, lo, hi) in [(a.x, b.x - a.x, x0, x1), (a.y, b.y - a.y, y0, y1)] {
+                if d > 0.0 && from + d > hi {
+                    t = t.min((hi - from) / d);
+                } else if d < 0.0 && from + d < lo {
+                    t = t.min((lo - from) / d);
+                }
+            }
+            let t = t.clamp(0.0, 1.0);
+            return Err(off(a + (b - a) * t, along + t * len));
         }
-        if !(p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1) {
-            return Err(
-                ProfileError::Sample { error: crate::science::profile::SampleError::OffTerrain, at: *p, x_m: along }.into()
-            );
-        }
+        along += len;
     }
     let length = crate::science::profile::length(line);
     let points = (length + extend_m) / ds + 2.0;

@@ -30,7 +30,7 @@ impl Level {
     /// ```
     pub fn label(self) -> String {
         match self {
-            Level::P(p) => format!("p={p}"),
+            Level::P(p) => format!("p={}", crate::science::numbers::shown(p)),
             Level::Sd(0) => "0 SD".into(),
             Level::Sd(j) => format!("{j:+} SD"),
             Level::Observed => "observed".into(),
@@ -135,7 +135,7 @@ pub enum RunoutError {
 impl std::fmt::Display for Level {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Level::P(p) => write!(f, "p = {p}"),
+            Level::P(p) => write!(f, "p = {}", crate::science::numbers::shown(*p)),
             Level::Sd(j) => write!(f, "alpha {j:+} SD"),
             Level::Observed => write!(f, "observed run-out"),
         }
