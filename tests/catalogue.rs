@@ -789,3 +789,47 @@ fn an_out_at_a_mount_point_is_refused_with_the_sub_folder_to_use() {
     assert_eq!(inside.code, 0, "{}", inside.stderr);
     assert!(volume.join("run/runout.qgs").exists());
 }
+
+/// Ids and names a spreadsheet would run as formulas are written behind a
+/// `'` in the CSV files, and as given everywhere else.
+#[test]
+fn csv_text_a_spreadsheet_would_run_is_defused() {
+    let f = Fixture::new();
+    let down = [(20.0, 50.0), (2300.0, 50.0)];
+    let layer = f.geojson(
+        "paths.geojson",
+        &[feature("=HYPERLINK(\\\"http://x\\\")", &down, r#""name": "@SUM(1+1)""#), feature("plain", &[(20.0, 90.0), (2300.0, 90.0)], r#""name": "-2+3""#)],
+    );
+    let r = f.run_in("out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), layer]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let paths = std::fs::read_to_string(r.out.join("paths.csv")).unwrap();
+    assert!(paths.contains("\"'=HYPERLINK(\"\"http://x\"\")\",'@SUM(1+1)"), "{paths}");
+    assert!(paths.contains("plain,'-2+3"), "{paths}");
+    let runout = std::fs::read_to_string(r.out.join("runout.csv")).unwrap();
+    assert!(runout.lines().skip(1).all(|l| !l.starts_with('=')), "{runout}");
+    // The map layers keep the text as given.
+    let geojson = std::fs::read_to_string(r.out.join("beta_points.geojson")).unwrap();
+    assert!(geojson.contains(r#""path_id":"=HYPERLINK(\"http://x\")""#) && geojson.contains(r#""name":"@SUM(1+1)""#), "{geojson}");
+}
+
+/// A feature without an id takes its feature id; where another feature's
+/// own id is that number, the fallback is named `fid-N` rather than taken
+/// for a duplicate.
+#[test]
+fn a_feature_id_fallback_does_not_pass_for_another_paths_id() {
+    let f = Fixture::new();
+    let no_id = |v: f64| {
+        let (x0, y0) = map(20.0, v);
+        let (x1, y1) = map(2300.0, v);
+        format!(r#"{{"type":"Feature","properties":{{}},"geometry":{{"type":"LineString","coordinates":[[{x0},{y0}],[{x1},{y1}]]}}}}"#)
+    };
+    // GDAL numbers GeoJSON features from 0: the third is feature 2.
+    let layer = f.geojson(
+        "paths.geojson",
+        &[feature("2", &[(20.0, 50.0), (2300.0, 50.0)], ""), feature("b", &[(20.0, 80.0), (2300.0, 80.0)], ""), no_id(110.0)],
+    );
+    let r = f.run_in("out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), layer]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let ids: Vec<String> = r.csv("paths.csv").into_iter().map(|row| row["path_id"].clone()).collect();
+    assert_eq!(ids, ["2", "b", "fid-2"]);
+}

@@ -354,10 +354,10 @@ fn observe(
 /// Writes fit.json, fit_paths.csv and fit_gumbel.svg into `dir` (the
 /// staging folder of the run); `out` is where they will be, for messages.
 pub fn write(report: &FitReport, dir: &std::path::Path, out: &std::path::Path) -> Result<(), OutputError> {
-    use crate::io::output::table::{int, real, text, Table};
+    use crate::io::output::table::{int, real, user_text, Table};
     let fields = [
-        text("path_id"),
-        text("name"),
+        user_text("path_id"),
+        user_text("name"),
         real("beta_deg", 4),
         real("alpha_deg", 4),
         real("delta_deg", 4),

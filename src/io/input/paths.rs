@@ -210,6 +210,13 @@ fn read_layer(
         });
         out.push(VectorFeature { index, id, id_from_field, name, attributes, coords });
     }
+    // A feature without an id takes its feature id, which must not pass for
+    // another feature's own id: where one has it, the fallback says "fid-".
+    let given: std::collections::HashSet<String> =
+        out.iter().filter(|f| f.id_from_field).map(|f| f.id.clone()).collect();
+    for f in out.iter_mut().filter(|f| !f.id_from_field && given.contains(&f.id)) {
+        f.id = format!("fid-{}", f.id);
+    }
     // No feature brought into the DEM's CRS: the layer's CRS is at fault,
     // not its features, and nothing can run.
     if let Some(Err(GeometryError::Transform(e))) = out.first().map(|f| &f.coords) {

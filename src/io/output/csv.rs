@@ -2,7 +2,7 @@
 //! appended as the run's paths finish, never held whole in memory.
 
 use crate::io::output::error::WriteError;
-use super::table::{push_cell, Field, Table, Value};
+use super::table::{formula_like, push_cell, Field, Kind, Table, Value};
 use std::fs::File;
 use std::path::Path;
 
@@ -43,6 +43,11 @@ impl CsvFile {
         assert_eq!(n, self.fields.len(), "row has the wrong number of values");
         for (v, f) in parts.iter().flat_map(|p| p.iter()).zip(&self.fields) {
             self.buf.clear();
+            if let (Kind::UserText, Value::Text(t)) = (f.kind, v) {
+                if formula_like(t) {
+                    self.buf.push('\'');
+                }
+            }
             push_cell(&mut self.buf, v, f.kind);
             self.w.write_field(&self.buf).map_err(words)?;
         }

@@ -320,7 +320,7 @@ fn create_layer(ds: &mut gdal::Dataset, table: &Table, srs: Option<&SpatialRef>)
                 add_timestamp_field(&layer, f.name)?;
                 continue;
             }
-            Kind::Text => OGRFieldType::OFTString,
+            Kind::Text | Kind::UserText => OGRFieldType::OFTString,
             Kind::Int | Kind::Bool => OGRFieldType::OFTInteger64,
             Kind::Real(_) => OGRFieldType::OFTReal,
         };

@@ -15,6 +15,8 @@ use crate::science::zones::{pressure_kpa, Classes, Stretch};
 use geo::Coord;
 
 const TEXT: Kind = Kind::Text;
+/// A path's id or name, as the user gave it.
+const USER: Kind = Kind::UserText;
 const INT: Kind = Kind::Int;
 const BOOL: Kind = Kind::Bool;
 const fn real(decimals: usize) -> Kind {
@@ -43,8 +45,8 @@ impl std::ops::Deref for PathRow<'_> {
 /// paths.csv, and with the centrelines the `paths` map layer.
 pub fn path_columns<'a>() -> Vec<Column<PathRow<'a>>> {
     vec![
-        col("path_id", TEXT, |r| r.id.clone().into()),
-        col("name", TEXT, |r| r.name.clone().into()),
+        col("path_id", USER, |r| r.id.clone().into()),
+        col("name", USER, |r| r.name.clone().into()),
         col("status", TEXT, |r| r.status().into()),
         col("runouts_ok", INT, |r| r.scenario_counts().map(|c| c.0).into()),
         col("runouts_failed", INT, |r| r.scenario_counts().map(|c| c.1).into()),
@@ -131,7 +133,7 @@ fn level_sd(level: Level) -> Value {
 
 pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
     vec![
-        col("path_id", TEXT, |r| r.path.id.clone().into()),
+        col("path_id", USER, |r| r.path.id.clone().into()),
         col("model", TEXT, |r| r.opts.model.clone().into()),
         col("scenario", TEXT, |r| r.scenario.level.label().into()),
         col("scenario_rank", INT, |r| r.rank().into()),
@@ -231,8 +233,8 @@ pub struct BetaRow<'a> {
 
 pub fn beta_points(results: &[PathOutcome]) -> Table {
     let columns: Vec<Column<BetaRow>> = vec![
-        col("path_id", TEXT, |r| r.path.id.clone().into()),
-        col("name", TEXT, |r| r.path.name.clone().into()),
+        col("path_id", USER, |r| r.path.id.clone().into()),
+        col("name", USER, |r| r.path.name.clone().into()),
         col("x_beta_m", real(2), |r| r.analysis.beta.x.into()),
         col("s_beta_m", real(2), |r| r.analysis.beta.s.into()),
         col("z_beta_m", real(2), |r| r.analysis.beta.z.into()),
@@ -259,7 +261,7 @@ pub struct ProfileRow<'a> {
 
 /// profiles.csv's columns of a path, the same on each of its rows.
 fn profile_head<'a>() -> Vec<Column<&'a PathOutcome>> {
-    vec![col("path_id", TEXT, |r: &&PathOutcome| r.id.clone().into())]
+    vec![col("path_id", USER, |r: &&PathOutcome| r.id.clone().into())]
 }
 
 /// profiles.csv's columns of one profile point.
@@ -311,7 +313,7 @@ pub struct SpeedRow<'a> {
 /// speeds.csv's columns of a scenario, the same on each of its rows.
 fn speed_head<'a>() -> Vec<Column<ScenarioRow<'a>>> {
     vec![
-        col("path_id", TEXT, |r: &ScenarioRow| r.path.id.clone().into()),
+        col("path_id", USER, |r: &ScenarioRow| r.path.id.clone().into()),
         col("model", TEXT, |r: &ScenarioRow| r.opts.model.clone().into()),
         col("scenario", TEXT, |r: &ScenarioRow| r.scenario.level.label().into()),
         col("p", real(4), |r: &ScenarioRow| level_p(r.scenario.level)),
@@ -404,7 +406,7 @@ pub struct ZoneRow<'a> {
 
 fn zone_head<'a>(envelope: bool) -> Vec<Column<ZoneRow<'a>>> {
     let mut c = vec![
-        col("path_id", TEXT, |r: &ZoneRow| r.scenario.path.id.clone().into()),
+        col("path_id", USER, |r: &ZoneRow| r.scenario.path.id.clone().into()),
         col("model", TEXT, |r: &ZoneRow| r.scenario.opts.model.clone().into()),
     ];
     if envelope {

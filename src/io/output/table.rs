@@ -7,6 +7,10 @@ use geo::Coord;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Kind {
     Text,
+    /// Text the user gave (a path's id or name): in CSV, a cell that a
+    /// spreadsheet would take for a formula (it begins with `=`, `+`, `-`,
+    /// `@`, a tab or a carriage return) is written behind a `'`.
+    UserText,
     /// A whole number; where the row has none it is written empty.
     Int,
     Bool,
@@ -25,6 +29,9 @@ pub struct Field {
 
 pub const fn text(name: &'static str) -> Field {
     Field { name, kind: Kind::Text }
+}
+pub const fn user_text(name: &'static str) -> Field {
+    Field { name, kind: Kind::UserText }
 }
 pub const fn int(name: &'static str) -> Field {
     Field { name, kind: Kind::Int }
@@ -179,6 +186,11 @@ pub fn cell(v: &Value, kind: Kind) -> String {
 
 /// `cell`, appended to `out` (no allocation of its own: a CSV row is
 /// written through one buffer).
+/// Would a spreadsheet opening a CSV take this cell for a formula?
+pub fn formula_like(s: &str) -> bool {
+    s.starts_with(['=', '+', '-', '@', '\t', '\r'])
+}
+
 pub fn push_cell(out: &mut String, v: &Value, kind: Kind) {
     match (v, kind) {
         (Value::Text(s), _) => out.push_str(s),
