@@ -67,8 +67,21 @@ fn push_geometry(out: &mut Vec<u8>, shape: &Shape, lonlat: &mut impl Iterator<It
             push_position(out, lonlat);
         }
         Shape::Line(cs) => {
-            out.extend_from_slice(b"{\"type\":\"LineString\",\"coordinates\":");
-            push_positions(out, cs.len(), lonlat);
+            let pts: Vec<(f64, f64)> = lonlat.take(cs.len()).collect();
+            let pieces = split_at_antimeridian(&pts);
+            if pieces.len() == 1 {
+                out.extend_from_slice(b"{\"type\":\"LineString\",\"coordinates\":");
+                push_positions(out, pieces[0].len(), &mut pieces[0].iter().copied());
+            } else {
+                out.extend_from_slice(b"{\"type\":\"MultiLineString\",\"coordinates\":[");
+                for (i, piece) in pieces.iter().enumerate() {
+                    if i > 0 {
+                        out.push(b',');
+                    }
+                    push_positions(out, piece.len(), &mut piece.iter().copied());
+                }
+                out.push(b']');
+            }
         }
         Shape::MultiPolygon(polys) => {
             out.extend_from_slice(b"{\"type\":\"MultiPolygon\",\"coordinates\":[");
@@ -89,6 +102,30 @@ fn push_geometry(out: &mut Vec<u8>, shape: &Shape, lonlat: &mut impl Iterator<It
         }
     }
     out.push(b'}');
+}
+
+/// A line in longitude and latitude, cut where it crosses the antimeridian
+/// (a step of more than 180 degrees of longitude), each cut at +-180 with
+/// the latitude between its two vertices: RFC 7946 (3.1.9) asks for the
+/// pieces, not a line across the whole map.
+fn split_at_antimeridian(pts: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
+    let mut pieces = vec![Vec::with_capacity(pts.len())];
+    for (i, &(lon, lat)) in pts.iter().enumerate() {
+        if i > 0 {
+            let (lon0, lat0) = pts[i - 1];
+            if (lon - lon0).abs() > 180.0 {
+                // The edge the step leaves by, and the step unwrapped.
+                let edge = if lon0 > 0.0 { 180.0 } else { -180.0 };
+                let unwrapped = lon + 2.0 * edge;
+                let t = (edge - lon0) / (unwrapped - lon0);
+                let lat_cut = lat0 + t * (lat - lat0);
+                pieces.last_mut().unwrap().push((edge, lat_cut));
+                pieces.push(vec![(-edge, lat_cut)]);
+            }
+        }
+        pieces.last_mut().unwrap().push((lon, lat));
+    }
+    pieces
 }
 
 /// A GeoJSON layer being written: its header is out, features follow,
@@ -192,5 +229,39 @@ impl GeoJsonFile {
     pub fn finish(mut self) -> Result<(), WriteError> {
         writeln!(self.out, "\n]}}").map_err(io)?;
         self.out.flush().map_err(io)
+    }
+}
+
+#[cfg(test)]
+mod antimeridian {
+    use super::*;
+
+    #[test]
+    fn a_line_across_the_antimeridian_is_cut_there() {
+        // From 179.9 E to 179.9 W: the cut lies half-way, at 180.
+        let pts = [(179.9, 60.0), (-179.9, 60.1), (-179.8, 60.2)];
+        let pieces = split_at_antimeridian(&pts);
+        assert_eq!(pieces.len(), 2);
+        assert_eq!(pieces[0], [(179.9, 60.0), (180.0, 60.05)]);
+        let (lon, lat) = pieces[1][0];
+        assert_eq!(lon, -180.0);
+        assert!((lat - 60.05).abs() < 1e-9);
+        assert_eq!(&pieces[1][1..], &[(-179.9, 60.1), (-179.8, 60.2)]);
+        // Westward, and a line that does not cross is one piece.
+        let west = split_at_antimeridian(&[(-179.5, 10.0), (179.5, 12.0)]);
+        assert_eq!(west[0][1].0, -180.0);
+        assert!((west[0][1].1 - 11.0).abs() < 1e-9 && west[1][0] == (180.0, west[0][1].1));
+        assert_eq!(split_at_antimeridian(&[(10.0, 1.0), (11.0, 2.0)]).len(), 1);
+    }
+
+    #[test]
+    fn the_written_geometry_is_a_multi_line_string() {
+        let mut out = Vec::new();
+        let shape = Shape::Line(vec![Coord { x: 0.0, y: 0.0 }; 2]);
+        push_geometry(&mut out, &shape, &mut [(179.0, 0.0), (-179.0, 0.0)].into_iter());
+        assert_eq!(
+            String::from_utf8(out).unwrap(),
+            r#"{"type":"MultiLineString","coordinates":[[[179.0,0.0],[180.0,0.0]],[[-180.0,0.0],[-179.0,0.0]]]}"#
+        );
     }
 }
