@@ -65,10 +65,62 @@ fn tiles_give_the_profiles_of_the_whole_dem() {
             let (a, b) = (std::fs::read(whole.out.join(f)).unwrap(), std::fs::read(tiled.out.join(f)).unwrap());
             assert!(a == b, "{dem}: {f} differs from the whole DEM's");
         }
-        // The project carries the mosaic with it.
-        assert!(tiled.out.join("dem.vrt").exists());
+        // The project carries the mosaic with it, its tiles named relative
+        // to it: the run and the tiles move together.
+        let vrt = std::fs::read_to_string(tiled.out.join("dem.vrt")).unwrap();
+        assert!(vrt.contains(r#"<SourceFilename relativeToVRT="1">../tiles/tile_00.tif</SourceFilename>"#), "{vrt}");
+        assert!(!vrt.contains(&tmp.path().display().to_string()), "no absolute path: {vrt}");
         assert!(std::fs::read_to_string(tiled.out.join("runout.qgs")).unwrap().contains("./dem.vrt"));
     }
+    let moved = tempfile::tempdir().unwrap();
+    std::fs::rename(&tiles, moved.path().join("tiles")).unwrap();
+    let run_dir = tmp.path().join(format!("tiled-{}", tiles.to_string_lossy().len()));
+    std::fs::rename(&run_dir, moved.path().join("run")).unwrap();
+    let vrt = Dataset::open(moved.path().join("run/dem.vrt")).unwrap();
+    let cell: gdal::raster::Buffer<f64> = vrt.rasterband(1).unwrap().read_as((10, 10), (1, 1), (1, 1), None).unwrap();
+    let orig: gdal::raster::Buffer<f64> =
+        Dataset::open(sample().join("dem.tif")).unwrap().rasterband(1).unwrap().read_as((10, 10), (1, 1), (1, 1), None).unwrap();
+    assert_eq!(cell.data()[0] as f32, orig.data()[0] as f32, "the moved mosaic reads its tiles");
+}
+
+/// Tiles that overlap and disagree there are refused, naming both; tiles
+/// that overlap and agree are one mosaic.
+#[test]
+fn overlapping_tiles_must_agree() {
+    let tmp = tempfile::tempdir().unwrap();
+    let tiles = tmp.path().join("tiles");
+    cut(&sample().join("dem.tif"), &tiles, 2);
+    // A tile over the middle of the DEM, across all four: once as the DEM
+    // has it, once 50 m higher.
+    let src = Dataset::open(sample().join("dem.tif")).unwrap();
+    let (cols, rows) = src.raster_size();
+    let gt = src.geo_transform().unwrap();
+    let (c0, r0, w, h) = (cols / 4, rows / 4, cols / 2, rows / 2);
+    let data: gdal::raster::Buffer<f32> =
+        src.rasterband(1).unwrap().read_as((c0 as isize, r0 as isize), (w, h), (w, h), None).unwrap();
+    let write = |shift: f32| {
+        let driver = gdal::DriverManager::get_driver_by_name("GTiff").unwrap();
+        let mut ds = driver.create_with_band_type::<f32, _>(tiles.join("tile_mid.tif"), w, h, 1).unwrap();
+        ds.set_geo_transform(&[gt[0] + c0 as f64 * gt[1], gt[1], 0.0, gt[3] + r0 as f64 * gt[5], 0.0, gt[5]]).unwrap();
+        ds.set_spatial_ref(&src.spatial_ref().unwrap()).unwrap();
+        let mut b = ds.rasterband(1).unwrap();
+        if let Some(nd) = src.rasterband(1).unwrap().no_data_value() {
+            b.set_no_data_value(Some(nd)).unwrap();
+        }
+        let mut shifted = gdal::raster::Buffer::new((w, h), data.data().iter().map(|v| v + shift).collect());
+        b.write((0, 0), (w, h), &mut shifted).unwrap();
+    };
+    write(0.0);
+    let agree = run_with(&tmp.path().join("agree"), s(&tiles));
+    assert_eq!(agree.code, 0, "{}", agree.stderr);
+    write(50.0);
+    let r = run_with(&tmp.path().join("disagree"), s(&tiles));
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("tile_mid.tif: overlaps the tile") && r.stderr.contains("and disagrees with it"), "{}", r.stderr);
+    // The two elevations it names are the 50 m apart they were made.
+    let words = r.stderr.split("): ").nth(1).unwrap();
+    let z: Vec<f64> = words.split(" m").take(2).map(|w| w.rsplit(' ').next().unwrap().parse().unwrap()).collect();
+    assert!((z[0] - z[1] - 50.0).abs() < 0.01, "{words}");
 }
 
 #[test]

@@ -135,8 +135,61 @@ pub fn build(source: &str, vrt: &str) -> Result<TileIndex, InputError> {
         tiles.push(Tile { bbox: AABB::from_corners([x0.min(x1), y0.min(y1)], [x0.max(x1), y0.max(y1)]) });
         datasets.push(ds);
     }
+    check_overlaps(&files, &datasets, &tiles)?;
     write_vrt(&datasets, vrt).map_err(|e| bad_input(Input::Dem, source, format!("cannot be mosaicked: {e}")))?;
     Ok(TileIndex { source: source.to_string(), vrt: vrt.to_string(), tree: RTree::bulk_load(tiles) })
+}
+
+/// Elevations of overlapping tiles this far apart (m) disagree.
+const OVERLAP_TOLERANCE_M: f64 = 0.01;
+
+/// Tiles that overlap must agree there, or the mosaic would take one of
+/// them silently: 3 x 3 cells of each overlap are compared.
+fn check_overlaps(files: &[PathBuf], datasets: &[Dataset], tiles: &[Tile]) -> Result<(), InputError> {
+    let value = |ds: &Dataset, x: f64, y: f64| -> Option<f64> {
+        let gt = ds.geo_transform().ok()?;
+        let (col, row) = (((x - gt[0]) / gt[1]).floor(), ((y - gt[3]) / gt[5]).floor());
+        let (cols, rows) = ds.raster_size();
+        if col < 0.0 || row < 0.0 || col >= cols as f64 || row >= rows as f64 {
+            return None;
+        }
+        let band = ds.rasterband(1).ok()?;
+        let v = band.read_as::<f64>((col as isize, row as isize), (1, 1), (1, 1), None).ok()?.data()[0];
+        (Some(v) != band.no_data_value() && v.is_finite()).then_some(v)
+    };
+    use rstar::primitives::{GeomWithData, Rectangle};
+    let index: RTree<GeomWithData<Rectangle<[f64; 2]>, usize>> = RTree::bulk_load(
+        tiles.iter().enumerate().map(|(i, t)| GeomWithData::new(Rectangle::from_aabb(t.bbox), i)).collect(),
+    );
+    for (i, t) in tiles.iter().enumerate() {
+        for other in index.locate_in_envelope_intersecting(t.bbox).filter(|o| o.data > i) {
+            let (a, b) = (t.bbox, other.geom().envelope());
+            let (lo, hi) = ([a.lower()[0].max(b.lower()[0]), a.lower()[1].max(b.lower()[1])], [
+                a.upper()[0].min(b.upper()[0]),
+                a.upper()[1].min(b.upper()[1]),
+            ]);
+            if !(hi[0] > lo[0] && hi[1] > lo[1]) {
+                continue; // They touch, no more.
+            }
+            for (fx, fy) in (1..=3).flat_map(|i| (1..=3).map(move |j| (i as f64 / 4.0, j as f64 / 4.0))) {
+                let (x, y) = (lo[0] + fx * (hi[0] - lo[0]), lo[1] + fy * (hi[1] - lo[1]));
+                let j = other.data;
+                if let (Some(za), Some(zb)) = (value(&datasets[i], x, y), value(&datasets[j], x, y)) {
+                    if (za - zb).abs() > OVERLAP_TOLERANCE_M {
+                        return Err(bad_input(
+                            Input::Dem,
+                            &files[j].display().to_string(),
+                            format!(
+                                "overlaps the tile {} and disagrees with it at ({x:.1}, {y:.1}): {zb:.2} m there, {za:.2} m in the other; clip the tiles so that they do not overlap, or keep one",
+                                files[i].display()
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// GDAL's VRT of `datasets` at `vrt`. Where no tile lies the mosaic holds

@@ -492,7 +492,7 @@ impl<'a> RunWriter<'a> {
             // A mosaic of tiles goes with the project as dem.vrt.
             let dem_source = match &dem_vrt {
                 Some(bytes) => {
-                    std::fs::write(dir.join("dem.vrt"), bytes)
+                    std::fs::write(dir.join("dem.vrt"), project::relative_vrt(bytes, &dir))
                         .map_err(WriteError::from)
                         .map_err(failed("dem.vrt"))?;
                     "./dem.vrt".to_string()
