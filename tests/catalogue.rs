@@ -353,23 +353,30 @@ fn a_second_run_into_a_locked_folder_stops_at_once() {
     assert_eq!(r.code, 0, "{}", r.stderr);
 }
 
-#[test]
-fn sigterm_removes_the_partial_run_and_keeps_the_previous() {
+/// A run into `out` that finished, its files, and a run of 1500 paths
+/// started into it on `threads` threads: long enough to be signalled
+/// while it works.
+fn a_long_run_over_a_good_one(threads: &str) -> (Fixture, Vec<(String, Vec<u8>)>, std::process::Child) {
     let f = Fixture::new();
     let first = f.run_in("out", &f.base());
     assert_eq!(first.code, 0, "{}", first.stderr);
     let before = snapshot(&f.p("out"));
-    // Enough paths that the run is still going when the signal comes.
     let feats: Vec<LineFeature> = (0..1500)
         .map(|i| line(&format!("p{i}"), &[(20.0, 20.0 + 0.6 * i as f64), (2300.0, 25.0 + 0.6 * i as f64)]))
         .collect();
     write_lines(&f.p("many.gpkg"), Some(EPSG), &feats);
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
-        .args(["run", "--dem", &f.s("dem.tif"), "--paths", &f.s("many.gpkg"), "--threads", "1", "--out", &f.s("out")])
+        .args(["run", "--dem", &f.s("dem.tif"), "--paths", &f.s("many.gpkg"), "--threads", threads, "--out", &f.s("out")])
         .env("CI", "1")
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
+    (f, before, child)
+}
+
+#[test]
+fn sigterm_removes_the_partial_run_and_keeps_the_previous() {
+    let (f, before, child) = a_long_run_over_a_good_one("1");
     // Signal once the run is building its folder (it exists from the start
     // of the run until its end).
     let staging = f.p(&format!(".out.runout-new-{}", child.id()));
@@ -719,20 +726,7 @@ fn a_dem_that_cannot_serve_is_fatal_before_anything_is_written() {
 /// "interrupted", and no writer's failure is said before them.
 #[test]
 fn a_late_sigterm_leaves_nothing_and_says_interrupted() {
-    let f = Fixture::new();
-    let first = f.run_in("out", &f.base());
-    assert_eq!(first.code, 0, "{}", first.stderr);
-    let before = snapshot(&f.p("out"));
-    let feats: Vec<LineFeature> = (0..1500)
-        .map(|i| line(&format!("p{i}"), &[(20.0, 20.0 + 0.6 * i as f64), (2300.0, 25.0 + 0.6 * i as f64)]))
-        .collect();
-    write_lines(&f.p("many.gpkg"), Some(EPSG), &feats);
-    let child = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
-        .args(["run", "--dem", &f.s("dem.tif"), "--paths", &f.s("many.gpkg"), "--threads", "2", "--out", &f.s("out")])
-        .env("CI", "1")
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
+    let (f, before, child) = a_long_run_over_a_good_one("2");
     // Signal once a good part of the plots is written.
     let plots = f.p(&format!(".out.runout-new-{}", child.id())).join("profiles");
     let started = std::time::Instant::now();
