@@ -39,8 +39,11 @@ pub struct RunArgs {
 /// Writes fit.json (use it with `runout run --fit fit.json`),
 /// fit_paths.csv and fit_gumbel.svg. Paths whose observed run-out lies
 /// above their beta point or off the path are reported and left out; a
-/// fit needs at least 5 paths. Exit code: 0, 2 when some were left out,
-/// 1 on a fatal error (or degenerate data).
+/// fit needs at least 5 paths. The inputs, profile and beta settings are
+/// those of `runout run`, from flags or a run's job file. Exit code: 0; 2
+/// when some were left out, or the alpha-beta regression is unusable
+/// (fit.json keeps the Gumbel range and says why); 1 on a fatal error or a
+/// degenerate range.
 #[derive(Debug, Args)]
 pub struct FitArgs {
     /// A run's job file (runout.toml): its inputs, profile step, beta
