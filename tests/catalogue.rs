@@ -827,3 +827,17 @@ fn a_feature_id_fallback_does_not_pass_for_another_paths_id() {
     let ids: Vec<String> = r.csv("paths.csv").into_iter().map(|row| row["path_id"].clone()).collect();
     assert_eq!(ids, ["2", "b", "fid-2"]);
 }
+
+/// A path of more vertices than `MAX_VERTICES` is its own error, counted
+/// before its vertices are read; the other paths run.
+#[test]
+fn a_path_of_too_many_vertices_is_its_error() {
+    let f = Fixture::new();
+    let n = runout::io::input::paths::MAX_VERTICES + 1;
+    let dense: Vec<(f64, f64)> = (0..n).map(|k| (20.0 + 2280.0 * k as f64 / (n - 1) as f64, 50.0)).collect();
+    write_lines(&f.p("dense.gpkg"), Some(EPSG), &[line("dense", &dense), line("plain", &[(20.0, 90.0), (2300.0, 90.0)])]);
+    let r = f.run_in("out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), f.s("dense.gpkg"), "--plots".into(), "false".into()]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert_eq!(r.path("dense")["status"], format!("line has {n} vertices, more than the {} a path may have: simplify it (ogr2ogr -simplify 0.5)", n - 1));
+    assert_eq!(r.path("plain")["status"], "ok");
+}

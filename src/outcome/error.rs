@@ -17,6 +17,8 @@ pub enum GeometryError {
     WrongType { found: String, want: String },
     #[error("geometry is a {multi} of {parts} parts: give each part its own feature, or merge them into one line")]
     MultiPart { multi: String, parts: usize },
+    #[error("line has {vertices} vertices, more than the {max} a path may have: simplify it (ogr2ogr -simplify 0.5)")]
+    TooManyVertices { vertices: usize, max: usize },
     #[error("geometry has non-finite coordinates")]
     NonFinite,
     #[error("coordinates ({x:.1}, {y:.1}) cannot be longitude/latitude, yet the layer says {crs}: assign the layer its true CRS (ogr2ogr -a_srs EPSG:N)")]

@@ -9,6 +9,12 @@ use gdal::vector::{Feature, LayerAccess};
 use gdal::{Dataset, DatasetOptions, GdalOpenFlags};
 use geo::Coord;
 
+/// Most vertices a path (or point) feature may have: a path of 10 km with
+/// a vertex every 10 cm. A run holds each path's line in several forms
+/// while it writes it (about 450 bytes a vertex of one path): this bounds
+/// what one feature can make it hold.
+pub const MAX_VERTICES: usize = 100_000;
+
 /// One feature of a vector layer, its geometry in the DEM's CRS.
 #[derive(Debug, Clone)]
 pub struct VectorFeature {
@@ -264,7 +270,13 @@ fn geometry_coords(feature: &Feature, shape: Shape) -> Result<Vec<Coord<f64>>, G
     } else {
         return Err(GeometryError::WrongType { found: name, want: what.into() });
     };
-    let mut pts = Vec::new();
+    // Counted before the vertices are read: what one feature can make the
+    // run hold is bounded.
+    let vertices = part.point_count();
+    if vertices > MAX_VERTICES {
+        return Err(GeometryError::TooManyVertices { vertices, max: MAX_VERTICES });
+    }
+    let mut pts = Vec::with_capacity(vertices);
     part.get_points(&mut pts);
     let coords: Vec<Coord<f64>> = pts.into_iter().map(|(x, y, _)| Coord { x, y }).collect();
     if coords.is_empty() {
