@@ -19,7 +19,7 @@
 
 pub mod app;
 
-pub mod outcome;
 pub mod io;
+pub mod outcome;
 
 pub mod science;

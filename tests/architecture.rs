@@ -156,11 +156,8 @@ fn modules() -> BTreeMap<String, Module> {
                 }
             }
         }
-        let names: BTreeSet<String> = named
-            .iter()
-            .filter_map(|p| resolve(p, &known))
-            .filter(|target| *target != m)
-            .collect();
+        let names: BTreeSet<String> =
+            named.iter().filter_map(|p| resolve(p, &known)).filter(|target| *target != m).collect();
         known.get_mut(&m).unwrap().names = names;
     }
     known
@@ -199,7 +196,10 @@ fn layers_only_point_down() {
     // The science has no GDAL in it.
     for (m, module) in known.iter().filter(|(m, _)| layer(m).0 <= 1) {
         let text = code(&std::fs::read_to_string(&module.file).unwrap());
-        assert!(!text.contains("gdal::") && !text.contains("gdal_sys"), "{m} uses GDAL: the science and its results are pure");
+        assert!(
+            !text.contains("gdal::") && !text.contains("gdal_sys"),
+            "{m} uses GDAL: the science and its results are pure"
+        );
     }
 }
 

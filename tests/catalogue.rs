@@ -193,7 +193,8 @@ fn each_bad_path_is_its_own_error_and_the_rest_run() {
             // 20 km long on a DEM 2.5 km across: it leaves at its edge, 2480 m on.
             feature("too_long", &[(20.0, 290.0), (20020.0, 290.0)], ""),
             // A geometry GDAL does not know reads as none.
-            r#"{"type":"Feature","properties":{"id":"no_shape"},"geometry":{"type":"Nonsense","coordinates":[]}}"#.into(),
+            r#"{"type":"Feature","properties":{"id":"no_shape"},"geometry":{"type":"Nonsense","coordinates":[]}}"#
+                .into(),
         ],
     );
     let r = f.run_in("out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), layer]);
@@ -366,7 +367,17 @@ fn a_long_run_over_a_good_one(threads: &str) -> (Fixture, Vec<(String, Vec<u8>)>
         .collect();
     write_lines(&f.p("many.gpkg"), Some(EPSG), &feats);
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
-        .args(["run", "--dem", &f.s("dem.tif"), "--paths", &f.s("many.gpkg"), "--threads", threads, "--out", &f.s("out")])
+        .args([
+            "run",
+            "--dem",
+            &f.s("dem.tif"),
+            "--paths",
+            &f.s("many.gpkg"),
+            "--threads",
+            threads,
+            "--out",
+            &f.s("out"),
+        ])
         .env("CI", "1")
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -614,7 +625,11 @@ fn only_a_whole_run_of_the_same_kind_is_replaced() {
     std::fs::write(f.p("docs/sub/important.txt"), "mine").unwrap();
     let r = f.run_in("docs", &f.base());
     assert_eq!(r.code, 1);
-    assert!(r.stderr.contains("holds files that runout did not write (runout-run.json, sub/important.txt)"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("holds files that runout did not write (runout-run.json, sub/important.txt)"),
+        "{}",
+        r.stderr
+    );
     assert_eq!(std::fs::read_to_string(f.p("docs/sub/important.txt")).unwrap(), "mine");
     assert!(!f.p(".docs.runout-lock").exists(), "a refused run leaves no lock file");
     // A user's note added to a run folder.
@@ -648,7 +663,11 @@ fn only_a_whole_run_of_the_same_kind_is_replaced() {
     std::fs::write(f.p("out/runout-run.json"), as_fit.to_string()).unwrap();
     let r = f.run_in("out", &f.base());
     assert_eq!(r.code, 1);
-    assert!(r.stderr.contains("holds the output of `runout fit`, and `runout run` replaces only its own"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("holds the output of `runout fit`, and `runout run` replaces only its own"),
+        "{}",
+        r.stderr
+    );
 }
 
 /// With no job and no inputs, the sample runs where it is found from the
@@ -709,8 +728,10 @@ fn a_dem_that_cannot_serve_is_fatal_before_anything_is_written() {
     assert!(r.stderr.contains(&format!("error: DEM {}: its cells cannot be read", f.s("gone.vrt"))), "{}", r.stderr);
     assert_eq!(snapshot(&f.p("out")), before);
     // Three bands: which holds the elevations is the user's to say.
-    let mut three =
-        gdal::DriverManager::get_driver_by_name("GTiff").unwrap().create_with_band_type::<f32, _>(f.p("rgb.tif"), 4, 4, 3).unwrap();
+    let mut three = gdal::DriverManager::get_driver_by_name("GTiff")
+        .unwrap()
+        .create_with_band_type::<f32, _>(f.p("rgb.tif"), 4, 4, 3)
+        .unwrap();
     three.set_geo_transform(&gt).unwrap();
     three.set_spatial_ref(&dem.spatial_ref().unwrap()).unwrap();
     drop(three);
@@ -792,7 +813,10 @@ fn csv_text_a_spreadsheet_would_run_is_defused() {
     let down = [(20.0, 50.0), (2300.0, 50.0)];
     let layer = f.geojson(
         "paths.geojson",
-        &[feature("=HYPERLINK(\\\"http://x\\\")", &down, r#""name": "@SUM(1+1)""#), feature("plain", &[(20.0, 90.0), (2300.0, 90.0)], r#""name": "-2+3""#)],
+        &[
+            feature("=HYPERLINK(\\\"http://x\\\")", &down, r#""name": "@SUM(1+1)""#),
+            feature("plain", &[(20.0, 90.0), (2300.0, 90.0)], r#""name": "-2+3""#),
+        ],
     );
     let r = f.run_in("out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), layer]);
     assert_eq!(r.code, 0, "{}", r.stderr);
@@ -803,7 +827,10 @@ fn csv_text_a_spreadsheet_would_run_is_defused() {
     assert!(runout.lines().skip(1).all(|l| !l.starts_with('=')), "{runout}");
     // The map layers keep the text as given.
     let geojson = std::fs::read_to_string(r.out.join("beta_points.geojson")).unwrap();
-    assert!(geojson.contains(r#""path_id":"=HYPERLINK(\"http://x\")""#) && geojson.contains(r#""name":"@SUM(1+1)""#), "{geojson}");
+    assert!(
+        geojson.contains(r#""path_id":"=HYPERLINK(\"http://x\")""#) && geojson.contains(r#""name":"@SUM(1+1)""#),
+        "{geojson}"
+    );
 }
 
 /// A feature without an id takes its feature id; where another feature's
@@ -815,12 +842,18 @@ fn a_feature_id_fallback_does_not_pass_for_another_paths_id() {
     let no_id = |v: f64| {
         let (x0, y0) = map(20.0, v);
         let (x1, y1) = map(2300.0, v);
-        format!(r#"{{"type":"Feature","properties":{{}},"geometry":{{"type":"LineString","coordinates":[[{x0},{y0}],[{x1},{y1}]]}}}}"#)
+        format!(
+            r#"{{"type":"Feature","properties":{{}},"geometry":{{"type":"LineString","coordinates":[[{x0},{y0}],[{x1},{y1}]]}}}}"#
+        )
     };
     // GDAL numbers GeoJSON features from 0: the third is feature 2.
     let layer = f.geojson(
         "paths.geojson",
-        &[feature("2", &[(20.0, 50.0), (2300.0, 50.0)], ""), feature("b", &[(20.0, 80.0), (2300.0, 80.0)], ""), no_id(110.0)],
+        &[
+            feature("2", &[(20.0, 50.0), (2300.0, 50.0)], ""),
+            feature("b", &[(20.0, 80.0), (2300.0, 80.0)], ""),
+            no_id(110.0),
+        ],
     );
     let r = f.run_in("out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), layer]);
     assert_eq!(r.code, 0, "{}", r.stderr);
@@ -835,9 +868,19 @@ fn a_path_of_too_many_vertices_is_its_error() {
     let f = Fixture::new();
     let n = runout::io::input::paths::MAX_VERTICES + 1;
     let dense: Vec<(f64, f64)> = (0..n).map(|k| (20.0 + 2280.0 * k as f64 / (n - 1) as f64, 50.0)).collect();
-    write_lines(&f.p("dense.gpkg"), Some(EPSG), &[line("dense", &dense), line("plain", &[(20.0, 90.0), (2300.0, 90.0)])]);
-    let r = f.run_in("out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), f.s("dense.gpkg"), "--plots".into(), "false".into()]);
+    write_lines(
+        &f.p("dense.gpkg"),
+        Some(EPSG),
+        &[line("dense", &dense), line("plain", &[(20.0, 90.0), (2300.0, 90.0)])],
+    );
+    let r = f.run_in(
+        "out",
+        &["--dem".into(), f.s("dem.tif"), "--paths".into(), f.s("dense.gpkg"), "--plots".into(), "false".into()],
+    );
     assert_eq!(r.code, 2, "{}", r.stderr);
-    assert_eq!(r.path("dense")["status"], format!("line has {n} vertices, more than the {} a path may have: simplify it (ogr2ogr -simplify 0.5)", n - 1));
+    assert_eq!(
+        r.path("dense")["status"],
+        format!("line has {n} vertices, more than the {} a path may have: simplify it (ogr2ogr -simplify 0.5)", n - 1)
+    );
     assert_eq!(r.path("plain")["status"], "ok");
 }

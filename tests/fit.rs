@@ -157,7 +157,11 @@ fn bad_observations_are_reported_and_left_out() {
     write_points(&d.join("observed.gpkg"), Some(EPSG), &refs);
     let r = fit(d, &[]);
     assert_eq!(r.code, 2, "{}", r.stderr);
-    assert!(r.stderr.contains("the alpha-beta regression of these paths is unusable: alpha falls as beta grows (k1 = -"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("the alpha-beta regression of these paths is unusable: alpha falls as beta grows (k1 = -"),
+        "{}",
+        r.stderr
+    );
     let f = json(&r.out.join("fit.json"));
     assert!(f["regression"]["k1"].as_f64().unwrap() < 0.0, "the statistics are kept: {}", f["regression"]);
     assert!(f["regression"]["unusable"].as_str().unwrap().starts_with("alpha falls as beta grows"));
@@ -195,7 +199,11 @@ fn a_degenerate_regression_keeps_the_gumbel_range() {
     let r = fit(d, &[]);
     assert_eq!(r.code, 2, "{}\n{}", r.stdout, r.stderr);
     // Their beta angles agree to the last digits: R is nil.
-    assert!(r.stderr.contains("the alpha-beta regression of these paths is unusable: R = 0.000, below the 0.3"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("the alpha-beta regression of these paths is unusable: R = 0.000, below the 0.3"),
+        "{}",
+        r.stderr
+    );
     let f = json(&r.out.join("fit.json"));
     let (u, b) = (f["gumbel"]["u"].as_f64().unwrap(), f["gumbel"]["b"].as_f64().unwrap());
     // As for the fit on many slopes: within three sampling errors.
@@ -217,7 +225,11 @@ fn a_degenerate_regression_keeps_the_gumbel_range() {
     // The regression does not: exit 1, naming why, nothing written.
     let reg_run = run(&d.join("regression"), &[&base[..], &["--model", "ab-fit"]].concat());
     assert_eq!(reg_run.code, 1, "{}", reg_run.stderr);
-    assert!(reg_run.stderr.contains("its alpha-beta regression is unusable (R = 0.000, below the 0.3"), "{}", reg_run.stderr);
+    assert!(
+        reg_run.stderr.contains("its alpha-beta regression is unusable (R = 0.000, below the 0.3"),
+        "{}",
+        reg_run.stderr
+    );
     assert!(!d.join("regression").exists());
 }
 
@@ -271,7 +283,18 @@ fn left_out_paths_are_path_error_events() {
     let ev: Vec<serde_json::Value> =
         r.stderr.lines().map(|l| serde_json::from_str(l).unwrap_or_else(|_| panic!("not JSON: {l}"))).collect();
     let errors: Vec<&serde_json::Value> = ev.iter().filter(|e| e["event"] == "path_error").collect();
-    assert!(errors.iter().any(|e| e["path_id"] == "p0" && e["message"].as_str().unwrap().contains("lies above the beta point")), "{}", r.stderr);
-    assert!(ev.iter().any(|e| e["event"] == "warning" && e["message"].as_str().unwrap().contains("observed run-out nowhere")), "{}", r.stderr);
+    assert!(
+        errors
+            .iter()
+            .any(|e| e["path_id"] == "p0" && e["message"].as_str().unwrap().contains("lies above the beta point")),
+        "{}",
+        r.stderr
+    );
+    assert!(
+        ev.iter()
+            .any(|e| e["event"] == "warning" && e["message"].as_str().unwrap().contains("observed run-out nowhere")),
+        "{}",
+        r.stderr
+    );
     assert!(ev.iter().all(|e| e["event"] != "left out"));
 }

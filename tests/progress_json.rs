@@ -111,7 +111,16 @@ fn usage_errors_and_gdals_words_are_json_lines() {
     .unwrap();
     let r = run(
         &d.join("out"),
-        &["--dem", s(&d.join("dem.tif")), "--paths", s(&d.join("paths.geojson")), "--progress", "json", "--plots", "false"],
+        &[
+            "--dem",
+            s(&d.join("dem.tif")),
+            "--paths",
+            s(&d.join("paths.geojson")),
+            "--progress",
+            "json",
+            "--plots",
+            "false",
+        ],
     );
     let ev = events(&r.stderr);
     assert!(

@@ -110,7 +110,11 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
         .as_array()
         .unwrap()
         .iter()
-        .filter(|l| l["source"] == "gpkg" && l["geometry"] != "none" && in_gpkg.layer_by_name(l["name"].as_str().unwrap()).is_ok())
+        .filter(|l| {
+            l["source"] == "gpkg"
+                && l["geometry"] != "none"
+                && in_gpkg.layer_by_name(l["name"].as_str().unwrap()).is_ok()
+        })
         .map(|l| l["title"].as_str().unwrap().to_string())
         .collect();
     let titles: Vec<String> = layers.iter().map(|l| l["name"].as_str().unwrap().to_string()).collect();

@@ -1,7 +1,9 @@
 //! The speed model (docs/science.md section 4) against exact and independent
 //! solutions, and the paper's calibration checks.
 
-use runout::science::analysis::{analyse, Analysis, Bound, Config, PathOverrides, Released, RunoutModel, SpeedConfig, Speeds};
+use runout::science::analysis::{
+    analyse, Analysis, Bound, Config, PathOverrides, Released, RunoutModel, SpeedConfig, Speeds,
+};
 use runout::science::profile::Profile;
 use runout::science::runout::gumbel::Gumbel;
 use runout::science::runout::Runout;
@@ -269,9 +271,15 @@ fn a_flat_crest_gives_the_same_speeds_shifted() {
         let mine = placed.speeds.as_ref().unwrap();
         let ro_c = Runout::at(&crest, &ca.beta, placed.runout.level, x + crest_len).unwrap();
         let released = Released::find(&crest, mine.mu0, &ca.beta).expect("a step steeper than atan(mu0)");
-        let theirs =
-            runout::science::analysis::runout_speeds(&crest, &released, &parabola_plain, &ro_c, (mine.mu0, mine.n), &cfg)
-                .expect("released below the crest");
+        let theirs = runout::science::analysis::runout_speeds(
+            &crest,
+            &released,
+            &parabola_plain,
+            &ro_c,
+            (mine.mu0, mine.n),
+            &cfg,
+        )
+        .expect("released below the crest");
         assert_eq!(theirs.release, 4, "released at the crest's end, x = 20 m (5 m steps)");
         assert!((theirs.s_release - crest_len).abs() < 1e-9);
         assert!((theirs.design.run.friction.mu_bar - mine.design.run.friction.mu_bar).abs() < 2e-4);
@@ -289,7 +297,8 @@ fn a_flat_crest_gives_the_same_speeds_shifted() {
     }
     // Without a step steeper than atan(mu0) above the beta point, no release.
     let flat_top = profile(|x: f64| 2000.0 - 0.15 * x.min(600.0) - 0.02 * (x - 600.0).max(0.0), 1500.0, 10.0);
-    let beta = runout::science::beta::BetaPoint { index: 60, x: 600.0, s: flat_top.s[60], z: flat_top.z[60], beta_deg: 8.5 };
+    let beta =
+        runout::science::beta::BetaPoint { index: 60, x: 600.0, s: flat_top.s[60], z: flat_top.z[60], beta_deg: 8.5 };
     let err = Released::find(&flat_top, 0.2, &beta).unwrap_err();
     assert_eq!(err, SpeedError::NoRelease { mu0: 0.2 });
     assert!(err.to_string().contains("11.3 degrees"), "{err}");

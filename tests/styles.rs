@@ -2,7 +2,10 @@
 //! with the default class breaks, and every style is well-formed QML.
 //! `RUNOUT_BLESS=1 cargo test --test styles` rewrites them.
 
-use runout::app::{job::Job, settings::{InputSettings, Settings}};
+use runout::app::{
+    job::Job,
+    settings::{InputSettings, Settings},
+};
 use runout::io::output::{layers, style};
 use std::path::PathBuf;
 
@@ -23,7 +26,8 @@ const LAYERS: [&str; 12] = [
 
 #[test]
 fn shipped_styles_match_the_default_styles() {
-    let inputs = InputSettings { dem: Some("dem.tif".into()), paths: Some("paths.gpkg".into()), ..InputSettings::default() };
+    let inputs =
+        InputSettings { dem: Some("dem.tif".into()), paths: Some("paths.gpkg".into()), ..InputSettings::default() };
     let settings = Settings { inputs, ..Settings::default() };
     let job = Job::from_settings(settings).unwrap();
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("styles");

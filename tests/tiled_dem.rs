@@ -78,8 +78,12 @@ fn tiles_give_the_profiles_of_the_whole_dem() {
     std::fs::rename(&run_dir, moved.path().join("run")).unwrap();
     let vrt = Dataset::open(moved.path().join("run/dem.vrt")).unwrap();
     let cell: gdal::raster::Buffer<f64> = vrt.rasterband(1).unwrap().read_as((10, 10), (1, 1), (1, 1), None).unwrap();
-    let orig: gdal::raster::Buffer<f64> =
-        Dataset::open(sample().join("dem.tif")).unwrap().rasterband(1).unwrap().read_as((10, 10), (1, 1), (1, 1), None).unwrap();
+    let orig: gdal::raster::Buffer<f64> = Dataset::open(sample().join("dem.tif"))
+        .unwrap()
+        .rasterband(1)
+        .unwrap()
+        .read_as((10, 10), (1, 1), (1, 1), None)
+        .unwrap();
     assert_eq!(cell.data()[0] as f32, orig.data()[0] as f32, "the moved mosaic reads its tiles");
 }
 
@@ -116,7 +120,11 @@ fn overlapping_tiles_must_agree() {
     write(50.0);
     let r = run_with(&tmp.path().join("disagree"), s(&tiles));
     assert_eq!(r.code, 1, "{}", r.stderr);
-    assert!(r.stderr.contains("tile_mid.tif: overlaps the tile") && r.stderr.contains("and disagrees with it"), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("tile_mid.tif: overlaps the tile") && r.stderr.contains("and disagrees with it"),
+        "{}",
+        r.stderr
+    );
     // The two elevations it names are the 50 m apart they were made.
     let words = r.stderr.split("): ").nth(1).unwrap();
     let z: Vec<f64> = words.split(" m").take(2).map(|w| w.rsplit(' ').next().unwrap().parse().unwrap()).collect();

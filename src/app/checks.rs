@@ -64,7 +64,9 @@ pub const MAX_THREADS: usize = 1024;
 pub fn threads(n: Option<usize>) -> Result<usize, FatalError> {
     match n.unwrap_or(0) {
         n @ 0..=MAX_THREADS => Ok(n),
-        n => Err(fatal(format!("--threads {n} is more than runout starts: give at most {MAX_THREADS}, or 0 for one per core"))),
+        n => Err(fatal(format!(
+            "--threads {n} is more than runout starts: give at most {MAX_THREADS}, or 0 for one per core"
+        ))),
     }
 }
 

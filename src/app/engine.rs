@@ -1,22 +1,21 @@
 //! The run: inputs in, every path through profile, beta point and run-out
 //! model in parallel, results in input order.
 
-use crate::science::analysis::{place, with_speeds, PathOverrides};
 use crate::app::error::{fatal, FatalError};
-use crate::io::input::{bad_input, Input, InputError};
-use crate::outcome::{PathError, PathOutcome};
+use crate::app::inputs::Inputs;
+use crate::app::job::Job;
+use crate::app::progress::Reporter;
+use crate::app::terrain::{on_terrain, OnTerrain, TerrainError};
 use crate::io::input::dem::{DemInfo, DemReader};
 use crate::io::input::paths::{read_paths, LayerReport, LayerSpec, VectorFeature};
 use crate::io::input::split;
-use crate::app::inputs::Inputs;
-use crate::app::job::Job;
-use crate::app::terrain::{on_terrain, OnTerrain, TerrainError};
+use crate::io::input::{bad_input, Input, InputError};
+use crate::outcome::{PathError, PathOutcome};
+use crate::science::analysis::{place, with_speeds, PathOverrides};
 use crate::science::profile::{project_onto, ProfileError, SampleError};
-use crate::app::progress::Reporter;
 use geo::Coord;
 use rayon::prelude::*;
 use std::collections::HashMap;
-
 
 /// The outcome of a path that stopped at `error`.
 fn failed(f: &VectorFeature, error: PathError) -> PathOutcome {
@@ -30,9 +29,8 @@ fn failed(f: &VectorFeature, error: PathError) -> PathOutcome {
         profile: None,
         split_x: None,
         analysis: Err(error),
-}
     }
-
+}
 
 /// What a run found before its paths: the DEM, the profile step, the
 /// paths and their split points, and what is worth a warning.
@@ -124,8 +122,7 @@ pub fn open_inputs(inputs: &Inputs, cache_mb: usize, to: &str) -> Result<Opened,
     let gdal_mb = (cache_mb - cache_mb / 4).max(1);
     gdal::config::set_config_option("GDAL_CACHEMAX", &gdal_mb.to_string())
         .map_err(|e| fatal(format!("cannot set GDAL's cache: {e}")))?;
-    let dem =
-        DemInfo::open(&inputs.dem, inputs.dem_crs.as_deref())?.with_tile_cache((cache_mb - gdal_mb) << 20);
+    let dem = DemInfo::open(&inputs.dem, inputs.dem_crs.as_deref())?.with_tile_cache((cache_mb - gdal_mb) << 20);
     let srs = dem.srs();
     let mut layer_report = LayerReport { warnings: dem.warnings.clone() };
     let spec = LayerSpec {
@@ -138,7 +135,9 @@ pub fn open_inputs(inputs: &Inputs, cache_mb: usize, to: &str) -> Result<Opened,
     };
     let features = read_paths(&spec, &srs, &mut layer_report)?;
     if features.is_empty() {
-        return Err(bad_input(Input::Paths, &inputs.paths, format!("holds no features: there is no path to {to}")).into());
+        return Err(
+            bad_input(Input::Paths, &inputs.paths, format!("holds no features: there is no path to {to}")).into()
+        );
     }
     let ds = profile_step(inputs.ds_asked, dem.geometry.cell_size(), &mut layer_report.warnings)?;
     let splits = split::read_and_assign(

@@ -3,8 +3,8 @@
 //! only that path.
 
 use crate::io::input::InputError;
-use crate::io::output::folder::FolderError;
 use crate::io::output::error::OutputError;
+use crate::io::output::folder::FolderError;
 use thiserror::Error;
 
 /// An error that stops the whole command.

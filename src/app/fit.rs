@@ -1,14 +1,11 @@
 //! `runout fit`: calibrate a mountain range from observed extreme run-outs
 //! (docs/science.md section 2, and section 3 for the regression).
 
-
-
-
 use crate::app::engine::{for_each_path, open_inputs, Opened};
-use crate::app::terrain::on_terrain;
 use crate::app::error::{fatal, FatalError};
 use crate::app::inputs::Inputs;
 use crate::app::settings::InputSettings;
+use crate::app::terrain::on_terrain;
 use crate::io::input::fit_file::{FitFile, GumbelSummary, RegressionSummary};
 use crate::io::input::paths::{read_points, LayerReport, LayerSpec, VectorFeature};
 use crate::io::input::{split, Input};
@@ -113,7 +110,10 @@ fn match_points(
             match index.get(pt.id.as_str()) {
                 Some(&i) => Some(i),
                 None => {
-                    notes.push(LeftOut::point(format!("observed run-out {}: no path has id {}; left out", pt.id, pt.id)));
+                    notes.push(LeftOut::point(format!(
+                        "observed run-out {}: no path has id {}; left out",
+                        pt.id, pt.id
+                    )));
                     None
                 }
             }
@@ -162,10 +162,14 @@ pub fn fit(
     reporter: &crate::app::progress::Reporter,
 ) -> Result<FitReport, FatalError> {
     if !(settings.match_max_dist > 0.0 && settings.match_max_dist.is_finite()) {
-        return Err(fatal(format!("--match-max-dist must be a positive number of metres, not {}", settings.match_max_dist)));
+        return Err(fatal(format!(
+            "--match-max-dist must be a positive number of metres, not {}",
+            settings.match_max_dist
+        )));
     }
     let threads = crate::app::checks::threads(settings.threads)?;
-    let Opened { dem, ds, features: paths, splits, duplicate_of, mut warnings } = open_inputs(inputs, crate::app::checks::cache_mb(None)?, "fit")?;
+    let Opened { dem, ds, features: paths, splits, duplicate_of, mut warnings } =
+        open_inputs(inputs, crate::app::checks::cache_mb(None)?, "fit")?;
     let mut report = LayerReport { warnings: Vec::new() };
     let points = read_points(
         &LayerSpec {
@@ -400,7 +404,9 @@ pub fn write(report: &FitReport, dir: &std::path::Path, out: &std::path::Path) -
     }
     let svg = gumbel_plot::gumbel_paper(&report.least_squares);
     let failed = |name: &str, e: WriteError| OutputError::write(out.join(name), e);
-    let json = serde_json::to_string_pretty(&report.fit).map_err(|e| failed("fit.json", WriteError::Content(e.to_string())))? + "\n";
+    let json = serde_json::to_string_pretty(&report.fit)
+        .map_err(|e| failed("fit.json", WriteError::Content(e.to_string())))?
+        + "\n";
     std::fs::write(dir.join("fit.json"), &json).map_err(|e| failed("fit.json", e.into()))?;
     crate::io::output::csv::write(&table, &dir.join("fit_paths.csv")).map_err(|e| failed("fit_paths.csv", e))?;
     std::fs::write(dir.join("fit_gumbel.svg"), &svg).map_err(|e| failed("fit_gumbel.svg", e.into()))?;

@@ -34,10 +34,16 @@ impl Inputs {
     pub fn from_settings(s: InputSettings, command: &str) -> Result<Inputs, FatalError> {
         let path_str = |p: PathBuf| p.to_string_lossy().into_owned();
         let dem = s.dem.map(path_str).ok_or_else(|| {
-            fatal(format!("no DEM: give --dem RASTER{}", if command == "run" { " or dem = \"...\" in the job file" } else { "" }))
+            fatal(format!(
+                "no DEM: give --dem RASTER{}",
+                if command == "run" { " or dem = \"...\" in the job file" } else { "" }
+            ))
         })?;
         let paths = s.paths.map(path_str).ok_or_else(|| {
-            fatal(format!("no paths: give --paths LAYER{}", if command == "run" { " or paths = \"...\" in the job file" } else { "" }))
+            fatal(format!(
+                "no paths: give --paths LAYER{}",
+                if command == "run" { " or paths = \"...\" in the job file" } else { "" }
+            ))
         })?;
         let beta_angle = s.beta_angle.unwrap_or(10.0);
         if !(beta_angle > 0.0 && beta_angle < 90.0) {

@@ -209,7 +209,9 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
                     crate::app::checks::shown(*bad)
                 )));
             }
-            if let Some(p) = probabilities.iter().enumerate().find(|(i, p)| probabilities[..*i].contains(p)).map(|x| x.1) {
+            if let Some(p) =
+                probabilities.iter().enumerate().find(|(i, p)| probabilities[..*i].contains(p)).map(|x| x.1)
+            {
                 return Err(fatal(format!("--p: probability {p} is given twice: each scenario once")));
             }
             let (name, distribution) = match (&s.fit, s.u, s.b, &s.range) {
@@ -259,10 +261,6 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
         }
     })
 }
-
-
-
-
 
 /// D_air of the maximum-drag bound: eq. 10 from the flow when its inputs
 /// are given, else --d-air (default 1/3333 per m).

@@ -6,8 +6,8 @@
 use crate::app::error::FatalError;
 use crate::app::progress::Reporter;
 use crate::app::run_output::{scenario_names, settings_json, RunOutput};
-use crate::app::{job::Job, settings::Settings};
 use crate::app::shard_file::Shards;
+use crate::app::{job::Job, settings::Settings};
 use crate::io::output::folder::{Manifest, RunFolder};
 use std::path::PathBuf;
 
@@ -26,7 +26,9 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
     }
     let mut shards = Shards::open(&dirs)?;
     let mut settings: Settings = serde_json::from_value(shards.settings.clone()).map_err(|e| {
-        FatalError::Shard(format!("the shards' settings cannot be read ({e}): run the shards and merge with one version"))
+        FatalError::Shard(format!(
+            "the shards' settings cannot be read ({e}): run the shards and merge with one version"
+        ))
     })?;
     settings.inputs.out = Some(out);
     settings.threads = threads;

@@ -4,8 +4,8 @@
 pub mod checks;
 pub mod commands;
 pub mod engine;
-pub mod exit;
 pub mod error;
+pub mod exit;
 pub mod fit;
 pub mod inputs;
 pub mod job;

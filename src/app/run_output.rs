@@ -4,8 +4,8 @@
 use crate::app::engine::Prepared;
 use crate::app::error::FatalError;
 use crate::app::exit;
-use crate::app::progress::Reporter;
 use crate::app::job::Job;
+use crate::app::progress::Reporter;
 use crate::io::output::error::{OutputError, WriteError};
 use crate::io::output::folder::{Manifest, RunFolder};
 use crate::io::output::run_writer::{RunStart, RunWriter};
@@ -59,7 +59,13 @@ impl<'a> RunOutput<'a> {
                 || prepared.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),
         };
         let writer = RunWriter::create(&job.outputs, &job.science.zones, &summary, start, folder.path(), folder.out())?;
-        Ok(RunOutput { writer, tally: Tally::default(), ds: prepared.ds, model: job.science.model.name(), writing: 0.0 })
+        Ok(RunOutput {
+            writer,
+            tally: Tally::default(),
+            ds: prepared.ds,
+            model: job.science.model.name(),
+            writing: 0.0,
+        })
     }
 
     /// Says what went wrong with the chunk's paths and writes them.

@@ -151,8 +151,8 @@ impl OutcomeWriter {
 
     pub fn append(&mut self, chunk: &[PathOutcome]) -> Result<(), WriteError> {
         for r in chunk {
-            let bytes = postcard::to_stdvec(r)
-                .map_err(|e| WriteError::Content(format!("cannot encode {}: {e}", r.label())))?;
+            let bytes =
+                postcard::to_stdvec(r).map_err(|e| WriteError::Content(format!("cannot encode {}: {e}", r.label())))?;
             let len = (bytes.len() as u64).to_le_bytes();
             self.file.write_all(&len)?;
             self.file.write_all(&bytes)?;
@@ -210,7 +210,8 @@ impl OutcomeReader {
         if self.left == 0 {
             return Ok(None);
         }
-        let damaged = |what: String| shard_error(format!("{} is damaged ({what}): run the shard again", self.path.display()));
+        let damaged =
+            |what: String| shard_error(format!("{} is damaged ({what}): run the shard again", self.path.display()));
         let mut len = [0u8; 8];
         self.file.read_exact(&mut len).map_err(|e| damaged(e.to_string()))?;
         let len = u64::from_le_bytes(len) as usize;

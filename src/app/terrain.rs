@@ -150,4 +150,3 @@ pub fn on_terrain(f: &VectorFeature, reader: &DemReader, ds: f64, extend_m: f64)
         Err(e) => Err(TerrainError { line: Some((line, reversed)), error: e.into() }),
     }
 }
-

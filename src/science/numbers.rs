@@ -17,4 +17,3 @@ pub fn shown(v: f64) -> String {
         plain
     }
 }
-

@@ -279,7 +279,9 @@ impl DemInfo {
                         | gdal::raster::GdalDataType::UInt16
                         | gdal::raster::GdalDataType::Int16
                 ),
-            crs_wkt: srs.to_wkt().map_err(|e| bad_input(Input::Dem, path, format!("cannot write its CRS as WKT: {e}")))?,
+            crs_wkt: srs
+                .to_wkt()
+                .map_err(|e| bad_input(Input::Dem, path, format!("cannot write its CRS as WKT: {e}")))?,
             crs_name: crs::describe(&srs),
             cells_hash,
             warnings,

@@ -146,4 +146,3 @@ impl FitFile {
         Gumbel { u: self.gumbel.u, b: self.gumbel.b }
     }
 }
-

@@ -1,7 +1,6 @@
 //! Reading the inputs through GDAL: the terrain model, the path lines and
 //! the split points, all brought into the DEM's CRS.
 
-
 pub mod dem;
 pub mod error;
 pub mod fit_file;

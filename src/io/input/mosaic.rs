@@ -164,10 +164,10 @@ fn check_overlaps(files: &[PathBuf], datasets: &[Dataset], tiles: &[Tile]) -> Re
     for (i, t) in tiles.iter().enumerate() {
         for other in index.locate_in_envelope_intersecting(t.bbox).filter(|o| o.data > i) {
             let (a, b) = (t.bbox, other.geom().envelope());
-            let (lo, hi) = ([a.lower()[0].max(b.lower()[0]), a.lower()[1].max(b.lower()[1])], [
-                a.upper()[0].min(b.upper()[0]),
-                a.upper()[1].min(b.upper()[1]),
-            ]);
+            let (lo, hi) = (
+                [a.lower()[0].max(b.lower()[0]), a.lower()[1].max(b.lower()[1])],
+                [a.upper()[0].min(b.upper()[0]), a.upper()[1].min(b.upper()[1])],
+            );
             if !(hi[0] > lo[0] && hi[1] > lo[1]) {
                 continue; // They touch, no more.
             }

@@ -1,8 +1,8 @@
 //! CSV tables: a header row of field names, then one row per record,
 //! appended as the run's paths finish, never held whole in memory.
 
-use crate::io::output::error::WriteError;
 use super::table::{formula_like, push_cell, Field, Kind, Table, Value};
+use crate::io::output::error::WriteError;
 use std::fs::File;
 use std::path::Path;
 

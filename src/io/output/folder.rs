@@ -4,10 +4,10 @@
 //! A lock beside it keeps two runs apart; leftovers of a killed run are
 //! removed by the next; a folder runout did not write is never replaced.
 
-use serde::Serialize;
-use std::fs::{self, File};
 use crate::io::output::error::WriteError;
 use crate::io::words::io_words;
+use serde::Serialize;
+use std::fs::{self, File};
 use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -221,7 +221,8 @@ fn check_replaceable(out: &Path, kind: &str) -> Result<(), FolderError> {
     }
     let listed: std::collections::HashSet<&str> =
         manifest["files"].as_array().into_iter().flatten().filter_map(|f| f["name"].as_str()).collect();
-    let strangers: Vec<String> = present.into_iter().filter(|f| f != MANIFEST && !listed.contains(f.as_str())).collect();
+    let strangers: Vec<String> =
+        present.into_iter().filter(|f| f != MANIFEST && !listed.contains(f.as_str())).collect();
     if !strangers.is_empty() {
         return Err(fail(format!(
             "--out {} holds files its run did not write ({}): runout replaces a folder only when it holds nothing but its own files; move them away, or choose another --out",

@@ -3,9 +3,9 @@
 //! millions of them, and building a JSON tree for each costs more than the
 //! rest of the file.
 
-use crate::io::output::error::WriteError;
 use super::table::{rounded, Kind, Shape, Table, Value};
 use crate::io::crs;
+use crate::io::output::error::WriteError;
 use gdal::spatial_ref::SpatialRef;
 use geo::Coord;
 use std::io::Write;

@@ -1,7 +1,7 @@
 //! A GeoPackage holding the map layers in the DEM's CRS.
 
-use crate::io::output::error::WriteError;
 use super::table::{rounded, Kind, Shape, ShapeKind, Table, Value};
+use crate::io::output::error::WriteError;
 use gdal::spatial_ref::SpatialRef;
 use gdal::vector::{FieldDefn, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType};
 use gdal::DriverManager;
@@ -91,7 +91,12 @@ impl GeoPackage {
     }
 
     /// As `create`, with OGR's driver `driver` ("GPKG", "FlatGeobuf").
-    pub fn create_with(driver: &str, path: &Path, srs: &SpatialRef, tables: &[&Table]) -> Result<GeoPackage, WriteError> {
+    pub fn create_with(
+        driver: &str,
+        path: &Path,
+        srs: &SpatialRef,
+        tables: &[&Table],
+    ) -> Result<GeoPackage, WriteError> {
         let err = with_gdal_message;
         gdal::config::set_config_option("OGR_CURRENT_DATE", FIXED_DATE).map_err(err)?;
         let transactions = driver == "GPKG";

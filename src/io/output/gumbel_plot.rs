@@ -1,8 +1,8 @@
 //! The run-out ratios on Gumbel paper: sorted ratio against the reduced
 //! variate -ln(-ln p) of its plotting position, with the fitted line.
 
-use crate::science::calibration::{reduced_variate, LeastSquaresFit};
 use crate::io::output::svg::{Axis, Chart};
+use crate::science::calibration::{reduced_variate, LeastSquaresFit};
 
 pub fn gumbel_paper(fit: &LeastSquaresFit) -> String {
     let pts: Vec<(f64, f64)> = fit.points.iter().map(|&(p, x)| (reduced_variate(p), x)).collect();

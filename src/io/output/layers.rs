@@ -2,13 +2,13 @@
 //! column is bound to the function that fills it, once for CSV, GeoJSON and
 //! GeoPackage alike.
 
-use crate::io::output::error::WriteError;
 use super::csv::Emit;
 use super::table::{col, fields, values, values_into, Column, Field, Kind, Shape, ShapeKind, Table, Value};
+use crate::io::output::error::WriteError;
 use crate::io::output::layer::{Layer, Quantity};
 use crate::io::output::options::OutputOptions;
-use crate::science::analysis::{Analysis, Bound, Placed, Scenario, Speeds, ZoneConfig};
 use crate::outcome::PathOutcome;
+use crate::science::analysis::{Analysis, Bound, Placed, Scenario, Speeds, ZoneConfig};
 use crate::science::profile::Profile;
 use crate::science::runout::Level;
 use crate::science::zones::{pressure_kpa, Classes, Stretch};
@@ -22,7 +22,6 @@ const BOOL: Kind = Kind::Bool;
 const fn real(decimals: usize) -> Kind {
     Kind::Real(decimals)
 }
-
 
 fn analysed(r: &PathOutcome) -> Option<(&Profile, &Analysis)> {
     r.profile.as_ref().zip(r.analysis.as_ref().ok())
@@ -489,12 +488,7 @@ struct ZoneLayer<'a> {
 }
 
 impl<'a> ZoneLayer<'a> {
-    fn new(
-        lines: Layer,
-        polygons: Layer,
-        columns: Vec<Column<ZoneRow<'a>>>,
-        classes: &'a Classes,
-    ) -> Self {
+    fn new(lines: Layer, polygons: Layer, columns: Vec<Column<ZoneRow<'a>>>, classes: &'a Classes) -> Self {
         ZoneLayer {
             lines: Table::of(lines.name(), &columns, Some(ShapeKind::Line)),
             polygons: Table::of(polygons.name(), &columns, Some(ShapeKind::MultiPolygon)),
@@ -526,9 +520,14 @@ impl<'a> ZoneLayer<'a> {
 
 pub fn zones(results: &[PathOutcome], opts: &OutputOptions, zone_cfg: &ZoneConfig) -> Zones {
     let bound = zone_cfg.bound.name();
-    let mut speed = ZoneLayer::new(Layer::SpeedZones, Layer::SpeedZonePolygons, speed_zone_columns(false), &zone_cfg.speed);
-    let mut pressure =
-        ZoneLayer::new(Layer::PressureZones, Layer::PressureZonePolygons, pressure_zone_columns(false), &zone_cfg.pressure);
+    let mut speed =
+        ZoneLayer::new(Layer::SpeedZones, Layer::SpeedZonePolygons, speed_zone_columns(false), &zone_cfg.speed);
+    let mut pressure = ZoneLayer::new(
+        Layer::PressureZones,
+        Layer::PressureZonePolygons,
+        pressure_zone_columns(false),
+        &zone_cfg.pressure,
+    );
     let mut speed_env =
         ZoneLayer::new(Layer::SpeedEnvelope, Layer::SpeedEnvelopePolygons, speed_zone_columns(true), &zone_cfg.speed);
     let mut pressure_env = ZoneLayer::new(

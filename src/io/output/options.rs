@@ -97,4 +97,3 @@ pub enum PlotFormat {
     Svg,
     Png,
 }
-

@@ -40,7 +40,8 @@ fn pixmap(svg: &str) -> Result<tiny_skia::Pixmap, WriteError> {
         )
     })?;
     let opts = usvg::Options { fontdb, ..usvg::Options::default() };
-    let tree = usvg::Tree::from_str(svg, &opts).map_err(|e| WriteError::Content(format!("cannot read the plot's SVG: {e}")))?;
+    let tree = usvg::Tree::from_str(svg, &opts)
+        .map_err(|e| WriteError::Content(format!("cannot read the plot's SVG: {e}")))?;
     let size = tree.size();
     let (w, h) = ((size.width() * SCALE).ceil() as u32, (size.height() * SCALE).ceil() as u32);
     let mut pixmap = tiny_skia::Pixmap::new(w, h).ok_or_else(|| WriteError::Content("the plot has no size".into()))?;

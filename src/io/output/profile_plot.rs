@@ -3,8 +3,8 @@
 //! and the design (and maximum-drag) speed along the path below.
 
 use super::svg::{document, Axis, Chart};
-use crate::science::analysis::Bound;
 use crate::outcome::PathOutcome;
+use crate::science::analysis::Bound;
 
 /// Colours of the run-out levels, in model order.
 const LEVEL_COLOURS: [&str; 8] =

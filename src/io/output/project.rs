@@ -5,8 +5,8 @@
 //! Every source is relative to the project, so the folder can be moved.
 
 use crate::io::output::layer::{Geometry, Layer, ZONES_GROUP};
-use crate::io::output::style::{self, xml, Style};
 use crate::io::output::options::OutputOptions;
+use crate::io::output::style::{self, xml, Style};
 use crate::science::analysis::ZoneConfig;
 use std::fmt::Write;
 use std::path::{Component, Path, PathBuf};

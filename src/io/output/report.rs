@@ -6,9 +6,9 @@
 //!
 //! The page is well-formed XML (polyglot HTML5), so any XML parser reads it.
 
-use crate::io::output::error::WriteError;
 use super::svg::escape as esc;
 use super::table::{format_real, Table, Value};
+use crate::io::output::error::WriteError;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::fs::File;
@@ -89,7 +89,12 @@ struct Tally {
 impl ReportFile {
     /// `settings` are (name, value) pairs; `inline`: the plots go into the
     /// page (a run of at most `MAX_INLINE_PLOTS` paths), else they are linked.
-    pub fn create(path: &Path, title: &str, settings: &[(String, String)], inline: bool) -> Result<ReportFile, WriteError> {
+    pub fn create(
+        path: &Path,
+        title: &str,
+        settings: &[(String, String)],
+        inline: bool,
+    ) -> Result<ReportFile, WriteError> {
         let part = |k: &str| Part::create(path.with_extension(format!("html.{k}.part")));
         Ok(ReportFile {
             path: path.to_path_buf(),

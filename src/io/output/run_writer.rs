@@ -2,16 +2,16 @@
 //! `folder`: the whole run is swapped into `--out` at the end), a chunk of
 //! paths at a time, each file beside the others.
 
-use crate::science::analysis::ZoneConfig;
+use crate::io::output::error::{OutputError, WriteError};
+use crate::io::output::layer::Layer;
 use crate::io::output::options::{OutputOptions, PlotFormat};
+use crate::io::output::table::{self, Table};
+use crate::io::output::{csv, folder, geojson, gpkg, layers, png, profile_plot, project, report, style};
 use crate::outcome::PathOutcome;
+use crate::science::analysis::ZoneConfig;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use crate::io::output::error::{OutputError, WriteError};
-use crate::io::output::layer::Layer;
-use crate::io::output::table::{self, Table};
-use crate::io::output::{csv, folder, geojson, gpkg, layers, png, profile_plot, project, report, style};
 
 /// The tables of one chunk of paths, each row's values computed once.
 struct ChunkTables {
@@ -153,7 +153,9 @@ impl GpkgThread {
     fn wait(&mut self) -> Result<(gpkg::GeoPackage, GpkgTime), WriteError> {
         drop(self.queue.take());
         match self.thread.take() {
-            Some(t) => t.join().unwrap_or_else(|_| Err(WriteError::Gdal("the GeoPackage writer stopped (internal error)".into()))),
+            Some(t) => t
+                .join()
+                .unwrap_or_else(|_| Err(WriteError::Gdal("the GeoPackage writer stopped (internal error)".into()))),
             None => Err(WriteError::Gdal("the GeoPackage writer has already stopped".into())),
         }
     }
@@ -235,9 +237,10 @@ impl<'a> RunWriter<'a> {
         };
         use crate::io::output::options::{OutputKind as K, VectorFormat as F};
         let empty = ChunkTables::of(&[], &[], opts, zone_cfg);
-        let srs = crate::io::crs::traditional(
-            gdal::spatial_ref::SpatialRef::from_wkt(&start.crs_wkt).map_err(|e| OutputError::write(out, WriteError::Gdal(format!("the DEM's CRS cannot be written ({e})"))))?,
-        );
+        let srs =
+            crate::io::crs::traditional(gdal::spatial_ref::SpatialRef::from_wkt(&start.crs_wkt).map_err(|e| {
+                OutputError::write(out, WriteError::Gdal(format!("the DEM's CRS cannot be written ({e})")))
+            })?);
         let wanted =
             Wanted { polygons: start.polygons, zones: opts.wants(K::Zones), envelope: opts.wants(K::Envelope) };
         let gpkg_layers = empty.gpkg_layers(wanted);
@@ -378,7 +381,9 @@ impl<'a> RunWriter<'a> {
         rayon::scope(|s| {
             let (svgs, plots, run) = (&svgs, &plots, &run);
             if let Some(f) = speeds_csv {
-                s.spawn(move |_| run("speeds.csv", &mut || f.rows(|emit| layers::speed_rows(results, opts, zone_cfg, emit))));
+                s.spawn(move |_| {
+                    run("speeds.csv", &mut || f.rows(|emit| layers::speed_rows(results, opts, zone_cfg, emit)))
+                });
             }
             if let Some(f) = profiles_csv {
                 s.spawn(move |_| run("profiles.csv", &mut || f.rows(|emit| layers::profile_rows(results, emit))));
@@ -499,8 +504,7 @@ impl<'a> RunWriter<'a> {
                 }
                 None => project::relative_source(&dem_path, &dir),
             };
-            let input =
-                project::ProjectInput {
+            let input = project::ProjectInput {
                 dem_source,
                 crs_wkt: &crs_wkt,
                 layers: &gpkg_names,

@@ -2,10 +2,10 @@
 //! beside each GeoJSON file (QGIS loads `name.qml` with `name.geojson`) and
 //! into the GeoPackage's `layer_styles` table (QGIS's default style there).
 
-use crate::io::output::layer::{Geometry, Layer, Quantity, Styling};
-use crate::science::analysis::ZoneConfig;
 use super::table::{boolean, text, timestamp, Table};
+use crate::io::output::layer::{Geometry, Layer, Quantity, Styling};
 use crate::io::output::options::OutputOptions;
+use crate::science::analysis::ZoneConfig;
 
 /// Colours for ordered classes, light to dark (RGB).
 const RAMP: [(u8, u8, u8); 6] =
