@@ -42,8 +42,9 @@ pub struct Prepared {
     splits: Vec<Vec<Coord<f64>>>,
     duplicate_of: HashMap<usize, usize>,
     pub warnings: Vec<String>,
-    /// The whole layer's paths (every shard's), for `runout merge`.
-    pub layer: crate::app::shard_file::LayerPrint,
+    /// The fingerprint of the inputs (the whole layer, every shard's),
+    /// where it was asked for: for `runout merge`.
+    pub layer: Option<crate::app::shard_file::LayerPrint>,
     /// Time spent in each stage of the science, summed over the threads.
     pub stages: StageTimes,
 }
@@ -152,10 +153,11 @@ pub fn open_inputs(inputs: &Inputs, cache_mb: usize, to: &str) -> Result<Opened,
     Ok(Opened { dem, ds, features, splits, duplicate_of, warnings: layer_report.warnings })
 }
 
-/// Opens a run's inputs and keeps its shard's paths.
-pub fn prepare(job: &Job) -> Result<Prepared, FatalError> {
+/// Opens a run's inputs and keeps its shard's paths; `fingerprint`: the
+/// inputs' fingerprint is wanted (a shard keeps it, merge checks it).
+pub fn prepare(job: &Job, fingerprint: bool) -> Result<Prepared, FatalError> {
     let Opened { dem, ds, features, splits, duplicate_of, warnings } = open_inputs(&job.inputs, job.cache_mb, "run")?;
-    let layer = crate::app::shard_file::LayerPrint::of(&features, &splits, &dem);
+    let layer = fingerprint.then(|| crate::app::shard_file::LayerPrint::of(&features, &splits, &dem));
     // Duplicates are found over the whole layer; a shard keeps its share.
     let features = match job.shard {
         Some(shard) => features.into_iter().filter(|f| shard.contains(&f.id)).collect(),

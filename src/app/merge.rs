@@ -35,11 +35,12 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
     let job = Job::from_settings(settings.clone())?;
     let folder = RunFolder::begin(&job.inputs.out, "run")?;
     let started = std::time::Instant::now();
-    let prepared = crate::app::engine::prepare(&job)?;
-    if prepared.layer != shards.layer {
+    let prepared = crate::app::engine::prepare(&job, true)?;
+    let now = prepared.layer.expect("asked for");
+    if now != shards.layer {
         return Err(FatalError::Shard(format!(
             "the inputs are not the ones the shards ran on ({} changed): merge before they change, or run the shards again",
-            shards.layer.differences(&prepared.layer).join(", ")
+            shards.layer.differences(&now).join(", ")
         )));
     }
     reporter.start("merge", prepared.features.len(), &scenario_names(&job), &job.inputs.out);

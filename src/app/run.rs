@@ -43,7 +43,7 @@ pub fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> R
     // The lock first, so that a second run into the same folder stops at once.
     let folder = RunFolder::begin(&job.inputs.out, "run")?;
     let started = std::time::Instant::now();
-    let prepared = crate::app::engine::prepare(&job)?;
+    let prepared = crate::app::engine::prepare(&job, job.shard.is_some())?;
     let read = started.elapsed().as_secs_f64();
     reporter.start("run", prepared.features.len(), &scenario_names(&job), &job.inputs.out);
     let mut output = RunOutput::create(&job, &prepared, &folder, reporter)?;
@@ -62,8 +62,8 @@ pub fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> R
     if let Some(w) = prepared.dem.artefact_warning() {
         reporter.say("warning", &w);
     }
-    if let (Some(o), Some(shard)) = (outcomes, job.shard) {
-        o.finish(shard, prepared.layer, settings_json(&settings)).map_err(shard_file)?;
+    if let (Some(o), Some(shard), Some(layer)) = (outcomes, job.shard, prepared.layer) {
+        o.finish(shard, layer, settings_json(&settings)).map_err(shard_file)?;
     }
     let mut inputs = job.inputs.files();
     inputs.extend(job_file.map(|p| p.display().to_string()));

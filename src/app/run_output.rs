@@ -46,7 +46,8 @@ impl<'a> RunOutput<'a> {
             crs_wkt: prepared.dem.crs_wkt.clone(),
             dem_path: &prepared.dem.path,
             ids: prepared.features.iter().map(|f| f.id.as_str()).collect(),
-            dem_vrt: match &prepared.dem.tiles {
+            // Only the project reads it.
+            dem_vrt: match prepared.dem.tiles.as_ref().filter(|_| job.outputs.project) {
                 Some(index) => Some(crate::io::input::mosaic::vrt_bytes(index).map_err(|e| {
                     OutputError::write(
                         folder.out().join("dem.vrt"),

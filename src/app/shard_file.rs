@@ -15,7 +15,7 @@ fn shard_error(msg: impl Into<String>) -> FatalError {
 use crate::app::shard::Shard;
 use crate::io::input::dem::DemInfo;
 use crate::io::input::paths::VectorFeature;
-use crate::outcome::{stable_hash, PathOutcome};
+use crate::outcome::{stable_hash, PathOutcome, StableHasher};
 use geo::Coord;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -45,45 +45,59 @@ pub struct LayerPrint {
     pub geometry_hash: u64,
     /// Of the split points each path took.
     pub splits_hash: u64,
-    /// Of the DEM: its size, transform and CRS, and 25 of its cells.
+    /// Of the DEM: its size, transform and CRS, and a 5 x 5 sample of its cells.
     pub dem_hash: u64,
 }
 
 impl LayerPrint {
     pub fn of(features: &[VectorFeature], splits: &[Vec<Coord<f64>>], dem: &DemInfo) -> LayerPrint {
-        let (mut ids, mut geometry, mut split_text) = (String::new(), String::new(), String::new());
+        let (mut ids, mut geometry, mut split_points, mut terrain) =
+            (StableHasher::new(), StableHasher::new(), StableHasher::new(), StableHasher::new());
         for f in features {
-            ids.push_str(&f.id);
-            ids.push('\n');
+            ids.write(f.id.as_bytes());
+            ids.write(b"\n");
             match &f.coords {
-                Ok(c) => c.iter().for_each(|p| geometry.push_str(&format!("{:x} {:x};", p.x.to_bits(), p.y.to_bits()))),
-                Err(e) => geometry.push_str(&e.to_string()),
+                Ok(c) => c.iter().for_each(|p| {
+                    geometry.write_f64(p.x);
+                    geometry.write_f64(p.y);
+                }),
+                Err(e) => geometry.write(e.to_string().as_bytes()),
             }
-            geometry.push_str(&format!("|{:?}|{}\n", f.attributes, f.name));
+            let a = &f.attributes;
+            for v in [
+                a.as_ref().ok().and_then(|a| a.mu0),
+                a.as_ref().ok().and_then(|a| a.n),
+                a.as_ref().ok().and_then(|a| a.width),
+            ] {
+                geometry.write_f64(v.unwrap_or(f64::NAN));
+            }
+            if let Err(e) = a {
+                geometry.write(e.to_string().as_bytes());
+            }
+            geometry.write(f.name.as_bytes());
+            geometry.write(b"\n");
         }
         for (i, pts) in splits.iter().enumerate() {
             for p in pts {
-                split_text.push_str(&format!("{i} {:x} {:x}\n", p.x.to_bits(), p.y.to_bits()));
+                split_points.write(&(i as u64).to_le_bytes());
+                split_points.write_f64(p.x);
+                split_points.write_f64(p.y);
             }
         }
         let g = &dem.geometry;
-        let dem_text = format!(
-            "{} {} {:x} {:x} {:x} {:x} {:x} {}",
-            g.cols,
-            g.rows,
-            g.origin_x.to_bits(),
-            g.origin_y.to_bits(),
-            g.cell_x.to_bits(),
-            g.cell_y.to_bits(),
-            dem.cells_hash,
-            dem.crs_wkt
-        );
+        terrain.write(&(g.cols as u64).to_le_bytes());
+        terrain.write(&(g.rows as u64).to_le_bytes());
+        for v in [g.origin_x, g.origin_y, g.cell_x, g.cell_y] {
+            terrain.write_f64(v);
+        }
+        terrain.write(&dem.cells_hash.to_le_bytes());
+        terrain.write(dem.crs_wkt.as_bytes());
         LayerPrint {
             paths: features.len(),
-            ids_hash: stable_hash(&ids),
-            geometry_hash: stable_hash(&geometry),
-            splits_hash: stable_hash(&split_text),
-            dem_hash: stable_hash(&dem_text),
+            ids_hash: ids.finish(),
+            geometry_hash: geometry.finish(),
+            splits_hash: split_points.finish(),
+            dem_hash: terrain.finish(),
         }
     }
 

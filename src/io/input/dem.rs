@@ -133,8 +133,8 @@ pub struct DemInfo {
     /// The DEM's CRS as WKT (given by `--dem-crs` where the file has none).
     pub crs_wkt: String,
     pub crs_name: String,
-    /// The bits of 25 cells on a 5 x 5 grid over the raster, hashed: with
-    /// its size, transform and CRS, what tells this DEM from another
+    /// A 5 x 5 sample of its cells over the whole raster, hashed: with its
+    /// size, transform and CRS, what tells this DEM from another
     /// (`runout merge` checks that the shards read the same).
     pub cells_hash: u64,
     /// What opening it found worth saying (a CRS overridden by --dem-crs).
@@ -224,21 +224,19 @@ impl DemInfo {
         // Cells read now: a DEM whose cells cannot be read at all (a VRT
         // whose source is missing) stops the run before anything is
         // written, rather than failing every path.
-        let mut cells = String::new();
-        for (i, j) in (1..=5).flat_map(|i| (1..=5).map(move |j| (i, j))) {
-            let at = ((cols * i / 6) as isize, (rows * j / 6) as isize);
-            match band.read_as::<f64>(at, (1, 1), (1, 1), None) {
-                Ok(b) => cells.push_str(&format!("{:016x}\n", b.data().first().copied().unwrap_or(f64::NAN).to_bits())),
-                Err(e) => {
-                    return Err(bad_input(
-                        Input::Dem,
-                        path,
-                        format!("its cells cannot be read{}: check the files it refers to", super::gdal_reason(&e)),
-                    ))
-                }
-            }
-        }
-        let cells_hash = crate::outcome::stable_hash(&cells);
+        // One read of a 5 x 5 sample over the whole raster (GDAL takes it
+        // from the smallest overview where there is one: a request or two
+        // for a cloud-optimised GeoTIFF on a server).
+        let sample = band.read_as::<f64>((0, 0), (cols, rows), (5, 5), None).map_err(|e| {
+            bad_input(
+                Input::Dem,
+                path,
+                format!("its cells cannot be read{}: check the files it refers to", super::gdal_reason(&e)),
+            )
+        })?;
+        let mut cells = crate::outcome::StableHasher::new();
+        sample.data().iter().for_each(|v| cells.write_f64(*v));
+        let cells_hash = cells.finish();
         let mut warnings = Vec::new();
         let srs = match dem_crs {
             Some(def) => {

@@ -284,7 +284,7 @@ impl RunFolder {
         let _ = write!(lock, "{}", std::process::id());
         let _ = lock.flush();
         // From here on, however begin ends, the lock file goes with the lock.
-        let lock = HeldLock { file: lock, path: lock_path.clone() };
+        let lock = HeldLock { _file: lock, path: lock_path.clone() };
 
         // A run killed between the two renames of a swap left the previous
         // run aside: put it back, then remove every leftover.
@@ -394,7 +394,7 @@ impl Drop for RunFolder {
 
 /// A lock held on the file at `path`.
 struct HeldLock {
-    file: File,
+    _file: File,
     path: PathBuf,
 }
 
@@ -404,7 +404,6 @@ impl Drop for HeldLock {
     /// that path, and takes the new one (`take_lock`).
     fn drop(&mut self) {
         let _ = fs::remove_file(&self.path);
-        let _ = &self.file;
     }
 }
 
