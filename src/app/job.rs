@@ -75,6 +75,7 @@ impl Job {
             shard: s.shard.as_deref().map(str::parse).transpose().map_err(fatal)?,
             outputs: OutputOptions {
                 model: science.model.name().to_string(),
+                model_words: science.model.describe(),
                 line_width: bounded("line-width", s.line_width.unwrap_or(200.0), 10_000.0, "m")?,
                 zone_width: s.zone_width.map(|w| bounded("zone-width", w, 10_000.0, "m")).transpose()?,
                 plots: s.plots.unwrap_or(true) && wanted(&s.outputs, OutputKind::Plots),
@@ -143,15 +144,7 @@ impl Job {
         let c = &self.science;
         let o = &self.outputs;
         let list = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ");
-        let model = match &c.model {
-            RunoutModel::Gumbel { name, distribution, .. } => {
-                format!("Gumbel run-out ratio, range {name} (u = {}, b = {})", distribution.u, distribution.b)
-            }
-            RunoutModel::Regression { name, coefficients } => format!(
-                "alpha-beta regression {name}: alpha = {} beta + {} z'' + {} H0 + {} (SD {})",
-                coefficients.k1, coefficients.k2, coefficients.k3, coefficients.k4, coefficients.sd
-            ),
-        };
+        let model = c.model.describe();
         let table_i = |v: Option<f64>, what: &str| v.map_or(format!("Table I ({what})"), |v| v.to_string());
         let mut out = vec![
             ("DEM".into(), self.inputs.dem.clone()),

@@ -10,6 +10,7 @@ use crate::io::output::error::{OutputError, WriteError};
 use crate::io::output::folder::{Manifest, RunFolder};
 use crate::io::output::run_writer::{RunStart, RunWriter};
 use crate::outcome::{PathOutcome, Tally};
+use crate::science::numbers::count;
 
 /// A run's writers, the tally of its paths' results, and its time writing.
 pub struct RunOutput<'a> {
@@ -55,6 +56,13 @@ impl<'a> RunOutput<'a> {
                     )
                 })?),
                 None => None,
+            },
+            facts: crate::io::output::project::RunFacts {
+                dem: job.inputs.dem.clone(),
+                dem_cell_m: prepared.dem.geometry.cell_x.abs(),
+                dem_crs: prepared.dem.crs_name.clone(),
+                elevation: if job.outputs.project { prepared.dem.elevation_range() } else { None },
+                time_utc: crate::io::output::folder::utc_now(),
             },
             polygons: job.outputs.zone_width.is_some()
                 || prepared.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),
@@ -102,12 +110,12 @@ impl<'a> RunOutput<'a> {
         manifest.exit_code = code as i32;
         folder.commit(manifest)?;
         let counts = format!(
-            "{} paths ({} ok, {} failed), {} of {} scenarios complete; profile step {} m, model {}",
-            tally.paths,
+            "{} ({} ok, {} failed), {} of {} complete; profile step {} m, model {}",
+            count(tally.paths, "path"),
             tally.paths - tally.failed_paths,
             tally.failed_paths,
             tally.scenarios - tally.failed_scenarios,
-            tally.scenarios,
+            count(tally.scenarios, "scenario"),
             self.ds,
             self.model,
         );

@@ -253,6 +253,28 @@ impl RunoutModel {
         }
     }
 
+    /// The model in words, with its parameters and where they come from.
+    ///
+    /// ```
+    /// use runout::science::analysis::RunoutModel;
+    /// use runout::science::runout::gumbel::Gumbel;
+    /// let m = RunoutModel::Gumbel { name: "western-norway".into(), distribution: Gumbel { u: 0.14, b: 0.08 }, probabilities: vec![0.9] };
+    /// assert_eq!(m.describe(), "Gumbel run-out ratio, range western-norway (u = 0.14, b = 0.08)");
+    /// ```
+    pub fn describe(&self) -> String {
+        use crate::science::numbers::shown;
+        match self {
+            RunoutModel::Gumbel { name, distribution, .. } => format!(
+                "Gumbel run-out ratio, range {name} (u = {}, b = {})",
+                shown(distribution.u),
+                shown(distribution.b)
+            ),
+            RunoutModel::Regression { name, coefficients } => {
+                format!("alpha-beta regression {name}: {}", coefficients.formula())
+            }
+        }
+    }
+
     /// The scenarios the model asks for, in output order.
     pub fn levels(&self) -> Vec<Level> {
         match self {

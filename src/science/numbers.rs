@@ -17,3 +17,19 @@ pub fn shown(v: f64) -> String {
         plain
     }
 }
+
+/// A count with its noun, singular or plural as the count asks.
+///
+/// ```
+/// use runout::science::numbers::count;
+/// assert_eq!(count(1, "path"), "1 path");
+/// assert_eq!(count(0, "scenario"), "0 scenarios");
+/// assert_eq!(count(12, "scenario"), "12 scenarios");
+/// ```
+pub fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}

@@ -289,6 +289,17 @@ impl DemInfo {
         })
     }
 
+    /// The DEM's elevations' range (m), from GDAL's approximate statistics
+    /// (an overview, or a sample of its blocks; nothing is written beside
+    /// the DEM): the map's colours. None where GDAL cannot tell it.
+    pub fn elevation_range(&self) -> Option<(f64, f64)> {
+        let ds = open_dataset(&self.path).ok()?;
+        let band = ds.rasterband(1).ok()?;
+        let m = band.compute_raster_min_max(true).ok()?;
+        let (lo, hi) = (m.min * self.scale + self.offset, m.max * self.scale + self.offset);
+        (lo.is_finite() && hi.is_finite() && hi > lo).then_some((lo, hi))
+    }
+
     pub fn srs(&self) -> SpatialRef {
         crs::traditional(SpatialRef::from_wkt(&self.crs_wkt).expect("the DEM's own CRS parses"))
     }

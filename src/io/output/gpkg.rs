@@ -128,10 +128,15 @@ impl GeoPackage {
 
     /// Adds a table of its own (layer_styles), in one go.
     pub fn add_table(&mut self, table: &Table) -> Result<(), WriteError> {
+        self.add_layer(table, None)
+    }
+
+    /// Adds a layer of its own, in one go, its geometry in `srs`.
+    pub fn add_layer(&mut self, table: &Table, srs: Option<&SpatialRef>) -> Result<(), WriteError> {
         self.commit()?;
         {
             let mut txn = self.ds.start_transaction().map_err(with_gdal_message)?;
-            create_layer(&mut txn, table, None)?;
+            create_layer(&mut txn, table, srs)?;
             txn.commit().map_err(with_gdal_message)?;
         }
         self.append(&[table])

@@ -27,6 +27,9 @@ pub enum Layer {
     /// The scenarios of every path, failed ones too (runout.csv as a
     /// table): the atlas page's table.
     Runout,
+    /// The atlas's pages: an overview of every path, then one page per
+    /// path, each a rectangle framing every feature of its path.
+    Pages,
 }
 
 /// What a layer's features are.
@@ -73,7 +76,7 @@ pub enum Quantity {
 
 impl Layer {
     /// Every layer, in the layer tree's order.
-    pub const ALL: [Layer; 15] = [
+    pub const ALL: [Layer; 16] = [
         Layer::RunoutLines,
         Layer::RunoutPoints,
         Layer::BetaPoints,
@@ -89,6 +92,7 @@ impl Layer {
         Layer::Hillshade,
         Layer::Elevation,
         Layer::Runout,
+        Layer::Pages,
     ];
 
     /// The table's name in runout.gpkg, and NAME.geojson beside it.
@@ -109,6 +113,7 @@ impl Layer {
             Layer::Hillshade => "hillshade",
             Layer::Elevation => "elevation",
             Layer::Runout => "runout",
+            Layer::Pages => "atlas_pages",
         }
     }
 
@@ -135,6 +140,7 @@ impl Layer {
             Layer::Hillshade => "hillshade",
             Layer::Elevation => "DEM",
             Layer::Runout => "scenarios (table)",
+            Layer::Pages => "atlas pages",
         }
     }
 
@@ -151,7 +157,7 @@ impl Layer {
                 ZONES_GROUP
             }
             Layer::Hillshade | Layer::Elevation => "Terrain",
-            Layer::Runout => "Tables",
+            Layer::Runout | Layer::Pages => "Tables",
         }
     }
 
@@ -167,7 +173,8 @@ impl Layer {
             Layer::PressureEnvelopePolygons
             | Layer::SpeedEnvelopePolygons
             | Layer::PressureZonePolygons
-            | Layer::SpeedZonePolygons => Geometry::Polygon,
+            | Layer::SpeedZonePolygons
+            | Layer::Pages => Geometry::Polygon,
             Layer::Hillshade | Layer::Elevation => Geometry::Raster,
             Layer::Runout => Geometry::None,
         }
@@ -187,7 +194,7 @@ impl Layer {
             }
             Layer::Hillshade => Styling::Hillshade,
             Layer::Elevation => Styling::Elevation,
-            Layer::Runout => Styling::None,
+            Layer::Runout | Layer::Pages => Styling::None,
         }
     }
 
@@ -291,7 +298,8 @@ mod tests {
     #[test]
     fn the_polygon_layers_are_the_ones_named_so() {
         for l in Layer::ALL {
-            assert_eq!(l.geometry() == Geometry::Polygon, l.name().ends_with("polygons"), "{l:?}");
+            let zones = l.geometry() == Geometry::Polygon && l != Layer::Pages;
+            assert_eq!(zones, l.name().ends_with("polygons"), "{l:?}");
             assert_eq!(l.quantity() == Some(Quantity::Speed), l.name().starts_with("speed"), "{l:?}");
         }
     }

@@ -12,6 +12,8 @@ pub mod gumbel_plot;
 pub mod layer;
 pub mod layers;
 pub mod options;
+pub mod pages;
+pub mod palette;
 pub mod png;
 pub mod profile_plot;
 pub mod project;

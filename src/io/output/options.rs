@@ -9,6 +9,9 @@ use serde::{Deserialize, Serialize};
 pub struct OutputOptions {
     /// The run-out model's name, for the `model` column.
     pub model: String,
+    /// The model in words, with its parameters and their source, for the
+    /// map's page.
+    pub model_words: String,
     /// Length of the run-out lines across the path (m).
     pub line_width: f64,
     /// Zone polygon width for paths without a `width` attribute.
@@ -37,6 +40,25 @@ impl OutputOptions {
 
     pub fn writes(&self, format: VectorFormat) -> bool {
         self.vector_formats.contains(&format)
+    }
+
+    /// Options of a run of `levels` with every output, for tests.
+    #[cfg(test)]
+    pub fn for_levels(levels: Vec<crate::science::runout::Level>) -> OutputOptions {
+        OutputOptions {
+            model: "gumbel".into(),
+            model_words: "Gumbel run-out ratio".into(),
+            line_width: 200.0,
+            zone_width: None,
+            plots: true,
+            plot_formats: vec![PlotFormat::Svg],
+            map_scenario: levels[0],
+            levels,
+            project: true,
+            outputs: OutputKind::value_variants().to_vec(),
+            vector_formats: vec![VectorFormat::Gpkg],
+            inapplicable: Vec::new(),
+        }
     }
 
     /// A scenario's rank among the run's (`runout::ranks`): 1 for the

@@ -2,19 +2,18 @@
 //! split point and the alpha line and run-out point of every level above,
 //! and the design (and maximum-drag) speed along the path below.
 
+use super::options::OutputOptions;
+use super::palette::scenario_hex;
 use super::svg::{document, Axis, Chart};
 use crate::outcome::PathOutcome;
 use crate::science::analysis::Bound;
-
-/// Colours of the run-out levels, in model order.
-const LEVEL_COLOURS: [&str; 8] =
-    ["#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d", "#666666"];
 
 const W: f64 = 900.0;
 const H: f64 = 640.0;
 
 /// The plot of one path, or None where it has no profile.
-pub fn long_profile(r: &PathOutcome, model: &str) -> Option<String> {
+pub fn long_profile(r: &PathOutcome, opts: &OutputOptions) -> Option<String> {
+    let model = &opts.model;
     let p = r.profile.as_ref()?;
     let x_axis = Axis::nice(0.0, p.x_end(), 10.0);
     let (zmin, zmax) = p.z.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &z| (a.min(z), b.max(z)));
@@ -47,14 +46,14 @@ pub fn long_profile(r: &PathOutcome, model: &str) -> Option<String> {
             terrain.circle(x, z, 3.5, "#333333");
             labels.push((x, z, "fill=\"#333\"".into(), "release point".into()));
         }
-        for (k, (scenario, placed)) in a.placed().enumerate() {
+        for (scenario, placed) in a.placed() {
             let ro = &placed.runout;
-            let colour = LEVEL_COLOURS[k % LEVEL_COLOURS.len()];
+            let colour = scenario_hex(opts.rank(scenario.level), opts.levels.len());
             terrain.polyline(
                 [(0.0, p.z_top()), (ro.x_m, ro.z_m)],
                 &format!("stroke=\"{colour}\" stroke-dasharray=\"6 4\" stroke-width=\"1\""),
             );
-            terrain.circle(ro.x_m, ro.z_m, 3.5, colour);
+            terrain.circle(ro.x_m, ro.z_m, 3.5, &colour);
             if let Ok(sp) = &placed.speeds {
                 let line = |bound: Bound| -> Vec<(f64, f64)> {
                     (0..p.len())
@@ -214,7 +213,8 @@ mod tests {
             split_x: None,
             analysis: Ok(analysis),
         };
-        let svg = long_profile(&r, "gumbel").unwrap();
+        let opts = OutputOptions::for_levels(vec![crate::science::runout::Level::P(0.5)]);
+        let svg = long_profile(&r, &opts).unwrap();
         assert!(svg.contains(">release point<"), "{svg}");
     }
 

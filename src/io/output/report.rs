@@ -6,9 +6,11 @@
 //!
 //! The page is well-formed XML (polyglot HTML5), so any XML parser reads it.
 
+use super::palette::scenario_hex;
 use super::svg::escape as esc;
 use super::table::{format_real, Table, Value};
 use crate::io::output::error::WriteError;
+use crate::science::numbers::count;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::fs::File;
@@ -43,6 +45,8 @@ pub struct ReportFile {
     title: String,
     settings: Vec<(String, String)>,
     inline: bool,
+    /// The run's number of scenarios: their colours.
+    scenario_count: usize,
     rows: Part,
     failures: Part,
     figures: Part,
@@ -94,6 +98,7 @@ impl ReportFile {
         title: &str,
         settings: &[(String, String)],
         inline: bool,
+        scenario_count: usize,
     ) -> Result<ReportFile, WriteError> {
         let part = |k: &str| Part::create(path.with_extension(format!("html.{k}.part")));
         Ok(ReportFile {
@@ -101,6 +106,7 @@ impl ReportFile {
             title: title.to_string(),
             settings: settings.to_vec(),
             inline,
+            scenario_count,
             rows: part("rows")?,
             failures: part("failures")?,
             figures: part("figures")?,
@@ -156,19 +162,15 @@ impl ReportFile {
                     ""
                 } else {
                     self.tally.failed_scenarios += 1;
-                    let _ = writeln!(
-                        failures,
-                        "<li>path {}, {}: {}</li>",
-                        esc(&id),
-                        esc(&runouts.text(j, "scenario")),
-                        esc(&status)
-                    );
+                    // The status names its scenario.
+                    let _ = writeln!(failures, "<li>path {}: {}</li>", esc(&id), esc(&status));
                     " class=\"bad\""
                 };
                 let _ = writeln!(
                     s,
-                    "<tr{class}>{}<td class=\"t\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"t\">{}</td></tr>",
+                    "<tr{class}>{}<td class=\"t\"><span style=\"color:{}\">■</span> {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"t\">{}</td></tr>",
                     if k == 0 { head.as_str() } else { "" },
+                    scenario_hex(runouts.text(j, "scenario_rank").parse().unwrap_or(0), self.scenario_count),
                     esc(&runouts.text(j, "scenario")),
                     real(runouts, j, "alpha_deg", 2),
                     real(runouts, j, "x_runout_m", 0),
@@ -198,7 +200,7 @@ impl ReportFile {
 
     /// Joins the page: head, summary, settings, paths, failures, figures.
     pub fn finish(self) -> Result<(), WriteError> {
-        let ReportFile { path, title, settings, inline, rows, failures, figures, tally } = self;
+        let ReportFile { path, title, settings, inline, rows, failures, figures, tally, .. } = self;
         let mut out = BufWriter::new(File::create(&path).map_err(io)?);
         let mut s = String::new();
         let _ = write!(
@@ -209,8 +211,11 @@ impl ReportFile {
         );
         let _ = writeln!(
             s,
-            "<p>{} paths, {} failed; {} scenarios, {} failed.</p>",
-            tally.paths, tally.failed_paths, tally.scenarios, tally.failed_scenarios
+            "<p>{}, {} failed; {}, {} failed.</p>",
+            count(tally.paths, "path"),
+            tally.failed_paths,
+            count(tally.scenarios, "scenario"),
+            tally.failed_scenarios
         );
         s.push_str("<h2>Settings</h2>\n<table>\n");
         for (k, v) in &settings {
@@ -232,8 +237,8 @@ impl ReportFile {
         out.write_all(b"<h2>Long profiles</h2>\n").map_err(io)?;
         if !inline {
             let note = format!(
-                "<p>{} paths: the plots are linked (more than {MAX_INLINE_PLOTS} would make the page too large to open).</p>\n",
-                tally.paths
+                "<p>{}: the plots are linked (more than {MAX_INLINE_PLOTS} would make the page too large to open).</p>\n",
+                count(tally.paths, "path")
             );
             out.write_all(note.as_bytes()).map_err(io)?;
         }

@@ -6,7 +6,7 @@ use crate::io::output::error::{OutputError, WriteError};
 use crate::io::output::layer::Layer;
 use crate::io::output::options::{OutputOptions, PlotFormat};
 use crate::io::output::table::{self, Table};
-use crate::io::output::{csv, folder, geojson, gpkg, layers, png, profile_plot, project, report, style};
+use crate::io::output::{csv, folder, geojson, gpkg, layers, pages, png, profile_plot, project, report, style};
 use crate::outcome::PathOutcome;
 use crate::science::analysis::ZoneConfig;
 use rayon::prelude::*;
@@ -173,7 +173,7 @@ impl Drop for GpkgThread {
 
 /// The run's title in the report and the project.
 fn run_title(paths: usize, opts: &OutputOptions) -> String {
-    format!("runout: {paths} paths, model {}", opts.model)
+    format!("runout: {}, model {}", crate::science::numbers::count(paths, "path"), opts.model)
 }
 
 /// What the writers know of a run before its paths are computed.
@@ -189,6 +189,8 @@ pub struct RunStart<'a> {
     pub dem_vrt: Option<Vec<u8>>,
     /// Some path has a width, or --zone-width is given: zone polygons.
     pub polygons: bool,
+    /// What the project's pages say of the run.
+    pub facts: project::RunFacts,
 }
 
 /// Writes a run's outputs into `dir` (its staging folder) as its paths
@@ -201,6 +203,7 @@ pub struct RunWriter<'a> {
     crs_wkt: String,
     dem_path: String,
     dem_vrt: Option<Vec<u8>>,
+    facts: project::RunFacts,
     wanted: Wanted,
     /// Each path's plot file stem, `profiles/NAME`.
     plot_stems: Vec<String>,
@@ -217,6 +220,8 @@ pub struct RunWriter<'a> {
     report: Option<report::ReportFile>,
     /// The GeoPackage's layers, for its styles and the project.
     gpkg_names: Vec<&'static str>,
+    /// The atlas's pages, gathered chunk by chunk.
+    pages: pages::Pages,
     timing: Mutex<Vec<(String, f64)>>,
 }
 
@@ -288,7 +293,7 @@ impl<'a> RunWriter<'a> {
         let title = run_title(start.ids.len(), opts);
         let inline = opts.plots && start.ids.len() <= report::MAX_INLINE_PLOTS;
         let report = if opts.wants(K::Report) {
-            let r = report::ReportFile::create(&dir.join("report.html"), &title, settings, inline)
+            let r = report::ReportFile::create(&dir.join("report.html"), &title, settings, inline, opts.levels.len())
                 .map_err(failed("report.html"))?;
             Some(r)
         } else {
@@ -321,7 +326,13 @@ impl<'a> RunWriter<'a> {
             profiles_csv,
             speeds_csv,
             report,
-            gpkg_names: gpkg_layers.iter().map(|t| t.name).collect(),
+            gpkg_names: gpkg_layers
+                .iter()
+                .map(|t| t.name)
+                .chain(opts.project.then_some(Layer::Pages.name()).filter(|_| opts.writes(F::Gpkg)))
+                .collect(),
+            pages: pages::Pages::default(),
+            facts: start.facts,
             timing: Mutex::new(Vec::new()),
         })
     }
@@ -341,6 +352,9 @@ impl<'a> RunWriter<'a> {
         self.next += results.len();
         let started = std::time::Instant::now();
         let tables = std::sync::Arc::new(ChunkTables::of(results, &plots, opts, self.zone_cfg));
+        if self.gpkg.is_some() && opts.project {
+            self.pages.add(&tables.paths, &tables.file_layers(self.wanted));
+        }
         let built = started.elapsed().as_secs_f64();
         if let Some(g) = &self.gpkg {
             if !g.send(tables.clone()) {
@@ -355,7 +369,7 @@ impl<'a> RunWriter<'a> {
             }
         }
         let svgs: Vec<String> = if opts.plots {
-            results.par_iter().map(|r| profile_plot::long_profile(r, &opts.model).unwrap_or_default()).collect()
+            results.par_iter().map(|r| profile_plot::long_profile(r, opts).unwrap_or_default()).collect()
         } else {
             Vec::new()
         };
@@ -438,7 +452,9 @@ impl<'a> RunWriter<'a> {
             crs_wkt,
             dem_path,
             dem_vrt,
+            facts,
             gpkg_names,
+            pages,
             gpkg,
             geojson,
             fgb,
@@ -465,6 +481,13 @@ impl<'a> RunWriter<'a> {
             timing.lock().unwrap().push(("runout.gpkg (inserts, on a thread of its own)".into(), inserting.wall));
             timing.lock().unwrap().push(("runout.gpkg (inserts, that thread's CPU time)".into(), inserting.cpu));
             let closing = std::time::Instant::now();
+            if opts.project {
+                let srs = gdal::spatial_ref::SpatialRef::from_wkt(&crs_wkt).map(crate::io::crs::traditional);
+                let srs = srs.map_err(|e| WriteError::Gdal(e.to_string())).map_err(failed("runout.gpkg"))?;
+                gpkg.add_layer(&pages.table(), Some(&srs))
+                    .map_err(|e| folder::diagnose(&dir, &e))
+                    .map_err(failed("runout.gpkg"))?;
+            }
             gpkg.add_table(&style_table).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
             gpkg.finish().map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
             timing
@@ -511,6 +534,7 @@ impl<'a> RunWriter<'a> {
                 opts,
                 zones: zone_cfg,
                 title: &title,
+                facts: &facts,
             };
             std::fs::write(dir.join("runout.qgs"), project::project(&input))
                 .map_err(WriteError::from)

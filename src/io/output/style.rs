@@ -13,16 +13,8 @@ const RAMP: [(u8, u8, u8); 6] =
 /// The Swiss hazard colours for three pressure classes.
 const SWISS: [(u8, u8, u8); 3] = [(255, 230, 0), (0, 112, 255), (230, 0, 0)];
 
-/// Colour k of `count` spread over a ramp (its darkest for a single one).
-fn spread(ramp: &[(u8, u8, u8)], k: usize, count: usize) -> (u8, u8, u8) {
-    if count <= 1 {
-        return ramp[ramp.len() - 1];
-    }
-    ramp[(k * (ramp.len() - 1) + (count - 1) / 2) / (count - 1)]
-}
-
 fn ramp(k: usize, count: usize) -> (u8, u8, u8) {
-    spread(&RAMP, k, count)
+    super::palette::spread(&RAMP, k, count)
 }
 
 #[derive(Clone, Copy)]
@@ -66,9 +58,52 @@ fn symbol(name: &str, geom: Geom, (r, g, b): (u8, u8, u8), extra: &[(&str, &str)
             None => props.push((k.to_string(), v.to_string())),
         }
     }
+    // On an atlas page of one path, the other paths' features are grey.
+    let colour_of = |key: &str| props.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone()).unwrap_or_default();
+    let muted = match geom {
+        Geom::Line => vec![("outlineColor", colour_of("line_color"), MUTED_LINE)],
+        Geom::Fill => vec![("fillColor", colour_of("color"), MUTED_FILL)],
+        Geom::Marker => {
+            vec![
+                ("fillColor", colour_of("color"), MUTED_LINE),
+                ("outlineColor", colour_of("outline_color"), MUTED_LINE),
+            ]
+        }
+    };
+    let muted: Vec<(&str, String)> = muted
+        .into_iter()
+        .map(|(key, own, grey)| (key, format!("CASE WHEN {OTHER_PATH} THEN '{grey}' ELSE '{own}' END")))
+        .collect();
     let props: String = props.iter().map(|(k, v)| format!("          <prop k=\"{k}\" v=\"{v}\"/>\n")).collect();
     format!(
-        "      <symbol type=\"{kind}\" name=\"{name}\" alpha=\"1\" clip_to_extent=\"1\" force_rhr=\"0\">\n        <layer class=\"{class}\" enabled=\"1\" locked=\"0\" pass=\"0\">\n{props}        </layer>\n      </symbol>\n"
+        "      <symbol type=\"{kind}\" name=\"{name}\" alpha=\"1\" clip_to_extent=\"1\" force_rhr=\"0\">\n        <layer class=\"{class}\" enabled=\"1\" locked=\"0\" pass=\"0\">\n{props}{}        </layer>\n      </symbol>\n",
+        data_defined("data_defined_properties", &muted)
+    )
+}
+
+/// True for a feature of another path than the atlas page's: false
+/// outside the atlas (the map window) and on its overview page. A legend
+/// draws its symbols with the atlas page itself as the feature: a page has
+/// a `kind`, the map's features have none.
+pub const OTHER_PATH: &str = "(attribute(@atlas_feature, 'kind') = 'path' AND attribute($currentfeature, 'kind') IS NULL AND \"path_id\" IS NOT attribute(@atlas_feature, 'path_id'))";
+/// Other paths' lines and points, and their fills, on a path's page.
+const MUTED_LINE: &str = "165,165,165,140";
+const MUTED_FILL: &str = "190,190,190,70";
+
+/// QGIS's data-defined properties: element `element` holding each
+/// (property, expression).
+pub(super) fn data_defined(element: &str, properties: &[(&str, String)]) -> String {
+    let props: String = properties
+        .iter()
+        .map(|(name, expression)| {
+            format!(
+                "              <Option name=\"{name}\" type=\"Map\">\n                <Option name=\"active\" type=\"bool\" value=\"true\"/>\n                <Option name=\"expression\" type=\"QString\" value=\"{}\"/>\n                <Option name=\"type\" type=\"int\" value=\"3\"/>\n              </Option>\n",
+                xml(expression)
+            )
+        })
+        .collect();
+    format!(
+        "          <{element}>\n            <Option type=\"Map\">\n              <Option name=\"name\" type=\"QString\" value=\"\"/>\n              <Option name=\"properties\" type=\"Map\">\n{props}              </Option>\n              <Option name=\"type\" type=\"QString\" value=\"collection\"/>\n            </Option>\n          </{element}>\n"
     )
 }
 
@@ -162,15 +197,6 @@ fn by_scenario_and_class(
     document(&renderer, "")
 }
 
-/// A sequential ramp for scenarios, light for the shortest run-out, dark
-/// for the most extreme (ColorBrewer Purples, its lightest class dropped).
-const SCENARIO_RAMP: [(u8, u8, u8); 5] =
-    [(188, 189, 220), (158, 154, 200), (128, 125, 186), (106, 81, 163), (63, 0, 125)];
-
-fn scenario_color(rank: usize, count: usize) -> (u8, u8, u8) {
-    spread(&SCENARIO_RAMP, rank - 1, count)
-}
-
 /// Run-out lines or points categorised by `scenario_rank`, drawn in rank
 /// order so that the most extreme is on top.
 fn by_scenario(scenarios: &[String], geom: Geom, labels: &str) -> Style {
@@ -179,7 +205,8 @@ fn by_scenario(scenarios: &[String], geom: Geom, labels: &str) -> Style {
         Geom::Line => &[("line_width", "0.9")],
         _ => &[],
     };
-    let syms: String = (1..=n).map(|r| symbol(&(r - 1).to_string(), geom, scenario_color(r, n), extra)).collect();
+    let syms: String =
+        (1..=n).map(|r| symbol(&(r - 1).to_string(), geom, super::palette::scenario_rgb(r, n), extra)).collect();
     let values: Vec<String> = (1..=n).map(|r| r.to_string()).collect();
     document(&categories("scenario_rank", &values, scenarios, &syms, Some("scenario_rank")), labels)
 }
@@ -189,12 +216,14 @@ fn by_scenario(scenarios: &[String], geom: Geom, labels: &str) -> Style {
 /// its line placement flags, `dist` mm from the feature; with a white halo.
 fn labels(text: &str, is_expression: bool, placement: u8, flags: u8, dist: f64, obstacle: bool) -> String {
     format!(
-        "  <labeling type=\"simple\">\n    <settings calloutType=\"simple\">\n      <text-style fieldName=\"{}\" isExpression=\"{}\" fontSize=\"8\" fontSizeUnit=\"Point\" textColor=\"35,35,35,255\" textOpacity=\"1\">\n        <text-buffer bufferDraw=\"1\" bufferSize=\"0.8\" bufferSizeUnits=\"MM\" bufferColor=\"255,255,255,255\" bufferOpacity=\"0.85\" bufferJoinStyle=\"128\" bufferNoFill=\"1\"/>\n      </text-style>\n      <placement placement=\"{placement}\" placementFlags=\"{flags}\" dist=\"{dist}\" distUnits=\"MM\" repeatDistance=\"0\" overrunDistance=\"{overrun}\" overrunDistanceUnit=\"MM\"/>\n      <rendering obstacle=\"{}\" obstacleFactor=\"1\" obstacleType=\"1\" displayAll=\"0\" upsidedownLabels=\"0\" drawLabels=\"1\"/>\n    </settings>\n  </labeling>\n",
+        "  <labeling type=\"simple\">\n    <settings calloutType=\"simple\">\n      <text-style fieldName=\"{}\" isExpression=\"{}\" fontSize=\"8\" fontSizeUnit=\"Point\" textColor=\"35,35,35,255\" textOpacity=\"1\">\n        <text-buffer bufferDraw=\"1\" bufferSize=\"0.8\" bufferSizeUnits=\"MM\" bufferColor=\"255,255,255,255\" bufferOpacity=\"0.85\" bufferJoinStyle=\"128\" bufferNoFill=\"1\"/>\n      </text-style>\n      <placement placement=\"{placement}\" placementFlags=\"{flags}\" dist=\"{dist}\" distUnits=\"MM\" repeatDistance=\"0\" overrunDistance=\"{overrun}\" overrunDistanceUnit=\"MM\"/>\n      <rendering obstacle=\"{}\" obstacleFactor=\"1\" obstacleType=\"1\" displayAll=\"0\" upsidedownLabels=\"0\" drawLabels=\"1\"/>\n{shown}    </settings>\n  </labeling>\n",
         xml(text),
         is_expression as u8,
         obstacle as u8,
         // A label may run past a short line's ends (run-out lines).
         overrun = if placement == 2 { 20 } else { 0 },
+        // Other paths' features are not labelled on a path's page.
+        shown = data_defined("dd_properties", &[("Show", format!("NOT {OTHER_PATH}"))]),
     )
 }
 
@@ -227,7 +256,7 @@ fn paths() -> Style {
     let renderer = format!(
         "  <renderer-v2 type=\"RuleRenderer\" symbollevels=\"0\" enableorderby=\"0\" forceraster=\"0\">\n    <rules key=\"root\">\n{rules}    </rules>\n    <symbols>\n{syms}    </symbols>\n  </renderer-v2>\n"
     );
-    let text = "\"name\" || CASE WHEN \"status\" <> 'ok' THEN ' (failed: see paths.csv)' WHEN \"runouts_failed\" > 0 THEN ' (' || \"runouts_failed\" || ' scenarios failed)' ELSE '' END";
+    let text = "\"name\" || CASE WHEN \"status\" <> 'ok' THEN ' (failed: see paths.csv)' WHEN \"runouts_failed\" = 1 THEN ' (1 scenario failed)' WHEN \"runouts_failed\" > 1 THEN ' (' || \"runouts_failed\" || ' scenarios failed)' ELSE '' END";
     document(&renderer, &labels(text, true, 2, 10, 1.0, false))
 }
 

@@ -37,6 +37,35 @@ impl Level {
         }
     }
 
+    /// What the scenario means, in words, for a map's legend.
+    ///
+    /// ```
+    /// use runout::science::runout::Level;
+    /// assert_eq!(
+    ///     Level::P(0.9).meaning(),
+    ///     "p=0.9: a run-out ratio that 90 % of the range's extreme run-outs do not pass"
+    /// );
+    /// assert_eq!(Level::Sd(-1).meaning(), "-1 SD: alpha 1 standard deviation below the regression's line (farther)");
+    /// ```
+    pub fn meaning(self) -> String {
+        let words = match self {
+            Level::P(p) => format!(
+                "a run-out ratio that {} % of the range's extreme run-outs do not pass",
+                crate::science::numbers::shown((p * 1e6).round() / 1e4)
+            ),
+            Level::Sd(0) => "alpha on the regression's line (its mean)".into(),
+            Level::Sd(j) => format!(
+                "alpha {} standard deviation{} {} the regression's line ({})",
+                j.abs(),
+                if j.abs() == 1 { "" } else { "s" },
+                if j < 0 { "below" } else { "above" },
+                if j < 0 { "farther" } else { "shorter" }
+            ),
+            Level::Observed => "the observed run-out".into(),
+        };
+        format!("{}: {words}", self.label())
+    }
+
     /// Orders scenarios from the shortest run-out to the longest: a higher p
     /// reaches farther (docs/science.md section 2), and so does a lower alpha, that
     /// is fewer SD (section 3).

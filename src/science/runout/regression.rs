@@ -18,6 +18,28 @@ pub struct Regression {
 pub const SD_LEVELS: [i32; 4] = [0, -1, -2, 1];
 
 impl Regression {
+    /// The regression as a formula, each term with its own sign and the
+    /// terms whose coefficient is zero left out.
+    ///
+    /// ```
+    /// use runout::science::runout::regression::Regression;
+    /// let austria = Regression { k1: 1.05, k2: -3130.0, k3: 0.0, k4: -2.38, sd: 1.25 };
+    /// assert_eq!(austria.formula(), "alpha = 1.05 beta − 3130 z'' − 2.38 (SD 1.25°)");
+    /// let plain = Regression { k1: 0.96, k2: 0.0, k3: 0.0, k4: 0.0, sd: 2.3 };
+    /// assert_eq!(plain.formula(), "alpha = 0.96 beta (SD 2.3°)");
+    /// ```
+    pub fn formula(&self) -> String {
+        use crate::science::numbers::shown;
+        let mut s = format!("alpha = {} beta", shown(self.k1));
+        for (k, term) in [(self.k2, " z''"), (self.k3, " H0"), (self.k4, "")] {
+            if k != 0.0 {
+                let sign = if k < 0.0 { '−' } else { '+' };
+                s += &format!(" {sign} {}{term}", shown(k.abs()));
+            }
+        }
+        s + &format!(" (SD {}°)", shown(self.sd))
+    }
+
     pub fn alpha_deg(&self, beta_deg: f64, zpp: f64, h0: f64, j: i32) -> f64 {
         self.k1 * beta_deg + self.k2 * zpp + self.k3 * h0 + self.k4 + j as f64 * self.sd
     }

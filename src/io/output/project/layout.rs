@@ -1,0 +1,322 @@
+//! The print layout "Atlas of paths": one A4 landscape page per feature of
+//! `atlas_pages`, the overview first (every path on one map, a table of
+//! every path's results), then one page per path (its map framing every
+//! feature of the path, its long-profile plot, its scenarios' table, or in
+//! words why it failed). Every page has a scale bar and a numeric scale in
+//! true metres, a north arrow, a legend, and a block that says what each
+//! scenario means, which model and DEM made the run, when and with which
+//! runout.
+
+use super::{id, shown, srs, ProjectInput};
+use crate::io::output::layer::Layer;
+use crate::io::output::style::{data_defined, xml};
+use std::fmt::Write;
+
+/// Item types of QgsLayoutItemRegistry.
+const PAGE: u32 = 65638;
+const MAP: u32 = 65639;
+const PICTURE: u32 = 65640;
+const LABEL: u32 = 65641;
+const LEGEND: u32 = 65642;
+const SCALEBAR: u32 = 65646;
+const FRAME: u32 = 65647;
+const ATTRIBUTE_TABLE: u32 = 65649;
+
+const LAYOUT_NAME: &str = "Atlas of paths";
+const MAP_ID: &str = "runout-map";
+
+/// A4 landscape (mm).
+const PAGE_SIZE: (f64, f64) = (297.0, 210.0);
+/// The map's frame, and the column right of it (x, width).
+const MAP_AT: (f64, f64) = (10.0, 21.0);
+const MAP_SIZE: (f64, f64) = (160.0, 168.0);
+const COLUMN: (f64, f64) = (176.0, 112.0);
+/// The atlas frames a page's features with this margin (a fraction of
+/// their extent).
+const MARGIN: f64 = 0.1;
+
+/// Table cells: margin each side (mm) and grid line width (mm); a table's
+/// width is its columns' widths plus these.
+const CELL_MARGIN: f64 = 1.0;
+const GRID: f64 = 0.2;
+
+/// The items shown only on a path's page, and only on the overview.
+const NOT_A_PATH_PAGE: &str = "\"kind\" IS NOT 'path'";
+const NOT_THE_OVERVIEW: &str = "\"kind\" IS NOT 'overview'";
+
+/// One layout item's common attributes: position and size in mm.
+fn item(kind: u32, uuid: &str, (x, y): (f64, f64), (w, h): (f64, f64), z: u32, attrs: &str, body: &str) -> String {
+    // No frame unless the item's own attributes ask for one: an attribute
+    // twice is not XML.
+    let frame = if attrs.contains(" frame=\"") { "" } else { " frame=\"false\"" };
+    format!(
+        "      <LayoutItem type=\"{kind}\" uuid=\"{{{uuid}}}\" templateUuid=\"{{{uuid}}}\" id=\"{uuid}\" position=\"{x},{y},mm\" positionOnPage=\"{x},{y},mm\" size=\"{w},{h},mm\" zValue=\"{z}\" visibility=\"1\"{frame} background=\"false\" referencePoint=\"0\" positionLock=\"false\" opacity=\"1\"{attrs}>\n{body}      </LayoutItem>\n"
+    )
+}
+
+/// A layout object's data-defined properties: (property, expression).
+fn defined(properties: &[(&str, String)]) -> String {
+    format!("        <LayoutObject>\n{}        </LayoutObject>\n", data_defined("dataDefinedProperties", properties))
+}
+
+/// Left out of the exported page where `expression` holds.
+fn excluded_where(expression: &str) -> String {
+    defined(&[("dataDefinedExcludeExports", expression.to_string())])
+}
+
+fn sans(size: f64, bold: bool) -> String {
+    format!("DejaVu Sans,{size},-1,5,{},0,0,0,0,0", if bold { 75 } else { 50 })
+}
+
+/// Text for an XML attribute, its line breaks kept.
+fn xml_lines(s: &str) -> String {
+    xml(s).replace('\n', "&#10;")
+}
+
+fn label(uuid: &str, at: (f64, f64), size: (f64, f64), text: &str, font: &str, colour: &str, body: &str) -> String {
+    item(
+        LABEL,
+        uuid,
+        at,
+        size,
+        3,
+        &format!(" labelText=\"{}\" halign=\"1\" valign=\"32\" marginX=\"0\" marginY=\"0\" htmlState=\"0\"", xml_lines(text)),
+        &format!("{body}        <LabelFont description=\"{font}\" style=\"\"/>\n        <FontColor {colour} alpha=\"255\"/>\n"),
+    )
+}
+
+const INK: &str = "red=\"35\" green=\"35\" blue=\"35\"";
+const ALARM: &str = "red=\"170\" green=\"0\" blue=\"0\"";
+
+/// A column of an attribute table: (expression, heading, width in mm).
+type Column = (&'static str, &'static str, f64);
+
+/// The scenarios of a path's page, from the `runout` table.
+const SCENARIO_COLUMNS: [Column; 7] = [
+    // A field, not an expression: its cells take the layer's conditional
+    // styles (the scenario's colour).
+    ("scenario", "scenario", 12.0),
+    // The reason alone, without the scenario's name and the advice.
+    ("CASE WHEN \"status\" = 'ok' THEN 'ok' ELSE regexp_replace(array_get(string_to_array(\"status\", ': '), 1), ' \\\\(.*$', '') END", "status", 28.0),
+    ("format_number(\"alpha_deg\", 1)", "alpha (°)", 9.0),
+    ("format_number(\"x_runout_m\", 0)", "run-out x (m)", 11.0),
+    ("format_number(\"dx_m\", 0)", "past beta (m)", 10.0),
+    ("format_number(\"umax_ms\", 1)", "u max (m/s)", 10.0),
+    ("format_number(\"pmax_kpa\", 0)", "p max (kPa)", 10.0),
+];
+
+/// Every path on the overview, from `atlas_pages`.
+const OVERVIEW_COLUMNS: [Column; 5] = [
+    ("\"path_id\"", "path", 15.0),
+    ("CASE WHEN \"name\" = \"path_id\" THEN '' ELSE \"name\" END", "name", 17.0),
+    ("CASE WHEN \"status\" <> 'ok' THEN 'failed' WHEN \"runouts_failed\" > 0 THEN \"runouts_failed\" || ' of ' || (\"runouts_ok\" + \"runouts_failed\") || ' failed' ELSE 'ok' END", "status", 14.0),
+    ("format_number(\"beta_deg\", 1)", "beta (°)", 9.0),
+    ("aggregate(layer:='runout_runout', aggregate:='concatenate', expression:=\"scenario\" || ' ' || CASE WHEN \"status\" = 'ok' THEN format_number(\"alpha_deg\", 1) || '°, x ' || format_number(\"x_runout_m\", 0) || ' m' ELSE 'failed' END, filter:=\"path_id\" = attribute(@parent, 'path_id'), concatenator:='; ', order_by:=\"scenario_rank\")", "alpha and run-out x per scenario", 44.0),
+];
+
+/// A table's width on the page: its columns, their cell margins and the
+/// grid lines between them.
+#[cfg(test)]
+fn table_width(columns: &[Column]) -> f64 {
+    columns.iter().map(|c| c.2 + 2.0 * CELL_MARGIN).sum::<f64>() + GRID * (columns.len() + 1) as f64
+}
+
+/// An attribute table of `layer` and the frame it is drawn in.
+#[allow(clippy::too_many_arguments)]
+fn table(
+    uuid: &str,
+    layer: Layer,
+    filter: &str,
+    sort: &str,
+    columns: &[Column],
+    rows: usize,
+    at: (f64, f64),
+    size: (f64, f64),
+    excluded: &str,
+) -> (String, String) {
+    let column = |f: &str, h: &str, w: f64| {
+        format!("          <column attribute=\"{}\" heading=\"{}\" hAlignment=\"1\" vAlignment=\"128\" width=\"{w}\" sortByRank=\"0\" sortOrder=\"0\"/>\n", xml(f), xml(h))
+    };
+    let columns: String = columns.iter().map(|(f, h, w)| column(f, h, *w)).collect();
+    let sort = column(sort, "", 0.0);
+    let (name, lid) = (layer.name(), id(layer.name()));
+    let multiframe = format!(
+        "    <LayoutMultiFrame type=\"{ATTRIBUTE_TABLE}\" uuid=\"{{{uuid}}}\" templateUuid=\"{{{uuid}}}\" source=\"0\" vectorLayer=\"{lid}\" vectorLayerName=\"{name}\" vectorLayerSource=\"./runout.gpkg|layername={name}\" vectorLayerProvider=\"ogr\" filterFeatures=\"true\" featureFilter=\"{}\" maxFeatures=\"{rows}\" showGrid=\"1\" gridStrokeWidth=\"{GRID}\" cellMargin=\"{CELL_MARGIN}\" resizeMode=\"0\" emptyTableMode=\"0\" headerMode=\"0\" wrapBehavior=\"1\" showEmptyRows=\"0\" useConditionalStyling=\"1\">\n        <childFrame uuid=\"{{{uuid}-frame}}\" templateUuid=\"{{{uuid}-frame}}\"/>\n        <headerTextFormat><text-style fontFamily=\"DejaVu Sans\" fontSize=\"6.5\" fontWeight=\"75\" textColor=\"0,0,0,255\"/></headerTextFormat>\n        <contentTextFormat><text-style fontFamily=\"DejaVu Sans\" fontSize=\"6.5\" textColor=\"0,0,0,255\"/></contentTextFormat>\n        <displayColumns>\n{columns}        </displayColumns>\n        <sortColumns>\n{sort}        </sortColumns>\n    </LayoutMultiFrame>\n",
+        xml(filter)
+    );
+    let frame = item(
+        FRAME,
+        &format!("{uuid}-frame"),
+        at,
+        size,
+        5,
+        &format!(" multiFrame=\"{{{uuid}}}\" multiFrameTemplateUuid=\"{{{uuid}}}\" sectionX=\"0\" sectionY=\"0\" sectionWidth=\"{}\" sectionHeight=\"{}\" hidePageIfEmpty=\"0\" hideBackgroundIfEmpty=\"1\"", size.0, size.1),
+        &excluded_where(excluded),
+    );
+    (multiframe, frame)
+}
+
+/// The block that says what the page shows: each scenario in words, the
+/// model, the DEM, and when and by what the run was made.
+fn about(input: &ProjectInput) -> String {
+    let opts = input.opts;
+    let mut by_rank = opts.levels.clone();
+    by_rank.sort_by_key(|l| opts.rank(*l));
+    let mut s = String::from("Scenarios (map, plot and tables share their colours):\n");
+    for l in by_rank {
+        let _ = writeln!(s, "  {}", l.meaning());
+    }
+    let f = input.facts;
+    let _ = writeln!(s, "Run-out model: {}", opts.model_words);
+    let _ = writeln!(s, "DEM: {} ({:.2} m cells; {})", f.dem, f.dem_cell_m, f.dem_crs);
+    s + "Run [% @runout_run_time %] by runout [% @runout_version %]"
+}
+
+pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
+    let mut items = String::new();
+    let page = item(PAGE, "runout-page", (0.0, 0.0), PAGE_SIZE, 0, "", "");
+    let title = "[% CASE WHEN \"kind\" = 'overview' THEN 'Overview: ' || CASE WHEN aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') = 1 THEN '1 path' ELSE aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') || ' paths' END || ', their beta points and hazard envelopes' WHEN \"name\" = \"path_id\" OR \"name\" = '' THEN \"path_id\" || ': run-out and hazard zones' ELSE \"name\" || ' (' || \"path_id\" || '): run-out and hazard zones' END %]";
+    items += &label("runout-title", (10.0, 6.0), (277.0, 9.0), title, &sans(16.0, true), INK, "");
+    items += &label("runout-subtitle", (10.0, 14.0), (277.0, 5.0), input.title, &sans(9.0, false), INK, "");
+    // The map zooms to the page's frame with a margin, in the DEM's CRS.
+    items += &item(
+        MAP,
+        MAP_ID,
+        MAP_AT,
+        MAP_SIZE,
+        1,
+        " drawCanvasItems=\"true\" keepLayerSet=\"false\" followPreset=\"false\" mapRotation=\"0\" frame=\"true\"",
+        &format!(
+            "        <Extent xmin=\"0\" ymin=\"0\" xmax=\"1\" ymax=\"1\"/>\n        <crs>{}</crs>\n        <LayerSet/>\n        <AtlasMap atlasDriven=\"1\" scalingMode=\"2\" margin=\"{MARGIN}\"/>\n",
+            srs(input.crs_wkt).trim_start_matches("<srs>").trim_end_matches("</srs>")
+        ),
+    );
+    items += &item(
+        PICTURE,
+        "runout-north",
+        (MAP_AT.0 + MAP_SIZE.0 - 15.0, MAP_AT.1 + 3.0),
+        (12.0, 12.0),
+        4,
+        &format!(" file=\":/images/north_arrows/layout_default_north_arrow.svg\" mode=\"0\" resizeMode=\"0\" mapUuid=\"{{{MAP_ID}}}\" northMode=\"0\" northOffset=\"0\" pictureRotation=\"0\" anchorPoint=\"4\""),
+        "",
+    );
+    let below_map = MAP_AT.1 + MAP_SIZE.1 + 2.0;
+    items += &item(
+        SCALEBAR,
+        "runout-scale",
+        (12.0, below_map),
+        (70.0, 12.0),
+        4,
+        &format!(" mapUuid=\"{{{MAP_ID}}}\" style=\"Single Box\" unitType=\"meters\" unitLabel=\"m\" numSegments=\"2\" numSegmentsLeft=\"0\" numMapUnitsPerScaleBarUnit=\"1\" segmentSizeMode=\"1\" minBarWidth=\"30\" maxBarWidth=\"60\" height=\"2\" labelBarSpace=\"1.5\" boxContentSpace=\"1\" alignment=\"0\""),
+        "        <text-style fontFamily=\"DejaVu Sans\" fontSize=\"8\" fontSizeUnit=\"Point\" textColor=\"35,35,35,255\"/>\n",
+    );
+    let scale = format!("scale 1:[% format_number(map_get(item_variables('{MAP_ID}'), 'map_scale'), 0) %]");
+    items += &label("runout-numeric-scale", (100.0, below_map + 1.0), (70.0, 6.0), &scale, &sans(8.0, false), INK, "");
+
+    let (cx, cw) = COLUMN;
+    // A path's page: its long-profile plot, or why it has none.
+    items += &item(
+        PICTURE,
+        "runout-plot",
+        (cx, 21.0),
+        (cw, 60.0),
+        2,
+        " file=\"\" mode=\"2\" resizeMode=\"0\" anchorPoint=\"0\" frame=\"true\"",
+        &defined(&[
+            ("dataDefinedSource", "@project_folder || '/' || \"plot\"".into()),
+            ("dataDefinedExcludeExports", format!("{NOT_A_PATH_PAGE} OR coalesce(\"plot\", '') = ''")),
+        ]),
+    );
+    let failed = "[% 'No results for this path: ' || \"status\" %]";
+    items += &label(
+        "runout-failed",
+        (cx, 21.0),
+        (cw, 60.0),
+        failed,
+        &sans(11.0, true),
+        ALARM,
+        &excluded_where(&format!("{NOT_A_PATH_PAGE} OR \"status\" = 'ok'")),
+    );
+    let beta = "[% CASE WHEN \"status\" <> 'ok' THEN '' ELSE 'beta point ' || format_number(\"beta_deg\", 1) || '° at x = ' || format_number(\"x_beta_m\", 0) || ' m, z = ' || format_number(\"z_beta_m\", 0) || ' m; ' || \"runouts_ok\" || ' of ' || CASE WHEN \"runouts_ok\" + \"runouts_failed\" = 1 THEN '1 scenario' ELSE (\"runouts_ok\" + \"runouts_failed\") || ' scenarios' END || ' complete' END %]";
+    items +=
+        &label("runout-beta", (cx, 82.0), (cw, 6.0), beta, &sans(8.0, false), INK, &excluded_where(NOT_A_PATH_PAGE));
+    let (scenarios, scenario_frame) = table(
+        "runout-table",
+        Layer::Runout,
+        "\"path_id\" = attribute(@atlas_feature, 'path_id')",
+        "\"scenario_rank\"",
+        &SCENARIO_COLUMNS,
+        30,
+        (cx, 89.0),
+        (cw, 50.0),
+        NOT_A_PATH_PAGE,
+    );
+    items += &scenario_frame;
+    let (overview, overview_frame) = table(
+        "runout-overview",
+        Layer::Pages,
+        "\"kind\" = 'path'",
+        "\"page\"",
+        &OVERVIEW_COLUMNS,
+        OVERVIEW_ROWS,
+        (cx, 21.0),
+        (cw, 143.0),
+        NOT_THE_OVERVIEW,
+    );
+    items += &overview_frame;
+    let more = format!("[% CASE WHEN aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') > {OVERVIEW_ROWS} THEN 'The first {OVERVIEW_ROWS} of ' || aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') || ' paths; every path is in paths.csv and runout.csv, and has a page of its own.' ELSE '' END %]");
+    items +=
+        &label("runout-more", (cx, 165.0), (cw, 5.0), &more, &sans(7.0, false), INK, &excluded_where(NOT_THE_OVERVIEW));
+
+    // The legend: the layers shown, as the map filters them.
+    let legend_layers: String = list
+        .iter()
+        .filter(|l| shown(**l, input) && !l.from_dem() && **l != Layer::Runout)
+        .map(|l| format!("          <layer-tree-layer id=\"{}\" name=\"{}\" providerKey=\"ogr\" checked=\"Qt::Checked\" expanded=\"1\"/>\n", id(l.name()), xml(l.title())))
+        .collect();
+    let styles = format!(
+        "        <styles>\n          <style name=\"title\" marginBottom=\"1\"><styleFont description=\"{}\" style=\"\"/></style>\n          <style name=\"group\" marginTop=\"2\"><styleFont description=\"{}\" style=\"\"/></style>\n          <style name=\"subgroup\" marginTop=\"2\" marginBottom=\"1\"><styleFont description=\"{}\" style=\"\"/></style>\n          <style name=\"symbol\" marginTop=\"1.2\"><styleFont description=\"{}\" style=\"\"/></style>\n          <style name=\"symbolLabel\" marginTop=\"1.2\" marginLeft=\"1.5\"><styleFont description=\"{}\" style=\"\"/></style>\n        </styles>\n",
+        sans(8.0, true),
+        sans(7.5, true),
+        sans(7.0, true),
+        sans(7.0, false),
+        sans(7.0, false)
+    );
+    items += &item(
+        LEGEND,
+        "runout-legend",
+        (cx, 141.0),
+        (cw, 36.0),
+        5,
+        &format!(" map_uuid=\"{{{MAP_ID}}}\" title=\"\" columnCount=\"2\" splitLayer=\"1\" equalColumnWidth=\"0\" symbolWidth=\"6\" symbolHeight=\"3\" resizeToContents=\"0\" legendFilterByMap=\"1\" legendFilterByAtlas=\"0\" wrapChar=\"\" columnSpace=\"3\""),
+        &format!("{styles}        <layer-tree-group>\n{legend_layers}        </layer-tree-group>\n{}", excluded_where(NOT_A_PATH_PAGE)),
+    );
+    items += &label("runout-about", (cx, 178.0), (cw, 28.0), &about(input), &sans(6.0, false), INK, "");
+
+    let pages = id(Layer::Pages.name());
+    let name = Layer::Pages.name();
+    format!(
+        "  <Layouts>\n    <Layout name=\"{LAYOUT_NAME}\" units=\"mm\" printResolution=\"300\" worldFileMap=\"\">\n      <PageCollection>\n{page}      </PageCollection>\n{items}{scenarios}{overview}      <Atlas enabled=\"1\" coverageLayer=\"{pages}\" coverageLayerName=\"{name}\" coverageLayerSource=\"./runout.gpkg|layername={name}\" coverageLayerProvider=\"ogr\" hideCoverage=\"1\" pageNameExpression=\"{}\" filenamePattern=\"{}\" sortFeatures=\"1\" sortKey=\"page\" sortAscending=\"1\" filterFeatures=\"0\"/>\n    </Layout>\n  </Layouts>\n",
+        xml("CASE WHEN \"kind\" = 'overview' THEN 'overview' ELSE \"name\" END"),
+        xml("'runout_' || \"page\""),
+    )
+}
+
+/// Rows of the overview's table; beyond them, a note says where the
+/// others are.
+const OVERVIEW_ROWS: usize = 30;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tables_fit_the_column_beside_the_map() {
+        for columns in [&SCENARIO_COLUMNS[..], &OVERVIEW_COLUMNS[..]] {
+            let w = table_width(columns);
+            assert!(w <= COLUMN.1, "{w} mm in a column of {} mm", COLUMN.1);
+        }
+        assert!(COLUMN.0 + COLUMN.1 <= PAGE_SIZE.0 - 5.0);
+        assert!(MAP_AT.0 + MAP_SIZE.0 < COLUMN.0);
+    }
+}

@@ -1,0 +1,203 @@
+//! The QGIS project of a run, `runout.qgs`: the DEM's hillshade multiplied
+//! over its colours, the run's layers from runout.gpkg in groups with their
+//! styles, and a print layout whose atlas gives an overview page and then
+//! one A4 landscape page per path (`layout`). Every source is relative to
+//! the project, so the folder can be moved.
+
+mod layout;
+mod sources;
+mod terrain;
+
+pub use sources::{relative_source, relative_vrt};
+
+use crate::io::output::layer::{Geometry, Layer, ZONES_GROUP};
+use crate::io::output::options::OutputOptions;
+use crate::io::output::style::{self, xml, Style};
+use crate::science::analysis::ZoneConfig;
+use layout::layout;
+use std::fmt::Write;
+
+/// What the project's pages say of the run beside its layers.
+#[derive(Debug, Clone, Default)]
+pub struct RunFacts {
+    /// The DEM as given.
+    pub dem: String,
+    /// Its cell size (m) and CRS in words.
+    pub dem_cell_m: f64,
+    pub dem_crs: String,
+    /// Its elevations' range (m), from GDAL's statistics: the colours'.
+    pub elevation: Option<(f64, f64)>,
+    /// When the run was made (ISO 8601, UTC): a project variable, the one
+    /// line of runout.qgs that differs between two runs of the same inputs.
+    pub time_utc: String,
+}
+
+/// What the project shows: the run folder's layers that were written, the
+/// DEM and its CRS.
+pub struct ProjectInput<'a> {
+    /// The DEM as the project should find it (relative to the run folder
+    /// where it can be).
+    pub dem_source: String,
+    pub crs_wkt: &'a str,
+    /// Layers of runout.gpkg that exist in this run, by name.
+    pub layers: &'a [&'a str],
+    pub opts: &'a OutputOptions,
+    pub zones: &'a ZoneConfig,
+    /// The run's title: the job's name or the model.
+    pub title: &'a str,
+    pub facts: &'a RunFacts,
+}
+
+/// The layers this run has, in tree order.
+fn layers(input: &ProjectInput) -> Vec<Layer> {
+    Layer::ALL.into_iter().filter(|l| l.from_dem() || input.layers.contains(&l.name())).collect()
+}
+
+/// A layer's id in the project: QGIS gives a new id to a layer whose id is
+/// a bare word, so ids carry a prefix.
+pub fn id(name: &str) -> String {
+    format!("runout_{name}")
+}
+
+fn checked(on: bool) -> &'static str {
+    if on {
+        "Qt::Checked"
+    } else {
+        "Qt::Unchecked"
+    }
+}
+
+fn source(layer: Layer, input: &ProjectInput) -> (String, &'static str) {
+    if layer.from_dem() {
+        (input.dem_source.clone(), "gdal")
+    } else {
+        (format!("./runout.gpkg|layername={}", layer.name()), "ogr")
+    }
+}
+
+/// Is `layer` shown when the project opens: the envelope's lines only
+/// where it has no polygons.
+pub(super) fn shown(layer: Layer, input: &ProjectInput) -> bool {
+    let polygons = input.layers.contains(&Layer::PressureEnvelopePolygons.name());
+    match layer {
+        Layer::PressureEnvelope => !polygons,
+        _ => layer.shown(),
+    }
+}
+
+fn layer_tree(input: &ProjectInput, list: &[Layer]) -> String {
+    let mut out = String::from("  <layer-tree-group>\n");
+    let mut group = "";
+    for l in list {
+        if l.group() != group {
+            if !group.is_empty() {
+                out.push_str("    </layer-tree-group>\n");
+            }
+            group = l.group();
+            let expanded = if group == ZONES_GROUP || group == Layer::Hillshade.group() { "0" } else { "1" };
+            let _ = writeln!(
+                out,
+                "    <layer-tree-group name=\"{group}\" checked=\"Qt::Checked\" expanded=\"{expanded}\">"
+            );
+        }
+        let (src, provider) = source(*l, input);
+        let _ = writeln!(
+            out,
+            "      <layer-tree-layer id=\"{}\" name=\"{}\" source=\"{}\" providerKey=\"{provider}\" checked=\"{}\" expanded=\"{}\"/>",
+            id(l.name()),
+            xml(l.title()),
+            xml(&src),
+            checked(shown(*l, input)),
+            (l.group() != ZONES_GROUP) as u8
+        );
+    }
+    out.push_str("    </layer-tree-group>\n  </layer-tree-group>\n");
+    out
+}
+
+pub(super) fn srs(wkt: &str) -> String {
+    format!("<srs><spatialrefsys nativeFormat=\"Wkt\"><wkt>{}</wkt></spatialrefsys></srs>", xml(wkt))
+}
+
+fn geometry_of(layer: Layer) -> (&'static str, &'static str) {
+    match layer.geometry() {
+        Geometry::Point => ("Point", "Point"),
+        Geometry::None | Geometry::Raster => ("No geometry", "NoGeometry"),
+        Geometry::Polygon => ("Polygon", "MultiPolygon"),
+        Geometry::Line => ("Line", "LineString"),
+    }
+}
+
+fn map_layer(l: Layer, input: &ProjectInput) -> String {
+    let (src, provider) = source(l, input);
+    let head = |kind: &str, extra: &str| {
+        format!(
+            "    <maplayer type=\"{kind}\"{extra}>\n      <id>{}</id>\n      <datasource>{}</datasource>\n      <layername>{}</layername>\n      {}\n      <provider encoding=\"UTF-8\">{provider}</provider>\n",
+            id(l.name()),
+            xml(&src),
+            xml(l.title()),
+            srs(input.crs_wkt)
+        )
+    };
+    match l {
+        Layer::Hillshade => head("raster", "") + &terrain::hillshade() + "    </maplayer>\n",
+        Layer::Elevation => head("raster", "") + &terrain::elevation(input.facts.elevation) + "    </maplayer>\n",
+        // The atlas table's scenario cells in the scenario's colour.
+        Layer::Runout => {
+            head("vector", " geometry=\"No geometry\" wkbType=\"NoGeometry\"")
+                + &scenario_cells(input.opts)
+                + "    </maplayer>\n"
+        }
+        _ => {
+            let name = l.name();
+            let (geometry, wkb) = geometry_of(l);
+            let st: Style = style::style(name, input.opts, input.zones)
+                .unwrap_or(Style { renderer: String::new(), labeling: String::new() });
+            let extra =
+                format!(" geometry=\"{geometry}\" wkbType=\"{wkb}\" labelsEnabled=\"{}\"", st.labels_enabled() as u8);
+            let opacity = if name.ends_with("polygons") { "0.7" } else { "1" };
+            head("vector", &extra)
+                + &st.renderer
+                + &st.labeling
+                + &format!("      <layerOpacity>{opacity}</layerOpacity>\n    </maplayer>\n")
+        }
+    }
+}
+
+/// Conditional styles of the `runout` table: each scenario's cell in its
+/// colour, in the atlas table as in QGIS's attribute table.
+fn scenario_cells(opts: &OutputOptions) -> String {
+    let n = opts.levels.len();
+    let styles: String = (1..=n)
+        .map(|rank| {
+            format!(
+                "          <style rule=\"{}\" name=\"scenario {rank}\" background_color=\"{}\" background_color_alpha=\"255\" text_color=\"#ffffff\" text_color_alpha=\"255\"><font description=\"DejaVu Sans,6,-1,5,75,0,0,0,0,0\" style=\"\"/></style>\n",
+                xml(&format!("\"scenario_rank\" = {rank}")),
+                crate::io::output::palette::scenario_hex(rank, n)
+            )
+        })
+        .collect();
+    format!("      <conditionalstyles>\n        <rowstyles/>\n        <fieldstyles>\n          <fieldstyle fieldname=\"scenario\">\n{styles}          </fieldstyle>\n        </fieldstyles>\n      </conditionalstyles>\n")
+}
+
+/// Project variables, read by the layout's text: (name, value).
+fn variables(input: &ProjectInput) -> String {
+    let vars = [("runout_run_time", input.facts.time_utc.as_str()), ("runout_version", env!("CARGO_PKG_VERSION"))];
+    let (names, values): (String, String) =
+        vars.iter().map(|(n, v)| (format!("<value>{}</value>", xml(n)), format!("<value>{}</value>", xml(v)))).unzip();
+    format!("    <Variables>\n      <variableNames type=\"QStringList\">{names}</variableNames>\n      <variableValues type=\"QStringList\">{values}</variableValues>\n    </Variables>\n")
+}
+
+/// The project's XML.
+pub fn project(input: &ProjectInput) -> String {
+    let list = layers(input);
+    let maplayers: String = list.iter().map(|l| map_layer(*l, input)).collect();
+    format!(
+        "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n<qgis version=\"3.22.0\" projectname=\"{title}\">\n  <homePath path=\"\"/>\n  <title>{title}</title>\n  <projectCrs>\n    <spatialrefsys nativeFormat=\"Wkt\"><wkt>{wkt}</wkt></spatialrefsys>\n  </projectCrs>\n{tree}  <projectlayers>\n{maplayers}  </projectlayers>\n  <properties>\n    <Paths>\n      <Absolute type=\"bool\">false</Absolute>\n    </Paths>\n    <SpatialRefSys>\n      <ProjectionsEnabled type=\"int\">1</ProjectionsEnabled>\n    </SpatialRefSys>\n{variables}  </properties>\n{layout}</qgis>\n",
+        title = xml(input.title),
+        wkt = xml(input.crs_wkt),
+        tree = layer_tree(input, &list),
+        variables = variables(input),
+        layout = layout(input, &list),
+    )
+}
