@@ -286,12 +286,13 @@ fn outputs_are_byte_identical_with_one_and_two_threads() {
         assert!(names.iter().any(|n| n == want), "{want} not in {names:?}");
     }
     assert_eq!(names.iter().filter(|n| n.starts_with("profiles/")).count(), n);
-    // The manifest records when and how the run was made; every other file
-    // depends on the inputs alone.
+    // The manifest records when and how the run was made (and runout.qgs
+    // when, for its pages); every other file depends on the inputs alone.
     assert!(names.iter().any(|n| n == "runout-run.json"));
     assert!(!names.iter().any(|n| n.ends_with(".part")), "no part file left");
     for name in names.into_iter().filter(|n| n != "runout-run.json") {
-        let (fa, fb) = (std::fs::read(a.out.join(&name)).unwrap(), std::fs::read(b.out.join(&name)).unwrap());
+        let read = |dir: &std::path::Path| common::comparable(&name, std::fs::read(dir.join(&name)).unwrap());
+        let (fa, fb) = (read(&a.out), read(&b.out));
         assert!(fa == fb, "{name:?} differs between 1 and 2 threads");
     }
     let ids: Vec<String> = a.csv("paths.csv").iter().map(|r| r["path_id"].clone()).collect();

@@ -93,11 +93,15 @@ fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str) {
         assert_eq!(active, [shown], "{name}: one scenario shown");
     }
 
-    // The atlas: one page per path.
+    // The project's CRS is the DEM's, as QGIS reads it.
+    assert_eq!(c["project_crs"], "EPSG:31287", "the project has the DEM's CRS");
+
+    // The atlas: an overview, then one page per path.
     assert_eq!(c["atlas"]["enabled"], true);
-    assert_eq!(c["atlas"]["features"], paths.len());
+    assert_eq!(c["atlas"]["features"], paths.len() + 1);
     assert_eq!(c["atlas"]["export"], 0, "{}", c["atlas"]["error"]);
-    assert_eq!(c["atlas"]["pdf_pages"], paths.len(), "one PDF page per path");
+    assert_eq!(c["atlas"]["pdf_pages"], paths.len() + 1, "an overview and one PDF page per path");
+    check_pages(&c["atlas"], &paths, scenarios);
 
     // Adjacent polygons share their boundaries: one part per path (and
     // per scenario).
@@ -108,13 +112,14 @@ fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str) {
     }
     assert!(!c["dissolved_parts"]["pressure_envelope_polygons"].as_object().unwrap().is_empty());
 
-    // report.html: well-formed, every path with its plot.
+    // report.html: well-formed, every path with its plot (but a path with
+    // no profile).
     let r = &c["report_html"];
     assert_eq!(r["well_formed"], true, "{r}");
     let figures = strings(&r["figures"]);
     let expected: Vec<String> = paths.iter().map(|p| format!("path {}", p["path_id"])).collect();
     assert_eq!(figures, expected);
-    assert_eq!(r["plots"], paths.len());
+    assert_eq!(r["plots"], paths.iter().filter(|p| !p["plot"].is_empty()).count());
 
     // GDAL's own GeoPackage validator, with its extra checks.
     let v = Command::new(QGIS_PYTHON)
@@ -147,6 +152,93 @@ fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str) {
     assert_eq!(words[2], "", "GDAL {} warns opening runout.gpkg", words[0]);
 }
 
+/// What each atlas page shows, as QGIS measured it (tests/qgis/atlas_pages.py).
+fn check_pages(atlas: &Value, paths: &[std::collections::HashMap<String, String>], scenarios: &[&str]) {
+    let pages = atlas["pages"].as_array().unwrap();
+    let (page_w, page_h) = (atlas["page_size_mm"][0].as_f64().unwrap(), atlas["page_size_mm"][1].as_f64().unwrap());
+    assert_eq!((page_w, page_h), (297.0, 210.0), "A4 landscape");
+    assert_eq!(pages[0]["kind"], "overview", "the overview comes first");
+    let ids: Vec<&str> = pages[1..].iter().map(|p| p["path_id"].as_str().unwrap()).collect();
+    let expected: Vec<&str> = paths.iter().map(|p| p["path_id"].as_str()).collect();
+    assert_eq!(ids, expected, "a page per path, in input order");
+    for p in pages {
+        let name = format!("page of {} {}", p["kind"], p["path_id"]);
+        let item = |id: &str| &p["items"][id];
+        let exported = |id: &str| item(id)["exported"] == true;
+        // The scale QGIS states is the one the map's extent and frame give.
+        let (scale, true_scale) = (p["scale"].as_f64().unwrap(), p["scale_from_extent"].as_f64().unwrap());
+        assert!((scale / true_scale - 1.0).abs() < 0.01, "{name}: scale 1:{scale:.0}, true 1:{true_scale:.0}");
+        assert!((2000.0..200_000.0).contains(&scale), "{name}: 1:{scale:.0}");
+        assert_eq!(p["crs"], "EPSG:31287", "{name}: the map item in the DEM's CRS");
+        let numeric = item("runout-numeric-scale")["text"].as_str().unwrap().replace(',', "");
+        let stated: f64 = numeric.trim_start_matches("scale 1:").parse().unwrap();
+        assert!((stated / true_scale - 1.0).abs() < 0.01, "{name}: {numeric} against 1:{true_scale:.0}");
+        // Every item inside the page.
+        for (id, it) in p["items"].as_object().unwrap() {
+            let b: Vec<f64> = it["box"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+            assert!(b[0] >= 0.0 && b[1] >= 0.0 && b[2] <= page_w && b[3] <= page_h, "{name}: {id} at {b:?}");
+        }
+        let about = item("runout-about")["text"].as_str().unwrap();
+        for words in ["Run-out model: ", "DEM: ", "m cells", "EPSG:31287", "by runout "] {
+            assert!(about.contains(words), "{name}: the page says {words:?}: {about}");
+        }
+        assert!(
+            about.lines().filter(|l| l.contains(" SD: ") || l.contains("p=")).count() >= scenarios.len(),
+            "{about}"
+        );
+        assert!(!about.contains("[%") && !about.contains("Run  by"), "{name}: variables resolved: {about}");
+        let table = &p["scenarios"];
+        let overview = &p["overview"];
+        let frame_right = |t: &Value| t["frame"][2].as_f64().unwrap();
+        if p["kind"] == "overview" {
+            assert!(exported("runout-map") && !exported("runout-plot") && !exported("runout-legend"), "{name}");
+            assert!(overview["exported"] == true && table["exported"] == false, "{name}");
+            assert!(overview["right_edge_mm"].as_f64().unwrap() <= frame_right(overview) + 0.01, "{name}: {overview}");
+            let rows: Vec<&str> = overview["rows"].as_array().unwrap().iter().map(|r| r[0].as_str().unwrap()).collect();
+            assert_eq!(rows, expected, "{name}: every path in the table");
+            continue;
+        }
+        assert!(
+            p["outside"].as_array().unwrap().is_empty(),
+            "{name}: features of its path outside the map: {}",
+            p["outside"]
+        );
+        assert!(overview["exported"] == false, "{name}");
+        let title = item("runout-title")["text"].as_str().unwrap();
+        let pid = p["path_id"].as_str().unwrap();
+        assert!(title.starts_with(pid) || title.contains(&format!("({pid})")), "{name}: {title}");
+        assert!(!title.contains(&format!("{pid} ({pid})")), "{name}: the id once where it is the name: {title}");
+        // Labels only of the page's own path.
+        for l in p["labels"].as_array().unwrap() {
+            assert!(l[1] == p["path_id"] || l[1].is_null(), "{name}: a label of another path: {l}");
+        }
+        if p["status"] == "ok" {
+            assert!(table["exported"] == true && exported("runout-plot") && !exported("runout-failed"), "{name}");
+            let right = table["right_edge_mm"].as_f64().unwrap();
+            assert!(
+                right <= frame_right(table) + 0.01 && right <= page_w - 5.0,
+                "{name}: the table ends at {right} mm"
+            );
+            assert!(
+                table["bottom_edge_mm"].as_f64().unwrap() <= table["frame"][3].as_f64().unwrap() + 0.01,
+                "{name}: {table}"
+            );
+            let rows: Vec<&str> = table["rows"].as_array().unwrap().iter().map(|r| r[0].as_str().unwrap()).collect();
+            assert_eq!(rows, scenarios, "{name}: the scenarios in rank order");
+        } else {
+            // A failed path's page says why, and shows no empty plot.
+            assert!(exported("runout-failed") && !exported("runout-plot") && table["exported"] == false, "{name}");
+            let said = item("runout-failed")["text"].as_str().unwrap();
+            assert_eq!(said, format!("No results for this path: {}", p["status"].as_str().unwrap()), "{name}");
+        }
+    }
+    // The terrain reads: a spread of greys and no periodic striping.
+    let t = &atlas["terrain"];
+    let (p5, p95) = (t["grey_p5_p95"][0].as_f64().unwrap(), t["grey_p5_p95"][1].as_f64().unwrap());
+    assert!(t["grey_std"].as_f64().unwrap() > 15.0 && p95 - p5 > 50.0, "terrain in one flat grey: {t}");
+    assert!(t["stripe_peak"].as_f64().unwrap() < 40.0, "terrain striped: {t}");
+}
+
 #[test]
 fn sample_maps_open_in_qgis_with_one_atlas_page_per_path() {
     if !qgis_present() {
@@ -161,10 +253,19 @@ fn sample_maps_open_in_qgis_with_one_atlas_page_per_path() {
     std::fs::rename(&kot, &moved).unwrap();
     check_run(&moved, &tmp.path().join("check-kot"), &["+1 SD", "0 SD", "-1 SD", "-2 SD"], "-2 SD");
 
-    // Three paths with failed scenarios, Gumbel; the zones show p = 0.9.
+    // Three paths sharing a track, extended 600 m into the run-out zone,
+    // Gumbel; the zones show p = 0.9. A fourth path runs off the DEM's
+    // east edge: a failed path, with its page.
+    let text = std::fs::read_to_string(root().join("samples/avagar/paths.geojson")).unwrap();
+    let off_the_dem = "{ \"type\": \"Feature\", \"properties\": { \"id\": \"Off\", \"name\": \"Off the DEM\" }, \"geometry\": { \"type\": \"LineString\", \"coordinates\": [ [ 11.352, 47.052 ], [ 11.372, 47.046 ] ] } },\n";
+    let at = text.find("{ \"type\": \"Feature\"").unwrap();
+    let paths = tmp.path().join("paths.geojson");
+    std::fs::write(&paths, format!("{}{off_the_dem}{}", &text[..at], &text[at..])).unwrap();
     let gar = tmp.path().join("gar");
-    let r = run(&gar, &[s(&root().join("samples/avagar/runout-gumbel.toml")), "--map-scenario", "0.9"]);
+    let job = root().join("samples/avagar/runout-gumbel.toml");
+    let r = run(&gar, &[s(&job), "--map-scenario", "0.9", "--extend-runout", "600", "--paths", s(&paths)]);
     assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("path Off (Off the DEM)"), "{}", r.stderr);
     check_run(&gar, &tmp.path().join("check-gar"), &["p=0.5", "p=0.8", "p=0.9", "p=0.95"], "p=0.9");
 }
 

@@ -127,15 +127,20 @@ pub fn on_terrain(f: &VectorFeature, reader: &DemReader, ds: f64, extend_m: f64)
     if line.len() < 2 {
         return Err(PathError::TooFewVertices.into());
     }
-    check_size(&line, ds, extend_m, reader.info())?;
+    // From here on a failed path keeps its line: the map draws it, and its
+    // atlas page frames it.
+    let on_the_line = |error: PathError| TerrainError { line: Some((line.clone(), false)), error };
+    check_size(&line, ds, extend_m, reader.info()).map_err(on_the_line)?;
     let forward = stations(&line, ds);
-    check_bends(&forward, ds)?;
-    let grid = reader.grid_for(needed_points(&line, &forward, ds, extend_m)).map_err(PathError::Dem)?;
+    check_bends(&forward, ds).map_err(on_the_line)?;
+    let grid =
+        reader.grid_for(needed_points(&line, &forward, ds, extend_m)).map_err(PathError::Dem).map_err(on_the_line)?;
     let length = crate::science::profile::length(&line);
     let z_end = |at: Coord<f64>, x_m: f64| {
         grid.elevation(at).map_err(|error| PathError::from(ProfileError::Sample { error, at, x_m }))
     };
-    let (z_first, z_last) = (z_end(line[0], 0.0)?, z_end(*line.last().unwrap(), length)?);
+    let ends = z_end(line[0], 0.0).and_then(|first| Ok((first, z_end(*line.last().unwrap(), length)?)));
+    let (z_first, z_last) = ends.map_err(on_the_line)?;
     let reversed = z_first < z_last;
     if reversed {
         line.reverse();

@@ -260,12 +260,28 @@ pub fn files_in(dir: &Path, skip: &[&str]) -> Vec<(String, Vec<u8>)> {
             if e.file_type().unwrap().is_dir() {
                 stack.push(e.path());
             } else {
-                out.push((name, std::fs::read(e.path()).unwrap()));
+                let bytes = std::fs::read(e.path()).unwrap();
+                out.push((name.clone(), comparable(&name, bytes)));
             }
         }
     }
     out.sort();
     out
+}
+
+/// A file's bytes as two runs of the same inputs share them: runout.qgs
+/// holds the run's time (its project variable `runout_run_time`, for the
+/// atlas pages), which is masked; every other file is as it is.
+pub fn comparable(name: &str, mut bytes: Vec<u8>) -> Vec<u8> {
+    if !name.ends_with("runout.qgs") {
+        return bytes;
+    }
+    let text = String::from_utf8(bytes.clone()).unwrap();
+    let head = "<variableValues type=\"QStringList\"><value>";
+    let Some(at) = text.find(head).map(|i| i + head.len()) else { return bytes };
+    let end = at + text[at..].find("</value>").unwrap();
+    bytes = format!("{}RUN-TIME{}", &text[..at], &text[end..]).into_bytes();
+    bytes
 }
 
 /// Debian's own Python, the one QGIS's bindings load in.

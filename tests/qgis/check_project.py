@@ -1,7 +1,7 @@
 """Opens a run's runout.qgs in QGIS (headless) as a user would and reports
 what QGIS makes of it, as JSON in CHECK_DIR/check.json: every layer (valid, CRS, feature
 count, renderer, categories or rules, labels), the atlas exported to PDF
-(pages), a render of the map to PNG with the labels QGIS placed, how many
+(pages) and each page measured (tests/qgis/atlas_pages.py), a render of the map to PNG with the labels QGIS placed, how many
 parts each path's envelope polygons dissolve into, and report.html read by
 an XML parser.
 
@@ -17,6 +17,7 @@ import xml.etree.ElementTree as ET
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import harness  # noqa: E402
+import atlas_pages  # noqa: E402
 from qgis.core import (  # noqa: E402
     QgsLayoutExporter,
     QgsMapRendererCustomPainterJob,
@@ -35,6 +36,7 @@ app = harness.start_qgis(check)
 report = {"layers": {}, "errors": []}
 project = QgsProject.instance()
 report["read"] = project.read(os.path.join(run, "runout.qgs"))
+report["project_crs"] = project.crs().authid() if project.crs().isValid() else None
 for layer in project.mapLayers().values():
     entry = {"valid": layer.isValid(), "crs": layer.crs().authid(), "source": layer.source()}
     if isinstance(layer, QgsVectorLayer):
@@ -70,6 +72,7 @@ if layouts:
     atlas.first()
     QgsLayoutExporter(lay).exportToImage(page_png, QgsLayoutExporter.ImageExportSettings())
     atlas.endRender()
+    report["atlas"].update(atlas_pages.pages(project, lay, check))
 
 # The map as the project opens: visible layers, zoomed to the paths.
 parts = {}

@@ -7,7 +7,7 @@
 //! scenario means, which model and DEM made the run, when and with which
 //! runout.
 
-use super::{id, shown, srs, ProjectInput};
+use super::input::{id, shown, srs, ProjectInput};
 use crate::io::output::layer::Layer;
 use crate::io::output::style::{data_defined, xml};
 use std::fmt::Write;
@@ -40,9 +40,11 @@ const MARGIN: f64 = 0.1;
 const CELL_MARGIN: f64 = 1.0;
 const GRID: f64 = 0.2;
 
-/// The items shown only on a path's page, and only on the overview.
-const NOT_A_PATH_PAGE: &str = "\"kind\" IS NOT 'path'";
-const NOT_THE_OVERVIEW: &str = "\"kind\" IS NOT 'overview'";
+/// The items shown only on a path's page, and only on the overview. The
+/// page's fields are read from the atlas feature by name: inside a table's
+/// frame a bare "status" is the table's own.
+const NOT_A_PATH_PAGE: &str = "attribute(@atlas_feature, 'kind') IS NOT 'path'";
+const NOT_THE_OVERVIEW: &str = "attribute(@atlas_feature, 'kind') IS NOT 'overview'";
 
 /// One layout item's common attributes: position and size in mm.
 fn item(kind: u32, uuid: &str, (x, y): (f64, f64), (w, h): (f64, f64), z: u32, attrs: &str, body: &str) -> String {
@@ -187,7 +189,10 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
         1,
         " drawCanvasItems=\"true\" keepLayerSet=\"false\" followPreset=\"false\" mapRotation=\"0\" frame=\"true\"",
         &format!(
-            "        <Extent xmin=\"0\" ymin=\"0\" xmax=\"1\" ymax=\"1\"/>\n        <crs>{}</crs>\n        <LayerSet/>\n        <AtlasMap atlasDriven=\"1\" scalingMode=\"2\" margin=\"{MARGIN}\"/>\n",
+            // An extent of the frame's shape: QGIS fits the frame to it.
+            "        <Extent xmin=\"0\" ymin=\"0\" xmax=\"{}\" ymax=\"{}\"/>\n        <crs>{}</crs>\n        <LayerSet/>\n        <AtlasMap atlasDriven=\"1\" scalingMode=\"2\" margin=\"{MARGIN}\"/>\n",
+            MAP_SIZE.0,
+            MAP_SIZE.1,
             srs(input.crs_wkt).trim_start_matches("<srs>").trim_end_matches("</srs>")
         ),
     );
@@ -249,7 +254,8 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
         30,
         (cx, 89.0),
         (cw, 50.0),
-        NOT_A_PATH_PAGE,
+        // A failed path has no scenarios: its reason says why.
+        &format!("{NOT_A_PATH_PAGE} OR attribute(@atlas_feature, 'status') <> 'ok'"),
     );
     items += &scenario_frame;
     let (overview, overview_frame) = table(

@@ -4,59 +4,24 @@
 //! one A4 landscape page per path (`layout`). Every source is relative to
 //! the project, so the folder can be moved.
 
+mod input;
 mod layout;
 mod sources;
 mod terrain;
 
+pub use input::{id, ProjectInput, RunFacts};
 pub use sources::{relative_source, relative_vrt};
 
 use crate::io::output::layer::{Geometry, Layer, ZONES_GROUP};
 use crate::io::output::options::OutputOptions;
 use crate::io::output::style::{self, xml, Style};
-use crate::science::analysis::ZoneConfig;
+use input::{shown, srs};
 use layout::layout;
 use std::fmt::Write;
-
-/// What the project's pages say of the run beside its layers.
-#[derive(Debug, Clone, Default)]
-pub struct RunFacts {
-    /// The DEM as given.
-    pub dem: String,
-    /// Its cell size (m) and CRS in words.
-    pub dem_cell_m: f64,
-    pub dem_crs: String,
-    /// Its elevations' range (m), from GDAL's statistics: the colours'.
-    pub elevation: Option<(f64, f64)>,
-    /// When the run was made (ISO 8601, UTC): a project variable, the one
-    /// line of runout.qgs that differs between two runs of the same inputs.
-    pub time_utc: String,
-}
-
-/// What the project shows: the run folder's layers that were written, the
-/// DEM and its CRS.
-pub struct ProjectInput<'a> {
-    /// The DEM as the project should find it (relative to the run folder
-    /// where it can be).
-    pub dem_source: String,
-    pub crs_wkt: &'a str,
-    /// Layers of runout.gpkg that exist in this run, by name.
-    pub layers: &'a [&'a str],
-    pub opts: &'a OutputOptions,
-    pub zones: &'a ZoneConfig,
-    /// The run's title: the job's name or the model.
-    pub title: &'a str,
-    pub facts: &'a RunFacts,
-}
 
 /// The layers this run has, in tree order.
 fn layers(input: &ProjectInput) -> Vec<Layer> {
     Layer::ALL.into_iter().filter(|l| l.from_dem() || input.layers.contains(&l.name())).collect()
-}
-
-/// A layer's id in the project: QGIS gives a new id to a layer whose id is
-/// a bare word, so ids carry a prefix.
-pub fn id(name: &str) -> String {
-    format!("runout_{name}")
 }
 
 fn checked(on: bool) -> &'static str {
@@ -72,16 +37,6 @@ fn source(layer: Layer, input: &ProjectInput) -> (String, &'static str) {
         (input.dem_source.clone(), "gdal")
     } else {
         (format!("./runout.gpkg|layername={}", layer.name()), "ogr")
-    }
-}
-
-/// Is `layer` shown when the project opens: the envelope's lines only
-/// where it has no polygons.
-pub(super) fn shown(layer: Layer, input: &ProjectInput) -> bool {
-    let polygons = input.layers.contains(&Layer::PressureEnvelopePolygons.name());
-    match layer {
-        Layer::PressureEnvelope => !polygons,
-        _ => layer.shown(),
     }
 }
 
@@ -113,10 +68,6 @@ fn layer_tree(input: &ProjectInput, list: &[Layer]) -> String {
     }
     out.push_str("    </layer-tree-group>\n  </layer-tree-group>\n");
     out
-}
-
-pub(super) fn srs(wkt: &str) -> String {
-    format!("<srs><spatialrefsys nativeFormat=\"Wkt\"><wkt>{}</wkt></spatialrefsys></srs>", xml(wkt))
 }
 
 fn geometry_of(layer: Layer) -> (&'static str, &'static str) {
