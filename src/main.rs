@@ -2,7 +2,7 @@
 //! function for the command. Everything else is in the library (`runout::app`).
 
 use clap::{Parser, Subcommand};
-use runout::app::commands::{DistArgs, FitArgs, LayersArgs, MergeArgs, QgisPluginArgs, RangesArgs, RunArgs};
+use runout::app::commands::{AtlasArgs, DistArgs, FitArgs, LayersArgs, MergeArgs, QgisPluginArgs, RangesArgs, RunArgs};
 use runout::app::exit;
 use runout::app::progress::{ProgressMode, Reporter};
 use std::process::ExitCode;
@@ -26,6 +26,7 @@ enum Command {
     QgisPlugin(QgisPluginArgs),
     Dist(DistArgs),
     Merge(MergeArgs),
+    Atlas(AtlasArgs),
 }
 
 fn main() -> ExitCode {
@@ -76,6 +77,7 @@ fn main() -> ExitCode {
         Command::Layers(a) => runout::app::commands::layers(a),
         Command::Dist(a) => runout::app::commands::dist(a),
         Command::QgisPlugin(a) => runout::app::commands::qgis_plugin(a),
+        Command::Atlas(a) => runout::app::commands::atlas(a),
     };
     match result {
         Ok(code) => ExitCode::from(code),

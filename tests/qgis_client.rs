@@ -269,6 +269,60 @@ fn sample_maps_open_in_qgis_with_one_atlas_page_per_path() {
     check_run(&gar, &tmp.path().join("check-gar"), &["p=0.5", "p=0.8", "p=0.9", "p=0.95"], "p=0.9");
 }
 
+/// `runout atlas` exports a finished run's atlas to one PDF through QGIS's
+/// own command line, as a pipeline would; without QGIS it says what to
+/// install.
+#[test]
+fn the_atlas_of_a_run_exports_to_one_pdf_without_a_window() {
+    if !qgis_present() {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("gar");
+    let r = run(&out, &[s(&root().join("samples/avagar/runout-gumbel.toml")), "--extend-runout", "600"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let before = common::files_in(&out, &[]);
+    let pdf = tmp.path().join("atlas.pdf");
+    let atlas = |args: &[&str], path: &str| {
+        let o = Command::new(env!("CARGO_BIN_EXE_runout")).arg("atlas").args(args).env("PATH", path).output().unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let path = std::env::var("PATH").unwrap();
+    let (code, said, err) = atlas(&[s(&out), "--pdf", s(&pdf)], &path);
+    assert_eq!(code, Some(0), "{said}{err}");
+    let bytes = std::fs::read(&pdf).unwrap();
+    assert!(bytes.starts_with(b"%PDF"), "a PDF");
+    // An overview and the three paths' pages.
+    assert_eq!(runout::app::atlas::pdf_pages(&bytes), 4);
+    assert!(said.contains("4 pages (an overview, then one page per path)"), "{said}");
+    assert!(common::files_in(&out, &[]) == before, "the run folder is left as it was");
+    let leftovers: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().flatten().map(|e| e.file_name()).collect();
+    assert_eq!(leftovers.len(), 2, "only the run and the PDF: {leftovers:?}");
+
+    // Without QGIS: what to install, exit 1, no PDF.
+    let missing = tmp.path().join("none.pdf");
+    let (code, _, err) = atlas(&[s(&out), "--pdf", s(&missing)], "/nonexistent");
+    assert_eq!(code, Some(1));
+    assert!(
+        err.contains("qgis_process was not found")
+            && err.contains("apt install qgis")
+            && err.contains("--qgis-process PATH"),
+        "{err}"
+    );
+    assert!(!missing.exists());
+    // Into the run folder: refused (the next run would refuse the folder).
+    let (code, _, err) = atlas(&[s(&out), "--pdf", s(&out.join("atlas.pdf"))], &path);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("write the PDF outside the run folder"), "{err}");
+    let (code, _, err) = atlas(&[s(tmp.path()), "--pdf", s(&missing)], &path);
+    assert_eq!(code, Some(1));
+    assert!(err.contains("has no runout.qgs"), "{err}");
+}
+
 /// `--project false` writes no project; an unknown --map-scenario is refused
 /// with the run's scenarios named.
 #[test]

@@ -102,7 +102,8 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
         assert_eq!(l["valid"], true, "{l}");
     }
     // The plugin's layer tree is runout's own (`runout layers --json`): the
-    // GeoPackage's map layers of this run, in that order and with those titles.
+    // GeoPackage's map layers of this run that runout draws, in that order
+    // and with those titles.
     let listed = std::process::Command::new(env!("CARGO_BIN_EXE_runout")).args(["layers", "--json"]).output().unwrap();
     let listed: Value = serde_json::from_slice(&listed.stdout).unwrap();
     let in_gpkg = gdal::Dataset::open(out_a.join("runout.gpkg")).unwrap();
@@ -113,6 +114,7 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
         .filter(|l| {
             l["source"] == "gpkg"
                 && l["geometry"] != "none"
+                && l["style"] != "none"
                 && in_gpkg.layer_by_name(l["name"].as_str().unwrap()).is_ok()
         })
         .map(|l| l["title"].as_str().unwrap().to_string())

@@ -15,8 +15,9 @@ ZONES_GROUP = "Zones per scenario"
 def tree(exe):
     """The run's map layers, top to bottom, as runout itself lists them
     (`runout layers --json`: the GeoPackage's tables with their title,
-    group and whether shown): [(table, title, group, shown)]. The terrain
-    and the scenarios' table stay in runout.qgs."""
+    group and whether shown): [(table, title, group, shown)]. The terrain,
+    the scenarios' table and the atlas's pages (layers runout does not
+    draw) stay in runout.qgs."""
     try:
         done = subprocess.run([exe, "layers", "--json"], capture_output=True, text=True, timeout=60)
         listed = json.loads(done.stdout)
@@ -25,7 +26,7 @@ def tree(exe):
     return [
         (l["name"], l["title"], l["group"], l["shown"])
         for l in listed
-        if l["source"] == "gpkg" and l["geometry"] in ("point", "line", "polygon")
+        if l["source"] == "gpkg" and l["geometry"] in ("point", "line", "polygon") and l["style"] != "none"
     ]
 
 

@@ -82,6 +82,29 @@ pub struct MergeArgs {
     pub progress: ProgressMode,
 }
 
+/// Exports a finished run's atlas (runout.qgs's print layout: an
+/// overview, then one page per path) to one PDF, through QGIS's own
+/// command-line tool `qgis_process`, with no QGIS window: for map
+/// production without a person. Needs QGIS 3.22 or later installed.
+#[derive(Debug, Args)]
+pub struct AtlasArgs {
+    /// The run's output folder (the --out of `runout run`).
+    #[arg(value_name = "DIR")]
+    pub run: PathBuf,
+    /// The PDF to write (outside the run folder; replaced if it exists).
+    #[arg(long, value_name = "FILE")]
+    pub pdf: PathBuf,
+    /// QGIS's qgis_process, where it is not found on the PATH or where
+    /// QGIS installs it.
+    #[arg(long, value_name = "PATH")]
+    pub qgis_process: Option<PathBuf>,
+}
+
+/// `runout atlas`.
+pub fn atlas(args: AtlasArgs) -> Result<u8, FatalError> {
+    crate::app::atlas::export(&args.run, &args.pdf, args.qgis_process.as_deref())
+}
+
 /// Lists the Gumbel range presets and the alpha-beta regression sets,
 /// with their coefficients and sources.
 #[derive(Debug, Args)]

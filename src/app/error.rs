@@ -28,6 +28,9 @@ pub enum FatalError {
     /// The dist folder or the plugin's zip cannot be made.
     #[error("{0}")]
     Package(String),
+    /// The atlas cannot be exported to PDF (`runout atlas`).
+    #[error("{0}")]
+    Atlas(String),
     /// The output folder cannot be taken (locked, not runout's, interrupted).
     #[error(transparent)]
     Folder(#[from] FolderError),

@@ -1,6 +1,7 @@
 //! The commands: settings and their checks, the engine that runs the paths
 //! in parallel, `run`, `fit` and `merge`, progress, and the QGIS plugin.
 
+pub mod atlas;
 pub mod checks;
 pub mod commands;
 pub mod engine;

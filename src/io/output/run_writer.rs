@@ -536,9 +536,9 @@ impl<'a> RunWriter<'a> {
                 title: &title,
                 facts: &facts,
             };
-            std::fs::write(dir.join("runout.qgs"), project::project(&input))
+            std::fs::write(dir.join(project::PROJECT_FILE), project::project(&input))
                 .map_err(WriteError::from)
-                .map_err(failed("runout.qgs"))?;
+                .map_err(failed(project::PROJECT_FILE))?;
         }
         if std::env::var_os("RUNOUT_TIMING").is_some() {
             let mut total: Vec<(String, f64)> = Vec::new();

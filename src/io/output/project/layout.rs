@@ -22,7 +22,9 @@ const SCALEBAR: u32 = 65646;
 const FRAME: u32 = 65647;
 const ATTRIBUTE_TABLE: u32 = 65649;
 
-const LAYOUT_NAME: &str = "Atlas of paths";
+/// The print layout's name, as QGIS lists it (and `runout atlas` asks
+/// QGIS to export it).
+pub const LAYOUT_NAME: &str = "Atlas of paths";
 const MAP_ID: &str = "runout-map";
 
 /// A4 landscape (mm).

@@ -10,6 +10,10 @@ mod sources;
 mod terrain;
 
 pub use input::{id, ProjectInput, RunFacts};
+pub use layout::LAYOUT_NAME;
+
+/// The project's file in a run folder.
+pub const PROJECT_FILE: &str = "runout.qgs";
 pub use sources::{relative_source, relative_vrt};
 
 use crate::io::output::layer::{Geometry, Layer, ZONES_GROUP};

@@ -1,0 +1,192 @@
+//! `runout atlas`: a finished run's atlas exported to one PDF by QGIS's own
+//! command line, `qgis_process run native:atlaslayouttopdf`, with no QGIS
+//! window: what a map-production pipeline calls after `runout run`.
+//!
+//! QGIS runs headless (`QT_QPA_PLATFORM=offscreen` where the user has not
+//! set a platform) with a settings folder of its own in a temporary folder,
+//! so that the user's QGIS profile and plugins are neither read nor
+//! changed. The PDF is written beside its final name and renamed into
+//! place when QGIS has finished: a failed export leaves no half PDF.
+
+use crate::app::error::FatalError;
+use crate::app::exit;
+use crate::io::output::project::{LAYOUT_NAME, PROJECT_FILE};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn atlas_error(e: impl Into<String>) -> FatalError {
+    FatalError::Atlas(e.into())
+}
+
+/// The names QGIS's command-line tool goes by, most specific first: on
+/// Debian `qgis_process` is a shell wrapper whose options from
+/// /etc/default/qgis the tool refuses ("Command --noversioncheck not
+/// known!"), and `qgis_process.bin` beside it is the tool itself; OSGeo4W
+/// on Windows names it `qgis_process-qgis.bat` (or `-qgis-ltr`).
+const NAMES: [&str; 4] = ["qgis_process.bin", "qgis_process", "qgis_process-qgis.bat", "qgis_process-qgis-ltr.bat"];
+
+/// Where QGIS installers put the tool outside the PATH.
+fn installed_places() -> Vec<PathBuf> {
+    let mut places = Vec::new();
+    if cfg!(target_os = "macos") {
+        places.push(PathBuf::from("/Applications/QGIS.app/Contents/MacOS/bin/qgis_process"));
+        places.push(PathBuf::from("/Applications/QGIS-LTR.app/Contents/MacOS/bin/qgis_process"));
+    }
+    if cfg!(windows) {
+        for root in [r"C:\OSGeo4W\bin", r"C:\OSGeo4W64\bin"] {
+            places.push(Path::new(root).join("qgis_process-qgis.bat"));
+            places.push(Path::new(root).join("qgis_process-qgis-ltr.bat"));
+        }
+        if let Ok(entries) = std::fs::read_dir(r"C:\Program Files") {
+            let mut qgis: Vec<PathBuf> = entries
+                .flatten()
+                .map(|e| e.path())
+                .filter(|p| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("QGIS")))
+                .collect();
+            // The newest installation first.
+            qgis.sort();
+            for dir in qgis.into_iter().rev() {
+                places.push(dir.join("bin").join("qgis_process-qgis.bat"));
+                places.push(dir.join("bin").join("qgis_process-qgis-ltr.bat"));
+            }
+        }
+    }
+    places
+}
+
+/// QGIS's command-line tool: the one given, else the first found on the
+/// PATH or where QGIS installs it.
+pub fn find_qgis_process(given: Option<&Path>) -> Result<PathBuf, FatalError> {
+    if let Some(p) = given {
+        return if p.is_file() {
+            Ok(p.to_path_buf())
+        } else {
+            Err(atlas_error(format!("--qgis-process {}: no such file", p.display())))
+        };
+    }
+    let on_path = std::env::var_os("PATH").map(|p| std::env::split_paths(&p).collect::<Vec<_>>()).unwrap_or_default();
+    let exe = |dir: &Path, name: &str| {
+        let plain = dir.join(name);
+        let with_exe = dir.join(format!("{name}.exe"));
+        [plain, with_exe].into_iter().find(|p| p.is_file())
+    };
+    for name in NAMES {
+        if let Some(found) = on_path.iter().find_map(|dir| exe(dir, name)) {
+            return Ok(found);
+        }
+    }
+    installed_places().into_iter().find(|p| p.is_file()).ok_or_else(|| {
+        atlas_error(
+            "QGIS's command-line tool qgis_process was not found on the PATH or where QGIS installs it: \
+             install QGIS 3.22 or later (Debian and Ubuntu: apt install qgis; Windows: the QGIS or OSGeo4W installer; \
+             macOS: QGIS.app), or give the tool's path with --qgis-process PATH",
+        )
+    })
+}
+
+/// The pages of a PDF as Qt writes it (one `/Type /Page` object each).
+pub fn pdf_pages(bytes: &[u8]) -> usize {
+    let needle = b"/Type";
+    let mut n = 0;
+    let mut i = 0;
+    while let Some(at) = bytes[i..].windows(needle.len()).position(|w| w == needle) {
+        let rest = &bytes[i + at + needle.len()..];
+        let rest = &rest[rest.iter().take_while(|b| b.is_ascii_whitespace()).count()..];
+        if rest.starts_with(b"/Page") && !rest.starts_with(b"/Pages") {
+            n += 1;
+        }
+        i += at + needle.len();
+    }
+    n
+}
+
+/// Exports the atlas of the run in `run` to the PDF `pdf`.
+pub fn export(run: &Path, pdf: &Path, qgis_process: Option<&Path>) -> Result<u8, FatalError> {
+    let project = run.join(PROJECT_FILE);
+    if !project.is_file() {
+        return Err(atlas_error(format!(
+            "{} has no {PROJECT_FILE}: give the folder of a finished `runout run` (with --project true, the default)",
+            run.display()
+        )));
+    }
+    if pdf.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("pdf") {
+        return Err(atlas_error(format!("--pdf {}: give a file name ending in .pdf", pdf.display())));
+    }
+    // A file of its own in the run folder would make the folder one that
+    // the next run refuses to replace (its manifest does not list it).
+    let (run_abs, pdf_dir) = (std::fs::canonicalize(run).unwrap_or(run.to_path_buf()), pdf.parent());
+    let pdf_dir = pdf_dir.filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let pdf_dir_abs = std::fs::canonicalize(pdf_dir)
+        .map_err(|e| atlas_error(format!("--pdf {}: its folder cannot be used ({e})", pdf.display())))?;
+    if pdf_dir_abs.starts_with(&run_abs) {
+        return Err(atlas_error(format!(
+            "--pdf {}: write the PDF outside the run folder {} (the folder holds only the run's own files, and the next run replaces it)",
+            pdf.display(),
+            run.display()
+        )));
+    }
+    let exe = find_qgis_process(qgis_process)?;
+    let stem = pdf.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let part = pdf_dir_abs.join(format!(".{stem}.runout-part-{}.pdf", std::process::id()));
+    let settings = tempfile::Builder::new()
+        .prefix("runout-qgis-")
+        .tempdir()
+        .map_err(|e| atlas_error(format!("no temporary folder for QGIS's settings ({e})")))?;
+    let mut cmd = Command::new(&exe);
+    cmd.args(["run", "native:atlaslayouttopdf"])
+        .arg(format!("--PROJECT_PATH={}", std::fs::canonicalize(&project).unwrap_or(project.clone()).display()))
+        .arg(format!("--LAYOUT={LAYOUT_NAME}"))
+        .arg(format!("--OUTPUT={}", part.display()))
+        .env("QGIS_CUSTOM_CONFIG_PATH", settings.path());
+    if !cfg!(windows) && std::env::var_os("QT_QPA_PLATFORM").is_none() {
+        cmd.env("QT_QPA_PLATFORM", "offscreen");
+    }
+    if cfg!(unix) && std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        cmd.env("XDG_RUNTIME_DIR", settings.path());
+    }
+    let done = cmd.output().map_err(|e| atlas_error(format!("{} could not be started ({e})", exe.display())))?;
+    let written = std::fs::read(&part).unwrap_or_default();
+    if !done.status.success() || written.is_empty() {
+        let _ = std::fs::remove_file(&part);
+        let said = String::from_utf8_lossy(&done.stderr);
+        let last: Vec<&str> = said.lines().filter(|l| !l.trim().is_empty()).collect();
+        let tail = last[last.len().saturating_sub(3)..].join(" / ");
+        return Err(atlas_error(format!(
+            "{} did not export the atlas of {} ({}{}{tail})",
+            exe.display(),
+            project.display(),
+            done.status,
+            if tail.is_empty() { "" } else { ": " }
+        )));
+    }
+    std::fs::rename(&part, pdf).map_err(|e| {
+        let _ = std::fs::remove_file(&part);
+        atlas_error(format!("cannot write {} ({e})", pdf.display()))
+    })?;
+    let pages = pdf_pages(&written);
+    println!(
+        "wrote {}: {} (an overview, then one page per path), by {}",
+        pdf.display(),
+        crate::science::numbers::count(pages, "page"),
+        exe.display()
+    );
+    Ok(exit::COMPLETE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pages_are_counted_and_the_page_tree_is_not() {
+        let pdf = b"1 0 obj << /Type /Pages /Kids [2 0 R 3 0 R] >> 2 0 obj << /Type /Page >> 3 0 obj <</Type/Page/Parent 1 0 R>>";
+        assert_eq!(pdf_pages(pdf), 2);
+        assert_eq!(pdf_pages(b""), 0);
+    }
+
+    #[test]
+    fn a_tool_given_that_is_not_there_is_named() {
+        let e = find_qgis_process(Some(Path::new("/no/such/qgis_process"))).unwrap_err();
+        assert_eq!(e.to_string(), "--qgis-process /no/such/qgis_process: no such file");
+    }
+}
