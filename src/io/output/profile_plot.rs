@@ -28,23 +28,26 @@ pub fn long_profile(r: &PathOutcome, opts: &OutputOptions) -> Option<String> {
         .unwrap_or(0.0);
     let mut speed = Chart::new(W, H, [75.0, 25.0, 390.0, 45.0], x_axis, Axis::nice(0.0, u_max.max(1.0), 5.0));
     speed.grid("horizontal distance from the top x (m)", "speed u (m/s)");
+    // Labels go on once every line is drawn, where they cover none: (spots
+    // in pixels, style, text).
+    type Spots = Vec<(f64, f64, &'static str)>;
+    let mut labels: Vec<(Spots, String, String)> = Vec::new();
     if let Some(sx) = r.split_x {
         let (t, b) = (terrain.top, terrain.height - terrain.bottom);
         let x = terrain.px(sx);
-        terrain.raw(&format!(
-            "<line x1=\"{x:.1}\" y1=\"{t:.1}\" x2=\"{x:.1}\" y2=\"{b:.1}\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>"
-        ));
-        terrain.label(&[(x + 4.0, t + 14.0, "start"), (x - 4.0, t + 14.0, "end")], "fill=\"#555\"", "split point");
+        terrain.line((x, t), (x, b), "stroke=\"#888\" stroke-dasharray=\"4 3\"");
+        let mut spots = vec![(x + 4.0, t + 14.0, "start"), (x - 4.0, t + 14.0, "end")];
+        spots.extend(super::svg::Chart::around(x, t + 30.0));
+        labels.push((spots, "fill=\"#555\"".into(), "split point".into()));
     }
-    let mut legend: Vec<(String, String)> = Vec::new();
-    // Labels go on once every line is drawn, where they cover none.
-    let mut labels: Vec<(f64, f64, String, String)> = Vec::new();
+    let mut legend: Vec<(usize, String, String)> = Vec::new();
     if let Some(a) = analysis {
         // The release point of the speed model, where the mass starts.
         if let Some(sp) = a.scenarios.iter().find_map(|s| s.speeds()).filter(|sp| sp.release > 0) {
             let (x, z) = (p.x[sp.release], p.z[sp.release]);
             terrain.circle(x, z, 3.5, "#333333");
-            labels.push((x, z, "fill=\"#333\"".into(), "release point".into()));
+            let spots = super::svg::Chart::around(terrain.px(x), terrain.py(z));
+            labels.push((spots, "fill=\"#333\"".into(), "release point".into()));
         }
         for (scenario, placed) in a.placed() {
             let ro = &placed.runout;
@@ -65,11 +68,13 @@ pub fn long_profile(r: &PathOutcome, opts: &OutputOptions) -> Option<String> {
                 speed.polyline(line(Bound::Design), &format!("stroke=\"{colour}\" stroke-width=\"1.4\""));
                 speed.polyline(line(Bound::Drag), &format!("stroke=\"{colour}\" stroke-dasharray=\"2 3\""));
             }
-            legend.push((format!("stroke=\"{colour}\" stroke-width=\"2\""), scenario.level.label()));
+            let rank = opts.rank(scenario.level);
+            legend.push((rank, format!("stroke=\"{colour}\" stroke-width=\"2\""), scenario.level.label()));
         }
         let b = &a.beta;
         terrain.circle(b.x, b.z, 4.5, "#0057c8");
-        labels.insert(0, (b.x, b.z, "fill=\"#0057c8\"".into(), format!("beta = {:.1}°", b.beta_deg)));
+        let spots = super::svg::Chart::around(terrain.px(b.x), terrain.py(b.z));
+        labels.insert(0, (spots, "fill=\"#0057c8\"".into(), format!("beta = {:.1}°", b.beta_deg)));
         if a.placed().next().is_none() {
             speed.label(
                 &[(speed.px(0.5 * (speed.x.lo + speed.x.hi)), speed.top + 40.0, "middle")],
@@ -78,10 +83,12 @@ pub fn long_profile(r: &PathOutcome, opts: &OutputOptions) -> Option<String> {
             );
         }
     }
-    for (x, z, style, text) in labels {
-        let spots = super::svg::Chart::around(terrain.px(x), terrain.py(z));
+    for (spots, style, text) in labels {
         terrain.label(&spots, &style, &text);
     }
+    // The scenarios in the legend by rank, the shortest run-out first.
+    legend.sort_by_key(|(rank, _, _)| *rank);
+    let mut legend: Vec<(String, String)> = legend.into_iter().map(|(_, style, text)| (style, text)).collect();
     if !legend.is_empty() {
         // The bounds' line styles are legend entries, like the scenarios.
         legend.push(("stroke=\"#555\" stroke-width=\"1.4\"".into(), "no drag (design)".into()));
@@ -92,16 +99,25 @@ pub fn long_profile(r: &PathOutcome, opts: &OutputOptions) -> Option<String> {
     Some(document(W, H, &title, &[terrain, speed]))
 }
 
-/// A legend of line samples and their names, in the top corner of the
-/// chart where it covers the fewest lines (right, else left).
+/// A legend of line samples and their names, in a corner of the chart
+/// where it covers no line (top right first), else wherever in the chart it
+/// covers none.
 fn draw_legend(chart: &mut super::svg::Chart, entries: &[(String, String)]) {
     let width = 32.0 + entries.iter().map(|(_, t)| 7.0 * t.chars().count() as f64).fold(0.0, f64::max);
     let height = 8.0 + 16.0 * entries.len() as f64;
     let (right, left) = (chart.width - chart.right - width - 6.0, chart.left + 6.0);
     let (top, bottom) = (chart.top + 6.0, chart.height - chart.bottom - height - 6.0);
     let corners = [(right, top), (left, top), (right, bottom), (left, bottom)];
-    let (x0, top) =
-        corners.into_iter().find(|&(x, y)| chart.is_free((x, y, x + width, y + height))).unwrap_or(corners[0]);
+    // Else anywhere in the chart clear of its lines, right to left and top
+    // to bottom (under the speed curves' plateau, as a rule).
+    let scan = (0..=((right - left) / 10.0) as usize).flat_map(|i| {
+        (0..=((bottom - top).max(0.0) / 8.0) as usize).map(move |j| (right - 10.0 * i as f64, top + 8.0 * j as f64))
+    });
+    let (x0, top) = corners
+        .into_iter()
+        .chain(scan)
+        .find(|&(x, y)| chart.is_free((x, y, x + width, y + height)))
+        .unwrap_or(corners[0]);
     chart.raw(&format!(
         "<rect x=\"{x0:.1}\" y=\"{top:.1}\" width=\"{width:.1}\" height=\"{height:.1}\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#bbb\"/>"
     ));

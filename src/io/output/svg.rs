@@ -70,15 +70,16 @@ pub struct Chart {
 pub type Box2 = (f64, f64, f64, f64);
 
 /// The box of a text of `font` px at (x, y) (SVG's baseline point), for its
-/// anchor: an estimate from the mean width of a sans-serif glyph.
+/// anchor: an estimate from DejaVu Sans's widest common glyphs (digits and
+/// lower case, 0.62 of the font size), with a margin of 2 px all round.
 pub fn text_box(x: f64, y: f64, anchor: &str, text: &str, font: f64) -> Box2 {
-    let w = 0.58 * font * text.chars().count() as f64;
+    let w = 0.62 * font * text.chars().count() as f64;
     let x0 = match anchor {
         "end" => x - w,
         "middle" => x - w / 2.0,
         _ => x,
     };
-    (x0, y - 0.8 * font, x0 + w, y + 0.25 * font)
+    (x0 - 2.0, y - 0.8 * font - 2.0, x0 + w + 2.0, y + 0.25 * font + 2.0)
 }
 
 fn overlaps(a: Box2, b: Box2) -> bool {
@@ -173,21 +174,34 @@ impl Chart {
         self.text(x, y, anchor, extra, text);
     }
 
-    /// Label spots around a point (pixels), nearest first: right, left,
-    /// above and below, then farther out.
+    /// Label spots around a point (pixels), nearest first: on rings of
+    /// growing radius, twelve directions each, the text reaching away
+    /// from the point. Far enough out, some spot is clear of every line.
     pub fn around(x: f64, y: f64) -> Vec<(f64, f64, &'static str)> {
         let mut v = Vec::new();
-        for d in [8.0, 16.0, 28.0, 44.0] {
-            v.extend([
-                (x + d, y - d * 0.6, "start"),
-                (x + d, y + d + 8.0, "start"),
-                (x - d, y - d * 0.6, "end"),
-                (x - d, y + d + 8.0, "end"),
-                (x, y - d - 2.0, "middle"),
-                (x, y + d + 12.0, "middle"),
-            ]);
+        for r in [8.0, 16.0, 28.0, 44.0, 64.0, 90.0, 120.0, 160.0] {
+            for k in 0..12 {
+                let a = (k as f64) * std::f64::consts::PI / 6.0;
+                let (dx, dy) = (r * a.cos(), -r * a.sin());
+                let anchor = if dx > 0.5 * r {
+                    "start"
+                } else if dx < -0.5 * r {
+                    "end"
+                } else {
+                    "middle"
+                };
+                // Below the point the baseline goes a line lower.
+                v.push((x + dx, y + dy + if dy > 0.0 { 10.0 } else { 0.0 }, anchor));
+            }
         }
         v
+    }
+
+    /// A straight line from (x0, y0) to (x1, y1) in pixels, which labels
+    /// keep off.
+    pub fn line(&mut self, (x0, y0): (f64, f64), (x1, y1): (f64, f64), style: &str) {
+        self.segments.push([(x0, y0), (x1, y1)]);
+        self.raw(&format!("<line x1=\"{x0:.1}\" y1=\"{y0:.1}\" x2=\"{x1:.1}\" y2=\"{y1:.1}\" {style}/>"));
     }
 
     /// Grid lines and tick labels on the left and bottom axes.
