@@ -115,7 +115,7 @@ fn no_plot_label_crosses_a_line_or_a_marker() {
         ("avakot/runout.toml", &[]),
         ("avakot/runout-gumbel.toml", &[]),
         ("avagar/runout.toml", &[]),
-        ("avagar/runout-gumbel.toml", &["--extend-runout", "600"]),
+        ("avagar/runout-gumbel.toml", &[]),
         (
             "avagar/runout-gumbel.toml",
             &[

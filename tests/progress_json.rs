@@ -18,8 +18,8 @@ fn of<'a>(events: &'a [Value], kind: &str) -> Vec<&'a Value> {
     events.iter().filter(|e| e["event"] == kind).collect()
 }
 
-/// The avaGar Gumbel sample: 3 paths, 4 scenarios each, 10 of them past
-/// the paths' ends (their status in runout.csv).
+/// The avaGar Gumbel sample: 3 paths, 4 scenarios each, 6 of them past
+/// the paths' ends and the DEM's edge (their status in runout.csv).
 #[test]
 fn json_lines_count_every_path_and_each_failure() {
     let dir = tempfile::tempdir().unwrap();
@@ -46,7 +46,7 @@ fn json_lines_count_every_path_and_each_failure() {
         .filter(|row| row["status"] != "ok")
         .map(|row| (row["path_id"].clone(), row["scenario"].clone()))
         .collect();
-    assert_eq!(failed.len(), 10);
+    assert_eq!(failed.len(), 6);
     let errors: Vec<(String, String)> = of(&ev, "path_error")
         .iter()
         .map(|e| (e["path_id"].as_str().unwrap().to_string(), e["scenario"].as_str().unwrap().to_string()))
@@ -56,7 +56,7 @@ fn json_lines_count_every_path_and_each_failure() {
     let end = ev.last().unwrap();
     assert_eq!(end["exit_code"], 2);
     assert_eq!((end["paths"].as_u64(), end["paths_ok"].as_u64()), (Some(3), Some(3)));
-    assert_eq!((end["scenarios"].as_u64(), end["scenarios_complete"].as_u64()), (Some(12), Some(2)));
+    assert_eq!((end["scenarios"].as_u64(), end["scenarios_complete"].as_u64()), (Some(12), Some(6)));
     let files: Vec<&str> = end["files"].as_array().unwrap().iter().map(|f| f.as_str().unwrap()).collect();
     for want in ["runout.gpkg", "runout.qgs", "paths.csv", "runout-run.json", "profiles/Gar.svg"] {
         assert!(files.contains(&want), "{want} not in {files:?}");

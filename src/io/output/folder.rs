@@ -503,7 +503,8 @@ fn list_files(root: &Path, rel: &Path) -> Vec<FileEntry> {
 }
 
 /// What `runout-run.json` records of a run. It is the one file of a run
-/// that differs between two runs of the same inputs (it holds the time).
+/// that differs between two runs of the same inputs (it holds the time),
+/// with the one line of runout.qgs that holds the time for the atlas.
 #[derive(Debug, Clone, Serialize)]
 pub struct Manifest {
     pub tool: &'static str,
