@@ -45,7 +45,7 @@ fn strings(v: &Value) -> Vec<String> {
 
 /// Checks one run of a sample job whose scenarios, in rank order, are
 /// `scenarios` and whose zones show `shown` by default.
-fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str) {
+fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str, dem_range: (f64, f64)) {
     let paths = read_csv(&out.join("paths.csv"));
     let runouts = read_csv(&out.join("runout.csv"));
     let placed = runouts.iter().filter(|r| !r["x_runout_m"].is_empty()).count();
@@ -61,6 +61,14 @@ fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str) {
         assert!(!l["source"].as_str().unwrap().is_empty(), "{id}");
     }
     assert_eq!(layer(&c, "hillshade")["renderer"], "hillshade");
+    assert_eq!(layer(&c, "hillshade")["multiply"], true, "the hillshade multiplied over the DEM");
+    // The DEM's colours span its elevations (`gdalinfo -mm` of the sample's
+    // dem.tif), to GDAL's approximate statistics (within 2 % of the range).
+    let elevation = layer(&c, "elevation");
+    assert_eq!(elevation["renderer"], "singlebandpseudocolor");
+    let (lo, hi) = (elevation["range"][0].as_f64().unwrap(), elevation["range"][1].as_f64().unwrap());
+    let near = 0.02 * (dem_range.1 - dem_range.0);
+    assert!((lo - dem_range.0).abs() < near && (hi - dem_range.1).abs() < near, "{lo} to {hi}, not {dem_range:?}");
     assert_eq!(layer(&c, "paths")["features"], paths.len());
     assert_eq!(layer(&c, "beta_points")["features"], paths.iter().filter(|p| p["status"] == "ok").count());
     assert_eq!(layer(&c, "runout")["features"], runouts.len(), "every scenario in the atlas table's layer");
@@ -251,7 +259,7 @@ fn sample_maps_open_in_qgis_with_one_atlas_page_per_path() {
     // The folder moved as a whole: the project's sources are relative.
     let moved = tmp.path().join("kot-moved");
     std::fs::rename(&kot, &moved).unwrap();
-    check_run(&moved, &tmp.path().join("check-kot"), &["+1 SD", "0 SD", "-1 SD", "-2 SD"], "-2 SD");
+    check_run(&moved, &tmp.path().join("check-kot"), &["+1 SD", "0 SD", "-1 SD", "-2 SD"], "-2 SD", (1052.15, 2206.97));
 
     // Three paths sharing a track, extended 600 m into the run-out zone,
     // Gumbel; the zones show p = 0.9. A fourth path runs off the DEM's
@@ -266,7 +274,7 @@ fn sample_maps_open_in_qgis_with_one_atlas_page_per_path() {
     let r = run(&gar, &[s(&job), "--map-scenario", "0.9", "--extend-runout", "600", "--paths", s(&paths)]);
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(r.stderr.contains("path Off (Off the DEM)"), "{}", r.stderr);
-    check_run(&gar, &tmp.path().join("check-gar"), &["p=0.5", "p=0.8", "p=0.9", "p=0.95"], "p=0.9");
+    check_run(&gar, &tmp.path().join("check-gar"), &["p=0.5", "p=0.8", "p=0.9", "p=0.95"], "p=0.9", (1234.01, 2672.22));
 }
 
 /// `runout atlas` exports a finished run's atlas to one PDF through QGIS's

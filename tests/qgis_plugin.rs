@@ -201,6 +201,29 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     assert!(job.contains("fit = ") && job.contains("model = \"gumbel\""), "{job}");
 
     // E: the binary missing, or too old, said with the fix.
+    // F: the DEM's file has no CRS; the run takes QGIS's, and the terrain
+    // and the print atlas go into the project, their pages in true scale.
+    let f = &c["f"];
+    assert!(f["error"].is_null(), "{}", f["error"]);
+    assert!(f["job"].as_str().unwrap().contains("dem_crs = \"EPSG:31287\""), "{}", f["job"]);
+    assert!(strings(&f["layouts"]).iter().any(|l| l.starts_with("Atlas of paths")), "{}", f["layouts"]);
+    assert_eq!(f["atlas"]["coverage"], "atlas pages");
+    assert_eq!(f["atlas"]["count"], 4, "an overview and three paths");
+    let terrain = f["terrain"].as_array().unwrap();
+    assert_eq!(terrain.len(), 2, "{terrain:?}");
+    assert_eq!(terrain[0], serde_json::json!(["hillshade", true, "hillshade", true]), "multiplied");
+    assert_eq!(terrain[1][2], "singlebandpseudocolor");
+    for p in f["pages"].as_array().unwrap() {
+        let (scale, true_scale) = (p["scale"].as_f64().unwrap(), p["scale_from_extent"].as_f64().unwrap());
+        assert!((scale / true_scale - 1.0).abs() < 0.01 && scale > 2000.0, "{scale} against {true_scale}");
+        assert!(p["outside"].as_array().unwrap().is_empty(), "{}", p["outside"]);
+        if p["kind"] == "path" {
+            let rows = p["scenarios"]["rows"].as_array().unwrap();
+            assert_eq!(rows.len(), 4, "the page's table finds the run's scenarios: {rows:?}");
+            assert_eq!(p["items"]["runout-plot"]["exported"], true);
+        }
+    }
+
     let missing = c["missing"]["error"].as_str().unwrap();
     assert!(
         missing.contains("runout was not found on PATH")

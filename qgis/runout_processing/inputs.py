@@ -5,6 +5,7 @@ selection of features, is exported to a GeoPackage for the run."""
 import os
 
 from qgis.core import (
+    QgsCoordinateReferenceSystem,
     QgsProcessingException,
     QgsProcessingFeatureSourceDefinition,
     QgsProviderRegistry,
@@ -22,6 +23,26 @@ def raster_file(layer, what):
     # A local file made absolute (the job file is written elsewhere); a
     # GDAL path such as /vsicurl/... as it is.
     return os.path.abspath(path) if os.path.exists(path) else path
+
+
+def dem_crs(layer, path):
+    """The CRS QGIS gives the DEM layer, as `dem_crs` for runout, where the
+    file has none or another: QGIS's word wins (a user who set the layer's
+    CRS meant it). None where the file's own CRS is the layer's."""
+    crs = layer.crs()
+    if not crs.isValid():
+        return None
+    own = ""
+    try:
+        from osgeo import gdal
+
+        ds = gdal.Open(path)
+        own = ds.GetProjection() if ds is not None else ""
+    except Exception:  # noqa: BLE001 (no GDAL bindings: say the layer's CRS)
+        own = ""
+    if own and QgsCoordinateReferenceSystem.fromWkt(own) == crs:
+        return None
+    return crs.authid() or crs.toWkt()
 
 
 def _selected_only(parameters, name):

@@ -45,19 +45,24 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
     OUTPUT, JOB_NAME, LOAD = "OUTPUT", "JOB_NAME", "LOAD"
     # Advanced: job-file keys of runout run, by parameter.
     NUMBERS = {
-        "EXTEND_RUNOUT": ("extend_runout", "Extend each path straight past its end by (m)", None),
-        "MU0": ("mu0", "mu0, friction at the top of eq. 16 (default 0.2, Table I; a path's mu0 attribute wins)", None),
-        "N": ("n", "n, the exponent of eq. 16 (default by beta, Table I; a path's n attribute wins)", None),
-        "RHO": ("rho", "Flow density for the impact pressure (kg/m3, default 300)", None),
-        "LINE_WIDTH": ("line_width", "Length of the run-out lines across the path (m, default 200)", None),
+        "EXTEND_RUNOUT": ("extend_runout", "Continue each path straight on past its end, into the run-out zone, by (m)", None),
+        "MU0": ("mu0", "Friction of the snow at the top of the path (mu0 of eq. 16; default 0.2, Table I; a path's mu0 attribute wins)", None),
+        "N": ("n", "How fast friction grows down the path (exponent n of eq. 16; default by the beta angle, Table I; a path's n attribute wins)", None),
+        "RHO": ("rho", "Density of the flowing snow, for the impact pressure (kg/m3, default 300)", None),
+        "LINE_WIDTH": ("line_width", "Length of the run-out lines drawn across the path (m, default 200)", None),
         "SPLIT_MAX_DIST": ("split_max_dist", "Farthest a split point may lie from its path (m, default 100)", None),
     }
     MAP_SCENARIO, PLOTS, THREADS, EXTRA = "MAP_SCENARIO", "PLOTS", "THREADS", "EXTRA"
+    ZONE_BOUND, PLOT_FORMATS, ADD_ATLAS = "ZONE_BOUND", "PLOT_FORMATS", "ADD_ATLAS"
+    # Choices: (label, job-file value).
+    BOUNDS = [("no air drag (the design speeds, the upper bound)", "no-drag"), ("maximum air drag (the lower bound)", "max-drag")]
+    FORMATS = [("SVG", "svg"), ("PNG", "png")]
 
     def __init__(self):
         super().__init__()
         self._choices = None
         self._loaded = None
+        self._atlas = None
 
     NAME = "runout_run"
     TITLE = "Avalanche run-out and speeds (McClung 1990)"
@@ -73,36 +78,41 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         return self._choices
 
     def initAlgorithm(self, config=None):  # noqa: N802
-        self.addParameter(QgsProcessingParameterRasterLayer(self.DEM, "DEM (projected CRS in metres)"))
+        self.addParameter(QgsProcessingParameterRasterLayer(self.DEM, "Elevation model (DEM, in a projected CRS in metres)"))
         self.addParameter(
             QgsProcessingParameterFeatureSource(self.PATHS, "Avalanche paths (centrelines, top down)", [QgsProcessing.TypeVectorLine])
         )
         self.addParameter(
-            QgsProcessingParameterField(self.ID_FIELD, "Path id field (default: id, else the feature id)", parentLayerParameterName=self.PATHS, optional=True)
+            QgsProcessingParameterField(self.ID_FIELD, "Field naming each path (default: id, else the feature id)", parentLayerParameterName=self.PATHS, optional=True)
         )
         self.addParameter(
-            QgsProcessingParameterFeatureSource(self.SPLIT_POINTS, "Split points", [QgsProcessing.TypeVectorPoint], optional=True)
+            QgsProcessingParameterFeatureSource(self.SPLIT_POINTS, "Split points (where each path's track ends and its run-out zone begins)", [QgsProcessing.TypeVectorPoint], optional=True)
         )
         self.addParameter(QgsProcessingParameterEnum(self.MODEL, "Run-out model", options=[c[0] for c in self.choices()], defaultValue=0))
         self.addParameter(
-            QgsProcessingParameterString(self.PROBABILITIES, "Probabilities of the Gumbel model (comma-separated)", defaultValue="0.5,0.8,0.9,0.95,0.99", optional=True)
+            QgsProcessingParameterString(self.PROBABILITIES, "Gumbel model: non-exceedance probabilities of the run-out (p, comma-separated)", defaultValue="0.5,0.8,0.9,0.95,0.99", optional=True)
         )
         self.addParameter(QgsProcessingParameterFile(self.FIT, "Fit file (fit.json of the calibration algorithm)", extension="json", optional=True))
-        self.addParameter(QgsProcessingParameterNumber(self.DS, "Profile step (m; default 10, or the DEM cell)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01))
-        self.addParameter(QgsProcessingParameterNumber(self.BETA_ANGLE, "Beta angle (degrees)", QgsProcessingParameterNumber.Double, defaultValue=10.0, minValue=0.1, maxValue=89.9))
-        self.addParameter(QgsProcessingParameterNumber(self.BETA_MIN_RUN, "Beta point: shortest run below the angle (m)", QgsProcessingParameterNumber.Double, defaultValue=30.0, minValue=0.0))
-        self.addParameter(QgsProcessingParameterNumber(self.ZONE_WIDTH, "Zone polygon width (m; paths' own width attribute wins)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01))
+        self.addParameter(QgsProcessingParameterNumber(self.DS, "Spacing of the long profile's points (m; default 10, or the DEM's cell)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01))
+        self.addParameter(QgsProcessingParameterNumber(self.BETA_ANGLE, "Slope angle that marks the beta point (degrees; the paper's 10)", QgsProcessingParameterNumber.Double, defaultValue=10.0, minValue=0.1, maxValue=89.9))
+        self.addParameter(QgsProcessingParameterNumber(self.BETA_MIN_RUN, "Beta point: the slope must stay below that angle for at least (m)", QgsProcessingParameterNumber.Double, defaultValue=30.0, minValue=0.0))
+        self.addParameter(QgsProcessingParameterNumber(self.ZONE_WIDTH, "Width of the hazard zone polygons (m; a path's width attribute wins)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01))
         self.addParameter(QgsProcessingParameterString(self.SPEED_BREAKS, "Speed zone breaks (m/s, comma-separated; default 5,10,20,30,40)", optional=True))
         self.addParameter(QgsProcessingParameterString(self.PRESSURE_BREAKS, "Pressure zone breaks (kPa, comma-separated; default 3,30: the Swiss yellow, blue, red)", optional=True))
         self.addParameter(QgsProcessingParameterFolderDestination(self.OUTPUT, "Output folder"))
         self.addParameter(QgsProcessingParameterString(self.JOB_NAME, "Job name (the layer group's; default the output folder's name)", optional=True))
         self.addParameter(QgsProcessingParameterBoolean(self.LOAD, "Add the run's layers to the project", defaultValue=True))
+        self.addParameter(
+            QgsProcessingParameterBoolean(self.ADD_ATLAS, "Add the run's terrain (hillshade over the DEM) and its print atlas to the project", defaultValue=False)
+        )
         advanced = []
         for key, (_, label, _) in self.NUMBERS.items():
             advanced.append(QgsProcessingParameterNumber(key, label, QgsProcessingParameterNumber.Double, optional=True))
         advanced += [
-            QgsProcessingParameterString(self.MAP_SCENARIO, "Scenario the zone layers show (default: the most extreme)", optional=True),
-            QgsProcessingParameterBoolean(self.PLOTS, "Long-profile plots", defaultValue=True),
+            QgsProcessingParameterString(self.MAP_SCENARIO, "Scenario the zone layers show when opened (e.g. p=0.99 or -1 SD; default: the most extreme)", optional=True),
+            QgsProcessingParameterBoolean(self.PLOTS, "Draw each path's long-profile plot", defaultValue=True),
+            QgsProcessingParameterEnum(self.PLOT_FORMATS, "Long-profile plot formats", options=[f[0] for f in self.FORMATS], allowMultiple=True, defaultValue=[0]),
+            QgsProcessingParameterEnum(self.ZONE_BOUND, "Speeds the hazard zones map", options=[b[0] for b in self.BOUNDS], defaultValue=0),
             QgsProcessingParameterNumber(self.THREADS, "Worker threads (0: one per core)", QgsProcessingParameterNumber.Integer, defaultValue=0, minValue=0),
             QgsProcessingParameterString(self.EXTRA, "More flags of runout run, as on the command line (e.g. --zone-bound drag --plot-format svg,png)", optional=True),
         ]
@@ -121,7 +131,9 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         """The job's settings (job-file keys), the inputs exported into
         `folder` where they must be."""
         s = {}
-        s["dem"] = inputs.raster_file(self.parameterAsRasterLayer(parameters, self.DEM, context), "DEM")
+        dem = self.parameterAsRasterLayer(parameters, self.DEM, context)
+        s["dem"] = inputs.raster_file(dem, "DEM")
+        s["dem_crs"] = inputs.dem_crs(dem, s["dem"])
         paths = inputs.vector_file(self, parameters, self.PATHS, context, folder, "paths")
         s["paths"], s["paths_layer"] = paths
         s["id_field"] = self.parameterAsString(parameters, self.ID_FIELD, context) or None
@@ -152,6 +164,9 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
                 s[name] = self.parameterAsDouble(parameters, key, context)
         s["map_scenario"] = self.parameterAsString(parameters, self.MAP_SCENARIO, context) or None
         s["plots"] = self.parameterAsBool(parameters, self.PLOTS, context)
+        formats = self.parameterAsEnums(parameters, self.PLOT_FORMATS, context) or [0]
+        s["plot_format"] = [self.FORMATS[i][1] for i in sorted(formats)]
+        s["zone_bound"] = self.BOUNDS[self.parameterAsEnum(parameters, self.ZONE_BOUND, context)][1]
         return s
 
     def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
@@ -201,6 +216,7 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         end = end or {}
         name = self.parameterAsString(parameters, self.JOB_NAME, context) or os.path.basename(out.rstrip(os.sep))
         self._loaded = (out, name, exe) if self.parameterAsBool(parameters, self.LOAD, context) else None
+        self._atlas = (out, name) if self.parameterAsBool(parameters, self.ADD_ATLAS, context) else None
         feedback.setProgress(100)
         return {
             self.OUTPUT: out,
@@ -214,9 +230,15 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
 
     def postProcessAlgorithm(self, context, feedback):  # noqa: N802
         # On the main thread: the layers go into the project here.
+        project = context.project() or QgsProject.instance()
+        ids = {}
         if self._loaded:
             out, name, exe = self._loaded
-            project = context.project() or QgsProject.instance()
             added = results.add_to_project(out, name, project, exe)
+            ids = {table: layer.id() for table, layer in added.items()}
             feedback.pushInfo(f"added {len(added)} layers to the group '{name}'")
+        if self._atlas:
+            out, name = self._atlas
+            layout = results.add_atlas(out, name, project, ids)
+            feedback.pushInfo(f"added the terrain and the print layout '{layout}' (Project > Layouts)")
         return {}

@@ -217,6 +217,42 @@ try:
     )
     report["fitted"] = {"result": result, "error": error}
 
+    # F: a DEM whose file has no CRS (an ESRI ASCII grid without .prj),
+    # given its CRS in QGIS; the terrain and print atlas added to the project.
+    from osgeo import gdal
+    from qgis.PyQt.QtGui import QPainter
+
+    asc = os.path.join(work, "dem-no-crs.asc")
+    gdal.Translate(asc, os.path.join(gar, "dem.tif"), format="AAIGrid")
+    for ext in (".prj", ".asc.aux.xml"):
+        if os.path.exists(asc[:-4] + ext):
+            os.remove(asc[:-4] + ext)
+    bare = QgsRasterLayer(asc, "dem without CRS")
+    bare.setCrs(dem.crs())
+    QgsProject.instance().addMapLayer(bare)
+    fb = Feedback()
+    result, error = run("runout:runout_run", dict(base, DEM=bare, PATHS=paths, OUTPUT=out("f"), JOB_NAME="no crs", ADD_ATLAS=True, PLOTS=True), fb)
+    report["f"] = {"result": result, "error": error, "log": fb.log}
+    if result:
+        with open(result["JOB"], encoding="utf-8") as f:
+            report["f"]["job"] = f.read()
+        project = QgsProject.instance()
+        layouts = [lay.name() for lay in project.layoutManager().printLayouts()]
+        report["f"]["layouts"] = layouts
+        lay = project.layoutManager().layoutByName(layouts[-1]) if layouts else None
+        if lay is not None:
+            atlas = lay.atlas()
+            atlas.updateFeatures()
+            report["f"]["atlas"] = {"coverage": atlas.coverageLayer().name() if atlas.coverageLayer() else None, "count": atlas.count()}
+            import atlas_pages
+
+            report["f"]["pages"] = atlas_pages.pages(project, lay, work)["pages"]
+        group = project.layerTreeRoot().findGroup("no crs")
+        report["f"]["terrain"] = [
+            [n.layer().name(), n.layer().isValid(), n.layer().renderer().type() if n.layer().renderer() else None, n.layer().blendMode() == QPainter.CompositionMode_Multiply]
+            for n in group.findGroup("Terrain").findLayers()
+        ] if group and group.findGroup("Terrain") else None
+
     # E: no runout on PATH and none set; then one too old.
     ProcessingConfig.setSettingValue("RUNOUT_BINARY", "")
     path = os.environ.get("PATH", "")

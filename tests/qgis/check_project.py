@@ -52,6 +52,10 @@ for layer in project.mapLayers().values():
         entry["labels"] = bool(layer.labelsEnabled() and layer.labeling())
     elif isinstance(layer, QgsRasterLayer):
         entry["renderer"] = layer.renderer().type() if layer.renderer() else None
+        entry["multiply"] = layer.blendMode() == QPainter.CompositionMode_Multiply
+        if entry["renderer"] == "singlebandpseudocolor":
+            shader = layer.renderer().shader().rasterShaderFunction()
+            entry["range"] = [shader.minimumValue(), shader.maximumValue()]
     report["layers"][layer.id()] = entry
 
 layouts = project.layoutManager().printLayouts()
