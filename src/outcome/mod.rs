@@ -18,9 +18,11 @@ pub struct PathAttributes {
     pub width: Option<f64>,
 }
 
-/// "path 3 (Gar23)", or "path 3" without a name, for messages.
+/// "path 3 (Gar23)", or "path 3" without a name (or with the id as its
+/// name), for messages.
 pub fn label(id: &str, name: &str) -> String {
-    if name.is_empty() {
+    // A name that is the id says nothing more.
+    if name.is_empty() || name == id {
         format!("path {id}")
     } else {
         format!("path {id} ({name})")
