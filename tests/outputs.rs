@@ -88,3 +88,27 @@ fn the_project_and_the_report_are_well_formed_xml() {
         assert!(doc.root_element().descendants().count() > 100, "{name} holds its content");
     }
 }
+
+/// The report's words: counts with their noun in the singular or plural,
+/// each failure's scenario named once, the regression's terms with their
+/// own signs, and the summary line likewise.
+#[test]
+fn the_report_speaks_plainly() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = run(&dir.path().join("kot"), &[s(&job())]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let html = std::fs::read_to_string(r.out.join("report.html")).unwrap();
+    assert!(html.contains("<p>1 path, 0 failed; 4 scenarios, 0 failed.</p>"), "{html}");
+    assert!(html.contains("alpha = 1.05 beta − 3130 z'' − 2.38 (SD 1.25°)"), "the regression in the settings");
+    assert!(!html.contains("+ -") && !html.contains("+ 0 H0"), "no '+ -' nor a zero term");
+    assert!(r.stdout.starts_with("1 path (1 ok, 0 failed), 4 of 4 scenarios complete"), "{}", r.stdout);
+    assert!(!r.stdout.contains("ABKot (ABKot)") && !r.stderr.contains("ABKot (ABKot)"), "{}", r.stderr);
+
+    let gar = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("samples/avagar/runout-gumbel.toml");
+    let r = run(&dir.path().join("gar"), &[s(&gar)]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let html = std::fs::read_to_string(r.out.join("report.html")).unwrap();
+    assert!(html.contains("<li>path Gar: p = 0.8: run-out lies 98 m past the end"), "{html}");
+    assert!(!html.contains("p=0.8: p = 0.8"), "the scenario named once");
+    assert!(r.stderr.contains("error: path Gar: p = 0.8: run-out lies"), "{}", r.stderr);
+}

@@ -204,6 +204,10 @@ fn check_pages(atlas: &Value, paths: &[std::collections::HashMap<String, String>
             assert!(overview["right_edge_mm"].as_f64().unwrap() <= frame_right(overview) + 0.01, "{name}: {overview}");
             let rows: Vec<&str> = overview["rows"].as_array().unwrap().iter().map(|r| r[0].as_str().unwrap()).collect();
             assert_eq!(rows, expected, "{name}: every path in the table");
+            for l in p["runout_line_colours"].as_array().unwrap() {
+                let c = l[1].as_str().unwrap();
+                assert!(!(c[1..3] == c[3..5] && c[3..5] == c[5..7]), "{name}: every path in colour: {l}");
+            }
             continue;
         }
         assert!(
@@ -216,6 +220,12 @@ fn check_pages(atlas: &Value, paths: &[std::collections::HashMap<String, String>
         let pid = p["path_id"].as_str().unwrap();
         assert!(title.starts_with(pid) || title.contains(&format!("({pid})")), "{name}: {title}");
         assert!(!title.contains(&format!("{pid} ({pid})")), "{name}: the id once where it is the name: {title}");
+        // Other paths' run-out lines in grey, the page's in colour.
+        for l in p["runout_line_colours"].as_array().unwrap() {
+            let c = l[1].as_str().unwrap();
+            let grey = c[1..3] == c[3..5] && c[3..5] == c[5..7];
+            assert_eq!(grey, l[0] != p["path_id"], "{name}: a run-out line of {} in {c}", l[0]);
+        }
         // Labels only of the page's own path.
         for l in p["labels"].as_array().unwrap() {
             assert!(l[1] == p["path_id"] || l[1].is_null(), "{name}: a label of another path: {l}");

@@ -11,6 +11,8 @@ Used by check_project.py; `pages(project, layout, folder)` returns a dict.
 import numpy as np
 from qgis.core import (
     QgsExpression,
+    QgsExpressionContextUtils,
+    QgsSymbolLayer,
     QgsFeatureRequest,
     QgsLayoutItemMap,
     QgsLayoutObject,
@@ -109,6 +111,26 @@ def _labels(project, mapitem):
     return out
 
 
+def _colours(project, mapitem, pid):
+    """The run-out lines' colours on this page as QGIS evaluates their
+    style: [(feature's path_id, "#rrggbb")]."""
+    layer = project.mapLayer("runout_runout_lines")
+    out = []
+    if layer is None:
+        return out
+    ctx = mapitem.createExpressionContext()
+    ctx.appendScope(QgsExpressionContextUtils.layerScope(layer))
+    # Clones: a category's symbol lives only as long as its category.
+    by_rank = {str(c.value()): c.symbol().clone() for c in layer.renderer().categories()}
+    for f in layer.getFeatures():
+        ctx.setFeature(f)
+        symbol_layer = by_rank[str(f["scenario_rank"])].symbolLayer(0)
+        prop = symbol_layer.dataDefinedProperties().property(QgsSymbolLayer.PropertyStrokeColor)
+        colour, _ = prop.valueAsColor(ctx, symbol_layer.color())
+        out.append([f["path_id"], colour.name()])
+    return out
+
+
 def pages(project, layout, folder):
     atlas = layout.atlas()
     mapitem = layout.itemById("runout-map")
@@ -152,6 +174,7 @@ def pages(project, layout, folder):
         page["scenarios"] = _table(layout, "runout-table")
         page["overview"] = _table(layout, "runout-overview")
         page["labels"] = _labels(project, mapitem)
+        page["runout_line_colours"] = _colours(project, mapitem, pid)
         if kind == "path" and f["status"] == "ok" and not terrain_done:
             out["terrain"] = _terrain(project, mapitem, folder + "/terrain.png")
             terrain_done = True
