@@ -884,3 +884,49 @@ fn a_path_of_too_many_vertices_is_its_error() {
     );
     assert_eq!(r.path("plain")["status"], "ok");
 }
+
+/// Item 12: two split points that both lie nearest one path are that
+/// path's error, naming both; the other paths run. A path keeps its own
+/// split point where another path's lies within reach (paths that cross),
+/// and a path with none of its own takes the one of the track it shares.
+#[test]
+fn two_split_points_on_one_path_are_its_error_naming_both() {
+    let f = Fixture::new();
+    // a and b run parallel 120 m apart; c climbs across from v = 100 to 180;
+    // d runs 6 m beside b (a shared track) with no split point of its own.
+    write_lines(
+        &f.p("paths.gpkg"),
+        Some(EPSG),
+        &[
+            line("a", &[(20.0, 40.0), (2300.0, 40.0)]),
+            line("b", &[(20.0, 160.0), (2300.0, 160.0)]),
+            line("c", &[(20.0, 100.0), (2300.0, 180.0)]),
+            line("d", &[(20.0, 166.0), (2300.0, 166.0)]),
+        ],
+    );
+    write_points(
+        &f.p("split.gpkg"),
+        Some(EPSG),
+        &[
+            ("a1", map(1100.0, 40.0)),
+            ("a2", map(1300.0, 41.0)),
+            ("b1", map(1200.0, 160.0)),
+            // On c, 900 m along; b's point lies 19 m from c, within reach.
+            ("c1", map(900.0, 100.0 + 80.0 * 880.0 / 2280.0)),
+        ],
+    );
+    let r = f.run_in("out", &with(&f.base(), &["--split-points", &f.s("split.gpkg")]));
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let words = "path a (path a): two split points lie nearest this path, a1 at (";
+    assert!(r.stderr.contains(words) && r.stderr.contains(") and a2 at ("), "{}", r.stderr);
+    assert!(r.stderr.contains("a path has one; remove one"), "{}", r.stderr);
+    let paths = r.csv("paths.csv");
+    let row = |id: &str| paths.iter().find(|p| p["path_id"] == id).unwrap().clone();
+    assert!(row("a")["status"].starts_with("two split points"), "{:?}", row("a"));
+    // b's own point, 1180 m from its top; d shares it (projected onto d).
+    assert!((num(&row("b"), "x_split_m") - 1180.0).abs() < 0.5, "{:?}", row("b"));
+    assert!((num(&row("d"), "x_split_m") - 1180.0).abs() < 0.5, "{:?}", row("d"));
+    // c keeps its own, 880.5 m along it, not b's at 1180.
+    let along_c = (880.0f64.powi(2) + (80.0 * 880.0 / 2280.0f64).powi(2)).sqrt();
+    assert!((num(&row("c"), "x_split_m") - along_c).abs() < 0.5, "{:?}", row("c"));
+}

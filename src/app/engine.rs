@@ -8,7 +8,7 @@ use crate::app::progress::Reporter;
 use crate::app::terrain::{on_terrain, OnTerrain, TerrainError};
 use crate::io::input::dem::{DemInfo, DemReader};
 use crate::io::input::paths::{read_paths, LayerReport, LayerSpec, VectorFeature};
-use crate::io::input::split;
+use crate::io::input::split::{self, PathSplits};
 use crate::io::input::{bad_input, Input, InputError};
 use crate::outcome::{PathError, PathOutcome};
 use crate::science::analysis::{place, with_speeds, PathOverrides};
@@ -39,7 +39,7 @@ pub struct Prepared {
     /// The profile step used (m).
     pub ds: f64,
     pub features: Vec<VectorFeature>,
-    splits: Vec<Vec<Coord<f64>>>,
+    splits: Vec<PathSplits>,
     duplicate_of: HashMap<usize, usize>,
     pub warnings: Vec<String>,
     /// The fingerprint of the inputs (the whole layer, every shard's),
@@ -105,7 +105,7 @@ pub struct Opened {
     pub ds: f64,
     pub features: Vec<VectorFeature>,
     /// Each feature's split points, by its index.
-    pub splits: Vec<Vec<Coord<f64>>>,
+    pub splits: Vec<PathSplits>,
     /// Later features whose id an earlier one has, with that one's index.
     pub duplicate_of: HashMap<usize, usize>,
     pub warnings: Vec<String>,
@@ -310,9 +310,21 @@ fn in_a_gap(error: PathError, dem: &DemInfo) -> PathError {
     }
 }
 
+/// A path's split points, or the error of two that claim it.
+pub fn split_points(splits: &PathSplits) -> Result<&[Coord<f64>], PathError> {
+    splits.as_deref().map_err(|t| PathError::SplitTwice {
+        first: t.first.0.clone(),
+        first_x: t.first.1.x,
+        first_y: t.first.1.y,
+        second: t.second.0.clone(),
+        second_x: t.second.1.x,
+        second_y: t.second.1.y,
+    })
+}
+
 fn process(
     f: &VectorFeature,
-    split_points: &[Coord<f64>],
+    splits: &PathSplits,
     reader: &DemReader,
     ds: f64,
     job: &Job,
@@ -321,6 +333,10 @@ fn process(
     let attributes = match &f.attributes {
         Ok(a) => *a,
         Err(e) => return failed(f, e.clone().into()),
+    };
+    let split_points = match split_points(splits) {
+        Ok(p) => p,
+        Err(e) => return failed(f, e),
     };
     let started = std::time::Instant::now();
     let on = on_terrain(f, reader, ds, job.extend_runout);

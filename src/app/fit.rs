@@ -200,7 +200,9 @@ pub fn fit(
             Err(e) => return Some(Err(LeftOut::path(f, format!("{}: {e}", label(f))))),
         };
         Some(
-            observe(f, at, &splits[f.index], reader, ds, &beta, settings.match_max_dist)
+            crate::app::engine::split_points(&splits[f.index])
+                .map_err(|e| e.to_string())
+                .and_then(|splits| observe(f, at, splits, reader, ds, &beta, settings.match_max_dist))
                 .map_err(|e| LeftOut::path(f, format!("{}: {e}; left out", label(f)))),
         )
     };

@@ -50,7 +50,7 @@ pub struct LayerPrint {
 }
 
 impl LayerPrint {
-    pub fn of(features: &[VectorFeature], splits: &[Vec<Coord<f64>>], dem: &DemInfo) -> LayerPrint {
+    pub fn of(features: &[VectorFeature], splits: &[crate::io::input::split::PathSplits], dem: &DemInfo) -> LayerPrint {
         let (mut ids, mut geometry, mut split_points, mut terrain) =
             (StableHasher::new(), StableHasher::new(), StableHasher::new(), StableHasher::new());
         for f in features {
@@ -77,7 +77,11 @@ impl LayerPrint {
             geometry.write(f.name.as_bytes());
             geometry.write(b"\n");
         }
-        for (i, pts) in splits.iter().enumerate() {
+        for (i, splits) in splits.iter().enumerate() {
+            let pts: Vec<Coord<f64>> = match splits {
+                Ok(pts) => pts.clone(),
+                Err(t) => vec![t.first.1, t.second.1],
+            };
             for p in pts {
                 split_points.write(&(i as u64).to_le_bytes());
                 split_points.write_f64(p.x);

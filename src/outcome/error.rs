@@ -47,6 +47,8 @@ pub enum PathError {
     Attribute(#[from] AttributeError),
     #[error("duplicate path id {id} (feature {first} has it too): give every path its own id")]
     DuplicateId { id: String, first: usize },
+    #[error("two split points lie nearest this path, {first} at ({first_x:.1}, {first_y:.1}) and {second} at ({second_x:.1}, {second_y:.1}): a path has one; remove one, or move it next to the path it belongs to")]
+    SplitTwice { first: String, first_x: f64, first_y: f64, second: String, second_x: f64, second_y: f64 },
     #[error("line has fewer than two distinct vertices")]
     TooFewVertices,
     #[error("path leaves the DEM at ({x:.1}, {y:.1}): use a DEM that covers the whole path, or check the path's CRS")]

@@ -42,44 +42,70 @@ impl SegmentIndex {
     }
 }
 
-/// The split points that landed on each path (by path position), and the
-/// points that were left out, with the reason.
+/// Two split points that both lie nearest one path: (id, where) each.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SplitTwice {
+    pub first: (String, Coord<f64>),
+    pub second: (String, Coord<f64>),
+}
+
+/// The split points a path uses, or the two that both claim it.
+pub type PathSplits = Result<Vec<Coord<f64>>, SplitTwice>;
+
+/// The split points of each path (by path position), and the points that
+/// were left out, with the reason.
 #[derive(Debug, Default)]
 pub struct SplitAssignment {
-    pub per_path: Vec<Vec<Coord<f64>>>,
+    pub per_path: Vec<PathSplits>,
     pub warnings: Vec<String>,
 }
 
-/// Assigns each split point to every path within `max_dist` metres of it,
-/// not only the nearest: paths that share a track (as AvaFrame's avaGar
-/// paths do) share its split point.
+/// Assigns the split points to the paths. A point belongs to the path it
+/// lies nearest (within `max_dist` metres); a path nearest to none of them
+/// takes those within `max_dist` of it, so that paths sharing a track (as
+/// AvaFrame's avaGar paths do) share its split point, while a path that
+/// crosses another keeps its own. Two points nearest one path are that
+/// path's error: a path has one split point.
 pub fn assign(points: &[VectorFeature], paths: &[VectorFeature], max_dist: f64, source: &str) -> SplitAssignment {
     let index = SegmentIndex::new(paths);
-    let mut out = SplitAssignment { per_path: vec![Vec::new(); paths.len()], warnings: Vec::new() };
+    let mut own: Vec<Vec<(String, Coord<f64>)>> = vec![Vec::new(); paths.len()];
+    let mut shared: Vec<Vec<Coord<f64>>> = vec![Vec::new(); paths.len()];
+    let mut warnings = Vec::new();
     for p in points {
         let at = match &p.coords {
             Ok(c) => c[0],
             Err(e) => {
-                out.warnings.push(format!("split point {} in {source}: {e}; ignored", p.id));
+                warnings.push(format!("split point {} in {source}: {e}; ignored", p.id));
                 continue;
             }
         };
-        let near = index.within(at, max_dist);
-        if !near.is_empty() {
-            for i in near {
-                out.per_path[i].push(at);
-            }
-            continue;
-        }
         match index.nearest(at) {
-            Some((_, d)) => out.warnings.push(format!(
+            Some((i, d)) if d <= max_dist => {
+                own[i].push((p.id.clone(), at));
+                for j in index.within(at, max_dist).into_iter().filter(|&j| j != i) {
+                    shared[j].push(at);
+                }
+            }
+            Some((_, d)) => warnings.push(format!(
                 "split point {} in {source} at ({:.1}, {:.1}) lies {d:.0} m from the nearest path, farther than --split-max-dist {max_dist} m; ignored",
                 p.id, at.x, at.y
             )),
-            None => out.warnings.push(format!("split point {} in {source}: no path to snap it to; ignored", p.id)),
+            None => warnings.push(format!("split point {} in {source}: no path to snap it to; ignored", p.id)),
         }
     }
-    out
+    let per_path = own
+        .into_iter()
+        .zip(shared)
+        .map(|(mut own, shared)| match own.len() {
+            0 => Ok(shared),
+            1 => Ok(vec![own[0].1]),
+            _ => {
+                let second = own.swap_remove(1);
+                Err(SplitTwice { first: own.swap_remove(0), second })
+            }
+        })
+        .collect();
+    SplitAssignment { per_path, warnings }
 }
 
 /// Reads a split-point layer (if any) and assigns its points to the paths.
@@ -90,8 +116,8 @@ pub fn read_and_assign(
     max_dist: f64,
     srs: &SpatialRef,
     report: &mut LayerReport,
-) -> Result<Vec<Vec<Coord<f64>>>, InputError> {
-    let Some(source) = source else { return Ok(vec![Vec::new(); paths.len()]) };
+) -> Result<Vec<PathSplits>, InputError> {
+    let Some(source) = source else { return Ok(vec![Ok(Vec::new()); paths.len()]) };
     let spec = LayerSpec {
         input: crate::io::input::Input::SplitPoints,
         source,
