@@ -930,3 +930,33 @@ fn two_split_points_on_one_path_are_its_error_naming_both() {
     let along_c = (880.0f64.powi(2) + (80.0 * 880.0 / 2280.0f64).powi(2)).sqrt();
     assert!((num(&row("c"), "x_split_m") - along_c).abs() < 0.5, "{:?}", row("c"));
 }
+
+/// Item 13: ids are kept as given or refused: an integer id beyond 64 bits
+/// (which GDAL reads as 9223372036854775807) and a NUL inside a GeoJSON
+/// text (where GDAL cuts an id or name short) stop the run before anything
+/// is written, saying what to do; a 20-digit id given as text is kept.
+#[test]
+fn ids_beyond_64_bits_and_nul_characters_are_refused_not_altered() {
+    let f = Fixture::new();
+    let line = |id: &str| {
+        feature(id, &[(20.0, 50.0), (2300.0, 50.0)], "").replace(&format!("\"id\":\"{id}\""), &format!("\"id\":{id}"))
+    };
+    let big = f.geojson("big.geojson", &[line("123456789012345678901234567890")]);
+    let r = f.run_in("big-out", &with(&[], &["--dem", &f.s("dem.tif"), "--paths", &big]));
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("holds the path id 9223372036854775807 (feature 0)"), "{}", r.stderr);
+    assert!(r.stderr.contains("store them as text"), "{}", r.stderr);
+    assert!(!f.p("big-out").exists(), "nothing written");
+
+    let nul = f.geojson("nul.geojson", &[feature("Gar\\u0000two", &[(20.0, 50.0), (2300.0, 50.0)], "")]);
+    let r = f.run_in("nul-out", &with(&[], &["--dem", &f.s("dem.tif"), "--paths", &nul]));
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("holds a NUL character (\\u0000) at byte "), "{}", r.stderr);
+    assert!(!f.p("nul-out").exists(), "nothing written");
+
+    let text =
+        f.geojson("text.geojson", &[feature("123456789012345678901234567890", &[(20.0, 50.0), (2300.0, 50.0)], "")]);
+    let r = f.run_in("text-out", &with(&[], &["--dem", &f.s("dem.tif"), "--paths", &text]));
+    assert!(r.code == 0 || r.code == 2, "{}", r.stderr);
+    assert_eq!(r.csv("paths.csv")[0]["path_id"], "123456789012345678901234567890");
+}

@@ -76,6 +76,39 @@ pub fn read_points(
     read_layer(spec, dem_srs, Shape::Point, report)
 }
 
+/// Where GDAL puts an integer beyond 64 bits (it warns, and reads it so).
+const CLAMPED: [&str; 2] = ["9223372036854775807", "-9223372036854775808"];
+
+/// The byte offset of the first escaped NUL (`\u0000`) in a local GeoJSON
+/// file: OGR ends a text at a NUL, so an id or name holding one would be
+/// read cut short without a word. Read in blocks: a file of any size.
+fn json_nul(path: &str) -> Option<u64> {
+    use std::io::Read;
+    let lower = path.to_ascii_lowercase();
+    if !(lower.ends_with(".geojson") || lower.ends_with(".json")) || path.starts_with("/vsi") {
+        return None;
+    }
+    let mut file = std::fs::File::open(path).ok()?;
+    let needle = b"\\u0000";
+    let mut buf = vec![0u8; 1 << 20];
+    let mut carry: Vec<u8> = Vec::new();
+    let mut offset = 0u64;
+    loop {
+        let n = file.read(&mut buf).ok()?;
+        if n == 0 {
+            return None;
+        }
+        let mut window = std::mem::take(&mut carry);
+        let start = offset - window.len() as u64;
+        window.extend_from_slice(&buf[..n]);
+        if let Some(i) = window.windows(needle.len()).position(|w| w == needle) {
+            return Some(start + i as u64);
+        }
+        carry = window[window.len().saturating_sub(needle.len() - 1)..].to_vec();
+        offset += n as u64;
+    }
+}
+
 /// Opens a vector source, or says in words why it cannot be.
 pub fn open_vector(input: Input, source: &str) -> Result<Dataset, InputError> {
     super::check_file(input, source)?;
@@ -138,6 +171,15 @@ fn read_layer(
 ) -> Result<Vec<VectorFeature>, InputError> {
     let path = spec.source;
     let ds = open_vector(spec.input, path)?;
+    if let Some(at) = json_nul(path) {
+        return Err(bad_input(
+            spec.input,
+            path,
+            format!(
+                "holds a NUL character (\\u0000) at byte {at}, where GDAL would cut an id or a name short: remove it"
+            ),
+        ));
+    }
     let names: Vec<String> = ds.layers().map(|l| l.name()).collect();
     if names.is_empty() {
         return Err(bad_input(spec.input, path, "holds no vector layer"));
@@ -199,6 +241,15 @@ fn read_layer(
             .map(|s| s.trim().to_string())
             .filter(|s| !s.is_empty());
         let id_from_field = field_id.is_some();
+        if let Some(clamped) = field_id.as_deref().filter(|id| CLAMPED.contains(id)) {
+            return Err(bad_input(
+                spec.input,
+                path,
+                format!(
+                    "holds the path id {clamped} (feature {index}), the end of GDAL's 64-bit integers, where GDAL puts any larger one: the ids as given are lost; store them as text (in GeoJSON \"id\": \"123...\")"
+                ),
+            ));
+        }
         let id = field_id.unwrap_or_else(|| fid.to_string());
         let name = name_idx.and_then(|i| feature.field_as_string(i).ok().flatten()).unwrap_or_default();
         let attributes = attributes(&feature, attr_idx);
