@@ -960,3 +960,51 @@ fn ids_beyond_64_bits_and_nul_characters_are_refused_not_altered() {
     assert!(r.code == 0 || r.code == 2, "{}", r.stderr);
     assert_eq!(r.csv("paths.csv")[0]["path_id"], "123456789012345678901234567890");
 }
+
+/// Item 14: GeoJSON (RFC 7946, in longitude and latitude) cuts a polygon
+/// that crosses the antimeridian there, as it cuts lines: a path in UTM
+/// zone 60 whose track crosses 180 degrees gets zone polygons whose pieces
+/// each keep to one side, meeting at +-180, none spanning the map.
+#[test]
+fn zone_polygons_across_the_antimeridian_are_cut_there() {
+    let dir = tempfile::tempdir().unwrap();
+    let at = reproject(&[(180.0, 60.0)], 4326, 32660)[0];
+    let (x0, y0) = (at.0 - 1250.0, at.1 + 200.0);
+    let driver = gdal::DriverManager::get_driver_by_name("GTiff").unwrap();
+    let mut ds = driver.create_with_band_type::<f64, _>(dir.path().join("dem.tif"), 500, 80, 1).unwrap();
+    ds.set_geo_transform(&[x0, 5.0, 0.0, y0, 0.0, -5.0]).unwrap();
+    ds.set_spatial_ref(&srs(32660)).unwrap();
+    let z: Vec<f64> =
+        (0..80).flat_map(|_| (0..500).map(|c| 2000.0 - T30 * ((c as f64 + 0.5) * 5.0).min(1000.0))).collect();
+    ds.rasterband(1).unwrap().write((0, 0), (500, 80), &mut gdal::raster::Buffer::new((500, 80), z)).unwrap();
+    drop(ds);
+    let path = LineFeature {
+        id: "dateline".into(),
+        name: String::new(),
+        parts: vec![vec![(x0 + 20.0, y0 - 200.0), (x0 + 2300.0, y0 - 200.0)]],
+    };
+    write_lines(&dir.path().join("paths.gpkg"), Some(32660), &[path]);
+    let dem = dir.path().join("dem.tif");
+    let paths = dir.path().join("paths.gpkg");
+    let r = run(
+        &dir.path().join("out"),
+        &["--dem", s(&dem), "--paths", s(&paths), "--zone-width", "60", "--plots", "false"],
+    );
+    assert!(r.code == 0 || r.code == 2, "{}", r.stderr);
+    let mut at_the_meridian = 0;
+    for layer in ["speed_zone_polygons", "pressure_envelope_polygons"] {
+        let text = std::fs::read_to_string(r.out.join(format!("{layer}.geojson"))).unwrap();
+        let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+        for f in doc["features"].as_array().unwrap() {
+            assert_eq!(f["geometry"]["type"], "MultiPolygon");
+            for polygon in f["geometry"]["coordinates"].as_array().unwrap() {
+                let lons: Vec<f64> = polygon[0].as_array().unwrap().iter().map(|p| p[0].as_f64().unwrap()).collect();
+                let (lo, hi) = lons.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+                assert!((-180.0..=180.0).contains(&lo) && (-180.0..=180.0).contains(&hi), "{layer}: {lons:?}");
+                assert!(hi - lo < 1.0, "{layer}: a polygon across the map, {lo} to {hi}");
+                at_the_meridian += lons.iter().filter(|l| l.abs() == 180.0).count().min(1);
+            }
+        }
+    }
+    assert!(at_the_meridian >= 4, "pieces meet at +-180 in both layers ({at_the_meridian})");
+}

@@ -80,12 +80,14 @@ impl Area {
 
     fn contains(&self, lon: f64, lat: f64) -> bool {
         let m = AREA_MARGIN_DEG;
-        let lon_ok = if self.west <= self.east {
-            lon >= self.west - m && lon <= self.east + m
-        } else {
-            // An area across the antimeridian.
-            lon >= self.west - m || lon <= self.east + m
-        };
+        // Longitudes on the circle: east of `west` by at most the area's
+        // width and the margin, or west of it by at most the margin, so
+        // that the margin reaches across the antimeridian (UTM zone 60's
+        // 174 to 180 E takes 179.9 W) as an area across it does.
+        let width = (self.east - self.west).rem_euclid(360.0);
+        let width = if width == 0.0 && self.east != self.west { 360.0 } else { width };
+        let past_west = (lon - self.west).rem_euclid(360.0);
+        let lon_ok = width + 2.0 * m >= 360.0 || past_west <= width + m || past_west >= 360.0 - m;
         lon_ok && lat >= self.south - m && lat <= self.north + m
     }
 
@@ -108,5 +110,21 @@ impl Area {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod area_tests {
+    use super::*;
+
+    /// UTM zone 60N is valid from 174 to 180 E: with the 5-degree margin a
+    /// vertex at 176 W (184 E) is in, at 174 W (186 E) out, and so is one
+    /// at 168 E on the other side.
+    #[test]
+    fn the_margin_reaches_across_the_antimeridian() {
+        let area = Area::of(&parse("EPSG:32660").unwrap()).unwrap();
+        assert!(area.contains(177.0, 60.0) && area.contains(-179.9, 60.0) && area.contains(-176.0, 60.0));
+        assert!(!area.contains(-174.0, 60.0) && !area.contains(168.0, 60.0));
+        assert!(!area.contains(177.0, -10.0), "zone 60N ends 5 degrees south of the equator");
     }
 }

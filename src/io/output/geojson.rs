@@ -85,18 +85,23 @@ fn push_geometry(out: &mut Vec<u8>, shape: &Shape, lonlat: &mut impl Iterator<It
         }
         Shape::MultiPolygon(polys) => {
             out.extend_from_slice(b"{\"type\":\"MultiPolygon\",\"coordinates\":[");
-            for (i, rings) in polys.iter().enumerate() {
-                if i > 0 {
-                    out.push(b',');
-                }
-                out.push(b'[');
-                for (j, ring) in rings.iter().enumerate() {
-                    if j > 0 {
+            let mut first = true;
+            for rings in polys {
+                let rings: Vec<Vec<(f64, f64)>> = rings.iter().map(|r| lonlat.take(r.len()).collect()).collect();
+                for piece in split_polygon_at_antimeridian(&rings) {
+                    if !first {
                         out.push(b',');
                     }
-                    push_positions(out, ring.len(), lonlat);
+                    first = false;
+                    out.push(b'[');
+                    for (j, ring) in piece.iter().enumerate() {
+                        if j > 0 {
+                            out.push(b',');
+                        }
+                        push_positions(out, ring.len(), &mut ring.iter().copied());
+                    }
+                    out.push(b']');
                 }
-                out.push(b']');
             }
             out.push(b']');
         }
@@ -126,6 +131,81 @@ fn split_at_antimeridian(pts: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
         pieces.last_mut().unwrap().push((lon, lat));
     }
     pieces
+}
+
+/// A polygon (its rings in longitude and latitude, outer first) as the
+/// polygons it makes on either side of the antimeridian: each ring is
+/// unwrapped to a continuous longitude (a step of more than 180 degrees
+/// goes the short way round), clipped to each side of the meridian it
+/// crosses (Sutherland-Hodgman against that one line), and the far side
+/// shifted by 360 degrees. RFC 7946 (3.1.9) asks for the pieces. A polygon
+/// that does not cross comes back as it is.
+fn split_polygon_at_antimeridian(rings: &[Vec<(f64, f64)>]) -> Vec<Vec<Vec<(f64, f64)>>> {
+    let Some(&(lon0, _)) = rings.first().and_then(|r| r.first()) else { return vec![rings.to_vec()] };
+    let unwrapped: Vec<Vec<(f64, f64)>> = rings
+        .iter()
+        .map(|ring| {
+            let mut prev = lon0;
+            ring.iter()
+                .map(|&(lon, lat)| {
+                    let lon = lon + 360.0 * ((prev - lon) / 360.0).round();
+                    prev = lon;
+                    (lon, lat)
+                })
+                .collect()
+        })
+        .collect();
+    let all = unwrapped.iter().flatten();
+    let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &(lon, _)| (a.min(lon), b.max(lon)));
+    if lo >= -180.0 && hi <= 180.0 {
+        return vec![rings.to_vec()];
+    }
+    let edge = if hi > 180.0 { 180.0 } else { -180.0 };
+    // The side within -180..180 first, then the far side shifted back.
+    let near_is_below = edge > 0.0;
+    let mut out = Vec::new();
+    for (below, shift) in [(near_is_below, 0.0), (!near_is_below, -2.0 * edge)] {
+        let clipped: Vec<Vec<(f64, f64)>> = unwrapped
+            .iter()
+            .map(|ring| clip_ring(ring, edge, below))
+            .map(|ring| ring.into_iter().map(|(lon, lat)| (lon + shift, lat)).collect::<Vec<_>>())
+            .collect();
+        // An outer ring with no area on this side: no polygon here; a hole
+        // with none is left out.
+        if clipped[0].len() < 4 {
+            continue;
+        }
+        let mut polygon = vec![clipped[0].clone()];
+        polygon.extend(clipped[1..].iter().filter(|r| r.len() >= 4).cloned());
+        out.push(polygon);
+    }
+    out
+}
+
+/// The part of a closed ring with longitude <= `edge` (`below`) or >= it,
+/// closed again (Sutherland-Hodgman against one vertical line).
+fn clip_ring(ring: &[(f64, f64)], edge: f64, below: bool) -> Vec<(f64, f64)> {
+    let inside = |p: (f64, f64)| if below { p.0 <= edge } else { p.0 >= edge };
+    let cut = |p: (f64, f64), q: (f64, f64)| (edge, p.1 + (edge - p.0) / (q.0 - p.0) * (q.1 - p.1));
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(ring.len() + 2);
+    for w in ring.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        match (inside(p), inside(q)) {
+            (true, true) => out.push(q),
+            (true, false) => out.push(cut(p, q)),
+            (false, true) => {
+                out.push(cut(p, q));
+                out.push(q);
+            }
+            (false, false) => {}
+        }
+    }
+    if let Some(&first) = out.first() {
+        if out.last() != Some(&first) {
+            out.push(first);
+        }
+    }
+    out
 }
 
 /// A GeoJSON layer being written: its header is out, features follow,
@@ -252,6 +332,30 @@ mod antimeridian {
         assert_eq!(west[0][1].0, -180.0);
         assert!((west[0][1].1 - 11.0).abs() < 1e-9 && west[1][0] == (180.0, west[0][1].1));
         assert_eq!(split_at_antimeridian(&[(10.0, 1.0), (11.0, 2.0)]).len(), 1);
+    }
+
+    /// A square of 1 degree straddling 180: two squares of half a degree,
+    /// one each side, that meet at +-180; one that does not cross stays.
+    #[test]
+    fn a_polygon_across_the_antimeridian_is_cut_there() {
+        let square = vec![vec![(179.5, 10.0), (-179.5, 10.0), (-179.5, 11.0), (179.5, 11.0), (179.5, 10.0)]];
+        let pieces = split_polygon_at_antimeridian(&square);
+        assert_eq!(pieces.len(), 2, "{pieces:?}");
+        assert_eq!(pieces[0], vec![vec![(180.0, 10.0), (180.0, 11.0), (179.5, 11.0), (179.5, 10.0), (180.0, 10.0)]]);
+        assert_eq!(
+            pieces[1],
+            vec![vec![(-180.0, 10.0), (-179.5, 10.0), (-179.5, 11.0), (-180.0, 11.0), (-180.0, 10.0)]]
+        );
+        // Each piece's area (shoelace): half the square's.
+        let area = |r: &[(f64, f64)]| r.windows(2).map(|w| w[0].0 * w[1].1 - w[1].0 * w[0].1).sum::<f64>().abs() / 2.0;
+        assert!((area(&pieces[0][0]) - 0.5).abs() < 1e-9 && (area(&pieces[1][0]) - 0.5).abs() < 1e-9);
+        let plain = vec![vec![(10.0, 1.0), (11.0, 1.0), (11.0, 2.0), (10.0, 1.0)]];
+        assert_eq!(split_polygon_at_antimeridian(&plain), vec![plain.clone()]);
+        // A hole on the west side only goes with the west piece.
+        let mut holed = square.clone();
+        holed.push(vec![(-179.8, 10.2), (-179.6, 10.2), (-179.6, 10.4), (-179.8, 10.2)]);
+        let pieces = split_polygon_at_antimeridian(&holed);
+        assert_eq!((pieces[0].len(), pieces[1].len()), (1, 2), "{pieces:?}");
     }
 
     #[test]
