@@ -1008,3 +1008,19 @@ fn zone_polygons_across_the_antimeridian_are_cut_there() {
     }
     assert!(at_the_meridian >= 4, "pieces meet at +-180 in both layers ({at_the_meridian})");
 }
+
+/// Item 11: a GeoJSON feature larger than GDAL's reader takes is said so,
+/// with the ways out, not "not a vector format GDAL reads" (GDAL's limit
+/// lowered to 1 MB here so that a feature of 2 MB exceeds it).
+#[test]
+fn a_feature_too_large_for_gdal_is_named_so() {
+    let mut f = Fixture::new();
+    f.env.push(("OGR_GEOJSON_MAX_OBJ_SIZE", "1"));
+    let pts: Vec<(f64, f64)> = (0..90_000).map(|i| (20.0 + i as f64 * 0.025, 50.0 + (i % 7) as f64 * 0.013)).collect();
+    let big = f.geojson("big.geojson", &[feature("big", &pts, "")]);
+    assert!(std::fs::metadata(&big).unwrap().len() > 1_500_000);
+    let r = f.run_in("out", &with(&[], &["--dem", &f.s("dem.tif"), "--paths", &big]));
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("holds a feature larger than GDAL's GeoJSON reader takes"), "{}", r.stderr);
+    assert!(r.stderr.contains("ogr2ogr -simplify") && !r.stderr.contains("not a vector format"), "{}", r.stderr);
+}

@@ -105,6 +105,7 @@ impl Reporter {
             if crate::io::output::folder::interrupted() {
                 return;
             }
+            crate::io::gdal_env::note_message(message);
             let message = match class {
                 CplErrType::Warning => format!("GDAL: {}", message.trim()),
                 CplErrType::Failure | CplErrType::Fatal => format!("GDAL error: {}", message.trim()),

@@ -143,6 +143,38 @@ fn set_ca_bundle() {
 }
 
 /// "GDAL 3.12.1, PROJ 9.6.2, bundled": what `runout --version` adds.
+/// GDAL's last few messages on this thread, as its error handler passed
+/// them on: an error returned later often names only its last step
+/// ("Failed to read GeoJSON data"), while the cause came just before.
+const KEPT_MESSAGES: usize = 8;
+
+thread_local! {
+    static RECENT: std::cell::RefCell<std::collections::VecDeque<String>> =
+        const { std::cell::RefCell::new(std::collections::VecDeque::new()) };
+}
+
+/// Keeps a message GDAL gave (called by the error handler the command
+/// installs).
+pub fn note_message(message: &str) {
+    RECENT.with(|r| {
+        let mut r = r.borrow_mut();
+        if r.len() == KEPT_MESSAGES {
+            r.pop_front();
+        }
+        r.push_back(message.to_string());
+    });
+}
+
+/// Forgets the messages kept so far on this thread.
+pub fn forget_messages() {
+    RECENT.with(|r| r.borrow_mut().clear());
+}
+
+/// Did GDAL say `words` since the messages were last forgotten?
+pub fn said(words: &str) -> bool {
+    RECENT.with(|r| r.borrow().iter().any(|m| m.contains(words)))
+}
+
 pub fn versions() -> String {
     let gdal = gdal::version::version_info("RELEASE_NAME");
     let (mut major, mut minor, mut patch) = (0, 0, 0);

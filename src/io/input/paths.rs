@@ -113,9 +113,15 @@ fn json_nul(path: &str) -> Option<u64> {
 pub fn open_vector(input: Input, source: &str) -> Result<Dataset, InputError> {
     super::check_file(input, source)?;
     let options = DatasetOptions { open_flags: GdalOpenFlags::GDAL_OF_VECTOR, ..Default::default() };
+    crate::io::gdal_env::forget_messages();
     Dataset::open_ex(source, options).map_err(|e| {
         let reason = super::gdal_reason(&e);
-        let what = if std::path::Path::new(source).is_dir() {
+        let what = if crate::io::gdal_env::said("GeoJSON object too complex/large") {
+            "holds a feature larger than GDAL's GeoJSON reader takes (its limit OGR_GEOJSON_MAX_OBJ_SIZE, 200 MB by default): \
+             thin the lines (ogr2ogr -simplify 1), split the feature, or raise the limit (in MB; 0 for none, \
+             the whole feature then held in memory)"
+                .to_string()
+        } else if std::path::Path::new(source).is_dir() {
             "is a folder that holds no vector layer GDAL reads".to_string()
         } else if super::unreachable(source, &reason) {
             format!("cannot be reached{reason}: check the address and the network")
