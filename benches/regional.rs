@@ -509,6 +509,37 @@ fn write_bytes(path: &Path, bytes: u64) -> f64 {
     s
 }
 
+/// Memory with the vertices: 100 of the case's paths drawn with 100 000
+/// vertices each (the most a path may have), 10 million in the layer,
+/// each line the same as its 16-vertex original. The target: under 400 MB.
+fn dense_lines(dem: &Path, paths: &[PathLine], dir: &Path) {
+    const VERTICES: usize = 100_000;
+    let dense: Vec<PathLine> = paths
+        .iter()
+        .map(|p| {
+            let pieces = p.pts.len() - 1;
+            let pts = (0..VERTICES)
+                .map(|i| {
+                    let t = i as f64 / (VERTICES - 1) as f64 * pieces as f64;
+                    let k = (t.floor() as usize).min(pieces - 1);
+                    let (a, b, f) = (p.pts[k], p.pts[k + 1], t - k as f64);
+                    (a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1))
+                })
+                .collect();
+            PathLine { id: p.id.clone(), pts, split: p.split }
+        })
+        .collect();
+    let (pf, sf) = (dir.join("paths-dense.gpkg"), dir.join("split-dense.gpkg"));
+    write_layers(&pf, &sf, &dense);
+    let out = dir.join("out-dense");
+    let (secs, rss, summary, _) = run_case(dem, &pf, &sf, 2, &[], &out);
+    println!(
+        "{} paths of {VERTICES} vertices ({} million in the layer), 2 threads: {secs:.2} s, peak memory {rss:.0} MiB (target under 400 MB); {summary}",
+        dense.len(),
+        dense.len() * VERTICES / 1_000_000
+    );
+}
+
 fn main() {
     let full = std::env::var_os("RUNOUT_BENCH_FULL").is_some();
     let (cells, counts): (usize, Vec<usize>) =
@@ -580,6 +611,7 @@ fn main() {
             shards_and_merge(&dem, &pf, &sf, &dir_path, out, count, gdal_best);
         }
     }
+    dense_lines(&dem, &all_paths[..100], &dir_path);
     let line: Vec<String> = per_path.iter().map(|(n, s)| format!("{n}: {:.2} ms", s * 1000.0)).collect();
     println!("time per path (2 threads) by path count, linear if equal: {}", line.join(", "));
     if std::env::var_os("RUNOUT_BENCH_KEEP").is_some() {

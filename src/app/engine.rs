@@ -74,6 +74,8 @@ impl StageTimes {
 /// Paths are computed and handed on in chunks of this many, in input
 /// order: a run holds one chunk's results at a time, whatever its size.
 pub const CHUNK: usize = 256;
+/// Most vertices of paths in one chunk.
+pub const CHUNK_VERTICES: usize = 100_000;
 
 /// The profile step: the job's, else 10 m or the DEM cell where larger.
 /// A step below a tenth of a cell only interpolates: refused.
@@ -264,7 +266,7 @@ pub fn for_each_chunk<T: Send>(
             })
         };
         let mut pending: Option<Vec<T>> = None;
-        for chunk in features.chunks(CHUNK) {
+        for chunk in chunks(features) {
             let results = match pending.take() {
                 Some(previous) => {
                     let (written, results) = rayon::join(|| sink(previous, reporter), || compute(chunk));
@@ -279,6 +281,27 @@ pub fn for_each_chunk<T: Send>(
     });
     reporter.finish_paths();
     done.map(|()| computing.into_inner().unwrap())
+}
+
+/// The features in chunks of at most `CHUNK` paths and at most
+/// `CHUNK_VERTICES` vertices (at least one path each): a chunk's outcomes
+/// and tables hold each vertex a few times over while it is written, so
+/// that memory follows the vertices in flight, not the layer's.
+fn chunks(features: &[VectorFeature]) -> Vec<&[VectorFeature]> {
+    let mut out = Vec::new();
+    let (mut start, mut vertices) = (0, 0);
+    for (i, f) in features.iter().enumerate() {
+        let n = f.coords.as_ref().map_or(0, Vec::len);
+        if i > start && (i - start == CHUNK || vertices + n > CHUNK_VERTICES) {
+            out.push(&features[start..i]);
+            (start, vertices) = (i, 0);
+        }
+        vertices += n;
+    }
+    if start < features.len() {
+        out.push(&features[start..]);
+    }
+    out
 }
 
 /// Later features whose id an earlier one already has, with that one's index.
