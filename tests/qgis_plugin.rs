@@ -224,6 +224,18 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
         }
     }
 
+    // Numbers shown as a user types them, and parameters named in words.
+    let decimals = &c["decimals"];
+    assert_eq!(
+        (decimals["BETA_ANGLE"].as_u64(), decimals["MU0"].as_u64(), decimals["RHO"].as_u64()),
+        (Some(1), Some(3), Some(0)),
+        "{decimals}"
+    );
+    assert!(decimals.as_object().unwrap().values().all(|d| d.is_u64()), "every number: {decimals}");
+    let labels = &c["labels"];
+    assert!(labels["BETA_ANGLE"].as_str().unwrap().starts_with("Slope angle that marks the beta point"), "{labels}");
+    assert_eq!(labels["ZONE_BOUND"], "Speeds the hazard zones map");
+
     let missing = c["missing"]["error"].as_str().unwrap();
     assert!(
         missing.contains("runout was not found on PATH")

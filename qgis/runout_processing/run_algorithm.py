@@ -37,20 +37,28 @@ The run's layers are added to the project in a group named after the job; a path
 Paths that fail, and scenarios without a result, are listed in the log with their reasons; the run still gives the others (exit code 2)."""
 
 
+def shown_as(parameter, decimals):
+    """The number shown in the dialog with `decimals` places, as a user
+    types it (10.0 degrees, 30 m), not Qt's six."""
+    parameter.setMetadata({"widget_wrapper": {"decimals": decimals}})
+    return parameter
+
+
 class RunoutRunAlgorithm(AvalancheAlgorithm):
     DEM, PATHS, ID_FIELD, SPLIT_POINTS = "DEM", "PATHS", "ID_FIELD", "SPLIT_POINTS"
     MODEL, PROBABILITIES, FIT = "MODEL", "PROBABILITIES", "FIT"
     DS, BETA_ANGLE, BETA_MIN_RUN = "DS", "BETA_ANGLE", "BETA_MIN_RUN"
     ZONE_WIDTH, SPEED_BREAKS, PRESSURE_BREAKS = "ZONE_WIDTH", "SPEED_BREAKS", "PRESSURE_BREAKS"
     OUTPUT, JOB_NAME, LOAD = "OUTPUT", "JOB_NAME", "LOAD"
-    # Advanced: job-file keys of runout run, by parameter.
+    # Advanced: job-file keys of runout run, by parameter: (key, label,
+    # decimals the dialog shows).
     NUMBERS = {
-        "EXTEND_RUNOUT": ("extend_runout", "Continue each path straight on past its end, into the run-out zone, by (m)", None),
-        "MU0": ("mu0", "Friction of the snow at the top of the path (mu0 of eq. 16; default 0.2, Table I; a path's mu0 attribute wins)", None),
-        "N": ("n", "How fast friction grows down the path (exponent n of eq. 16; default by the beta angle, Table I; a path's n attribute wins)", None),
-        "RHO": ("rho", "Density of the flowing snow, for the impact pressure (kg/m3, default 300)", None),
-        "LINE_WIDTH": ("line_width", "Length of the run-out lines drawn across the path (m, default 200)", None),
-        "SPLIT_MAX_DIST": ("split_max_dist", "Farthest a split point may lie from its path (m, default 100)", None),
+        "EXTEND_RUNOUT": ("extend_runout", "Continue each path straight on past its end, into the run-out zone, by (m)", 0),
+        "MU0": ("mu0", "Friction of the snow at the top of the path (mu0 of eq. 16; default 0.2, Table I; a path's mu0 attribute wins)", 3),
+        "N": ("n", "How fast friction grows down the path (exponent n of eq. 16; default by the beta angle, Table I; a path's n attribute wins)", 3),
+        "RHO": ("rho", "Density of the flowing snow, for the impact pressure (kg/m3, default 300)", 0),
+        "LINE_WIDTH": ("line_width", "Length of the run-out lines drawn across the path (m, default 200)", 0),
+        "SPLIT_MAX_DIST": ("split_max_dist", "Farthest a split point may lie from its path (m, default 100)", 0),
     }
     MAP_SCENARIO, PLOTS, THREADS, EXTRA = "MAP_SCENARIO", "PLOTS", "THREADS", "EXTRA"
     ZONE_BOUND, PLOT_FORMATS, ADD_ATLAS = "ZONE_BOUND", "PLOT_FORMATS", "ADD_ATLAS"
@@ -93,10 +101,10 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             QgsProcessingParameterString(self.PROBABILITIES, "Gumbel model: non-exceedance probabilities of the run-out (p, comma-separated)", defaultValue="0.5,0.8,0.9,0.95,0.99", optional=True)
         )
         self.addParameter(QgsProcessingParameterFile(self.FIT, "Fit file (fit.json of the calibration algorithm)", extension="json", optional=True))
-        self.addParameter(QgsProcessingParameterNumber(self.DS, "Spacing of the long profile's points (m; default 10, or the DEM's cell)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01))
-        self.addParameter(QgsProcessingParameterNumber(self.BETA_ANGLE, "Slope angle that marks the beta point (degrees; the paper's 10)", QgsProcessingParameterNumber.Double, defaultValue=10.0, minValue=0.1, maxValue=89.9))
-        self.addParameter(QgsProcessingParameterNumber(self.BETA_MIN_RUN, "Beta point: the slope must stay below that angle for at least (m)", QgsProcessingParameterNumber.Double, defaultValue=30.0, minValue=0.0))
-        self.addParameter(QgsProcessingParameterNumber(self.ZONE_WIDTH, "Width of the hazard zone polygons (m; a path's width attribute wins)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01))
+        self.addParameter(shown_as(QgsProcessingParameterNumber(self.DS, "Spacing of the long profile's points (m; default 10, or the DEM's cell)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01), 1))
+        self.addParameter(shown_as(QgsProcessingParameterNumber(self.BETA_ANGLE, "Slope angle that marks the beta point (degrees; the paper's 10)", QgsProcessingParameterNumber.Double, defaultValue=10.0, minValue=0.1, maxValue=89.9), 1))
+        self.addParameter(shown_as(QgsProcessingParameterNumber(self.BETA_MIN_RUN, "Beta point: the slope must stay below that angle for at least (m)", QgsProcessingParameterNumber.Double, defaultValue=30.0, minValue=0.0), 0))
+        self.addParameter(shown_as(QgsProcessingParameterNumber(self.ZONE_WIDTH, "Width of the hazard zone polygons (m; a path's width attribute wins)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01), 1))
         self.addParameter(QgsProcessingParameterString(self.SPEED_BREAKS, "Speed zone breaks (m/s, comma-separated; default 5,10,20,30,40)", optional=True))
         self.addParameter(QgsProcessingParameterString(self.PRESSURE_BREAKS, "Pressure zone breaks (kPa, comma-separated; default 3,30: the Swiss yellow, blue, red)", optional=True))
         self.addParameter(QgsProcessingParameterFolderDestination(self.OUTPUT, "Output folder"))
@@ -106,8 +114,8 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             QgsProcessingParameterBoolean(self.ADD_ATLAS, "Add the run's terrain (hillshade over the DEM) and its print atlas to the project", defaultValue=False)
         )
         advanced = []
-        for key, (_, label, _) in self.NUMBERS.items():
-            advanced.append(QgsProcessingParameterNumber(key, label, QgsProcessingParameterNumber.Double, optional=True))
+        for key, (_, label, decimals) in self.NUMBERS.items():
+            advanced.append(shown_as(QgsProcessingParameterNumber(key, label, QgsProcessingParameterNumber.Double, optional=True), decimals))
         advanced += [
             QgsProcessingParameterString(self.MAP_SCENARIO, "Scenario the zone layers show when opened (e.g. p=0.99 or -1 SD; default: the most extreme)", optional=True),
             QgsProcessingParameterBoolean(self.PLOTS, "Draw each path's long-profile plot", defaultValue=True),

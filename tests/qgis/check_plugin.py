@@ -37,6 +37,7 @@ from qgis.core import (  # noqa: E402
     QgsProcessingException,
     QgsProcessingFeatureSourceDefinition,
     QgsProcessingFeedback,
+    QgsProcessingParameterNumber,
     QgsProject,
     QgsRasterLayer,
     QgsVectorLayer,
@@ -139,6 +140,11 @@ try:
     report["algorithms"] = sorted(a.id() for a in registry.providerById("runout").algorithms())
     alg = registry.algorithmById("runout:runout_run")
     report["models"] = alg.parameterDefinition("MODEL").options()
+    report["decimals"] = {
+        p.name(): p.metadata().get("widget_wrapper", {}).get("decimals") for p in alg.parameterDefinitions()
+        if p.type() == "number" and p.dataType() == QgsProcessingParameterNumber.Double
+    }
+    report["labels"] = {p.name(): p.description() for p in alg.parameterDefinitions()}
 
     gar = os.path.join(repo, "samples", "avagar")
     dem = QgsRasterLayer(os.path.join(gar, "dem.tif"), "dem")
