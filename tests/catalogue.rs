@@ -932,7 +932,8 @@ fn two_split_points_on_one_path_are_its_error_naming_both() {
 }
 
 /// Item 13: ids are kept as given or refused: an integer id beyond 64 bits
-/// (which GDAL reads as 9223372036854775807) and a NUL inside a GeoJSON
+/// (which GDAL 3.6 reads as 9223372036854775807, GDAL 3.12 as a real
+/// number short of its digits) and a NUL inside a GeoJSON
 /// text (where GDAL cuts an id or name short) stop the run before anything
 /// is written, saying what to do; a 20-digit id given as text is kept.
 #[test]
@@ -944,7 +945,11 @@ fn ids_beyond_64_bits_and_nul_characters_are_refused_not_altered() {
     let big = f.geojson("big.geojson", &[line("123456789012345678901234567890")]);
     let r = f.run_in("big-out", &with(&[], &["--dem", &f.s("dem.tif"), "--paths", &big]));
     assert_eq!(r.code, 1, "{}", r.stderr);
-    assert!(r.stderr.contains("holds the path id 9223372036854775807 (feature 0)"), "{}", r.stderr);
+    // GDAL 3.6 clamps the integer to its largest; GDAL 3.12 reads it as a
+    // real number, 1.23456789012346e+29: either way the id is refused.
+    let clamped = r.stderr.contains("holds the path id 9223372036854775807 (feature 0)");
+    let real = r.stderr.contains("holds the path id 1.23456789012346e+29 (feature 0), a number too large");
+    assert!(clamped || real, "{}", r.stderr);
     assert!(r.stderr.contains("store them as text"), "{}", r.stderr);
     assert!(!f.p("big-out").exists(), "nothing written");
 

@@ -220,6 +220,8 @@ fn read_layer(
     let to_dem = crs::transform(&source, dem_srs)?;
     let area = crs::Area::of(&source);
     let field_names: Vec<String> = layer.defn().fields().map(|f| f.name()).collect();
+    let real_fields: Vec<bool> =
+        layer.defn().fields().map(|f| f.field_type() == gdal::vector::OGRFieldType::OFTReal).collect();
     let find = |want: &str| field_names.iter().position(|n| n == want);
     let find_ci = |want: &str| field_names.iter().position(|n| n.eq_ignore_ascii_case(want));
     let id_idx = find(spec.id_field);
@@ -247,6 +249,21 @@ fn read_layer(
             .map(|s| s.trim().to_string())
             .filter(|s| !s.is_empty());
         let id_from_field = field_id.is_some();
+        // An id that GDAL reads as a real number beyond 2^53 has lost digits
+        // (GDAL 3.12 reads an integer beyond 64 bits so).
+        let inexact = id_idx
+            .filter(|&i| real_fields[i])
+            .and_then(|i| feature.field_as_double(i).ok().flatten())
+            .filter(|v| v.abs() >= 9_007_199_254_740_992.0);
+        if let (Some(_), Some(id)) = (inexact, field_id.as_deref()) {
+            return Err(bad_input(
+                spec.input,
+                path,
+                format!(
+                    "holds the path id {id} (feature {index}), a number too large for GDAL to read exactly (it reads it as a real number): the ids as given are lost; store them as text (in GeoJSON \"id\": \"123...\")"
+                ),
+            ));
+        }
         if let Some(clamped) = field_id.as_deref().filter(|id| CLAMPED.contains(id)) {
             return Err(bad_input(
                 spec.input,
