@@ -184,6 +184,35 @@ fn three_shards_merged_are_the_single_run_byte_for_byte() {
     assert_eq!(m.code, 1);
     assert!(m.stderr.contains("(the DEM changed)"), "{}", m.stderr);
     write_dem(&dem, &DemSpec { rows: 400, ..DemSpec::default() }, slope);
+    // One cell of the DEM raised 5 m where paths run but the DEM's 5 x 5
+    // sample does not look (cell 10, 10, in block 0, 0): the sums of the
+    // blocks the shards read find it.
+    let raise = |by: f64| {
+        let ds = gdal::Dataset::open_ex(
+            &dem,
+            gdal::DatasetOptions { open_flags: gdal::GdalOpenFlags::GDAL_OF_UPDATE, ..Default::default() },
+        )
+        .unwrap();
+        let mut band = ds.rasterband(1).unwrap();
+        let z = band.read_as::<f64>((10, 10), (1, 1), (1, 1), None).unwrap().data()[0];
+        band.write((10, 10), (1, 1), &mut gdal::raster::Buffer::new((1, 1), vec![z + by])).unwrap();
+    };
+    raise(5.0);
+    let m = merge(&d.join("m10"), &shards);
+    assert_eq!(m.code, 1, "{}", m.stderr);
+    assert!(
+        m.stderr.contains("is not the one the shards read: its block 0,0 (256 x 256 cells from cell 0,0) differs"),
+        "{}",
+        m.stderr
+    );
+    // A shard run again on that DEM, merged with two run on the first: the
+    // shards read different DEMs.
+    let again = run(&d.join("shard2-again"), &[&base[..], &["--shard", "2/3"]].concat());
+    assert!(again.code == 0 || again.code == 2, "{}", again.stderr);
+    raise(-5.0);
+    let m = merge(&d.join("m11"), &[shards[0].clone(), again.out.clone(), shards[2].clone()]);
+    assert_eq!(m.code, 1, "{}", m.stderr);
+    assert!(m.stderr.contains("read different DEMs (their block 0,0 of 256 x 256 cells differs)"), "{}", m.stderr);
     // A path moved after the shards ran: same ids, other geometry.
     feats[5] = line("p5", &[(10.0, 55.0), (2000.0, 59.0)]);
     write_lines(&paths, Some(EPSG), &feats);
@@ -196,7 +225,7 @@ fn three_shards_merged_are_the_single_run_byte_for_byte() {
     let m = merge(&d.join("m5"), &shards);
     assert_eq!(m.code, 1);
     assert!(m.stderr.contains("the paths (their number or ids)"), "{}", m.stderr);
-    for m in ["m1", "m2", "m3", "m4", "m5", "m6", "m7", "m8", "m9"] {
+    for m in ["m1", "m2", "m3", "m4", "m5", "m6", "m7", "m8", "m9", "m10", "m11"] {
         assert!(!d.join(m).exists(), "{m}: a merge that fails writes nothing");
     }
 }

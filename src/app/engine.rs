@@ -159,6 +159,8 @@ pub fn open_inputs(inputs: &Inputs, cache_mb: usize, to: &str) -> Result<Opened,
 /// inputs' fingerprint is wanted (a shard keeps it, merge checks it).
 pub fn prepare(job: &Job, fingerprint: bool) -> Result<Prepared, FatalError> {
     let Opened { dem, ds, features, splits, duplicate_of, warnings } = open_inputs(&job.inputs, job.cache_mb, "run")?;
+    // A shard keeps, and a merge checks, the sums of the DEM's blocks read.
+    let dem = if fingerprint { dem.with_block_sums() } else { dem };
     let layer = fingerprint.then(|| crate::app::shard_file::LayerPrint::of(&features, &splits, &dem));
     // Duplicates are found over the whole layer; a shard keeps its share.
     let features = match job.shard {

@@ -43,6 +43,7 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
             shards.layer.differences(&now).join(", ")
         )));
     }
+    check_dem_blocks(&prepared.dem, &shards.dem_blocks)?;
     reporter.start("merge", prepared.features.len(), &scenario_names(&job), &job.inputs.out);
     let mut output = RunOutput::create(&job, &prepared, &folder, reporter)?;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -90,4 +91,26 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
         started.elapsed().as_secs_f64()
     );
     Ok(done.code)
+}
+
+/// Every DEM block the shards read is the same in the DEM now: read again,
+/// each is summed as the shards summed it.
+fn check_dem_blocks(dem: &crate::io::input::dem::DemInfo, blocks: &[(usize, usize, u32)]) -> Result<(), FatalError> {
+    if blocks.is_empty() {
+        return Ok(());
+    }
+    let reader = crate::io::input::dem::DemReader::open(dem)?;
+    for &(c, r, crc) in blocks {
+        let now = reader.block_sum((c, r)).map_err(FatalError::Shard)?;
+        if now != crc {
+            let tile = crate::io::input::dem::TILE;
+            return Err(FatalError::Shard(format!(
+                "the DEM {} is not the one the shards read: its block {c},{r} ({tile} x {tile} cells from cell {},{}) differs; merge before it changes, or run the shards again",
+                dem.path,
+                c * tile,
+                r * tile
+            )));
+        }
+    }
+    Ok(())
 }

@@ -63,7 +63,7 @@ pub fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> R
         reporter.say("warning", &w);
     }
     if let (Some(o), Some(shard), Some(layer)) = (outcomes, job.shard, prepared.layer) {
-        o.finish(shard, layer, settings_json(&settings)).map_err(shard_file)?;
+        o.finish(shard, layer, settings_json(&settings), prepared.dem.block_sums()).map_err(shard_file)?;
     }
     let mut inputs = job.inputs.files();
     inputs.extend(job_file.map(|p| p.display().to_string()));

@@ -28,7 +28,7 @@ pub const OUTCOMES: &str = "runout-shard.bin";
 /// What a shard was run with.
 pub const SHARD_INFO: &str = "runout-shard.json";
 /// The layout of `runout-shard.bin`; merge refuses any other.
-const FORMAT: u32 = 3;
+const FORMAT: u32 = 4;
 /// No outcome is larger: a bound on what reading a damaged file allocates
 /// (a path of `terrain::MAX_PROFILE_POINTS` points is far below it).
 const MAX_RECORD: usize = 1 << 30;
@@ -140,6 +140,11 @@ pub struct ShardInfo {
     pub outcomes: usize,
     /// CRC-32 of runout-shard.bin: a damaged file is found out.
     pub outcomes_crc32: u32,
+    /// The DEM's blocks the shard read: (tile column, tile row, CRC-32 of
+    /// its cells); merge checks them against the other shards and the DEM.
+    /// (Absent from an older shard, which the format check then refuses.)
+    #[serde(default)]
+    pub dem_blocks: Vec<(usize, usize, u32)>,
 }
 
 /// The settings that make the results, hashed.
@@ -182,7 +187,13 @@ impl OutcomeWriter {
     }
 
     /// Closes the outcomes and writes `runout-shard.json` beside them.
-    pub fn finish(self, shard: Shard, layer: LayerPrint, settings: serde_json::Value) -> Result<(), WriteError> {
+    pub fn finish(
+        self,
+        shard: Shard,
+        layer: LayerPrint,
+        settings: serde_json::Value,
+        dem_blocks: Vec<(usize, usize, u32)>,
+    ) -> Result<(), WriteError> {
         let mut file = self.file.into_inner().map_err(|e| WriteError::from(e.into_error()))?;
         file.flush()?;
         let info = ShardInfo {
@@ -194,6 +205,7 @@ impl OutcomeWriter {
             settings,
             outcomes: self.count,
             outcomes_crc32: self.crc.finalize(),
+            dem_blocks,
         };
         let text = serde_json::to_string_pretty(&info).map_err(|e| WriteError::Content(e.to_string()))?;
         Ok(std::fs::write(self.dir.join(SHARD_INFO), text + "\n")?)
@@ -259,6 +271,8 @@ pub struct Shards {
     /// The run's settings, without the shard's own (`without_shard`).
     pub settings: serde_json::Value,
     pub layer: LayerPrint,
+    /// Every DEM block the shards read, with its CRC-32.
+    pub dem_blocks: Vec<(usize, usize, u32)>,
     readers: Vec<(OutcomeReader, Option<PathOutcome>)>,
 }
 
@@ -329,13 +343,36 @@ impl Shards {
                 )));
             }
         }
+        // A block read by two shards is the same in both: else they read
+        // two DEMs.
+        let mut dem_blocks: std::collections::BTreeMap<(usize, usize), (u32, &std::path::Path)> = Default::default();
+        for (dir, info) in found.values() {
+            for &(c, r, crc) in &info.dem_blocks {
+                match dem_blocks.get(&(c, r)) {
+                    Some(&(other, other_dir)) if other != crc => {
+                        return Err(shard_error(format!(
+                            "{} and {} read different DEMs (their block {c},{r} of {tile} x {tile} cells differs): run every shard on the same DEM",
+                            other_dir.display(),
+                            dir.display(),
+                            tile = crate::io::input::dem::TILE
+                        )))
+                    }
+                    Some(_) => {}
+                    None => {
+                        dem_blocks.insert((c, r), (crc, dir.as_path()));
+                    }
+                }
+            }
+        }
+        let dem_blocks: Vec<(usize, usize, u32)> =
+            dem_blocks.into_iter().map(|((c, r), (crc, _))| (c, r, crc)).collect();
         let mut readers = Vec::with_capacity(found.len());
         for (dir, info) in found.values() {
             let mut r = OutcomeReader::open(dir, info.outcomes, info.outcomes_crc32)?;
             let head = r.next_outcome()?;
             readers.push((r, head));
         }
-        Ok(Shards { settings: bare, layer: first.layer, readers })
+        Ok(Shards { settings: bare, layer: first.layer, dem_blocks, readers })
     }
 
     /// The next path in input order, from whichever shard holds it.

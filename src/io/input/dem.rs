@@ -9,7 +9,7 @@ use gdal::Dataset;
 use geo::Coord;
 
 /// Cells per tile side when reading the DEM.
-const TILE: usize = 256;
+pub const TILE: usize = 256;
 
 /// Bytes of decoded tiles held where a run sets no budget (`runout fit`).
 const DEFAULT_TILE_CACHE: usize = 128 << 20;
@@ -146,6 +146,24 @@ pub struct DemInfo {
     pub cache: std::sync::Arc<TileCache>,
     /// Cells that are no terrain in the tiles read.
     pub artefacts: std::sync::Arc<ArtefactTally>,
+    /// Where asked for (a shard, a merge): the CRC-32 of each tile read, by
+    /// tile, so that `runout merge` can tell the DEM the shards read.
+    pub block_sums: Option<std::sync::Arc<std::sync::Mutex<BlockSums>>>,
+}
+
+/// CRC-32 of each DEM tile read, by (tile column, tile row).
+pub type BlockSums = std::collections::BTreeMap<(usize, usize), u32>;
+
+/// CRC-32 of a tile's cells (as 64-bit floats, little-endian): the same
+/// whatever the band's type or the tile's reader.
+pub fn cells_crc(cells: &Cells) -> u32 {
+    let mut h = crc32fast::Hasher::new();
+    let mut buf = Vec::with_capacity(8 * cells.len());
+    for i in 0..cells.len() {
+        buf.extend_from_slice(&cells.get(i).to_le_bytes());
+    }
+    h.update(&buf);
+    h.finalize()
 }
 
 impl DemInfo {
@@ -188,6 +206,19 @@ impl DemInfo {
             range.end(),
             crate::science::profile::value_words(v)
         ))
+    }
+
+    /// Keeps the CRC-32 of every tile read (`block_sums`).
+    pub fn with_block_sums(mut self) -> DemInfo {
+        self.block_sums = Some(Default::default());
+        self
+    }
+
+    /// The tiles read so far with their CRC-32, in tile order.
+    pub fn block_sums(&self) -> Vec<(usize, usize, u32)> {
+        self.block_sums.as_ref().map_or_else(Vec::new, |b| {
+            b.lock().unwrap_or_else(|e| e.into_inner()).iter().map(|(&(c, r), &crc)| (c, r, crc)).collect()
+        })
     }
 
     /// Holds at most `bytes` of decoded tiles for the workers to share.
@@ -286,6 +317,7 @@ impl DemInfo {
             tiles: None,
             cache: std::sync::Arc::new(TileCache::new(DEFAULT_TILE_CACHE)),
             artefacts: Default::default(),
+            block_sums: None,
         })
     }
 
@@ -381,35 +413,57 @@ impl DemReader {
             self.info.nodata.map(|nd| nd * self.info.scale + self.info.offset),
             TILE,
         );
-        let band = self.ds.rasterband(1).map_err(|e| e.to_string())?;
         for key in grid.tiles_needed(points) {
             if let Some(tile) = self.info.cache.get(key) {
                 grid.insert_shared(key, tile);
                 continue;
             }
-            let (c0, r0, w, h) = grid.tile_window(key);
-            let failed =
-                |e: gdal::errors::GdalError| format!("cannot read DEM {} at cells {c0},{r0}: {e}", self.info.path);
-            let window = ((c0 as isize, r0 as isize), (w, h), (w, h));
-            let cells = if self.info.f32_exact {
-                let buf = band.read_as::<f32>(window.0, window.1, window.2, None).map_err(failed)?;
-                Cells::F32(buf.into_shape_and_vec().1)
-            } else {
-                let buf = band.read_as::<f64>(window.0, window.1, window.2, None).map_err(failed)?;
-                let (_, data) = buf.into_shape_and_vec();
-                let (scale, offset) = (self.info.scale, self.info.offset);
-                Cells::F64(if scale != 1.0 || offset != 0.0 {
-                    data.into_iter().map(|v| v * scale + offset).collect()
-                } else {
-                    data
-                })
-            };
+            let (c0, r0, w, _) = grid.tile_window(key);
+            let cells = self.read_tile(&grid, key)?;
             self.info.artefacts.count(key, (c0, r0), w, &cells, grid.nodata);
+            if let Some(sums) = &self.info.block_sums {
+                let crc = cells_crc(&cells);
+                sums.lock().unwrap_or_else(|e| e.into_inner()).insert(key, crc);
+            }
             let tile = std::sync::Arc::new(cells);
             self.info.cache.put(key, tile.clone());
             grid.insert_shared(key, tile);
         }
         Ok(grid)
+    }
+
+    /// The CRC-32 of the tile `key` as the file holds it now.
+    pub fn block_sum(&self, key: (usize, usize)) -> Result<u32, String> {
+        let g = &self.info.geometry;
+        if key.0 * TILE >= g.cols || key.1 * TILE >= g.rows {
+            return Err(format!(
+                "the DEM {} has no block {},{} ({} x {} cells)",
+                self.info.path, key.0, key.1, g.cols, g.rows
+            ));
+        }
+        let grid = TiledGrid::new(self.info.geometry, None, TILE);
+        Ok(cells_crc(&self.read_tile(&grid, key)?))
+    }
+
+    /// One tile's cells from the file, scaled and offset.
+    fn read_tile(&self, grid: &TiledGrid, key: (usize, usize)) -> Result<Cells, String> {
+        let band = self.ds.rasterband(1).map_err(|e| e.to_string())?;
+        let (c0, r0, w, h) = grid.tile_window(key);
+        let failed = |e: gdal::errors::GdalError| format!("cannot read DEM {} at cells {c0},{r0}: {e}", self.info.path);
+        let window = ((c0 as isize, r0 as isize), (w, h), (w, h));
+        Ok(if self.info.f32_exact {
+            let buf = band.read_as::<f32>(window.0, window.1, window.2, None).map_err(failed)?;
+            Cells::F32(buf.into_shape_and_vec().1)
+        } else {
+            let buf = band.read_as::<f64>(window.0, window.1, window.2, None).map_err(failed)?;
+            let (_, data) = buf.into_shape_and_vec();
+            let (scale, offset) = (self.info.scale, self.info.offset);
+            Cells::F64(if scale != 1.0 || offset != 0.0 {
+                data.into_iter().map(|v| v * scale + offset).collect()
+            } else {
+                data
+            })
+        })
     }
 }
 
