@@ -289,7 +289,7 @@ pub fn for_each_chunk<T: Send>(
 /// `CHUNK_VERTICES` vertices (at least one path each): a chunk's outcomes
 /// and tables hold each vertex a few times over while it is written, so
 /// that memory follows the vertices in flight, not the layer's.
-fn chunks(features: &[VectorFeature]) -> Vec<&[VectorFeature]> {
+pub fn chunks(features: &[VectorFeature]) -> Vec<&[VectorFeature]> {
     let mut out = Vec::new();
     let (mut start, mut vertices) = (0, 0);
     for (i, f) in features.iter().enumerate() {

@@ -51,7 +51,7 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
         .build()
         .map_err(|e| FatalError::Settings(format!("cannot start {} worker threads: {e}", job.threads)))?;
     pool.install(|| -> Result<(), FatalError> {
-        for chunk in prepared.features.chunks(crate::app::engine::CHUNK) {
+        for chunk in crate::app::engine::chunks(&prepared.features) {
             let mut outcomes = Vec::with_capacity(chunk.len());
             for f in chunk {
                 match shards.next_outcome()? {

@@ -157,12 +157,19 @@ pub type BlockSums = std::collections::BTreeMap<(usize, usize), u32>;
 /// CRC-32 of a tile's cells (as 64-bit floats, little-endian): the same
 /// whatever the band's type or the tile's reader.
 pub fn cells_crc(cells: &Cells) -> u32 {
+    // Through a small buffer: no copy of the tile.
     let mut h = crc32fast::Hasher::new();
-    let mut buf = Vec::with_capacity(8 * cells.len());
+    let mut buf = [0u8; 8 * 1024];
+    let mut n = 0;
     for i in 0..cells.len() {
-        buf.extend_from_slice(&cells.get(i).to_le_bytes());
+        buf[n..n + 8].copy_from_slice(&cells.get(i).to_le_bytes());
+        n += 8;
+        if n == buf.len() {
+            h.update(&buf);
+            n = 0;
+        }
     }
-    h.update(&buf);
+    h.update(&buf[..n]);
     h.finalize()
 }
 

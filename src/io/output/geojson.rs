@@ -60,6 +60,17 @@ fn push_positions(out: &mut Vec<u8>, n: usize, lonlat: &mut impl Iterator<Item =
     out.push(b']');
 }
 
+/// `[[lon,lat],...],[...]`: lists of positions (a line's pieces, a
+/// polygon's rings), comma-separated.
+fn push_position_lists(out: &mut Vec<u8>, lists: &[Vec<(f64, f64)>]) {
+    for (i, list) in lists.iter().enumerate() {
+        if i > 0 {
+            out.push(b',');
+        }
+        push_positions(out, list.len(), &mut list.iter().copied());
+    }
+}
+
 fn push_geometry(out: &mut Vec<u8>, shape: &Shape, lonlat: &mut impl Iterator<Item = (f64, f64)>) {
     match shape {
         Shape::Point(_) => {
@@ -74,12 +85,7 @@ fn push_geometry(out: &mut Vec<u8>, shape: &Shape, lonlat: &mut impl Iterator<It
                 push_positions(out, pieces[0].len(), &mut pieces[0].iter().copied());
             } else {
                 out.extend_from_slice(b"{\"type\":\"MultiLineString\",\"coordinates\":[");
-                for (i, piece) in pieces.iter().enumerate() {
-                    if i > 0 {
-                        out.push(b',');
-                    }
-                    push_positions(out, piece.len(), &mut piece.iter().copied());
-                }
+                push_position_lists(out, &pieces);
                 out.push(b']');
             }
         }
@@ -88,18 +94,13 @@ fn push_geometry(out: &mut Vec<u8>, shape: &Shape, lonlat: &mut impl Iterator<It
             let mut first = true;
             for rings in polys {
                 let rings: Vec<Vec<(f64, f64)>> = rings.iter().map(|r| lonlat.take(r.len()).collect()).collect();
-                for piece in split_polygon_at_antimeridian(&rings) {
+                for piece in split_polygon_at_antimeridian(rings) {
                     if !first {
                         out.push(b',');
                     }
                     first = false;
                     out.push(b'[');
-                    for (j, ring) in piece.iter().enumerate() {
-                        if j > 0 {
-                            out.push(b',');
-                        }
-                        push_positions(out, ring.len(), &mut ring.iter().copied());
-                    }
+                    push_position_lists(out, &piece);
                     out.push(b']');
                 }
             }
@@ -140,8 +141,11 @@ fn split_at_antimeridian(pts: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
 /// crosses (Sutherland-Hodgman against that one line), and the far side
 /// shifted by 360 degrees. RFC 7946 (3.1.9) asks for the pieces. A polygon
 /// that does not cross comes back as it is.
-fn split_polygon_at_antimeridian(rings: &[Vec<(f64, f64)>]) -> Vec<Vec<Vec<(f64, f64)>>> {
-    let Some(&(lon0, _)) = rings.first().and_then(|r| r.first()) else { return vec![rings.to_vec()] };
+fn split_polygon_at_antimeridian(rings: Vec<Vec<(f64, f64)>>) -> Vec<Vec<Vec<(f64, f64)>>> {
+    // No step of more than 180 degrees: it does not cross (the common case,
+    // written as it is, with no copy).
+    let crosses = rings.iter().any(|r| r.windows(2).any(|w| (w[1].0 - w[0].0).abs() > 180.0));
+    let Some(&(lon0, _)) = rings.first().and_then(|r| r.first()).filter(|_| crosses) else { return vec![rings] };
     let unwrapped: Vec<Vec<(f64, f64)>> = rings
         .iter()
         .map(|ring| {
@@ -158,7 +162,7 @@ fn split_polygon_at_antimeridian(rings: &[Vec<(f64, f64)>]) -> Vec<Vec<Vec<(f64,
     let all = unwrapped.iter().flatten();
     let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &(lon, _)| (a.min(lon), b.max(lon)));
     if lo >= -180.0 && hi <= 180.0 {
-        return vec![rings.to_vec()];
+        return vec![rings];
     }
     let edge = if hi > 180.0 { 180.0 } else { -180.0 };
     // The side within -180..180 first, then the far side shifted back.
@@ -339,7 +343,7 @@ mod antimeridian {
     #[test]
     fn a_polygon_across_the_antimeridian_is_cut_there() {
         let square = vec![vec![(179.5, 10.0), (-179.5, 10.0), (-179.5, 11.0), (179.5, 11.0), (179.5, 10.0)]];
-        let pieces = split_polygon_at_antimeridian(&square);
+        let pieces = split_polygon_at_antimeridian(square.clone());
         assert_eq!(pieces.len(), 2, "{pieces:?}");
         assert_eq!(pieces[0], vec![vec![(180.0, 10.0), (180.0, 11.0), (179.5, 11.0), (179.5, 10.0), (180.0, 10.0)]]);
         assert_eq!(
@@ -350,11 +354,11 @@ mod antimeridian {
         let area = |r: &[(f64, f64)]| r.windows(2).map(|w| w[0].0 * w[1].1 - w[1].0 * w[0].1).sum::<f64>().abs() / 2.0;
         assert!((area(&pieces[0][0]) - 0.5).abs() < 1e-9 && (area(&pieces[1][0]) - 0.5).abs() < 1e-9);
         let plain = vec![vec![(10.0, 1.0), (11.0, 1.0), (11.0, 2.0), (10.0, 1.0)]];
-        assert_eq!(split_polygon_at_antimeridian(&plain), vec![plain.clone()]);
+        assert_eq!(split_polygon_at_antimeridian(plain.clone()), vec![plain.clone()]);
         // A hole on the west side only goes with the west piece.
         let mut holed = square.clone();
         holed.push(vec![(-179.8, 10.2), (-179.6, 10.2), (-179.6, 10.4), (-179.8, 10.2)]);
-        let pieces = split_polygon_at_antimeridian(&holed);
+        let pieces = split_polygon_at_antimeridian(holed);
         assert_eq!((pieces[0].len(), pieces[1].len()), (1, 2), "{pieces:?}");
     }
 

@@ -53,6 +53,12 @@ pub fn shown(layer: Layer, input: &ProjectInput) -> bool {
     }
 }
 
+/// A CRS as QGIS writes it, by its WKT.
+pub fn spatialrefsys(wkt: &str) -> String {
+    format!("<spatialrefsys nativeFormat=\"Wkt\"><wkt>{}</wkt></spatialrefsys>", xml(wkt))
+}
+
+/// A layer's CRS element.
 pub fn srs(wkt: &str) -> String {
-    format!("<srs><spatialrefsys nativeFormat=\"Wkt\"><wkt>{}</wkt></spatialrefsys></srs>", xml(wkt))
+    format!("<srs>{}</srs>", spatialrefsys(wkt))
 }

@@ -7,7 +7,7 @@
 //! scenario means, which model and DEM made the run, when and with which
 //! runout.
 
-use super::input::{id, shown, srs, ProjectInput};
+use super::input::{id, shown, spatialrefsys, ProjectInput};
 use crate::io::output::layer::Layer;
 use crate::io::output::style::{data_defined, xml};
 use std::fmt::Write;
@@ -195,7 +195,7 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
             "        <Extent xmin=\"0\" ymin=\"0\" xmax=\"{}\" ymax=\"{}\"/>\n        <crs>{}</crs>\n        <LayerSet/>\n        <AtlasMap atlasDriven=\"1\" scalingMode=\"2\" margin=\"{MARGIN}\"/>\n",
             MAP_SIZE.0,
             MAP_SIZE.1,
-            srs(input.crs_wkt).trim_start_matches("<srs>").trim_end_matches("</srs>")
+            spatialrefsys(input.crs_wkt)
         ),
     );
     items += &item(

@@ -19,7 +19,7 @@ pub use sources::{relative_source, relative_vrt};
 use crate::io::output::layer::{Geometry, Layer, ZONES_GROUP};
 use crate::io::output::options::OutputOptions;
 use crate::io::output::style::{self, xml, Style};
-use input::{shown, srs};
+use input::{shown, spatialrefsys, srs};
 use layout::layout;
 use std::fmt::Write;
 
@@ -148,9 +148,9 @@ pub fn project(input: &ProjectInput) -> String {
     let list = layers(input);
     let maplayers: String = list.iter().map(|l| map_layer(*l, input)).collect();
     format!(
-        "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n<qgis version=\"3.22.0\" projectname=\"{title}\">\n  <homePath path=\"\"/>\n  <title>{title}</title>\n  <projectCrs>\n    <spatialrefsys nativeFormat=\"Wkt\"><wkt>{wkt}</wkt></spatialrefsys>\n  </projectCrs>\n{tree}  <projectlayers>\n{maplayers}  </projectlayers>\n  <properties>\n    <Paths>\n      <Absolute type=\"bool\">false</Absolute>\n    </Paths>\n    <SpatialRefSys>\n      <ProjectionsEnabled type=\"int\">1</ProjectionsEnabled>\n    </SpatialRefSys>\n{variables}  </properties>\n{layout}</qgis>\n",
+        "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n<qgis version=\"3.22.0\" projectname=\"{title}\">\n  <homePath path=\"\"/>\n  <title>{title}</title>\n  <projectCrs>\n    {crs}\n  </projectCrs>\n{tree}  <projectlayers>\n{maplayers}  </projectlayers>\n  <properties>\n    <Paths>\n      <Absolute type=\"bool\">false</Absolute>\n    </Paths>\n    <SpatialRefSys>\n      <ProjectionsEnabled type=\"int\">1</ProjectionsEnabled>\n    </SpatialRefSys>\n{variables}  </properties>\n{layout}</qgis>\n",
         title = xml(input.title),
-        wkt = xml(input.crs_wkt),
+        crs = spatialrefsys(input.crs_wkt),
         tree = layer_tree(input, &list),
         variables = variables(input),
         layout = layout(input, &list),
