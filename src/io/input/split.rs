@@ -5,37 +5,75 @@ use crate::io::input::paths::{read_points, LayerReport, LayerSpec, VectorFeature
 use crate::io::input::InputError;
 use gdal::spatial_ref::SpatialRef;
 use geo::Coord;
-use rstar::primitives::{GeomWithData, Line};
-use rstar::{PointDistance, RTree};
+use rstar::primitives::Line;
+use rstar::{PointDistance, RTree, RTreeObject, AABB};
 
-/// The segments of every usable path, indexed by path position.
-pub struct SegmentIndex {
-    tree: RTree<GeomWithData<Line<[f64; 2]>, usize>>,
+/// Consecutive segments of a path indexed as one object: a path may have
+/// 100 000 vertices, and an R-tree node for each of ten million segments
+/// took a gigabyte.
+const RUN: usize = 32;
+
+/// Up to `RUN` consecutive segments of one path (`pts` holds their
+/// vertices, `RUN + 1` at most) and the box around them.
+struct SegmentRun<'a> {
+    path: usize,
+    pts: &'a [Coord<f64>],
+    bounds: AABB<[f64; 2]>,
 }
 
-impl SegmentIndex {
-    pub fn new(paths: &[VectorFeature]) -> SegmentIndex {
-        let segments: Vec<GeomWithData<Line<[f64; 2]>, usize>> = paths
+impl RTreeObject for SegmentRun<'_> {
+    type Envelope = AABB<[f64; 2]>;
+
+    fn envelope(&self) -> AABB<[f64; 2]> {
+        self.bounds
+    }
+}
+
+impl PointDistance for SegmentRun<'_> {
+    fn distance_2(&self, q: &[f64; 2]) -> f64 {
+        self.pts
+            .windows(2)
+            .map(|w| Line::new([w[0].x, w[0].y], [w[1].x, w[1].y]).distance_2(q))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The segments of every usable path, indexed by path position.
+pub struct SegmentIndex<'a> {
+    tree: RTree<SegmentRun<'a>>,
+}
+
+impl<'a> SegmentIndex<'a> {
+    pub fn new(paths: &'a [VectorFeature]) -> SegmentIndex<'a> {
+        let runs: Vec<SegmentRun<'a>> = paths
             .iter()
             .enumerate()
             .filter_map(|(i, f)| f.coords.as_deref().ok().map(|l| (i, l)))
             .flat_map(|(i, l)| {
-                l.windows(2).map(move |w| GeomWithData::new(Line::new([w[0].x, w[0].y], [w[1].x, w[1].y]), i))
+                let starts = (0..l.len().saturating_sub(1)).step_by(RUN);
+                starts.map(move |k| {
+                    let pts = &l[k..(k + RUN + 1).min(l.len())];
+                    let (lo, hi) = pts.iter().fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(lo, hi), c| {
+                        ([lo[0].min(c.x), lo[1].min(c.y)], [hi[0].max(c.x), hi[1].max(c.y)])
+                    });
+                    let bounds = AABB::from_corners(lo, hi);
+                    SegmentRun { path: i, pts, bounds }
+                })
             })
             .collect();
-        SegmentIndex { tree: RTree::bulk_load(segments) }
+        SegmentIndex { tree: RTree::bulk_load(runs) }
     }
 
     /// The nearest path and its distance.
     pub fn nearest(&self, at: Coord<f64>) -> Option<(usize, f64)> {
         let q = [at.x, at.y];
-        self.tree.nearest_neighbor(q).map(|seg| (seg.data, seg.distance_2(&q).sqrt()))
+        self.tree.nearest_neighbor(q).map(|run| (run.path, run.distance_2(&q).sqrt()))
     }
 
     /// Every path within `max_dist`, ascending.
     pub fn within(&self, at: Coord<f64>, max_dist: f64) -> Vec<usize> {
         let mut near: Vec<usize> =
-            self.tree.locate_within_distance([at.x, at.y], max_dist * max_dist).map(|s| s.data).collect();
+            self.tree.locate_within_distance([at.x, at.y], max_dist * max_dist).map(|s| s.path).collect();
         near.sort_unstable();
         near.dedup();
         near

@@ -6,6 +6,8 @@
 
 use geo::Coord;
 
+use super::drawn::Drawn;
+
 /// Unit normal (to the left) of the segment a -> b; None for a zero-length one.
 fn normal(a: Coord<f64>, b: Coord<f64>) -> Option<Coord<f64>> {
     let d = b - a;
@@ -34,8 +36,8 @@ fn miter(n1: Coord<f64>, n2: Coord<f64>) -> Coord<f64> {
 ///
 /// ```
 /// use geo::Coord;
-/// use runout::io::output::band::band;
-/// let line = [Coord { x: 0.0, y: 0.0 }, Coord { x: 100.0, y: 0.0 }];
+/// use runout::io::output::{band::band, drawn::Drawn};
+/// let line = Drawn::new(&[Coord { x: 0.0, y: 0.0 }, Coord { x: 100.0, y: 0.0 }]);
 /// let ring = band(&line, 20.0, 40.0, 10.0).unwrap();
 /// let c = |x, y| Coord { x, y };
 /// assert_eq!(ring, vec![c(20.0, -5.0), c(40.0, -5.0), c(40.0, 5.0), c(20.0, 5.0), c(20.0, -5.0)]);
@@ -43,37 +45,25 @@ fn miter(n1: Coord<f64>, n2: Coord<f64>) -> Coord<f64> {
 /// let next = band(&line, 40.0, 70.0, 10.0).unwrap();
 /// assert_eq!((next[0], next[3]), (ring[1], ring[2]));
 /// ```
-pub fn band(line: &[Coord<f64>], x0: f64, x1: f64, width: f64) -> Option<Vec<Coord<f64>>> {
+pub fn band(line: &Drawn, x0: f64, x1: f64, width: f64) -> Option<Vec<Coord<f64>>> {
     let h = width / 2.0;
-    let total = crate::science::profile::length(line);
-    if !(x0 >= -1e-9 && x1 <= total + 1e-6 && x0 < x1) {
+    if x0 >= x1 {
         return None;
     }
-    // The centre points with their offset vectors, from x0 to x1, as
-    // `profile::sub_line` walks the line.
-    let mut centre: Vec<(Coord<f64>, Coord<f64>)> = Vec::new();
-    let mut start = 0.0;
-    let segments: Vec<(Coord<f64>, Coord<f64>, Coord<f64>)> =
-        line.windows(2).filter_map(|w| normal(w[0], w[1]).map(|n| (w[0], w[1], n))).collect();
-    for (j, &(a, b, n)) in segments.iter().enumerate() {
-        let len = (b - a).x.hypot((b - a).y);
-        let end = start + len;
-        let at = |x: f64| a + (b - a) * ((x - start) / len).clamp(0.0, 1.0);
-        if centre.is_empty() && x0 <= end {
-            centre.push((at(x0), n));
-        }
-        if !centre.is_empty() {
-            if x1 <= end || j + 1 == segments.len() {
-                centre.push((at(x1), n));
-                break;
-            }
-            centre.push((b, miter(n, segments[j + 1].2)));
-        }
-        start = end;
+    let walk = line.walk(x0, x1)?;
+    let normal_of = |k: usize| {
+        let (a, b) = line.segment(k);
+        normal(a, b)
+    };
+    // Each centre point with its offset: an end point its segment's
+    // normal, a vertex the miter of the segments either side.
+    let last = walk.len() - 1;
+    let mut centre = Vec::with_capacity(walk.len());
+    for (i, &(c, k)) in walk.iter().enumerate() {
+        let n = if i == 0 || i == last { normal_of(k)? } else { miter(normal_of(k - 1)?, normal_of(k)?) };
+        centre.push((c, n));
     }
-    if centre.len() < 2 {
-        return None;
-    }
+    debug_assert!(walk.iter().all(|&(_, k)| k < line.segments()));
     let right = centre.iter().map(|&(c, n)| c - n * h);
     let left = centre.iter().rev().map(|&(c, n)| c + n * h);
     let mut ring: Vec<Coord<f64>> = right.chain(left).collect();
@@ -99,7 +89,7 @@ mod tests {
     /// outer square and loses the inner one), split anywhere without loss.
     #[test]
     fn bands_tile_a_bent_line_exactly() {
-        let line = [c(0.0, 0.0), c(100.0, 0.0), c(100.0, 100.0)];
+        let line = Drawn::new(&[c(0.0, 0.0), c(100.0, 0.0), c(100.0, 100.0)]);
         let w = 10.0;
         let whole = band(&line, 0.0, 200.0, w).unwrap();
         assert!((area2(&whole) / 2.0 - 200.0 * w).abs() < 1e-9, "{}", area2(&whole) / 2.0);
@@ -119,7 +109,7 @@ mod tests {
 
     #[test]
     fn off_the_line_is_none() {
-        let line = [c(0.0, 0.0), c(100.0, 0.0)];
+        let line = Drawn::new(&[c(0.0, 0.0), c(100.0, 0.0)]);
         assert_eq!(band(&line, 50.0, 150.0, 10.0), None);
         assert_eq!(band(&line, 50.0, 50.0, 10.0), None);
     }

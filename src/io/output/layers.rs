@@ -12,6 +12,8 @@ use crate::science::analysis::{Analysis, Bound, Placed, Scenario, Speeds, ZoneCo
 use crate::science::profile::Profile;
 use crate::science::runout::Level;
 use crate::science::zones::{pressure_kpa, Classes, Stretch};
+
+use super::drawn::Drawn;
 use geo::Coord;
 
 const TEXT: Kind = Kind::Text;
@@ -497,19 +499,19 @@ impl<'a> ZoneLayer<'a> {
         }
     }
 
-    /// Adds a stretch of the path in `row`, along `line` (its centreline),
+    /// Adds a stretch of the path in `row`, along `line` (its centreline as drawn),
     /// with a polygon where the path has a width.
     fn push(
         &mut self,
         row: ScenarioRow<'a>,
         st: &'a Stretch,
-        line: &[Coord<f64>],
+        line: &Drawn,
         width: Option<f64>,
         bound: &'static str,
     ) {
         let (x0, x1) = (row.profile.x_at_s(st.s_from), row.profile.x_at_s(st.s_to));
         let Some((x0, x1)) = x0.zip(x1) else { return };
-        let Some(part) = crate::science::profile::sub_line(line, x0, x1) else { return };
+        let Some(part) = line.sub_line(x0, x1) else { return };
         let vals = values(&self.columns, &ZoneRow { scenario: row, stretch: st, classes: self.classes, bound });
         if let Some(ring) = width.and_then(|w| super::band::band(line, x0, x1, w)) {
             self.polygons.push(vals.clone(), Some(Shape::MultiPolygon(vec![vec![ring]])));
@@ -538,7 +540,7 @@ pub fn zones(results: &[PathOutcome], opts: &OutputOptions, zone_cfg: &ZoneConfi
     );
     for r in results {
         let Some((profile, a)) = analysed(r) else { continue };
-        let line = centreline(r, profile);
+        let line = Drawn::new(&centreline(r, profile));
         let width = r.attributes.width.or(opts.zone_width);
         let row = |scenario| ScenarioRow { path: r, profile, scenario, opts, zones: zone_cfg };
         for scenario in &a.scenarios {

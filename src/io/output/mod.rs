@@ -4,6 +4,7 @@
 
 pub mod band;
 pub mod csv;
+pub mod drawn;
 pub mod error;
 pub mod folder;
 pub mod geojson;
