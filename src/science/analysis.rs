@@ -222,8 +222,10 @@ pub fn runout_speeds(
         }
         e => e,
     };
+    // Both bounds stop at S0 with the same friction law.
+    let law = speed::GammaLaw::new(track, mu0, n, s0);
     let solve = |d_air: f64| {
-        speed::solve(track, s0, mu0, n, Drag { d_air, radius_m: radius }, start, step)
+        speed::solve_with(track, &law, s0, Drag { d_air, radius_m: radius }, start, step)
             .map(|s| BoundRun { run: s.run, stop_gap: s.stop_gap })
             .map_err(from_top)
     };

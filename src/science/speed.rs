@@ -91,6 +91,32 @@ pub fn segment_u2(u2_top: f64, gamma: f64, d0: f64, len: f64) -> f64 {
     }
 }
 
+/// `exp(-2 D0 L)` and `expm1(-2 D0 L)` of every segment of a track for one
+/// D0, as `segment_u2` takes them: where D0 does not depend on mu_bar (no
+/// centripetal term) they are the same in every trial of a solve, and the
+/// trials then need no exponential but at their stop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decay {
+    d0: f64,
+    exp: Vec<f64>,
+    exp_m1: Vec<f64>,
+}
+
+impl Decay {
+    /// The factors for `d0`; None where `segment_u2` takes none (D0 = 0).
+    pub fn new(track: &Track, d0: f64) -> Option<Decay> {
+        (d0 > 0.0).then(|| {
+            let x: Vec<f64> = (0..track.sin.len()).map(|i| -2.0 * d0 * track.len(i)).collect();
+            Decay { d0, exp: x.iter().map(|x| x.exp()).collect(), exp_m1: x.iter().map(|x| x.exp_m1()).collect() }
+        })
+    }
+
+    /// `segment_u2(u2_top, gamma, d0, track.len(i))`, bit for bit.
+    fn segment_u2(&self, i: usize, u2_top: f64, gamma: f64) -> f64 {
+        -gamma / self.d0 * self.exp_m1[i] + u2_top * self.exp[i]
+    }
+}
+
 /// Distance into a segment at which the mass stops (gamma < 0).
 pub fn stop_length(u2_top: f64, gamma: f64, d0: f64) -> f64 {
     if d0 > 0.0 {
@@ -186,6 +212,7 @@ pub struct Run {
 #[derive(Debug, Clone, PartialEq)]
 pub struct GammaLaw {
     mu0: f64,
+    n: f64,
     base: Vec<f64>,
     slope: Vec<f64>,
 }
@@ -200,7 +227,7 @@ impl GammaLaw {
             base.push(G * (track.sin[i] - mu0 * track.cos[i]));
             slope.push(G * w * track.cos[i]);
         }
-        GammaLaw { mu0, base, slope }
+        GammaLaw { mu0, n, base, slope }
     }
 
     /// gamma of segment i for this mu_bar.
@@ -217,16 +244,39 @@ impl Run {
 
     /// As `simulate`, with the run-out's gamma law made once (`GammaLaw`).
     pub fn simulate_with(track: &Track, law: &GammaLaw, friction: Friction, d0: f64) -> Run {
-        let mut u2 = vec![0.0];
+        Run::simulate_until(track, law, friction, d0, None, f64::INFINITY)
+    }
+
+    /// As `simulate_with`, with the segments' factors for this D0 where
+    /// they were made (`Decay`), and given up once the mass is still moving
+    /// past slope distance `limit` (then `s_stop` is None and `u2` ends
+    /// there): a trial that runs past S0 and its tolerance needs no more.
+    pub fn simulate_until(
+        track: &Track,
+        law: &GammaLaw,
+        friction: Friction,
+        d0: f64,
+        decay: Option<&Decay>,
+        limit: f64,
+    ) -> Run {
+        let decay = decay.filter(|d| d.d0.to_bits() == d0.to_bits());
+        let mut u2 = Vec::with_capacity(track.s.len());
+        u2.push(0.0);
         for i in 0..track.sin.len() {
             let gamma = law.gamma(i, friction.mu_bar);
             let top = *u2.last().unwrap();
-            let foot = segment_u2(top, gamma, d0, track.len(i));
+            let foot = match decay {
+                Some(d) => d.segment_u2(i, top, gamma),
+                None => segment_u2(top, gamma, d0, track.len(i)),
+            };
             if foot <= 0.0 {
                 let l = if top <= 0.0 { 0.0 } else { stop_length(top, gamma, d0) };
                 return Run { friction, d0, u2, s_stop: Some(track.s[i] + l.min(track.len(i))) };
             }
             u2.push(foot);
+            if track.s[i + 1] > limit {
+                break;
+            }
         }
         Run { friction, d0, u2, s_stop: None }
     }
@@ -337,23 +387,42 @@ pub fn solve(
     start: f64,
     max_gap: f64,
 ) -> Result<Solved, SpeedError> {
+    solve_with(track, &GammaLaw::new(track, mu0, n, s0), s0, drag, start, max_gap)
+}
+
+/// As `solve`, with the run-out's gamma law made once for the bounds that
+/// share it (`GammaLaw::new(track, mu0, n, s0)`).
+pub fn solve_with(
+    track: &Track,
+    law: &GammaLaw,
+    s0: f64,
+    drag: Drag,
+    start: f64,
+    max_gap: f64,
+) -> Result<Solved, SpeedError> {
+    let (mu0, n) = (law.mu0, law.n);
     let tol = (1e-4 * s0).max(0.1);
-    let law = GammaLaw::new(track, mu0, n, s0);
-    let run = |mu_bar: f64| {
+    // Without the centripetal term D0 is the same in every trial.
+    let decay = if drag.radius_m.is_none() { Decay::new(track, drag.d0(0.0)) } else { None };
+    let run_to = |mu_bar: f64, limit: f64| {
         let f = Friction { mu0, n, mu_bar, s0 };
-        Run::simulate_with(track, &law, f, drag.d0(mu_bar))
+        Run::simulate_until(track, law, f, drag.d0(mu_bar), decay.as_ref(), limit)
     };
+    let run = |mu_bar: f64| run_to(mu_bar, f64::INFINITY);
     // The stop position, infinite when the mass runs off the end.
     let stop = |r: &Run| r.s_stop.unwrap_or(f64::INFINITY);
     let exact = |run: Run| Ok(Solved { run, stop_gap: 0.0 });
     let (mut lo, mut hi) = (start.max(1e-6), start.max(1e-6));
-    let r = run(lo);
+    // A trial still moving past S0 and its tolerance is given up there: it
+    // is too long, wherever it would stop.
+    let long = s0 + tol;
+    let r = run_to(lo, long);
     if (stop(&r) - s0).abs() <= tol {
         return exact(r);
     }
     if stop(&r) > s0 {
         // Too little friction: raise it until the mass stops short of S0.
-        while stop(&run(hi)) > s0 {
+        while stop(&run_to(hi, long)) > s0 {
             lo = hi;
             hi *= 2.0;
             if hi > 1e6 {
@@ -370,7 +439,7 @@ pub fn solve(
     }
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        let r = run(mid);
+        let r = run_to(mid, long);
         let s = stop(&r);
         if (s - s0).abs() <= tol {
             return exact(r);
@@ -385,10 +454,10 @@ pub fn solve(
         }
     }
     // The stop jumps over S0 between lo and hi: take the nearer side.
-    let (short, long) = (run(hi), run(lo));
-    let (gap_short, gap_long) = (stop(&short) - s0, stop(&long) - s0);
-    let (s_stall, s_beyond) = (stop(&short), stop(&long));
-    let (nearer, gap) = if gap_long.abs() < gap_short.abs() { (long, gap_long) } else { (short, gap_short) };
+    let (short, beyond) = (run(hi), run(lo));
+    let (gap_short, gap_long) = (stop(&short) - s0, stop(&beyond) - s0);
+    let (s_stall, s_beyond) = (stop(&short), stop(&beyond));
+    let (nearer, gap) = if gap_long.abs() < gap_short.abs() { (beyond, gap_long) } else { (short, gap_short) };
     if gap.abs() <= max_gap {
         return Ok(Solved { run: nearer, stop_gap: gap });
     }
@@ -421,6 +490,39 @@ mod tests {
             let f = Friction { mu0: 0.2, n: 0.5, mu_bar, s0: 1400.0 };
             for i in 0..track.sin.len() {
                 assert!((law.gamma(i, mu_bar) - track.gamma(i, &f)).abs() < 1e-12, "segment {i}");
+            }
+        }
+    }
+
+    /// The segments' factors made once give the trial runs bit for bit;
+    /// a run given up past a limit is the whole run's start, still moving.
+    #[test]
+    fn decay_and_limit_change_no_bit() {
+        let p = crate::science::profile::Profile::along_x(|x| 2000.0 - 0.8 * x + 2.5e-4 * x * x, 1500.0, 10.0);
+        let track = Track::from_profile(&p);
+        let law = GammaLaw::new(&track, 0.2, 0.5, 1400.0);
+        let d0 = 1.0 / 3333.0;
+        let decay = Decay::new(&track, d0).unwrap();
+        assert_eq!(Decay::new(&track, 0.0), None);
+        for mu_bar in [0.05, 0.3, 0.45, 0.61] {
+            let f = Friction { mu0: 0.2, n: 0.5, mu_bar, s0: 1400.0 };
+            let whole = Run::simulate_with(&track, &law, f, d0);
+            let fast = Run::simulate_until(&track, &law, f, d0, Some(&decay), f64::INFINITY);
+            assert_eq!(whole, fast, "mu_bar {mu_bar}");
+            // Another D0 does not take these factors.
+            assert_eq!(
+                Run::simulate_with(&track, &law, f, 2.0 * d0),
+                Run::simulate_until(&track, &law, f, 2.0 * d0, Some(&decay), f64::INFINITY)
+            );
+            let cut = Run::simulate_until(&track, &law, f, d0, Some(&decay), 500.0);
+            match whole.s_stop {
+                Some(stop) if stop <= 500.0 => assert_eq!(cut, whole),
+                _ => {
+                    assert_eq!(cut.s_stop, None);
+                    let k = cut.u2.len() - 1;
+                    assert!(track.s[k] > 500.0 && track.s[k - 1] <= 500.0, "given up at the first point past 500 m");
+                    assert_eq!(cut.u2[..], whole.u2[..=k]);
+                }
             }
         }
     }

@@ -50,7 +50,8 @@ impl Drawn {
             along.push(total);
         }
         let keep = kept(line);
-        let mut drawn = Drawn { pts: Vec::with_capacity(keep.len()), x: Vec::with_capacity(keep.len()), len: Vec::new() };
+        let mut drawn =
+            Drawn { pts: Vec::with_capacity(keep.len()), x: Vec::with_capacity(keep.len()), len: Vec::new() };
         for &i in &keep {
             if let Some(&last) = drawn.pts.last() {
                 if last == line[i] {
@@ -178,7 +179,8 @@ mod tests {
     /// A line with no vertex to drop is cut bit for bit as `sub_line` cuts it.
     #[test]
     fn a_line_kept_whole_is_cut_as_sub_line_cuts_it() {
-        let line: Vec<_> = (0..40).map(|i| c(i as f64 * 13.7, (i as f64 * 0.9).sin() * 25.0 + 0.1 * i as f64)).collect();
+        let line: Vec<_> =
+            (0..40).map(|i| c(i as f64 * 13.7, (i as f64 * 0.9).sin() * 25.0 + 0.1 * i as f64)).collect();
         let drawn = Drawn::new(&line);
         assert_eq!(drawn.vertices(), line.len());
         let total = crate::science::profile::length(&line);
@@ -197,7 +199,11 @@ mod tests {
         let line: Vec<_> = (0..n)
             .map(|i| {
                 let t = i as f64 / (n - 1) as f64 * 2000.0;
-                if t <= 1000.0 { c(t, 0.0) } else { c(1000.0, t - 1000.0) }
+                if t <= 1000.0 {
+                    c(t, 0.0)
+                } else {
+                    c(1000.0, t - 1000.0)
+                }
             })
             .collect();
         let drawn = Drawn::new(&line);
@@ -213,8 +219,9 @@ mod tests {
     /// given vertex lies within the tolerance of the drawn line.
     #[test]
     fn dropped_vertices_lie_within_the_tolerance() {
-        let line: Vec<_> =
-            (0..5000).map(|i| c(i as f64 * 0.05, ((i * 7919) % 13) as f64 * 0.0012 + (i as f64 * 0.002).sin())).collect();
+        let line: Vec<_> = (0..5000)
+            .map(|i| c(i as f64 * 0.05, ((i * 7919) % 13) as f64 * 0.0012 + (i as f64 * 0.002).sin()))
+            .collect();
         let drawn = Drawn::new(&line);
         assert!(drawn.vertices() < line.len() / 2, "{}", drawn.vertices());
         let ls = LineString::from(drawn.pts.clone());

@@ -501,14 +501,7 @@ impl<'a> ZoneLayer<'a> {
 
     /// Adds a stretch of the path in `row`, along `line` (its centreline as drawn),
     /// with a polygon where the path has a width.
-    fn push(
-        &mut self,
-        row: ScenarioRow<'a>,
-        st: &'a Stretch,
-        line: &Drawn,
-        width: Option<f64>,
-        bound: &'static str,
-    ) {
+    fn push(&mut self, row: ScenarioRow<'a>, st: &'a Stretch, line: &Drawn, width: Option<f64>, bound: &'static str) {
         let (x0, x1) = (row.profile.x_at_s(st.s_from), row.profile.x_at_s(st.s_to));
         let Some((x0, x1)) = x0.zip(x1) else { return };
         let Some(part) = line.sub_line(x0, x1) else { return };
