@@ -25,17 +25,70 @@ fn push_string(out: &mut Vec<u8>, s: &str) {
     let _ = serde_json::to_writer(&mut *out, s);
 }
 
-/// Every vertex of a table's shapes, in the order they are written.
-fn vertices(table: &Table) -> Vec<Coord<f64>> {
-    let mut v = Vec::new();
+/// Calls `f` on every vertex of a table's shapes, in the order they are
+/// written.
+fn for_each_vertex(table: &Table, mut f: impl FnMut(Coord<f64>)) {
     for shape in table.rows.iter().filter_map(|(_, s)| s.as_ref()) {
         match shape {
-            Shape::Point(c) => v.push(*c),
-            Shape::Line(cs) => v.extend_from_slice(cs),
-            Shape::MultiPolygon(polys) => v.extend(polys.iter().flatten().flatten().copied()),
+            Shape::Point(c) => f(*c),
+            Shape::Line(cs) => cs.iter().for_each(|&c| f(c)),
+            Shape::MultiPolygon(polys) => polys.iter().flatten().flatten().for_each(|&c| f(c)),
         }
     }
-    v
+}
+
+fn key(c: Coord<f64>) -> (u64, u64) {
+    (c.x.to_bits(), c.y.to_bits())
+}
+
+/// Vertices projected in pieces of this many, a transform each (GDAL's
+/// transforms do not move between threads).
+const PROJECTED_PIECE: usize = 1 << 16;
+
+/// The longitude and latitude of every distinct vertex of a chunk's
+/// GeoJSON layers, each projected once: a path's centreline vertices and
+/// its zones' band corners recur in every scenario's zones and in the
+/// envelope, and fewer than half of a chunk's vertices are distinct. A
+/// vertex is the same point whichever layer it is in, so the files are
+/// as they would be with each vertex projected where it is written.
+pub struct LonLat {
+    index: rustc_hash::FxHashMap<(u64, u64), u32>,
+    lonlat: Vec<(f64, f64)>,
+}
+
+impl LonLat {
+    /// Projects the vertices of `tables` from the CRS `crs_wkt`, in
+    /// parallel pieces.
+    pub fn of(tables: &[&Table], crs_wkt: &str) -> Result<LonLat, WriteError> {
+        use rayon::prelude::*;
+        let mut index = rustc_hash::FxHashMap::default();
+        let mut distinct: Vec<Coord<f64>> = Vec::new();
+        for t in tables {
+            for_each_vertex(t, |c| {
+                index.entry(key(c)).or_insert_with(|| {
+                    distinct.push(c);
+                    (distinct.len() - 1) as u32
+                });
+            });
+        }
+        let pieces: Vec<Vec<(f64, f64)>> = distinct
+            .par_chunks(PROJECTED_PIECE)
+            .map(|piece| {
+                let srs = crs::traditional(SpatialRef::from_wkt(crs_wkt).map_err(|e| WriteError::Gdal(e.to_string()))?);
+                let transform = crs::transform(&srs, &crs::wgs84()).map_err(|e| WriteError::Gdal(e.to_string()))?;
+                let mut xs: Vec<f64> = piece.iter().map(|c| c.x).collect();
+                let mut ys: Vec<f64> = piece.iter().map(|c| c.y).collect();
+                crs::apply(&transform, &mut xs, &mut ys).map_err(WriteError::Gdal)?;
+                Ok(xs.into_iter().zip(ys).collect())
+            })
+            .collect::<Result<_, WriteError>>()?;
+        Ok(LonLat { index, lonlat: pieces.concat() })
+    }
+
+    /// The longitude and latitude of `c`, a vertex of the tables given.
+    fn get(&self, c: Coord<f64>) -> (f64, f64) {
+        self.index.get(&key(c)).map_or((f64::NAN, f64::NAN), |&i| self.lonlat[i as usize])
+    }
 }
 
 /// `[lon,lat]` of the next vertex.
@@ -219,9 +272,6 @@ pub struct GeoJsonFile {
     /// `"name":` of each of the table's fields, where it is written: those
     /// that apply to the run.
     keys: Vec<Option<Vec<u8>>>,
-    /// The CRS of the features, to build the transform each chunk (GDAL's
-    /// transforms do not move between threads).
-    crs_wkt: String,
     written: usize,
 }
 
@@ -237,7 +287,6 @@ impl GeoJsonFile {
         name: &str,
         fields: &[super::table::Field],
         omit: &[&str],
-        crs_wkt: &str,
         path: &Path,
     ) -> Result<GeoJsonFile, WriteError> {
         let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
@@ -253,22 +302,18 @@ impl GeoJsonFile {
                 })
             })
             .collect();
-        Ok(GeoJsonFile { out, keys, crs_wkt: crs_wkt.to_string(), written: 0 })
+        Ok(GeoJsonFile { out, keys, written: 0 })
     }
 
-    pub fn append(&mut self, table: &Table) -> Result<(), WriteError> {
+    /// Appends the rows of `table`, its vertices taken from `lonlat` (made
+    /// from the chunk's GeoJSON tables, this one among them).
+    pub fn append(&mut self, table: &Table, lonlat: &LonLat) -> Result<(), WriteError> {
         if table.rows.is_empty() {
             return Ok(());
         }
-        // One transform for the whole chunk (GDAL's transforms do not move
-        // between threads, so it is made here).
-        let srs = crs::traditional(SpatialRef::from_wkt(&self.crs_wkt).map_err(|e| WriteError::Gdal(e.to_string()))?);
-        let transform = crs::transform(&srs, &crs::wgs84()).map_err(|e| WriteError::Gdal(e.to_string()))?;
-        let all = vertices(table);
-        let mut xs: Vec<f64> = all.iter().map(|c| c.x).collect();
-        let mut ys: Vec<f64> = all.iter().map(|c| c.y).collect();
-        crs::apply(&transform, &mut xs, &mut ys).map_err(WriteError::Gdal)?;
-        let mut lonlat = xs.into_iter().zip(ys);
+        let mut all = Vec::new();
+        for_each_vertex(table, |c| all.push(lonlat.get(c)));
+        let mut lonlat = all.into_iter();
         let mut line = Vec::with_capacity(4096);
         for (values, shape) in &table.rows {
             line.clear();
@@ -371,5 +416,41 @@ mod antimeridian {
             String::from_utf8(out).unwrap(),
             r#"{"type":"MultiLineString","coordinates":[[[179.0,0.0],[180.0,0.0]],[[-180.0,0.0],[-179.0,0.0]]]}"#
         );
+    }
+}
+
+#[cfg(test)]
+mod projected_once {
+    use super::*;
+    use crate::io::output::table::ShapeKind;
+
+    fn c(x: f64, y: f64) -> Coord<f64> {
+        Coord { x, y }
+    }
+
+    /// Vertices shared between layers are projected once, and each is the
+    /// point a transform of it alone gives.
+    #[test]
+    fn each_distinct_vertex_once_and_exact() {
+        let wkt = SpatialRef::from_epsg(32632).unwrap().to_wkt().unwrap();
+        let shared = vec![c(400000.0, 5300000.0), c(400100.0, 5300050.0), c(400250.5, 5300020.25)];
+        let mut lines = Table::new("lines", &[], Some(ShapeKind::Line));
+        lines.rows.push((vec![], Some(Shape::Line(shared.clone()))));
+        lines.rows.push((vec![], Some(Shape::Line(shared[1..].to_vec()))));
+        let mut points = Table::new("points", &[], Some(ShapeKind::Point));
+        points.rows.push((vec![], Some(Shape::Point(shared[2]))));
+        points.rows.push((vec![], Some(Shape::Point(c(401000.0, 5301000.0)))));
+        let lonlat = LonLat::of(&[&lines, &points], &wkt).unwrap();
+        assert_eq!(lonlat.lonlat.len(), 4);
+        let srs = crs::traditional(SpatialRef::from_wkt(&wkt).unwrap());
+        let t = crs::transform(&srs, &crs::wgs84()).unwrap();
+        for p in shared.iter().chain([&c(401000.0, 5301000.0)]) {
+            let (mut x, mut y) = ([p.x], [p.y]);
+            crs::apply(&t, &mut x, &mut y).unwrap();
+            assert_eq!(lonlat.get(*p), (x[0], y[0]));
+        }
+        // UTM 32 N: 400 km east, 5300 km north is about 7.67 E, 47.84 N.
+        let (lon, lat) = lonlat.get(shared[0]);
+        assert!((lon - 7.667).abs() < 0.01 && (lat - 47.84).abs() < 0.01, "{lon} {lat}");
     }
 }

@@ -262,14 +262,8 @@ impl<'a> RunWriter<'a> {
         for t in empty.file_layers(wanted) {
             if opts.writes(F::Geojson) {
                 let name = format!("{}.geojson", t.name);
-                let f = geojson::GeoJsonFile::create(
-                    t.name,
-                    &t.fields,
-                    &opts.inapplicable,
-                    &start.crs_wkt,
-                    &dir.join(&name),
-                )
-                .map_err(failed(&name))?;
+                let f = geojson::GeoJsonFile::create(t.name, &t.fields, &opts.inapplicable, &dir.join(&name))
+                    .map_err(failed(&name))?;
                 geojson.push((name, f));
             }
             if opts.writes(F::Fgb) {
@@ -389,9 +383,15 @@ impl<'a> RunWriter<'a> {
             timing.lock().unwrap().push((name.to_string(), started.elapsed().as_secs_f64()));
         };
         let zone_cfg = self.zone_cfg;
-        let RunWriter { geojson, fgb, paths_csv, runout_csv, profiles_csv, speeds_csv, report, .. } = self;
+        let RunWriter { geojson, fgb, paths_csv, runout_csv, profiles_csv, speeds_csv, report, crs_wkt, .. } = self;
         let tables: &ChunkTables = &tables;
         let file_layers = tables.file_layers(wanted);
+        let geojson_tables: Vec<&Table> = file_layers.iter().take(geojson.len()).copied().collect();
+        let projected = std::time::Instant::now();
+        let lonlat = geojson::LonLat::of(&geojson_tables, crs_wkt)
+            .map_err(|e| OutputError::write(out.join(geojson.first().map_or("", |(n, _)| n.as_str())), e))?;
+        timing.lock().unwrap().push(("(GeoJSON vertices projected)".into(), projected.elapsed().as_secs_f64()));
+        let lonlat = &lonlat;
         rayon::scope(|s| {
             let (svgs, plots, run) = (&svgs, &plots, &run);
             if let Some(f) = speeds_csv {
@@ -415,7 +415,7 @@ impl<'a> RunWriter<'a> {
             });
             let layers = &file_layers;
             for ((name, file), table) in geojson.iter_mut().zip(layers) {
-                s.spawn(move |_| run(name, &mut || file.append(table)));
+                s.spawn(move |_| run(name, &mut || file.append(table, lonlat)));
             }
             for (name, layer, file) in fgb.iter_mut() {
                 let table = layers.iter().find(|t| t.name == *layer).copied();

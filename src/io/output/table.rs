@@ -233,22 +233,39 @@ pub fn push_real(out: &mut String, v: Option<f64>, decimals: usize) {
         out.push_str(&format!("{v:.decimals$}"));
         return;
     }
-    let p = POW10[decimals];
-    let scaled = (v * p as f64).round();
-    if scaled.abs() >= 9.0e15 {
+    let x = v * POW10[decimals] as f64;
+    if !(x.abs() < 9.0e15) {
         out.push_str(&format!("{v:.decimals$}"));
         return;
     }
-    let n = scaled as i64;
+    let n = round_half_away(x);
     if n < 0 {
         out.push('-');
     }
-    let n = n.unsigned_abs();
-    push_digits(out, n / p, 1);
+    let mut buf = itoa::Buffer::new();
+    let digits = buf.format(n.unsigned_abs());
+    // The integer part, at least "0", then the decimals, zero-padded.
+    let int_len = digits.len().saturating_sub(decimals);
+    if int_len == 0 {
+        out.push('0');
+    } else {
+        out.push_str(&digits[..int_len]);
+    }
     if decimals > 0 {
         out.push('.');
-        push_digits(out, n % p, decimals);
+        for _ in digits.len()..decimals {
+            out.push('0');
+        }
+        out.push_str(&digits[int_len..]);
     }
+}
+
+/// `x.round() as i64` for |x| < 2^53, without the call to libm's `round`:
+/// the cast truncates, and `x - trunc(x)` is exact at these magnitudes.
+fn round_half_away(x: f64) -> i64 {
+    let t = x as i64;
+    let frac = x - t as f64;
+    t + i64::from(frac >= 0.5) - i64::from(frac <= -0.5)
 }
 
 /// `n` in decimal, padded with zeros to at least `width` digits.
@@ -277,6 +294,32 @@ pub fn rounded(v: Option<f64>, decimals: usize) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The digits are those of the value rounded half away from zero at
+    /// the decimals, as `f64::round` of the scaled value gives them.
+    #[test]
+    fn reals_match_the_rounded_scaled_value() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for k in 0..200_000 {
+            let mag = 10f64.powi((next() % 14) as i32 - 5);
+            let v = ((next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * mag;
+            // Ties at every decimal place as well as random values.
+            let v = if k % 7 == 0 { (v * 1000.0).round() / 1000.0 + 0.0005 } else { v };
+            let d = (next() % 6) as usize;
+            let scaled = (v * 10f64.powi(d as i32)).round();
+            let sign = if scaled < 0.0 { "-" } else { "" };
+            let n = scaled.abs() as u64;
+            let p = 10u64.pow(d as u32);
+            let want = if d == 0 { format!("{sign}{n}") } else { format!("{sign}{}.{:0d$}", n / p, n % p) };
+            assert_eq!(format_real(Some(v), d), want, "{v} at {d}");
+        }
+    }
 
     #[test]
     fn reals_are_written_with_their_decimals() {
