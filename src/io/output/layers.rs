@@ -2,9 +2,8 @@
 //! column is bound to the function that fills it, once for CSV, GeoJSON and
 //! GeoPackage alike.
 
-use super::csv::Emit;
+use super::csv::Rows;
 use super::table::{col, fields, values, values_into, Column, Field, Kind, Shape, ShapeKind, Table, Value};
-use crate::io::output::error::WriteError;
 use crate::io::output::layer::{Layer, Quantity};
 use crate::io::output::options::OutputOptions;
 use crate::outcome::PathOutcome;
@@ -282,20 +281,20 @@ pub fn profile_fields() -> Vec<Field> {
     [fields(&profile_head()), fields(&profile_point())].concat()
 }
 
-/// profiles.csv rows, straight to `emit`: one per path and profile point.
-pub fn profile_rows(results: &[PathOutcome], emit: &mut Emit) -> Result<(), WriteError> {
+/// profiles.csv rows, to `rows`: one per path and profile point.
+pub fn profile_rows(results: &[PathOutcome], rows: &mut dyn Rows) {
     let (head, point) = (profile_head(), profile_point());
     let (mut head_values, mut point_values) = (Vec::new(), Vec::new());
     for r in results {
         if let Some(p) = &r.profile {
             values_into(&head, &r, &mut head_values);
+            rows.head(&head_values);
             for i in 0..p.len() {
                 values_into(&point, &ProfileRow { path: r, profile: p, i }, &mut point_values);
-                emit(&[&head_values, &point_values])?;
+                rows.row(&point_values);
             }
         }
     }
-    Ok(())
 }
 
 /// One point of one scenario's speed profile, for speeds.csv.
@@ -343,18 +342,15 @@ pub fn speed_fields() -> Vec<Field> {
 
 /// speeds.csv: for each scenario with speeds, the speeds at every profile
 /// point from the top down to the run-out point, and the run-out point
-/// itself (u = 0). Rows go straight to `emit`: this is the largest table.
-pub fn speed_rows(
-    results: &[PathOutcome],
-    opts: &OutputOptions,
-    zones: &ZoneConfig,
-    emit: &mut Emit,
-) -> Result<(), WriteError> {
+/// itself (u = 0). Rows go to `rows` as they are made: this is the
+/// largest table.
+pub fn speed_rows(results: &[PathOutcome], opts: &OutputOptions, zones: &ZoneConfig, rows: &mut dyn Rows) {
     let (head, point) = (speed_head(), speed_point());
     let (mut head_values, mut point_values) = (Vec::new(), Vec::new());
     for row in scenario_rows(results, opts, zones) {
         let (Some(placed), Some(sp)) = (row.placed(), row.speeds()) else { continue };
         values_into(&head, &row, &mut head_values);
+        rows.head(&head_values);
         let prof = row.profile;
         for i in (0..prof.len()).take_while(|&i| prof.s[i] < placed.runout.s0_m) {
             let r = SpeedRow {
@@ -368,15 +364,14 @@ pub fn speed_rows(
                 u2_drag: sp.u2_at(Bound::Drag, i),
             };
             values_into(&point, &r, &mut point_values);
-            emit(&[&head_values, &point_values])?;
+            rows.row(&point_values);
         }
         let ro = &placed.runout;
         let end =
             SpeedRow { scenario: row, speeds: sp, i: None, x: ro.x_m, s: ro.s0_m, z: ro.z_m, u2: 0.0, u2_drag: 0.0 };
         values_into(&point, &end, &mut point_values);
-        emit(&[&head_values, &point_values])?;
+        rows.row(&point_values);
     }
-    Ok(())
 }
 
 /// Speed and pressure zones (docs/science.md section 5), per scenario and as the

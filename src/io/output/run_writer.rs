@@ -396,11 +396,13 @@ impl<'a> RunWriter<'a> {
             let (svgs, plots, run) = (&svgs, &plots, &run);
             if let Some(f) = speeds_csv {
                 s.spawn(move |_| {
-                    run("speeds.csv", &mut || f.rows(|emit| layers::speed_rows(results, opts, zone_cfg, emit)))
+                    run("speeds.csv", &mut || {
+                        f.append_formatted(results, |part, rows| layers::speed_rows(part, opts, zone_cfg, rows))
+                    })
                 });
             }
             if let Some(f) = profiles_csv {
-                s.spawn(move |_| run("profiles.csv", &mut || f.rows(|emit| layers::profile_rows(results, emit))));
+                s.spawn(move |_| run("profiles.csv", &mut || f.append_formatted(results, layers::profile_rows)));
             }
             s.spawn(move |_| {
                 if let Some(f) = paths_csv {
