@@ -467,9 +467,17 @@ fn shards_and_merge(dem: &Path, paths: &Path, split: &Path, dir: &Path, whole: &
             r / gdal_best
         );
     }
+    // A merge that failed (a full disk: the full case needs some 20 GB)
+    // leaves no folder: said, not a panic.
     let same = ["paths.csv", "runout.csv", "speeds.csv", "profiles.csv", "runout.gpkg", "report.html"]
         .iter()
-        .all(|f| std::fs::read(whole.join(f)).unwrap() == std::fs::read(merged.join(f)).unwrap());
+        .all(|f| matches!((std::fs::read(whole.join(f)), std::fs::read(merged.join(f))), (Ok(a), Ok(b)) if a == b));
+    if !merged.exists() {
+        println!(
+            "the merge wrote nothing: {}",
+            timing.lines().rev().find(|l| l.starts_with("error")).unwrap_or("no error line")
+        );
+    }
     println!(
         "2 shards, 2 threads each: {}; merge {secs:.2} s ({rss:.0} MiB); a shard keeps {:.1} KB a path for the merge; merged run identical to the single run: {same}",
         line.join(", "),

@@ -170,16 +170,19 @@ impl CsvFile {
         produce: impl Fn(&[T], &mut dyn Rows) + Sync,
     ) -> Result<(), WriteError> {
         use rayon::prelude::*;
-        let fields = &self.text.fields;
-        let texts: Vec<Vec<u8>> = results
-            .par_chunks(FORMAT_PATHS)
-            .map(|part| {
-                let mut text = CsvText::new(fields);
-                produce(part, &mut text);
-                text.take()
-            })
-            .collect();
-        texts.iter().try_for_each(|t| self.out.write_all(t))?;
+        // A few pieces at a time, so that a chunk's text is never held whole.
+        for batch in results.chunks(FORMAT_PATHS * rayon::current_num_threads().max(1)) {
+            let fields = &self.text.fields;
+            let texts: Vec<Vec<u8>> = batch
+                .par_chunks(FORMAT_PATHS)
+                .map(|part| {
+                    let mut text = CsvText::new(fields);
+                    produce(part, &mut text);
+                    text.take()
+                })
+                .collect();
+            texts.iter().try_for_each(|t| self.out.write_all(t))?;
+        }
         Ok(())
     }
 

@@ -94,12 +94,51 @@ impl LonLat {
 /// `[lon,lat]` of the next vertex.
 fn push_position(out: &mut Vec<u8>, lonlat: &mut impl Iterator<Item = (f64, f64)>) {
     let (lon, lat) = lonlat.next().unwrap_or((f64::NAN, f64::NAN));
-    let r = |v: f64| rounded(Some(v), DEGREE_DECIMALS).unwrap_or(f64::NAN);
     out.push(b'[');
-    push_number(out, r(lon));
+    push_degrees(out, lon);
     out.push(b',');
-    push_number(out, r(lat));
+    push_degrees(out, lat);
     out.push(b']');
+}
+
+/// A coordinate: `push_decimal` at `DEGREE_DECIMALS`.
+fn push_degrees(out: &mut Vec<u8>, v: f64) {
+    push_decimal(out, v, DEGREE_DECIMALS);
+}
+
+/// `v` rounded to `decimals` (at most 7) and written as `push_number`
+/// writes the rounded value (serde_json's shortest form). From 0.1 up to
+/// 1e7 that form is the rounded decimal itself, trailing zeros dropped but
+/// one: doubles there lie far closer together than 1e-7, so no shorter
+/// decimal stands for the same double. Written from the scaled integer, as
+/// CSV reals are: a GeoJSON run writes two of these a vertex.
+fn push_decimal(out: &mut Vec<u8>, v: f64, decimals: usize) {
+    const POW10: [f64; 8] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7];
+    let Some(&scale) = POW10.get(decimals) else {
+        return push_number(out, rounded(Some(v), decimals).unwrap_or(f64::NAN));
+    };
+    let x = v * scale;
+    if !(x.abs() >= 0.1 * scale && x.abs() < 1e7 * scale) {
+        return push_number(out, rounded(Some(v), decimals).unwrap_or(f64::NAN));
+    }
+    let n = super::table::round_half_away(x);
+    if n < 0 {
+        out.push(b'-');
+    }
+    let mut buf = itoa::Buffer::new();
+    let digits = buf.format(n.unsigned_abs()).as_bytes();
+    let (int, frac) = digits.split_at(digits.len().saturating_sub(decimals));
+    out.extend_from_slice(if int.is_empty() { b"0" } else { int });
+    out.push(b'.');
+    // The decimals, zero-padded in front, their trailing zeros dropped.
+    let pad = decimals - frac.len();
+    match frac.iter().rposition(|&d| d != b'0') {
+        Some(last) => {
+            out.extend(std::iter::repeat_n(b'0', pad));
+            out.extend_from_slice(&frac[..=last]);
+        }
+        None => out.push(b'0'),
+    }
 }
 
 fn push_positions(out: &mut Vec<u8>, n: usize, lonlat: &mut impl Iterator<Item = (f64, f64)>) {
@@ -336,16 +375,11 @@ impl GeoJsonFile {
                     (Value::Text(s), _) => push_string(&mut line, s),
                     (Value::Int(i), _) => line.extend_from_slice(itoa::Buffer::new().format(*i).as_bytes()),
                     (Value::Bool(b), _) => line.extend_from_slice(if *b { b"true" } else { b"false" }),
-                    (Value::Real(r), kind) => {
-                        let r = match kind {
-                            Kind::Real(d) => rounded(*r, d),
-                            _ => r.filter(|v| v.is_finite()),
-                        };
-                        match r {
-                            Some(v) => push_number(&mut line, v),
-                            None => line.extend_from_slice(b"null"),
-                        }
-                    }
+                    (Value::Real(r), kind) => match (r.filter(|v| v.is_finite()), kind) {
+                        (Some(v), Kind::Real(d)) => push_decimal(&mut line, v, d),
+                        (Some(v), _) => push_number(&mut line, v),
+                        (None, _) => line.extend_from_slice(b"null"),
+                    },
                 }
             }
             line.extend_from_slice(b"}}");
@@ -416,6 +450,48 @@ mod antimeridian {
             String::from_utf8(out).unwrap(),
             r#"{"type":"MultiLineString","coordinates":[[[179.0,0.0],[180.0,0.0]],[[-180.0,0.0],[-179.0,0.0]]]}"#
         );
+    }
+}
+
+#[cfg(test)]
+mod degrees {
+    use super::*;
+
+    /// Degrees and properties are written as serde_json writes the rounded
+    /// value, over the range of longitudes and latitudes and beyond.
+    #[test]
+    fn degrees_are_serde_jsons_shortest_form() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let check = |v: f64, d: usize| {
+            let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+            push_decimal(&mut ours, v, d);
+            push_number(&mut theirs, rounded(Some(v), d).unwrap_or(f64::NAN));
+            assert_eq!(String::from_utf8(ours).unwrap(), String::from_utf8(theirs).unwrap(), "{v:e} at {d}");
+        };
+        for k in 0..1_000_000 {
+            let unit = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            let v = match k % 4 {
+                0 => (unit - 0.5) * 360.0,
+                1 => (unit - 0.5) * 2e-6 * 10f64.powi((next() % 8) as i32),
+                // Decimals of few digits, and ties at the last decimal.
+                2 => ((unit - 0.5) * 3.6e4).round() / 100.0,
+                _ => ((unit - 0.5) * 3.6e9).round() / 1e7 + 5e-8,
+            };
+            check(v, DEGREE_DECIMALS);
+            check(v * 10f64.powi((next() % 10) as i32), (next() % 9) as usize);
+        }
+        for v in [0.0, -0.0, 0.1, -0.1, 0.09999995, 180.0, -180.0, 1e-7, 5e-8, -5e-8, 99999999.0, 9999999.96, f64::NAN]
+        {
+            for d in 0..9 {
+                check(v, d);
+            }
+        }
     }
 }
 

@@ -262,7 +262,7 @@ pub fn push_real(out: &mut String, v: Option<f64>, decimals: usize) {
 
 /// `x.round() as i64` for |x| < 2^53, without the call to libm's `round`:
 /// the cast truncates, and `x - trunc(x)` is exact at these magnitudes.
-fn round_half_away(x: f64) -> i64 {
+pub fn round_half_away(x: f64) -> i64 {
     let t = x as i64;
     let frac = x - t as f64;
     t + i64::from(frac >= 0.5) - i64::from(frac <= -0.5)
