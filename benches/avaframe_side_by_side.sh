@@ -26,4 +26,9 @@ rm -rf "$CASE"
   target/release/runout run --dem "$CASE/ava/Inputs/dem.tif" \
   --paths "$CASE/ava/Inputs/LINES/pathAB.shp" --split-points "$CASE/ava/Inputs/POINTS/splitPoint.shp" \
   --model ab-austria --out "$CASE/runout-out" 2>&1 >/dev/null | grep "^runout:"
+# runout: the whole process with the tables only, against AvaFrame's compute alone.
+/usr/bin/time -f "runout, --outputs paths.csv,runout.csv: whole process %e s, peak memory %M KB" \
+  target/release/runout run --dem "$CASE/ava/Inputs/dem.tif" \
+  --paths "$CASE/ava/Inputs/LINES/pathAB.shp" --split-points "$CASE/ava/Inputs/POINTS/splitPoint.shp" \
+  --model ab-austria --outputs paths.csv,runout.csv --out "$CASE/runout-tables" 2>&1 >/dev/null | grep "^runout"
 echo "machine: $(nproc) cores"

@@ -97,14 +97,22 @@ impl ArtefactTally {
         }
         let mut found = 0u64;
         let mut first = None;
-        for i in 0..cells.len() {
-            let v = cells.get(i);
-            if !crate::science::grid::is_nodata(v, nodata) && !crate::science::profile::plausible_elevation(v) {
+        let mut check = |i: usize, v: f64| {
+            if !crate::science::grid::is_nodata(v, nodata) {
                 found += 1;
                 if first.is_none() {
                     first = Some((origin.1 + i / width, origin.0 + i % width, v));
                 }
             }
+        };
+        // A plausible elevation is never counted: only the rest (NaN among
+        // them) are checked for the DEM's nodata. Most tiles have none.
+        use crate::science::profile::plausible_elevation;
+        match cells {
+            Cells::F32(c) => {
+                c.iter().enumerate().filter(|(_, &v)| !plausible_elevation(f64::from(v))).for_each(|(i, &v)| check(i, f64::from(v)))
+            }
+            Cells::F64(c) => c.iter().enumerate().filter(|(_, &v)| !plausible_elevation(v)).for_each(|(i, &v)| check(i, v)),
         }
         let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
         if !s.tiles.insert(key) || found == 0 {
