@@ -79,16 +79,30 @@ impl Pages {
         if self.fields.is_empty() {
             self.fields = paths.fields.clone();
         }
-        let mut frames: HashMap<String, Option<Frame>> = HashMap::new();
+        // Each row's path id as the table holds it: no copy of it per row
+        // (a chunk's zone layers have some 300 000 rows).
+        fn path_ids(t: &Table) -> impl Iterator<Item = (&str, &Option<Shape>)> {
+            let col = t.fields.iter().position(|f| f.name == "path_id");
+            t.rows.iter().filter_map(move |(values, shape)| match col.map(|c| &values[c]) {
+                Some(Value::Text(id)) => Some((id.as_str(), shape)),
+                _ => None,
+            })
+        }
+        let mut frames: HashMap<&str, Option<Frame>> = HashMap::new();
         for t in std::iter::once(&paths).chain(layers) {
-            for (row, (_, shape)) in t.rows.iter().enumerate() {
+            for (id, shape) in path_ids(t) {
                 if let Some(f) = shape.as_ref().and_then(frame_of) {
-                    grow(frames.entry(t.text(row, "path_id")).or_default(), f);
+                    grow(frames.entry(id).or_default(), f);
                 }
             }
         }
-        for (row, (values, _)) in paths.rows.iter().enumerate() {
-            let frame = frames.get(&paths.text(row, "path_id")).copied().flatten().map(at_least);
+        let col = paths.fields.iter().position(|f| f.name == "path_id");
+        for (values, _) in &paths.rows {
+            let id = match col.map(|c| &values[c]) {
+                Some(Value::Text(id)) => id.as_str(),
+                _ => "",
+            };
+            let frame = frames.get(id).copied().flatten().map(at_least);
             if let Some(f) = frame {
                 grow(&mut self.all, f);
             }
