@@ -45,6 +45,21 @@ fn the_fit_recovers_the_gumbel_it_was_given() {
     assert!(f["gumbel"]["r"].as_f64().unwrap() > 0.97);
     let (um, bm) = (f["gumbel_mle"]["u"].as_f64().unwrap(), f["gumbel_mle"]["b"].as_f64().unwrap());
     assert!((um - U).abs() < 0.03 && (bm - B).abs() < 0.025, "MLE u = {um}, b = {bm}");
+    // The bootstrap's 95 % intervals (1000 resamples, seed 1): about the
+    // sampling error wide (1.96 x 0.0095 either side of u), holding the
+    // fit, and x_0.9's interval holding the x_0.9 the sample was drawn from.
+    let bs = &f["gumbel_bootstrap"];
+    assert_eq!((bs["resamples"].as_u64(), bs["seed"].as_u64()), (Some(1000), Some(1)), "{bs}");
+    let interval = |v: &serde_json::Value| (v["low"].as_f64().unwrap(), v["high"].as_f64().unwrap());
+    let (ul, uh) = interval(&bs["u"]);
+    let (bl, bh) = interval(&bs["b"]);
+    assert!(ul < u && u < uh && (0.02..0.07).contains(&(uh - ul)), "u {u} in {ul} to {uh}");
+    assert!(bl < b && b < bh && (0.015..0.07).contains(&(bh - bl)), "b {b} in {bl} to {bh}");
+    let x90 = bs["x_p"].as_array().unwrap().iter().find(|e| e[0].as_f64() == Some(0.9)).unwrap();
+    let (xl, xh) = interval(&x90[1]);
+    let truth = U - B * (-(0.9f64.ln())).ln();
+    assert!(xl < truth && truth < xh, "x_0.9 {truth} in {xl} to {xh}");
+    assert!(r.stdout.contains("95 % intervals (percentile bootstrap, 1000 resamples, seed 1)"), "{}", r.stdout);
     let gof = &f["goodness_of_fit"];
     assert!(gof["ks_p"].as_f64().unwrap() > 0.05, "a Gumbel sample fits a Gumbel: {gof}");
     // The regression of alpha on beta over paths of 20 to 45 degrees.
@@ -297,4 +312,25 @@ fn left_out_paths_are_path_error_events() {
         r.stderr
     );
     assert!(ev.iter().all(|e| e["event"] != "left out"));
+}
+
+/// The bootstrap is the seed's: the same seed gives the same fit.json, another
+/// seed other intervals; none with `--bootstrap 0`; too many is refused.
+#[test]
+fn the_bootstrap_follows_its_seed() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(d, true);
+    let interval_of = |extra: &[&str]| {
+        let r = fit(d, extra);
+        assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
+        json(&r.out.join("fit.json"))["gumbel_bootstrap"].clone()
+    };
+    let a = interval_of(&["--bootstrap", "300", "--seed", "5"]);
+    assert_eq!(a, interval_of(&["--bootstrap", "300", "--seed", "5"]));
+    assert_ne!(a["u"], interval_of(&["--bootstrap", "300", "--seed", "6"])["u"]);
+    assert!(interval_of(&["--bootstrap", "0"]).is_null());
+    let r = fit(d, &["--bootstrap", "1000000"]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stderr.contains("--bootstrap 1000000 is more than the 100000 resamples"), "{}", r.stderr);
 }

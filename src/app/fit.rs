@@ -14,6 +14,7 @@ use crate::io::output::gumbel_plot;
 use crate::outcome::PathError;
 use crate::science::beta::{find_beta, BetaParams};
 use crate::science::calibration;
+use crate::science::numbers::shown;
 use crate::science::parabola::Parabola;
 use crate::science::profile::project_onto;
 use crate::science::runout::gumbel::Gumbel;
@@ -45,7 +46,16 @@ pub struct FitSettings {
     /// Worker threads; 0 means one per core. [default: 0]
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// Bootstrap resamples for the 95 % intervals of u, b and x_p (paths drawn with replacement, each resample refitted); 0 for none, at most 100000.
+    #[arg(long, value_name = "N", default_value_t = 1000)]
+    pub bootstrap: usize,
+    /// Seed of the bootstrap's resampling: the same seed gives the same intervals.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
 }
+
+/// Most bootstrap resamples `runout fit` takes (each refits every path).
+pub const MAX_BOOTSTRAP: usize = 100_000;
 
 /// One path's observed extreme run-out.
 #[derive(Debug, Clone)]
@@ -161,6 +171,12 @@ pub fn fit(
     settings: &FitSettings,
     reporter: &crate::app::progress::Reporter,
 ) -> Result<FitReport, FatalError> {
+    if settings.bootstrap > MAX_BOOTSTRAP {
+        return Err(FatalError::Fit(format!(
+            "--bootstrap {} is more than the {MAX_BOOTSTRAP} resamples runout fit takes: 1000 give intervals to about 0.01",
+            settings.bootstrap
+        )));
+    }
     if !(settings.match_max_dist > 0.0 && settings.match_max_dist.is_finite()) {
         return Err(fatal(format!(
             "--match-max-dist must be a positive number of metres, not {}",
@@ -242,6 +258,12 @@ pub fn fit(
     if !(ls.u.is_finite() && ls.b.is_finite() && ls.b > 0.0) {
         return Err(FatalError::Fit(format!("the Gumbel fit gives no usable range (u = {}, b = {})", ls.u, ls.b)));
     }
+    let bootstrap = calibration::bootstrap(
+        &ratios,
+        &crate::science::runout::gumbel::DEFAULT_PROBABILITIES,
+        settings.bootstrap,
+        settings.seed,
+    );
     let finite = |g: &Gumbel| g.u.is_finite() && g.b.is_finite() && g.b > 0.0;
     let mle = calibration::maximum_likelihood(&ratios).filter(finite);
     let gof = Some(calibration::goodness_of_fit(&ratios, &Gumbel { u: ls.u, b: ls.b }))
@@ -263,6 +285,7 @@ pub fn fit(
             method: "least squares through Weibull plotting positions p = i / (N + 1) (McClung 1990)".into(),
         },
         gumbel_mle: mle,
+        gumbel_bootstrap: bootstrap,
         goodness_of_fit: gof,
         regression,
         inputs: inputs_used,
@@ -464,6 +487,20 @@ pub fn command(
         f.gumbel_mle.map_or("-".into(), |g| format!("{:.4}", g.u)),
         f.gumbel_mle.map_or("-".into(), |g| format!("{:.4}", g.b)),
     );
+    if let Some(bs) = &f.gumbel_bootstrap {
+        let xs: Vec<String> =
+            bs.x_p.iter().map(|(p, i)| format!("x_{} {:.3} to {:.3}", shown(*p), i.low, i.high)).collect();
+        println!(
+            "95 % intervals (percentile bootstrap, {} resamples, seed {}): u {:.4} to {:.4}, b {:.4} to {:.4}; {}",
+            bs.resamples,
+            bs.seed,
+            bs.u.low,
+            bs.u.high,
+            bs.b.low,
+            bs.b.high,
+            xs.join(", ")
+        );
+    }
     if let Some(g) = f.goodness_of_fit {
         println!(
             "goodness of fit: Kolmogorov-Smirnov D = {:.4} (p ~ {:.3}), Anderson-Darling A2 = {:.4}",

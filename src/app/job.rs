@@ -192,7 +192,8 @@ fn map_scenario(name: Option<&str>, levels: &[Level]) -> Result<Level, FatalErro
 fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
     Ok(match s.model.unwrap_or(ModelName::Gumbel) {
         ModelName::Gumbel => {
-            let probabilities = s.p.clone().unwrap_or_else(|| vec![0.5, 0.8, 0.9, 0.95, 0.99]);
+            let probabilities =
+                s.p.clone().unwrap_or_else(|| crate::science::runout::gumbel::DEFAULT_PROBABILITIES.to_vec());
             if probabilities.is_empty() {
                 return Err(fatal("--p needs at least one probability"));
             }

@@ -191,12 +191,139 @@ pub fn multiple(xs: &[Vec<f64>], y: &[f64]) -> Option<(Vec<f64>, f64, f64)> {
     Some((coef, sd, r))
 }
 
+/// The 2.5 and 97.5 percentiles of a bootstrapped estimate.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Interval {
+    pub low: f64,
+    pub high: f64,
+}
+
+impl Interval {
+    pub fn contains(&self, v: f64) -> bool {
+        self.low <= v && v <= self.high
+    }
+}
+
+/// How sure a least-squares Gumbel fit is (docs/science.md section 2): the
+/// paths resampled with replacement `resamples` times from `seed`, each
+/// resample refitted by `least_squares`, and the 2.5 and 97.5 percentiles
+/// of u, b and x_p at each probability.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Bootstrap {
+    pub resamples: usize,
+    pub seed: u64,
+    /// Resamples that gave a line (a resample of one repeated ratio gives none).
+    pub fitted: usize,
+    pub u: Interval,
+    pub b: Interval,
+    /// (p, interval of x_p), in the order asked.
+    pub x_p: Vec<(f64, Interval)>,
+}
+
+/// The q-quantile of sorted values, interpolated linearly between order
+/// statistics (Hyndman and Fan's type 7, numpy's default).
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let h = (sorted.len() - 1) as f64 * q;
+    let (lo, frac) = (h.floor() as usize, h - h.floor());
+    match sorted.get(lo + 1) {
+        Some(&next) => sorted[lo] + frac * (next - sorted[lo]),
+        None => sorted[lo],
+    }
+}
+
+/// The percentile bootstrap of the least-squares fit of `ratios`, with x_p
+/// at `probabilities`; None for fewer than 3 ratios or when no resample
+/// gives a line. The same seed gives the same intervals.
+///
+/// ```
+/// use runout::science::calibration::bootstrap;
+/// let ratios = [0.05, 0.09, 0.12, 0.14, 0.17, 0.2, 0.26, 0.31, 0.4, 0.52];
+/// let a = bootstrap(&ratios, &[0.9], 1000, 7).unwrap();
+/// assert_eq!(a, bootstrap(&ratios, &[0.9], 1000, 7).unwrap());
+/// assert!(a.u.low < a.u.high && a.x_p[0].1.low < a.x_p[0].1.high);
+/// ```
+pub fn bootstrap(ratios: &[f64], probabilities: &[f64], resamples: usize, seed: u64) -> Option<Bootstrap> {
+    use rand::{RngExt, SeedableRng};
+    let n = ratios.len();
+    if n < 3 || resamples == 0 {
+        return None;
+    }
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+    let (mut us, mut bs) = (Vec::with_capacity(resamples), Vec::with_capacity(resamples));
+    let mut xs: Vec<Vec<f64>> = vec![Vec::with_capacity(resamples); probabilities.len()];
+    let mut sample = vec![0.0; n];
+    for _ in 0..resamples {
+        for x in sample.iter_mut() {
+            *x = ratios[rng.random_range(0..n)];
+        }
+        let Some(fit) = least_squares(&sample).filter(|f| f.u.is_finite() && f.b.is_finite()) else { continue };
+        let g = Gumbel { u: fit.u, b: fit.b };
+        us.push(g.u);
+        bs.push(g.b);
+        for (x, &p) in xs.iter_mut().zip(probabilities) {
+            x.push(g.quantile(p));
+        }
+    }
+    if us.is_empty() {
+        return None;
+    }
+    let interval = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        Interval { low: quantile(&v, 0.025), high: quantile(&v, 0.975) }
+    };
+    Some(Bootstrap {
+        resamples,
+        seed,
+        fitted: us.len(),
+        u: interval(us),
+        b: interval(bs),
+        x_p: probabilities.iter().copied().zip(xs.into_iter().map(interval)).collect(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     /// Ratios placed exactly at the Gumbel quantiles of their plotting
     /// positions lie on the line: the fit gives u and b back, with r = 1.
+    /// Ratios drawn from a known Gumbel: the 95 % intervals of u and of
+    /// x_0.9 cover the truth at about their nominal rate over repeated
+    /// samples (a percentile bootstrap of 100 paths covers somewhat less
+    /// than 95 %; far from it would be a wrong interval).
+    #[test]
+    fn bootstrap_intervals_cover_the_truth_at_their_rate() {
+        use rand::{RngExt, SeedableRng};
+        let truth = Gumbel { u: 0.14, b: 0.08 };
+        let (samples, n) = (300, 100);
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(20261215);
+        let (mut cover_u, mut cover_x, mut cover_b) = (0, 0, 0);
+        for k in 0..samples {
+            // Inverse CDF: x = u - b ln(-ln F) with F uniform.
+            let ratios: Vec<f64> = (0..n).map(|_| truth.quantile(rng.random_range(1e-12..1.0 - 1e-12))).collect();
+            let a = bootstrap(&ratios, &[0.9], 400, k).unwrap();
+            cover_u += usize::from(a.u.contains(truth.u));
+            cover_b += usize::from(a.b.contains(truth.b));
+            cover_x += usize::from(a.x_p[0].1.contains(truth.quantile(0.9)));
+        }
+        for (what, c) in [("u", cover_u), ("b", cover_b), ("x_0.9", cover_x)] {
+            let rate = c as f64 / samples as f64;
+            eprintln!("{what}: the 95 % interval covered the truth in {c} of {samples} samples");
+            assert!((0.85..=0.99).contains(&rate), "{what} covered the truth in {c} of {samples}");
+        }
+    }
+
+    /// The quantile interpolates between order statistics.
+    #[test]
+    fn quantiles_interpolate() {
+        let v = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(quantile(&v, 0.0), 1.0);
+        assert_eq!(quantile(&v, 1.0), 5.0);
+        assert_eq!(quantile(&v, 0.5), 3.0);
+        assert!((quantile(&v, 0.025) - 1.1).abs() < 1e-12);
+        assert!((quantile(&v, 0.975) - 4.9).abs() < 1e-12);
+    }
+
     #[test]
     fn least_squares_recovers_exact_quantiles() {
         let g = Gumbel { u: 0.14, b: 0.08 };

@@ -109,10 +109,14 @@ impl ArtefactTally {
         // them) are checked for the DEM's nodata. Most tiles have none.
         use crate::science::profile::plausible_elevation;
         match cells {
-            Cells::F32(c) => {
-                c.iter().enumerate().filter(|(_, &v)| !plausible_elevation(f64::from(v))).for_each(|(i, &v)| check(i, f64::from(v)))
+            Cells::F32(c) => c
+                .iter()
+                .enumerate()
+                .filter(|(_, &v)| !plausible_elevation(f64::from(v)))
+                .for_each(|(i, &v)| check(i, f64::from(v))),
+            Cells::F64(c) => {
+                c.iter().enumerate().filter(|(_, &v)| !plausible_elevation(v)).for_each(|(i, &v)| check(i, v))
             }
-            Cells::F64(c) => c.iter().enumerate().filter(|(_, &v)| !plausible_elevation(v)).for_each(|(i, &v)| check(i, v)),
         }
         let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
         if !s.tiles.insert(key) || found == 0 {

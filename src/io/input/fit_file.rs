@@ -13,6 +13,10 @@ pub struct FitFile {
     pub gumbel: GumbelSummary,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gumbel_mle: Option<Gumbel>,
+    /// How sure the least-squares fit is: 95 % percentile-bootstrap
+    /// intervals of u, b and x_p (docs/science.md section 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gumbel_bootstrap: Option<calibration::Bootstrap>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub goodness_of_fit: Option<calibration::GoodnessOfFit>,
     pub regression: RegressionSummary,

@@ -4,6 +4,9 @@ use super::{Level, Runout, RunoutError};
 use crate::science::beta::BetaPoint;
 use crate::science::profile::Profile;
 
+/// The non-exceedance probabilities a Gumbel run uses where none are given.
+pub const DEFAULT_PROBABILITIES: [f64; 5] = [0.5, 0.8, 0.9, 0.95, 0.99];
+
 /// Gumbel (extreme value type I) distribution of the run-out ratio.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Gumbel {
