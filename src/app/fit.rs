@@ -93,6 +93,9 @@ pub struct FitReport {
     pub left_out: Vec<LeftOut>,
     pub warnings: Vec<String>,
     pub least_squares: calibration::LeastSquaresFit,
+    /// x_p's intervals at the plot's probabilities (the same resamples as
+    /// fit.json's), for the band on Gumbel paper; empty without a bootstrap.
+    pub band: Vec<(f64, calibration::Interval)>,
 }
 
 /// Matches observed points to paths: by id where both layers carry the id
@@ -264,6 +267,8 @@ pub fn fit(
         settings.bootstrap,
         settings.seed,
     );
+    let band = calibration::bootstrap(&ratios, &gumbel_plot::BAND_PROBABILITIES, settings.bootstrap, settings.seed)
+        .map_or_else(Vec::new, |b| b.x_p);
     let finite = |g: &Gumbel| g.u.is_finite() && g.b.is_finite() && g.b > 0.0;
     let mle = calibration::maximum_likelihood(&ratios).filter(finite);
     let gof = Some(calibration::goodness_of_fit(&ratios, &Gumbel { u: ls.u, b: ls.b }))
@@ -290,7 +295,7 @@ pub fn fit(
         regression,
         inputs: inputs_used,
     };
-    Ok(FitReport { fit, observed, left_out, warnings, least_squares: ls })
+    Ok(FitReport { fit, observed, left_out, warnings, least_squares: ls, band })
 }
 
 /// The alpha-beta regression of the observed paths (docs/science.md
@@ -427,7 +432,7 @@ pub fn write(report: &FitReport, dir: &std::path::Path, out: &std::path::Path) -
             None,
         );
     }
-    let svg = gumbel_plot::gumbel_paper(&report.least_squares);
+    let svg = gumbel_plot::gumbel_paper(&report.least_squares, &report.band);
     let failed = |name: &str, e: WriteError| OutputError::write(out.join(name), e);
     let json = serde_json::to_string_pretty(&report.fit)
         .map_err(|e| failed("fit.json", WriteError::Content(e.to_string())))?
