@@ -194,6 +194,11 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     assert_eq!((u, b_), (file["gumbel"]["u"].as_f64().unwrap(), file["gumbel"]["b"].as_f64().unwrap()));
     assert!((u - common::fit_case::U).abs() < 0.03 && (b_ - common::fit_case::B).abs() < 0.03, "u {u}, b {b_}");
     assert_eq!(fit["result"]["PATHS_FITTED"], common::fit_case::N);
+    // The bootstrap's intervals, as fit.json has them (1000 resamples, seed 1).
+    let end = |k: &str| fit["result"][k].as_f64().unwrap_or(f64::NAN);
+    assert_eq!(end("U_LOW"), file["gumbel_bootstrap"]["u"]["low"].as_f64().unwrap());
+    assert!(end("U_LOW") < u && u < end("U_HIGH") && end("B_LOW") < b_ && b_ < end("B_HIGH"), "{}", fit["result"]);
+    assert_eq!(file["gumbel_bootstrap"]["resamples"], 1000);
     assert!(work.join("fit/fit_gumbel.svg").exists());
     let fitted = &c["fitted"];
     assert!(fitted["error"].is_null(), "{}", fitted["error"]);
