@@ -461,13 +461,9 @@ mod degrees {
     /// value, over the range of longitudes and latitudes and beyond.
     #[test]
     fn degrees_are_serde_jsons_shortest_form() {
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(0x9e37_79b9_7f4a_7c15u64);
+        let mut next = || rng.next_u64();
         let check = |v: f64, d: usize| {
             let (mut ours, mut theirs) = (Vec::new(), Vec::new());
             push_decimal(&mut ours, v, d);

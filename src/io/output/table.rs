@@ -299,13 +299,9 @@ mod tests {
     /// the decimals, as `f64::round` of the scaled value gives them.
     #[test]
     fn reals_match_the_rounded_scaled_value() {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(0x2545_f491_4f6c_dd1du64);
+        let mut next = || rng.next_u64();
         for k in 0..200_000 {
             let mag = 10f64.powi((next() % 14) as i32 - 5);
             let v = ((next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * mag;
