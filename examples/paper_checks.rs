@@ -12,6 +12,7 @@ fn main() {
         name: "western-norway".into(),
         distribution: Gumbel { u: 0.14, b: 0.08 },
         probabilities: probabilities.clone(),
+        resampled: vec![],
     };
     println!("u_max / sqrt(S0), no drag, western Norway u = 0.14, b = 0.08; paper: 1.12-1.28 (beta 20, n = 1), 1.98-2.13 (beta 50, n = 0)");
     print!("{:>8} {:>6}", "beta", "n");

@@ -86,8 +86,31 @@ fn the_fit_recovers_the_gumbel_it_was_given() {
     let run_fit = with_fit("with-fit", &["--p", "0.5"]);
     assert!(run_fit.code == 0 || run_fit.code == 2, "{}", run_fit.stderr);
     let x50 = u - b * (-(0.5f64).ln()).ln();
-    for ro in run_fit.csv("runout.csv") {
+    // Each run-out's band: X_beta (1 + x_p) at the 2.5 and 97.5 percentiles
+    // of x_p over fit.json's resampled fits, worked out here.
+    let pairs = f["gumbel_bootstrap"]["resampled"].as_array().unwrap();
+    assert_eq!(pairs.len() as u64, f["gumbel_bootstrap"]["fitted"].as_u64().unwrap());
+    let mut xs: Vec<f64> =
+        pairs.iter().map(|g| g["u"].as_f64().unwrap() - g["b"].as_f64().unwrap() * (-(0.5f64).ln()).ln()).collect();
+    xs.sort_by(f64::total_cmp);
+    let percentile = |q: f64| {
+        let h = (xs.len() - 1) as f64 * q;
+        let k = h.floor() as usize;
+        xs[k] + (h - k as f64) * (xs[(k + 1).min(xs.len() - 1)] - xs[k])
+    };
+    let (low, high) = (percentile(0.025), percentile(0.975));
+    let rows = run_fit.csv("runout.csv");
+    assert!(!rows.is_empty());
+    for ro in rows {
         assert!((num(&ro, "x_p") - x50).abs() < 1e-4, "{} vs {x50}", ro["x_p"]);
+        if ro["status"] != "ok" {
+            continue;
+        }
+        let x_beta = num(&run_fit.path(&ro["path_id"]), "x_beta_m");
+        let (lo, hi, x) = (num(&ro, "x_runout_low_m"), num(&ro, "x_runout_high_m"), num(&ro, "x_runout_m"));
+        assert!((lo - x_beta * (1.0 + low)).abs() < 0.02, "{lo} vs {}", x_beta * (1.0 + low));
+        assert!((hi - x_beta * (1.0 + high)).abs() < 0.02, "{hi} vs {}", x_beta * (1.0 + high));
+        assert!(lo < x && x < hi, "{lo} < {x} < {hi}");
     }
     let run_reg = with_fit("with-reg", &["--model", "ab-fit"]);
     assert!(run_reg.code == 0 || run_reg.code == 2, "{}", run_reg.stderr);

@@ -27,6 +27,7 @@ fn model(gumbel: bool, u: f64, b: f64) -> RunoutModel {
             name: "random".into(),
             distribution: Gumbel { u, b },
             probabilities: vec![0.05, 0.5, 0.9, 0.99],
+            resampled: vec![],
         }
     } else {
         RunoutModel::Regression {

@@ -81,6 +81,7 @@ fn western_norway() -> RunoutModel {
         name: "western-norway".into(),
         distribution: Gumbel { u: 0.14, b: 0.08 },
         probabilities: vec![0.5, 0.8, 0.9, 0.95, 0.99],
+        resampled: vec![],
     }
 }
 

@@ -125,6 +125,9 @@ fn inapplicable(model: &RunoutModel, split_points: bool, extend_runout: f64) -> 
     if extend_runout == 0.0 {
         v.push("extended_m");
     }
+    if !matches!(model, RunoutModel::Gumbel { resampled, .. } if !resampled.is_empty()) {
+        v.extend(["x_runout_low_m", "x_runout_high_m"]);
+    }
     v
 }
 
@@ -208,14 +211,19 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
             {
                 return Err(fatal(format!("--p: probability {p} is given twice: each scenario once")));
             }
-            let (name, distribution) = match (&s.fit, s.u, s.b, &s.range) {
+            let (name, distribution, resampled) = match (&s.fit, s.u, s.b, &s.range) {
                 (Some(path), None, None, None) => {
-                    ("fitted".to_string(), crate::io::input::fit_file::FitFile::read(path)?.gumbel_distribution())
+                    let file = crate::io::input::fit_file::FitFile::read(path)?;
+                    let resampled = file.gumbel_bootstrap.as_ref().map_or_else(Vec::new, |b| b.resampled.clone());
+                    ("fitted".to_string(), file.gumbel_distribution(), resampled)
                 }
                 (Some(_), _, _, _) => {
                     return Err(fatal("--fit gives the Gumbel range: give no --range, --u or --b with it"))
                 }
-                (None, _, _, _) => gumbel_parameters(s.range.as_deref(), s.u, s.b)?,
+                (None, _, _, _) => {
+                    let (name, distribution) = gumbel_parameters(s.range.as_deref(), s.u, s.b)?;
+                    (name, distribution, Vec::new())
+                }
             };
             // x_p <= -1 would put the run-out at or above the top.
             for &p in &probabilities {
@@ -227,7 +235,7 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
                     )));
                 }
             }
-            RunoutModel::Gumbel { name, distribution, probabilities }
+            RunoutModel::Gumbel { name, distribution, probabilities, resampled }
         }
         ModelName::AbFit => {
             let path = s

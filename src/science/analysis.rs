@@ -7,7 +7,7 @@ use crate::science::parabola::Parabola;
 use crate::science::profile::Profile;
 use crate::science::runout::gumbel::Gumbel;
 use crate::science::runout::regression::{Regression, SD_LEVELS};
-use crate::science::runout::{Level, Runout, RunoutError};
+use crate::science::runout::{Band, Level, Runout, RunoutError};
 use crate::science::speed::{self, Drag, Run, SpeedError, Track};
 use crate::science::zones::{envelope, stretches_from, Classes, EnvelopeStretch, Stretch};
 
@@ -243,8 +243,18 @@ pub fn runout_speeds(
 /// The run-out model of a run (docs/science.md sections 2 and 3).
 #[derive(Debug, Clone, PartialEq)]
 pub enum RunoutModel {
-    Gumbel { name: String, distribution: Gumbel, probabilities: Vec<f64> },
-    Regression { name: String, coefficients: Regression },
+    /// `resampled`: the bootstrap's fits of a fitted range (empty for a
+    /// preset), from which each run-out's band is taken.
+    Gumbel {
+        name: String,
+        distribution: Gumbel,
+        probabilities: Vec<f64>,
+        resampled: Vec<Gumbel>,
+    },
+    Regression {
+        name: String,
+        coefficients: Regression,
+    },
 }
 
 impl RunoutModel {
@@ -260,7 +270,7 @@ impl RunoutModel {
     /// ```
     /// use runout::science::analysis::RunoutModel;
     /// use runout::science::runout::gumbel::Gumbel;
-    /// let m = RunoutModel::Gumbel { name: "western-norway".into(), distribution: Gumbel { u: 0.14, b: 0.08 }, probabilities: vec![0.9] };
+    /// let m = RunoutModel::Gumbel { name: "western-norway".into(), distribution: Gumbel { u: 0.14, b: 0.08 }, probabilities: vec![0.9], resampled: vec![] };
     /// assert_eq!(m.describe(), "Gumbel run-out ratio, range western-norway (u = 0.14, b = 0.08)");
     /// ```
     pub fn describe(&self) -> String {
@@ -366,8 +376,10 @@ pub fn place(
     let n = overrides.n.or(cfg.speed.n).unwrap_or_else(|| speed::table_i_n(beta_point.beta_deg));
     let place = |level: Level| -> Result<Runout, RunoutError> {
         match (&cfg.model, level) {
-            (RunoutModel::Gumbel { distribution, .. }, Level::P(p)) => {
-                distribution.runout(profile, &beta_point, p, split_x)
+            (RunoutModel::Gumbel { distribution, resampled, .. }, Level::P(p)) => {
+                let band = crate::science::calibration::x_p_interval(resampled, p)
+                    .map(|i| Band { x_low_m: beta_point.x * (1.0 + i.low), x_high_m: beta_point.x * (1.0 + i.high) });
+                distribution.runout(profile, &beta_point, p, split_x).map(|r| Runout { band, ..r })
             }
             (RunoutModel::Regression { coefficients, .. }, Level::Sd(j)) => {
                 let alpha = coefficients.alpha_deg(beta_point.beta_deg, zpp, h0, j);
@@ -455,6 +467,7 @@ mod tests {
             name: "custom".into(),
             distribution: Gumbel { u: 0.05, b: 0.1 },
             probabilities: vec![0.01, 0.05, 0.2, 0.5, 0.8, 0.9, 0.95, 0.99],
+            resampled: vec![],
         };
         let shapes: Vec<Box<dyn Fn(f64) -> f64>> = vec![
             Box::new(|x| 2000.0 - 0.84 * x + 2.76e-4 * x * x),

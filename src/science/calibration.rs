@@ -218,6 +218,22 @@ pub struct Bootstrap {
     pub b: Interval,
     /// (p, interval of x_p), in the order asked.
     pub x_p: Vec<(f64, Interval)>,
+    /// Each fitted resample's u and b: what a run takes the interval of
+    /// x_p from at any p (`x_p_interval`).
+    #[serde(default)]
+    pub resampled: Vec<Gumbel>,
+}
+
+/// The 95 % interval of x_p from the resampled fits: the 2.5 and 97.5
+/// percentiles of their x_p (not x_p at the ends of u's and b's intervals,
+/// which are correlated). None without resamples.
+pub fn x_p_interval(resampled: &[Gumbel], p: f64) -> Option<Interval> {
+    if resampled.is_empty() {
+        return None;
+    }
+    let mut xs: Vec<f64> = resampled.iter().map(|g| g.quantile(p)).collect();
+    xs.sort_by(f64::total_cmp);
+    Some(Interval { low: quantile(&xs, 0.025), high: quantile(&xs, 0.975) })
 }
 
 /// The q-quantile of sorted values, interpolated linearly between order
@@ -249,35 +265,31 @@ pub fn bootstrap(ratios: &[f64], probabilities: &[f64], resamples: usize, seed: 
         return None;
     }
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
-    let (mut us, mut bs) = (Vec::with_capacity(resamples), Vec::with_capacity(resamples));
-    let mut xs: Vec<Vec<f64>> = vec![Vec::with_capacity(resamples); probabilities.len()];
+    let mut resampled = Vec::with_capacity(resamples);
     let mut sample = vec![0.0; n];
     for _ in 0..resamples {
         for x in sample.iter_mut() {
             *x = ratios[rng.random_range(0..n)];
         }
         let Some(fit) = least_squares(&sample).filter(|f| f.u.is_finite() && f.b.is_finite()) else { continue };
-        let g = Gumbel { u: fit.u, b: fit.b };
-        us.push(g.u);
-        bs.push(g.b);
-        for (x, &p) in xs.iter_mut().zip(probabilities) {
-            x.push(g.quantile(p));
-        }
+        resampled.push(Gumbel { u: fit.u, b: fit.b });
     }
-    if us.is_empty() {
+    if resampled.is_empty() {
         return None;
     }
     let interval = |mut v: Vec<f64>| {
         v.sort_by(f64::total_cmp);
         Interval { low: quantile(&v, 0.025), high: quantile(&v, 0.975) }
     };
+    let x_p = probabilities.iter().filter_map(|&p| Some((p, x_p_interval(&resampled, p)?))).collect();
     Some(Bootstrap {
         resamples,
         seed,
-        fitted: us.len(),
-        u: interval(us),
-        b: interval(bs),
-        x_p: probabilities.iter().copied().zip(xs.into_iter().map(interval)).collect(),
+        fitted: resampled.len(),
+        u: interval(resampled.iter().map(|g| g.u).collect()),
+        b: interval(resampled.iter().map(|g| g.b).collect()),
+        x_p,
+        resampled,
     })
 }
 

@@ -143,6 +143,8 @@ pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
         col("x_p", real(5), |r| r.placed().map(|p| p.runout.ratio).into()),
         col("dx_m", real(2), |r| r.placed().map(|p| p.runout.dx_m).into()),
         col("x_runout_m", real(2), |r| r.placed().map(|p| p.runout.x_m).into()),
+        col("x_runout_low_m", real(2), |r| r.placed().and_then(|p| p.runout.band).map(|b| b.x_low_m).into()),
+        col("x_runout_high_m", real(2), |r| r.placed().and_then(|p| p.runout.band).map(|b| b.x_high_m).into()),
         col("s0_m", real(2), |r| r.placed().map(|p| p.runout.s0_m).into()),
         col("extended_m", real(2), |r| {
             r.placed().map(|p| (p.runout.x_m - r.profile.x_drawn_end).max(0.0)).filter(|e| *e > 0.0).into()

@@ -215,6 +215,7 @@ mod tests {
             name: "western-norway".into(),
             distribution: crate::science::runout::gumbel::Gumbel { u: 0.14, b: 0.08 },
             probabilities: vec![0.5],
+            resampled: vec![],
         };
         let analysis = analyse(&profile, None, &Config::with_model(model), PathOverrides::default()).unwrap();
         assert_eq!(analysis.scenarios[0].speeds().unwrap().release, 2);

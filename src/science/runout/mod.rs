@@ -112,6 +112,18 @@ pub struct Runout {
     /// Mean slope between beta and run-out point; None when they coincide.
     pub delta_deg: Option<f64>,
     pub z_m: f64,
+    /// Where the run-out lies at the two ends of x_p's 95 % interval,
+    /// `X_beta (1 + x_p,low)` and `X_beta (1 + x_p,high)` (m from the top;
+    /// docs/science.md section 2): a Gumbel range fitted with a bootstrap.
+    pub band: Option<Band>,
+}
+
+/// Horizontal distances from the top of the run-out at the ends of x_p's
+/// interval; they may lie past the end of the profile.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Band {
+    pub x_low_m: f64,
+    pub x_high_m: f64,
 }
 
 impl Runout {
@@ -130,6 +142,7 @@ impl Runout {
             alpha_deg: ((profile.z_top() - z) / x).atan().to_degrees(),
             delta_deg,
             z_m: z,
+            band: None,
         })
     }
 }
