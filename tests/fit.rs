@@ -112,8 +112,28 @@ fn the_fit_recovers_the_gumbel_it_was_given() {
         assert!((hi - x_beta * (1.0 + high)).abs() < 0.02, "{hi} vs {}", x_beta * (1.0 + high));
         assert!(lo < x && x < hi, "{lo} < {x} < {hi}");
     }
+    // The band on the map: each scenario's stretch of its (straight, 1500 m)
+    // path from x_runout_low_m to x_runout_high_m, cut at the path's ends.
+    {
+        use gdal::vector::LayerAccess;
+        let ds = gdal::Dataset::open(run_fit.out.join("runout.gpkg")).unwrap();
+        let mut layer = ds.layer_by_name("runout_band").unwrap();
+        let mut features = 0;
+        for f in layer.features() {
+            let field = |name: &str| f.field_as_double(f.field_index(name).unwrap()).unwrap().unwrap();
+            let (lo, hi) = (field("x_runout_low_m"), field("x_runout_high_m"));
+            let want = hi.min(1500.0) - lo.max(0.0);
+            let got = f.geometry().unwrap().length();
+            assert!((got - want).abs() < 0.01, "band {got} m against {want} m");
+            features += 1;
+        }
+        assert!(features > 0);
+    }
+    assert!(run_fit.out.join("runout_band.geojson").exists() && run_fit.out.join("runout_band.qml").exists());
+    assert!(std::fs::read_to_string(run_fit.out.join("runout.qgs")).unwrap().contains("runout_band"));
     let run_reg = with_fit("with-reg", &["--model", "ab-fit"]);
     assert!(run_reg.code == 0 || run_reg.code == 2, "{}", run_reg.stderr);
+    assert!(!run_reg.out.join("runout_band.geojson").exists(), "a regression has no band");
     let (k1, k4) = (reg["k1"].as_f64().unwrap(), reg["k4"].as_f64().unwrap());
     let ros = run_reg.csv("runout.csv");
     assert!(!ros.is_empty());

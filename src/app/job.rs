@@ -86,6 +86,7 @@ impl Job {
                 outputs: s.outputs.clone().unwrap_or_else(|| OutputKind::value_variants().to_vec()),
                 vector_formats: vector_formats(s.vector_format.clone(), &s.outputs, s.project)?,
                 inapplicable: inapplicable(&science.model, has_split_points, extend_runout),
+                runout_band: has_band(&science.model),
             },
             science,
         })
@@ -125,10 +126,15 @@ fn inapplicable(model: &RunoutModel, split_points: bool, extend_runout: f64) -> 
     if extend_runout == 0.0 {
         v.push("extended_m");
     }
-    if !matches!(model, RunoutModel::Gumbel { resampled, .. } if !resampled.is_empty()) {
+    if !has_band(model) {
         v.extend(["x_runout_low_m", "x_runout_high_m"]);
     }
     v
+}
+
+/// A fitted Gumbel range with its bootstrap: run-outs have an interval.
+fn has_band(model: &RunoutModel) -> bool {
+    matches!(model, RunoutModel::Gumbel { resampled, .. } if !resampled.is_empty())
 }
 
 fn plot_formats(formats: Option<Vec<PlotFormat>>) -> Result<Vec<PlotFormat>, FatalError> {

@@ -12,6 +12,9 @@ use serde::Serialize;
 pub enum Layer {
     RunoutLines,
     RunoutPoints,
+    /// The stretch of each path between the run-out at the two ends of
+    /// x_p's 95 % interval (a bootstrapped fit, `runout run --fit`).
+    RunoutBand,
     BetaPoints,
     Paths,
     PressureEnvelopePolygons,
@@ -76,9 +79,10 @@ pub enum Quantity {
 
 impl Layer {
     /// Every layer, in the layer tree's order.
-    pub const ALL: [Layer; 16] = [
+    pub const ALL: [Layer; 17] = [
         Layer::RunoutLines,
         Layer::RunoutPoints,
+        Layer::RunoutBand,
         Layer::BetaPoints,
         Layer::Paths,
         Layer::PressureEnvelopePolygons,
@@ -100,6 +104,7 @@ impl Layer {
         match self {
             Layer::RunoutLines => "runout_lines",
             Layer::RunoutPoints => "runout_points",
+            Layer::RunoutBand => "runout_band",
             Layer::BetaPoints => "beta_points",
             Layer::Paths => "paths",
             Layer::PressureEnvelopePolygons => "pressure_envelope_polygons",
@@ -127,6 +132,7 @@ impl Layer {
         match self {
             Layer::RunoutLines => "run-out lines",
             Layer::RunoutPoints => "run-out points",
+            Layer::RunoutBand => "run-out, 95 % interval",
             Layer::BetaPoints => "beta points",
             Layer::Paths => "paths",
             Layer::PressureEnvelopePolygons => "pressure (envelope)",
@@ -147,7 +153,7 @@ impl Layer {
     /// The group of the layer tree it sits in.
     pub fn group(self) -> &'static str {
         match self {
-            Layer::RunoutLines | Layer::RunoutPoints => "Run-out",
+            Layer::RunoutLines | Layer::RunoutPoints | Layer::RunoutBand => "Run-out",
             Layer::BetaPoints | Layer::Paths => "Paths",
             Layer::PressureEnvelopePolygons
             | Layer::SpeedEnvelopePolygons
@@ -165,6 +171,7 @@ impl Layer {
         match self {
             Layer::RunoutPoints | Layer::BetaPoints => Geometry::Point,
             Layer::RunoutLines
+            | Layer::RunoutBand
             | Layer::Paths
             | Layer::PressureEnvelope
             | Layer::SpeedEnvelope
@@ -182,7 +189,7 @@ impl Layer {
 
     pub fn styling(self) -> Styling {
         match self {
-            Layer::RunoutLines | Layer::RunoutPoints => Styling::Scenario,
+            Layer::RunoutLines | Layer::RunoutPoints | Layer::RunoutBand => Styling::Scenario,
             Layer::BetaPoints => Styling::BetaPoint,
             Layer::Paths => Styling::Path,
             Layer::PressureEnvelopePolygons
@@ -204,6 +211,7 @@ impl Layer {
         matches!(
             self,
             Layer::RunoutLines
+                | Layer::RunoutBand
                 | Layer::BetaPoints
                 | Layer::Paths
                 | Layer::PressureEnvelopePolygons

@@ -203,6 +203,9 @@ pub struct RunoutTables {
     /// ... and as lines across the path, `line_width` long, perpendicular
     /// to the path there.
     pub lines: Table,
+    /// The path between the run-out at the ends of x_p's interval, where
+    /// the run has one (cut at the path's ends).
+    pub band: Table,
 }
 
 pub fn runouts(results: &[PathOutcome], opts: &OutputOptions, zones: &ZoneConfig) -> RunoutTables {
@@ -211,9 +214,22 @@ pub fn runouts(results: &[PathOutcome], opts: &OutputOptions, zones: &ZoneConfig
         csv: Table::of(Layer::Runout.name(), &columns, None),
         points: Table::of(Layer::RunoutPoints.name(), &columns, Some(ShapeKind::Point)),
         lines: Table::of(Layer::RunoutLines.name(), &columns, Some(ShapeKind::Line)),
+        band: Table::of(Layer::RunoutBand.name(), &columns, Some(ShapeKind::Line)),
     };
+    // The centreline as drawn, made once a path.
+    let mut drawn: Option<(*const PathOutcome, Drawn)> = None;
     for row in scenario_rows(results, opts, zones) {
         let values = values(&columns, &row);
+        if let Some(band) = row.placed().and_then(|p| p.runout.band) {
+            if drawn.as_ref().is_none_or(|(path, _)| !std::ptr::eq(*path, row.path)) {
+                drawn = Some((row.path, Drawn::new(&centreline(row.path, row.profile))));
+            }
+            let line = &drawn.as_ref().expect("made above").1;
+            let clamp = |x: f64| x.clamp(0.0, line.length());
+            if let Some(part) = line.sub_line(clamp(band.x_low_m), clamp(band.x_high_m)).filter(|p| p.len() >= 2) {
+                t.band.push(values.clone(), Some(Shape::Line(part)));
+            }
+        }
         if let (Some(placed), Some(at)) = (row.placed(), row.at()) {
             if let Some(d) = row.profile.direction_at(placed.runout.x_m) {
                 let n = Coord { x: -d.y, y: d.x };

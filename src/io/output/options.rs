@@ -31,6 +31,9 @@ pub struct OutputOptions {
     /// Columns that do not apply to this run (`p` of a regression run,
     /// `sd` of a Gumbel run), left out of the GeoJSON files.
     pub inapplicable: Vec<&'static str>,
+    /// The model is a fitted range with a bootstrap: each run-out has its
+    /// interval, and the map its `runout_band` layer.
+    pub runout_band: bool,
 }
 
 impl OutputOptions {
@@ -58,6 +61,7 @@ impl OutputOptions {
             outputs: OutputKind::value_variants().to_vec(),
             vector_formats: vec![VectorFormat::Gpkg],
             inapplicable: Vec::new(),
+            runout_band: false,
         }
     }
 

@@ -57,6 +57,9 @@ impl ChunkTables {
     /// file closes.
     fn gpkg_layers(&self, w: Wanted) -> Vec<&Table> {
         let mut v = vec![&self.paths, &self.beta, &self.runouts.points, &self.runouts.lines, &self.runouts.csv];
+        if w.band {
+            v.push(&self.runouts.band);
+        }
         v.extend(self.map_layers(w));
         let z = &self.zones;
         let largest = if w.polygons && w.zones {
@@ -76,6 +79,9 @@ impl ChunkTables {
     /// The layers written one file each (GeoJSON, FlatGeobuf).
     fn file_layers(&self, w: Wanted) -> Vec<&Table> {
         let mut v = vec![&self.beta, &self.runouts.points, &self.runouts.lines];
+        if w.band {
+            v.push(&self.runouts.band);
+        }
         v.extend(self.map_layers(w));
         v
     }
@@ -88,6 +94,8 @@ struct Wanted {
     polygons: bool,
     zones: bool,
     envelope: bool,
+    /// The run-outs have intervals: the `runout_band` layer.
+    band: bool,
 }
 
 /// runout.gpkg written on a thread of its own, so that its inserts (one
@@ -246,8 +254,12 @@ impl<'a> RunWriter<'a> {
             crate::io::crs::traditional(gdal::spatial_ref::SpatialRef::from_wkt(&start.crs_wkt).map_err(|e| {
                 OutputError::write(out, WriteError::Gdal(format!("the DEM's CRS cannot be written ({e})")))
             })?);
-        let wanted =
-            Wanted { polygons: start.polygons, zones: opts.wants(K::Zones), envelope: opts.wants(K::Envelope) };
+        let wanted = Wanted {
+            polygons: start.polygons,
+            zones: opts.wants(K::Zones),
+            envelope: opts.wants(K::Envelope),
+            band: opts.runout_band,
+        };
         let gpkg_layers = empty.gpkg_layers(wanted);
         let gpkg = if opts.writes(F::Gpkg) {
             let g = gpkg::GeoPackage::create(&dir.join("runout.gpkg"), &srs, &gpkg_layers)
