@@ -198,11 +198,12 @@ fn by_scenario_and_class(
 }
 
 /// Run-out lines or points categorised by `scenario_rank`, drawn in rank
-/// order so that the most extreme is on top.
-fn by_scenario(scenarios: &[String], geom: Geom, labels: &str) -> Style {
+/// order so that the most extreme is on top; lines `line_width` mm wide.
+fn by_scenario(scenarios: &[String], geom: Geom, labels: &str, line_width: &str) -> Style {
     let n = scenarios.len();
+    let line = [("line_width", line_width)];
     let extra: &[(&str, &str)] = match geom {
-        Geom::Line => &[("line_width", "0.9")],
+        Geom::Line => &line,
         _ => &[],
     };
     let syms: String =
@@ -304,8 +305,11 @@ pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<St
     Some(match layer.styling() {
         Styling::Class => by_class(&class_labels, &zone_colors(pressure), fill_or_line),
         Styling::ScenarioAndClass => zones(pressure, fill_or_line),
-        Styling::Scenario if layer.geometry() == Geometry::Point => by_scenario(&scenarios, Geom::Marker, ""),
-        Styling::Scenario => by_scenario(&scenarios, Geom::Line, &runout_label),
+        Styling::Scenario if layer.geometry() == Geometry::Point => by_scenario(&scenarios, Geom::Marker, "", ""),
+        // The band lies along the path: a broad stroke over the path's line,
+        // unlabelled (the run-out line across it carries the label).
+        Styling::Scenario if layer == Layer::RunoutBand => by_scenario(&scenarios, Geom::Line, "", "2.4"),
+        Styling::Scenario => by_scenario(&scenarios, Geom::Line, &runout_label, "0.9"),
         Styling::BetaPoint => {
             single(Geom::Marker, (0, 90, 200), &[("name", "triangle")], &labels("name", false, 0, 0, 1.5, true))
         }
