@@ -267,8 +267,13 @@ pub fn fit(
         settings.bootstrap,
         settings.seed,
     );
-    let band = calibration::bootstrap(&ratios, &gumbel_plot::BAND_PROBABILITIES, settings.bootstrap, settings.seed)
-        .map_or_else(Vec::new, |b| b.x_p);
+    // The plot's band from the same resamples, at its own probabilities.
+    let band = bootstrap.as_ref().map_or_else(Vec::new, |b| {
+        gumbel_plot::BAND_PROBABILITIES
+            .iter()
+            .filter_map(|&p| Some((p, calibration::x_p_interval(&b.resampled, p)?)))
+            .collect()
+    });
     let finite = |g: &Gumbel| g.u.is_finite() && g.b.is_finite() && g.b > 0.0;
     let mle = calibration::maximum_likelihood(&ratios).filter(finite);
     let gof = Some(calibration::goodness_of_fit(&ratios, &Gumbel { u: ls.u, b: ls.b }))

@@ -63,7 +63,6 @@ pub fn band(line: &Drawn, x0: f64, x1: f64, width: f64) -> Option<Vec<Coord<f64>
         let n = if i == 0 || i == last { normal_of(k)? } else { miter(normal_of(k - 1)?, normal_of(k)?) };
         centre.push((c, n));
     }
-    debug_assert!(walk.iter().all(|&(_, k)| k < line.segments()));
     let right = centre.iter().map(|&(c, n)| c - n * h);
     let left = centre.iter().rev().map(|&(c, n)| c + n * h);
     let mut ring: Vec<Coord<f64>> = right.chain(left).collect();

@@ -156,12 +156,6 @@ impl CsvFile {
         self.flush_text()
     }
 
-    /// Rows from a producer, formatted here.
-    pub fn rows(&mut self, produce: impl FnOnce(&mut dyn Rows) -> Result<(), WriteError>) -> Result<(), WriteError> {
-        produce(&mut self.text)?;
-        self.flush_text()
-    }
-
     /// The rows `produce` makes of `results`, formatted on the worker
     /// threads `FORMAT_PATHS` paths at a time and appended in order.
     pub fn append_formatted<T: Sync>(

@@ -119,11 +119,6 @@ impl Drawn {
     pub(crate) fn segment(&self, k: usize) -> (Coord<f64>, Coord<f64>) {
         (self.pts[k], self.pts[k + 1])
     }
-
-    /// How many segments are drawn.
-    pub(crate) fn segments(&self) -> usize {
-        self.len.len()
-    }
 }
 
 /// The indices of `line`'s vertices to keep, in order, first and last

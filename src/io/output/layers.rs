@@ -217,7 +217,7 @@ pub fn runouts(results: &[PathOutcome], opts: &OutputOptions, zones: &ZoneConfig
         band: Table::of(Layer::RunoutBand.name(), &columns, Some(ShapeKind::Line)),
     };
     // The centreline as drawn, made once a path.
-    let mut drawn: Option<(*const PathOutcome, Drawn)> = None;
+    let mut drawn: Option<(&PathOutcome, Drawn)> = None;
     for row in scenario_rows(results, opts, zones) {
         let values = values(&columns, &row);
         if let Some(band) = row.placed().and_then(|p| p.runout.band) {

@@ -81,28 +81,23 @@ impl Pages {
         }
         // Each row's path id as the table holds it: no copy of it per row
         // (a chunk's zone layers have some 300 000 rows).
-        fn path_ids(t: &Table) -> impl Iterator<Item = (&str, &Option<Shape>)> {
+        fn path_ids(t: &Table) -> impl Iterator<Item = (Option<&str>, &(Vec<Value>, Option<Shape>))> {
             let col = t.fields.iter().position(|f| f.name == "path_id");
-            t.rows.iter().filter_map(move |(values, shape)| match col.map(|c| &values[c]) {
-                Some(Value::Text(id)) => Some((id.as_str(), shape)),
-                _ => None,
+            t.rows.iter().map(move |row| match col.map(|c| &row.0[c]) {
+                Some(Value::Text(id)) => (Some(id.as_str()), row),
+                _ => (None, row),
             })
         }
         let mut frames: HashMap<&str, Option<Frame>> = HashMap::new();
         for t in std::iter::once(&paths).chain(layers) {
-            for (id, shape) in path_ids(t) {
-                if let Some(f) = shape.as_ref().and_then(frame_of) {
+            for (id, (_, shape)) in path_ids(t) {
+                if let (Some(id), Some(f)) = (id, shape.as_ref().and_then(frame_of)) {
                     grow(frames.entry(id).or_default(), f);
                 }
             }
         }
-        let col = paths.fields.iter().position(|f| f.name == "path_id");
-        for (values, _) in &paths.rows {
-            let id = match col.map(|c| &values[c]) {
-                Some(Value::Text(id)) => id.as_str(),
-                _ => "",
-            };
-            let frame = frames.get(id).copied().flatten().map(at_least);
+        for (id, (values, _)) in path_ids(paths) {
+            let frame = id.and_then(|id| frames.get(id)).copied().flatten().map(at_least);
             if let Some(f) = frame {
                 grow(&mut self.all, f);
             }
