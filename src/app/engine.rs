@@ -8,6 +8,7 @@ use crate::app::progress::Reporter;
 use crate::app::terrain::{on_terrain, OnTerrain, TerrainError};
 use crate::io::input::dem::{DemInfo, DemReader};
 use crate::io::input::paths::{read_paths, LayerReport, LayerSpec, VectorFeature};
+use crate::io::input::beta_lines::{self, PathBetaLine};
 use crate::io::input::split::{self, PathSplits};
 use crate::io::input::{bad_input, Input, InputError};
 use crate::outcome::{PathError, PathOutcome};
@@ -40,6 +41,7 @@ pub struct Prepared {
     pub ds: f64,
     pub features: Vec<VectorFeature>,
     splits: Vec<PathSplits>,
+    beta_lines: Vec<PathBetaLine>,
     duplicate_of: HashMap<usize, usize>,
     pub warnings: Vec<String>,
     /// The fingerprint of the inputs (the whole layer, every shard's),
@@ -108,6 +110,8 @@ pub struct Opened {
     pub features: Vec<VectorFeature>,
     /// Each feature's split points, by its index.
     pub splits: Vec<PathSplits>,
+    /// Where each feature's beta line crosses it, by its index.
+    pub beta_lines: Vec<PathBetaLine>,
     /// Later features whose id an earlier one has, with that one's index.
     pub duplicate_of: HashMap<usize, usize>,
     pub warnings: Vec<String>,
@@ -151,23 +155,31 @@ pub fn open_inputs(inputs: &Inputs, cache_mb: usize, to: &str) -> Result<Opened,
         &srs,
         &mut layer_report,
     )?;
+    let beta_lines = beta_lines::read_and_assign(
+        inputs.beta_lines.as_deref(),
+        inputs.beta_lines_layer.as_deref(),
+        &features,
+        &srs,
+        &mut layer_report,
+    )?;
     let duplicate_of = duplicates(&features);
-    Ok(Opened { dem, ds, features, splits, duplicate_of, warnings: layer_report.warnings })
+    Ok(Opened { dem, ds, features, splits, beta_lines, duplicate_of, warnings: layer_report.warnings })
 }
 
 /// Opens a run's inputs and keeps its shard's paths; `fingerprint`: the
 /// inputs' fingerprint is wanted (a shard keeps it, merge checks it).
 pub fn prepare(job: &Job, fingerprint: bool) -> Result<Prepared, FatalError> {
-    let Opened { dem, ds, features, splits, duplicate_of, warnings } = open_inputs(&job.inputs, job.cache_mb, "run")?;
+    let Opened { dem, ds, features, splits, beta_lines, duplicate_of, warnings } =
+        open_inputs(&job.inputs, job.cache_mb, "run")?;
     // A shard keeps, and a merge checks, the sums of the DEM's blocks read.
     let dem = if fingerprint { dem.with_block_sums() } else { dem };
-    let layer = fingerprint.then(|| crate::app::shard_file::LayerPrint::of(&features, &splits, &dem));
+    let layer = fingerprint.then(|| crate::app::shard_file::LayerPrint::of(&features, &splits, &beta_lines, &dem));
     // Duplicates are found over the whole layer; a shard keeps its share.
     let features = match job.shard {
         Some(shard) => features.into_iter().filter(|f| shard.contains(&f.id)).collect(),
         None => features,
     };
-    Ok(Prepared { dem, ds, features, splits, duplicate_of, warnings, layer, stages: StageTimes::default() })
+    Ok(Prepared { dem, ds, features, splits, beta_lines, duplicate_of, warnings, layer, stages: StageTimes::default() })
 }
 
 impl Prepared {
@@ -186,7 +198,10 @@ impl Prepared {
             self.duplicate_of.get(&f.index),
         ) {
             (_, Some(&first)) => failed(f, PathError::DuplicateId { id: f.id.clone(), first }),
-            (Ok(reader), None) => guarded(f, || process(f, &self.splits[f.index], reader, self.ds, job, &self.stages)),
+            (Ok(reader), None) => guarded(f, || {
+                let given = (&self.splits[f.index], &self.beta_lines[f.index]);
+                process(f, given, reader, self.ds, job, &self.stages)
+            }),
             (Err(e), None) => failed(f, PathError::Dem(e.to_string())),
         };
         for_each_chunk(&self.features, &self.dem, job.threads, reporter, work, sink)
@@ -335,6 +350,36 @@ fn in_a_gap(error: PathError, dem: &DemInfo) -> PathError {
     }
 }
 
+/// Where a path's beta point is given (the crossing of its beta line, or
+/// its `beta_x_m`), before the line is turned downhill; an error where
+/// both give it, or its beta line cannot be used.
+pub enum GivenBeta {
+    Rule,
+    Crossing(Coord<f64>),
+    Distance(f64),
+}
+
+impl GivenBeta {
+    pub fn of(line: &PathBetaLine, attribute: Option<f64>) -> Result<GivenBeta, PathError> {
+        match (line.clone()?, attribute) {
+            (Some((line, _)), Some(_)) => Err(crate::outcome::BetaLineError::LineAndAttribute { line }.into()),
+            (Some((_, at)), None) => Ok(GivenBeta::Crossing(at)),
+            (None, Some(x)) => Ok(GivenBeta::Distance(x)),
+            (None, None) => Ok(GivenBeta::Rule),
+        }
+    }
+
+    /// The given beta point's horizontal distance from the top of `line`
+    /// (drawn top first), if any.
+    pub fn x_on(&self, line: &[Coord<f64>]) -> Option<f64> {
+        match self {
+            GivenBeta::Rule => None,
+            GivenBeta::Crossing(at) => Some(project_onto(line, *at).0),
+            GivenBeta::Distance(x) => Some(*x),
+        }
+    }
+}
+
 /// A path's split points, or the error of two that claim it.
 pub fn split_points(splits: &PathSplits) -> Result<&[Coord<f64>], PathError> {
     splits.as_deref().map_err(|t| PathError::SplitTwice {
@@ -349,7 +394,7 @@ pub fn split_points(splits: &PathSplits) -> Result<&[Coord<f64>], PathError> {
 
 fn process(
     f: &VectorFeature,
-    splits: &PathSplits,
+    (splits, beta_line): (&PathSplits, &PathBetaLine),
     reader: &DemReader,
     ds: f64,
     job: &Job,
@@ -361,6 +406,10 @@ fn process(
     };
     let split_points = match split_points(splits) {
         Ok(p) => p,
+        Err(e) => return failed(f, e),
+    };
+    let given = match GivenBeta::of(beta_line, attributes.beta_x) {
+        Ok(g) => g,
         Err(e) => return failed(f, e),
     };
     let started = std::time::Instant::now();
@@ -378,7 +427,7 @@ fn process(
         }
     };
     let split_x = split_points.iter().map(|p| project_onto(&line, *p).0).max_by(f64::total_cmp);
-    let overrides = PathOverrides { mu0: attributes.mu0, n: attributes.n };
+    let overrides = PathOverrides { mu0: attributes.mu0, n: attributes.n, beta_x: given.x_on(&line) };
     let started = std::time::Instant::now();
     let placement = place(&profile, split_x, &job.science, overrides).map_err(PathError::from);
     StageTimes::add(&stages.runout_ns, started);

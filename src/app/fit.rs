@@ -12,7 +12,8 @@ use crate::io::input::{split, Input};
 use crate::io::output::error::{OutputError, WriteError};
 use crate::io::output::gumbel_plot;
 use crate::outcome::PathError;
-use crate::science::beta::{find_beta, BetaParams};
+use crate::app::engine::GivenBeta;
+use crate::science::beta::{BetaChoice, BetaParams, BetaSource};
 use crate::science::calibration;
 use crate::science::numbers::shown;
 use crate::science::parabola::Parabola;
@@ -64,6 +65,8 @@ pub struct Observed {
     pub name: String,
     pub beta_deg: f64,
     pub x_beta_m: f64,
+    /// The rule's beta point, or one given by hand.
+    pub beta_source: BetaSource,
     pub zpp: f64,
     pub runout: Runout,
 }
@@ -187,7 +190,7 @@ pub fn fit(
         )));
     }
     let threads = crate::app::checks::threads(settings.threads)?;
-    let Opened { dem, ds, features: paths, splits, duplicate_of, mut warnings } =
+    let Opened { dem, ds, features: paths, splits, beta_lines, duplicate_of, mut warnings } =
         open_inputs(inputs, crate::app::checks::cache_mb(None)?, "fit")?;
     let mut report = LayerReport { warnings: Vec::new() };
     let points = read_points(
@@ -220,8 +223,12 @@ pub fn fit(
         };
         Some(
             crate::app::engine::split_points(&splits[f.index])
+                .and_then(|splits| {
+                    let attribute = f.attributes.as_ref().ok().and_then(|a| a.beta_x);
+                    Ok((splits, GivenBeta::of(&beta_lines[f.index], attribute)?))
+                })
                 .map_err(|e| e.to_string())
-                .and_then(|splits| observe(f, at, splits, reader, ds, &beta, settings.match_max_dist))
+                .and_then(|given| observe(f, at, given, reader, ds, &beta, settings.match_max_dist))
                 .map_err(|e| LeftOut::path(f, format!("{}: {e}; left out", label(f)))),
         )
     };
@@ -366,7 +373,7 @@ fn regression(observed: &[Observed], with_zpp: bool) -> RegressionSummary {
 fn observe(
     f: &VectorFeature,
     at: Coord<f64>,
-    splits: &[Coord<f64>],
+    (splits, given): (&[Coord<f64>], GivenBeta),
     reader: &crate::io::input::dem::DemReader,
     ds: f64,
     beta: &BetaParams,
@@ -374,7 +381,8 @@ fn observe(
 ) -> Result<Observed, String> {
     let t = on_terrain(f, reader, ds, 0.0).map_err(|e| e.error.to_string())?;
     let split_x = splits.iter().map(|p| project_onto(&t.line, *p).0).max_by(f64::total_cmp);
-    let b = find_beta(&t.profile, beta, split_x).map_err(|e| e.to_string())?;
+    let choice = BetaChoice::find(&t.profile, beta, split_x, given.x_on(&t.line)).map_err(|e| e.to_string())?;
+    let b = choice.point;
     let (x, dist) = project_onto(&t.line, at);
     if dist > max_dist {
         return Err(format!("its observed run-out lies {dist:.0} m off the path"));
@@ -387,17 +395,26 @@ fn observe(
     }
     let runout = Runout::at(&t.profile, &b, Level::Observed, x).ok_or("the observed run-out lies off the profile")?;
     let zpp = Parabola::fit(&t.profile.x, &t.profile.z).map(|p| p.zpp()).unwrap_or(f64::NAN);
-    Ok(Observed { id: f.id.clone(), name: f.name.clone(), beta_deg: b.beta_deg, x_beta_m: b.x, zpp, runout })
+    Ok(Observed {
+        id: f.id.clone(),
+        name: f.name.clone(),
+        beta_deg: b.beta_deg,
+        x_beta_m: b.x,
+        beta_source: choice.source,
+        zpp,
+        runout,
+    })
 }
 
 /// Writes fit.json, fit_paths.csv and fit_gumbel.svg into `dir` (the
 /// staging folder of the run); `out` is where they will be, for messages.
 pub fn write(report: &FitReport, dir: &std::path::Path, out: &std::path::Path) -> Result<(), OutputError> {
-    use crate::io::output::table::{int, real, user_text, Table};
+    use crate::io::output::table::{int, real, text, user_text, Table};
     let fields = [
         user_text("path_id"),
         user_text("name"),
         real("beta_deg", 4),
+        text("beta_source"),
         real("alpha_deg", 4),
         real("delta_deg", 4),
         real("x_beta_m", 2),
@@ -424,6 +441,7 @@ pub fn write(report: &FitReport, dir: &std::path::Path, out: &std::path::Path) -
                 o.id.clone().into(),
                 o.name.clone().into(),
                 o.beta_deg.into(),
+                o.beta_source.name().into(),
                 r.alpha_deg.into(),
                 r.delta_deg.into(),
                 o.x_beta_m.into(),

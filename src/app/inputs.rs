@@ -21,6 +21,8 @@ pub struct Inputs {
     pub split_points: Option<String>,
     pub split_points_layer: Option<String>,
     pub split_max_dist: f64,
+    pub beta_lines: Option<String>,
+    pub beta_lines_layer: Option<String>,
     pub out: PathBuf,
     /// The step asked for; None: 10 m or the DEM cell size where larger,
     /// fixed once the DEM is open (`engine::profile_step`).
@@ -62,6 +64,8 @@ impl Inputs {
             id_field: s.id_field.unwrap_or_else(|| "id".into()),
             split_points: s.split_points.map(path_str),
             split_points_layer: s.split_points_layer,
+            beta_lines: s.beta_lines.map(path_str),
+            beta_lines_layer: s.beta_lines_layer,
             split_max_dist: positive("split-max-dist", s.split_max_dist.unwrap_or(100.0))?,
             out: s.out.unwrap_or_else(|| PathBuf::from("out")),
             ds_asked: s.ds.map(|v| positive("ds", v)).transpose()?,
@@ -69,10 +73,11 @@ impl Inputs {
         })
     }
 
-    /// The DEM, paths and split points, for the manifest.
+    /// The DEM, paths, split points and beta lines, for the manifest.
     pub fn files(&self) -> Vec<String> {
         let mut inputs = vec![self.dem.clone(), self.paths.clone()];
         inputs.extend(self.split_points.clone());
+        inputs.extend(self.beta_lines.clone());
         inputs
     }
 }

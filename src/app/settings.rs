@@ -61,6 +61,12 @@ pub struct InputSettings {
     /// The layer of --split-points to read, where the source holds several. [default: the first]
     #[arg(long, value_name = "NAME")]
     pub split_points_layer: Option<String>,
+    /// Beta points drawn by hand: a line layer; where a short line crosses a path, that crossing is the path's beta point instead of the rule's (a path's `beta_x_m` attribute does the same by distance from the top).
+    #[arg(long, value_name = "LAYER")]
+    pub beta_lines: Option<PathBuf>,
+    /// The layer of --beta-lines to read, where the source holds several. [default: the first]
+    #[arg(long, value_name = "NAME")]
+    pub beta_lines_layer: Option<String>,
     /// Farthest a split point may lie from its path (m). [default: 100]
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub split_max_dist: Option<f64>,
@@ -209,6 +215,8 @@ impl InputSettings {
             id_field,
             split_points,
             split_points_layer,
+            beta_lines,
+            beta_lines_layer,
             split_max_dist,
             out,
             ds,
@@ -243,7 +251,9 @@ impl Settings {
             }
         })?;
         let base = path.parent().unwrap_or(Path::new(""));
-        for p in [&mut s.inputs.dem, &mut s.inputs.paths, &mut s.inputs.split_points, &mut s.fit].into_iter().flatten()
+        for p in [&mut s.inputs.dem, &mut s.inputs.paths, &mut s.inputs.split_points, &mut s.inputs.beta_lines, &mut s.fit]
+            .into_iter()
+            .flatten()
         {
             if p.is_relative() && !p.to_string_lossy().starts_with("/vsi") {
                 *p = base.join(&*p);

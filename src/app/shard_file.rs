@@ -28,7 +28,7 @@ pub const OUTCOMES: &str = "runout-shard.bin";
 /// What a shard was run with.
 pub const SHARD_INFO: &str = "runout-shard.json";
 /// The layout of `runout-shard.bin`; merge refuses any other.
-const FORMAT: u32 = 5;
+const FORMAT: u32 = 6;
 /// No outcome is larger: a bound on what reading a damaged file allocates
 /// (a path of `terrain::MAX_PROFILE_POINTS` points is far below it).
 const MAX_RECORD: usize = 1 << 30;
@@ -43,14 +43,19 @@ pub struct LayerPrint {
     pub ids_hash: u64,
     /// Of their geometry (in the DEM's CRS) and attributes, in input order.
     pub geometry_hash: u64,
-    /// Of the split points each path took.
+    /// Of the split points and beta lines each path took.
     pub splits_hash: u64,
     /// Of the DEM: its size, transform and CRS, and a 5 x 5 sample of its cells.
     pub dem_hash: u64,
 }
 
 impl LayerPrint {
-    pub fn of(features: &[VectorFeature], splits: &[crate::io::input::split::PathSplits], dem: &DemInfo) -> LayerPrint {
+    pub fn of(
+        features: &[VectorFeature],
+        splits: &[crate::io::input::split::PathSplits],
+        beta_lines: &[crate::io::input::beta_lines::PathBetaLine],
+        dem: &DemInfo,
+    ) -> LayerPrint {
         let (mut ids, mut geometry, mut split_points, mut terrain) =
             (StableHasher::new(), StableHasher::new(), StableHasher::new(), StableHasher::new());
         for f in features {
@@ -68,6 +73,7 @@ impl LayerPrint {
                 a.as_ref().ok().and_then(|a| a.mu0),
                 a.as_ref().ok().and_then(|a| a.n),
                 a.as_ref().ok().and_then(|a| a.width),
+                a.as_ref().ok().and_then(|a| a.beta_x),
             ] {
                 geometry.write_f64(v.unwrap_or(f64::NAN));
             }
@@ -86,6 +92,18 @@ impl LayerPrint {
                 split_points.write(&(i as u64).to_le_bytes());
                 split_points.write_f64(p.x);
                 split_points.write_f64(p.y);
+            }
+        }
+        for (i, line) in beta_lines.iter().enumerate() {
+            split_points.write(&(i as u64).to_le_bytes());
+            match line {
+                Ok(Some((id, at))) => {
+                    split_points.write(id.as_bytes());
+                    split_points.write_f64(at.x);
+                    split_points.write_f64(at.y);
+                }
+                Ok(None) => {}
+                Err(e) => split_points.write(e.to_string().as_bytes()),
             }
         }
         let g = &dem.geometry;
@@ -115,7 +133,7 @@ impl LayerPrint {
             v.push("the paths' geometry or attributes");
         }
         if self.splits_hash != other.splits_hash {
-            v.push("the split points");
+            v.push("the split points or beta lines");
         }
         if self.dem_hash != other.dem_hash {
             v.push("the DEM");

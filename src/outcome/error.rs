@@ -38,6 +38,18 @@ pub struct AttributeError {
     pub problem: String,
 }
 
+/// Why the beta point drawn for a path (docs/science.md section 1) cannot
+/// be used.
+#[derive(Debug, Clone, PartialEq, Error, serde::Serialize, serde::Deserialize)]
+pub enum BetaLineError {
+    #[error("beta line {line} crosses this path {crossings} times, first at ({x:.1}, {y:.1}): draw it across the path once")]
+    CrossesTwice { line: String, crossings: usize, x: f64, y: f64 },
+    #[error("beta lines {first} and {second} both cross this path: a path has one beta point; remove one")]
+    TwoLines { first: String, second: String },
+    #[error("both beta line {line} and the attribute beta_x_m give this path's beta point: keep one")]
+    LineAndAttribute { line: String },
+}
+
 /// Why a path has no result at all.
 #[derive(Debug, Clone, PartialEq, Error, serde::Serialize, serde::Deserialize)]
 pub enum PathError {
@@ -67,6 +79,8 @@ pub enum PathError {
     Profile(#[from] ProfileError),
     #[error(transparent)]
     Beta(#[from] BetaError),
+    #[error(transparent)]
+    BetaLine(#[from] BetaLineError),
     #[error("internal error: {0}; please report it with the path's geometry")]
     Internal(String),
 }

@@ -3,7 +3,7 @@
 
 pub mod error;
 
-pub use error::{AttributeError, GeometryError, PathError};
+pub use error::{AttributeError, BetaLineError, GeometryError, PathError};
 
 use crate::science::analysis::Analysis;
 use crate::science::profile::Profile;
@@ -16,6 +16,9 @@ pub struct PathAttributes {
     pub mu0: Option<f64>,
     pub n: Option<f64>,
     pub width: Option<f64>,
+    /// `beta_x_m`: the beta point given by hand, as the horizontal
+    /// distance from the top (m).
+    pub beta_x: Option<f64>,
 }
 
 /// "path 3 (Gar23)", or "path 3" without a name (or with the id as its

@@ -2,7 +2,8 @@
 //! and for each scenario of the run-out model (one p, or one SD level) its
 //! run-out point, its speeds and its zones. Pure: no files, no GDAL.
 
-use crate::science::beta::{find_beta, BetaError, BetaParams, BetaPoint};
+pub use crate::science::beta::BetaSource;
+use crate::science::beta::{BetaChoice, BetaError, BetaParams, BetaPoint};
 use crate::science::parabola::Parabola;
 use crate::science::profile::Profile;
 use crate::science::runout::gumbel::Gumbel;
@@ -298,7 +299,12 @@ impl RunoutModel {
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Analysis {
+    /// The beta point everything downstream uses.
     pub beta: BetaPoint,
+    pub beta_source: BetaSource,
+    /// The rule's beta point, reported beside a given one (the same as
+    /// `beta` where the rule is the source); None where the rule finds none.
+    pub beta_rule: Option<BetaPoint>,
     pub parabola: Parabola,
     /// z'' of the fitted parabola (1/m).
     pub zpp: f64,
@@ -322,11 +328,13 @@ impl Analysis {
 }
 
 /// Per-path values of mu0 and n (from the path's attributes) win over the
-/// run's.
+/// run's; a given beta point (horizontal distance from the top) replaces
+/// the rule's.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PathOverrides {
     pub mu0: Option<f64>,
     pub n: Option<f64>,
+    pub beta_x: Option<f64>,
 }
 
 /// The science of one path. Only the beta point (and the parabola, which
@@ -346,6 +354,8 @@ pub fn analyse(
 #[derive(Debug, Clone, PartialEq)]
 pub struct Placement {
     pub beta: BetaPoint,
+    pub beta_source: BetaSource,
+    pub beta_rule: Option<BetaPoint>,
     pub parabola: Parabola,
     pub zpp: f64,
     pub h0: f64,
@@ -364,7 +374,8 @@ pub fn place(
     cfg: &Config,
     overrides: PathOverrides,
 ) -> Result<Placement, BetaError> {
-    let beta_point = find_beta(profile, &cfg.beta, split_x)?;
+    let BetaChoice { point: beta_point, source: beta_source, rule: beta_rule } =
+        BetaChoice::find(profile, &cfg.beta, split_x, overrides.beta_x)?;
     // The parabola of section 3 is the drawn path's, whatever extension the
     // profile carries.
     let drawn = profile.x.partition_point(|&x| x <= profile.x_drawn_end + 1e-9).max(3);
@@ -389,14 +400,14 @@ pub fn place(
         }
     };
     let runouts = cfg.model.levels().into_iter().map(|level| (level, place(level))).collect();
-    Ok(Placement { beta: beta_point, parabola, zpp, h0, mu0, n, runouts })
+    Ok(Placement { beta: beta_point, beta_source, beta_rule, parabola, zpp, h0, mu0, n, runouts })
 }
 
 /// The second stage of `analyse`: from the release point (docs/science.md
 /// section 4), each placed run-out's speeds and zones, and their envelope
 /// (section 5).
 pub fn with_speeds(profile: &Profile, placement: Placement, cfg: &Config) -> Analysis {
-    let Placement { beta, parabola, zpp, h0, mu0, n, runouts } = placement;
+    let Placement { beta, beta_source, beta_rule, parabola, zpp, h0, mu0, n, runouts } = placement;
     let released = Released::find(profile, mu0, &beta);
     let speeds = |runout: &Runout| {
         released
@@ -413,7 +424,7 @@ pub fn with_speeds(profile: &Profile, placement: Placement, cfg: &Config) -> Ana
         .collect();
     let envelope =
         released.as_ref().map_or_else(|_| Envelope::default(), |r| Envelope::of(&scenarios, r, cfg.zones.bound));
-    Analysis { beta, parabola, zpp, h0, scenarios, envelope }
+    Analysis { beta, beta_source, beta_rule, parabola, zpp, h0, scenarios, envelope }
 }
 
 /// The hazard envelope of a path's scenarios (docs/science.md section 5), for
@@ -497,6 +508,43 @@ mod tests {
             assert!(a.placed().any(|(_, p)| p.runout.ratio < 0.0), "small p puts the run-out above the beta point");
         }
         assert_eq!(checked, 24);
+    }
+
+    /// A given beta point replaces the rule's for the run-out (X_p =
+    /// X_beta (1 + x_p), section 2) and the speeds, and the rule's point
+    /// is kept beside it.
+    #[test]
+    fn given_beta_point_places_the_runout() {
+        // 35 degrees to 1000 m, then 8 degrees: the rule's point is at 1010 m.
+        let z = |x: f64| 2000.0 - tan(35.0) * x.min(1000.0) - tan(8.0) * (x - 1000.0).max(0.0);
+        let p = profile(z, 3000.0, 10.0);
+        let g = Gumbel { u: 0.14, b: 0.08 };
+        let model = RunoutModel::Gumbel {
+            name: "western-norway".into(),
+            distribution: g,
+            probabilities: vec![0.5, 0.9],
+            resampled: vec![],
+        };
+        let cfg = Config::with_model(model);
+        let rule = analyse(&p, None, &cfg, PathOverrides::default()).unwrap();
+        assert_eq!((rule.beta_source, rule.beta.x), (BetaSource::Rule, 1010.0));
+        assert_eq!(rule.beta_rule, Some(rule.beta));
+        let given = analyse(&p, None, &cfg, PathOverrides { beta_x: Some(1198.0), ..Default::default() }).unwrap();
+        assert_eq!((given.beta_source, given.beta.x), (BetaSource::Given, 1200.0));
+        assert_eq!(given.beta_rule, Some(rule.beta));
+        let tan_beta = (2000.0 - z(1200.0)) / 1200.0;
+        assert!((given.beta.beta_deg - tan_beta.atan().to_degrees()).abs() < 1e-12);
+        for (s, placed) in given.placed() {
+            let Level::P(prob) = s.level else { unreachable!() };
+            assert!((placed.runout.x_m - 1200.0 * (1.0 + g.quantile(prob))).abs() < 1e-9);
+            assert!(s.complete(), "{}", s.status());
+        }
+        // A given point where the rule finds none still places the run-out.
+        let steep = |x: f64| 2000.0 - tan(35.0) * x.min(1000.0) - tan(20.0) * (x - 1000.0).max(0.0);
+        let p = profile(steep, 2000.0, 10.0);
+        assert!(analyse(&p, None, &cfg, PathOverrides::default()).is_err());
+        let a = analyse(&p, None, &cfg, PathOverrides { beta_x: Some(1300.0), ..Default::default() }).unwrap();
+        assert_eq!((a.beta.x, a.beta_rule), (1300.0, None));
     }
 
     /// Without a split point, a gentle top that dips below the alpha line is

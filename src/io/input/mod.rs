@@ -1,6 +1,7 @@
 //! Reading the inputs through GDAL: the terrain model, the path lines and
-//! the split points, all brought into the DEM's CRS.
+//! the split points and beta lines, all brought into the DEM's CRS.
 
+pub mod beta_lines;
 pub mod dem;
 pub mod error;
 pub mod fit_file;

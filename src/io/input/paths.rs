@@ -148,11 +148,12 @@ fn number_attribute(feature: &Feature, idx: Option<usize>, name: &'static str) -
 }
 
 /// The attributes checked against their physical sense (docs/science.md section 4).
-fn attributes(feature: &Feature, idx: [Option<usize>; 3]) -> Result<PathAttributes, AttributeError> {
+fn attributes(feature: &Feature, idx: [Option<usize>; 4]) -> Result<PathAttributes, AttributeError> {
     let a = PathAttributes {
         mu0: number_attribute(feature, idx[0], "mu0")?,
         n: number_attribute(feature, idx[1], "n")?,
         width: number_attribute(feature, idx[2], "width")?,
+        beta_x: number_attribute(feature, idx[3], "beta_x_m")?,
     };
     let bad = |name: &str, v: f64, problem: &str| {
         Err(AttributeError { name: name.into(), value: v.to_string(), problem: problem.into() })
@@ -165,6 +166,9 @@ fn attributes(feature: &Feature, idx: [Option<usize>; 3]) -> Result<PathAttribut
     }
     if let Some(v) = a.width.filter(|v| !(*v > 0.0 && *v <= 10_000.0)) {
         return bad("width", v, "must be more than 0 and at most 10 000 m");
+    }
+    if let Some(v) = a.beta_x.filter(|v| *v <= 0.0) {
+        return bad("beta_x_m", v, "must be more than 0 m (the beta point's horizontal distance from the top)");
     }
     Ok(a)
 }
@@ -237,7 +241,7 @@ fn read_layer(
         ));
     }
     let name_idx = find("name").or_else(|| find("Name")).or_else(|| find_ci("name"));
-    let attr_idx = [find_ci("mu0"), find_ci("n"), find_ci("width")];
+    let attr_idx = [find_ci("mu0"), find_ci("n"), find_ci("width"), find_ci("beta_x_m")];
     let geographic = source.is_geographic();
     let source_name = crs::describe(&source);
 

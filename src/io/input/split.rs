@@ -1,5 +1,6 @@
 //! Snapping points onto paths through an R-tree over the paths' segments:
-//! split points (docs/science.md section 1) and observed run-outs.
+//! split points (docs/science.md section 1) and observed run-outs; the
+//! same index finds where beta lines cross the paths.
 
 use crate::io::input::paths::{read_points, LayerReport, LayerSpec, VectorFeature};
 use crate::io::input::InputError;
@@ -14,9 +15,11 @@ use rstar::{PointDistance, RTree, RTreeObject, AABB};
 const RUN: usize = 32;
 
 /// Up to `RUN` consecutive segments of one path (`pts` holds their
-/// vertices, `RUN + 1` at most) and the box around them.
+/// vertices, `RUN + 1` at most), the first of them `first`, and the box
+/// around them.
 struct SegmentRun<'a> {
     path: usize,
+    first: usize,
     pts: &'a [Coord<f64>],
     bounds: AABB<[f64; 2]>,
 }
@@ -57,7 +60,7 @@ impl<'a> SegmentIndex<'a> {
                         ([lo[0].min(c.x), lo[1].min(c.y)], [hi[0].max(c.x), hi[1].max(c.y)])
                     });
                     let bounds = AABB::from_corners(lo, hi);
-                    SegmentRun { path: i, pts, bounds }
+                    SegmentRun { path: i, first: k, pts, bounds }
                 })
             })
             .collect();
@@ -68,6 +71,29 @@ impl<'a> SegmentIndex<'a> {
     pub fn nearest(&self, at: Coord<f64>) -> Option<(usize, f64)> {
         let q = [at.x, at.y];
         self.tree.nearest_neighbor(q).map(|run| (run.path, run.distance_2(&q).sqrt()))
+    }
+
+    /// Where the segment from `a` to `b` crosses the paths: (path, point)
+    /// for each crossing, in path order and then along each path. A
+    /// segment that runs along a path's segment does not cross it.
+    pub fn crossings(&self, a: Coord<f64>, b: Coord<f64>) -> Vec<(usize, Coord<f64>)> {
+        use geo::line_intersection::{line_intersection, LineIntersection};
+        let across = geo::Line::new(a, b);
+        let bounds = AABB::from_corners([a.x.min(b.x), a.y.min(b.y)], [a.x.max(b.x), a.y.max(b.y)]);
+        let mut found: Vec<(usize, usize, Coord<f64>)> = Vec::new();
+        for run in self.tree.locate_in_envelope_intersecting(bounds) {
+            for (k, w) in run.pts.windows(2).enumerate() {
+                if let Some(LineIntersection::SinglePoint { intersection, .. }) =
+                    line_intersection(across, geo::Line::new(w[0], w[1]))
+                {
+                    found.push((run.path, run.first + k, intersection));
+                }
+            }
+        }
+        found.sort_by_key(|&(path, at, _)| (path, at));
+        // A crossing at a vertex the path's two segments share is one.
+        found.dedup_by(|x, y| x.0 == y.0 && (x.2 - y.2).x.hypot((x.2 - y.2).y) < 1e-6);
+        found.into_iter().map(|(path, _, c)| (path, c)).collect()
     }
 
     /// Every path within `max_dist`, ascending.
