@@ -111,8 +111,9 @@ fn plots(dir: &Path) -> Vec<PathBuf> {
 fn no_plot_label_crosses_a_line_or_a_marker() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("samples");
     let tmp = tempfile::tempdir().unwrap();
-    let cases: [(&str, &[&str]); 5] = [
+    let cases: [(&str, &[&str]); 6] = [
         ("avakot/runout.toml", &[]),
+        ("avakot/runout-beta-line.toml", &[]),
         ("avakot/runout-gumbel.toml", &[]),
         ("avagar/runout.toml", &[]),
         ("avagar/runout-gumbel.toml", &[]),

@@ -247,6 +247,12 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
             && missing.contains("Processing > Options > Providers > runout"),
         "{missing}"
     );
+    // G: the beta line given in QGIS moves ABKot's beta point as on the
+    // command line (samples/avakot/runout-beta-line.toml).
+    assert!(c["g"]["error"].is_null(), "{}", c["g"]["error"]);
+    let g = read_csv(&work.join("g/paths.csv"));
+    assert_eq!((g[0]["beta_source"].as_str(), g[0]["x_beta_m"].as_str()), ("given", "1580.00"));
+    assert_eq!(g[0]["x_beta_rule_m"], "1520.00");
     let old = c["old"]["error"].as_str().unwrap();
     assert!(
         old.contains("is runout 0.0.9; this plugin needs 0.1.0 or later") && old.contains("cargo install"),

@@ -28,6 +28,7 @@ The output folder receives fit.json (give it as FIT to "Avalanche run-out and sp
 
 class RunoutFitAlgorithm(AvalancheAlgorithm):
     DEM, PATHS, RUNOUTS, ID_FIELD, SPLIT_POINTS = "DEM", "PATHS", "RUNOUTS", "ID_FIELD", "SPLIT_POINTS"
+    BETA_LINES = "BETA_LINES"
     MATCH_MAX_DIST, WITH_ZPP, OUTPUT = "MATCH_MAX_DIST", "WITH_ZPP", "OUTPUT"
     BOOTSTRAP, SEED = "BOOTSTRAP", "SEED"
 
@@ -43,6 +44,7 @@ class RunoutFitAlgorithm(AvalancheAlgorithm):
             QgsProcessingParameterField(self.ID_FIELD, "Id field of paths and run-outs (default: id; a run-out without one goes to the nearest path)", parentLayerParameterName=self.PATHS, optional=True)
         )
         self.addParameter(QgsProcessingParameterFeatureSource(self.SPLIT_POINTS, "Split points", [QgsProcessing.TypeVectorPoint], optional=True))
+        self.addParameter(QgsProcessingParameterFeatureSource(self.BETA_LINES, "Beta lines (drawn across paths: each crossing is that path's beta point)", [QgsProcessing.TypeVectorLine], optional=True))
         self.addParameter(QgsProcessingParameterNumber(self.MATCH_MAX_DIST, "Farthest a run-out may lie from its path (m)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01))
         self.addParameter(QgsProcessingParameterBoolean(self.WITH_ZPP, "Regression with z'' (curvature)", defaultValue=False))
         self.addParameter(
@@ -64,7 +66,7 @@ class RunoutFitAlgorithm(AvalancheAlgorithm):
         staging = tempfile.mkdtemp(prefix="runout-fit-")
         try:
             args = [exe, "fit", "--dem", inputs.raster_file(self.parameterAsRasterLayer(parameters, self.DEM, context), "DEM")]
-            for name, flag, stem in [(self.PATHS, "--paths", "paths"), (self.RUNOUTS, "--runouts", "runouts"), (self.SPLIT_POINTS, "--split-points", "split_points")]:
+            for name, flag, stem in [(self.PATHS, "--paths", "paths"), (self.RUNOUTS, "--runouts", "runouts"), (self.SPLIT_POINTS, "--split-points", "split_points"), (self.BETA_LINES, "--beta-lines", "beta_lines")]:
                 found = inputs.vector_file(self, parameters, name, context, staging, stem)
                 if found:
                     path, layer = found

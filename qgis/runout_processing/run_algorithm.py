@@ -46,6 +46,7 @@ def shown_as(parameter, decimals):
 
 class RunoutRunAlgorithm(AvalancheAlgorithm):
     DEM, PATHS, ID_FIELD, SPLIT_POINTS = "DEM", "PATHS", "ID_FIELD", "SPLIT_POINTS"
+    BETA_LINES = "BETA_LINES"
     MODEL, PROBABILITIES, FIT = "MODEL", "PROBABILITIES", "FIT"
     DS, BETA_ANGLE, BETA_MIN_RUN = "DS", "BETA_ANGLE", "BETA_MIN_RUN"
     ZONE_WIDTH, SPEED_BREAKS, PRESSURE_BREAKS = "ZONE_WIDTH", "SPEED_BREAKS", "PRESSURE_BREAKS"
@@ -95,6 +96,9 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         )
         self.addParameter(
             QgsProcessingParameterFeatureSource(self.SPLIT_POINTS, "Split points (where each path's track ends and its run-out zone begins)", [QgsProcessing.TypeVectorPoint], optional=True)
+        )
+        self.addParameter(
+            QgsProcessingParameterFeatureSource(self.BETA_LINES, "Beta lines (short lines drawn across paths: each crossing is that path's beta point, instead of the 10 degree rule's)", [QgsProcessing.TypeVectorLine], optional=True)
         )
         self.addParameter(QgsProcessingParameterEnum(self.MODEL, "Run-out model", options=[c[0] for c in self.choices()], defaultValue=0))
         self.addParameter(
@@ -148,6 +152,9 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         split = inputs.vector_file(self, parameters, self.SPLIT_POINTS, context, folder, "split_points")
         if split:
             s["split_points"], s["split_points_layer"] = split
+        beta_lines = inputs.vector_file(self, parameters, self.BETA_LINES, context, folder, "beta_lines")
+        if beta_lines:
+            s["beta_lines"], s["beta_lines_layer"] = beta_lines
         label, model = self.choices()[self.parameterAsEnum(parameters, self.MODEL, context)]
         fit = self.parameterAsFile(parameters, self.FIT, context)
         if model.get("fit") and not fit:

@@ -1,6 +1,7 @@
 //! `runout fit`: calibrate a mountain range from observed extreme run-outs
 //! (docs/science.md section 2, and section 3 for the regression).
 
+use crate::app::engine::GivenBeta;
 use crate::app::engine::{for_each_path, open_inputs, Opened};
 use crate::app::error::{fatal, FatalError};
 use crate::app::inputs::Inputs;
@@ -12,7 +13,6 @@ use crate::io::input::{split, Input};
 use crate::io::output::error::{OutputError, WriteError};
 use crate::io::output::gumbel_plot;
 use crate::outcome::PathError;
-use crate::app::engine::GivenBeta;
 use crate::science::beta::{BetaChoice, BetaParams, BetaSource};
 use crate::science::calibration;
 use crate::science::numbers::shown;

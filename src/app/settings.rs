@@ -251,9 +251,10 @@ impl Settings {
             }
         })?;
         let base = path.parent().unwrap_or(Path::new(""));
-        for p in [&mut s.inputs.dem, &mut s.inputs.paths, &mut s.inputs.split_points, &mut s.inputs.beta_lines, &mut s.fit]
-            .into_iter()
-            .flatten()
+        for p in
+            [&mut s.inputs.dem, &mut s.inputs.paths, &mut s.inputs.split_points, &mut s.inputs.beta_lines, &mut s.fit]
+                .into_iter()
+                .flatten()
         {
             if p.is_relative() && !p.to_string_lossy().starts_with("/vsi") {
                 *p = base.join(&*p);

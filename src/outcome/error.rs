@@ -42,7 +42,9 @@ pub struct AttributeError {
 /// be used.
 #[derive(Debug, Clone, PartialEq, Error, serde::Serialize, serde::Deserialize)]
 pub enum BetaLineError {
-    #[error("beta line {line} crosses this path {crossings} times, first at ({x:.1}, {y:.1}): draw it across the path once")]
+    #[error(
+        "beta line {line} crosses this path {crossings} times, first at ({x:.1}, {y:.1}): draw it across the path once"
+    )]
     CrossesTwice { line: String, crossings: usize, x: f64, y: f64 },
     #[error("beta lines {first} and {second} both cross this path: a path has one beta point; remove one")]
     TwoLines { first: String, second: String },

@@ -33,15 +33,29 @@ pub struct BetaPoint {
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum BetaError {
-    NeverFlattens { angle_deg: f64, min_run_m: f64 },
-    NeverSteep { angle_deg: f64 },
+    NeverFlattens {
+        angle_deg: f64,
+        min_run_m: f64,
+    },
+    NeverSteep {
+        angle_deg: f64,
+    },
     /// A given beta point off the drawn path: at or above its top, or
     /// past its end.
-    GivenOffPath { x_m: f64, length_m: f64 },
+    GivenOffPath {
+        x_m: f64,
+        length_m: f64,
+    },
     /// A given beta point above the path's split point.
-    GivenAboveSplit { x_m: f64, split_x_m: f64 },
+    GivenAboveSplit {
+        x_m: f64,
+        split_x_m: f64,
+    },
     /// A given beta point on ground steeper than `GIVEN_MAX_SLOPE_DEG`.
-    GivenSteep { x_m: f64, slope_deg: f64 },
+    GivenSteep {
+        x_m: f64,
+        slope_deg: f64,
+    },
 }
 
 impl std::error::Error for BetaError {}
@@ -113,7 +127,9 @@ impl BetaChoice {
         let rule = find_beta(profile, params, split_x);
         match given_x {
             None => rule.map(|point| BetaChoice { point, source: BetaSource::Rule, rule: Some(point) }),
-            Some(x) => Ok(BetaChoice { point: given_beta(profile, x, split_x)?, source: BetaSource::Given, rule: rule.ok() }),
+            Some(x) => {
+                Ok(BetaChoice { point: given_beta(profile, x, split_x)?, source: BetaSource::Given, rule: rule.ok() })
+            }
         }
     }
 }

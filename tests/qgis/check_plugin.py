@@ -259,6 +259,21 @@ try:
             for n in group.findGroup("Terrain").findLayers()
         ] if group and group.findGroup("Terrain") else None
 
+    # G: ABKot with its beta line (the sample's worked example).
+    kot = os.path.join(repo, "samples", "avakot")
+    kdem = QgsRasterLayer(os.path.join(kot, "dem.tif"), "kot dem")
+    kpaths = QgsVectorLayer(os.path.join(kot, "paths.geojson"), "kot paths", "ogr")
+    ksplit = QgsVectorLayer(os.path.join(kot, "split_points.geojson"), "kot split", "ogr")
+    kbeta = QgsVectorLayer(os.path.join(kot, "beta_lines.geojson"), "kot beta lines", "ogr")
+    ab_austria = [i for i, m in enumerate(report["models"]) if "ab-austria" in m and "small" not in m][0]
+    fb = Feedback()
+    result, error = run(
+        "runout:runout_run",
+        {"DEM": kdem, "PATHS": kpaths, "SPLIT_POINTS": ksplit, "BETA_LINES": kbeta, "MODEL": ab_austria, "OUTPUT": out("g"), "LOAD": False, "PLOTS": False},
+        fb,
+    )
+    report["g"] = {"result": result, "error": error}
+
     # E: no runout on PATH and none set; then one too old.
     ProcessingConfig.setSettingValue("RUNOUT_BINARY", "")
     path = os.environ.get("PATH", "")

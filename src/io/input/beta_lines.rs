@@ -40,7 +40,7 @@ pub fn assign(lines: &[VectorFeature], paths: &[VectorFeature], source: &str) ->
             coords.windows(2).flat_map(|w| index.crossings(w[0], w[1])).collect();
         // A line crossing at one of its own vertices: its two segments
         // give the same point.
-        crossings.sort_by(|a, b| a.0.cmp(&b.0));
+        crossings.sort_by_key(|c| c.0);
         crossings.dedup_by(|a, b| a.0 == b.0 && (a.1 - b.1).x.hypot((a.1 - b.1).y) < 1e-6);
         if crossings.is_empty() {
             let at = coords[0];
@@ -138,7 +138,8 @@ mod tests {
 
         // One line across both a and b gives each its crossing; a second
         // line across a is a's error.
-        let lines = [feature(0, "M", &[(-10.0, 500.0), (110.0, 520.0)]), feature(1, "N", &[(-5.0, 200.0), (5.0, 200.0)])];
+        let lines =
+            [feature(0, "M", &[(-10.0, 500.0), (110.0, 520.0)]), feature(1, "N", &[(-5.0, 200.0), (5.0, 200.0)])];
         let a = assign(&lines, &paths, "beta.gpkg");
         assert_eq!(a.per_path[0], Err(BetaLineError::TwoLines { first: "M".into(), second: "N".into() }));
         let Ok(Some((line, at))) = &a.per_path[1] else { panic!("{:?}", a.per_path[1]) };

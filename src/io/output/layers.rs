@@ -60,7 +60,9 @@ pub fn path_columns<'a>() -> Vec<Column<PathRow<'a>>> {
         col("beta_deg", real(4), |r| r.analysis.as_ref().ok().map(|a| a.beta.beta_deg).into()),
         col("beta_source", TEXT, |r| r.analysis.as_ref().ok().map_or("", |a| a.beta_source.name()).into()),
         col("x_beta_rule_m", real(2), |r| r.analysis.as_ref().ok().and_then(|a| a.beta_rule).map(|b| b.x).into()),
-        col("beta_rule_deg", real(4), |r| r.analysis.as_ref().ok().and_then(|a| a.beta_rule).map(|b| b.beta_deg).into()),
+        col("beta_rule_deg", real(4), |r| {
+            r.analysis.as_ref().ok().and_then(|a| a.beta_rule).map(|b| b.beta_deg).into()
+        }),
         col("beta_x", real(3), |r| analysed(r).map(|(p, a)| p.map[a.beta.index].x).into()),
         col("beta_y", real(3), |r| analysed(r).map(|(p, a)| p.map[a.beta.index].y).into()),
         col("zpp_per_m", real(8), |r| r.analysis.as_ref().ok().map(|a| a.zpp).into()),

@@ -6,6 +6,7 @@ use super::options::OutputOptions;
 use super::palette::scenario_hex;
 use super::svg::{document, Axis, Chart};
 use crate::outcome::PathOutcome;
+use crate::science::analysis::BetaSource;
 use crate::science::analysis::Bound;
 
 const W: f64 = 900.0;
@@ -74,7 +75,17 @@ pub fn long_profile(r: &PathOutcome, opts: &OutputOptions) -> Option<String> {
         let b = &a.beta;
         terrain.circle(b.x, b.z, 4.5, "#0057c8");
         let spots = super::svg::Chart::around(terrain.px(b.x), terrain.py(b.z));
-        labels.insert(0, (spots, "fill=\"#0057c8\"".into(), format!("beta = {:.1}°", b.beta_deg)));
+        let text = match a.beta_source {
+            BetaSource::Rule => format!("beta = {:.1}°", b.beta_deg),
+            BetaSource::Given => format!("beta given = {:.1}°", b.beta_deg),
+        };
+        labels.insert(0, (spots, "fill=\"#0057c8\"".into(), text));
+        // A given beta point: the rule's beside it, hollow, for comparison.
+        if let Some(rule) = a.beta_rule.filter(|_| a.beta_source == BetaSource::Given) {
+            terrain.ring(rule.x, rule.z, 5.5, "#0057c8");
+            let spots = super::svg::Chart::around(terrain.px(rule.x), terrain.py(rule.z));
+            labels.insert(1, (spots, "fill=\"#0057c8\"".into(), format!("beta by the rule = {:.1}°", rule.beta_deg)));
+        }
         if a.placed().next().is_none() {
             speed.label(
                 &[(speed.px(0.5 * (speed.x.lo + speed.x.hi)), speed.top + 40.0, "middle")],

@@ -250,6 +250,15 @@ impl Chart {
         self.raw(&format!("<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"{r}\" fill=\"{fill}\"/>", self.px(x), self.py(y)));
     }
 
+    /// A hollow circle: a point shown for comparison.
+    pub fn ring(&mut self, x: f64, y: f64, r: f64, stroke: &str) {
+        let (cx, cy) = (self.px(x), self.py(y));
+        self.reserve((cx - r, cy - r, cx + r, cy + r));
+        self.raw(&format!(
+            "<circle cx=\"{cx:.1}\" cy=\"{cy:.1}\" r=\"{r}\" fill=\"none\" stroke=\"{stroke}\" stroke-width=\"1.5\"/>"
+        ));
+    }
+
     pub fn finish(self, title: &str) -> String {
         let (w, h) = (self.width, self.height);
         document(w, h, title, &[self])
