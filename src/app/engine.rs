@@ -29,6 +29,7 @@ fn failed(f: &VectorFeature, error: PathError) -> PathOutcome {
         line: None,
         profile: None,
         split_x: None,
+        range: None,
         analysis: Err(error),
     }
 }
@@ -49,6 +50,8 @@ pub struct Prepared {
     pub layer: Option<crate::app::shard_file::LayerPrint>,
     /// Time spent in each stage of the science, summed over the threads.
     pub stages: StageTimes,
+    /// The ranges of a run with a range per region or per path.
+    pub ranges: Option<crate::app::ranges::Ranges>,
 }
 
 /// Seconds spent bringing paths onto the terrain (DEM reads and profiles),
@@ -173,13 +176,33 @@ pub fn prepare(job: &Job, fingerprint: bool) -> Result<Prepared, FatalError> {
         open_inputs(&job.inputs, job.cache_mb, "run")?;
     // A shard keeps, and a merge checks, the sums of the DEM's blocks read.
     let dem = if fingerprint { dem.with_block_sums() } else { dem };
-    let layer = fingerprint.then(|| crate::app::shard_file::LayerPrint::of(&features, &splits, &beta_lines, &dem));
+    let ranges = crate::app::ranges::Ranges::read(job, &features, &dem.srs())?;
+    let layer = fingerprint.then(|| {
+        crate::app::shard_file::LayerPrint::of(
+            &features,
+            &splits,
+            &beta_lines,
+            ranges.as_ref().and_then(|r| r.areas()),
+            &dem,
+        )
+    });
     // Duplicates are found over the whole layer; a shard keeps its share.
     let features = match job.shard {
         Some(shard) => features.into_iter().filter(|f| shard.contains(&f.id)).collect(),
         None => features,
     };
-    Ok(Prepared { dem, ds, features, splits, beta_lines, duplicate_of, warnings, layer, stages: StageTimes::default() })
+    Ok(Prepared {
+        dem,
+        ds,
+        features,
+        splits,
+        beta_lines,
+        duplicate_of,
+        warnings,
+        layer,
+        stages: StageTimes::default(),
+        ranges,
+    })
 }
 
 impl Prepared {
@@ -200,7 +223,7 @@ impl Prepared {
             (_, Some(&first)) => failed(f, PathError::DuplicateId { id: f.id.clone(), first }),
             (Ok(reader), None) => guarded(f, || {
                 let given = (&self.splits[f.index], &self.beta_lines[f.index]);
-                process(f, given, reader, self.ds, job, &self.stages)
+                process(f, given, reader, self.ds, (job, self.ranges.as_ref()), &self.stages)
             }),
             (Err(e), None) => failed(f, PathError::Dem(e.to_string())),
         };
@@ -397,7 +420,7 @@ fn process(
     (splits, beta_line): (&PathSplits, &PathBetaLine),
     reader: &DemReader,
     ds: f64,
-    job: &Job,
+    (job, ranges): (&Job, Option<&crate::app::ranges::Ranges>),
     stages: &StageTimes,
 ) -> PathOutcome {
     let attributes = match &f.attributes {
@@ -426,13 +449,25 @@ fn process(
             return r;
         }
     };
+    let chosen = match ranges {
+        None => Ok((job.science.model.range_name().to_string(), &job.science)),
+        Some(r) => r.for_path(job, f.range.as_deref(), line[0]),
+    };
+    let (range, science) = match chosen {
+        Ok(c) => c,
+        Err(e) => {
+            let mut r = failed(f, e);
+            (r.line, r.reversed, r.profile) = (Some(line), reversed, Some(profile));
+            return r;
+        }
+    };
     let split_x = split_points.iter().map(|p| project_onto(&line, *p).0).max_by(f64::total_cmp);
     let overrides = PathOverrides { mu0: attributes.mu0, n: attributes.n, beta_x: given.x_on(&line) };
     let started = std::time::Instant::now();
-    let placement = place(&profile, split_x, &job.science, overrides).map_err(PathError::from);
+    let placement = place(&profile, split_x, science, overrides).map_err(PathError::from);
     StageTimes::add(&stages.runout_ns, started);
     let started = std::time::Instant::now();
-    let analysis = placement.map(|p| with_speeds(&profile, p, &job.science));
+    let analysis = placement.map(|p| with_speeds(&profile, p, science));
     StageTimes::add(&stages.speed_ns, started);
     PathOutcome {
         index: f.index,
@@ -443,6 +478,7 @@ fn process(
         line: Some(line),
         profile: Some(profile),
         split_x,
+        range: Some(range),
         analysis,
     }
 }
@@ -461,6 +497,7 @@ mod tests {
             name: String::new(),
             attributes: Ok(PathAttributes::default()),
             coords: Ok(vec![]),
+            range: None,
         };
         let r = guarded(&f, || panic!("index out of bounds"));
         assert_eq!(r.index, 3);

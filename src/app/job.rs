@@ -11,6 +11,7 @@ use crate::io::output::options::{OutputKind, OutputOptions, PlotFormat, VectorFo
 use crate::science::analysis::{Bound, Config, RunoutModel, SpeedConfig, ZoneConfig};
 use crate::science::ranges;
 use crate::science::runout::gumbel::Gumbel;
+use crate::science::runout::regression::Regression;
 use crate::science::runout::Level;
 use crate::science::zones::Classes;
 use clap::ValueEnum;
@@ -31,6 +32,11 @@ pub struct Job {
     /// Only this shard of the paths.
     pub shard: Option<crate::app::shard::Shard>,
     pub outputs: OutputOptions,
+    /// --ranges and its layer: a range per region.
+    pub ranges: Option<(String, Option<String>)>,
+    /// The run names its range (--range, --fit, --u and --b, or a
+    /// regression): paths in no region take it; else they are errors.
+    pub names_range: bool,
 }
 
 impl Job {
@@ -67,7 +73,14 @@ impl Job {
             return Err(fatal(format!("--extend-runout must lie between 0 and 100 000 m, not {extend_runout}")));
         }
         let has_split_points = inputs.split_points.is_some();
+        let names_range = s.range.is_some()
+            || s.fit.is_some()
+            || s.u.is_some()
+            || s.b.is_some()
+            || s.model.is_some_and(|m| m != ModelName::Gumbel);
         Ok(Job {
+            ranges: s.ranges.as_ref().map(|p| (p.to_string_lossy().into_owned(), s.ranges_layer.clone())),
+            names_range,
             inputs,
             extend_runout,
             threads: crate::app::checks::threads(s.threads)?,
@@ -153,12 +166,13 @@ impl Job {
         let c = &self.science;
         let o = &self.outputs;
         let list = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ");
-        let model = c.model.describe();
+        let model = o.model_words.clone();
         let table_i = |v: Option<f64>, what: &str| v.map_or(format!("Table I ({what})"), |v| v.to_string());
         let mut out = vec![
             ("DEM".into(), self.inputs.dem.clone()),
             ("paths".into(), self.inputs.paths.clone()),
             ("split points".into(), self.inputs.split_points.clone().unwrap_or_else(|| "none".into())),
+            ("beta lines".into(), self.inputs.beta_lines.clone().unwrap_or_else(|| "none".into())),
             ("profile step".into(), format!("{ds} m")),
             ("beta point".into(), format!("slope first below {} degrees for {} m", c.beta.angle_deg, c.beta.min_run_m)),
             ("run-out model".into(), model),
@@ -218,11 +232,7 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
                 return Err(fatal(format!("--p: probability {p} is given twice: each scenario once")));
             }
             let (name, distribution, resampled) = match (&s.fit, s.u, s.b, &s.range) {
-                (Some(path), None, None, None) => {
-                    let file = crate::io::input::fit_file::FitFile::read(path)?;
-                    let resampled = file.gumbel_bootstrap.as_ref().map_or_else(Vec::new, |b| b.resampled.clone());
-                    ("fitted".to_string(), file.gumbel_distribution(), resampled)
-                }
+                (Some(path), None, None, None) => fitted_gumbel(path)?,
                 (Some(_), _, _, _) => {
                     return Err(fatal("--fit gives the Gumbel range: give no --range, --u or --b with it"))
                 }
@@ -231,43 +241,57 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
                     (name, distribution, Vec::new())
                 }
             };
-            // x_p <= -1 would put the run-out at or above the top.
-            for &p in &probabilities {
-                let x = distribution.quantile(p);
-                if !(x > -1.0) {
-                    return Err(fatal(format!(
-                        "the Gumbel range u = {}, b = {} gives x_p = {x:.3} at p = {p}: a run-out at or above the top; u must be larger",
-                        distribution.u, distribution.b
-                    )));
-                }
-            }
-            RunoutModel::Gumbel { name, distribution, probabilities, resampled }
+            gumbel_model(name, distribution, probabilities, resampled)?
         }
         ModelName::AbFit => {
             let path = s
                 .fit
                 .as_deref()
                 .ok_or_else(|| fatal("--model ab-fit needs --fit FILE, a fit.json from `runout fit`"))?;
-            let file = crate::io::input::fit_file::FitFile::read(path)?;
-            let r = file.usable_regression().map_err(|why| {
-                crate::io::input::bad_input(crate::io::input::Input::FitFile, &path.display().to_string(), why)
-            })?;
-            RunoutModel::Regression {
-                name: "ab-fit".into(),
-                coefficients: crate::science::runout::regression::Regression {
-                    k1: r.k1,
-                    k2: r.k2,
-                    k3: r.k3,
-                    k4: r.k4,
-                    sd: r.sd,
-                },
-            }
+            RunoutModel::Regression { name: "ab-fit".into(), coefficients: fitted_regression(path)? }
         }
         other => {
             let set = ranges::regression(other.key()).expect("every regression model has a set");
             RunoutModel::Regression { name: set.name.to_string(), coefficients: set.coefficients }
         }
     })
+}
+
+/// The Gumbel range of a fit file, with its bootstrap's fits (none where
+/// it was not bootstrapped).
+pub fn fitted_gumbel(path: &std::path::Path) -> Result<(String, Gumbel, Vec<Gumbel>), FatalError> {
+    let file = crate::io::input::fit_file::FitFile::read(path)?;
+    let resampled = file.gumbel_bootstrap.as_ref().map_or_else(Vec::new, |b| b.resampled.clone());
+    Ok(("fitted".to_string(), file.gumbel_distribution(), resampled))
+}
+
+/// The alpha-beta regression of a fit file, where it is usable.
+pub fn fitted_regression(path: &std::path::Path) -> Result<Regression, FatalError> {
+    let file = crate::io::input::fit_file::FitFile::read(path)?;
+    let r = file.usable_regression().map_err(|why| {
+        crate::io::input::bad_input(crate::io::input::Input::FitFile, &path.display().to_string(), why)
+    })?;
+    Ok(Regression { k1: r.k1, k2: r.k2, k3: r.k3, k4: r.k4, sd: r.sd })
+}
+
+/// A Gumbel model at these probabilities, refused where some x_p would put
+/// the run-out at or above the top (x_p <= -1).
+pub fn gumbel_model(
+    name: String,
+    distribution: Gumbel,
+    probabilities: Vec<f64>,
+    resampled: Vec<Gumbel>,
+) -> Result<RunoutModel, FatalError> {
+    for &p in &probabilities {
+        let x = distribution.quantile(p);
+        if !(x > -1.0) {
+            return Err(fatal(format!(
+                "the Gumbel range u = {}, b = {} gives x_p = {x:.3} at p = {p}: a run-out at or above the top; u must be larger",
+                distribution.u, distribution.b
+            )));
+        }
+    }
+    Ok(RunoutModel::Gumbel { name, distribution, probabilities, resampled })
 }
 
 /// D_air of the maximum-drag bound: eq. 10 from the flow when its inputs

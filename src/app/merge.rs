@@ -36,6 +36,7 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
     let folder = RunFolder::begin(&job.inputs.out, "run")?;
     let started = std::time::Instant::now();
     let prepared = crate::app::engine::prepare(&job, true)?;
+    let job = job.with_ranges(prepared.ranges.as_ref());
     let now = prepared.layer.expect("asked for");
     if now != shards.layer {
         return Err(FatalError::Shard(format!(

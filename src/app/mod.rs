@@ -13,6 +13,7 @@ pub mod job;
 pub mod merge;
 pub mod progress;
 pub mod qgis_plugin;
+pub mod ranges;
 pub mod run;
 pub mod run_output;
 pub mod settings;

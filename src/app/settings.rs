@@ -110,6 +110,12 @@ pub struct Settings {
     /// Gumbel scale b of the run-out ratio (with --u).
     #[arg(long, value_name = "B", allow_negative_numbers = true)]
     pub b: Option<f64>,
+    /// A range per region: a polygon layer whose `range` attribute names a preset (`runout ranges`) or a fit.json (relative to the layer's folder); each path takes the range of the polygon its top lies in (a path's own `range` attribute wins), and a path in no polygon the run's --range, --fit or --u/--b where one is given.
+    #[arg(long, value_name = "LAYER")]
+    pub ranges: Option<PathBuf>,
+    /// The layer of --ranges to read, where the source holds several. [default: the first]
+    #[arg(long, value_name = "NAME")]
+    pub ranges_layer: Option<String>,
     /// Continue each path straight beyond its last vertex by up to M metres (sampling the DEM), so that a run-out past the drawn end is found; rows that use it say so in extended_m. [default: 0]
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub extend_runout: Option<f64>,
@@ -251,10 +257,16 @@ impl Settings {
             }
         })?;
         let base = path.parent().unwrap_or(Path::new(""));
-        for p in
-            [&mut s.inputs.dem, &mut s.inputs.paths, &mut s.inputs.split_points, &mut s.inputs.beta_lines, &mut s.fit]
-                .into_iter()
-                .flatten()
+        for p in [
+            &mut s.inputs.dem,
+            &mut s.inputs.paths,
+            &mut s.inputs.split_points,
+            &mut s.inputs.beta_lines,
+            &mut s.ranges,
+            &mut s.fit,
+        ]
+        .into_iter()
+        .flatten()
         {
             if p.is_relative() && !p.to_string_lossy().starts_with("/vsi") {
                 *p = base.join(&*p);
@@ -283,6 +295,8 @@ impl Settings {
             fit,
             u,
             b,
+            ranges,
+            ranges_layer,
             extend_runout,
             line_width,
             threads,

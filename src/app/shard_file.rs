@@ -43,7 +43,8 @@ pub struct LayerPrint {
     pub ids_hash: u64,
     /// Of their geometry (in the DEM's CRS) and attributes, in input order.
     pub geometry_hash: u64,
-    /// Of the split points and beta lines each path took.
+    /// Of the split points and beta lines each path took, and the ranges
+    /// layer's polygons.
     pub splits_hash: u64,
     /// Of the DEM: its size, transform and CRS, and a 5 x 5 sample of its cells.
     pub dem_hash: u64,
@@ -54,6 +55,7 @@ impl LayerPrint {
         features: &[VectorFeature],
         splits: &[crate::io::input::split::PathSplits],
         beta_lines: &[crate::io::input::beta_lines::PathBetaLine],
+        ranges: Option<&crate::io::input::range_areas::RangeAreas>,
         dem: &DemInfo,
     ) -> LayerPrint {
         let (mut ids, mut geometry, mut split_points, mut terrain) =
@@ -82,6 +84,8 @@ impl LayerPrint {
             }
             geometry.write(f.name.as_bytes());
             geometry.write(b"\n");
+            geometry.write(f.range.as_deref().unwrap_or("").as_bytes());
+            geometry.write(b"\n");
         }
         for (i, splits) in splits.iter().enumerate() {
             let pts: Vec<Coord<f64>> = match splits {
@@ -104,6 +108,20 @@ impl LayerPrint {
                 }
                 Ok(None) => {}
                 Err(e) => split_points.write(e.to_string().as_bytes()),
+            }
+        }
+        for area in ranges.map_or(&[][..], |r| &r.areas[..]) {
+            split_points.write(area.id.as_bytes());
+            split_points.write(area.range.as_bytes());
+            for c in area
+                .shape
+                .0
+                .iter()
+                .flat_map(|p| std::iter::once(p.exterior()).chain(p.interiors()))
+                .flat_map(|r| r.0.iter())
+            {
+                split_points.write_f64(c.x);
+                split_points.write_f64(c.y);
             }
         }
         let g = &dem.geometry;
@@ -133,7 +151,7 @@ impl LayerPrint {
             v.push("the paths' geometry or attributes");
         }
         if self.splits_hash != other.splits_hash {
-            v.push("the split points or beta lines");
+            v.push("the split points, beta lines or ranges");
         }
         if self.dem_hash != other.dem_hash {
             v.push("the DEM");

@@ -52,6 +52,16 @@ pub enum BetaLineError {
     LineAndAttribute { line: String },
 }
 
+/// Two regions of different ranges that both hold a path's top.
+#[derive(Debug, Clone, PartialEq, Error, serde::Serialize, serde::Deserialize)]
+#[error("its top lies in polygons {first} (range {first_range}) and {second} (range {second_range}) of the ranges layer: the polygons overlap there; make them meet edge to edge")]
+pub struct RangeOverlap {
+    pub first: String,
+    pub first_range: String,
+    pub second: String,
+    pub second_range: String,
+}
+
 /// Why a path has no result at all.
 #[derive(Debug, Clone, PartialEq, Error, serde::Serialize, serde::Deserialize)]
 pub enum PathError {
@@ -83,6 +93,12 @@ pub enum PathError {
     Beta(#[from] BetaError),
     #[error(transparent)]
     BetaLine(#[from] BetaLineError),
+    #[error("its top ({x:.1}, {y:.1}) lies in no polygon of the ranges layer {layer}, and the run names no range for such paths: draw a polygon over it, give the path a range attribute, or give --range (or --fit) for the paths outside")]
+    NoRange { x: f64, y: f64, layer: String },
+    #[error("its range attribute '{name}' {why}")]
+    UnknownRange { name: String, why: String },
+    #[error(transparent)]
+    TwoRanges(Box<RangeOverlap>),
     #[error("internal error: {0}; please report it with the path's geometry")]
     Internal(String),
 }

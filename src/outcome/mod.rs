@@ -49,6 +49,9 @@ pub struct PathOutcome {
     pub profile: Option<Profile>,
     /// Horizontal distance of the (lowest) split point from the top.
     pub split_x: Option<f64>,
+    /// The run-out range the path took (its model's range name, or the
+    /// name its region or attribute gave); None where it got no range.
+    pub range: Option<String>,
     pub analysis: Result<Analysis, PathError>,
 }
 

@@ -266,6 +266,14 @@ impl RunoutModel {
         }
     }
 
+    /// The range's name: the preset or regression set, "custom" for a
+    /// given u and b, "fitted" for a fit file, or the name a region gave.
+    pub fn range_name(&self) -> &str {
+        match self {
+            RunoutModel::Gumbel { name, .. } | RunoutModel::Regression { name, .. } => name,
+        }
+    }
+
     /// The model in words, with its parameters and where they come from.
     ///
     /// ```

@@ -104,6 +104,7 @@ mod tests {
             name: String::new(),
             attributes: Ok(PathAttributes::default()),
             coords: Ok(pts.iter().map(|&(x, y)| Coord { x, y }).collect()),
+            range: None,
         }
     }
 

@@ -7,6 +7,7 @@ pub mod error;
 pub mod fit_file;
 pub mod mosaic;
 pub mod paths;
+pub mod range_areas;
 pub mod split;
 
 pub use error::{bad_input, Input, InputError};

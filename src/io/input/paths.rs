@@ -28,6 +28,9 @@ pub struct VectorFeature {
     pub attributes: Result<PathAttributes, AttributeError>,
     /// The vertices, or why they cannot be used.
     pub coords: Result<Vec<Coord<f64>>, GeometryError>,
+    /// Its `range` attribute: the run-out range it names (a preset or a
+    /// fit file), where given.
+    pub range: Option<String>,
 }
 
 /// What a layer's reading found besides its features.
@@ -242,6 +245,7 @@ fn read_layer(
     }
     let name_idx = find("name").or_else(|| find("Name")).or_else(|| find_ci("name"));
     let attr_idx = [find_ci("mu0"), find_ci("n"), find_ci("width"), find_ci("beta_x_m")];
+    let range_idx = find_ci("range");
     let geographic = source.is_geographic();
     let source_name = crs::describe(&source);
 
@@ -292,7 +296,11 @@ fn read_layer(
             to_dem_crs(&to_dem, &mut c)?;
             Ok(c)
         });
-        out.push(VectorFeature { index, id, id_from_field, name, attributes, coords });
+        let range = range_idx
+            .and_then(|i| feature.field_as_string(i).ok().flatten())
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty());
+        out.push(VectorFeature { index, id, id_from_field, name, attributes, coords, range });
     }
     // A feature without an id takes its feature id, which must not pass for
     // another feature's own id: where one has it, the fallback says "fid-".

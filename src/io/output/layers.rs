@@ -68,6 +68,7 @@ pub fn path_columns<'a>() -> Vec<Column<PathRow<'a>>> {
         col("zpp_per_m", real(8), |r| r.analysis.as_ref().ok().map(|a| a.zpp).into()),
         col("h0_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.h0).into()),
         col("x_split_m", real(2), |r| r.split_x.into()),
+        col("range", TEXT, |r| r.range.as_deref().unwrap_or("").into()),
         col("plot", TEXT, |r| r.plot.clone().into()),
     ]
 }
@@ -140,6 +141,7 @@ pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
     vec![
         col("path_id", USER, |r| r.path.id.clone().into()),
         col("model", TEXT, |r| r.opts.model.clone().into()),
+        col("range", TEXT, |r| r.path.range.as_deref().unwrap_or("").into()),
         col("scenario", TEXT, |r| r.scenario.level.label().into()),
         col("scenario_rank", INT, |r| r.rank().into()),
         col("p", real(4), |r| level_p(r.scenario.level)),

@@ -239,6 +239,7 @@ mod tests {
             line: None,
             profile: Some(profile),
             split_x: None,
+            range: None,
             analysis: Ok(analysis),
         };
         let opts = OutputOptions::for_levels(vec![crate::science::runout::Level::P(0.5)]);

@@ -138,10 +138,11 @@ impl ReportFile {
             let rows = by_path.remove(&id).unwrap_or_default();
             let span = rows.len().max(1);
             let head = format!(
-                "<td class=\"t\" rowspan=\"{span}\"><a href=\"#path-{anchor}\">{}</a></td><td class=\"t\" rowspan=\"{span}\">{}</td><td rowspan=\"{span}\">{}</td>",
+                "<td class=\"t\" rowspan=\"{span}\"><a href=\"#path-{anchor}\">{}</a></td><td class=\"t\" rowspan=\"{span}\">{}</td><td rowspan=\"{span}\">{}</td><td class=\"t\" rowspan=\"{span}\">{}</td>",
                 esc(&id),
                 esc(&paths.text(i, "name")),
-                real(paths, i, "beta_deg", 1)
+                real(paths, i, "beta_deg", 1),
+                esc(&paths.text(i, "range"))
             );
             let status = paths.text(i, "status");
             if status != "ok" {
@@ -222,7 +223,7 @@ impl ReportFile {
             let _ = writeln!(s, "<tr><th class=\"t\">{}</th><td class=\"t\">{}</td></tr>", esc(k), esc(v));
         }
         s.push_str("</table>\n");
-        s.push_str("<h2>Paths</h2>\n<table>\n<tr><th class=\"t\">path</th><th class=\"t\">name</th><th>beta (°)</th><th class=\"t\">scenario</th><th>alpha (°)</th><th>run-out x (m)</th><th>past beta (m)</th><th>u max (m/s)</th><th>p max (kPa)</th><th class=\"t\">status</th></tr>\n");
+        s.push_str("<h2>Paths</h2>\n<table>\n<tr><th class=\"t\">path</th><th class=\"t\">name</th><th>beta (°)</th><th class=\"t\">range</th><th class=\"t\">scenario</th><th>alpha (°)</th><th>run-out x (m)</th><th>past beta (m)</th><th>u max (m/s)</th><th>p max (kPa)</th><th class=\"t\">status</th></tr>\n");
         out.write_all(s.as_bytes()).map_err(io)?;
         rows.copy_into(&mut out)?;
         out.write_all(b"</table>\n<h2>Failures</h2>\n").map_err(io)?;

@@ -1,0 +1,189 @@
+//! A range per region: each path's run-out model from its own `range`
+//! attribute, else from the polygon of `--ranges` its top lies in, else
+//! the run's own range where the run names one (docs/guide.md, "A range
+//! per region").
+
+use crate::app::error::{fatal, FatalError};
+use crate::app::job::{fitted_gumbel, fitted_regression, gumbel_model, Job};
+use crate::io::input::paths::VectorFeature;
+use crate::io::input::range_areas::{self, RangeAreas};
+use crate::outcome::{error::RangeOverlap, PathError};
+use crate::science::analysis::{Config, RunoutModel};
+use crate::science::ranges;
+use geo::Coord;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The ranges of a run, each resolved once into its science settings.
+pub struct Ranges {
+    /// The polygons, where --ranges was given.
+    areas: Option<RangeAreas>,
+    /// Each range named (by a polygon or a path), as named: its settings,
+    /// or why the name does not resolve (a path's error).
+    by_name: BTreeMap<String, Result<Config, String>>,
+    /// Paths in no polygon take the run's range.
+    fallback: bool,
+}
+
+/// A range name, resolved in the kind of the run's model: for a Gumbel run
+/// a preset or a fit.json's Gumbel range (with its bootstrap), for a
+/// regression run a regression set or a fit.json's regression. A fit file
+/// is named relative to `base`.
+pub fn resolve(name: &str, base: &Path, run: &RunoutModel) -> Result<RunoutModel, String> {
+    let is_file = name.to_ascii_lowercase().ends_with(".json");
+    let words = |e: FatalError| e.to_string();
+    match run {
+        RunoutModel::Gumbel { probabilities, .. } => {
+            if let Some(preset) = ranges::range(name) {
+                return gumbel_model(preset.name.into(), preset.gumbel, probabilities.clone(), Vec::new())
+                    .map_err(words);
+            }
+            if is_file {
+                let (_, distribution, resampled) = fitted_gumbel(&base.join(name)).map_err(words)?;
+                return gumbel_model(name.into(), distribution, probabilities.clone(), resampled).map_err(words);
+            }
+            if ranges::regression(name).is_some() {
+                return Err(format!(
+                    "is an alpha-beta regression, and this run's model is gumbel: name Gumbel ranges ({}) or fit.json files, or run with --model {name}",
+                    preset_names()
+                ));
+            }
+            Err(format!("is no range: known ranges are {} (runout ranges), or name a fit.json file", preset_names()))
+        }
+        RunoutModel::Regression { .. } => {
+            if let Some(set) = ranges::regression(name) {
+                return Ok(RunoutModel::Regression { name: set.name.into(), coefficients: set.coefficients });
+            }
+            if is_file {
+                let coefficients = fitted_regression(&base.join(name)).map_err(words)?;
+                return Ok(RunoutModel::Regression { name: name.into(), coefficients });
+            }
+            let sets: Vec<&str> = ranges::REGRESSIONS.iter().map(|r| r.name).collect();
+            Err(format!(
+                "is no alpha-beta regression of this run's kind: known sets are {} (runout ranges), or name a fit.json file{}",
+                sets.join(", "),
+                if ranges::range(name).is_some() { "; it is a Gumbel range: run with --model gumbel" } else { "" }
+            ))
+        }
+    }
+}
+
+fn preset_names() -> String {
+    ranges::RANGES.iter().map(|r| r.name).collect::<Vec<_>>().join(", ")
+}
+
+impl Ranges {
+    /// The ranges named by the polygons of --ranges and by the paths'
+    /// `range` attributes; None where neither names one. A polygon's range
+    /// that does not resolve stops the run (the layer is at fault); a
+    /// path's is that path's error.
+    pub fn read(
+        job: &Job,
+        features: &[VectorFeature],
+        srs: &gdal::spatial_ref::SpatialRef,
+    ) -> Result<Option<Ranges>, FatalError> {
+        let areas = match &job.ranges {
+            Some((source, layer)) => Some(range_areas::read(source, layer.as_deref(), srs)?),
+            None => None,
+        };
+        if areas.is_none() && features.iter().all(|f| f.range.is_none()) {
+            return Ok(None);
+        }
+        let config = |model: RunoutModel| Config { model, ..job.science.clone() };
+        let mut by_name = BTreeMap::new();
+        if let Some(a) = &areas {
+            let base = Path::new(&a.source).parent().unwrap_or(Path::new(""));
+            for area in &a.areas {
+                if by_name.contains_key(&area.range) {
+                    continue;
+                }
+                let model = resolve(&area.range, base, &job.science.model).map_err(|why| {
+                    fatal(format!(
+                        "ranges layer {}: polygon {} names the range '{}', which {why}",
+                        a.source, area.id, area.range
+                    ))
+                })?;
+                by_name.insert(area.range.clone(), Ok(config(model)));
+            }
+        }
+        let base = Path::new(&job.inputs.paths).parent().unwrap_or(Path::new(""));
+        for name in features.iter().filter_map(|f| f.range.as_ref()) {
+            if !by_name.contains_key(name) {
+                let resolved = resolve(name, base, &job.science.model).map(config);
+                by_name.insert(name.clone(), resolved);
+            }
+        }
+        Ok(Some(Ranges { areas, by_name, fallback: job.names_range }))
+    }
+
+    /// The range a path takes, by name, and its settings: its own `range`,
+    /// else that of the polygon its top lies in, else the run's.
+    pub fn for_path<'a>(
+        &'a self,
+        job: &'a Job,
+        own: Option<&str>,
+        top: Coord<f64>,
+    ) -> Result<(String, &'a Config), PathError> {
+        if let Some(name) = own {
+            return match &self.by_name[name] {
+                Ok(c) => Ok((name.to_string(), c)),
+                Err(why) => Err(PathError::UnknownRange { name: name.to_string(), why: why.clone() }),
+            };
+        }
+        let Some(areas) = &self.areas else { return Ok((job.science.model.range_name().to_string(), &job.science)) };
+        let holding = areas.holding(top);
+        match holding.as_slice() {
+            [] if self.fallback => Ok((job.science.model.range_name().to_string(), &job.science)),
+            [] => Err(PathError::NoRange { x: top.x, y: top.y, layer: areas.source.clone() }),
+            [first, rest @ ..] => {
+                if let Some(other) = rest.iter().find(|a| a.range != first.range) {
+                    return Err(PathError::TwoRanges(Box::new(RangeOverlap {
+                        first: first.id.clone(),
+                        first_range: first.range.clone(),
+                        second: other.id.clone(),
+                        second_range: other.range.clone(),
+                    })));
+                }
+                let config = self.by_name[&first.range].as_ref().expect("a polygon's range resolves");
+                Ok((first.range.clone(), config))
+            }
+        }
+    }
+
+    /// The polygons of --ranges, where given.
+    pub fn areas(&self) -> Option<&RangeAreas> {
+        self.areas.as_ref()
+    }
+
+    /// Some range of the run has the bootstrap's fits: its run-outs have a band.
+    pub fn any_band(&self) -> bool {
+        self.by_name
+            .values()
+            .flatten()
+            .any(|c| matches!(&c.model, RunoutModel::Gumbel { resampled, .. } if !resampled.is_empty()))
+    }
+
+    /// The ranges named, for the run's summary.
+    pub fn describe(&self) -> String {
+        let names: Vec<&str> = self.by_name.keys().map(String::as_str).collect();
+        match &self.areas {
+            Some(a) => format!("a range per region from {}: {}", a.source, names.join(", ")),
+            None => format!("a range per path attribute: {}", names.join(", ")),
+        }
+    }
+}
+
+impl Job {
+    /// This job as its ranges make it: a run-out band where some range
+    /// has the bootstrap's fits, and the ranges named in the model's words.
+    pub fn with_ranges(mut self, ranges: Option<&Ranges>) -> Job {
+        if let Some(r) = ranges {
+            if r.any_band() {
+                self.outputs.runout_band = true;
+                self.outputs.inapplicable.retain(|c| !["x_runout_low_m", "x_runout_high_m"].contains(c));
+            }
+            self.outputs.model_words = format!("{}; {}", self.outputs.model_words, r.describe());
+        }
+        self
+    }
+}
