@@ -253,6 +253,12 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     let g = read_csv(&work.join("g/paths.csv"));
     assert_eq!((g[0]["beta_source"].as_str(), g[0]["x_beta_m"].as_str()), ("given", "1580.00"));
     assert_eq!(g[0]["x_beta_rule_m"], "1520.00");
+    // H: a region drawn in QGIS gives ABKot its range.
+    assert!(c["h"]["error"].is_null(), "{}", c["h"]["error"]);
+    let h = read_csv(&work.join("h/paths.csv"));
+    assert_eq!((h[0]["status"].as_str(), h[0]["range"].as_str()), ("ok", "western-norway"));
+    let job = std::fs::read_to_string(c["h"]["result"]["JOB"].as_str().unwrap()).unwrap();
+    assert!(job.contains("ranges = ") && job.contains("ranges_layer = \"ranges\""), "{job}");
     let old = c["old"]["error"].as_str().unwrap();
     assert!(
         old.contains("is runout 0.0.9; this plugin needs 0.1.0 or later") && old.contains("cargo install"),

@@ -46,7 +46,7 @@ def shown_as(parameter, decimals):
 
 class RunoutRunAlgorithm(AvalancheAlgorithm):
     DEM, PATHS, ID_FIELD, SPLIT_POINTS = "DEM", "PATHS", "ID_FIELD", "SPLIT_POINTS"
-    BETA_LINES = "BETA_LINES"
+    BETA_LINES, RANGES = "BETA_LINES", "RANGES"
     MODEL, PROBABILITIES, FIT = "MODEL", "PROBABILITIES", "FIT"
     DS, BETA_ANGLE, BETA_MIN_RUN = "DS", "BETA_ANGLE", "BETA_MIN_RUN"
     ZONE_WIDTH, SPEED_BREAKS, PRESSURE_BREAKS = "ZONE_WIDTH", "SPEED_BREAKS", "PRESSURE_BREAKS"
@@ -99,6 +99,9 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         )
         self.addParameter(
             QgsProcessingParameterFeatureSource(self.BETA_LINES, "Beta lines (short lines drawn across paths: each crossing is that path's beta point, instead of the 10 degree rule's)", [QgsProcessing.TypeVectorLine], optional=True)
+        )
+        self.addParameter(
+            QgsProcessingParameterFeatureSource(self.RANGES, "Ranges by region (polygons whose range field names a Gumbel range or regression set, or a fit.json; each path takes the range of the polygon its top lies in)", [QgsProcessing.TypeVectorPolygon], optional=True)
         )
         self.addParameter(QgsProcessingParameterEnum(self.MODEL, "Run-out model", options=[c[0] for c in self.choices()], defaultValue=0))
         self.addParameter(
@@ -155,6 +158,9 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         beta_lines = inputs.vector_file(self, parameters, self.BETA_LINES, context, folder, "beta_lines")
         if beta_lines:
             s["beta_lines"], s["beta_lines_layer"] = beta_lines
+        regions = inputs.vector_file(self, parameters, self.RANGES, context, folder, "ranges")
+        if regions:
+            s["ranges"], s["ranges_layer"] = regions
         label, model = self.choices()[self.parameterAsEnum(parameters, self.MODEL, context)]
         fit = self.parameterAsFile(parameters, self.FIT, context)
         if model.get("fit") and not fit:

@@ -63,6 +63,7 @@ pub fn describe() -> String {
             r.name, c.k1, c.k2, c.k3, c.k4, c.sd, r.source
         );
     }
+    s += "\nEach name here, or a fit.json of `runout fit`, may be the `range` of a region (--ranges) or of a path.\n";
     s
 }
 

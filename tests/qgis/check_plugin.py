@@ -274,6 +274,26 @@ try:
     )
     report["g"] = {"result": result, "error": error}
 
+    # H: ABKot in a region drawn in QGIS (a memory layer), its range by name.
+    from qgis.core import QgsField, QgsGeometry
+    from qgis.PyQt.QtCore import QVariant
+
+    regions = QgsVectorLayer(f"Polygon?crs={kdem.crs().authid()}", "regions", "memory")
+    regions.dataProvider().addAttributes([QgsField("id", QVariant.String), QgsField("range", QVariant.String)])
+    regions.updateFields()
+    whole = QgsFeature(regions.fields())
+    whole.setAttributes(["tyrol", "western-norway"])
+    whole.setGeometry(QgsGeometry.fromRect(kdem.extent()))
+    regions.dataProvider().addFeatures([whole])
+    QgsProject.instance().addMapLayer(regions)
+    fb = Feedback()
+    result, error = run(
+        "runout:runout_run",
+        {"DEM": kdem, "PATHS": kpaths, "SPLIT_POINTS": ksplit, "RANGES": regions, "MODEL": 0, "OUTPUT": out("h"), "LOAD": False, "PLOTS": False},
+        fb,
+    )
+    report["h"] = {"result": result, "error": error}
+
     # E: no runout on PATH and none set; then one too old.
     ProcessingConfig.setSettingValue("RUNOUT_BINARY", "")
     path = os.environ.get("PATH", "")
