@@ -131,6 +131,14 @@ fn the_fit_recovers_the_gumbel_it_was_given() {
     }
     assert!(run_fit.out.join("runout_band.geojson").exists() && run_fit.out.join("runout_band.qml").exists());
     assert!(std::fs::read_to_string(run_fit.out.join("runout.qgs")).unwrap().contains("runout_band"));
+    // A job file's `fit` (relative to its folder) gives the same band.
+    std::fs::write(
+        d.join("job.toml"),
+        "dem = \"dem.tif\"\npaths = \"paths.gpkg\"\nfit = \"fit/fit.json\"\np = [0.5]\n",
+    )
+    .unwrap();
+    let by_job = run(&d.join("with-fit-job"), &[s(&d.join("job.toml"))]);
+    assert_eq!(by_job.csv("runout.csv"), run_fit.csv("runout.csv"), "{}", by_job.stderr);
     let run_reg = with_fit("with-reg", &["--model", "ab-fit"]);
     assert!(run_reg.code == 0 || run_reg.code == 2, "{}", run_reg.stderr);
     assert!(!run_reg.out.join("runout_band.geojson").exists(), "a regression has no band");

@@ -225,3 +225,22 @@ fn overlapping_regions_are_the_error_of_the_path_in_both() {
     );
     assert_eq!((r.path("b")["status"].as_str(), r.path("b")["range"].as_str()), ("ok", "western-norway"));
 }
+
+/// The job file takes `ranges` (relative to its folder) as the flag does.
+#[test]
+fn a_job_file_gives_the_ranges() {
+    let case = Case::new();
+    let d = case.dir.path();
+    std::fs::write(
+        d.join("runout.toml"),
+        "dem = \"dem.tif\"\npaths = \"paths.geojson\"\nranges = \"regions/ranges.geojson\"\np = [0.5, 0.9, 0.99]\n",
+    )
+    .unwrap();
+    let by_job = run(&d.join("out-job"), &[s(&d.join("runout.toml"))]);
+    let by_flags = case.run("out-flags", &[]);
+    assert_eq!(by_job.code, 2, "{}", by_job.stderr);
+    for name in ["paths.csv", "runout.csv"] {
+        assert_eq!(by_job.csv(name), by_flags.csv(name), "{name}");
+    }
+    assert_eq!(by_job.path("c")["range"], "south/fit.json");
+}
