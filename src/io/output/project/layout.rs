@@ -244,7 +244,7 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
         ALARM,
         &excluded_where(&format!("{NOT_A_PATH_PAGE} OR \"status\" = 'ok'")),
     );
-    let beta = "[% CASE WHEN \"status\" <> 'ok' THEN '' ELSE 'beta point ' || format_number(\"beta_deg\", 1) || '° at x = ' || format_number(\"x_beta_m\", 0) || ' m, z = ' || format_number(\"z_beta_m\", 0) || ' m; ' || \"runouts_ok\" || ' of ' || CASE WHEN \"runouts_ok\" + \"runouts_failed\" = 1 THEN '1 scenario' ELSE (\"runouts_ok\" + \"runouts_failed\") || ' scenarios' END || ' complete' END %]";
+    let beta = "[% CASE WHEN \"status\" <> 'ok' THEN '' ELSE 'beta point ' || format_number(\"beta_deg\", 1) || '°' || CASE WHEN \"beta_source\" = 'given' THEN ' (set by hand; by the rule ' || coalesce(format_number(\"beta_rule_deg\", 1) || '°', 'none') || ')' ELSE '' END || ' at x = ' || format_number(\"x_beta_m\", 0) || ' m, z = ' || format_number(\"z_beta_m\", 0) || ' m; ' || \"runouts_ok\" || ' of ' || CASE WHEN \"runouts_ok\" + \"runouts_failed\" = 1 THEN '1 scenario' ELSE (\"runouts_ok\" + \"runouts_failed\") || ' scenarios' END || ' complete' END %]";
     items +=
         &label("runout-beta", (cx, 82.0), (cw, 6.0), beta, &sans(8.0, false), INK, &excluded_where(NOT_A_PATH_PAGE));
     let (scenarios, scenario_frame) = table(
