@@ -186,6 +186,14 @@ fn check_pages(atlas: &Value, paths: &[std::collections::HashMap<String, String>
             let b: Vec<f64> = it["box"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
             assert!(b[0] >= 0.0 && b[1] >= 0.0 && b[2] <= page_w && b[3] <= page_h, "{name}: {id} at {b:?}");
         }
+        // The beta point's line says when it was set by hand, with the rule's.
+        if p["kind"] == "path" {
+            let row = paths.iter().find(|r| r["path_id"] == p["path_id"].as_str().unwrap()).unwrap();
+            let beta = item("runout-beta")["text"].as_str().unwrap();
+            let by_hand =
+                format!("(set by hand; by the rule {:.1}°)", row["beta_rule_deg"].parse::<f64>().unwrap_or(f64::NAN));
+            assert_eq!(beta.contains(&by_hand), row["beta_source"] == "given", "{name}: {beta}");
+        }
         let about = item("runout-about")["text"].as_str().unwrap();
         for words in ["Run-out model: ", "DEM: ", "m cells", "EPSG:31287", "by runout "] {
             assert!(about.contains(words), "{name}: the page says {words:?}: {about}");
@@ -270,6 +278,18 @@ fn sample_maps_open_in_qgis_with_one_atlas_page_per_path() {
     let moved = tmp.path().join("kot-moved");
     std::fs::rename(&kot, &moved).unwrap();
     check_run(&moved, &tmp.path().join("check-kot"), &["+1 SD", "0 SD", "-1 SD", "-2 SD"], "-2 SD", (1052.15, 2206.97));
+    // Its beta point set by hand (the sample's beta line).
+    let kot_given = tmp.path().join("kot-given");
+    let r = run(&kot_given, &[s(&root().join("samples/avakot/runout-beta-line.toml"))]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.path("ABKot")["beta_source"], "given");
+    check_run(
+        &kot_given,
+        &tmp.path().join("check-kot-given"),
+        &["+1 SD", "0 SD", "-1 SD", "-2 SD"],
+        "-2 SD",
+        (1052.15, 2206.97),
+    );
 
     // Three paths sharing a track, extended 600 m into the run-out zone,
     // Gumbel; the zones show p = 0.9. A fourth path runs off the DEM's
