@@ -106,8 +106,18 @@ impl ArtefactTally {
             }
         };
         // A plausible elevation is never counted: only the rest (NaN among
-        // them) are checked for the DEM's nodata. Most tiles have none.
-        use crate::science::profile::plausible_elevation;
+        // them) are checked for the DEM's nodata. Most tiles have none,
+        // which one branch-free pass over the tile shows.
+        use crate::science::profile::{plausible_elevation, PLAUSIBLE_Z};
+        let (lo, hi) = (*PLAUSIBLE_Z.start(), *PLAUSIBLE_Z.end());
+        let all_plausible = match cells {
+            Cells::F32(c) => c.iter().fold(true, |ok, &v| ok & (f64::from(v) >= lo) & (f64::from(v) <= hi)),
+            Cells::F64(c) => c.iter().fold(true, |ok, &v| ok & (v >= lo) & (v <= hi)),
+        };
+        if all_plausible {
+            self.state.lock().unwrap_or_else(|e| e.into_inner()).tiles.insert(key);
+            return;
+        }
         match cells {
             Cells::F32(c) => c
                 .iter()
