@@ -31,4 +31,9 @@ rm -rf "$CASE"
   target/release/runout run --dem "$CASE/ava/Inputs/dem.tif" \
   --paths "$CASE/ava/Inputs/LINES/pathAB.shp" --split-points "$CASE/ava/Inputs/POINTS/splitPoint.shp" \
   --model ab-austria --outputs paths.csv,runout.csv --out "$CASE/runout-tables" 2>&1 >/dev/null | grep "^runout"
+# The floor under any tool's profiles: GDAL decoding the DEM blocks the
+# paths cross, each once (needs GDAL's Python bindings, Debian's python3-gdal).
+if /usr/bin/python3 -c "import osgeo" 2>/dev/null; then
+  /usr/bin/python3 benches/avaframe/decode_floor.py "$CASE/ava"
+fi
 echo "machine: $(nproc) cores"
