@@ -430,9 +430,11 @@ pub fn solve_with(
             }
         }
     } else {
-        // Too much: lower it towards no friction at all.
+        // Too much: lower it towards no friction at all. Without friction
+        // the mass need only be seen to pass S0 less the tolerance: a run
+        // that gets beyond S0 and its tolerance is given up there.
         lo = 0.0;
-        let free = run(lo);
+        let free = run_to(lo, long);
         if stop(&free) < s0 - tol {
             return Err(SpeedError::Stalls { s_stall: stop(&free), s_beyond: stop(&free), s0 });
         }
