@@ -239,31 +239,25 @@ pub fn push_real(out: &mut String, v: Option<f64>, decimals: usize) {
         return;
     }
     let n = round_half_away(x);
-    // Written from the last digit back into one buffer, then copied once:
-    // at most 16 digits, the point and the sign.
-    let mut buf = [0u8; 24];
-    let mut i = buf.len();
-    let mut m = n.unsigned_abs();
-    // The decimals, the point, then the integer part, at least "0".
-    let mut k = 0;
-    loop {
-        if decimals > 0 && k == decimals {
-            i -= 1;
-            buf[i] = b'.';
-        }
-        i -= 1;
-        buf[i] = b'0' + (m % 10) as u8;
-        m /= 10;
-        k += 1;
-        if m == 0 && k > decimals {
-            break;
-        }
-    }
     if n < 0 {
-        i -= 1;
-        buf[i] = b'-';
+        out.push('-');
     }
-    out.push_str(std::str::from_utf8(&buf[i..]).expect("ASCII digits"));
+    let mut buf = itoa::Buffer::new();
+    let digits = buf.format(n.unsigned_abs());
+    // The integer part, at least "0", then the decimals, zero-padded.
+    let int_len = digits.len().saturating_sub(decimals);
+    if int_len == 0 {
+        out.push('0');
+    } else {
+        out.push_str(&digits[..int_len]);
+    }
+    if decimals > 0 {
+        out.push('.');
+        for _ in digits.len()..decimals {
+            out.push('0');
+        }
+        out.push_str(&digits[int_len..]);
+    }
 }
 
 /// `x.round() as i64` for |x| < 2^53, without the call to libm's `round`:
