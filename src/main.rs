@@ -7,6 +7,11 @@ use runout::app::exit;
 use runout::app::progress::{ProgressMode, Reporter};
 use std::process::ExitCode;
 
+/// mimalloc for the Rust side's allocations: rows made on the workers and
+/// freed by the writers (Cargo.toml and docs/performance.md say why).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Snow-avalanche run-out mapping from a DEM and path centrelines
 /// (McClung 1990): beta points, extreme run-out for chosen probabilities,
 /// map-ready run-out lines and points.
