@@ -384,11 +384,14 @@ pub enum GivenBeta {
 
 impl GivenBeta {
     pub fn of(line: &PathBetaLine, attribute: Option<f64>) -> Result<GivenBeta, PathError> {
-        match (line.clone()?, attribute) {
-            (Some((line, _)), Some(_)) => Err(crate::outcome::BetaLineError::LineAndAttribute { line }.into()),
-            (Some((_, at)), None) => Ok(GivenBeta::Crossing(at)),
-            (None, Some(x)) => Ok(GivenBeta::Distance(x)),
-            (None, None) => Ok(GivenBeta::Rule),
+        match (line, attribute) {
+            (Err(e), _) => Err(e.clone().into()),
+            (Ok(Some((line, _))), Some(_)) => {
+                Err(crate::outcome::BetaLineError::LineAndAttribute { line: line.clone() }.into())
+            }
+            (Ok(Some((_, at))), None) => Ok(GivenBeta::Crossing(*at)),
+            (Ok(None), Some(x)) => Ok(GivenBeta::Distance(x)),
+            (Ok(None), None) => Ok(GivenBeta::Rule),
         }
     }
 
@@ -450,7 +453,7 @@ fn process(
         }
     };
     let chosen = match ranges {
-        None => Ok((job.science.model.range_name().to_string(), &job.science)),
+        None => Ok(job.own_range()),
         Some(r) => r.for_path(job, f.range.as_deref(), line[0]),
     };
     let (range, science) = match chosen {

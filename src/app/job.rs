@@ -140,13 +140,16 @@ fn inapplicable(model: &RunoutModel, split_points: bool, extend_runout: f64) -> 
         v.push("extended_m");
     }
     if !has_band(model) {
-        v.extend(["x_runout_low_m", "x_runout_high_m"]);
+        v.extend(BAND_COLUMNS);
     }
     v
 }
 
+/// The run-out tables' columns of the band, empty without one.
+pub const BAND_COLUMNS: [&str; 2] = ["x_runout_low_m", "x_runout_high_m"];
+
 /// A fitted Gumbel range with its bootstrap: run-outs have an interval.
-fn has_band(model: &RunoutModel) -> bool {
+pub fn has_band(model: &RunoutModel) -> bool {
     matches!(model, RunoutModel::Gumbel { resampled, .. } if !resampled.is_empty())
 }
 

@@ -4,7 +4,7 @@
 //! per region").
 
 use crate::app::error::{fatal, FatalError};
-use crate::app::job::{fitted_gumbel, fitted_regression, gumbel_model, Job};
+use crate::app::job::{fitted_gumbel, fitted_regression, gumbel_model, has_band, Job, BAND_COLUMNS};
 use crate::io::input::paths::VectorFeature;
 use crate::io::input::range_areas::{self, RangeAreas};
 use crate::outcome::{error::RangeOverlap, PathError};
@@ -130,10 +130,10 @@ impl Ranges {
                 Err(why) => Err(PathError::UnknownRange { name: name.to_string(), why: why.clone() }),
             };
         }
-        let Some(areas) = &self.areas else { return Ok((job.science.model.range_name().to_string(), &job.science)) };
+        let Some(areas) = &self.areas else { return Ok(job.own_range()) };
         let holding = areas.holding(top);
         match holding.as_slice() {
-            [] if self.fallback => Ok((job.science.model.range_name().to_string(), &job.science)),
+            [] if self.fallback => Ok(job.own_range()),
             [] => Err(PathError::NoRange { x: top.x, y: top.y, layer: areas.source.clone() }),
             [first, rest @ ..] => {
                 if let Some(other) = rest.iter().find(|a| a.range != first.range) {
@@ -157,10 +157,7 @@ impl Ranges {
 
     /// Some range of the run has the bootstrap's fits: its run-outs have a band.
     pub fn any_band(&self) -> bool {
-        self.by_name
-            .values()
-            .flatten()
-            .any(|c| matches!(&c.model, RunoutModel::Gumbel { resampled, .. } if !resampled.is_empty()))
+        self.by_name.values().flatten().any(|c| has_band(&c.model))
     }
 
     /// The ranges named, for the run's summary.
@@ -174,13 +171,18 @@ impl Ranges {
 }
 
 impl Job {
+    /// The run's own range, by name, and its settings.
+    pub fn own_range(&self) -> (String, &Config) {
+        (self.science.model.range_name().to_string(), &self.science)
+    }
+
     /// This job as its ranges make it: a run-out band where some range
     /// has the bootstrap's fits, and the ranges named in the model's words.
     pub fn with_ranges(mut self, ranges: Option<&Ranges>) -> Job {
         if let Some(r) = ranges {
             if r.any_band() {
                 self.outputs.runout_band = true;
-                self.outputs.inapplicable.retain(|c| !["x_runout_low_m", "x_runout_high_m"].contains(c));
+                self.outputs.inapplicable.retain(|c| !BAND_COLUMNS.contains(c));
             }
             self.outputs.model_words = format!("{}; {}", self.outputs.model_words, r.describe());
         }

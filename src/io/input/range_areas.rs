@@ -102,9 +102,6 @@ pub fn read(source: &str, layer: Option<&str>, dem_srs: &SpatialRef) -> Result<R
             })?;
         let geom = feature.geometry().ok_or_else(|| bad(format!("polygon {id} has no geometry")))?;
         let shape = polygons(geom, &to_dem, &mut vertices).map_err(|why| bad(format!("polygon {id}: {why}")))?;
-        if vertices > MAX_VERTICES {
-            return Err(bad(format!("holds more than {MAX_VERTICES} vertices: simplify it (ogr2ogr -simplify 10)")));
-        }
         areas.push(RangeArea { id, range, shape });
     }
     if areas.is_empty() {
