@@ -6,6 +6,9 @@
 
 use crate::science::profile::Profile;
 
+mod forecast;
+use forecast::Forecast;
+
 /// Gravity (m/s^2).
 pub const G: f64 = 9.81;
 /// Maximum air/dust drag of the paper, 1/3333 per metre.
@@ -412,48 +415,90 @@ pub fn solve_with(
     // The stop position, infinite when the mass runs off the end.
     let stop = |r: &Run| r.s_stop.unwrap_or(f64::INFINITY);
     let exact = |run: Run| Ok(Solved { run, stop_gap: 0.0 });
-    let (mut lo, mut hi) = (start.max(1e-6), start.max(1e-6));
+    let start = start.max(1e-6);
     // A trial still moving past S0 and its tolerance is given up there: it
     // is too long, wherever it would stop.
     let long = s0 + tol;
-    let r = run_to(lo, long);
-    if (stop(&r) - s0).abs() <= tol {
-        return exact(r);
-    }
-    if stop(&r) > s0 {
-        // Too little friction: raise it until the mass stops short of S0.
-        while stop(&run_to(hi, long)) > s0 {
-            lo = hi;
-            hi *= 2.0;
-            if hi > 1e6 {
-                return Err(SpeedError::Stalls { s_stall: 0.0, s_beyond: stop(&run(lo)), s0 });
+    // The bisection's mids are each known too long or too short where a
+    // run at a mid beyond it was (the stop falls monotonically as mu_bar
+    // grows), and run only where not. With D0 fixed the forecast
+    // (`Forecast`) foretells every mid: runs at its last too-long and last
+    // too-short mids settle all the others, and the bisection runs once
+    // more, at the mid it takes.
+    let mut known = Known { long: f64::NEG_INFINITY, short: f64::INFINITY, probes: Vec::new() };
+    let forecast = drag.radius_m.is_none().then(|| Forecast::new(track, law, drag.d0(0.0), decay.as_ref(), long));
+    let probe = |lo: f64, hi: f64, known: &mut Known| {
+        if let Some(forecast) = &forecast {
+            let foretold = bisect(lo, hi, |mid| classify(forecast.stop(track, law, mid), s0, tol));
+            for mu_bar in [foretold.last_long, foretold.last_short].into_iter().flatten() {
+                let r = run_to(mu_bar, long);
+                known.learn(mu_bar, classify(stop(&r), s0, tol), r);
             }
         }
-    } else {
-        // Too much: lower it towards no friction at all. Without friction
-        // the mass need only be seen to pass S0 less the tolerance: a run
-        // that gets beyond S0 and its tolerance is given up there.
-        lo = 0.0;
-        let free = run_to(lo, long);
-        if stop(&free) < s0 - tol {
-            return Err(SpeedError::Stalls { s_stall: stop(&free), s_beyond: stop(&free), s0 });
-        }
+    };
+    // Where the forecast has the mass stop short of S0 at `start`, the
+    // bisection goes down from it, and the probes may show what the two
+    // runs below would: `start` at or above a too-short mid is too short,
+    // and no friction at all, below a too-long mid, too long.
+    let foretold_short = forecast.as_ref().is_some_and(|f| classify(f.stop(track, law, start), s0, tol) == Side::Short);
+    if foretold_short {
+        probe(0.0, start, &mut known);
     }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        let r = run_to(mid, long);
-        let s = stop(&r);
-        if (s - s0).abs() <= tol {
+    let (lo, hi) = if foretold_short && start >= known.short && 0.0 <= known.long {
+        (0.0, start)
+    } else {
+        let (mut lo, mut hi) = (start, start);
+        let r = run_to(lo, long);
+        if (stop(&r) - s0).abs() <= tol {
             return exact(r);
         }
-        if s > s0 {
-            lo = mid;
+        if stop(&r) > s0 {
+            // Too little friction: raise it until the mass stops short of S0.
+            while stop(&run_to(hi, long)) > s0 {
+                lo = hi;
+                hi *= 2.0;
+                if hi > 1e6 {
+                    return Err(SpeedError::Stalls { s_stall: 0.0, s_beyond: stop(&run(lo)), s0 });
+                }
+            }
         } else {
-            hi = mid;
+            // Too much: lower it towards no friction at all. Without friction
+            // the mass need only be seen to pass S0 less the tolerance: a run
+            // that gets beyond S0 and its tolerance is given up there.
+            lo = 0.0;
+            let free = run_to(lo, long);
+            if stop(&free) < s0 - tol {
+                return Err(SpeedError::Stalls { s_stall: stop(&free), s_beyond: stop(&free), s0 });
+            }
         }
-        if hi - lo <= 1e-13 * hi.max(1.0) {
-            break;
+        if !foretold_short {
+            probe(lo, hi, &mut known);
         }
+        (lo, hi)
+    };
+    let mut taken = None;
+    let (lo, hi) = {
+        let outcome = bisect(lo, hi, |mid| {
+            if mid <= known.long {
+                return Side::Long;
+            }
+            if mid >= known.short {
+                return Side::Short;
+            }
+            let r = match known.probes.iter().position(|(mu_bar, _)| *mu_bar == mid) {
+                Some(k) => known.probes.swap_remove(k).1,
+                None => run_to(mid, long),
+            };
+            let side = classify(stop(&r), s0, tol);
+            if side == Side::Within {
+                taken = Some(r);
+            }
+            side
+        });
+        (outcome.lo, outcome.hi)
+    };
+    if let Some(r) = taken {
+        return exact(r);
     }
     // The stop jumps over S0 between lo and hi: take the nearer side.
     let (short, beyond) = (run(hi), run(lo));
@@ -464,6 +509,76 @@ pub fn solve_with(
         return Ok(Solved { run: nearer, stop_gap: gap });
     }
     Err(SpeedError::Stalls { s_stall, s_beyond, s0 })
+}
+
+/// Where a trial's stop lies against S0 and its tolerance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Side {
+    Long,
+    Within,
+    Short,
+}
+
+fn classify(stop: f64, s0: f64, tol: f64) -> Side {
+    if (stop - s0).abs() <= tol {
+        Side::Within
+    } else if stop > s0 {
+        Side::Long
+    } else {
+        Side::Short
+    }
+}
+
+/// What runs have shown: every mu_bar at or below `long` stops beyond S0
+/// and its tolerance, every one at or above `short` short of it; the runs
+/// made ahead of the bisection, to be taken when it reaches them.
+struct Known {
+    long: f64,
+    short: f64,
+    probes: Vec<(f64, Run)>,
+}
+
+impl Known {
+    fn learn(&mut self, mu_bar: f64, side: Side, run: Run) {
+        match side {
+            Side::Long => self.long = self.long.max(mu_bar),
+            Side::Short => self.short = self.short.min(mu_bar),
+            Side::Within => self.probes.push((mu_bar, run)),
+        }
+    }
+}
+
+/// Where a bisection ended: its bracket, and its last mid found too long
+/// and last found too short (the nearest each side).
+struct Bisected {
+    lo: f64,
+    hi: f64,
+    last_long: Option<f64>,
+    last_short: Option<f64>,
+}
+
+/// The bisection of `solve`: halves [lo, hi] until a mid is within the
+/// tolerance, or the bracket is down to 1e-13 of hi (a jump over S0).
+fn bisect(mut lo: f64, mut hi: f64, mut side: impl FnMut(f64) -> Side) -> Bisected {
+    let (mut last_long, mut last_short) = (None, None);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        match side(mid) {
+            Side::Within => break,
+            Side::Long => {
+                lo = mid;
+                last_long = Some(mid);
+            }
+            Side::Short => {
+                hi = mid;
+                last_short = Some(mid);
+            }
+        }
+        if hi - lo <= 1e-13 * hi.max(1.0) {
+            break;
+        }
+    }
+    Bisected { lo, hi, last_long, last_short }
 }
 
 #[cfg(test)]
@@ -601,5 +716,120 @@ mod tests {
         // L0 = 100 m, k = 0.25 m: log10(100) = 2, C_f = (1.89 + 3.38)^-2.5.
         let cf = (1.89f64 + 3.38).powf(-2.5);
         assert!((d_air_from_flow(0.01, 2.0, 100.0, 0.25) - 0.5 * 0.01 * cf / 2.0).abs() < 1e-15);
+    }
+
+    /// The solver as it was before the forecast: bisection, every mid run.
+    fn bisection_only(
+        track: &Track,
+        law: &GammaLaw,
+        s0: f64,
+        drag: Drag,
+        start: f64,
+        max_gap: f64,
+    ) -> Result<Solved, SpeedError> {
+        let (mu0, n) = (law.mu0, law.n);
+        let tol = (1e-4 * s0).max(0.1);
+        // Without the centripetal term D0 is the same in every trial.
+        let decay = if drag.radius_m.is_none() { Decay::new(track, drag.d0(0.0)) } else { None };
+        let run_to = |mu_bar: f64, limit: f64| {
+            let f = Friction { mu0, n, mu_bar, s0 };
+            Run::simulate_until(track, law, f, drag.d0(mu_bar), decay.as_ref(), limit)
+        };
+        let run = |mu_bar: f64| run_to(mu_bar, f64::INFINITY);
+        // The stop position, infinite when the mass runs off the end.
+        let stop = |r: &Run| r.s_stop.unwrap_or(f64::INFINITY);
+        let exact = |run: Run| Ok(Solved { run, stop_gap: 0.0 });
+        let (mut lo, mut hi) = (start.max(1e-6), start.max(1e-6));
+        // A trial still moving past S0 and its tolerance is given up there: it
+        // is too long, wherever it would stop.
+        let long = s0 + tol;
+        let r = run_to(lo, long);
+        if (stop(&r) - s0).abs() <= tol {
+            return exact(r);
+        }
+        if stop(&r) > s0 {
+            // Too little friction: raise it until the mass stops short of S0.
+            while stop(&run_to(hi, long)) > s0 {
+                lo = hi;
+                hi *= 2.0;
+                if hi > 1e6 {
+                    return Err(SpeedError::Stalls { s_stall: 0.0, s_beyond: stop(&run(lo)), s0 });
+                }
+            }
+        } else {
+            // Too much: lower it towards no friction at all. Without friction
+            // the mass need only be seen to pass S0 less the tolerance: a run
+            // that gets beyond S0 and its tolerance is given up there.
+            lo = 0.0;
+            let free = run_to(lo, long);
+            if stop(&free) < s0 - tol {
+                return Err(SpeedError::Stalls { s_stall: stop(&free), s_beyond: stop(&free), s0 });
+            }
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            let r = run_to(mid, long);
+            let s = stop(&r);
+            if (s - s0).abs() <= tol {
+                return exact(r);
+            }
+            if s > s0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if hi - lo <= 1e-13 * hi.max(1.0) {
+                break;
+            }
+        }
+        // The stop jumps over S0 between lo and hi: take the nearer side.
+        let (short, beyond) = (run(hi), run(lo));
+        let (gap_short, gap_long) = (stop(&short) - s0, stop(&beyond) - s0);
+        let (s_stall, s_beyond) = (stop(&short), stop(&beyond));
+        let (nearer, gap) = if gap_long.abs() < gap_short.abs() { (beyond, gap_long) } else { (short, gap_short) };
+        if gap.abs() <= max_gap {
+            return Ok(Solved { run: nearer, stop_gap: gap });
+        }
+        Err(SpeedError::Stalls { s_stall, s_beyond, s0 })
+    }
+
+    /// The forecast changes which trials are run, never a result: every
+    /// solve gives the plain bisection's run bit for bit (or its error),
+    /// over run-outs along smooth paths and paths with a bench or a
+    /// counter-slope near the run-out, with and without drag.
+    #[test]
+    fn forecast_gives_the_bisections_result() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(17);
+        let (mut solved, mut gaps, mut errors) = (0, 0, 0);
+        for case in 0..60 {
+            let (c1, c2) = (rng.random_range(0.5..1.0), rng.random_range(1.0e-4..3.0e-4));
+            let (bench_at, bench_h) =
+                (rng.random_range(600.0..1400.0), if case % 2 == 0 { 0.0 } else { rng.random_range(5.0..40.0) });
+            let p = crate::science::profile::Profile::along_x(
+                |x| 2000.0 - c1 * x + c2 * x * x + bench_h * (-((x - bench_at) / 30.0).powi(2)).exp(),
+                1800.0,
+                5.0,
+            );
+            let track = Track::from_profile(&p);
+            for _ in 0..10 {
+                let s0 = rng.random_range(600.0..track.s[track.s.len() - 1] - 10.0);
+                let n = rng.random_range(0.0..1.0);
+                let law = GammaLaw::new(&track, 0.2, n, s0);
+                let start = rng.random_range(0.1..0.8);
+                for d_air in [0.0, D_AIR_MAX] {
+                    let drag = Drag { d_air, radius_m: None };
+                    let new = solve_with(&track, &law, s0, drag, start, 5.0);
+                    let old = bisection_only(&track, &law, s0, drag, start, 5.0);
+                    assert_eq!(new, old, "case {case}, S0 {s0}, n {n}, D_air {d_air}");
+                    match new {
+                        Ok(s) if s.stop_gap == 0.0 => solved += 1,
+                        Ok(_) => gaps += 1,
+                        Err(_) => errors += 1,
+                    }
+                }
+            }
+        }
+        assert!(solved > 600 && gaps + errors > 0, "solved {solved}, gaps {gaps}, errors {errors}");
     }
 }
