@@ -280,7 +280,8 @@ fn a_flat_crest_gives_the_same_speeds_shifted() {
             (mine.mu0, mine.n),
             &cfg,
         )
-        .expect("released below the crest");
+        .expect("released below the crest")
+        .speeds;
         assert_eq!(theirs.release, 4, "released at the crest's end, x = 20 m (5 m steps)");
         assert!((theirs.s_release - crest_len).abs() < 1e-9);
         assert!((theirs.design.run.friction.mu_bar - mine.design.run.friction.mu_bar).abs() < 2e-4);

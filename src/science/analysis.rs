@@ -207,7 +207,7 @@ pub fn runout_speeds(
     runout: &Runout,
     (mu0, n): (f64, f64),
     cfg: &Config,
-) -> Result<Speeds, SpeedError> {
+) -> Result<Mapped, SpeedError> {
     let (release, s_release, track) = (released.index, released.s, &released.track);
     let s0 = runout.s0_m - s_release;
     if s0 <= 0.0 {
@@ -236,9 +236,17 @@ pub fn runout_speeds(
         Bound::Design => &design.run,
         Bound::Drag => &drag.run,
     };
-    let speed_zones = stretches_from(mapped, track, &cfg.zones.speed, s_release);
-    let pressure_zones = stretches_from(mapped, track, &cfg.zones.pressure, s_release);
-    Ok(Speeds { mu0, n, release, s_release, design, drag, speed_zones, pressure_zones })
+    let gammas = law.gammas_of(track, mapped);
+    let speed_zones = stretches_from(mapped, track, &gammas, &cfg.zones.speed, s_release);
+    let pressure_zones = stretches_from(mapped, track, &gammas, &cfg.zones.pressure, s_release);
+    Ok(Mapped { speeds: Speeds { mu0, n, release, s_release, design, drag, speed_zones, pressure_zones }, gammas })
+}
+
+/// A run-out's speeds, and the segments' gamma of the bound mapped
+/// (`Run::gammas`), which its envelope reads.
+pub struct Mapped {
+    pub speeds: Speeds,
+    pub gammas: Vec<f64>,
 }
 
 /// The run-out model of a run (docs/science.md sections 2 and 3).
@@ -423,15 +431,24 @@ pub fn with_speeds(profile: &Profile, placement: Placement, cfg: &Config) -> Ana
             .map_err(Clone::clone)
             .and_then(|r| runout_speeds(profile, r, &parabola, runout, (mu0, n), cfg))
     };
+    // The mapped runs' gammas by scenario, for the envelope.
+    let mut gammas = Vec::new();
     let scenarios: Vec<Scenario> = runouts
         .into_iter()
-        .map(|(level, placed)| Scenario {
-            level,
-            outcome: placed.map(|runout| Placed { speeds: speeds(&runout), runout }),
+        .map(|(level, placed)| {
+            let outcome = placed.map(|runout| {
+                let speeds = speeds(&runout).map(|m| {
+                    gammas.push(m.gammas);
+                    m.speeds
+                });
+                Placed { speeds, runout }
+            });
+            Scenario { level, outcome }
         })
         .collect();
-    let envelope =
-        released.as_ref().map_or_else(|_| Envelope::default(), |r| Envelope::of(&scenarios, r, cfg.zones.bound));
+    let envelope = released
+        .as_ref()
+        .map_or_else(|_| Envelope::default(), |r| Envelope::of(&scenarios, &gammas, r, cfg.zones.bound));
     Analysis { beta, beta_source, beta_rule, parabola, zpp, h0, scenarios, envelope }
 }
 
@@ -444,13 +461,15 @@ pub struct Envelope {
 }
 
 impl Envelope {
-    /// Over every scenario with speeds, from the zones of the bound mapped.
-    fn of(scenarios: &[Scenario], released: &Released, bound: Bound) -> Envelope {
+    /// Over every scenario with speeds, from the zones of the bound mapped;
+    /// `gammas` are those scenarios' mapped runs' (`Mapped`), in order.
+    fn of(scenarios: &[Scenario], gammas: &[Vec<f64>], released: &Released, bound: Bound) -> Envelope {
         let mapped: Vec<(usize, &Speeds)> =
             scenarios.iter().enumerate().filter_map(|(i, s)| s.speeds().map(|sp| (i, sp))).collect();
+        debug_assert_eq!(mapped.len(), gammas.len());
         let u2_max = |k: usize, a: f64, b: f64| {
             let (rel, run) = (released.s, &mapped[k].1.bound(bound).run);
-            run.u2_max_between(&released.track, (a - rel).max(0.0), (b - rel).max(0.0))
+            run.u2_max_between(&released.track, &gammas[k], (a - rel).max(0.0), (b - rel).max(0.0))
         };
         let one = |zones: &dyn Fn(&Speeds) -> &[Stretch]| -> Vec<EnvelopeStretch> {
             let z: Vec<&[Stretch]> = mapped.iter().map(|(_, sp)| zones(sp)).collect();

@@ -216,6 +216,9 @@ pub struct Run {
 pub struct GammaLaw {
     mu0: f64,
     n: f64,
+    s0: f64,
+    /// (S / S0)^(n+1) at each point.
+    scaled: Vec<f64>,
     base: Vec<f64>,
     slope: Vec<f64>,
 }
@@ -230,12 +233,27 @@ impl GammaLaw {
             base.push(G * (track.sin[i] - mu0 * track.cos[i]));
             slope.push(G * w * track.cos[i]);
         }
-        GammaLaw { mu0, n, base, slope }
+        GammaLaw { mu0, n, s0, scaled, base, slope }
     }
 
     /// gamma of segment i for this mu_bar.
     pub fn gamma(&self, i: usize, mu_bar: f64) -> f64 {
         self.base[i] - (mu_bar - self.mu0) * self.slope[i]
+    }
+
+    /// `run.gammas(track)` bit for bit, for a run of this law (its mu0, n
+    /// and S0), from the powers taken once: `Friction::mean` of each
+    /// segment in the same order of operations.
+    pub fn gammas_of(&self, track: &Track, run: &Run) -> Vec<f64> {
+        let f = &run.friction;
+        debug_assert!(f.mu0 == self.mu0 && f.n == self.n && f.s0 == self.s0, "a run of this law");
+        (0..run.crossed(track))
+            .map(|i| {
+                let (s_a, s_b) = (track.s[i], track.s[i + 1]);
+                let mean = f.mu0 + (f.mu_bar - f.mu0) * (self.scaled[i + 1] - self.scaled[i]) * f.s0 / (s_b - s_a);
+                G * (track.sin[i] - mean * track.cos[i])
+            })
+            .collect()
     }
 }
 
@@ -284,21 +302,37 @@ impl Run {
         Run { friction, d0, u2, s_stop: None }
     }
 
+    /// How many segments the mass entered (those with a speed at their top).
+    fn crossed(&self, track: &Track) -> usize {
+        self.u2.len().min(track.sin.len())
+    }
+
+    /// gamma of each segment the mass entered, for this run's friction
+    /// (`GammaLaw::gammas_of` gives the same without the powers).
+    pub fn gammas(&self, track: &Track) -> Vec<f64> {
+        (0..self.crossed(track)).map(|i| track.gamma(i, &self.friction)).collect()
+    }
+
     /// The segments the mass crossed, with (s_top, len, gamma, u2_top);
-    /// the last one ends at the stop.
-    pub fn segments<'a>(&'a self, track: &'a Track) -> impl Iterator<Item = (f64, f64, f64, f64)> + 'a {
+    /// the last one ends at the stop. `gammas` are the run's (`gammas`).
+    pub fn segments<'a>(
+        &'a self,
+        track: &'a Track,
+        gammas: &'a [f64],
+    ) -> impl Iterator<Item = (f64, f64, f64, f64)> + 'a {
         let stop = self.s_stop.unwrap_or(f64::INFINITY);
         (0..track.sin.len()).take_while(move |&i| track.s[i] < stop).map(move |i| {
             let len = (stop.min(track.s[i + 1])) - track.s[i];
-            (track.s[i], len, track.gamma(i, &self.friction), self.u2[i])
+            (track.s[i], len, gammas[i], self.u2[i])
         })
     }
 
     /// The highest u^2 between slope distances `a` and `b` (a <= b): u^2 is
     /// monotone within a segment, so it is the larger of the ends and of the
-    /// track points passed between them.
-    pub fn u2_max_between(&self, track: &Track, a: f64, b: f64) -> f64 {
-        let ends = self.u2_at(track, a).max(self.u2_at(track, b));
+    /// track points passed between them. `gammas` are the run's (`gammas`).
+    pub fn u2_max_between(&self, track: &Track, gammas: &[f64], a: f64, b: f64) -> f64 {
+        let at = |s: f64| self.u2_with(track, s, |i| gammas[i]);
+        let ends = at(a).max(at(b));
         let lo = track.s.partition_point(|&s| s <= a);
         let hi = track.s.partition_point(|&s| s < b);
         self.u2.get(lo..hi.min(self.u2.len())).unwrap_or_default().iter().fold(ends, |m, &u2| m.max(u2))
@@ -312,6 +346,11 @@ impl Run {
     /// u^2 at slope distance s (0 at and past the stop): the exact segment
     /// solution in the segment holding s, found by bisection.
     pub fn u2_at(&self, track: &Track, s: f64) -> f64 {
+        self.u2_with(track, s, |i| track.gamma(i, &self.friction))
+    }
+
+    /// As `u2_at`, with segment i's gamma from `gamma(i)`.
+    fn u2_with(&self, track: &Track, s: f64, gamma: impl Fn(usize) -> f64) -> f64 {
         if self.s_stop.is_some_and(|stop| s > stop) || track.sin.is_empty() {
             return 0.0;
         }
@@ -320,7 +359,7 @@ impl Run {
         let i = track.s.partition_point(|&t| t < s).saturating_sub(1).min(track.sin.len() - 1);
         match self.u2.get(i) {
             Some(&u2_top) if s <= track.s[i + 1] || self.s_stop.is_some() => {
-                segment_u2(u2_top, track.gamma(i, &self.friction), self.d0, s.max(0.0) - track.s[i]).max(0.0)
+                segment_u2(u2_top, gamma(i), self.d0, s.max(0.0) - track.s[i]).max(0.0)
             }
             _ => 0.0,
         }
@@ -640,6 +679,24 @@ mod tests {
                     assert!(track.s[k] > 500.0 && track.s[k - 1] <= 500.0, "given up at the first point past 500 m");
                     assert_eq!(cut.u2[..], whole.u2[..=k]);
                 }
+            }
+        }
+    }
+
+    /// The law's gammas of a run are the track's, bit for bit, for the
+    /// segments the mass entered, whether it stopped or ran off the end.
+    #[test]
+    fn law_gammas_are_the_tracks() {
+        let p = crate::science::profile::Profile::along_x(|x| 2000.0 - 0.8 * x + 2.5e-4 * x * x, 1500.0, 10.0);
+        let track = Track::from_profile(&p);
+        for (n, s0) in [(0.0, 900.0), (0.37, 1234.5), (1.0, 1400.0)] {
+            let law = GammaLaw::new(&track, 0.2, n, s0);
+            for mu_bar in [0.05, 0.3, 0.61] {
+                let run = Run::simulate_with(&track, &law, Friction { mu0: 0.2, n, mu_bar, s0 }, 1.0 / 3333.0);
+                let (fast, slow) = (law.gammas_of(&track, &run), run.gammas(&track));
+                assert_eq!(fast.len(), run.u2.len().min(track.sin.len()));
+                assert!(fast.iter().zip(&slow).all(|(a, b)| a.to_bits() == b.to_bits()), "n {n}, mu_bar {mu_bar}");
+                assert_eq!(fast.len(), slow.len());
             }
         }
     }

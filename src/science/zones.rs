@@ -79,13 +79,14 @@ pub struct Stretch {
 /// Within a segment u^2 is monotone, so each break is crossed at most once
 /// and the crossing is found from the exact segment solution.
 pub fn stretches(run: &Run, track: &Track, classes: &Classes) -> Vec<Stretch> {
-    stretches_from(run, track, classes, 0.0)
+    stretches_from(run, track, &run.gammas(track), classes, 0.0)
 }
 
 /// As `stretches`, for a run released `s_release` metres (slope distance)
 /// below the top: distances are from the top, and the stretch above the
 /// release point, where the mass is at rest, is in the lowest class.
-pub fn stretches_from(run: &Run, track: &Track, classes: &Classes, s_release: f64) -> Vec<Stretch> {
+/// `gammas` are the run's segments' (`Run::gammas`).
+pub fn stretches_from(run: &Run, track: &Track, gammas: &[f64], classes: &Classes, s_release: f64) -> Vec<Stretch> {
     let mut out: Vec<Stretch> = Vec::new();
     let mut push = |class: usize, s_from: f64, s_to: f64, u2_max: f64| {
         if s_to <= s_from {
@@ -100,7 +101,7 @@ pub fn stretches_from(run: &Run, track: &Track, classes: &Classes, s_release: f6
         }
     };
     push(0, -s_release, 0.0, 0.0);
-    for (s_top, len, gamma, u2_top) in run.segments(track) {
+    for (s_top, len, gamma, u2_top) in run.segments(track, gammas) {
         let u2_foot = segment_u2(u2_top, gamma, run.d0, len).max(0.0);
         let (lo, hi) = (u2_top.min(u2_foot), u2_top.max(u2_foot));
         let mut cuts: Vec<f64> = classes
