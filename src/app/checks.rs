@@ -70,6 +70,14 @@ pub fn threads(n: Option<usize>) -> Result<usize, FatalError> {
     }
 }
 
+/// The threads a run of `--threads n` keeps busy: n, or one per core for 0.
+pub fn busy_threads(n: usize) -> usize {
+    match n {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    }
+}
+
 /// --cache-mb: 16 to 65 536 MB, 256 by default.
 pub fn cache_mb(mb: Option<usize>) -> Result<usize, FatalError> {
     match mb.unwrap_or(256) {

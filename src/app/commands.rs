@@ -74,7 +74,7 @@ pub struct MergeArgs {
     /// Output directory of the merged run.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Worker threads for the writers; 0 means one per core. [default: 0]
+    /// Worker threads for the writers; 0 means one per core; 1 writes runout.gpkg on the one worker too, not on a thread of its own. [default: 0]
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
     /// As for `run`: auto, bar, json or off.

@@ -78,12 +78,13 @@ impl Job {
             || s.u.is_some()
             || s.b.is_some()
             || s.model.is_some_and(|m| m != ModelName::Gumbel);
+        let threads = crate::app::checks::threads(s.threads)?;
         Ok(Job {
             ranges: s.ranges.as_ref().map(|p| (p.to_string_lossy().into_owned(), s.ranges_layer.clone())),
             names_range,
             inputs,
             extend_runout,
-            threads: crate::app::checks::threads(s.threads)?,
+            threads,
             cache_mb: crate::app::checks::cache_mb(s.cache_mb)?,
             shard: s.shard.as_deref().map(str::parse).transpose().map_err(fatal)?,
             outputs: OutputOptions {
@@ -100,6 +101,7 @@ impl Job {
                 vector_formats: vector_formats(s.vector_format.clone(), &s.outputs, s.project)?,
                 inapplicable: inapplicable(&science.model, has_split_points, extend_runout),
                 runout_band: has_band(&science.model),
+                one_thread: crate::app::checks::busy_threads(threads) == 1,
             },
             science,
         })

@@ -122,7 +122,7 @@ pub struct Settings {
     /// Length of each run-out line across the path (m), at most 10 km. [default: 200]
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub line_width: Option<f64>,
-    /// Worker threads; 0 means one per core. [default: 0]
+    /// Worker threads; 0 means one per core; 1 writes runout.gpkg on the one worker too, not on a thread of its own. [default: 0]
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
     /// Run only shard K of N: the paths whose id hashes to K-1 modulo N (a Slurm array task, a Kubernetes indexed Job), each shard into its own --out.

@@ -34,6 +34,11 @@ pub struct OutputOptions {
     /// The model is a fitted range with a bootstrap: each run-out has its
     /// interval, and the map its `runout_band` layer.
     pub runout_band: bool,
+    /// The run is kept to one thread (`--threads 1`): runout.gpkg is
+    /// written between the other files rather than on a thread of its own.
+    /// (GDAL still builds the file's first spatial index on a thread of its
+    /// own: without it the file's bytes differ.)
+    pub one_thread: bool,
 }
 
 impl OutputOptions {
@@ -62,6 +67,7 @@ impl OutputOptions {
             vector_formats: vec![VectorFormat::Gpkg],
             inapplicable: Vec::new(),
             runout_band: false,
+            one_thread: false,
         }
     }
 

@@ -101,10 +101,17 @@ struct Wanted {
 /// runout.gpkg written on a thread of its own, so that its inserts (one
 /// SQLite connection, serial) go on while the other files and the next
 /// chunk's science are done. Chunks wait in a queue of one: memory stays
-/// bounded.
-struct GpkgThread {
-    queue: Option<std::sync::mpsc::SyncSender<std::sync::Arc<ChunkTables>>>,
-    thread: Option<std::thread::JoinHandle<Result<(gpkg::GeoPackage, GpkgTime), WriteError>>>,
+/// bounded. A run kept to one thread writes it in line instead.
+enum GpkgThread {
+    Own {
+        queue: Option<std::sync::mpsc::SyncSender<std::sync::Arc<ChunkTables>>>,
+        thread: Option<std::thread::JoinHandle<Result<(gpkg::GeoPackage, GpkgTime), WriteError>>>,
+    },
+    Inline {
+        written: Result<(gpkg::GeoPackage, GpkgTime), WriteError>,
+        wanted: Wanted,
+        dir: PathBuf,
+    },
 }
 
 /// The GeoPackage thread's time on its inserts: wall, and CPU (where the
@@ -129,27 +136,37 @@ fn thread_cpu_seconds() -> Option<f64> {
 }
 
 impl GpkgThread {
-    fn start(mut file: gpkg::GeoPackage, wanted: Wanted, dir: PathBuf) -> GpkgThread {
+    fn start(mut file: gpkg::GeoPackage, wanted: Wanted, dir: PathBuf, one_thread: bool) -> GpkgThread {
+        if one_thread {
+            return GpkgThread::Inline { written: Ok((file, GpkgTime { wall: 0.0, cpu: 0.0 })), wanted, dir };
+        }
         let (queue, chunks) = std::sync::mpsc::sync_channel::<std::sync::Arc<ChunkTables>>(1);
         let thread = std::thread::Builder::new().name("runout-gpkg".into()).spawn(move || {
-            let (mut busy, mut cpu) = (0.0, 0.0);
+            let mut time = GpkgTime { wall: 0.0, cpu: 0.0 };
             for chunk in chunks {
-                let started = std::time::Instant::now();
-                let cpu_started = thread_cpu_seconds();
-                file.append(&chunk.gpkg_layers(wanted)).map_err(|e| folder::diagnose(&dir, &e))?;
-                busy += started.elapsed().as_secs_f64();
-                cpu += thread_cpu_seconds().zip(cpu_started).map_or(0.0, |(b, a)| b - a);
+                append_timed(&mut file, &chunk, wanted, &dir, &mut time)?;
             }
-            Ok((file, GpkgTime { wall: busy, cpu }))
+            Ok((file, time))
         });
         // Without a thread of its own (none to be had), the file is not
         // written: the run says so when it joins it.
-        GpkgThread { queue: Some(queue), thread: thread.ok() }
+        GpkgThread::Own { queue: Some(queue), thread: thread.ok() }
     }
 
-    /// Queues a chunk; false when the writer has stopped on an error.
-    fn send(&self, chunk: std::sync::Arc<ChunkTables>) -> bool {
-        self.queue.as_ref().is_some_and(|q| q.send(chunk).is_ok())
+    /// Queues a chunk, or writes it in line; false when the writer has
+    /// stopped on an error.
+    fn send(&mut self, chunk: std::sync::Arc<ChunkTables>) -> bool {
+        match self {
+            GpkgThread::Own { queue, .. } => queue.as_ref().is_some_and(|q| q.send(chunk).is_ok()),
+            GpkgThread::Inline { written, wanted, dir } => {
+                if let Ok((file, time)) = written {
+                    if let Err(e) = append_timed(file, &chunk, *wanted, dir, time) {
+                        *written = Err(e);
+                    }
+                }
+                written.is_ok()
+            }
+        }
     }
 
     /// The file once every chunk is in, and the seconds its inserts took;
@@ -159,21 +176,44 @@ impl GpkgThread {
     }
 
     fn wait(&mut self) -> Result<(gpkg::GeoPackage, GpkgTime), WriteError> {
-        drop(self.queue.take());
-        match self.thread.take() {
-            Some(t) => t
-                .join()
-                .unwrap_or_else(|_| Err(WriteError::Gdal("the GeoPackage writer stopped (internal error)".into()))),
-            None => Err(WriteError::Gdal("the GeoPackage writer has already stopped".into())),
+        match self {
+            GpkgThread::Own { queue, thread } => {
+                drop(queue.take());
+                match thread.take() {
+                    Some(t) => t.join().unwrap_or_else(|_| {
+                        Err(WriteError::Gdal("the GeoPackage writer stopped (internal error)".into()))
+                    }),
+                    None => Err(WriteError::Gdal("the GeoPackage writer has already stopped".into())),
+                }
+            }
+            GpkgThread::Inline { written, .. } => {
+                std::mem::replace(written, Err(WriteError::Gdal("the GeoPackage writer has already stopped".into())))
+            }
         }
     }
+}
+
+/// Appends a chunk's layers to runout.gpkg, adding the time it took.
+fn append_timed(
+    file: &mut gpkg::GeoPackage,
+    chunk: &ChunkTables,
+    wanted: Wanted,
+    dir: &Path,
+    time: &mut GpkgTime,
+) -> Result<(), WriteError> {
+    let started = std::time::Instant::now();
+    let cpu_started = thread_cpu_seconds();
+    file.append(&chunk.gpkg_layers(wanted)).map_err(|e| folder::diagnose(dir, &e))?;
+    time.wall += started.elapsed().as_secs_f64();
+    time.cpu += thread_cpu_seconds().zip(cpu_started).map_or(0.0, |(b, a)| b - a);
+    Ok(())
 }
 
 impl Drop for GpkgThread {
     /// A run that fails elsewhere still waits for the writer to let go of
     /// its files before the run's folder is removed.
     fn drop(&mut self) {
-        if self.thread.is_some() {
+        if matches!(self, GpkgThread::Own { thread: Some(_), .. }) {
             let _ = self.wait();
         }
     }
@@ -265,7 +305,7 @@ impl<'a> RunWriter<'a> {
             let g = gpkg::GeoPackage::create(&dir.join("runout.gpkg"), &srs, &gpkg_layers)
                 .map_err(|e| folder::diagnose(dir, &e))
                 .map_err(failed("runout.gpkg"))?;
-            Some(GpkgThread::start(g, wanted, dir.to_path_buf()))
+            Some(GpkgThread::start(g, wanted, dir.to_path_buf(), opts.one_thread))
         } else {
             None
         };
@@ -362,7 +402,7 @@ impl<'a> RunWriter<'a> {
             self.pages.add(&tables.paths, &tables.file_layers(self.wanted));
         }
         let built = started.elapsed().as_secs_f64();
-        if let Some(g) = &self.gpkg {
+        if let Some(g) = &mut self.gpkg {
             if !g.send(tables.clone()) {
                 // The writer stopped on an error: it says which.
                 let e = self
@@ -492,7 +532,7 @@ impl<'a> RunWriter<'a> {
         let has_gpkg = gpkg.is_some();
         if let Some(g) = gpkg {
             let (mut gpkg, inserting) = g.join().map_err(failed("runout.gpkg"))?;
-            timing.lock().unwrap().push(("runout.gpkg (inserts, on a thread of its own)".into(), inserting.wall));
+            timing.lock().unwrap().push(("runout.gpkg (inserts, wall time)".into(), inserting.wall));
             timing.lock().unwrap().push(("runout.gpkg (inserts, that thread's CPU time)".into(), inserting.cpu));
             let closing = std::time::Instant::now();
             if opts.project {
