@@ -6,6 +6,7 @@ use crate::app::inputs::Inputs;
 use crate::app::job::Job;
 use crate::app::progress::Reporter;
 use crate::app::terrain::{on_terrain, OnTerrain, TerrainError};
+use crate::io::clock::Stamp;
 use crate::io::input::beta_lines::{self, PathBetaLine};
 use crate::io::input::dem::{DemInfo, DemReader};
 use crate::io::input::paths::{read_paths, LayerReport, LayerSpec, VectorFeature};
@@ -56,7 +57,8 @@ pub struct Prepared {
 
 /// Seconds spent bringing paths onto the terrain (DEM reads and profiles),
 /// finding beta points and run-outs, and on speeds and zones, summed over
-/// the worker threads.
+/// the worker threads: their CPU time where the system tells it
+/// (`clock::Stamp`), so that a thread waiting for a core adds nothing.
 #[derive(Debug, Default)]
 pub struct StageTimes {
     profile_ns: std::sync::atomic::AtomicU64,
@@ -65,8 +67,8 @@ pub struct StageTimes {
 }
 
 impl StageTimes {
-    fn add(counter: &std::sync::atomic::AtomicU64, since: std::time::Instant) {
-        counter.fetch_add(since.elapsed().as_nanos() as u64, std::sync::atomic::Ordering::Relaxed);
+    fn add(counter: &std::sync::atomic::AtomicU64, since: Stamp) {
+        counter.fetch_add((since.elapsed() * 1e9) as u64, std::sync::atomic::Ordering::Relaxed);
     }
 
     /// (profiles, beta and run-outs, speeds and zones) in seconds.
@@ -438,7 +440,7 @@ fn process(
         Ok(g) => g,
         Err(e) => return failed(f, e),
     };
-    let started = std::time::Instant::now();
+    let started = Stamp::now();
     let on = on_terrain(f, reader, ds, job.extend_runout);
     StageTimes::add(&stages.profile_ns, started);
     let OnTerrain { line, reversed, profile } = match on {
@@ -466,10 +468,10 @@ fn process(
     };
     let split_x = split_points.iter().map(|p| project_onto(&line, *p).0).max_by(f64::total_cmp);
     let overrides = PathOverrides { mu0: attributes.mu0, n: attributes.n, beta_x: given.x_on(&line) };
-    let started = std::time::Instant::now();
+    let started = Stamp::now();
     let placement = place(&profile, split_x, science, overrides).map_err(PathError::from);
     StageTimes::add(&stages.runout_ns, started);
-    let started = std::time::Instant::now();
+    let started = Stamp::now();
     let analysis = placement.map(|p| with_speeds(&profile, p, science));
     StageTimes::add(&stages.speed_ns, started);
     PathOutcome {

@@ -1,7 +1,8 @@
 //! Reading the inputs ([`input`]) and writing the outputs ([`output`])
 //! through GDAL, with what both sides share: the CRS helpers and GDAL's
-//! environment.
+//! environment; and the system's thread clock ([`clock`]) for the timings.
 
+pub mod clock;
 pub mod crs;
 pub mod gdal_env;
 pub mod input;

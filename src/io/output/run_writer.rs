@@ -122,19 +122,6 @@ struct GpkgTime {
     cpu: f64,
 }
 
-/// This thread's CPU time so far (s), where the system tells it.
-fn thread_cpu_seconds() -> Option<f64> {
-    #[cfg(unix)]
-    {
-        let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
-        // SAFETY: a valid out-pointer; CLOCK_THREAD_CPUTIME_ID is POSIX.
-        let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
-        (rc == 0).then_some(t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9)
-    }
-    #[cfg(not(unix))]
-    None
-}
-
 impl GpkgThread {
     fn start(mut file: gpkg::GeoPackage, wanted: Wanted, dir: PathBuf, one_thread: bool) -> GpkgThread {
         if one_thread {
@@ -202,10 +189,10 @@ fn append_timed(
     time: &mut GpkgTime,
 ) -> Result<(), WriteError> {
     let started = std::time::Instant::now();
-    let cpu_started = thread_cpu_seconds();
+    let cpu_started = crate::io::clock::thread_cpu_seconds();
     file.append(&chunk.gpkg_layers(wanted)).map_err(|e| folder::diagnose(dir, &e))?;
     time.wall += started.elapsed().as_secs_f64();
-    time.cpu += thread_cpu_seconds().zip(cpu_started).map_or(0.0, |(b, a)| b - a);
+    time.cpu += crate::io::clock::thread_cpu_seconds().zip(cpu_started).map_or(0.0, |(b, a)| b - a);
     Ok(())
 }
 
