@@ -3,7 +3,7 @@
 
 use crate::science::profile::{Elevation, SampleError};
 use geo::Coord;
-use std::collections::{BTreeSet, HashMap};
+use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
 /// North-up raster geometry: origin at the outer corner of cell (0, 0).
@@ -105,27 +105,31 @@ pub struct TiledGrid {
     pub geometry: GridGeometry,
     pub nodata: Option<f64>,
     pub tile: usize,
-    tiles: HashMap<(usize, usize), Arc<Cells>>,
+    /// Keyed with Fx's hash, not SipHash: a profile point looks up its
+    /// tile, and the keys are the grid's own.
+    tiles: FxHashMap<(usize, usize), Arc<Cells>>,
 }
 
 impl TiledGrid {
     pub fn new(geometry: GridGeometry, nodata: Option<f64>, tile: usize) -> TiledGrid {
         assert!(geometry.cols >= 2 && geometry.rows >= 2, "a terrain grid needs at least 2 x 2 cells");
-        TiledGrid { geometry, nodata, tile, tiles: HashMap::new() }
+        TiledGrid { geometry, nodata, tile, tiles: FxHashMap::default() }
     }
 
-    /// Tiles that interpolation at these positions reads; positions off the
-    /// grid need none.
-    pub fn tiles_needed(&self, points: impl IntoIterator<Item = Coord<f64>>) -> BTreeSet<(usize, usize)> {
-        let mut set = BTreeSet::new();
+    /// Tiles that interpolation at these positions reads, in order, each
+    /// once; positions off the grid need none.
+    pub fn tiles_needed(&self, points: impl IntoIterator<Item = Coord<f64>>) -> Vec<(usize, usize)> {
+        let mut keys = Vec::new();
         for p in points {
             if let Some(st) = self.geometry.stencil(p) {
                 for (c, r) in [(st.col, st.row), (st.col + 1, st.row), (st.col, st.row + 1), (st.col + 1, st.row + 1)] {
-                    set.insert((c / self.tile, r / self.tile));
+                    keys.push((c / self.tile, r / self.tile));
                 }
             }
         }
-        set
+        keys.sort_unstable();
+        keys.dedup();
+        keys
     }
 
     /// The cell window (col, row, width, height) of a tile, clipped to the grid.
@@ -165,7 +169,11 @@ impl TiledGrid {
         let key = (col / self.tile, row / self.tile);
         let (c0, r0, w, _) = self.tile_window(key);
         let tile = self.tiles.get(&key).expect("tile was loaded before sampling");
-        let v = tile.get((row - r0) * w + (col - c0));
+        self.checked(tile.get((row - r0) * w + (col - c0)), col, row)
+    }
+
+    /// A cell's value, or why it cannot be used.
+    fn checked(&self, v: f64, col: usize, row: usize) -> Result<f64, SampleError> {
         if is_nodata(v, self.nodata) {
             Err(SampleError::NoData)
         } else if !crate::science::profile::plausible_elevation(v) {
@@ -179,10 +187,22 @@ impl TiledGrid {
 impl Elevation for TiledGrid {
     fn elevation(&self, at: Coord<f64>) -> Result<f64, SampleError> {
         let st = self.geometry.stencil(at).ok_or(SampleError::OffTerrain)?;
-        let z00 = self.cell(st.col, st.row)?;
-        let z10 = self.cell(st.col + 1, st.row)?;
-        let z01 = self.cell(st.col, st.row + 1)?;
-        let z11 = self.cell(st.col + 1, st.row + 1)?;
+        let key = (st.col / self.tile, st.row / self.tile);
+        let (z00, z10, z01, z11) = if ((st.col + 1) / self.tile, (st.row + 1) / self.tile) == key {
+            // The four cells in one tile (all but a tile's last row and
+            // column): the tile is looked up once.
+            let (c0, r0, w, _) = self.tile_window(key);
+            let tile = self.tiles.get(&key).expect("tile was loaded before sampling");
+            let at = |col: usize, row: usize| self.checked(tile.get((row - r0) * w + (col - c0)), col, row);
+            (at(st.col, st.row)?, at(st.col + 1, st.row)?, at(st.col, st.row + 1)?, at(st.col + 1, st.row + 1)?)
+        } else {
+            (
+                self.cell(st.col, st.row)?,
+                self.cell(st.col + 1, st.row)?,
+                self.cell(st.col, st.row + 1)?,
+                self.cell(st.col + 1, st.row + 1)?,
+            )
+        };
         let top = z00 + st.tx * (z10 - z00);
         let bottom = z01 + st.tx * (z11 - z01);
         Ok(top + st.ty * (bottom - top))
