@@ -508,16 +508,27 @@ fn a_full_disk_is_said_in_words_and_keeps_the_previous_run() {
         .map(|i| line(&format!("p{i}"), &[(20.0, 20.0 + 3.0 * i as f64), (2300.0, 25.0 + 3.0 * i as f64)]))
         .collect();
     write_lines(&f.p("many.gpkg"), Some(EPSG), &feats);
-    let big = f.run_in("disk/out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), f.s("many.gpkg")]);
-    assert_eq!(big.code, 1, "{}", big.stderr);
-    assert!(big.stderr.contains("error: cannot write ") && big.stderr.contains(": the disk is full"), "{}", big.stderr);
-    assert!(
-        big.stderr.contains(&format!("{}/", disk.join("out").display())),
-        "names the file in --out: {}",
-        big.stderr
-    );
-    assert_eq!(snapshot(&disk.join("out")), before);
-    no_leftovers(&disk);
+    // With its own GeoPackage thread (the default) and with runout.gpkg
+    // written on the one worker (--threads 1).
+    for threads in ["0", "1"] {
+        let big = f.run_in(
+            "disk/out",
+            &["--dem".into(), f.s("dem.tif"), "--paths".into(), f.s("many.gpkg"), "--threads".into(), threads.into()],
+        );
+        assert_eq!(big.code, 1, "--threads {threads}: {}", big.stderr);
+        assert!(
+            big.stderr.contains("error: cannot write ") && big.stderr.contains(": the disk is full"),
+            "--threads {threads}: {}",
+            big.stderr
+        );
+        assert!(
+            big.stderr.contains(&format!("{}/", disk.join("out").display())),
+            "names the file in --out: {}",
+            big.stderr
+        );
+        assert_eq!(snapshot(&disk.join("out")), before, "--threads {threads}");
+        no_leftovers(&disk);
+    }
 }
 
 /// A profile beyond 10^6 points is refused for that path before anything
