@@ -166,10 +166,14 @@ impl TiledGrid {
     }
 
     fn cell(&self, col: usize, row: usize) -> Result<f64, SampleError> {
-        let key = (col / self.tile, row / self.tile);
+        self.in_tile((col / self.tile, row / self.tile))(col, row)
+    }
+
+    /// The cells of tile `key`, looked up once, as `cell` reads them.
+    fn in_tile(&self, key: (usize, usize)) -> impl Fn(usize, usize) -> Result<f64, SampleError> + '_ {
         let (c0, r0, w, _) = self.tile_window(key);
         let tile = self.tiles.get(&key).expect("tile was loaded before sampling");
-        self.checked(tile.get((row - r0) * w + (col - c0)), col, row)
+        move |col, row| self.checked(tile.get((row - r0) * w + (col - c0)), col, row)
     }
 
     /// A cell's value, or why it cannot be used.
@@ -191,9 +195,7 @@ impl Elevation for TiledGrid {
         let (z00, z10, z01, z11) = if ((st.col + 1) / self.tile, (st.row + 1) / self.tile) == key {
             // The four cells in one tile (all but a tile's last row and
             // column): the tile is looked up once.
-            let (c0, r0, w, _) = self.tile_window(key);
-            let tile = self.tiles.get(&key).expect("tile was loaded before sampling");
-            let at = |col: usize, row: usize| self.checked(tile.get((row - r0) * w + (col - c0)), col, row);
+            let at = self.in_tile(key);
             (at(st.col, st.row)?, at(st.col + 1, st.row)?, at(st.col, st.row + 1)?, at(st.col + 1, st.row + 1)?)
         } else {
             (

@@ -488,26 +488,28 @@ pub fn solve_with(
     } else {
         let (mut lo, mut hi) = (start, start);
         let r = run_to(lo, long);
-        if (stop(&r) - s0).abs() <= tol {
-            return exact(r);
-        }
-        if stop(&r) > s0 {
-            // Too little friction: raise it until the mass stops short of S0.
-            while stop(&run_to(hi, long)) > s0 {
-                lo = hi;
-                hi *= 2.0;
-                if hi > 1e6 {
-                    return Err(SpeedError::Stalls { s_stall: 0.0, s_beyond: stop(&run(lo)), s0 });
+        match classify(stop(&r), s0, tol) {
+            Side::Within => return exact(r),
+            Side::Long => {
+                // Too little friction: raise it until the mass stops short of S0.
+                while stop(&run_to(hi, long)) > s0 {
+                    lo = hi;
+                    hi *= 2.0;
+                    if hi > 1e6 {
+                        return Err(SpeedError::Stalls { s_stall: 0.0, s_beyond: stop(&run(lo)), s0 });
+                    }
                 }
             }
-        } else {
-            // Too much: lower it towards no friction at all. Without friction
-            // the mass need only be seen to pass S0 less the tolerance: a run
-            // that gets beyond S0 and its tolerance is given up there.
-            lo = 0.0;
-            let free = run_to(lo, long);
-            if stop(&free) < s0 - tol {
-                return Err(SpeedError::Stalls { s_stall: stop(&free), s_beyond: stop(&free), s0 });
+            Side::Short => {
+                // Too much: lower it towards no friction at all. Without
+                // friction the mass need only be seen to pass S0 less the
+                // tolerance: a run that gets beyond S0 and its tolerance is
+                // given up there.
+                lo = 0.0;
+                let free = run_to(lo, long);
+                if stop(&free) < s0 - tol {
+                    return Err(SpeedError::Stalls { s_stall: stop(&free), s_beyond: stop(&free), s0 });
+                }
             }
         }
         if !foretold_short {
@@ -516,31 +518,28 @@ pub fn solve_with(
         (lo, hi)
     };
     let mut taken = None;
-    let (lo, hi) = {
-        let outcome = bisect(lo, hi, |mid| {
-            if mid <= known.long {
-                return Side::Long;
-            }
-            if mid >= known.short {
-                return Side::Short;
-            }
-            let r = match known.probes.iter().position(|(mu_bar, _)| *mu_bar == mid) {
-                Some(k) => known.probes.swap_remove(k).1,
-                None => run_to(mid, long),
-            };
-            let side = classify(stop(&r), s0, tol);
-            if side == Side::Within {
-                taken = Some(r);
-            }
-            side
-        });
-        (outcome.lo, outcome.hi)
-    };
+    let ended = bisect(lo, hi, |mid| {
+        if mid <= known.long {
+            return Side::Long;
+        }
+        if mid >= known.short {
+            return Side::Short;
+        }
+        let r = match known.probes.iter().position(|(mu_bar, _)| *mu_bar == mid) {
+            Some(k) => known.probes.swap_remove(k).1,
+            None => run_to(mid, long),
+        };
+        let side = classify(stop(&r), s0, tol);
+        if side == Side::Within {
+            taken = Some(r);
+        }
+        side
+    });
     if let Some(r) = taken {
         return exact(r);
     }
     // The stop jumps over S0 between lo and hi: take the nearer side.
-    let (short, beyond) = (run(hi), run(lo));
+    let (short, beyond) = (run(ended.hi), run(ended.lo));
     let (gap_short, gap_long) = (stop(&short) - s0, stop(&beyond) - s0);
     let (s_stall, s_beyond) = (stop(&short), stop(&beyond));
     let (nearer, gap) = if gap_long.abs() < gap_short.abs() { (beyond, gap_long) } else { (short, gap_short) };
@@ -801,26 +800,28 @@ mod tests {
         // is too long, wherever it would stop.
         let long = s0 + tol;
         let r = run_to(lo, long);
-        if (stop(&r) - s0).abs() <= tol {
-            return exact(r);
-        }
-        if stop(&r) > s0 {
-            // Too little friction: raise it until the mass stops short of S0.
-            while stop(&run_to(hi, long)) > s0 {
-                lo = hi;
-                hi *= 2.0;
-                if hi > 1e6 {
-                    return Err(SpeedError::Stalls { s_stall: 0.0, s_beyond: stop(&run(lo)), s0 });
+        match classify(stop(&r), s0, tol) {
+            Side::Within => return exact(r),
+            Side::Long => {
+                // Too little friction: raise it until the mass stops short of S0.
+                while stop(&run_to(hi, long)) > s0 {
+                    lo = hi;
+                    hi *= 2.0;
+                    if hi > 1e6 {
+                        return Err(SpeedError::Stalls { s_stall: 0.0, s_beyond: stop(&run(lo)), s0 });
+                    }
                 }
             }
-        } else {
-            // Too much: lower it towards no friction at all. Without friction
-            // the mass need only be seen to pass S0 less the tolerance: a run
-            // that gets beyond S0 and its tolerance is given up there.
-            lo = 0.0;
-            let free = run_to(lo, long);
-            if stop(&free) < s0 - tol {
-                return Err(SpeedError::Stalls { s_stall: stop(&free), s_beyond: stop(&free), s0 });
+            Side::Short => {
+                // Too much: lower it towards no friction at all. Without
+                // friction the mass need only be seen to pass S0 less the
+                // tolerance: a run that gets beyond S0 and its tolerance is
+                // given up there.
+                lo = 0.0;
+                let free = run_to(lo, long);
+                if stop(&free) < s0 - tol {
+                    return Err(SpeedError::Stalls { s_stall: stop(&free), s_beyond: stop(&free), s0 });
+                }
             }
         }
         for _ in 0..200 {

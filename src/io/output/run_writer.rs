@@ -102,7 +102,7 @@ struct Wanted {
 /// SQLite connection, serial) go on while the other files and the next
 /// chunk's science are done. Chunks wait in a queue of one: memory stays
 /// bounded. A run kept to one thread writes it in line instead.
-enum GpkgThread {
+enum GpkgWriter {
     Own {
         queue: Option<std::sync::mpsc::SyncSender<std::sync::Arc<ChunkTables>>>,
         thread: Option<std::thread::JoinHandle<Result<(gpkg::GeoPackage, GpkgTime), WriteError>>>,
@@ -122,10 +122,10 @@ struct GpkgTime {
     cpu: f64,
 }
 
-impl GpkgThread {
-    fn start(mut file: gpkg::GeoPackage, wanted: Wanted, dir: PathBuf, one_thread: bool) -> GpkgThread {
+impl GpkgWriter {
+    fn start(mut file: gpkg::GeoPackage, wanted: Wanted, dir: PathBuf, one_thread: bool) -> GpkgWriter {
         if one_thread {
-            return GpkgThread::Inline { written: Ok((file, GpkgTime { wall: 0.0, cpu: 0.0 })), wanted, dir };
+            return GpkgWriter::Inline { written: Ok((file, GpkgTime { wall: 0.0, cpu: 0.0 })), wanted, dir };
         }
         let (queue, chunks) = std::sync::mpsc::sync_channel::<std::sync::Arc<ChunkTables>>(1);
         let thread = std::thread::Builder::new().name("runout-gpkg".into()).spawn(move || {
@@ -137,15 +137,15 @@ impl GpkgThread {
         });
         // Without a thread of its own (none to be had), the file is not
         // written: the run says so when it joins it.
-        GpkgThread::Own { queue: Some(queue), thread: thread.ok() }
+        GpkgWriter::Own { queue: Some(queue), thread: thread.ok() }
     }
 
     /// Queues a chunk, or writes it in line; false when the writer has
     /// stopped on an error.
     fn send(&mut self, chunk: std::sync::Arc<ChunkTables>) -> bool {
         match self {
-            GpkgThread::Own { queue, .. } => queue.as_ref().is_some_and(|q| q.send(chunk).is_ok()),
-            GpkgThread::Inline { written, wanted, dir } => {
+            GpkgWriter::Own { queue, .. } => queue.as_ref().is_some_and(|q| q.send(chunk).is_ok()),
+            GpkgWriter::Inline { written, wanted, dir } => {
                 if let Ok((file, time)) = written {
                     if let Err(e) = append_timed(file, &chunk, *wanted, dir, time) {
                         *written = Err(e);
@@ -164,7 +164,7 @@ impl GpkgThread {
 
     fn wait(&mut self) -> Result<(gpkg::GeoPackage, GpkgTime), WriteError> {
         match self {
-            GpkgThread::Own { queue, thread } => {
+            GpkgWriter::Own { queue, thread } => {
                 drop(queue.take());
                 match thread.take() {
                     Some(t) => t.join().unwrap_or_else(|_| {
@@ -173,7 +173,7 @@ impl GpkgThread {
                     None => Err(WriteError::Gdal("the GeoPackage writer has already stopped".into())),
                 }
             }
-            GpkgThread::Inline { written, .. } => {
+            GpkgWriter::Inline { written, .. } => {
                 std::mem::replace(written, Err(WriteError::Gdal("the GeoPackage writer has already stopped".into())))
             }
         }
@@ -196,11 +196,11 @@ fn append_timed(
     Ok(())
 }
 
-impl Drop for GpkgThread {
+impl Drop for GpkgWriter {
     /// A run that fails elsewhere still waits for the writer to let go of
     /// its files before the run's folder is removed.
     fn drop(&mut self) {
-        if matches!(self, GpkgThread::Own { thread: Some(_), .. }) {
+        if matches!(self, GpkgWriter::Own { thread: Some(_), .. }) {
             let _ = self.wait();
         }
     }
@@ -244,7 +244,7 @@ pub struct RunWriter<'a> {
     plot_stems: Vec<String>,
     /// Input position of the next path.
     next: usize,
-    gpkg: Option<GpkgThread>,
+    gpkg: Option<GpkgWriter>,
     geojson: Vec<(String, geojson::GeoJsonFile)>,
     /// FlatGeobuf files, one per layer, with the layer's name.
     fgb: Vec<(String, &'static str, gpkg::GeoPackage)>,
@@ -292,7 +292,7 @@ impl<'a> RunWriter<'a> {
             let g = gpkg::GeoPackage::create(&dir.join("runout.gpkg"), &srs, &gpkg_layers)
                 .map_err(|e| folder::diagnose(dir, &e))
                 .map_err(failed("runout.gpkg"))?;
-            Some(GpkgThread::start(g, wanted, dir.to_path_buf(), opts.one_thread))
+            Some(GpkgWriter::start(g, wanted, dir.to_path_buf(), opts.one_thread))
         } else {
             None
         };
@@ -395,7 +395,7 @@ impl<'a> RunWriter<'a> {
                 let e = self
                     .gpkg
                     .take()
-                    .map(GpkgThread::join)
+                    .map(GpkgWriter::join)
                     .and_then(Result::err)
                     .unwrap_or_else(|| WriteError::Gdal("the GeoPackage writer stopped".into()));
                 return Err(OutputError::write(self.out.join("runout.gpkg"), e));
