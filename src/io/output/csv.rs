@@ -7,7 +7,7 @@
 //! are quoted is csv-core's rule (a comma, a quote, CR or LF), and the
 //! files are what the `csv` crate's default writer would write.
 
-use super::table::{formula_like, push_cell, Field, Kind, Table, Value};
+use super::table::{formula_like, push_cell, push_number_cell, Field, Kind, Table, Value};
 use crate::io::output::error::WriteError;
 use std::fs::File;
 use std::io::Write;
@@ -72,6 +72,13 @@ impl CsvText {
     fn push_cells(&mut self, values: &[Value], first: usize, to_head: bool) {
         let alone = self.fields.len() == 1;
         for (v, f) in values.iter().zip(&self.fields[first..]) {
+            // A number goes straight into the row: its text never needs
+            // quoting (only a row of one empty cell does, hence not alone).
+            let out = if to_head { &mut self.head } else { &mut self.text };
+            if !alone && push_number_cell(out, v, f.kind) {
+                out.push(b',');
+                continue;
+            }
             self.cell.clear();
             if let (Kind::UserText, Value::Text(t)) = (f.kind, v) {
                 if formula_like(t) {
@@ -249,6 +256,21 @@ mod tests {
         let mut theirs = ::csv::Writer::from_writer(Vec::new());
         theirs.write_record([""]).unwrap();
         assert_eq!(ours.take(), theirs.into_inner().unwrap());
+        // A number of one field, missing, likewise.
+        let one = [field("only", Kind::Real(2))];
+        let mut ours = CsvText::new(&one);
+        ours.record(&[None::<f64>.into()]);
+        ours.record(&[Some(-0.5).into()]);
+        let mut theirs = ::csv::Writer::from_writer(Vec::new());
+        theirs.write_record([""]).unwrap();
+        theirs.write_record(["-0.50"]).unwrap();
+        assert_eq!(ours.take(), theirs.into_inner().unwrap());
+        // Whole numbers, booleans and reals beside text, straight into the row.
+        let mixed = [field("n", Kind::Int), field("ok", Kind::Bool), field("v", Kind::Real(3)), field("t", Kind::Text)];
+        let mut ours = CsvText::new(&mixed);
+        ours.record(&[Value::Int(-42), true.into(), Some(2.0005).into(), "a\"b".into()]);
+        ours.record(&[Value::Int(i64::MIN), false.into(), None::<f64>.into(), "".into()]);
+        assert_eq!(ours.take(), b"-42,true,2.001,\"a\"\"b\"\n-9223372036854775808,false,,\n".to_vec());
     }
 
     /// Rows given as a head and the rest are the same rows written whole.

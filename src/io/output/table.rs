@@ -228,36 +228,55 @@ const POW10: [u64; 16] = {
 /// `format_real`, appended to `out`: digits written by hand, no
 /// formatting machinery, no allocation (plots and CSV write millions).
 pub fn push_real(out: &mut String, v: Option<f64>, decimals: usize) {
+    // SAFETY: `push_real_bytes` appends ASCII only (digits, '-', '.'), so
+    // the string stays UTF-8.
+    push_real_bytes(unsafe { out.as_mut_vec() }, v, decimals);
+}
+
+/// `push_real` into bytes (a CSV row's buffer).
+pub fn push_real_bytes(out: &mut Vec<u8>, v: Option<f64>, decimals: usize) {
     let Some(v) = v.filter(|v| v.is_finite()) else { return };
     if decimals >= POW10.len() {
-        out.push_str(&format!("{v:.decimals$}"));
+        out.extend_from_slice(format!("{v:.decimals$}").as_bytes());
         return;
     }
     let x = v * POW10[decimals] as f64;
     if !(x.abs() < 9.0e15) {
-        out.push_str(&format!("{v:.decimals$}"));
+        out.extend_from_slice(format!("{v:.decimals$}").as_bytes());
         return;
     }
     let n = round_half_away(x);
     if n < 0 {
-        out.push('-');
+        out.push(b'-');
     }
     let mut buf = itoa::Buffer::new();
-    let digits = buf.format(n.unsigned_abs());
+    let digits = buf.format(n.unsigned_abs()).as_bytes();
     // The integer part, at least "0", then the decimals, zero-padded.
     let int_len = digits.len().saturating_sub(decimals);
     if int_len == 0 {
-        out.push('0');
+        out.push(b'0');
     } else {
-        out.push_str(&digits[..int_len]);
+        out.extend_from_slice(&digits[..int_len]);
     }
     if decimals > 0 {
-        out.push('.');
-        for _ in digits.len()..decimals {
-            out.push('0');
-        }
-        out.push_str(&digits[int_len..]);
+        out.push(b'.');
+        out.extend(std::iter::repeat_n(b'0', decimals.saturating_sub(digits.len())));
+        out.extend_from_slice(&digits[int_len..]);
     }
+}
+
+/// A number's cell (an integer, a boolean, a real with `kind`'s decimals)
+/// appended to `out`; false for text, which is left to the caller. A
+/// number's text never needs CSV quoting (digits, '-', '.').
+pub fn push_number_cell(out: &mut Vec<u8>, v: &Value, kind: Kind) -> bool {
+    match (v, kind) {
+        (Value::Text(_), _) => return false,
+        (Value::Int(i), _) => out.extend_from_slice(itoa::Buffer::new().format(*i).as_bytes()),
+        (Value::Bool(b), _) => out.extend_from_slice(if *b { b"true" } else { b"false" }),
+        (Value::Real(r), Kind::Real(d)) => push_real_bytes(out, *r, d),
+        (Value::Real(r), _) => push_real_bytes(out, *r, 6),
+    }
+    true
 }
 
 /// `x.round() as i64` for |x| < 2^53, without the call to libm's `round`:
