@@ -36,6 +36,7 @@ pub const GDAL_DATA_REL: &str = "share/gdal";
 /// GDAL call. Returns a warning to show where the bundled build's PROJ
 /// database cannot be found (CRS look-ups would then fail).
 pub fn init() -> Option<String> {
+    sqlite_without_memory_statistics();
     set_network_defaults();
     if BUNDLED {
         set_ca_bundle();
@@ -218,6 +219,53 @@ pub fn write_dist(dir: &Path) -> Result<PathBuf, String> {
             .map_err(|e| format!("cannot write {}: {}", path.display(), words(e)))?;
     }
     Ok(target)
+}
+
+/// SQLite's option of the same name (`SQLITE_CONFIG_MEMSTATUS`).
+const SQLITE_CONFIG_MEMSTATUS: std::ffi::c_int = 9;
+
+/// Turns off SQLite's count of the memory it holds, which takes a lock
+/// around every allocation of a library built for threads: GDAL's
+/// GeoPackage driver allocates millions of times writing runout.gpkg, and
+/// reads no such count. It must come before SQLite's first use; where
+/// SQLite is in use already it refuses, and nothing changes. The system
+/// build finds the SQLite GDAL loaded among the process's symbols (Unix);
+/// where it cannot, the count stays on. True where the count went off.
+///
+/// ```
+/// use runout::io::gdal_env::sqlite_without_memory_statistics;
+/// // A process of its own: nothing has used SQLite yet.
+/// if cfg!(unix) {
+///     assert!(sqlite_without_memory_statistics());
+/// }
+/// // Once GDAL has opened a GeoPackage, SQLite is set up and refuses.
+/// let drv = gdal::DriverManager::get_driver_by_name("GPKG").unwrap();
+/// let _gpkg = drv.create_vector_only("/vsimem/memstatus.gpkg").unwrap();
+/// assert!(!sqlite_without_memory_statistics());
+/// ```
+pub fn sqlite_without_memory_statistics() -> bool {
+    #[cfg(feature = "bundled")]
+    {
+        // SAFETY: a documented configuration call with one int argument.
+        unsafe { libsqlite3_sys::sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0 as std::ffi::c_int) == 0 }
+    }
+    #[cfg(all(not(feature = "bundled"), unix))]
+    {
+        type Config = unsafe extern "C" fn(std::ffi::c_int, ...) -> std::ffi::c_int;
+        // SAFETY: looks up a symbol by name in what the process has loaded.
+        let f = unsafe { libc::dlsym(libc::RTLD_DEFAULT, c"sqlite3_config".as_ptr()) };
+        if f.is_null() {
+            return false;
+        }
+        // SAFETY: `sqlite3_config` has this signature in every SQLite 3.
+        let config: Config = unsafe { std::mem::transmute::<*mut std::ffi::c_void, Config>(f) };
+        // SAFETY: as above, one int argument.
+        unsafe { config(SQLITE_CONFIG_MEMSTATUS, 0 as std::ffi::c_int) == 0 }
+    }
+    #[cfg(all(not(feature = "bundled"), not(unix)))]
+    {
+        false
+    }
 }
 
 #[cfg(test)]
