@@ -20,7 +20,15 @@ fn push_number(out: &mut Vec<u8>, v: f64) {
     let _ = serde_json::to_writer(&mut *out, &v);
 }
 
+/// A string as JSON writes it (serde_json's escapes). Most are ids and
+/// labels with nothing to escape, and go in as they are.
 fn push_string(out: &mut Vec<u8>, s: &str) {
+    if s.bytes().all(|b| b >= 0x20 && b != b'"' && b != b'\\') {
+        out.push(b'"');
+        out.extend_from_slice(s.as_bytes());
+        out.push(b'"');
+        return;
+    }
     // Writing a str into a Vec cannot fail.
     let _ = serde_json::to_writer(&mut *out, s);
 }
@@ -456,6 +464,19 @@ mod antimeridian {
 #[cfg(test)]
 mod degrees {
     use super::*;
+
+    /// Strings are serde_json's, with or without anything to escape.
+    #[test]
+    fn strings_are_serde_jsons() {
+        for s in
+            ["p1", "", "a \"quoted\" id", "back\\slash", "tab\there", "line\nbreak", "\u{1f}", "Zürich ⛰", "\u{7f}"]
+        {
+            let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+            push_string(&mut ours, s);
+            serde_json::to_writer(&mut theirs, s).unwrap();
+            assert_eq!(ours, theirs, "{s:?}");
+        }
+    }
 
     /// Degrees and properties are written as serde_json writes the rounded
     /// value, over the range of longitudes and latitudes and beyond.
