@@ -184,25 +184,21 @@ pub fn cell(v: &Value, kind: Kind) -> String {
     s
 }
 
-/// `cell`, appended to `out` (no allocation of its own: a CSV row is
-/// written through one buffer).
 /// Would a spreadsheet opening a CSV take this cell for a formula?
 pub fn formula_like(s: &str) -> bool {
     s.starts_with(['=', '+', '-', '@', '\t', '\r'])
 }
 
+/// `cell`, appended to `out` (no allocation of its own: a CSV row is
+/// written through one buffer).
 pub fn push_cell(out: &mut String, v: &Value, kind: Kind) {
-    match (v, kind) {
-        (Value::Text(s), _) => out.push_str(s),
-        (Value::Int(i), _) => {
-            if *i < 0 {
-                out.push('-');
-            }
-            push_digits(out, i.unsigned_abs(), 1);
+    match v {
+        Value::Text(s) => out.push_str(s),
+        // SAFETY: a number's text is ASCII (digits, '-', '.', true/false),
+        // so the string stays UTF-8.
+        _ => {
+            push_number_cell(unsafe { out.as_mut_vec() }, v, kind);
         }
-        (Value::Bool(b), _) => out.push_str(if *b { "true" } else { "false" }),
-        (Value::Real(r), Kind::Real(d)) => push_real(out, *r, d),
-        (Value::Real(r), _) => push_real(out, *r, 6),
     }
 }
 
@@ -285,16 +281,6 @@ pub fn round_half_away(x: f64) -> i64 {
     let t = x as i64;
     let frac = x - t as f64;
     t + i64::from(frac >= 0.5) - i64::from(frac <= -0.5)
-}
-
-/// `n` in decimal, padded with zeros to at least `width` digits.
-fn push_digits(out: &mut String, n: u64, width: usize) {
-    let mut buf = itoa::Buffer::new();
-    let digits = buf.format(n);
-    for _ in digits.len()..width {
-        out.push('0');
-    }
-    out.push_str(digits);
 }
 
 /// A real value rounded to the field's decimals, for typed outputs (the
