@@ -112,3 +112,23 @@ fn the_report_speaks_plainly() {
     assert!(!html.contains("p=0.8: p = 0.8"), "the scenario named once");
     assert!(r.stderr.contains("error: path Gar: p = 0.8: run-out lies"), "{}", r.stderr);
 }
+
+/// The project's terrain colours span the DEM's elevations as GDAL's
+/// statistics give them (read beside the paths): a slope falling 0.4 m a
+/// metre eastwards to a flat, from 1999.0 m at the first column's cell
+/// centres (u = 2.5 m) to 1400.0 m on the flat (u >= 1500 m).
+#[test]
+fn the_terrain_colours_span_the_dems_elevations() {
+    let dir = tempfile::tempdir().unwrap();
+    let (dem, paths) = (dir.path().join("dem.tif"), dir.path().join("paths.gpkg"));
+    common::write_dem(&dem, &common::DemSpec::default(), |u, _| 2000.0 - 0.4 * u.min(1500.0));
+    common::write_lines(&paths, Some(common::EPSG), &[common::line("slope", &[(20.0, 300.0), (2300.0, 300.0)])]);
+    let r = run(&dir.path().join("out"), &["--dem", s(&dem), "--paths", s(&paths)]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let qgs = std::fs::read_to_string(r.out.join("runout.qgs")).unwrap();
+    assert!(qgs.contains("classificationMin=\"1400.0\" classificationMax=\"1999.0\""), "{qgs}");
+    // Without the project, nothing reads the range.
+    let r = run(&dir.path().join("no-project"), &["--dem", s(&dem), "--paths", s(&paths), "--project", "false"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(!r.out.join("runout.qgs").exists());
+}

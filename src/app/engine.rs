@@ -179,15 +179,17 @@ pub fn prepare(job: &Job, fingerprint: bool) -> Result<Prepared, FatalError> {
     // A shard keeps, and a merge checks, the sums of the DEM's blocks read.
     let dem = if fingerprint { dem.with_block_sums() } else { dem };
     let ranges = crate::app::ranges::Ranges::read(job, &features, &dem.srs())?;
-    let layer = fingerprint.then(|| {
-        crate::app::shard_file::LayerPrint::of(
+    let layer = match fingerprint {
+        true => Some(crate::app::shard_file::LayerPrint::of(
             &features,
             &splits,
             &beta_lines,
             ranges.as_ref().and_then(|r| r.areas()),
             &dem,
-        )
-    });
+            dem.cells_hash()?,
+        )),
+        false => None,
+    };
     // Duplicates are found over the whole layer; a shard keeps its share.
     let features = match job.shard {
         Some(shard) => features.into_iter().filter(|f| shard.contains(&f.id)).collect(),

@@ -19,6 +19,12 @@ pub struct RunOutput<'a> {
     ds: f64,
     model: &'a str,
     writing: f64,
+    /// The DEM's elevation range for the project's colours, read on a
+    /// thread of its own beside the paths (GDAL's approximate statistics
+    /// decode a sample of the DEM's blocks: 0.03 to 0.04 s that a run
+    /// otherwise spends before its first path); the project takes it at
+    /// the end.
+    elevation: Option<std::thread::JoinHandle<Option<(f64, f64)>>>,
 }
 
 /// What a finished run tells its caller.
@@ -61,19 +67,25 @@ impl<'a> RunOutput<'a> {
                 dem: job.inputs.dem.clone(),
                 dem_cell_m: prepared.dem.geometry.cell_x.abs(),
                 dem_crs: prepared.dem.crs_name.clone(),
-                elevation: if job.outputs.project { prepared.dem.elevation_range() } else { None },
+                // Set at the end, from `elevation` below.
+                elevation: None,
                 time_utc: crate::io::output::folder::utc_now(),
             },
             polygons: job.outputs.zone_width.is_some()
                 || prepared.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),
         };
         let writer = RunWriter::create(&job.outputs, &job.science.zones, &summary, start, folder.path(), folder.out())?;
+        let elevation = job.outputs.project.then(|| {
+            let dem = prepared.dem.clone();
+            std::thread::spawn(move || dem.elevation_range())
+        });
         Ok(RunOutput {
             writer,
             tally: Tally::default(),
             ds: prepared.ds,
             model: job.science.model.name(),
             writing: 0.0,
+            elevation,
         })
     }
 
@@ -101,8 +113,13 @@ impl<'a> RunOutput<'a> {
 
     /// Closes the files and puts the run in place, its manifest with the
     /// exit code.
-    pub fn finish(self, folder: RunFolder, mut manifest: Manifest) -> Result<Done, FatalError> {
+    pub fn finish(mut self, folder: RunFolder, mut manifest: Manifest) -> Result<Done, FatalError> {
         let t = std::time::Instant::now();
+        if let Some(range) = self.elevation.take() {
+            // A thread that panicked leaves the range unknown, as GDAL's
+            // failing to tell it does: the project's default colours.
+            self.writer.set_elevation(range.join().ok().flatten());
+        }
         self.writer.finish()?;
         let writing = self.writing + t.elapsed().as_secs_f64();
         let tally = self.tally;

@@ -57,6 +57,7 @@ impl LayerPrint {
         beta_lines: &[crate::io::input::beta_lines::PathBetaLine],
         ranges: Option<&crate::io::input::range_areas::RangeAreas>,
         dem: &DemInfo,
+        dem_cells_hash: u64,
     ) -> LayerPrint {
         let (mut ids, mut geometry, mut split_points, mut terrain) =
             (StableHasher::new(), StableHasher::new(), StableHasher::new(), StableHasher::new());
@@ -130,7 +131,7 @@ impl LayerPrint {
         for v in [g.origin_x, g.origin_y, g.cell_x, g.cell_y] {
             terrain.write_f64(v);
         }
-        terrain.write(&dem.cells_hash.to_le_bytes());
+        terrain.write(&dem_cells_hash.to_le_bytes());
         terrain.write(dem.crs_wkt.as_bytes());
         LayerPrint {
             paths: features.len(),

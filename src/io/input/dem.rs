@@ -155,10 +155,6 @@ pub struct DemInfo {
     /// The DEM's CRS as WKT (given by `--dem-crs` where the file has none).
     pub crs_wkt: String,
     pub crs_name: String,
-    /// A 5 x 5 sample of its cells over the whole raster, hashed: with its
-    /// size, transform and CRS, what tells this DEM from another
-    /// (`runout merge` checks that the shards read the same).
-    pub cells_hash: u64,
     /// What opening it found worth saying (a CRS overridden by --dem-crs).
     pub warnings: Vec<String>,
     /// A DEM given as a folder or glob of tiles: their index. `path` is
@@ -281,22 +277,13 @@ impl DemInfo {
             ));
         }
         let band = ds.rasterband(1).map_err(|_| bad_input(Input::Dem, path, "has no raster band"))?;
-        // Cells read now: a DEM whose cells cannot be read at all (a VRT
+        // A cell read now: a DEM whose cells cannot be read at all (a VRT
         // whose source is missing) stops the run before anything is
-        // written, rather than failing every path.
-        // One read of a 5 x 5 sample over the whole raster (GDAL takes it
-        // from the smallest overview where there is one: a request or two
-        // for a cloud-optimised GeoTIFF on a server).
-        let sample = band.read_as::<f64>((0, 0), (cols, rows), (5, 5), None).map_err(|e| {
-            bad_input(
-                Input::Dem,
-                path,
-                format!("its cells cannot be read{}: check the files it refers to", super::gdal_reason(&e)),
-            )
-        })?;
-        let mut cells = crate::outcome::StableHasher::new();
-        sample.data().iter().for_each(|v| cells.write_f64(*v));
-        let cells_hash = cells.finish();
+        // written, rather than failing every path. One cell, the raster's
+        // centre, from the smallest overview where there is one: one block
+        // decoded (a 5 x 5 sample decodes up to 25, 0.03 s of a run's
+        // start on a 5000 x 5000 DEFLATE GeoTIFF).
+        read_sample(&band, (1, 1), path)?;
         let mut warnings = Vec::new();
         let srs = match dem_crs {
             Some(def) => {
@@ -341,13 +328,24 @@ impl DemInfo {
                 .to_wkt()
                 .map_err(|e| bad_input(Input::Dem, path, format!("cannot write its CRS as WKT: {e}")))?,
             crs_name: crs::describe(&srs),
-            cells_hash,
             warnings,
             tiles: None,
             cache: std::sync::Arc::new(TileCache::new(DEFAULT_TILE_CACHE)),
             artefacts: Default::default(),
             block_sums: None,
         })
+    }
+
+    /// A 5 x 5 sample of its cells over the whole raster, hashed: with its
+    /// size, transform and CRS, what tells this DEM from another (a shard
+    /// keeps it, `runout merge` checks that the shards read the same).
+    pub fn cells_hash(&self) -> Result<u64, InputError> {
+        let ds = open_dataset(&self.path)?;
+        let band = ds.rasterband(1).map_err(|_| bad_input(Input::Dem, &self.path, "has no raster band"))?;
+        let sample = read_sample(&band, (5, 5), &self.path)?;
+        let mut cells = crate::outcome::StableHasher::new();
+        sample.iter().for_each(|v| cells.write_f64(*v));
+        Ok(cells.finish())
     }
 
     /// The DEM's elevations' range (m), from GDAL's approximate statistics
@@ -372,6 +370,21 @@ impl DemInfo {
         let (y0, y1) = (g.origin_y, g.origin_y + g.cell_y * g.rows as f64);
         (x0.min(x1), y0.min(y1), x0.max(x1), y0.max(y1))
     }
+}
+
+/// The whole raster read at `size` cells (nearest neighbour: GDAL takes
+/// them from the smallest overview where there is one, a request or two
+/// for a cloud-optimised GeoTIFF on a server).
+fn read_sample(band: &gdal::raster::RasterBand, size: (usize, usize), path: &str) -> Result<Vec<f64>, InputError> {
+    let (cols, rows) = band.size();
+    let sample = band.read_as::<f64>((0, 0), (cols, rows), size, None).map_err(|e| {
+        bad_input(
+            Input::Dem,
+            path,
+            format!("its cells cannot be read{}: check the files it refers to", super::gdal_reason(&e)),
+        )
+    })?;
+    Ok(sample.into_shape_and_vec().1)
 }
 
 fn open_dataset(path: &str) -> Result<Dataset, InputError> {
@@ -503,6 +516,34 @@ mod tests {
 
     fn tile(v: f64) -> Arc<Cells> {
         Arc::new(Cells::F64(vec![v; 1000]))
+    }
+
+    /// A 10 x 10 DEM in memory (GDAL's /vsimem/), cell (col, row) at
+    /// 1000 + 10 row + col, with `changed` raised 5 m.
+    fn small_dem(name: &str, changed: Option<(usize, usize)>) -> String {
+        let path = format!("/vsimem/runout-test/{name}-{}.tif", std::process::id());
+        let driver = gdal::DriverManager::get_driver_by_name("GTiff").unwrap();
+        let mut ds = driver.create_with_band_type::<f64, _>(&path, 10, 10, 1).unwrap();
+        ds.set_geo_transform(&[500_000.0, 10.0, 0.0, 5_200_000.0, 0.0, -10.0]).unwrap();
+        ds.set_spatial_ref(&SpatialRef::from_epsg(32632).unwrap()).unwrap();
+        let z =
+            (0..100).map(|i| 1000.0 + i as f64 + if changed == Some((i % 10, i / 10)) { 5.0 } else { 0.0 }).collect();
+        ds.rasterband(1).unwrap().write((0, 0), (10, 10), &mut gdal::raster::Buffer::new((10, 10), z)).unwrap();
+        path
+    }
+
+    /// The hash that tells one DEM from another follows GDAL's 5 x 5
+    /// nearest-neighbour sample: on 10 x 10 cells, cells 1, 3, 5, 7 and 9
+    /// of each row and column ((i + 0.5) x 2). A sampled cell changed
+    /// changes it, a cell between them does not.
+    #[test]
+    fn the_cells_hash_follows_the_sampled_cells() {
+        let hash = |name, changed| DemInfo::open(&small_dem(name, changed), None).unwrap().cells_hash().unwrap();
+        let same = hash("same", None);
+        assert_eq!(hash("same-again", None), same);
+        assert_ne!(hash("sampled", Some((3, 7))), same);
+        assert_eq!(hash("between", Some((0, 0))), same);
+        assert_eq!(hash("between-2", Some((4, 9))), same);
     }
 
     /// Room for two tiles of 8000 bytes: the least recently used goes.

@@ -482,6 +482,12 @@ impl<'a> RunWriter<'a> {
         }
     }
 
+    /// The DEM's elevation range for the project's colours (`RunFacts`),
+    /// where it was read beside the paths.
+    pub fn set_elevation(&mut self, range: Option<(f64, f64)>) {
+        self.facts.elevation = range;
+    }
+
     /// Closes every file and writes what needs the whole run: the styles,
     /// the QGIS project and the report's summary.
     pub fn finish(self) -> Result<(), OutputError> {
