@@ -168,7 +168,11 @@ fn make_paths(cells: usize, count: usize, terrain: &Terrain, rng: &mut Rng) -> V
             // Far enough past beta for the p = 0.99 run-out (about half of X_beta).
             let end = (c.x_beta + rng.range(1500.0, 2000.0)).clamp(start + 2000.0, start + 5000.0).min(COLUMN - 50.0);
             let u0 = k as f64 * COLUMN;
-            let bend = rng.range(-60.0, 60.0);
+            // Neighbours never meet: each bends by under 0.4 of the spacing
+            // (60 m at most), so that no two paths cross and no split point
+            // lies nearer another path than its own.
+            let reach = (0.4 * spacing).min(60.0);
+            let bend = rng.range(-reach, reach);
             let pts: Vec<(f64, f64)> = (0..=16)
                 .map(|i| {
                     let t = i as f64 / 16.0;
