@@ -37,7 +37,7 @@ pub const GDAL_DATA_REL: &str = "share/gdal";
 /// database cannot be found (CRS look-ups would then fail).
 pub fn init() -> Option<String> {
     sqlite_without_memory_statistics();
-    set_defaults();
+    set_network_defaults();
     if BUNDLED {
         set_ca_bundle();
         if std::env::var_os("GDAL_DATA").is_none() {
@@ -73,25 +73,8 @@ pub const NETWORK_DEFAULTS: [(&str, &str, &str); 4] = [
     ("GDAL_HTTP_RETRY_DELAY", "1", "seconds before the first retry"),
 ];
 
-/// How GDAL reads an uncompressed GeoTIFF DEM, where the user has not
-/// said: straight from the file into runout's tiles rather than through
-/// GDAL's block cache (GDAL's own "direct I/O": compressed files and
-/// sparse blocks take the usual path). The same cells either way; on a
-/// striped 5000 x 5000 DEM of 100 MB, 200 paths took 0.29 to 0.30 s and
-/// 130 MiB against 0.34 to 0.35 s and 251 MiB (2 cores, bundled build),
-/// the cache no longer holding every row the paths cross.
-pub const READ_DEFAULTS: [(&str, &str, &str); 1] =
-    [("GTIFF_DIRECT_IO", "YES", "uncompressed GeoTIFF cells read straight from the file")];
-
-fn set_defaults() {
-    set_unless_given(&NETWORK_DEFAULTS);
-    set_unless_given(&READ_DEFAULTS);
-}
-
-/// Each option to its value, unless the environment sets it (GDAL reads
-/// its options from the environment too; the user's wins).
-fn set_unless_given(options: &[(&str, &str, &str)]) {
-    for (name, value, _) in options {
+fn set_network_defaults() {
+    for (name, value, _) in NETWORK_DEFAULTS {
         if std::env::var_os(name).is_none() {
             let _ = gdal::config::set_config_option(name, value);
         }
@@ -325,9 +308,9 @@ mod tests {
     }
 
     #[test]
-    fn the_network_waits_are_bounded_and_direct_io_on_unless_the_user_says() {
-        set_defaults();
-        for (name, value, _) in NETWORK_DEFAULTS.into_iter().chain(READ_DEFAULTS) {
+    fn the_network_waits_are_bounded_unless_the_user_says() {
+        set_network_defaults();
+        for (name, value, _) in NETWORK_DEFAULTS {
             let set = gdal::config::get_config_option(name, "").unwrap();
             match std::env::var(name) {
                 Ok(theirs) => assert_eq!(set, "", "{name}: the user's {theirs} is GDAL's to read"),

@@ -38,15 +38,34 @@ pub fn gdal_reason(e: &gdal::errors::GdalError) -> String {
     }
 }
 
+/// GDAL's network file systems.
+const NETWORK_FILE_SYSTEMS: [&str; 8] =
+    ["/vsicurl", "/vsis3", "/vsigs", "/vsiaz", "/vsiadls", "/vsioss", "/vsiswift", "/vsiwebhdfs"];
+
+/// A source GDAL reads over the network: on one of its network file
+/// systems (also inside another, `/vsizip//vsicurl/...`), or a URL, which
+/// GDAL reads through `/vsicurl/`.
+///
+/// ```
+/// use runout::io::input::on_network;
+/// assert!(on_network("/vsicurl/https://example.org/dem.tif"));
+/// assert!(on_network("/vsizip//vsis3/bucket/dems.zip/dem.tif"));
+/// assert!(on_network("https://example.org/dem.tif"));
+/// assert!(!on_network("/data/dem.tif") && !on_network("/vsimem/dem.tif") && !on_network("C:\\dems\\dem.tif"));
+/// ```
+pub fn on_network(source: &str) -> bool {
+    NETWORK_FILE_SYSTEMS.iter().any(|n| source.contains(n))
+        || ["http://", "https://", "ftp://"].iter().any(|p| source.starts_with(p))
+}
+
 /// A network source (`/vsicurl/`, `/vsis3/`, ...) whose server could not
 /// be reached or did not answer, by GDAL's words.
 pub fn unreachable(source: &str, gdal_words: &str) -> bool {
-    let network = ["/vsicurl", "/vsis3", "/vsigs", "/vsiaz", "/vsiadls", "/vsioss", "/vsiswift", "/vsiwebhdfs"];
     let words = gdal_words.to_ascii_lowercase();
     // HTTP code 0: no answer at all (curl gave up: a time-out, a refused
     // connection, a host that does not resolve).
     let no_answer = words.contains("http response code") && words.trim_end_matches(')').trim_end().ends_with(": 0");
-    network.iter().any(|n| source.starts_with(n))
+    on_network(source)
         && (no_answer
             || ["timed out", "couldn't connect", "could not connect", "resolve host", "connection refused"]
                 .iter()
