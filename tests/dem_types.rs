@@ -91,3 +91,45 @@ fn float32_and_scaled_integer_dems_give_the_float64_results() {
     let rows = read_csv(&d.join("out-f32.tif/paths.csv"));
     assert!(rows.iter().all(|r| r["status"] == "ok"), "{rows:?}");
 }
+
+/// An ESRI ASCII grid (a text grid, which GDAL reads from its top for
+/// every row) gives the results of the GeoTIFF it was made from, byte for
+/// byte: runout reads it once into a tiled copy in the temporary folder,
+/// says so, and leaves nothing there after the run.
+#[test]
+fn an_ascii_grid_gives_the_geotiffs_results_through_one_copy_that_goes() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let feats: Vec<LineFeature> = (0..4)
+        .map(|i| line(&format!("p{i}"), &[(12.0, 30.0 + 300.0 * i as f64), (2300.0, 40.0 + 300.0 * i as f64)]))
+        .collect();
+    write_lines(&d.join("paths.gpkg"), Some(EPSG), &feats);
+    write(&d.join("f32.tif"), cells(z).into_iter().map(|v| v as f32).collect(), None);
+    // Nine significant digits: every 32-bit float as written reads back the same.
+    let tif = gdal::Dataset::open(d.join("f32.tif")).unwrap();
+    let asc = DriverManager::get_driver_by_name("AAIGrid").unwrap();
+    let options = gdal::raster::RasterCreationOptions::from_iter(["SIGNIFICANT_DIGITS=9"]);
+    tif.create_copy(&asc, d.join("dem.asc"), &options).unwrap();
+    drop(tif);
+    let tmp = d.join("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    let (out, dem, paths) = (d.join("out-dem.asc"), d.join("dem.asc"), d.join("paths.gpkg"));
+    let args = ["--dem", s(&dem), "--paths", s(&paths), "--p", "0.5,0.9,0.99", "--plots", "false"];
+    let r = run_env(&out, &args, &[("TMPDIR", s(&tmp))]);
+    assert!(r.code == 0 || r.code == 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("is a text grid (AAIGrid)") && r.stderr.contains("gdal_translate -co TILED=YES"),
+        "{}",
+        r.stderr
+    );
+    assert_eq!(std::fs::read_dir(&tmp).unwrap().count(), 0, "the tiled copy is gone after the run");
+    let tif = results(d, "f32.tif");
+    for (name, bytes) in &tif {
+        assert!(
+            std::fs::read(out.join(name)).unwrap() == *bytes,
+            "{name}: the ASCII grid's differs from the GeoTIFF's"
+        );
+    }
+    let rows = read_csv(&out.join("paths.csv"));
+    assert!(rows.iter().all(|r| r["status"] == "ok"), "{rows:?}");
+}

@@ -144,7 +144,17 @@ impl ArtefactTally {
 /// What is known of the DEM once opened; shared by all workers.
 #[derive(Debug, Clone)]
 pub struct DemInfo {
+    /// The DEM as given (a mosaic of tiles: their VRT in memory).
     pub path: String,
+    /// What GDAL reads the cells from: `path`, or a text grid's tiled copy.
+    source: String,
+    /// A text grid's tiled copy: held, never read, so that its folder is
+    /// removed with the last handle on the DEM.
+    _copy: Option<std::sync::Arc<tempfile::TempDir>>,
+    /// A text grid's elevation range, read from the grid itself as it was
+    /// copied: GDAL's approximate statistics sample a file's own blocks
+    /// (a text grid's rows), so the copy's tiles would give other figures.
+    text_grid_range: Option<Option<(f64, f64)>>,
     pub geometry: GridGeometry,
     pub nodata: Option<f64>,
     scale: f64,
@@ -277,13 +287,18 @@ impl DemInfo {
             ));
         }
         let band = ds.rasterband(1).map_err(|_| bad_input(Input::Dem, path, "has no raster band"))?;
+        let driver = ds.driver().short_name();
+        let text_grid = TEXT_GRIDS.contains(&driver.as_str());
         // A cell read now: a DEM whose cells cannot be read at all (a VRT
         // whose source is missing) stops the run before anything is
         // written, rather than failing every path. One cell, the raster's
         // centre, from the smallest overview where there is one: one block
         // decoded (a 5 x 5 sample decodes up to 25, 0.03 s of a run's
-        // start on a 5000 x 5000 DEFLATE GeoTIFF).
-        read_sample(&band, (1, 1), path)?;
+        // start on a 5000 x 5000 DEFLATE GeoTIFF). A text grid's copy
+        // below reads every cell.
+        if !text_grid {
+            read_sample(&band, (1, 1), path)?;
+        }
         let mut warnings = Vec::new();
         let srs = match dem_crs {
             Some(def) => {
@@ -309,8 +324,25 @@ impl DemInfo {
             })?,
         };
         check_metric(&srs, path)?;
+        let mut text_range = None;
+        let (source, copy) = if text_grid {
+            let started = std::time::Instant::now();
+            let (source, copy) = tiled_copy(&ds, path)?;
+            text_range = Some(approx_range(&band, band.scale().unwrap_or(1.0), band.offset().unwrap_or(0.0)));
+            warnings.push(format!(
+                "DEM {path} is a text grid ({driver}), which GDAL reads from its top for every row: its cells were read once into a tiled GeoTIFF in the temporary folder ({:.1} s); \
+                 convert it once with `gdal_translate -co TILED=YES -co COMPRESS=DEFLATE {path} dem.tif` and give dem.tif",
+                started.elapsed().as_secs_f64()
+            ));
+            (source, Some(std::sync::Arc::new(copy)))
+        } else {
+            (path.to_string(), None)
+        };
         Ok(DemInfo {
             path: path.to_string(),
+            source,
+            _copy: copy,
+            text_grid_range: text_range,
             geometry: GridGeometry { origin_x: gt[0], origin_y: gt[3], cell_x: gt[1], cell_y: gt[5], cols, rows },
             nodata: band.no_data_value(),
             scale: band.scale().unwrap_or(1.0),
@@ -340,7 +372,7 @@ impl DemInfo {
     /// size, transform and CRS, what tells this DEM from another (a shard
     /// keeps it, `runout merge` checks that the shards read the same).
     pub fn cells_hash(&self) -> Result<u64, InputError> {
-        let ds = open_dataset(&self.path)?;
+        let ds = open_dataset(&self.source)?;
         let band = ds.rasterband(1).map_err(|_| bad_input(Input::Dem, &self.path, "has no raster band"))?;
         let sample = read_sample(&band, (5, 5), &self.path)?;
         let mut cells = crate::outcome::StableHasher::new();
@@ -352,11 +384,11 @@ impl DemInfo {
     /// (an overview, or a sample of its blocks; nothing is written beside
     /// the DEM): the map's colours. None where GDAL cannot tell it.
     pub fn elevation_range(&self) -> Option<(f64, f64)> {
-        let ds = open_dataset(&self.path).ok()?;
-        let band = ds.rasterband(1).ok()?;
-        let m = band.compute_raster_min_max(true).ok()?;
-        let (lo, hi) = (m.min * self.scale + self.offset, m.max * self.scale + self.offset);
-        (lo.is_finite() && hi.is_finite() && hi > lo).then_some((lo, hi))
+        if let Some(range) = self.text_grid_range {
+            return range;
+        }
+        let ds = open_dataset(&self.source).ok()?;
+        approx_range(&ds.rasterband(1).ok()?, self.scale, self.offset)
     }
 
     pub fn srs(&self) -> SpatialRef {
@@ -370,6 +402,49 @@ impl DemInfo {
         let (y0, y1) = (g.origin_y, g.origin_y + g.cell_y * g.rows as f64);
         (x0.min(x1), y0.min(y1), x0.max(x1), y0.max(y1))
     }
+}
+
+/// GDAL's drivers of text grids, which find a row by reading the rows
+/// before it: every handle on the file (the workers', the elevation
+/// range's) parsed it again from the top. 200 paths over a 5000 x 5000
+/// ESRI ASCII grid took 13 s and 23 s of CPU on 2 cores, against 0.3 s
+/// for the same cells in a GeoTIFF.
+const TEXT_GRIDS: [&str; 3] = ["AAIGrid", "GRASSASCIIGrid", "XYZ"];
+
+/// The cells of `ds` (the DEM `path`) copied, in one pass, into a tiled
+/// GeoTIFF of runout's tile size in a folder of its own in the temporary
+/// folder: the same cells, nodata, scale and offset (GDAL's CreateCopy),
+/// read as any tiled GeoTIFF.
+fn tiled_copy(ds: &Dataset, path: &str) -> Result<(String, tempfile::TempDir), InputError> {
+    let failed = |what: String| {
+        bad_input(
+            Input::Dem,
+            path,
+            format!(
+                "could not be copied into a tiled GeoTIFF in {}{what}: check the file, and the room in the temporary folder (TMPDIR)",
+                std::env::temp_dir().display()
+            ),
+        )
+    };
+    let dir = tempfile::Builder::new().prefix("runout-dem-").tempdir().map_err(|e| failed(format!(" ({e})")))?;
+    let copy = dir.path().join("dem.tif");
+    let driver = gdal::DriverManager::get_driver_by_name("GTiff").map_err(|e| failed(super::gdal_reason(&e)))?;
+    let options = gdal::raster::RasterCreationOptions::from_iter([
+        "TILED=YES".to_string(),
+        format!("BLOCKXSIZE={TILE}"),
+        format!("BLOCKYSIZE={TILE}"),
+        "BIGTIFF=IF_SAFER".to_string(),
+    ]);
+    ds.create_copy(&driver, &copy, &options).map_err(|e| failed(super::gdal_reason(&e)))?;
+    Ok((copy.to_string_lossy().into_owned(), dir))
+}
+
+/// GDAL's approximate range of `band`'s cells, scaled and offset: None
+/// where it cannot tell one.
+fn approx_range(band: &gdal::raster::RasterBand, scale: f64, offset: f64) -> Option<(f64, f64)> {
+    let m = band.compute_raster_min_max(true).ok()?;
+    let (lo, hi) = (m.min * scale + offset, m.max * scale + offset);
+    (lo.is_finite() && hi.is_finite() && hi > lo).then_some((lo, hi))
 }
 
 /// The whole raster read at `size` cells (nearest neighbour: GDAL takes
@@ -461,7 +536,7 @@ pub struct DemReader {
 
 impl DemReader {
     pub fn open(info: &DemInfo) -> Result<DemReader, InputError> {
-        Ok(DemReader { info: info.clone(), ds: open_dataset(&info.path)? })
+        Ok(DemReader { info: info.clone(), ds: open_dataset(&info.source)? })
     }
 
     pub fn info(&self) -> &DemInfo {
