@@ -64,14 +64,19 @@ fn results(d: &Path, dem: &str) -> Vec<(String, Vec<u8>)> {
         .collect()
 }
 
+/// paths.gpkg in `d`: `count` paths down the slope, `spacing` m apart.
+fn write_paths(d: &Path, count: usize, spacing: f64) {
+    let feats: Vec<LineFeature> = (0..count)
+        .map(|i| line(&format!("p{i}"), &[(12.0, 30.0 + spacing * i as f64), (2300.0, 40.0 + spacing * i as f64)]))
+        .collect();
+    write_lines(&d.join("paths.gpkg"), Some(EPSG), &feats);
+}
+
 #[test]
 fn float32_and_scaled_integer_dems_give_the_float64_results() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let feats: Vec<LineFeature> = (0..8)
-        .map(|i| line(&format!("p{i}"), &[(12.0, 30.0 + 170.0 * i as f64), (2300.0, 40.0 + 170.0 * i as f64)]))
-        .collect();
-    write_lines(&d.join("paths.gpkg"), Some(EPSG), &feats);
+    write_paths(d, 8, 170.0);
     // Values a 32-bit float holds exactly, as Float32 and as Float64.
     let exact: Vec<f64> = cells(z).into_iter().map(|v| v as f32 as f64).collect();
     write(&d.join("f32.tif"), exact.iter().map(|&v| v as f32).collect(), None);
@@ -100,10 +105,7 @@ fn float32_and_scaled_integer_dems_give_the_float64_results() {
 fn an_ascii_grid_gives_the_geotiffs_results_through_one_copy_that_goes() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let feats: Vec<LineFeature> = (0..4)
-        .map(|i| line(&format!("p{i}"), &[(12.0, 30.0 + 300.0 * i as f64), (2300.0, 40.0 + 300.0 * i as f64)]))
-        .collect();
-    write_lines(&d.join("paths.gpkg"), Some(EPSG), &feats);
+    write_paths(d, 4, 300.0);
     write(&d.join("f32.tif"), cells(z).into_iter().map(|v| v as f32).collect(), None);
     // Nine significant digits: every 32-bit float as written reads back the same.
     let tif = gdal::Dataset::open(d.join("f32.tif")).unwrap();
