@@ -750,6 +750,19 @@ fn a_dem_that_cannot_serve_is_fatal_before_anything_is_written() {
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(r.stderr.contains("has 3 bands, and a DEM has one"), "{}", r.stderr);
     assert_eq!(snapshot(&f.p("out")), before);
+    // A text grid, read through a tiled copy, with no temporary folder to
+    // put it in: the folder is named, and TMPDIR.
+    let asc = gdal::DriverManager::get_driver_by_name("AAIGrid").unwrap();
+    dem.create_copy(&asc, f.p("dem.asc"), &gdal::raster::RasterCreationOptions::new()).unwrap();
+    let missing = f.p("no-such-tmp");
+    let mut env = f.env.clone();
+    env.push(("TMPDIR", missing.to_str().unwrap()));
+    let r = run_env(&f.p("out"), &["--dem", &f.s("dem.asc"), "--paths", &f.s("paths.gpkg")], &env);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    let words =
+        format!("error: DEM {}: could not be copied into a tiled GeoTIFF in {}", f.s("dem.asc"), missing.display());
+    assert!(r.stderr.contains(&words) && r.stderr.contains("(TMPDIR)"), "{}", r.stderr);
+    assert_eq!(snapshot(&f.p("out")), before);
     no_leftovers(f.dir.path());
 }
 
