@@ -324,31 +324,31 @@ impl DemInfo {
             })?,
         };
         check_metric(&srs, path)?;
-        let mut text_range = None;
-        let (source, copy) = if text_grid {
+        let (scale, offset) = (band.scale().unwrap_or(1.0), band.offset().unwrap_or(0.0));
+        let (source, copy, text_grid_range) = if text_grid {
             let started = std::time::Instant::now();
             let (source, copy) = tiled_copy(&ds, path)?;
-            text_range = Some(approx_range(&band, band.scale().unwrap_or(1.0), band.offset().unwrap_or(0.0)));
+            let range = approx_range(&band, scale, offset);
             warnings.push(format!(
                 "DEM {path} is a text grid ({driver}), which GDAL reads from its top for every row: its cells were read once into a tiled GeoTIFF in the temporary folder ({:.1} s); \
                  convert it once with `gdal_translate -co TILED=YES -co COMPRESS=DEFLATE {path} dem.tif` and give dem.tif",
                 started.elapsed().as_secs_f64()
             ));
-            (source, Some(std::sync::Arc::new(copy)))
+            (source, Some(std::sync::Arc::new(copy)), Some(range))
         } else {
-            (path.to_string(), None)
+            (path.to_string(), None, None)
         };
         Ok(DemInfo {
             path: path.to_string(),
             source,
             _copy: copy,
-            text_grid_range: text_range,
+            text_grid_range,
             geometry: GridGeometry { origin_x: gt[0], origin_y: gt[3], cell_x: gt[1], cell_y: gt[5], cols, rows },
             nodata: band.no_data_value(),
-            scale: band.scale().unwrap_or(1.0),
-            offset: band.offset().unwrap_or(0.0),
-            f32_exact: band.scale().unwrap_or(1.0) == 1.0
-                && band.offset().unwrap_or(0.0) == 0.0
+            scale,
+            offset,
+            f32_exact: scale == 1.0
+                && offset == 0.0
                 && matches!(
                     band.band_type(),
                     gdal::raster::GdalDataType::Float32
