@@ -475,7 +475,7 @@ fn shards_and_merge(dem: &Path, paths: &Path, split: &Path, dir: &Path, whole: &
     // leaves no folder: said, not a panic.
     let same = ["paths.csv", "runout.csv", "speeds.csv", "profiles.csv", "runout.gpkg", "report.html"]
         .iter()
-        .all(|f| matches!((std::fs::read(whole.join(f)), std::fs::read(merged.join(f))), (Ok(a), Ok(b)) if a == b));
+        .all(|f| matches!((std::fs::read(whole.join(f)), std::fs::read(merged.join(f))), (Ok(a), Ok(b)) if untimed(&a) == untimed(&b)));
     if !merged.exists() {
         println!(
             "the merge wrote nothing: {}",
@@ -600,9 +600,10 @@ fn main() {
         if count == largest {
             let (one, two) = (times[0].1, times[1].1);
             println!("speed-up on 2 threads: {:.2} times", one / two);
-            let same = ["paths.csv", "runout.csv", "speeds.csv", "runout.gpkg", "report.html"]
-                .iter()
-                .all(|f| std::fs::read(times[0].2.join(f)).unwrap() == std::fs::read(times[1].2.join(f)).unwrap());
+            let same = ["paths.csv", "runout.csv", "speeds.csv", "runout.gpkg", "report.html"].iter().all(|f| {
+                untimed(&std::fs::read(times[0].2.join(f)).unwrap())
+                    == untimed(&std::fs::read(times[1].2.join(f)).unwrap())
+            });
             println!("outputs identical with 1 and 2 threads: {same}");
             let (read_s, blocks) = read_touched_blocks(&dem, paths);
             let bytes = folder_bytes(out);
@@ -628,5 +629,19 @@ fn main() {
     println!("time per path (2 threads) by path count, linear if equal: {}", line.join(", "));
     if std::env::var_os("RUNOUT_BENCH_KEEP").is_some() {
         println!("kept in {}", dir_path.display());
+    }
+}
+
+/// A file's bytes without report.html's run time (the one row that two
+/// runs of the same inputs do not share).
+fn untimed(bytes: &[u8]) -> Vec<u8> {
+    let head: &[u8] = b"<tr><th class=\"t\">run at (UTC)</th><td class=\"t\">";
+    match bytes.windows(head.len()).position(|w| w == head) {
+        Some(at) => {
+            let from = at + head.len();
+            let to = from + bytes[from..].windows(5).position(|w| w == b"</td>").unwrap_or(0);
+            [&bytes[..from], &bytes[to..]].concat()
+        }
+        None => bytes.to_vec(),
     }
 }

@@ -2,9 +2,9 @@
 <qgis version="3.22.0" styleCategories="Symbology|Labeling" labelsEnabled="0">
   <renderer-v2 type="categorizedSymbol" attr="class_index" symbollevels="0" enableorderby="0" forceraster="0">
     <categories>
-      <category value="0" symbol="0" label="yellow (0-3 kPa)" render="true"/>
-      <category value="1" symbol="1" label="blue (3-30 kPa)" render="true"/>
-      <category value="2" symbol="2" label="red (30+ kPa)" render="true"/>
+      <category value="0" symbol="0" label="0-3 kPa" render="true"/>
+      <category value="1" symbol="1" label="3-30 kPa" render="true"/>
+      <category value="2" symbol="2" label="30+ kPa" render="true"/>
     </categories>
     <symbols>
       <symbol type="line" name="0" alpha="1" clip_to_extent="1" force_rhr="0">

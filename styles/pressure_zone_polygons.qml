@@ -3,29 +3,29 @@
   <renderer-v2 type="RuleRenderer" symbollevels="0" enableorderby="0" forceraster="0">
     <rules key="root">
       <rule key="s0" label="p=0.5" filter="&quot;scenario&quot; = &apos;p=0.5&apos;" checkstate="0">
-        <rule key="s0c0" symbol="0" label="yellow (0-3 kPa)" filter="&quot;class_index&quot; = 0"/>
-        <rule key="s0c1" symbol="1" label="blue (3-30 kPa)" filter="&quot;class_index&quot; = 1"/>
-        <rule key="s0c2" symbol="2" label="red (30+ kPa)" filter="&quot;class_index&quot; = 2"/>
+        <rule key="s0c0" symbol="0" label="0-3 kPa" filter="&quot;class_index&quot; = 0"/>
+        <rule key="s0c1" symbol="1" label="3-30 kPa" filter="&quot;class_index&quot; = 1"/>
+        <rule key="s0c2" symbol="2" label="30+ kPa" filter="&quot;class_index&quot; = 2"/>
       </rule>
       <rule key="s1" label="p=0.8" filter="&quot;scenario&quot; = &apos;p=0.8&apos;" checkstate="0">
-        <rule key="s1c0" symbol="3" label="yellow (0-3 kPa)" filter="&quot;class_index&quot; = 0"/>
-        <rule key="s1c1" symbol="4" label="blue (3-30 kPa)" filter="&quot;class_index&quot; = 1"/>
-        <rule key="s1c2" symbol="5" label="red (30+ kPa)" filter="&quot;class_index&quot; = 2"/>
+        <rule key="s1c0" symbol="3" label="0-3 kPa" filter="&quot;class_index&quot; = 0"/>
+        <rule key="s1c1" symbol="4" label="3-30 kPa" filter="&quot;class_index&quot; = 1"/>
+        <rule key="s1c2" symbol="5" label="30+ kPa" filter="&quot;class_index&quot; = 2"/>
       </rule>
       <rule key="s2" label="p=0.9" filter="&quot;scenario&quot; = &apos;p=0.9&apos;" checkstate="0">
-        <rule key="s2c0" symbol="6" label="yellow (0-3 kPa)" filter="&quot;class_index&quot; = 0"/>
-        <rule key="s2c1" symbol="7" label="blue (3-30 kPa)" filter="&quot;class_index&quot; = 1"/>
-        <rule key="s2c2" symbol="8" label="red (30+ kPa)" filter="&quot;class_index&quot; = 2"/>
+        <rule key="s2c0" symbol="6" label="0-3 kPa" filter="&quot;class_index&quot; = 0"/>
+        <rule key="s2c1" symbol="7" label="3-30 kPa" filter="&quot;class_index&quot; = 1"/>
+        <rule key="s2c2" symbol="8" label="30+ kPa" filter="&quot;class_index&quot; = 2"/>
       </rule>
       <rule key="s3" label="p=0.95" filter="&quot;scenario&quot; = &apos;p=0.95&apos;" checkstate="0">
-        <rule key="s3c0" symbol="9" label="yellow (0-3 kPa)" filter="&quot;class_index&quot; = 0"/>
-        <rule key="s3c1" symbol="10" label="blue (3-30 kPa)" filter="&quot;class_index&quot; = 1"/>
-        <rule key="s3c2" symbol="11" label="red (30+ kPa)" filter="&quot;class_index&quot; = 2"/>
+        <rule key="s3c0" symbol="9" label="0-3 kPa" filter="&quot;class_index&quot; = 0"/>
+        <rule key="s3c1" symbol="10" label="3-30 kPa" filter="&quot;class_index&quot; = 1"/>
+        <rule key="s3c2" symbol="11" label="30+ kPa" filter="&quot;class_index&quot; = 2"/>
       </rule>
       <rule key="s4" label="p=0.99" filter="&quot;scenario&quot; = &apos;p=0.99&apos;">
-        <rule key="s4c0" symbol="12" label="yellow (0-3 kPa)" filter="&quot;class_index&quot; = 0"/>
-        <rule key="s4c1" symbol="13" label="blue (3-30 kPa)" filter="&quot;class_index&quot; = 1"/>
-        <rule key="s4c2" symbol="14" label="red (30+ kPa)" filter="&quot;class_index&quot; = 2"/>
+        <rule key="s4c0" symbol="12" label="0-3 kPa" filter="&quot;class_index&quot; = 0"/>
+        <rule key="s4c1" symbol="13" label="3-30 kPa" filter="&quot;class_index&quot; = 1"/>
+        <rule key="s4c2" symbol="14" label="30+ kPa" filter="&quot;class_index&quot; = 2"/>
       </rule>
     </rules>
     <symbols>

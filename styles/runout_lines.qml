@@ -23,6 +23,11 @@
                 <Option name="expression" type="QString" value="CASE WHEN (attribute(@atlas_feature, &apos;kind&apos;) = &apos;path&apos; AND attribute($currentfeature, &apos;kind&apos;) IS NULL AND &quot;path_id&quot; IS NOT attribute(@atlas_feature, &apos;path_id&apos;)) THEN &apos;165,165,165,140&apos; ELSE &apos;0,170,130,255&apos; END"/>
                 <Option name="type" type="int" value="3"/>
               </Option>
+              <Option name="outlineStyle" type="Map">
+                <Option name="active" type="bool" value="true"/>
+                <Option name="expression" type="QString" value="CASE WHEN &quot;standing&quot; &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
+                <Option name="type" type="int" value="3"/>
+              </Option>
               </Option>
               <Option name="type" type="QString" value="collection"/>
             </Option>
@@ -41,6 +46,11 @@
               <Option name="outlineColor" type="Map">
                 <Option name="active" type="bool" value="true"/>
                 <Option name="expression" type="QString" value="CASE WHEN (attribute(@atlas_feature, &apos;kind&apos;) = &apos;path&apos; AND attribute($currentfeature, &apos;kind&apos;) IS NULL AND &quot;path_id&quot; IS NOT attribute(@atlas_feature, &apos;path_id&apos;)) THEN &apos;165,165,165,140&apos; ELSE &apos;0,130,190,255&apos; END"/>
+                <Option name="type" type="int" value="3"/>
+              </Option>
+              <Option name="outlineStyle" type="Map">
+                <Option name="active" type="bool" value="true"/>
+                <Option name="expression" type="QString" value="CASE WHEN &quot;standing&quot; &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
                 <Option name="type" type="int" value="3"/>
               </Option>
               </Option>
@@ -63,6 +73,11 @@
                 <Option name="expression" type="QString" value="CASE WHEN (attribute(@atlas_feature, &apos;kind&apos;) = &apos;path&apos; AND attribute($currentfeature, &apos;kind&apos;) IS NULL AND &quot;path_id&quot; IS NOT attribute(@atlas_feature, &apos;path_id&apos;)) THEN &apos;165,165,165,140&apos; ELSE &apos;130,50,170,255&apos; END"/>
                 <Option name="type" type="int" value="3"/>
               </Option>
+              <Option name="outlineStyle" type="Map">
+                <Option name="active" type="bool" value="true"/>
+                <Option name="expression" type="QString" value="CASE WHEN &quot;standing&quot; &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
+                <Option name="type" type="int" value="3"/>
+              </Option>
               </Option>
               <Option name="type" type="QString" value="collection"/>
             </Option>
@@ -81,6 +96,11 @@
               <Option name="outlineColor" type="Map">
                 <Option name="active" type="bool" value="true"/>
                 <Option name="expression" type="QString" value="CASE WHEN (attribute(@atlas_feature, &apos;kind&apos;) = &apos;path&apos; AND attribute($currentfeature, &apos;kind&apos;) IS NULL AND &quot;path_id&quot; IS NOT attribute(@atlas_feature, &apos;path_id&apos;)) THEN &apos;165,165,165,140&apos; ELSE &apos;90,0,110,255&apos; END"/>
+                <Option name="type" type="int" value="3"/>
+              </Option>
+              <Option name="outlineStyle" type="Map">
+                <Option name="active" type="bool" value="true"/>
+                <Option name="expression" type="QString" value="CASE WHEN &quot;standing&quot; &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
                 <Option name="type" type="int" value="3"/>
               </Option>
               </Option>
@@ -103,6 +123,11 @@
                 <Option name="expression" type="QString" value="CASE WHEN (attribute(@atlas_feature, &apos;kind&apos;) = &apos;path&apos; AND attribute($currentfeature, &apos;kind&apos;) IS NULL AND &quot;path_id&quot; IS NOT attribute(@atlas_feature, &apos;path_id&apos;)) THEN &apos;165,165,165,140&apos; ELSE &apos;30,0,50,255&apos; END"/>
                 <Option name="type" type="int" value="3"/>
               </Option>
+              <Option name="outlineStyle" type="Map">
+                <Option name="active" type="bool" value="true"/>
+                <Option name="expression" type="QString" value="CASE WHEN &quot;standing&quot; &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
+                <Option name="type" type="int" value="3"/>
+              </Option>
               </Option>
               <Option name="type" type="QString" value="collection"/>
             </Option>
@@ -116,11 +141,11 @@
   </renderer-v2>
   <labeling type="simple">
     <settings calloutType="simple">
-      <text-style fieldName="replace(&quot;scenario&quot;, &apos;=&apos;, &apos; &apos;) || &apos; · &apos; || format_number(&quot;alpha_deg&quot;, 1) || &apos;°&apos;" isExpression="1" fontSize="8" fontSizeUnit="Point" textColor="35,35,35,255" textOpacity="1">
+      <text-style fieldName="replace(&quot;scenario&quot;, &apos;=&apos;, &apos; &apos;) || &apos; · α = &apos; || format_number(&quot;alpha_deg&quot;, 1) || &apos;°&apos; || CASE WHEN &quot;standing&quot; = &apos;outside-model&apos; THEN &apos;\n&apos; || &apos;outside the model: &apos; || format_number(&quot;rise_m&quot;, 0) || &apos; m up the far side&apos; WHEN &quot;standing&quot; = &apos;no-speeds&apos; THEN &apos;\n&apos; || &apos;no speeds: no friction stops it here&apos; ELSE &apos;&apos; END || CASE WHEN &quot;extended_m&quot; &gt; 0 THEN &apos;\n&apos; || &apos;on the extension, &apos; || format_number(&quot;extended_m&quot;, 0) || &apos; m past the drawn end&apos; ELSE &apos;&apos; END" isExpression="1" fontSize="8" fontSizeUnit="Point" textColor="35,35,35,255" textOpacity="1">
         <text-buffer bufferDraw="1" bufferSize="0.8" bufferSizeUnits="MM" bufferColor="255,255,255,255" bufferOpacity="0.85" bufferJoinStyle="128" bufferNoFill="1"/>
       </text-style>
-      <placement placement="2" placementFlags="10" dist="0.5" distUnits="MM" repeatDistance="0" overrunDistance="20" overrunDistanceUnit="MM"/>
-      <rendering obstacle="1" obstacleFactor="1" obstacleType="1" displayAll="0" upsidedownLabels="0" drawLabels="1"/>
+      <placement placement="4" placementFlags="10" dist="0.5" distUnits="MM" repeatDistance="0" overrunDistance="0" overrunDistanceUnit="MM"/>
+      <rendering obstacle="1" obstacleFactor="1" obstacleType="1" displayAll="1" upsidedownLabels="0" drawLabels="1"/>
           <dd_properties>
             <Option type="Map">
               <Option name="name" type="QString" value=""/>

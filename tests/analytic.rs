@@ -301,3 +301,66 @@ fn outputs_are_byte_identical_with_one_and_two_threads() {
     assert_eq!(report.matches("<figcaption>").count(), n);
     assert!(report.contains(&format!("<p>{n} paths, 0 failed;")), "the summary counts every chunk");
 }
+
+/// A valley whose far side rises (docs/science.md section 2, "Where the
+/// model stops"): 30 degrees down to u = 1000, a flat floor to u = 1300,
+/// then 15 degrees up the far side. With western Norway's range and the
+/// beta point where the floor starts (X_beta = 980 m from the top at
+/// u = 20), p = 0.5 to 0.9 stop on the floor or within the 10 m tolerance
+/// of it (p = 0.9 about 3.6 m up), p = 0.95 and 0.99 about 19 m and 53 m up
+/// the far side: those two are outside the model, exit 2, their rise
+/// the terrain's height there minus the beta point's.
+#[test]
+fn a_run_out_up_the_valleys_far_side_is_outside_the_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let (t30, t15) = (tan(30.0), tan(15.0));
+    let z = move |u: f64| 2000.0 - t30 * u.min(1000.0) + t15 * (u - 1300.0).max(0.0);
+    write_dem(&dir.path().join("dem.tif"), &DemSpec::default(), move |u, _| z(u));
+    write_lines(&dir.path().join("paths.gpkg"), Some(EPSG), &[line("valley", &[(20.0, V), (2400.0, V)])]);
+    let r = run(
+        &dir.path().join("out"),
+        &["--dem", s(&dir.path().join("dem.tif")), "--paths", s(&dir.path().join("paths.gpkg"))],
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let p = r.path("valley");
+    assert_eq!(p["status"], "ok");
+    assert_eq!((p["runouts_ok"].as_str(), p["runouts_failed"].as_str()), ("3", "2"));
+    let z_beta = num(&p, "z_beta_m");
+    assert!((z_beta - z(1000.0)).abs() < 0.5, "beta point at z {z_beta}, the floor at {}", z(1000.0));
+    for ro in r.csv("runout.csv") {
+        let pv = num(&ro, "p");
+        let u = 20.0 + num(&ro, "x_runout_m");
+        // The far slope is a plane: bilinear interpolation is exact on it.
+        let rise = z(u) - z_beta;
+        assert!((num(&ro, "rise_m") - rise).abs() < 0.02, "p {pv}: rise {} against {rise}", ro["rise_m"]);
+        if pv >= 0.95 {
+            assert!(rise > 10.0, "p {pv} stops {rise} m up");
+            assert_eq!(ro["standing"], "outside-model");
+            let words = format!("p = {pv}: outside the model: the run-out point lies {rise:.0} m above the beta point");
+            assert!(ro["status"].starts_with(&words), "{} does not start with {words}", ro["status"]);
+            // Its numbers are still there, marked.
+            assert!(num(&ro, "umax_ms") > 0.0 && num(&ro, "delta_deg") < 0.0);
+            assert!(r.stderr.contains(&words), "{}", r.stderr);
+        } else {
+            assert!(rise <= 10.0, "p {pv} stops {rise} m up");
+            assert_eq!((ro["standing"].as_str(), ro["status"].as_str()), ("ok", "ok"), "p {pv}");
+        }
+    }
+    // The speeds resting on those stops say so; the envelope maps the
+    // scenarios that stand.
+    let speeds = r.csv("speeds.csv");
+    assert!(speeds.iter().any(|x| x["scenario"] == "p=0.99"));
+    assert!(speeds.iter().all(|x| (x["standing"] == "outside-model") == (num(x, "p") >= 0.95)));
+    let envelope: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(r.out.join("pressure_envelope.geojson")).unwrap()).unwrap();
+    let governing: Vec<&str> = envelope["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["properties"]["governing"].as_str().unwrap())
+        .collect();
+    assert!(
+        !governing.is_empty() && governing.iter().all(|g| ["p=0.5", "p=0.8", "p=0.9"].contains(g)),
+        "{governing:?}"
+    );
+}

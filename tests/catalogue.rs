@@ -464,14 +464,25 @@ fn a_path_keeps_its_result_when_one_scenario_fails() {
     assert!(r.csv("paths.csv").iter().all(|p| p["status"] == "ok"), "{:?}", r.csv("paths.csv"));
     let ro = r.csv("runout.csv");
     assert_eq!(ro.len(), 3 * 4);
-    assert!(ro.iter().all(|x| x["status"] == "ok" || x["status"].contains("past the end of the path")));
+    assert!(ro.iter().all(|x| x["status"] == "ok"
+        || x["status"].contains("past the end of the path")
+        || x["status"].contains(": outside the model: ")));
+    // Gar's p = 0.5 run-out lies up the far side of the valley, 72 m above
+    // its beta point (z 1315 m against 1243 m): outside the model, never ok.
+    let gar = r.path("Gar");
+    let p05 = ro.iter().find(|x| x["path_id"] == "Gar" && x["scenario"] == "p=0.5").unwrap();
+    let rise = num(p05, "z_runout_m") - num(&gar, "z_beta_m");
+    assert!((rise - 72.1).abs() < 0.5 && (num(p05, "rise_m") - rise).abs() < 0.011, "{p05:?}");
+    assert_eq!(p05["standing"], "outside-model");
+    assert!(p05["status"].starts_with("p = 0.5: outside the model: the run-out point lies 72 m above the beta point"));
+    assert_eq!(r.code, 2);
     // --extend-runout places the run-outs past the drawn end, and says so.
     let ext = run(&dir.path().join("extended"), &[s(&job), "--extend-runout", "200"]);
     let rows = ext.csv("runout.csv");
     let extended: Vec<_> = rows.iter().filter(|x| !x["extended_m"].is_empty()).collect();
     assert!(!extended.is_empty(), "{rows:?}");
     for x in extended {
-        assert_eq!(x["status"], "ok");
+        assert!(x["status"] == "ok" || x["standing"] == "outside-model", "{x:?}");
         let e: f64 = x["extended_m"].parse().unwrap();
         assert!(e > 0.0 && e <= 200.0);
     }

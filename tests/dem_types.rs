@@ -134,4 +134,11 @@ fn an_ascii_grid_gives_the_geotiffs_results_through_one_copy_that_goes() {
     }
     let rows = read_csv(&out.join("paths.csv"));
     assert!(rows.iter().all(|r| r["status"] == "ok"), "{rows:?}");
+    // The grid's CRS given by hand (an .asc whose .prj is lost): the
+    // command the warning gives keeps it in the converted file.
+    std::fs::remove_file(d.join("dem.prj")).unwrap();
+    let given =
+        run_env(&d.join("out-given"), &[&args[..], &["--dem-crs", "EPSG:32632"]].concat(), &[("TMPDIR", s(&tmp))]);
+    assert!(given.code == 0 || given.code == 2, "{}", given.stderr);
+    assert!(given.stderr.contains("`gdal_translate -a_srs EPSG:32632 -co TILED=YES"), "{}", given.stderr);
 }

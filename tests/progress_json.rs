@@ -19,7 +19,8 @@ fn of<'a>(events: &'a [Value], kind: &str) -> Vec<&'a Value> {
 }
 
 /// The avaGar Gumbel sample: 3 paths, 4 scenarios each, 6 of them past
-/// the paths' ends and the DEM's edge (their status in runout.csv).
+/// the paths' ends and the DEM's edge, 5 up the far side of the valley,
+/// outside the model (their status in runout.csv).
 #[test]
 fn json_lines_count_every_path_and_each_failure() {
     let dir = tempfile::tempdir().unwrap();
@@ -46,17 +47,19 @@ fn json_lines_count_every_path_and_each_failure() {
         .filter(|row| row["status"] != "ok")
         .map(|row| (row["path_id"].clone(), row["scenario"].clone()))
         .collect();
-    assert_eq!(failed.len(), 6);
+    assert_eq!(failed.len(), 11);
     let errors: Vec<(String, String)> = of(&ev, "path_error")
         .iter()
         .map(|e| (e["path_id"].as_str().unwrap().to_string(), e["scenario"].as_str().unwrap().to_string()))
         .collect();
     assert_eq!(errors, failed);
-    assert!(of(&ev, "path_error").iter().all(|e| e["message"].as_str().unwrap().contains("past the end of the path")));
+    let said =
+        |words: &str| of(&ev, "path_error").iter().filter(|e| e["message"].as_str().unwrap().contains(words)).count();
+    assert_eq!((said("past the end of the path"), said(": outside the model: ")), (6, 5));
     let end = ev.last().unwrap();
     assert_eq!(end["exit_code"], 2);
     assert_eq!((end["paths"].as_u64(), end["paths_ok"].as_u64()), (Some(3), Some(3)));
-    assert_eq!((end["scenarios"].as_u64(), end["scenarios_complete"].as_u64()), (Some(12), Some(6)));
+    assert_eq!((end["scenarios"].as_u64(), end["scenarios_complete"].as_u64()), (Some(12), Some(1)));
     let files: Vec<&str> = end["files"].as_array().unwrap().iter().map(|f| f.as_str().unwrap()).collect();
     for want in ["runout.gpkg", "runout.qgs", "paths.csv", "runout-run.json", "profiles/Gar.svg"] {
         assert!(files.contains(&want), "{want} not in {files:?}");

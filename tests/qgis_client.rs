@@ -89,7 +89,7 @@ fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str, dem_
     for name in ["pressure_envelope", "pressure_envelope_polygons"] {
         let l = layer(&c, name);
         assert_eq!(l["renderer"], "categorizedSymbol");
-        assert_eq!(strings(&l["categories"]), ["yellow (0-3 kPa)", "blue (3-30 kPa)", "red (30+ kPa)"]);
+        assert_eq!(strings(&l["categories"]), ["0-3 kPa", "3-30 kPa", "30+ kPa"]);
     }
     for name in ["speed_zones", "pressure_zone_polygons"] {
         let l = layer(&c, name);
@@ -341,6 +341,27 @@ fn the_atlas_of_a_run_exports_to_one_pdf_without_a_window() {
     let leftovers: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().flatten().map(|e| e.file_name()).collect();
     assert_eq!(leftovers.len(), 2, "only the run and the PDF: {leftovers:?}");
 
+    // From a pipeline's virtual environment of another Python (first on
+    // the PATH, VIRTUAL_ENV set): QGIS still gets its own Python.
+    if let Some(other) = other_python() {
+        let venv = tempfile::tempdir().unwrap();
+        let made = Command::new(&other).args(["-m", "venv", "--without-pip"]).arg(venv.path()).status().unwrap();
+        assert!(made.success(), "{} -m venv", other.display());
+        let bin = venv.path().join("bin");
+        let venv_path = std::env::join_paths(std::iter::once(bin.clone()).chain(std::env::split_paths(&path))).unwrap();
+        let from_venv = tmp.path().join("from-venv.pdf");
+        let o = Command::new(env!("CARGO_BIN_EXE_runout"))
+            .args(["atlas", s(&out), "--pdf", s(&from_venv)])
+            .env("PATH", &venv_path)
+            .env("VIRTUAL_ENV", venv.path())
+            .output()
+            .unwrap();
+        let said = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+        assert_eq!(o.status.code(), Some(0), "from a venv of {}: {said}", other.display());
+        assert_eq!(runout::app::atlas::pdf_pages(&std::fs::read(&from_venv).unwrap()), 4);
+        std::fs::remove_file(&from_venv).unwrap();
+    }
+
     // Without QGIS: what to install, exit 1, no PDF.
     let missing = tmp.path().join("none.pdf");
     let (code, _, err) = atlas(&[s(&out), "--pdf", s(&missing)], "/nonexistent");
@@ -378,4 +399,22 @@ fn project_and_map_scenario_flags() {
         "{}",
         r.stderr
     );
+}
+
+/// A Python 3 on the PATH that is not Debian's (the one QGIS embeds): a
+/// pyenv, conda or hand-built one, as a pipeline's would be. None (a skip,
+/// said; a failure under CI=true) where there is none.
+fn other_python() -> Option<std::path::PathBuf> {
+    let debian = std::fs::canonicalize(common::QGIS_PYTHON).ok();
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    let found = std::env::split_paths(&path).map(|d| d.join("python3")).find(|p| {
+        let real = std::fs::canonicalize(p).ok();
+        real.is_some() && real != debian && !p.starts_with("/usr/bin") && !p.starts_with("/bin")
+            // pyenv's shim is a script that finds the real one: ask it.
+            && Command::new(p).args(["-c", "import venv"]).output().is_ok_and(|o| o.status.success())
+    });
+    if found.is_none() {
+        common::skip("no Python 3 but Debian's on the PATH: `runout atlas` from another Python's virtual environment is not tried");
+    }
+    found
 }

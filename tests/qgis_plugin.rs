@@ -93,7 +93,11 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     assert_eq!(progress.last().copied(), Some(100.0), "progress reaches 100 %: {progress:?}");
     let errors = strings(&a["log"]["errors"]);
     assert_eq!(errors.len(), failed, "each scenario without a result in the log: {errors:?}");
-    assert!(errors.iter().all(|e| e.starts_with("path Gar") && e.contains("past the end of the path")), "{errors:?}");
+    assert!(
+        errors.iter().all(|e| e.starts_with("path Gar")
+            && (e.contains("past the end of the path") || e.contains(": outside the model: "))),
+        "{errors:?}"
+    );
     // The layers in the project, in the job's group, valid and styled.
     let group = &a["group"];
     let layers = group["layers"].as_array().unwrap();
@@ -136,7 +140,9 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
         assert_eq!(by_name(name)["labels"], true, "{name} labelled");
     }
     assert_eq!(by_name("paths")["features"], 3);
-    assert_eq!(by_name("run-out points")["features"], runouts.len() - failed);
+    // A point for each placed run-out, inside the model or not.
+    let placed = runouts.iter().filter(|r| !r["x_runout_m"].is_empty()).count();
+    assert_eq!(by_name("run-out points")["features"], placed);
     // Shown as runout.qgs shows them: the pressure envelope (its lines, the
     // sample having no widths), the rest one click away.
     for (name, shown) in [
@@ -168,6 +174,8 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     same_as_command_line(&out_b, &work.join("b-cli"), &["report.html"]);
     let settings_row = |p: &Path| -> Vec<String> {
         let text = std::fs::read_to_string(p.join("report.html")).unwrap();
+        // The run's time masked as in the other comparisons.
+        let text = String::from_utf8(comparable("report.html", text.into_bytes())).unwrap();
         text.lines().filter(|l| !l.starts_with("<tr><th class=\"t\">paths</th>")).map(String::from).collect()
     };
     assert_eq!(settings_row(&out_b), settings_row(&work.join("b-cli")), "report.html differs but in its paths row");

@@ -29,7 +29,8 @@ fn three_shards_hold_the_rows_of_one_run() {
     let (dem, paths) = (d.join("dem.tif"), d.join("paths.gpkg"));
     let base = ["--dem", s(&dem), "--paths", s(&paths), "--plots", "false"];
     let whole = run(&d.join("whole"), &base);
-    assert_eq!(whole.code, 0, "{}", whole.stderr);
+    // The slope's far side rises: p = 0.95 and 0.99 are outside the model.
+    assert_eq!(whole.code, 2, "{}", whole.stderr);
     let key = |r: &HashMap<String, String>| r["path_id"].clone();
     let mut seen: Vec<String> = Vec::new();
     for k in 1..=3 {
@@ -37,7 +38,7 @@ fn three_shards_hold_the_rows_of_one_run() {
         let mut args = base.to_vec();
         args.extend(["--shard", &shard]);
         let part = run(&d.join(format!("shard{k}")), &args);
-        assert_eq!(part.code, 0, "{}", part.stderr);
+        assert_eq!(part.code, 2, "{}", part.stderr);
         for file in ["paths.csv", "runout.csv", "profiles.csv"] {
             let rows = part.csv(file);
             let ids: std::collections::HashSet<String> = rows.iter().map(key).collect();

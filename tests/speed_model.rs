@@ -96,8 +96,12 @@ fn parabolic_path(beta_deg: f64) -> Profile {
 }
 
 /// The western-Norway analysis of a profile with these speed settings.
+/// The paper's checks run on whole parabolas, whose far limb rises: the
+/// longer run-outs lie tens of metres above the beta point, which the
+/// run's domain check (docs/science.md section 2) marks outside the model.
+/// The speed model is checked here on them all, with no rise limit.
 fn analysed(p: &Profile, speed: SpeedConfig) -> Analysis {
-    let cfg = Config { speed, ..Config::with_model(western_norway()) };
+    let cfg = Config { speed, rise_tolerance_m: f64::INFINITY, ..Config::with_model(western_norway()) };
     analyse(p, None, &cfg, PathOverrides::default()).unwrap()
 }
 

@@ -34,11 +34,16 @@ fn speeds_and_zones_for_every_path_and_probability() {
     let values = vec![vec![None, None, None], vec![None, None, Some(80.0)], vec![Some(0.25), Some(0.0), None]];
     write_lines_with(&d.join("paths.gpkg"), Some(EPSG), &feats, &["mu0", "n", "width"], &values);
     let r = run(&d.join("out"), &["--dem", s(&d.join("dem.tif")), "--paths", s(&d.join("paths.gpkg")), "--n", "0.5"]);
-    assert_eq!(r.code, 0, "{}", r.stderr);
+    // The parabola's far limb rises: p = 0.95 and 0.99 stop 13 and 53 m
+    // above the beta point, outside the model, with every number computed.
+    assert_eq!(r.code, 2, "{}", r.stderr);
 
     let runouts = r.csv("runout.csv");
     assert_eq!(runouts.len(), 15);
     for ro in &runouts {
+        let outside = num(ro, "p") >= 0.95;
+        assert_eq!(ro["standing"], if outside { "outside-model" } else { "ok" }, "{ro:?}");
+        assert_eq!(num(ro, "rise_m") > 10.0, outside, "{ro:?}");
         for c in ["mu_bar", "mu_bar_drag", "umax_ms", "umax_drag_ms", "s_umax_m", "umax_x", "umax_y", "pmax_kpa"] {
             assert!(!ro[c].is_empty(), "{c} empty in {ro:?}");
         }

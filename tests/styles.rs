@@ -54,6 +54,6 @@ fn shipped_styles_match_the_default_styles() {
         assert_eq!(shipped, qml, "{layer}: styles/ is out of date; RUNOUT_BLESS=1 cargo test --test styles");
     }
     let zones = layers::class_labels("pressure_zones", &job.science.zones);
-    assert_eq!(zones, ["yellow (0-3 kPa)", "blue (3-30 kPa)", "red (30+ kPa)"]);
+    assert_eq!(zones, ["0-3 kPa", "3-30 kPa", "30+ kPa"]);
     assert_eq!(layers::class_labels("speed_zones", &job.science.zones).len(), 6);
 }

@@ -84,6 +84,34 @@ pub fn find_qgis_process(given: Option<&Path>) -> Result<PathBuf, FatalError> {
     })
 }
 
+/// The variables by which a caller's Python (a virtual environment, conda,
+/// pyenv) would become the one QGIS embeds.
+const CALLERS_PYTHON: [&str; 6] =
+    ["PYTHONHOME", "PYTHONPATH", "VIRTUAL_ENV", "CONDA_PREFIX", "CONDA_DEFAULT_ENV", "PYTHONUSERBASE"];
+
+/// QGIS's process gets QGIS's own Python, whatever the caller runs in:
+/// the Python QGIS embeds finds its home from the first `python3` on the
+/// PATH, so a pipeline started from a virtual environment of another
+/// Python would give QGIS that Python's library and no `qgis` module. The
+/// caller's Python variables are left out and QGIS's own folder goes
+/// first on the PATH (on Debian /usr/bin, on macOS the app's bin; the
+/// OSGeo4W and QGIS batch files on Windows set up their own).
+fn with_qgis_python(cmd: &mut Command, exe: &Path) {
+    for v in CALLERS_PYTHON {
+        cmd.env_remove(v);
+    }
+    if cfg!(windows) {
+        return;
+    }
+    let dir = std::fs::canonicalize(exe).ok().and_then(|e| e.parent().map(Path::to_path_buf));
+    if let Some(dir) = dir {
+        let rest = std::env::var_os("PATH").map(|p| std::env::split_paths(&p).collect::<Vec<_>>()).unwrap_or_default();
+        if let Ok(path) = std::env::join_paths(std::iter::once(dir).chain(rest)) {
+            cmd.env("PATH", path);
+        }
+    }
+}
+
 /// The pages of a PDF as Qt writes it (one `/Type /Page` object each).
 pub fn pdf_pages(bytes: &[u8]) -> usize {
     let needle = b"/Type";
@@ -144,6 +172,7 @@ pub fn export(run: &Path, pdf: &Path, qgis_process: Option<&Path>) -> Result<u8,
     if cfg!(unix) && std::env::var_os("XDG_RUNTIME_DIR").is_none() {
         cmd.env("XDG_RUNTIME_DIR", settings.path());
     }
+    with_qgis_python(&mut cmd, &exe);
     let done = cmd.output().map_err(|e| atlas_error(format!("{} could not be started ({e})", exe.display())))?;
     let written = std::fs::read(&part).unwrap_or_default();
     if !done.status.success() || written.is_empty() {

@@ -67,6 +67,7 @@ impl Job {
                     ZoneBound::MaxDrag => Bound::Drag,
                 },
             },
+            rise_tolerance_m: rise_tolerance(s.rise_tolerance)?,
         };
         let extend_runout = s.extend_runout.unwrap_or(0.0);
         if !(0.0..=100_000.0).contains(&extend_runout) {
@@ -99,13 +100,43 @@ impl Job {
                 project: s.project.unwrap_or(true) && wanted(&s.outputs, OutputKind::Project),
                 outputs: s.outputs.clone().unwrap_or_else(|| OutputKind::value_variants().to_vec()),
                 vector_formats: vector_formats(s.vector_format.clone(), &s.outputs, s.project)?,
-                inapplicable: inapplicable(&science.model, has_split_points, extend_runout),
+                inapplicable: inapplicable(&science.model, has_split_points),
                 runout_band: has_band(&science.model),
                 one_thread: crate::app::checks::busy_threads(threads) == 1,
+                map_scales: map_scales(s.map_scales.clone())?,
             },
             science,
         })
     }
+}
+
+/// --rise-tolerance: 0 m (any rise beyond the beta point is outside the
+/// model) up to 1 000 m.
+fn rise_tolerance(v: Option<f64>) -> Result<f64, FatalError> {
+    let v = non_negative("rise-tolerance", v.unwrap_or(crate::science::runout::RISE_TOLERANCE_M))?;
+    if v > 1000.0 {
+        return Err(fatal(format!(
+            "--rise-tolerance {} m has no sense: a run-out that far up the far side of a valley is outside any range's model; at most 1000 m",
+            crate::science::numbers::shown(v)
+        )));
+    }
+    Ok(v)
+}
+
+/// --map-scales: at least one, each from 1:100 to 1:10 000 000, ascending.
+fn map_scales(scales: Option<Vec<u32>>) -> Result<Vec<u32>, FatalError> {
+    let mut v = scales.unwrap_or_else(|| crate::io::output::pages::STANDARD_SCALES.to_vec());
+    if v.is_empty() {
+        return Err(fatal("--map-scales needs at least one scale, e.g. 5000,10000,25000"));
+    }
+    if let Some(bad) = v.iter().find(|s| !(100..=10_000_000).contains(*s)) {
+        return Err(fatal(format!(
+            "--map-scales {bad}: a map scale 1:N needs N from 100 to 10 000 000 (e.g. 5000 for 1:5 000)"
+        )));
+    }
+    v.sort_unstable();
+    v.dedup();
+    Ok(v)
 }
 
 /// Is `kind` among the outputs asked for (all, where none are named)?
@@ -130,16 +161,14 @@ fn vector_formats(
 }
 
 /// Columns without a value in any row of this run: left out of GeoJSON.
-fn inapplicable(model: &RunoutModel, split_points: bool, extend_runout: f64) -> Vec<&'static str> {
+/// (`extended_m` is always there: the run-out lines' labels read it.)
+fn inapplicable(model: &RunoutModel, split_points: bool) -> Vec<&'static str> {
     let mut v = vec![match model {
         RunoutModel::Gumbel { .. } => "sd",
         RunoutModel::Regression { .. } => "p",
     }];
     if !split_points {
         v.push("x_split_m");
-    }
-    if extend_runout == 0.0 {
-        v.push("extended_m");
     }
     if !has_band(model) {
         v.extend(BAND_COLUMNS);

@@ -48,7 +48,17 @@ impl<'a> RunOutput<'a> {
         for w in &prepared.warnings {
             reporter.warning(w);
         }
-        let summary = job.summary(prepared.ds);
+        let time_utc = crate::io::output::folder::utc_now();
+        let mut summary = job.summary(prepared.ds);
+        let origin = if job.inputs.dem_crs.is_some() { "given by --dem-crs" } else { "the DEM's own" };
+        summary.splice(
+            0..0,
+            [
+                ("run at (UTC)".to_string(), time_utc.clone()),
+                ("runout".to_string(), format!("{} ({})", env!("CARGO_PKG_VERSION"), crate::io::gdal_env::versions())),
+                ("CRS".to_string(), format!("{} ({origin})", prepared.dem.crs_name)),
+            ],
+        );
         let start = RunStart {
             crs_wkt: prepared.dem.crs_wkt.clone(),
             dem_path: &prepared.dem.path,
@@ -69,7 +79,7 @@ impl<'a> RunOutput<'a> {
                 dem_crs: prepared.dem.crs_name.clone(),
                 // Set at the end, from `elevation` below.
                 elevation: None,
-                time_utc: crate::io::output::folder::utc_now(),
+                time_utc,
             },
             polygons: job.outputs.zone_width.is_some()
                 || prepared.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),

@@ -119,6 +119,9 @@ pub struct Settings {
     /// Continue each path straight beyond its last vertex by up to M metres (sampling the DEM), so that a run-out past the drawn end is found; rows that use it say so in extended_m. [default: 0]
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub extend_runout: Option<f64>,
+    /// How far a run-out point beyond the beta point may lie above it (m) before the scenario is outside the model (a run-out up a valley's far side): such a scenario keeps its numbers but is not ok. [default: 10]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub rise_tolerance: Option<f64>,
     /// Length of each run-out line across the path (m), at most 10 km. [default: 200]
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub line_width: Option<f64>,
@@ -179,6 +182,9 @@ pub struct Settings {
     /// The scenario the zone layers show when opened (the others are one click away in the legend): p=0.99, 0.99, -1 SD or -1. [default: the most extreme requested]
     #[arg(long, value_name = "SCENARIO", allow_hyphen_values = true)]
     pub map_scenario: Option<String>,
+    /// The atlas's map scales (the N of 1:N), comma-separated: each page is drawn at the smallest that holds its path with a margin (the overview, past the largest, at the next of 1, 2, 2.5 or 5 times a power of ten). [default: 2500,5000,10000,25000,50000]
+    #[arg(long, value_name = "N,...", value_delimiter = ',')]
+    pub map_scales: Option<Vec<u32>>,
     /// Which outputs to write, comma-separated: paths.csv, runout.csv, profiles.csv, speeds.csv, zones (the per-scenario zone layers), envelope, plots, report, project. [default: all]
     #[arg(long, value_name = "OUTPUT,...", value_delimiter = ',', value_enum)]
     pub outputs: Option<Vec<OutputKind>>,
@@ -298,6 +304,7 @@ impl Settings {
             ranges,
             ranges_layer,
             extend_runout,
+            rise_tolerance,
             line_width,
             threads,
             shard,
@@ -318,6 +325,7 @@ impl Settings {
             plots,
             plot_format,
             map_scenario,
+            map_scales,
             outputs,
             vector_format,
             project

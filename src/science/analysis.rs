@@ -8,7 +8,7 @@ use crate::science::parabola::Parabola;
 use crate::science::profile::Profile;
 use crate::science::runout::gumbel::Gumbel;
 use crate::science::runout::regression::{Regression, SD_LEVELS};
-use crate::science::runout::{Band, Level, Runout, RunoutError};
+use crate::science::runout::{Band, Level, OutsideModel, Runout, RunoutError, RISE_TOLERANCE_M};
 use crate::science::speed::{self, Drag, Run, SpeedError, Track};
 use crate::science::zones::{envelope, stretches_from, Classes, EnvelopeStretch, Stretch};
 
@@ -76,12 +76,21 @@ pub struct Config {
     pub model: RunoutModel,
     pub speed: SpeedConfig,
     pub zones: ZoneConfig,
+    /// How far a run-out point beyond the beta point may lie above it
+    /// before the scenario is outside the model (m; `OutsideModel`).
+    pub rise_tolerance_m: f64,
 }
 
 impl Config {
     /// The defaults of `runout run` with this model.
     pub fn with_model(model: RunoutModel) -> Config {
-        Config { beta: BetaParams::default(), model, speed: SpeedConfig::default(), zones: ZoneConfig::default() }
+        Config {
+            beta: BetaParams::default(),
+            model,
+            speed: SpeedConfig::default(),
+            zones: ZoneConfig::default(),
+            rise_tolerance_m: RISE_TOLERANCE_M,
+        }
     }
 }
 
@@ -144,7 +153,35 @@ impl Speeds {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Placed {
     pub runout: Runout,
+    /// Where the run-out point lies outside the model's domain (up the far
+    /// side of a valley): its speeds are still computed, but rest on it.
+    pub outside: Option<OutsideModel>,
     pub speeds: Result<Speeds, SpeedError>,
+}
+
+/// What stands of a scenario, for maps and tables: one word each.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Standing {
+    /// Run-out, speeds and pressures all computed, inside the model.
+    Ok,
+    /// Computed, but the run-out point lies outside the model.
+    OutsideModel,
+    /// The run-out stands; no friction stops the mass there (no speeds).
+    NoSpeeds,
+    /// No run-out point could be placed.
+    NoRunout,
+}
+
+impl Standing {
+    /// The word in the tables' `standing` column, which the styles read.
+    pub fn word(self) -> &'static str {
+        match self {
+            Standing::Ok => "ok",
+            Standing::OutsideModel => "outside-model",
+            Standing::NoSpeeds => "no-speeds",
+            Standing::NoRunout => "no-runout",
+        }
+    }
 }
 
 /// One scenario of the run-out model and what became of it.
@@ -163,15 +200,28 @@ impl Scenario {
         self.placed().and_then(|p| p.speeds.as_ref().ok())
     }
 
-    /// Every result this scenario asks for was computed.
+    /// Every result this scenario asks for was computed, inside the model.
     pub fn complete(&self) -> bool {
-        self.speeds().is_some()
+        self.standing() == Standing::Ok
     }
 
-    /// "ok", or why the scenario lacks a result: its run-out, else its speeds.
+    /// Which of the scenario's results stand.
+    pub fn standing(&self) -> Standing {
+        match &self.outcome {
+            Err(_) => Standing::NoRunout,
+            Ok(Placed { outside: Some(_), .. }) => Standing::OutsideModel,
+            Ok(Placed { speeds: Err(_), .. }) => Standing::NoSpeeds,
+            Ok(_) => Standing::Ok,
+        }
+    }
+
+    /// "ok", or why the scenario lacks a result: its run-out, its place
+    /// outside the model, else its speeds.
     pub fn status(&self) -> String {
         match &self.outcome {
             Err(e) => e.to_string(),
+            Ok(Placed { outside: Some(o), speeds: Err(e), .. }) => format!("{}: {o}; {e}", self.level),
+            Ok(Placed { outside: Some(o), .. }) => format!("{}: {o}", self.level),
             Ok(Placed { speeds: Err(e), .. }) => format!("{}: {e}", self.level),
             Ok(_) => "ok".into(),
         }
@@ -437,11 +487,15 @@ pub fn with_speeds(profile: &Profile, placement: Placement, cfg: &Config) -> Ana
         .into_iter()
         .map(|(level, placed)| {
             let outcome = placed.map(|runout| {
+                let outside = OutsideModel::of(runout.dx_m, runout.z_m, beta.z, cfg.rise_tolerance_m);
                 let speeds = speeds(&runout).map(|m| {
-                    gammas.push(m.gammas);
+                    // The envelope maps the scenarios that stand.
+                    if outside.is_none() {
+                        gammas.push(m.gammas);
+                    }
                     m.speeds
                 });
-                Placed { speeds, runout }
+                Placed { runout, outside, speeds }
             });
             Scenario { level, outcome }
         })
@@ -461,11 +515,16 @@ pub struct Envelope {
 }
 
 impl Envelope {
-    /// Over every scenario with speeds, from the zones of the bound mapped;
+    /// Over every scenario with speeds inside the model (a run-out up a
+    /// valley's far side maps nothing), from the zones of the bound mapped;
     /// `gammas` are those scenarios' mapped runs' (`Mapped`), in order.
     fn of(scenarios: &[Scenario], gammas: &[Vec<f64>], released: &Released, bound: Bound) -> Envelope {
-        let mapped: Vec<(usize, &Speeds)> =
-            scenarios.iter().enumerate().filter_map(|(i, s)| s.speeds().map(|sp| (i, sp))).collect();
+        let mapped: Vec<(usize, &Speeds)> = scenarios
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.placed().is_some_and(|p| p.outside.is_none()))
+            .filter_map(|(i, s)| s.speeds().map(|sp| (i, sp)))
+            .collect();
         debug_assert_eq!(mapped.len(), gammas.len());
         let u2_max = |k: usize, a: f64, b: f64| {
             let (rel, run) = (released.s, &mapped[k].1.bound(bound).run);

@@ -271,15 +271,20 @@ pub fn files_in(dir: &Path, skip: &[&str]) -> Vec<(String, Vec<u8>)> {
 
 /// A file's bytes as two runs of the same inputs share them: runout.qgs
 /// holds the run's time (its project variable `runout_run_time`, for the
-/// atlas pages), which is masked; every other file is as it is.
+/// atlas pages) and so does report.html (its settings' first row), which
+/// are masked; every other file is as it is.
 pub fn comparable(name: &str, mut bytes: Vec<u8>) -> Vec<u8> {
-    if !name.ends_with("runout.qgs") {
+    let head = if name.ends_with("runout.qgs") {
+        "<variableValues type=\"QStringList\"><value>"
+    } else if name.ends_with("report.html") {
+        "<tr><th class=\"t\">run at (UTC)</th><td class=\"t\">"
+    } else {
         return bytes;
-    }
+    };
     let text = String::from_utf8(bytes.clone()).unwrap();
-    let head = "<variableValues type=\"QStringList\"><value>";
+    let end_tag = if name.ends_with("report.html") { "</td>" } else { "</value>" };
     let Some(at) = text.find(head).map(|i| i + head.len()) else { return bytes };
-    let end = at + text[at..].find("</value>").unwrap();
+    let end = at + text[at..].find(end_tag).unwrap();
     bytes = format!("{}RUN-TIME{}", &text[..at], &text[end..]).into_bytes();
     bytes
 }

@@ -329,9 +329,11 @@ impl DemInfo {
             let started = std::time::Instant::now();
             let (source, copy) = tiled_copy(&ds, path)?;
             let range = approx_range(&band, scale, offset);
+            // A CRS given with --dem-crs goes into the converted file too.
+            let a_srs = dem_crs.map_or(String::new(), |c| format!("-a_srs {c} "));
             warnings.push(format!(
                 "DEM {path} is a text grid ({driver}), which GDAL reads from its top for every row: its cells were read once into a tiled GeoTIFF in the temporary folder ({:.1} s); \
-                 convert it once with `gdal_translate -co TILED=YES -co COMPRESS=DEFLATE {path} dem.tif` and give dem.tif",
+                 convert it once with `gdal_translate {a_srs}-co TILED=YES -co COMPRESS=DEFLATE {path} dem.tif` and give dem.tif",
                 started.elapsed().as_secs_f64()
             ));
             (source, Some(std::sync::Arc::new(copy)), Some(range))

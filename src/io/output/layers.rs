@@ -52,7 +52,11 @@ pub fn path_columns<'a>() -> Vec<Column<PathRow<'a>>> {
         col("runouts_failed", INT, |r| r.scenario_counts().map(|c| c.1).into()),
         col("reversed", BOOL, |r| r.reversed.into()),
         col("length_m", real(2), |r| r.line.as_deref().map(crate::science::profile::length).into()),
-        col("drop_m", real(2), |r| r.profile.as_ref().map(|p| p.z_top() - p.z.last().unwrap()).into()),
+        // The drawn line's fall, as length_m is the drawn line's length.
+        col("drop_m", real(2), |r| r.profile.as_ref().and_then(|p| Some(p.z_top() - p.z_at(p.x_drawn_end)?)).into()),
+        col("extension_m", real(2), |r| {
+            r.profile.as_ref().map(|p| p.x_end() - p.x_drawn_end).filter(|e| *e > 0.0).into()
+        }),
         col("z_top_m", real(2), |r| r.profile.as_ref().map(|p| p.z_top()).into()),
         col("x_beta_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.beta.x).into()),
         col("s_beta_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.beta.s).into()),
@@ -118,6 +122,11 @@ impl<'a> ScenarioRow<'a> {
         self.opts.rank(self.scenario.level)
     }
 
+    /// The path's beta point's elevation (the row's path is analysed).
+    fn beta_z(&self) -> f64 {
+        self.path.analysis.as_ref().map_or(f64::NAN, |a| a.beta.z)
+    }
+
     fn design_max(&self) -> Option<(usize, f64)> {
         self.speeds().map(|s| s.max(Bound::Design))
     }
@@ -147,6 +156,7 @@ pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
         col("p", real(4), |r| level_p(r.scenario.level)),
         col("sd", INT, |r| level_sd(r.scenario.level)),
         col("status", TEXT, |r| r.scenario.status().into()),
+        col("standing", TEXT, |r| r.scenario.standing().word().into()),
         col("x_p", real(5), |r| r.placed().map(|p| p.runout.ratio).into()),
         col("dx_m", real(2), |r| r.placed().map(|p| p.runout.dx_m).into()),
         col("x_runout_m", real(2), |r| r.placed().map(|p| p.runout.x_m).into()),
@@ -159,6 +169,7 @@ pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
         col("alpha_deg", real(4), |r| r.placed().map(|p| p.runout.alpha_deg).into()),
         col("delta_deg", real(4), |r| r.placed().and_then(|p| p.runout.delta_deg).into()),
         col("z_runout_m", real(2), |r| r.placed().map(|p| p.runout.z_m).into()),
+        col("rise_m", real(2), |r| r.placed().map(|p| p.runout.z_m - r.beta_z()).into()),
         col("runout_x", real(3), |r| r.at().map(|c| c.x).into()),
         col("runout_y", real(3), |r| r.at().map(|c| c.y).into()),
         col("speed_status", TEXT, |r| {
@@ -344,6 +355,7 @@ fn speed_head<'a>() -> Vec<Column<ScenarioRow<'a>>> {
         col("scenario", TEXT, |r: &ScenarioRow| r.scenario.level.label().into()),
         col("p", real(4), |r: &ScenarioRow| level_p(r.scenario.level)),
         col("sd", INT, |r: &ScenarioRow| level_sd(r.scenario.level)),
+        col("standing", TEXT, |r: &ScenarioRow| r.scenario.standing().word().into()),
     ]
 }
 
@@ -446,6 +458,7 @@ fn zone_head<'a>(envelope: bool) -> Vec<Column<ZoneRow<'a>>> {
         ]);
     }
     c.extend([
+        col("standing", TEXT, |r: &ZoneRow| r.scenario.scenario.standing().word().into()),
         col("bound", TEXT, |r: &ZoneRow| r.bound.into()),
         col("class_index", INT, |r: &ZoneRow| r.stretch.class.into()),
     ]);
@@ -592,15 +605,8 @@ pub fn class_labels(layer: &str, zones: &ZoneConfig) -> Vec<String> {
         Some(Quantity::Pressure) => (&zones.pressure, "kPa"),
         None => return Vec::new(),
     };
-    let swiss = unit == "kPa" && classes.count() == SWISS_ZONES.len();
-    (0..classes.count())
-        .map(|k| {
-            let label = classes.label(k, unit);
-            if swiss {
-                format!("{} ({label})", SWISS_ZONES[k])
-            } else {
-                label
-            }
-        })
-        .collect()
+    // Classes of speed or pressure, named by their bounds: not hazard
+    // zones, which also need a return period (docs/guide.md, "Pressure
+    // classes and hazard zones").
+    (0..classes.count()).map(|k| classes.label(k, unit)).collect()
 }

@@ -39,6 +39,9 @@ pub struct OutputOptions {
     /// (GDAL still builds the file's first spatial index on a thread of its
     /// own: without it the file's bytes differ.)
     pub one_thread: bool,
+    /// The atlas's scales (1:N, ascending): each page takes the smallest
+    /// that holds its path (`pages::STANDARD_SCALES` by default).
+    pub map_scales: Vec<u32>,
 }
 
 impl OutputOptions {
@@ -67,6 +70,7 @@ impl OutputOptions {
             vector_formats: vec![VectorFormat::Gpkg],
             inapplicable: Vec::new(),
             runout_band: false,
+            map_scales: crate::io::output::pages::STANDARD_SCALES.to_vec(),
             one_thread: false,
         }
     }

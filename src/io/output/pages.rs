@@ -2,9 +2,10 @@
 //! overview of every path, then one page per path in input order. Each
 //! page is a rectangle that frames every feature of its path (its line,
 //! beta point, run-out lines and points however far the path was
-//! extended, its zones and envelope), so that the atlas, which zooms to a
-//! page's rectangle with a margin, shows all of them. A page carries the
-//! paths layer's columns, which the page's title and text read.
+//! extended, its zones and envelope) with a margin, drawn at the smallest
+//! standard scale that holds it: the rectangle is the page's map frame at
+//! that scale, which the atlas fits exactly. A page carries its scale and
+//! the paths layer's columns, which the page's title and text read.
 
 use super::table::{int, text, Field, Shape, ShapeKind, Table, Value};
 use crate::io::output::layer::Layer;
@@ -16,6 +17,58 @@ pub const MIN_FRAME_M: f64 = 200.0;
 
 /// (min x, min y, max x, max y).
 pub type Frame = (f64, f64, f64, f64);
+
+/// The scales a hazard map is drawn and checked at (1:N): a page takes the
+/// smallest that holds its path (`map_scales` of the job file).
+pub const STANDARD_SCALES: [u32; 5] = [2_500, 5_000, 10_000, 25_000, 50_000];
+/// The atlas map's frame on the page (mm): the page's rectangle is this at
+/// the page's scale.
+pub const MAP_FRAME_MM: (f64, f64) = (160.0, 168.0);
+/// Around what a page shows, this fraction of its extent each side.
+pub const MARGIN: f64 = 0.1;
+
+/// The smallest of `scales` (ascending) at which `map_mm` holds `w` x `h`
+/// metres; past the largest, the next "nice" scale (1, 2, 2.5 or 5 times
+/// a power of ten), for an overview of a whole region.
+///
+/// ```
+/// use runout::io::output::pages::scale_for;
+/// let standard = [2_500, 5_000, 10_000, 25_000, 50_000];
+/// // 1 200 m by 900 m in a 160 x 168 mm frame: 1:10 000 holds 1 600 x 1 680 m.
+/// assert_eq!(scale_for(1200.0, 900.0, (160.0, 168.0), &standard), 10_000);
+/// assert_eq!(scale_for(300.0, 100.0, (160.0, 168.0), &standard), 2_500);
+/// // 30 km across: past 1:50 000 (8 km), 1:200 000 (32 km).
+/// assert_eq!(scale_for(30_000.0, 1000.0, (160.0, 168.0), &standard), 200_000);
+/// ```
+pub fn scale_for(w: f64, h: f64, map_mm: (f64, f64), scales: &[u32]) -> u32 {
+    let need = (w / (map_mm.0 / 1000.0)).max(h / (map_mm.1 / 1000.0));
+    if let Some(s) = scales.iter().copied().find(|&s| s as f64 >= need) {
+        return s;
+    }
+    let mut decade = 1.0_f64;
+    loop {
+        for m in [1.0, 2.0, 2.5, 5.0] {
+            let s = m * decade;
+            if s >= need && s >= scales.last().copied().unwrap_or(0) as f64 {
+                return s.min(u32::MAX as f64) as u32;
+            }
+        }
+        decade *= 10.0;
+        if decade > 1e9 {
+            return u32::MAX;
+        }
+    }
+}
+
+/// The map frame at the smallest standard scale that holds `f` with the
+/// margin, centred on it: (the rectangle, its scale).
+fn framed(f: Frame, scales: &[u32]) -> (Frame, u32) {
+    let (w, h) = ((f.2 - f.0) * (1.0 + 2.0 * MARGIN), (f.3 - f.1) * (1.0 + 2.0 * MARGIN));
+    let scale = scale_for(w, h, MAP_FRAME_MM, scales);
+    let (hw, hh) = (MAP_FRAME_MM.0 / 2000.0 * scale as f64, MAP_FRAME_MM.1 / 2000.0 * scale as f64);
+    let (cx, cy) = ((f.0 + f.2) / 2.0, (f.1 + f.3) / 2.0);
+    ((cx - hw, cy - hh, cx + hw, cy + hh), scale)
+}
 
 fn grow(frame: &mut Option<Frame>, other: Frame) {
     *frame = Some(match *frame {
@@ -105,23 +158,26 @@ impl Pages {
         }
     }
 
-    /// The `atlas_pages` layer: the overview first, then the paths. A path
+    /// The `atlas_pages` layer: the overview first, then the paths, each
+    /// at the smallest of `scales` (1:N, ascending) that holds it. A path
     /// with no geometry at all is shown on the overview's frame.
-    pub fn table(self) -> Table {
-        let mut fields = vec![int("page"), text("kind")];
+    pub fn table(self, scales: &[u32]) -> Table {
+        let mut fields = vec![int("page"), text("kind"), int("scale")];
         fields.extend(self.fields.iter().cloned());
         let mut t = Table::new(Layer::Pages.name(), &fields, Some(ShapeKind::MultiPolygon));
         let everything = self.all.unwrap_or((0.0, 0.0, MIN_FRAME_M, MIN_FRAME_M));
-        let mut overview = vec![Value::Int(0), "overview".into()];
+        let (overview_frame, overview_scale) = framed(everything, scales);
+        let mut overview = vec![Value::Int(0), "overview".into(), Value::Int(overview_scale as i64)];
         overview.extend(self.fields.iter().map(|f| match f.kind {
             super::table::Kind::Text | super::table::Kind::UserText => "".into(),
             _ => Value::Real(None),
         }));
-        t.push(overview, Some(rectangle(everything)));
+        t.push(overview, Some(rectangle(overview_frame)));
         for (k, (values, frame)) in self.paths.into_iter().enumerate() {
-            let mut row = vec![Value::Int(k as i64 + 1), "path".into()];
+            let (frame, scale) = frame.map_or((overview_frame, overview_scale), |f| framed(f, scales));
+            let mut row = vec![Value::Int(k as i64 + 1), "path".into(), Value::Int(scale as i64)];
             row.extend(values);
-            t.push(row, Some(rectangle(frame.unwrap_or(everything))));
+            t.push(row, Some(rectangle(frame)));
         }
         t
     }
@@ -158,15 +214,24 @@ mod tests {
         let beta = table("beta_points", &[("b", Shape::Point(coord! { x: 5020.0, y: 10.0 }))]);
         let mut pages = Pages::default();
         pages.add(&paths, &[&lines, &beta]);
-        let t = pages.table();
+        let t = pages.table(&STANDARD_SCALES);
         assert_eq!(t.rows.len(), 3);
         let frame = |row: usize| frame_of(t.rows[row].1.as_ref().unwrap()).unwrap();
+        let near = |a: Frame, b: Frame| [a.0 - b.0, a.1 - b.1, a.2 - b.2, a.3 - b.3].iter().all(|d| d.abs() < 1e-6);
         assert_eq!(t.text(0, "kind"), "overview");
         assert_eq!(t.text(1, "path_id"), "a");
-        assert_eq!(frame(1), (0.0, 0.0, 1600.0, 700.0));
-        // b is 50 m by 20 m: widened about its centre to 200 m each way.
-        assert_eq!(frame(2), (4925.0, -90.0, 5125.0, 110.0));
-        assert_eq!(frame(0), (0.0, -90.0, 5125.0, 700.0));
+        // a spans 1 600 x 700 m, 1 920 x 840 m with the margins: 1:25 000
+        // (4 000 x 4 200 m in the frame), centred on (800, 350).
+        assert_eq!(t.text(1, "scale"), "25000");
+        assert!(near(frame(1), (-1200.0, -1750.0, 2800.0, 2450.0)), "{:?}", frame(1));
+        // b is 50 m by 20 m: widened about its centre to 200 m each way,
+        // 240 m with the margins: 1:2 500 (400 x 420 m).
+        assert_eq!(t.text(2, "scale"), "2500");
+        assert!(near(frame(2), (4825.0, -200.0, 5225.0, 220.0)), "{:?}", frame(2));
+        // The overview: (0, -90) to (5125, 700), 6 150 m wide with the
+        // margins: 1:50 000 (8 000 m).
+        assert_eq!(t.text(0, "scale"), "50000");
+        assert!(near(frame(0), (2562.5 - 4000.0, 305.0 - 4200.0, 2562.5 + 4000.0, 305.0 + 4200.0)), "{:?}", frame(0));
         assert_eq!(t.text(2, "page"), "2");
     }
 }

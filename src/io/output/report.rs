@@ -81,6 +81,20 @@ impl Part {
     }
 }
 
+/// What a reviewer must know of a run-out before reading its numbers: it
+/// lies outside the model (up a valley's far side), or on the straight
+/// extension past the drawn end.
+fn marks(runouts: &Table, j: usize) -> String {
+    let mut m = Vec::new();
+    if runouts.text(j, "standing") == "outside-model" {
+        m.push(format!("outside the model: {} m above the beta point", real(runouts, j, "rise_m", 0)));
+    }
+    if !real(runouts, j, "extended_m", 0).is_empty() {
+        m.push(format!("on the extension: {} m past the drawn end", real(runouts, j, "extended_m", 0)));
+    }
+    m.join("; ")
+}
+
 /// The paths and scenarios counted as the page is written.
 #[derive(Default)]
 struct Tally {
@@ -152,7 +166,7 @@ impl ReportFile {
             if rows.is_empty() {
                 let _ = writeln!(
                     s,
-                    "<tr class=\"bad\">{head}<td colspan=\"6\"></td><td class=\"t\">{}</td></tr>",
+                    "<tr class=\"bad\">{head}<td colspan=\"8\"></td><td class=\"t\">{}</td></tr>",
                     esc(&status)
                 );
             }
@@ -169,15 +183,17 @@ impl ReportFile {
                 };
                 let _ = writeln!(
                     s,
-                    "<tr{class}>{}<td class=\"t\"><span style=\"color:{}\">■</span> {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"t\">{}</td></tr>",
+                    "<tr{class}>{}<td class=\"t\"><span style=\"color:{}\">■</span> {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"t\">{}</td><td class=\"t\">{}</td></tr>",
                     if k == 0 { head.as_str() } else { "" },
                     scenario_hex(runouts.text(j, "scenario_rank").parse().unwrap_or(0), self.scenario_count),
                     esc(&runouts.text(j, "scenario")),
                     real(runouts, j, "alpha_deg", 2),
+                    real(runouts, j, "delta_deg", 2),
                     real(runouts, j, "x_runout_m", 0),
                     real(runouts, j, "dx_m", 0),
                     real(runouts, j, "umax_ms", 1),
                     real(runouts, j, "pmax_kpa", 0),
+                    esc(&marks(runouts, j)),
                     esc(&status)
                 );
             }
@@ -223,7 +239,7 @@ impl ReportFile {
             let _ = writeln!(s, "<tr><th class=\"t\">{}</th><td class=\"t\">{}</td></tr>", esc(k), esc(v));
         }
         s.push_str("</table>\n");
-        s.push_str("<h2>Paths</h2>\n<table>\n<tr><th class=\"t\">path</th><th class=\"t\">name</th><th>beta (°)</th><th class=\"t\">range</th><th class=\"t\">scenario</th><th>alpha (°)</th><th>run-out x (m)</th><th>past beta (m)</th><th>u max (m/s)</th><th>p max (kPa)</th><th class=\"t\">status</th></tr>\n");
+        s.push_str("<h2>Paths</h2>\n<table>\n<tr><th class=\"t\">path</th><th class=\"t\">name</th><th>beta (°)</th><th class=\"t\">range</th><th class=\"t\">scenario</th><th>alpha (°)</th><th>delta (°)</th><th>run-out x (m)</th><th>past beta (m)</th><th>u max (m/s)</th><th>p max (kPa)</th><th class=\"t\">marks</th><th class=\"t\">status</th></tr>\n");
         out.write_all(s.as_bytes()).map_err(io)?;
         rows.copy_into(&mut out)?;
         out.write_all(b"</table>\n<h2>Failures</h2>\n").map_err(io)?;

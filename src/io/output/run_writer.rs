@@ -531,7 +531,7 @@ impl<'a> RunWriter<'a> {
             if opts.project {
                 let srs = gdal::spatial_ref::SpatialRef::from_wkt(&crs_wkt).map(crate::io::crs::traditional);
                 let srs = srs.map_err(|e| WriteError::Gdal(e.to_string())).map_err(failed("runout.gpkg"))?;
-                gpkg.add_layer(&pages.table(), Some(&srs))
+                gpkg.add_layer(&pages.table(&opts.map_scales), Some(&srs))
                     .map_err(|e| folder::diagnose(&dir, &e))
                     .map_err(failed("runout.gpkg"))?;
             }

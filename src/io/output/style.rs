@@ -24,7 +24,19 @@ enum Geom {
     Marker,
 }
 
-fn symbol(name: &str, geom: Geom, (r, g, b): (u8, u8, u8), extra: &[(&str, &str)]) -> String {
+fn symbol(name: &str, geom: Geom, color: (u8, u8, u8), extra: &[(&str, &str)]) -> String {
+    symbol_with(name, geom, color, extra, &[])
+}
+
+/// A symbol with data-defined properties `defined` beside the muting of
+/// other paths' features.
+fn symbol_with(
+    name: &str,
+    geom: Geom,
+    (r, g, b): (u8, u8, u8),
+    extra: &[(&str, &str)],
+    defined: &[(&str, String)],
+) -> String {
     let color = format!("{r},{g},{b},255");
     let (kind, class, mut props): (&str, &str, Vec<(String, String)>) = match geom {
         Geom::Line => (
@@ -73,6 +85,7 @@ fn symbol(name: &str, geom: Geom, (r, g, b): (u8, u8, u8), extra: &[(&str, &str)
     let muted: Vec<(&str, String)> = muted
         .into_iter()
         .map(|(key, own, grey)| (key, format!("CASE WHEN {OTHER_PATH} THEN '{grey}' ELSE '{own}' END")))
+        .chain(defined.iter().cloned())
         .collect();
     let props: String = props.iter().map(|(k, v)| format!("          <prop k=\"{k}\" v=\"{v}\"/>\n")).collect();
     format!(
@@ -198,29 +211,55 @@ fn by_scenario_and_class(
 }
 
 /// Run-out lines or points categorised by `scenario_rank`, drawn in rank
-/// order so that the most extreme is on top; lines `line_width` mm wide.
-fn by_scenario(scenarios: &[String], geom: Geom, labels: &str, line_width: &str) -> Style {
+/// order so that the most extreme is on top; lines `line_width` mm wide,
+/// dashed where `dashed` holds.
+fn by_scenario(scenarios: &[String], geom: Geom, labels: &str, line_width: &str, dashed: Option<&str>) -> Style {
     let n = scenarios.len();
     let line = [("line_width", line_width)];
     let extra: &[(&str, &str)] = match geom {
         Geom::Line => &line,
         _ => &[],
     };
-    let syms: String =
-        (1..=n).map(|r| symbol(&(r - 1).to_string(), geom, super::palette::scenario_rgb(r, n), extra)).collect();
+    let dash: Vec<(&str, String)> =
+        dashed.map(|f| ("outlineStyle", format!("CASE WHEN {f} THEN 'dash' ELSE 'solid' END"))).into_iter().collect();
+    let syms: String = (1..=n)
+        .map(|r| symbol_with(&(r - 1).to_string(), geom, super::palette::scenario_rgb(r, n), extra, &dash))
+        .collect();
     let values: Vec<String> = (1..=n).map(|r| r.to_string()).collect();
     document(&categories("scenario_rank", &values, scenarios, &syms, Some("scenario_rank")), labels)
 }
+
+/// What a run-out's label adds where the run-out does not stand, or lies
+/// on the straight extension past the drawn end (`--extend-runout`).
+/// A line each, below the scenario and its alpha.
+pub const RUNOUT_CAVEAT: &str = "CASE WHEN \"standing\" = 'outside-model' THEN '\\n' || 'outside the model: ' || format_number(\"rise_m\", 0) || ' m up the far side' WHEN \"standing\" = 'no-speeds' THEN '\\n' || 'no speeds: no friction stops it here' ELSE '' END || CASE WHEN \"extended_m\" > 0 THEN '\\n' || 'on the extension, ' || format_number(\"extended_m\", 0) || ' m past the drawn end' ELSE '' END";
+/// A run-out whose results do not all stand: drawn dashed.
+const NOT_STANDING: &str = "\"standing\" <> 'ok'";
 
 /// Label settings: `text` an expression (or a field name), `placement`
 /// QGIS's placement mode (0 around a point, 2 parallel to a line), `flags`
 /// its line placement flags, `dist` mm from the feature; with a white halo.
 fn labels(text: &str, is_expression: bool, placement: u8, flags: u8, dist: f64, obstacle: bool) -> String {
+    labels_shown(text, is_expression, placement, flags, dist, obstacle, false)
+}
+
+/// `labels`, and with `every` each feature's label drawn even where it
+/// collides with another (a run-out line is never left unnamed).
+fn labels_shown(
+    text: &str,
+    is_expression: bool,
+    placement: u8,
+    flags: u8,
+    dist: f64,
+    obstacle: bool,
+    every: bool,
+) -> String {
     format!(
-        "  <labeling type=\"simple\">\n    <settings calloutType=\"simple\">\n      <text-style fieldName=\"{}\" isExpression=\"{}\" fontSize=\"8\" fontSizeUnit=\"Point\" textColor=\"35,35,35,255\" textOpacity=\"1\">\n        <text-buffer bufferDraw=\"1\" bufferSize=\"0.8\" bufferSizeUnits=\"MM\" bufferColor=\"255,255,255,255\" bufferOpacity=\"0.85\" bufferJoinStyle=\"128\" bufferNoFill=\"1\"/>\n      </text-style>\n      <placement placement=\"{placement}\" placementFlags=\"{flags}\" dist=\"{dist}\" distUnits=\"MM\" repeatDistance=\"0\" overrunDistance=\"{overrun}\" overrunDistanceUnit=\"MM\"/>\n      <rendering obstacle=\"{}\" obstacleFactor=\"1\" obstacleType=\"1\" displayAll=\"0\" upsidedownLabels=\"0\" drawLabels=\"1\"/>\n{shown}    </settings>\n  </labeling>\n",
+        "  <labeling type=\"simple\">\n    <settings calloutType=\"simple\">\n      <text-style fieldName=\"{}\" isExpression=\"{}\" fontSize=\"8\" fontSizeUnit=\"Point\" textColor=\"35,35,35,255\" textOpacity=\"1\">\n        <text-buffer bufferDraw=\"1\" bufferSize=\"0.8\" bufferSizeUnits=\"MM\" bufferColor=\"255,255,255,255\" bufferOpacity=\"0.85\" bufferJoinStyle=\"128\" bufferNoFill=\"1\"/>\n      </text-style>\n      <placement placement=\"{placement}\" placementFlags=\"{flags}\" dist=\"{dist}\" distUnits=\"MM\" repeatDistance=\"0\" overrunDistance=\"{overrun}\" overrunDistanceUnit=\"MM\"/>\n      <rendering obstacle=\"{}\" obstacleFactor=\"1\" obstacleType=\"1\" displayAll=\"{}\" upsidedownLabels=\"0\" drawLabels=\"1\"/>\n{shown}    </settings>\n  </labeling>\n",
         xml(text),
         is_expression as u8,
         obstacle as u8,
+        every as u8,
         // A label may run past a short line's ends (run-out lines).
         overrun = if placement == 2 { 20 } else { 0 },
         // Other paths' features are not labelled on a path's page.
@@ -290,13 +329,19 @@ pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<St
     let scenarios: Vec<String> = by_rank.into_iter().map(|(_, l)| l).collect();
     let shown = opts.map_scenario.label();
     let zones = |swiss, geom| by_scenario_and_class(&scenarios, &shown, &class_labels, &zone_colors(swiss), geom);
-    // "p 0.99 · 27.9°" across each run-out line, above it.
-    let runout_label = labels(
-        "replace(\"scenario\", '=', ' ') || ' · ' || format_number(\"alpha_deg\", 1) || '°'",
+    // "p 0.99 · α = 27.9°" across each run-out line, above it, with what
+    // of it does not stand and whether it lies on the path's extension.
+    // Horizontal (QGIS's placement 4), so that a label longer than its
+    // short line still finds a place; drawn even where labels collide.
+    let runout_label = labels_shown(
+        &format!(
+            "replace(\"scenario\", '=', ' ') || ' · α = ' || format_number(\"alpha_deg\", 1) || '°' || {RUNOUT_CAVEAT}"
+        ),
         true,
-        2,
+        4,
         10,
         0.5,
+        true,
         true,
     );
     let layer = Layer::named(layer)?;
@@ -305,11 +350,11 @@ pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<St
     Some(match layer.styling() {
         Styling::Class => by_class(&class_labels, &zone_colors(pressure), fill_or_line),
         Styling::ScenarioAndClass => zones(pressure, fill_or_line),
-        Styling::Scenario if layer.geometry() == Geometry::Point => by_scenario(&scenarios, Geom::Marker, "", ""),
+        Styling::Scenario if layer.geometry() == Geometry::Point => by_scenario(&scenarios, Geom::Marker, "", "", None),
         // The band lies along the path: a broad stroke over the path's line,
         // unlabelled (the run-out line across it carries the label).
-        Styling::Scenario if layer == Layer::RunoutBand => by_scenario(&scenarios, Geom::Line, "", "2.4"),
-        Styling::Scenario => by_scenario(&scenarios, Geom::Line, &runout_label, "0.9"),
+        Styling::Scenario if layer == Layer::RunoutBand => by_scenario(&scenarios, Geom::Line, "", "2.4", None),
+        Styling::Scenario => by_scenario(&scenarios, Geom::Line, &runout_label, "0.9", Some(NOT_STANDING)),
         Styling::BetaPoint => {
             single(Geom::Marker, (0, 90, 200), &[("name", "triangle")], &labels("name", false, 0, 0, 1.5, true))
         }

@@ -147,6 +147,56 @@ impl Runout {
     }
 }
 
+/// How far a run-out point may lie above the beta point before it is
+/// outside the model (m): the noise of a flat valley floor
+/// (docs/science.md section 2, "Where the model stops").
+pub const RISE_TOLERANCE_M: f64 = 10.0;
+
+/// A run-out point that lies beyond the beta point and higher than it by
+/// more than the tolerance: the avalanche would have crossed the valley
+/// floor and climbed its far side, which the run-out ratios of a range (or
+/// a regression's alpha) do not describe (docs/science.md section 2).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct OutsideModel {
+    /// z(X_p) - z_beta (m), more than `tolerance_m`.
+    pub rise_m: f64,
+    pub tolerance_m: f64,
+}
+
+impl OutsideModel {
+    /// The run-out's place against the model's domain: None where it stands
+    /// (below the beta point, above it on the track, or within the
+    /// tolerance of the beta point's height).
+    ///
+    /// ```
+    /// use runout::science::runout::OutsideModel;
+    /// // 72 m above the beta point, 150 m beyond it: outside.
+    /// let o = OutsideModel::of(150.0, 1315.0, 1243.0, 10.0).unwrap();
+    /// assert_eq!((o.rise_m, o.tolerance_m), (72.0, 10.0));
+    /// // 8 m up a flat floor: within the tolerance.
+    /// assert_eq!(OutsideModel::of(150.0, 1251.0, 1243.0, 10.0), None);
+    /// // Above the beta point on the track (x_p < 0): the model's own case.
+    /// assert_eq!(OutsideModel::of(-40.0, 1300.0, 1243.0, 10.0), None);
+    /// ```
+    pub fn of(dx_m: f64, z_runout_m: f64, z_beta_m: f64, tolerance_m: f64) -> Option<OutsideModel> {
+        let rise_m = z_runout_m - z_beta_m;
+        // Only beyond the beta point: a run-out above it on the track (a
+        // negative run-out ratio) is higher by the track's own fall.
+        (dx_m > 0.0 && rise_m > tolerance_m).then_some(OutsideModel { rise_m, tolerance_m })
+    }
+}
+
+impl std::fmt::Display for OutsideModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "outside the model: the run-out point lies {:.0} m above the beta point (more than the {} m tolerance), up the far side of the valley; its speeds and pressures rest on that stop",
+            self.rise_m,
+            crate::science::numbers::shown(self.tolerance_m)
+        )
+    }
+}
+
 /// A run-out level that could not be placed on the profile.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum RunoutError {

@@ -31,11 +31,8 @@ const MAP_ID: &str = "runout-map";
 const PAGE_SIZE: (f64, f64) = (297.0, 210.0);
 /// The map's frame, and the column right of it (x, width).
 const MAP_AT: (f64, f64) = (10.0, 21.0);
-const MAP_SIZE: (f64, f64) = (160.0, 168.0);
+const MAP_SIZE: (f64, f64) = crate::io::output::pages::MAP_FRAME_MM;
 const COLUMN: (f64, f64) = (176.0, 112.0);
-/// The atlas frames a page's features with this margin (a fraction of
-/// their extent).
-const MARGIN: f64 = 0.1;
 
 /// Table cells: margin each side (mm) and grid line width (mm); a table's
 /// width is its columns' widths plus these.
@@ -170,6 +167,15 @@ fn about(input: &ProjectInput) -> String {
     for l in by_rank {
         let _ = writeln!(s, "  {}", l.meaning());
     }
+    let _ = writeln!(
+        s,
+        "Dashed run-out lines do not stand: outside the model (up a valley's far side) or without speeds (see the table)."
+    );
+    let _ = writeln!(
+        s,
+        "Pressure classes: P = rho u², rho {} kg/m³, the highest of the scenarios that stand; classes, not hazard zones.",
+        crate::science::numbers::shown(input.zones.rho)
+    );
     let f = input.facts;
     let _ = writeln!(s, "Run-out model: {}", opts.model_words);
     let _ = writeln!(s, "DEM: {} ({:.2} m cells; {})", f.dem, f.dem_cell_m, f.dem_crs);
@@ -179,7 +185,7 @@ fn about(input: &ProjectInput) -> String {
 pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
     let mut items = String::new();
     let page = item(PAGE, "runout-page", (0.0, 0.0), PAGE_SIZE, 0, "", "");
-    let title = "[% CASE WHEN \"kind\" = 'overview' THEN 'Overview: ' || CASE WHEN aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') = 1 THEN '1 path' ELSE aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') || ' paths' END || ', their beta points and hazard envelopes' WHEN \"name\" = \"path_id\" OR \"name\" = '' THEN \"path_id\" || ': run-out and hazard zones' ELSE \"name\" || ' (' || \"path_id\" || '): run-out and hazard zones' END %]";
+    let title = "[% CASE WHEN \"kind\" = 'overview' THEN 'Overview: ' || CASE WHEN aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') = 1 THEN '1 path' ELSE aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') || ' paths' END || ', their beta points and pressure envelopes' WHEN \"name\" = \"path_id\" OR \"name\" = '' THEN \"path_id\" || ': run-out and pressure' ELSE \"name\" || ' (' || \"path_id\" || '): run-out and pressure' END %]";
     items += &label("runout-title", (10.0, 6.0), (277.0, 9.0), title, &sans(16.0, true), INK, "");
     items += &label("runout-subtitle", (10.0, 14.0), (277.0, 5.0), input.title, &sans(9.0, false), INK, "");
     // The map zooms to the page's frame with a margin, in the DEM's CRS.
@@ -191,8 +197,10 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
         1,
         " drawCanvasItems=\"true\" keepLayerSet=\"false\" followPreset=\"false\" mapRotation=\"0\" frame=\"true\"",
         &format!(
-            // An extent of the frame's shape: QGIS fits the frame to it.
-            "        <Extent xmin=\"0\" ymin=\"0\" xmax=\"{}\" ymax=\"{}\"/>\n        <crs>{}</crs>\n        <LayerSet/>\n        <AtlasMap atlasDriven=\"1\" scalingMode=\"2\" margin=\"{MARGIN}\"/>\n",
+            // An extent of the frame's shape: QGIS fits the frame to it, and
+            // to each page's rectangle, which is the frame at the page's
+            // standard scale (pages::framed), with no margin of its own.
+            "        <Extent xmin=\"0\" ymin=\"0\" xmax=\"{}\" ymax=\"{}\"/>\n        <crs>{}</crs>\n        <LayerSet/>\n        <AtlasMap atlasDriven=\"1\" scalingMode=\"2\" margin=\"0\"/>\n",
             MAP_SIZE.0,
             MAP_SIZE.1,
             spatialrefsys(input.crs_wkt)
