@@ -3,7 +3,7 @@
   <renderer-v2 type="RuleRenderer" symbollevels="0" enableorderby="0" forceraster="0">
     <rules key="root">
       <rule key="ok" symbol="0" label="path" filter="&quot;status&quot; = &apos;ok&apos; AND &quot;runouts_failed&quot; = 0"/>
-      <rule key="part" symbol="1" label="path with failed scenarios" filter="&quot;status&quot; = &apos;ok&apos; AND &quot;runouts_failed&quot; &gt; 0"/>
+      <rule key="part" symbol="1" label="path with scenarios that do not stand" filter="&quot;status&quot; = &apos;ok&apos; AND &quot;runouts_failed&quot; &gt; 0"/>
       <rule key="failed" symbol="2" label="failed path" filter="&quot;status&quot; &lt;&gt; &apos;ok&apos;"/>
     </rules>
     <symbols>
@@ -72,10 +72,10 @@
   </renderer-v2>
   <labeling type="simple">
     <settings calloutType="simple">
-      <text-style fieldName="&quot;name&quot; || CASE WHEN &quot;status&quot; &lt;&gt; &apos;ok&apos; THEN &apos; (failed: see paths.csv)&apos; WHEN &quot;runouts_failed&quot; = 1 THEN &apos; (1 scenario failed)&apos; WHEN &quot;runouts_failed&quot; &gt; 1 THEN &apos; (&apos; || &quot;runouts_failed&quot; || &apos; scenarios failed)&apos; ELSE &apos;&apos; END" isExpression="1" fontSize="8" fontSizeUnit="Point" textColor="35,35,35,255" textOpacity="1">
+      <text-style fieldName="&quot;name&quot; || CASE WHEN &quot;status&quot; &lt;&gt; &apos;ok&apos; THEN &apos; (failed: see paths.csv)&apos; WHEN &quot;runouts_failed&quot; = 1 THEN &apos; (1 scenario does not stand)&apos; WHEN &quot;runouts_failed&quot; &gt; 1 THEN &apos; (&apos; || &quot;runouts_failed&quot; || &apos; scenarios do not stand)&apos; ELSE &apos;&apos; END" isExpression="1" fontSize="8" fontSizeUnit="Point" textColor="35,35,35,255" textOpacity="1">
         <text-buffer bufferDraw="1" bufferSize="0.8" bufferSizeUnits="MM" bufferColor="255,255,255,255" bufferOpacity="0.85" bufferJoinStyle="128" bufferNoFill="1"/>
       </text-style>
-      <placement placement="2" placementFlags="10" dist="1" distUnits="MM" repeatDistance="0" overrunDistance="20" overrunDistanceUnit="MM"/>
+      <placement placement="2" placementFlags="10" dist="1" distUnits="MM" repeatDistance="0" overrunDistance="80" overrunDistanceUnit="MM"/>
       <rendering obstacle="0" obstacleFactor="1" obstacleType="1" displayAll="0" upsidedownLabels="0" drawLabels="1"/>
           <dd_properties>
             <Option type="Map">

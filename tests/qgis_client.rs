@@ -177,6 +177,19 @@ fn check_pages(atlas: &Value, paths: &[std::collections::HashMap<String, String>
         let (scale, true_scale) = (p["scale"].as_f64().unwrap(), p["scale_from_extent"].as_f64().unwrap());
         assert!((scale / true_scale - 1.0).abs() < 0.01, "{name}: scale 1:{scale:.0}, true 1:{true_scale:.0}");
         assert!((2000.0..200_000.0).contains(&scale), "{name}: 1:{scale:.0}");
+        // A path's page at a standard scale, the one its page records.
+        if p["kind"] == "path" {
+            let standard = [2_500.0, 5_000.0, 10_000.0, 25_000.0, 50_000.0];
+            assert!(
+                standard.iter().any(|s| (scale / s - 1.0).abs() < 1e-3),
+                "{name}: 1:{scale:.1} is no standard scale"
+            );
+            assert!(
+                (scale - p["page_scale"].as_f64().unwrap()).abs() < 0.5,
+                "{name}: 1:{scale:.1} against {}",
+                p["page_scale"]
+            );
+        }
         assert_eq!(p["crs"], "EPSG:31287", "{name}: the map item in the DEM's CRS");
         let numeric = item("runout-numeric-scale")["text"].as_str().unwrap().replace(',', "");
         let stated: f64 = numeric.trim_start_matches("scale 1:").parse().unwrap();
@@ -234,10 +247,18 @@ fn check_pages(atlas: &Value, paths: &[std::collections::HashMap<String, String>
             let grey = c[1..3] == c[3..5] && c[3..5] == c[5..7];
             assert_eq!(grey, l[0] != p["path_id"], "{name}: a run-out line of {} in {c}", l[0]);
         }
-        // Labels only of the page's own path.
+        // Labels only of the page's own path, and one on each of its
+        // run-out lines.
         for l in p["labels"].as_array().unwrap() {
             assert!(l[1] == p["path_id"] || l[1].is_null(), "{name}: a label of another path: {l}");
         }
+        let runout_labels = p["labels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|l| l[0] == "runout_runout_lines" && l[1] == p["path_id"])
+            .count();
+        assert_eq!(runout_labels as u64, p["runout_lines"].as_u64().unwrap(), "{name}: a label on every run-out line");
         if p["status"] == "ok" {
             assert!(table["exported"] == true && exported("runout-plot") && !exported("runout-failed"), "{name}");
             let right = table["right_edge_mm"].as_f64().unwrap();

@@ -140,9 +140,18 @@ fn each_path_takes_the_range_of_the_region_its_top_lies_in() {
         "{}",
         f["status"]
     );
-    // The report says which range each path used.
+    // Each path's own model in words, with the fit's N and r where a fit
+    // file gives it, in paths.csv, runout.csv and the report.
+    let fitted = format!(
+        "Gumbel run-out ratio, range south/fit.json (u = 0.3, b = 0.1); fitted to 40 paths (r = 0.990) in {}",
+        case.dir.path().join("regions/south/fit.json").display()
+    );
+    assert_eq!(r.path("c")["range_model"], fitted);
+    assert_eq!(r.path("a")["range_model"], "Gumbel run-out ratio, range western-norway (u = 0.14, b = 0.08)");
+    assert!(runouts.iter().filter(|ro| ro["path_id"] == "c").all(|ro| ro["range_model"] == fitted));
     let report = std::fs::read_to_string(r.out.join("report.html")).unwrap();
-    assert!(report.contains("<td class=\"t\" rowspan=\"3\">south/fit.json</td>"), "the report names c's range");
+    let cell = format!("<td class=\"t\" rowspan=\"3\">{fitted}</td>");
+    assert!(report.contains(&cell), "the report names c's range and its fit");
     assert!(report.contains("a range per region from"), "the settings name the ranges layer");
 
     // With the run's own range, the path in no region takes it.

@@ -31,6 +31,7 @@ fn failed(f: &VectorFeature, error: PathError) -> PathOutcome {
         profile: None,
         split_x: None,
         range: None,
+        range_model: None,
         analysis: Err(error),
     }
 }
@@ -460,7 +461,7 @@ fn process(
         None => Ok(job.own_range()),
         Some(r) => r.for_path(job, f.range.as_deref(), line[0]),
     };
-    let (range, science) = match chosen {
+    let (range, science, range_model) = match chosen {
         Ok(c) => c,
         Err(e) => {
             let mut r = failed(f, e);
@@ -486,6 +487,7 @@ fn process(
         profile: Some(profile),
         split_x,
         range: Some(range),
+        range_model: Some(range_model.to_string()),
         analysis,
     }
 }

@@ -37,6 +37,9 @@ pub struct Job {
     /// The run names its range (--range, --fit, --u and --b, or a
     /// regression): paths in no region take it; else they are errors.
     pub names_range: bool,
+    /// The run's own range in words, with a fit file's N and r: the model
+    /// of each path that takes it.
+    pub range_words: String,
 }
 
 impl Job {
@@ -80,7 +83,12 @@ impl Job {
             || s.b.is_some()
             || s.model.is_some_and(|m| m != ModelName::Gumbel);
         let threads = crate::app::checks::threads(s.threads)?;
+        let range_words = match &s.fit {
+            Some(path) => with_fit_note(science.model.describe(), path, &science.model)?,
+            None => science.model.describe(),
+        };
         Ok(Job {
+            range_words: range_words.clone(),
             ranges: s.ranges.as_ref().map(|p| (p.to_string_lossy().into_owned(), s.ranges_layer.clone())),
             names_range,
             inputs,
@@ -90,7 +98,7 @@ impl Job {
             shard: s.shard.as_deref().map(str::parse).transpose().map_err(fatal)?,
             outputs: OutputOptions {
                 model: science.model.name().to_string(),
-                model_words: science.model.describe(),
+                model_words: range_words,
                 line_width: bounded("line-width", s.line_width.unwrap_or(200.0), 10_000.0, "m")?,
                 zone_width: s.zone_width.map(|w| bounded("zone-width", w, 10_000.0, "m")).transpose()?,
                 plots: s.plots.unwrap_or(true) && wanted(&s.outputs, OutputKind::Plots),
@@ -104,6 +112,7 @@ impl Job {
                 runout_band: has_band(&science.model),
                 one_thread: crate::app::checks::busy_threads(threads) == 1,
                 map_scales: map_scales(s.map_scales.clone())?,
+                extension: extend_runout > 0.0,
             },
             science,
         })
@@ -297,6 +306,18 @@ pub fn fitted_gumbel(path: &std::path::Path) -> Result<(String, Gumbel, Vec<Gumb
     let file = crate::io::input::fit_file::FitFile::read(path)?;
     let resampled = file.gumbel_bootstrap.as_ref().map_or_else(Vec::new, |b| b.resampled.clone());
     Ok(("fitted".to_string(), file.gumbel_distribution(), resampled))
+}
+
+/// A fitted model's words with where the fit comes from: the fit file, its
+/// number of paths and its correlation (the Gumbel fit's, or the
+/// regression's for a regression run).
+pub fn with_fit_note(words: String, path: &std::path::Path, model: &RunoutModel) -> Result<String, FatalError> {
+    let file = crate::io::input::fit_file::FitFile::read(path)?;
+    let (n, r) = match model {
+        RunoutModel::Gumbel { .. } => (file.gumbel.n, file.gumbel.r),
+        RunoutModel::Regression { .. } => (file.regression.n, file.regression.r),
+    };
+    Ok(format!("{words}; fitted to {} (r = {:.3}) in {}", crate::science::numbers::count(n, "path"), r, path.display()))
 }
 
 /// The alpha-beta regression of a fit file, where it is usable.

@@ -20,9 +20,15 @@ pub struct Ranges {
     areas: Option<RangeAreas>,
     /// Each range named (by a polygon or a path), as named: its settings,
     /// or why the name does not resolve (a path's error).
-    by_name: BTreeMap<String, Result<Config, String>>,
+    by_name: BTreeMap<String, Result<Named, String>>,
     /// Paths in no polygon take the run's range.
     fallback: bool,
+}
+
+/// A range resolved: its settings and its model in words.
+struct Named {
+    config: Config,
+    words: String,
 }
 
 /// A range name, resolved in the kind of the run's model: for a Gumbel run
@@ -89,7 +95,15 @@ impl Ranges {
         if areas.is_none() && features.iter().all(|f| f.range.is_none()) {
             return Ok(None);
         }
-        let config = |model: RunoutModel| Config { model, ..job.science.clone() };
+        // A fit file's range says its N and r.
+        let named = |name: &str, base: &Path, model: RunoutModel| -> Result<Named, String> {
+            let words = if name.to_ascii_lowercase().ends_with(".json") {
+                crate::app::job::with_fit_note(model.describe(), &base.join(name), &model).map_err(|e| e.to_string())?
+            } else {
+                model.describe()
+            };
+            Ok(Named { config: Config { model, ..job.science.clone() }, words })
+        };
         let mut by_name = BTreeMap::new();
         if let Some(a) = &areas {
             let base = Path::new(&a.source).parent().unwrap_or(Path::new(""));
@@ -103,30 +117,32 @@ impl Ranges {
                         a.source, area.id, area.range
                     ))
                 })?;
-                by_name.insert(area.range.clone(), Ok(config(model)));
+                let resolved = named(&area.range, base, model)
+                    .map_err(|why| fatal(format!("ranges layer {}: polygon {}: {why}", a.source, area.id)))?;
+                by_name.insert(area.range.clone(), Ok(resolved));
             }
         }
         let base = Path::new(&job.inputs.paths).parent().unwrap_or(Path::new(""));
         for name in features.iter().filter_map(|f| f.range.as_ref()) {
             if !by_name.contains_key(name) {
-                let resolved = resolve(name, base, &job.science.model).map(config);
+                let resolved = resolve(name, base, &job.science.model).and_then(|m| named(name, base, m));
                 by_name.insert(name.clone(), resolved);
             }
         }
         Ok(Some(Ranges { areas, by_name, fallback: job.names_range }))
     }
 
-    /// The range a path takes, by name, and its settings: its own `range`,
-    /// else that of the polygon its top lies in, else the run's.
+    /// The range a path takes, by name, its settings and its words: its
+    /// own `range`, else that of the polygon its top lies in, else the run's.
     pub fn for_path<'a>(
         &'a self,
         job: &'a Job,
         own: Option<&str>,
         top: Coord<f64>,
-    ) -> Result<(String, &'a Config), PathError> {
+    ) -> Result<(String, &'a Config, &'a str), PathError> {
         if let Some(name) = own {
             return match &self.by_name[name] {
-                Ok(c) => Ok((name.to_string(), c)),
+                Ok(c) => Ok((name.to_string(), &c.config, c.words.as_str())),
                 Err(why) => Err(PathError::UnknownRange { name: name.to_string(), why: why.clone() }),
             };
         }
@@ -144,8 +160,8 @@ impl Ranges {
                         second_range: other.range.clone(),
                     })));
                 }
-                let config = self.by_name[&first.range].as_ref().expect("a polygon's range resolves");
-                Ok((first.range.clone(), config))
+                let named = self.by_name[&first.range].as_ref().expect("a polygon's range resolves");
+                Ok((first.range.clone(), &named.config, named.words.as_str()))
             }
         }
     }
@@ -157,7 +173,7 @@ impl Ranges {
 
     /// Some range of the run has the bootstrap's fits: its run-outs have a band.
     pub fn any_band(&self) -> bool {
-        self.by_name.values().flatten().any(|c| has_band(&c.model))
+        self.by_name.values().flatten().any(|c| has_band(&c.config.model))
     }
 
     /// The ranges named, for the run's summary.
@@ -171,9 +187,9 @@ impl Ranges {
 }
 
 impl Job {
-    /// The run's own range, by name, and its settings.
-    pub fn own_range(&self) -> (String, &Config) {
-        (self.science.model.range_name().to_string(), &self.science)
+    /// The run's own range, by name, its settings and its words.
+    pub fn own_range(&self) -> (String, &Config, &str) {
+        (self.science.model.range_name().to_string(), &self.science, self.range_words.as_str())
     }
 
     /// This job as its ranges make it: a run-out band where some range

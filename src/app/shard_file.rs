@@ -28,7 +28,7 @@ pub const OUTCOMES: &str = "runout-shard.bin";
 /// What a shard was run with.
 pub const SHARD_INFO: &str = "runout-shard.json";
 /// The layout of `runout-shard.bin`; merge refuses any other.
-const FORMAT: u32 = 6;
+const FORMAT: u32 = 7;
 /// No outcome is larger: a bound on what reading a damaged file allocates
 /// (a path of `terrain::MAX_PROFILE_POINTS` points is far below it).
 const MAX_RECORD: usize = 1 << 30;

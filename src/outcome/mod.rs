@@ -52,6 +52,10 @@ pub struct PathOutcome {
     /// The run-out range the path took (its model's range name, or the
     /// name its region or attribute gave); None where it got no range.
     pub range: Option<String>,
+    /// That range's model in words, with its parameters and source (a
+    /// preset, or a fit file with its N and r): the path's own, which a
+    /// region's range may make differ from the run's.
+    pub range_model: Option<String>,
     pub analysis: Result<Analysis, PathError>,
 }
 

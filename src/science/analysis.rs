@@ -339,14 +339,20 @@ impl RunoutModel {
     /// use runout::science::runout::gumbel::Gumbel;
     /// let m = RunoutModel::Gumbel { name: "western-norway".into(), distribution: Gumbel { u: 0.14, b: 0.08 }, probabilities: vec![0.9], resampled: vec![] };
     /// assert_eq!(m.describe(), "Gumbel run-out ratio, range western-norway (u = 0.14, b = 0.08)");
+    /// // A fitted range to the three decimals a range's u and b carry.
+    /// let f = RunoutModel::Gumbel { name: "fitted".into(), distribution: Gumbel { u: 0.202344301938594, b: 0.0902152143143819 }, probabilities: vec![0.9], resampled: vec![] };
+    /// assert_eq!(f.describe(), "Gumbel run-out ratio, range fitted (u = 0.202, b = 0.09)");
     /// ```
     pub fn describe(&self) -> String {
         use crate::science::numbers::shown;
+        // u and b of the paper's ranges have two decimals; a fit's third
+        // is within its sampling error.
+        let digits = |v: f64| shown((v * 1e3).round() / 1e3);
         match self {
             RunoutModel::Gumbel { name, distribution, .. } => format!(
                 "Gumbel run-out ratio, range {name} (u = {}, b = {})",
-                shown(distribution.u),
-                shown(distribution.b)
+                digits(distribution.u),
+                digits(distribution.b)
             ),
             RunoutModel::Regression { name, coefficients } => {
                 format!("alpha-beta regression {name}: {}", coefficients.formula())

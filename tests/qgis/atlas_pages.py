@@ -156,8 +156,12 @@ def pages(project, layout, folder):
             "outside": [],
             "items": {},
         }
+        page["runout_lines"] = 0
         if kind == "path":
             request = QgsFeatureRequest().setFilterExpression('"path_id" = ' + QgsExpression.quotedValue(pid))
+            lines = project.mapLayer("runout_runout_lines")
+            page["runout_lines"] = sum(1 for _ in lines.getFeatures(request)) if lines else 0
+            page["page_scale"] = f["scale"]
             for name in PATH_LAYERS:
                 layer = project.mapLayer("runout_" + name)
                 if layer is None:

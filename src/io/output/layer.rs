@@ -16,6 +16,9 @@ pub enum Layer {
     /// x_p's 95 % interval (a bootstrapped fit, `runout run --fit`).
     RunoutBand,
     BetaPoints,
+    /// The straight continuation of a path past its drawn end
+    /// (`--extend-runout`): terrain nobody drew, drawn dashed.
+    PathExtensions,
     Paths,
     PressureEnvelopePolygons,
     SpeedEnvelopePolygons,
@@ -60,6 +63,8 @@ pub enum Styling {
     ScenarioAndClass,
     /// Path lines, labelled.
     Path,
+    /// A path's extension past its drawn end: dashed, labelled as such.
+    Extension,
     /// Beta points, labelled with the path's name.
     BetaPoint,
     /// The DEM's hillshade, multiplied over the elevation.
@@ -79,11 +84,12 @@ pub enum Quantity {
 
 impl Layer {
     /// Every layer, in the layer tree's order.
-    pub const ALL: [Layer; 17] = [
+    pub const ALL: [Layer; 18] = [
         Layer::RunoutLines,
         Layer::RunoutPoints,
         Layer::RunoutBand,
         Layer::BetaPoints,
+        Layer::PathExtensions,
         Layer::Paths,
         Layer::PressureEnvelopePolygons,
         Layer::SpeedEnvelopePolygons,
@@ -106,6 +112,7 @@ impl Layer {
             Layer::RunoutPoints => "runout_points",
             Layer::RunoutBand => "runout_band",
             Layer::BetaPoints => "beta_points",
+            Layer::PathExtensions => "path_extensions",
             Layer::Paths => "paths",
             Layer::PressureEnvelopePolygons => "pressure_envelope_polygons",
             Layer::SpeedEnvelopePolygons => "speed_envelope_polygons",
@@ -134,6 +141,7 @@ impl Layer {
             Layer::RunoutPoints => "run-out points",
             Layer::RunoutBand => "run-out, 95 % interval",
             Layer::BetaPoints => "beta points",
+            Layer::PathExtensions => "path extensions (not drawn)",
             Layer::Paths => "paths",
             Layer::PressureEnvelopePolygons => "pressure (envelope)",
             Layer::SpeedEnvelopePolygons => "speed (envelope)",
@@ -154,7 +162,7 @@ impl Layer {
     pub fn group(self) -> &'static str {
         match self {
             Layer::RunoutLines | Layer::RunoutPoints | Layer::RunoutBand => "Run-out",
-            Layer::BetaPoints | Layer::Paths => "Paths",
+            Layer::BetaPoints | Layer::PathExtensions | Layer::Paths => "Paths",
             Layer::PressureEnvelopePolygons
             | Layer::SpeedEnvelopePolygons
             | Layer::PressureEnvelope
@@ -172,6 +180,7 @@ impl Layer {
             Layer::RunoutPoints | Layer::BetaPoints => Geometry::Point,
             Layer::RunoutLines
             | Layer::RunoutBand
+            | Layer::PathExtensions
             | Layer::Paths
             | Layer::PressureEnvelope
             | Layer::SpeedEnvelope
@@ -192,6 +201,7 @@ impl Layer {
             Layer::RunoutLines | Layer::RunoutPoints | Layer::RunoutBand => Styling::Scenario,
             Layer::BetaPoints => Styling::BetaPoint,
             Layer::Paths => Styling::Path,
+            Layer::PathExtensions => Styling::Extension,
             Layer::PressureEnvelopePolygons
             | Layer::SpeedEnvelopePolygons
             | Layer::PressureEnvelope
@@ -213,6 +223,7 @@ impl Layer {
             Layer::RunoutLines
                 | Layer::RunoutBand
                 | Layer::BetaPoints
+                | Layer::PathExtensions
                 | Layer::Paths
                 | Layer::PressureEnvelopePolygons
                 | Layer::PressureEnvelope

@@ -73,6 +73,7 @@ pub fn path_columns<'a>() -> Vec<Column<PathRow<'a>>> {
         col("h0_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.h0).into()),
         col("x_split_m", real(2), |r| r.split_x.into()),
         col("range", TEXT, |r| r.range.as_deref().unwrap_or("").into()),
+        col("range_model", TEXT, |r| r.range_model.as_deref().unwrap_or("").into()),
         col("plot", TEXT, |r| r.plot.clone().into()),
     ]
 }
@@ -151,6 +152,7 @@ pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
         col("path_id", USER, |r| r.path.id.clone().into()),
         col("model", TEXT, |r| r.opts.model.clone().into()),
         col("range", TEXT, |r| r.path.range.as_deref().unwrap_or("").into()),
+        col("range_model", TEXT, |r| r.path.range_model.as_deref().unwrap_or("").into()),
         col("scenario", TEXT, |r| r.scenario.level.label().into()),
         col("scenario_rank", INT, |r| r.rank().into()),
         col("p", real(4), |r| level_p(r.scenario.level)),
@@ -257,6 +259,28 @@ pub fn runouts(results: &[PathOutcome], opts: &OutputOptions, zones: &ZoneConfig
             t.points.push(values.clone(), Some(Shape::Point(at)));
         }
         t.csv.push(values, None);
+    }
+    t
+}
+
+/// Each path continued past its drawn end (`--extend-runout`): the
+/// straight line from the drawn end to the profile's last station, as far
+/// as the DEM had elevations, with its length.
+pub fn extensions(results: &[PathOutcome]) -> Table {
+    let columns: Vec<Column<&PathOutcome>> = vec![
+        col("path_id", USER, |r: &&PathOutcome| r.id.clone().into()),
+        col("name", USER, |r: &&PathOutcome| r.name.clone().into()),
+        col("extension_m", real(2), |r: &&PathOutcome| r.profile.as_ref().map(|p| p.x_end() - p.x_drawn_end).into()),
+    ];
+    let mut t = Table::of(Layer::PathExtensions.name(), &columns, Some(ShapeKind::Line));
+    for r in results {
+        let Some(p) = r.profile.as_ref().filter(|p| p.x_end() > p.x_drawn_end + 1e-6) else { continue };
+        let Some(start) = p.map_at(p.x_drawn_end) else { continue };
+        let beyond = p.x.iter().zip(&p.map).filter(|(x, _)| **x > p.x_drawn_end + 1e-9).map(|(_, c)| *c);
+        let line: Vec<Coord<f64>> = std::iter::once(start).chain(beyond).collect();
+        if line.len() >= 2 {
+            t.push(values(&columns, &r), Some(Shape::Line(line)));
+        }
     }
     t
 }

@@ -42,6 +42,9 @@ pub struct OutputOptions {
     /// The atlas's scales (1:N, ascending): each page takes the smallest
     /// that holds its path (`pages::STANDARD_SCALES` by default).
     pub map_scales: Vec<u32>,
+    /// The paths are continued past their drawn ends (`--extend-runout`):
+    /// the `path_extensions` layer.
+    pub extension: bool,
 }
 
 impl OutputOptions {
@@ -71,6 +74,7 @@ impl OutputOptions {
             inapplicable: Vec::new(),
             runout_band: false,
             map_scales: crate::io::output::pages::STANDARD_SCALES.to_vec(),
+            extension: false,
             one_thread: false,
         }
     }

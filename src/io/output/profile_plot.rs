@@ -240,6 +240,7 @@ mod tests {
             profile: Some(profile),
             split_x: None,
             range: None,
+            range_model: None,
             analysis: Ok(analysis),
         };
         let opts = OutputOptions::for_levels(vec![crate::science::runout::Level::P(0.5)]);

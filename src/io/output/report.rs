@@ -156,7 +156,8 @@ impl ReportFile {
                 esc(&id),
                 esc(&paths.text(i, "name")),
                 real(paths, i, "beta_deg", 1),
-                esc(&paths.text(i, "range"))
+                // The path's own model (its region's range may not be the run's).
+                esc(&paths.text(i, "range_model"))
             );
             let status = paths.text(i, "status");
             if status != "ok" {
@@ -239,7 +240,7 @@ impl ReportFile {
             let _ = writeln!(s, "<tr><th class=\"t\">{}</th><td class=\"t\">{}</td></tr>", esc(k), esc(v));
         }
         s.push_str("</table>\n");
-        s.push_str("<h2>Paths</h2>\n<table>\n<tr><th class=\"t\">path</th><th class=\"t\">name</th><th>beta (°)</th><th class=\"t\">range</th><th class=\"t\">scenario</th><th>alpha (°)</th><th>delta (°)</th><th>run-out x (m)</th><th>past beta (m)</th><th>u max (m/s)</th><th>p max (kPa)</th><th class=\"t\">marks</th><th class=\"t\">status</th></tr>\n");
+        s.push_str("<h2>Paths</h2>\n<table>\n<tr><th class=\"t\">path</th><th class=\"t\">name</th><th>beta (°)</th><th class=\"t\">range and its model</th><th class=\"t\">scenario</th><th>alpha (°)</th><th>delta (°)</th><th>run-out x (m)</th><th>past beta (m)</th><th>u max (m/s)</th><th>p max (kPa)</th><th class=\"t\">marks</th><th class=\"t\">status</th></tr>\n");
         out.write_all(s.as_bytes()).map_err(io)?;
         rows.copy_into(&mut out)?;
         out.write_all(b"</table>\n<h2>Failures</h2>\n").map_err(io)?;

@@ -16,6 +16,7 @@ use std::sync::Mutex;
 /// The tables of one chunk of paths, each row's values computed once.
 struct ChunkTables {
     paths: Table,
+    extensions: Table,
     runouts: layers::RunoutTables,
     beta: Table,
     zones: layers::Zones,
@@ -25,6 +26,7 @@ impl ChunkTables {
     fn of(results: &[PathOutcome], plots: &[String], opts: &OutputOptions, zone_cfg: &ZoneConfig) -> ChunkTables {
         ChunkTables {
             paths: layers::paths(results, plots),
+            extensions: layers::extensions(results),
             runouts: layers::runouts(results, opts, zone_cfg),
             beta: layers::beta_points(results),
             zones: layers::zones(results, opts, zone_cfg),
@@ -60,6 +62,9 @@ impl ChunkTables {
         if w.band {
             v.push(&self.runouts.band);
         }
+        if w.extension {
+            v.push(&self.extensions);
+        }
         v.extend(self.map_layers(w));
         let z = &self.zones;
         let largest = if w.polygons && w.zones {
@@ -82,6 +87,9 @@ impl ChunkTables {
         if w.band {
             v.push(&self.runouts.band);
         }
+        if w.extension {
+            v.push(&self.extensions);
+        }
         v.extend(self.map_layers(w));
         v
     }
@@ -96,6 +104,8 @@ struct Wanted {
     envelope: bool,
     /// The run-outs have intervals: the `runout_band` layer.
     band: bool,
+    /// The paths are continued past their drawn ends: `path_extensions`.
+    extension: bool,
 }
 
 /// runout.gpkg written on a thread of its own, so that its inserts (one
@@ -286,6 +296,7 @@ impl<'a> RunWriter<'a> {
             zones: opts.wants(K::Zones),
             envelope: opts.wants(K::Envelope),
             band: opts.runout_band,
+            extension: opts.extension,
         };
         let gpkg_layers = empty.gpkg_layers(wanted);
         let gpkg = if opts.writes(F::Gpkg) {

@@ -231,8 +231,9 @@ fn by_scenario(scenarios: &[String], geom: Geom, labels: &str, line_width: &str,
 
 /// What a run-out's label adds where the run-out does not stand, or lies
 /// on the straight extension past the drawn end (`--extend-runout`).
-/// A line each, below the scenario and its alpha.
-pub const RUNOUT_CAVEAT: &str = "CASE WHEN \"standing\" = 'outside-model' THEN '\\n' || 'outside the model: ' || format_number(\"rise_m\", 0) || ' m up the far side' WHEN \"standing\" = 'no-speeds' THEN '\\n' || 'no speeds: no friction stops it here' ELSE '' END || CASE WHEN \"extended_m\" > 0 THEN '\\n' || 'on the extension, ' || format_number(\"extended_m\", 0) || ' m past the drawn end' ELSE '' END";
+/// In short, on the label's one line; the table beside the map and
+/// runout.csv say it in full.
+pub const RUNOUT_CAVEAT: &str = "CASE WHEN \"standing\" = 'outside-model' THEN ' · outside the model' WHEN \"standing\" = 'no-speeds' THEN ' · no speeds' ELSE '' END || CASE WHEN \"extended_m\" > 0 THEN ' · on the extension' ELSE '' END";
 /// A run-out whose results do not all stand: drawn dashed.
 const NOT_STANDING: &str = "\"standing\" <> 'ok'";
 
@@ -261,7 +262,7 @@ fn labels_shown(
         obstacle as u8,
         every as u8,
         // A label may run past a short line's ends (run-out lines).
-        overrun = if placement == 2 { 20 } else { 0 },
+        overrun = if placement == 2 { 80 } else { 0 },
         // Other paths' features are not labelled on a path's page.
         shown = data_defined("dd_properties", &[("Show", format!("NOT {OTHER_PATH}"))]),
     )
@@ -283,7 +284,7 @@ fn paths() -> Style {
     };
     let rules = [
         rule("ok", "path", "\"status\" = 'ok' AND \"runouts_failed\" = 0", "0"),
-        rule("part", "path with failed scenarios", "\"status\" = 'ok' AND \"runouts_failed\" > 0", "1"),
+        rule("part", "path with scenarios that do not stand", "\"status\" = 'ok' AND \"runouts_failed\" > 0", "1"),
         rule("failed", "failed path", "\"status\" <> 'ok'", "2"),
     ]
     .concat();
@@ -296,7 +297,7 @@ fn paths() -> Style {
     let renderer = format!(
         "  <renderer-v2 type=\"RuleRenderer\" symbollevels=\"0\" enableorderby=\"0\" forceraster=\"0\">\n    <rules key=\"root\">\n{rules}    </rules>\n    <symbols>\n{syms}    </symbols>\n  </renderer-v2>\n"
     );
-    let text = "\"name\" || CASE WHEN \"status\" <> 'ok' THEN ' (failed: see paths.csv)' WHEN \"runouts_failed\" = 1 THEN ' (1 scenario failed)' WHEN \"runouts_failed\" > 1 THEN ' (' || \"runouts_failed\" || ' scenarios failed)' ELSE '' END";
+    let text = "\"name\" || CASE WHEN \"status\" <> 'ok' THEN ' (failed: see paths.csv)' WHEN \"runouts_failed\" = 1 THEN ' (1 scenario does not stand)' WHEN \"runouts_failed\" > 1 THEN ' (' || \"runouts_failed\" || ' scenarios do not stand)' ELSE '' END";
     document(&renderer, &labels(text, true, 2, 10, 1.0, false))
 }
 
@@ -331,16 +332,17 @@ pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<St
     let zones = |swiss, geom| by_scenario_and_class(&scenarios, &shown, &class_labels, &zone_colors(swiss), geom);
     // "p 0.99 · α = 27.9°" across each run-out line, above it, with what
     // of it does not stand and whether it lies on the path's extension.
-    // Horizontal (QGIS's placement 4), so that a label longer than its
-    // short line still finds a place; drawn even where labels collide.
+    // Along the line, above it, running past its ends where it is longer
+    // (run-out lines lie side by side, each label by its own); drawn even
+    // where labels collide, so that no run-out line goes unnamed.
     let runout_label = labels_shown(
         &format!(
             "replace(\"scenario\", '=', ' ') || ' · α = ' || format_number(\"alpha_deg\", 1) || '°' || {RUNOUT_CAVEAT}"
         ),
         true,
-        4,
+        2,
         10,
-        0.5,
+        0.3,
         true,
         true,
     );
@@ -359,6 +361,12 @@ pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<St
             single(Geom::Marker, (0, 90, 200), &[("name", "triangle")], &labels("name", false, 0, 0, 1.5, true))
         }
         Styling::Path => paths(),
+        Styling::Extension => single(
+            Geom::Line,
+            (90, 90, 90),
+            &[("line_width", "0.6"), ("line_style", "dash")],
+            &labels("'extension, ' || format_number(\"extension_m\", 0) || ' m (not drawn)'", true, 2, 10, 1.0, false),
+        ),
         Styling::Hillshade | Styling::Elevation | Styling::None => return None,
     })
 }

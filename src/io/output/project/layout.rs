@@ -177,7 +177,13 @@ fn about(input: &ProjectInput) -> String {
         crate::science::numbers::shown(input.zones.rho)
     );
     let f = input.facts;
-    let _ = writeln!(s, "Run-out model: {}", opts.model_words);
+    // A path's page states the path's own model (a region's range may
+    // differ from the run's); the overview, the run's.
+    let _ = writeln!(
+        s,
+        "Run-out model: [% CASE WHEN attribute(@atlas_feature, 'kind') = 'path' AND coalesce(attribute(@atlas_feature, 'range_model'), '') <> '' THEN attribute(@atlas_feature, 'range_model') ELSE '{}' END %]",
+        opts.model_words.replace('\'', "''")
+    );
     let _ = writeln!(s, "DEM: {} ({:.2} m cells; {})", f.dem, f.dem_cell_m, f.dem_crs);
     s + "Run [% @runout_run_time %] by runout [% @runout_version %]"
 }
