@@ -3,7 +3,7 @@
   <renderer-v2 type="RuleRenderer" symbollevels="0" enableorderby="0" forceraster="0">
     <rules key="root">
       <rule key="ok" symbol="0" label="path" filter="&quot;status&quot; = &apos;ok&apos; AND &quot;runouts_failed&quot; = 0"/>
-      <rule key="part" symbol="1" label="path with scenarios that do not stand" filter="&quot;status&quot; = &apos;ok&apos; AND &quot;runouts_failed&quot; &gt; 0"/>
+      <rule key="part" symbol="1" label="some scenarios do not stand" filter="&quot;status&quot; = &apos;ok&apos; AND &quot;runouts_failed&quot; &gt; 0"/>
       <rule key="failed" symbol="2" label="failed path" filter="&quot;status&quot; &lt;&gt; &apos;ok&apos;"/>
     </rules>
     <symbols>

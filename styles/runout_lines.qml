@@ -25,7 +25,7 @@
               </Option>
               <Option name="outlineStyle" type="Map">
                 <Option name="active" type="bool" value="true"/>
-                <Option name="expression" type="QString" value="CASE WHEN &quot;standing&quot; &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
+                <Option name="expression" type="QString" value="CASE WHEN coalesce(attribute($currentfeature, &apos;standing&apos;), &apos;ok&apos;) &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
                 <Option name="type" type="int" value="3"/>
               </Option>
               </Option>
@@ -50,7 +50,7 @@
               </Option>
               <Option name="outlineStyle" type="Map">
                 <Option name="active" type="bool" value="true"/>
-                <Option name="expression" type="QString" value="CASE WHEN &quot;standing&quot; &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
+                <Option name="expression" type="QString" value="CASE WHEN coalesce(attribute($currentfeature, &apos;standing&apos;), &apos;ok&apos;) &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
                 <Option name="type" type="int" value="3"/>
               </Option>
               </Option>
@@ -75,7 +75,7 @@
               </Option>
               <Option name="outlineStyle" type="Map">
                 <Option name="active" type="bool" value="true"/>
-                <Option name="expression" type="QString" value="CASE WHEN &quot;standing&quot; &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
+                <Option name="expression" type="QString" value="CASE WHEN coalesce(attribute($currentfeature, &apos;standing&apos;), &apos;ok&apos;) &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
                 <Option name="type" type="int" value="3"/>
               </Option>
               </Option>
@@ -100,7 +100,7 @@
               </Option>
               <Option name="outlineStyle" type="Map">
                 <Option name="active" type="bool" value="true"/>
-                <Option name="expression" type="QString" value="CASE WHEN &quot;standing&quot; &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
+                <Option name="expression" type="QString" value="CASE WHEN coalesce(attribute($currentfeature, &apos;standing&apos;), &apos;ok&apos;) &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
                 <Option name="type" type="int" value="3"/>
               </Option>
               </Option>
@@ -125,7 +125,7 @@
               </Option>
               <Option name="outlineStyle" type="Map">
                 <Option name="active" type="bool" value="true"/>
-                <Option name="expression" type="QString" value="CASE WHEN &quot;standing&quot; &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
+                <Option name="expression" type="QString" value="CASE WHEN coalesce(attribute($currentfeature, &apos;standing&apos;), &apos;ok&apos;) &lt;&gt; &apos;ok&apos; THEN &apos;dash&apos; ELSE &apos;solid&apos; END"/>
                 <Option name="type" type="int" value="3"/>
               </Option>
               </Option>

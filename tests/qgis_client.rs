@@ -194,10 +194,40 @@ fn check_pages(atlas: &Value, paths: &[std::collections::HashMap<String, String>
         let numeric = item("runout-numeric-scale")["text"].as_str().unwrap().replace(',', "");
         let stated: f64 = numeric.trim_start_matches("scale 1:").parse().unwrap();
         assert!((stated / true_scale - 1.0).abs() < 0.01, "{name}: {numeric} against 1:{true_scale:.0}");
-        // Every item inside the page.
-        for (id, it) in p["items"].as_object().unwrap() {
-            let b: Vec<f64> = it["box"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        // Every item inside the page; every text and the legend's entries
+        // inside their boxes (nothing cut), and the exported text blocks and
+        // the legend clear of each other.
+        let boxes: Vec<(String, Vec<f64>)> = p["items"]
+            .as_object()
+            .unwrap()
+            .iter()
+            .map(|(id, it)| (id.clone(), it["box"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect()))
+            .collect();
+        for (id, b) in &boxes {
             assert!(b[0] >= 0.0 && b[1] >= 0.0 && b[2] <= page_w && b[3] <= page_h, "{name}: {id} at {b:?}");
+            let it = &p["items"][id];
+            if it["exported"] == true && !it["needed"].is_null() {
+                let (w, h) = (it["needed"][0].as_f64().unwrap(), it["needed"][1].as_f64().unwrap());
+                let wraps = ["runout-about", "runout-disclaimer", "runout-beta", "runout-failed", "runout-more"]
+                    .contains(&id.as_str());
+                // A label that wraps needs its height, one that does not its width.
+                assert!(h <= b[3] - b[1] + 0.5, "{name}: {id} needs {h:.1} mm of {:.1} mm: cut", b[3] - b[1]);
+                assert!(wraps || w <= b[2] - b[0] + 0.5, "{name}: {id} needs {w:.1} mm of {:.1} mm: cut", b[2] - b[0]);
+            }
+        }
+        let blocks = ["runout-legend", "runout-about", "runout-beta", "runout-disclaimer", "runout-numeric-scale"];
+        for (i, a) in blocks.iter().enumerate() {
+            for b in &blocks[i + 1..] {
+                let (Some((_, x)), Some((_, y))) =
+                    (boxes.iter().find(|(id, _)| id == a), boxes.iter().find(|(id, _)| id == b))
+                else {
+                    continue;
+                };
+                if p["items"][a]["exported"] == true && p["items"][b]["exported"] == true {
+                    let overlap = x[0] < y[2] && y[0] < x[2] && x[1] < y[3] && y[1] < x[3];
+                    assert!(!overlap, "{name}: {a} {x:?} overlaps {b} {y:?}");
+                }
+            }
         }
         // The beta point's line says when it was set by hand, with the rule's.
         if p["kind"] == "path" {
@@ -208,6 +238,13 @@ fn check_pages(atlas: &Value, paths: &[std::collections::HashMap<String, String>
             assert_eq!(beta.contains(&by_hand), row["beta_source"] == "given", "{name}: {beta}");
         }
         let about = item("runout-about")["text"].as_str().unwrap();
+        // A path's page states its own range's model.
+        if p["kind"] == "path" {
+            let row = paths.iter().find(|r| r["path_id"] == p["path_id"].as_str().unwrap()).unwrap();
+            if !row["range_model"].is_empty() {
+                assert!(about.contains(&format!("Run-out model: {}", row["range_model"])), "{name}: {about}");
+            }
+        }
         for words in ["Run-out model: ", "DEM: ", "m cells", "EPSG:31287", "by runout "] {
             assert!(about.contains(words), "{name}: the page says {words:?}: {about}");
         }
@@ -326,6 +363,36 @@ fn sample_maps_open_in_qgis_with_one_atlas_page_per_path() {
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(r.stderr.contains("path Off (Off the DEM)"), "{}", r.stderr);
     check_run(&gar, &tmp.path().join("check-gar"), &["p=0.5", "p=0.8", "p=0.9", "p=0.95"], "p=0.9", (1234.01, 2672.22));
+
+    // A fitted range with its bootstrap: the run-out band on the map, and
+    // the legend still whole.
+    let fit = tmp.path().join("fit.json");
+    let resampled: Vec<String> = (0..40)
+        .map(|k| format!("{{ \"u\": {}, \"b\": {} }}", 0.10 + 0.002 * k as f64, 0.06 + 0.001 * k as f64))
+        .collect();
+    let interval = "{ \"low\": 0.1, \"high\": 0.2 }";
+    std::fs::write(
+        &fit,
+        format!(
+            r#"{{ "gumbel": {{ "u": 0.14, "b": 0.08, "n": 30, "r": 0.98, "method": "least squares on Weibull plotting positions" }},
+  "gumbel_bootstrap": {{ "resamples": 40, "seed": 1, "fitted": 40, "u": {interval}, "b": {interval}, "x_p": [], "resampled": [{}] }},
+  "regression": {{ "k1": null, "k2": null, "k3": null, "k4": null, "sd": null, "r": null, "n": 30, "with_zpp": false, "unusable": "every path has the same beta" }},
+  "inputs": {{}} }}"#,
+            resampled.join(", ")
+        ),
+    )
+    .unwrap();
+    let band = tmp.path().join("band");
+    let r = run(&band, &[s(&job), "--map-scenario", "0.9", "--fit", s(&fit)]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(band.join("runout_band.geojson").exists());
+    check_run(
+        &band,
+        &tmp.path().join("check-band"),
+        &["p=0.5", "p=0.8", "p=0.9", "p=0.95"],
+        "p=0.9",
+        (1234.01, 2672.22),
+    );
 }
 
 /// `runout atlas` exports a finished run's atlas to one PDF through QGIS's

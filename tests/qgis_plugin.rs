@@ -130,9 +130,9 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
         ("paths", "RuleRenderer"),
         ("run-out lines", "categorizedSymbol"),
         ("run-out points", "categorizedSymbol"),
-        ("speed along the path (envelope)", "categorizedSymbol"),
-        ("pressure along the path (envelope)", "categorizedSymbol"),
-        ("speed zones along the path", "RuleRenderer"),
+        ("speed classes along the path (envelope)", "categorizedSymbol"),
+        ("pressure classes along the path (envelope)", "categorizedSymbol"),
+        ("speed classes per scenario along the path", "RuleRenderer"),
     ] {
         assert_eq!(by_name(name)["renderer"], renderer, "{name}");
     }
@@ -148,17 +148,17 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     for (name, shown) in [
         ("run-out lines", true),
         ("paths", true),
-        ("pressure along the path (envelope)", true),
-        ("speed along the path (envelope)", false),
+        ("pressure classes along the path (envelope)", true),
+        ("speed classes along the path (envelope)", false),
         ("run-out points", false),
-        ("speed zones along the path", false),
+        ("speed classes per scenario along the path", false),
     ] {
         assert_eq!(by_name(name)["visible"], shown, "{name}");
     }
     let tip = by_name("paths")["map_tip"].as_str().unwrap().to_string();
     assert!(tip.contains(&format!("src=\"file://{}/[% \"plot\" %]\"", out_a.display())), "{tip}");
     assert_eq!(strings(&by_name("paths")["actions"]), ["Open long-profile plot"]);
-    assert_eq!(strings(&group["subgroups"]), ["Run-out", "Paths", "Hazard envelope", "Zones per scenario"]);
+    assert_eq!(strings(&group["subgroups"]), ["Run-out", "Paths", "Envelope of the scenarios", "Zones per scenario"]);
     // The job it leaves makes the same run from the command line.
     same_as_command_line(&out_a, &work.join("a-cli"), &[]);
 
@@ -219,17 +219,25 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     let f = &c["f"];
     assert!(f["error"].is_null(), "{}", f["error"]);
     assert!(f["job"].as_str().unwrap().contains("dem_crs = \"EPSG:31287\""), "{}", f["job"]);
+    assert!(f["job"].as_str().unwrap().contains("map_project = \"Gartal hazard study\""), "{}", f["job"]);
     assert!(strings(&f["layouts"]).iter().any(|l| l.starts_with("Atlas of paths")), "{}", f["layouts"]);
     assert_eq!(f["atlas"]["coverage"], "atlas pages");
     assert_eq!(f["atlas"]["count"], 4, "an overview and three paths");
     let terrain = f["terrain"].as_array().unwrap();
     assert_eq!(terrain.len(), 2, "{terrain:?}");
-    assert_eq!(terrain[0], serde_json::json!(["hillshade", true, "hillshade", true]), "multiplied");
-    assert_eq!(terrain[1][2], "singlebandpseudocolor");
+    // Multiplied, and in the CRS QGIS gave the DEM.
+    assert_eq!(terrain[0], serde_json::json!(["hillshade", true, "hillshade", true, "EPSG:31287"]), "multiplied");
+    assert_eq!((terrain[1][2].as_str(), terrain[1][4].as_str()), (Some("singlebandpseudocolor"), Some("EPSG:31287")));
     for p in f["pages"].as_array().unwrap() {
         let (scale, true_scale) = (p["scale"].as_f64().unwrap(), p["scale_from_extent"].as_f64().unwrap());
         assert!((scale / true_scale - 1.0).abs() < 0.01 && scale > 2000.0, "{scale} against {true_scale}");
         assert!(p["outside"].as_array().unwrap().is_empty(), "{}", p["outside"]);
+        // The signing block given in QGIS, and the run's date and version.
+        let subtitle = p["items"]["runout-subtitle"]["text"].as_str().unwrap();
+        assert!(subtitle.contains("Project: Gartal hazard study  ·  Author: A. Muster  ·  Date: 20"), "{subtitle}");
+        let about = p["items"]["runout-about"]["text"].as_str().unwrap();
+        let by = format!(" by runout {}", env!("CARGO_PKG_VERSION"));
+        assert!(about.contains(&by) && !about.contains("Run  by"), "{about}");
         if p["kind"] == "path" {
             let rows = p["scenarios"]["rows"].as_array().unwrap();
             assert_eq!(rows.len(), 4, "the page's table finds the run's scenarios: {rows:?}");

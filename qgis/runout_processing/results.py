@@ -95,6 +95,16 @@ def _styled(layer, maplayer_xml):
     return layer
 
 
+def _variables(qgs):
+    """runout.qgs's project variables (name -> value)."""
+    names = re.search(r'<variableNames type="QStringList">(.*?)</variableNames>', qgs, re.S)
+    values = re.search(r'<variableValues type="QStringList">(.*?)</variableValues>', qgs, re.S)
+    if not names or not values:
+        return {}
+    value = re.compile(r"<value>(.*?)</value>", re.S)
+    return {html.unescape(n): html.unescape(v) for n, v in zip(value.findall(names.group(1)), value.findall(values.group(1)))}
+
+
 def add_atlas(out, name, project, ids=None):
     """Adds the run's terrain (the DEM's hillshade multiplied over its
     colours, as runout.qgs draws them), its atlas pages and scenarios'
@@ -108,6 +118,10 @@ def add_atlas(out, name, project, ids=None):
     root = project.layerTreeRoot()
     group = root.findGroup(name) or root.insertGroup(0, name)
     gpkg = os.path.join(out, "runout.gpkg")
+    # The run's CRS, which its layers carry: the DEM's, or the one QGIS
+    # gave a DEM file that has none (kept on the terrain drawn from it).
+    pages = _layer(gpkg, "atlas_pages", "atlas pages")
+    run_crs = pages.crs() if pages is not None else None
     terrain = group.addGroup("Terrain")
     for table, title in (("hillshade", "hillshade"), ("elevation", "DEM")):
         element = _maplayer(qgs, f"runout_{table}")
@@ -116,6 +130,8 @@ def add_atlas(out, name, project, ids=None):
         if not source.startswith("/vsi") and not os.path.isabs(source):
             source = os.path.normpath(os.path.join(out, source))
         layer = _styled(QgsRasterLayer(source, title, "gdal"), element)
+        if run_crs is not None and run_crs.isValid() and not layer.crs().isValid():
+            layer.setCrs(run_crs)
         project.addMapLayer(layer, False)
         terrain.addLayer(layer)
         ids[table] = layer.id()
@@ -136,8 +152,12 @@ def add_atlas(out, name, project, ids=None):
     text = text.replace("@project_folder", "&apos;" + _xml(out.replace("'", "''")) + "&apos;")
     # Longest first: runout_runout is the start of runout_runout_lines.
     for table in sorted(ids, key=len, reverse=True):
-        for quote in ('"', "&apos;"):
-            text = text.replace(f"{quote}runout_{table}{quote}", f"{quote}{ids[table]}{quote}")
+        for before, after in (('"', '"'), ("&apos;", "&apos;"), (">", "<")):
+            text = text.replace(f"{before}runout_{table}{after}", f"{before}{ids[table]}{after}")
+    # The run's time and runout's version are variables of runout.qgs, not
+    # of this project: the pages get their values.
+    for variable, value in _variables(qgs).items():
+        text = text.replace("@" + variable, "&apos;" + _xml(value.replace("'", "''")) + "&apos;")
     doc = QDomDocument()
     doc.setContent(text)
     layout = QgsPrintLayout(project)

@@ -61,6 +61,15 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         "LINE_WIDTH": ("line_width", "Length of the run-out lines drawn across the path (m, default 200)", 0),
         "SPLIT_MAX_DIST": ("split_max_dist", "Farthest a split point may lie from its path (m, default 100)", 0),
     }
+    # The map sheet's texts on every atlas page: parameter -> (job-file key, label).
+    SHEET = {
+        "MAP_TITLE": ("map_title", "Map title, on every atlas page"),
+        "MAP_PROJECT": ("map_project", "Project, in the pages' signing block"),
+        "MAP_CLIENT": ("map_client", "Client, in the signing block"),
+        "MAP_AUTHOR": ("map_author", "Author, in the signing block"),
+        "MAP_CHECKED_BY": ("map_checked_by", "Checked by, in the signing block"),
+        "MAP_DISCLAIMER": ("map_disclaimer", "Disclaimer at the foot of every page"),
+    }
     MAP_SCENARIO, PLOTS, THREADS, EXTRA = "MAP_SCENARIO", "PLOTS", "THREADS", "EXTRA"
     ZONE_BOUND, PLOT_FORMATS, ADD_ATLAS = "ZONE_BOUND", "PLOT_FORMATS", "ADD_ATLAS"
     # Choices: (label, job-file value).
@@ -123,6 +132,7 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         advanced = []
         for key, (_, label, decimals) in self.NUMBERS.items():
             advanced.append(shown_as(QgsProcessingParameterNumber(key, label, QgsProcessingParameterNumber.Double, optional=True), decimals))
+        advanced += [QgsProcessingParameterString(key, label, optional=True) for key, (_, label) in self.SHEET.items()]
         advanced += [
             QgsProcessingParameterString(self.MAP_SCENARIO, "Scenario the zone layers show when opened (e.g. p=0.99 or -1 SD; default: the most extreme)", optional=True),
             QgsProcessingParameterBoolean(self.PLOTS, "Draw each path's long-profile plot", defaultValue=True),
@@ -184,6 +194,8 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             if parameters.get(key) not in (None, ""):
                 s[name] = self.parameterAsDouble(parameters, key, context)
         s["map_scenario"] = self.parameterAsString(parameters, self.MAP_SCENARIO, context) or None
+        for key, (name, _) in self.SHEET.items():
+            s[name] = (self.parameterAsString(parameters, key, context) or "").strip() or None
         s["plots"] = self.parameterAsBool(parameters, self.PLOTS, context)
         formats = self.parameterAsEnums(parameters, self.PLOT_FORMATS, context) or [0]
         s["plot_format"] = [self.FORMATS[i][1] for i in sorted(formats)]

@@ -45,6 +45,7 @@ pub struct Job {
 impl Job {
     pub fn from_settings(s: Settings) -> Result<Job, FatalError> {
         let inputs = Inputs::from_settings(s.inputs.clone(), "run")?;
+        let sheet = sheet(&s)?;
         let d_air = d_air(&s)?;
         let model = model(&s)?;
         let rho = bounded("rho", s.rho.unwrap_or(300.0), 1000.0, "kg/m3")?;
@@ -113,6 +114,7 @@ impl Job {
                 one_thread: crate::app::checks::busy_threads(threads) == 1,
                 map_scales: map_scales(s.map_scales.clone())?,
                 extension: extend_runout > 0.0,
+                sheet,
             },
             science,
         })
@@ -130,6 +132,32 @@ fn rise_tolerance(v: Option<f64>) -> Result<f64, FatalError> {
         )));
     }
     Ok(v)
+}
+
+/// The map sheet's texts, trimmed and of a length a page can print.
+fn sheet(s: &Settings) -> Result<crate::io::output::options::MapSheet, FatalError> {
+    let text = |key: &str, v: &Option<String>, most: usize| -> Result<String, FatalError> {
+        let t = v.as_deref().unwrap_or("").trim().to_string();
+        if t.chars().count() > most {
+            return Err(fatal(format!(
+                "--map-{key} (job file: [map] {}) is {} characters: a page prints at most {most}",
+                key.replace('-', "_"),
+                t.chars().count()
+            )));
+        }
+        if t.chars().any(|c| c.is_control() && c != '\n') {
+            return Err(fatal(format!("--map-{key}: control characters cannot be printed: give plain text")));
+        }
+        Ok(t)
+    };
+    Ok(crate::io::output::options::MapSheet {
+        title: text("title", &s.map_title, 120)?,
+        project: text("project", &s.map_project, 120)?,
+        client: text("client", &s.map_client, 120)?,
+        author: text("author", &s.map_author, 80)?,
+        checked_by: text("checked-by", &s.map_checked_by, 80)?,
+        disclaimer: text("disclaimer", &s.map_disclaimer, 600)?,
+    })
 }
 
 /// --map-scales: at least one, each from 1:100 to 1:10 000 000, ascending.

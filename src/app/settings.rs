@@ -185,6 +185,24 @@ pub struct Settings {
     /// The atlas's map scales (the N of 1:N), comma-separated: each page is drawn at the smallest that holds its path with a margin (the overview, past the largest, at the next of 1, 2, 2.5 or 5 times a power of ten). [default: 2500,5000,10000,25000,50000]
     #[arg(long, value_name = "N,...", value_delimiter = ',')]
     pub map_scales: Option<Vec<u32>>,
+    /// The map sheet's title, on every atlas page (job file: `title` in a `[map]` table). [default: none]
+    #[arg(long, value_name = "TEXT")]
+    pub map_title: Option<String>,
+    /// The project the map is made for, in the pages' signing block (job file: `[map]` `project`).
+    #[arg(long, value_name = "TEXT")]
+    pub map_project: Option<String>,
+    /// The client, in the signing block (job file: `[map]` `client`).
+    #[arg(long, value_name = "TEXT")]
+    pub map_client: Option<String>,
+    /// Who made the map, in the signing block (job file: `[map]` `author`).
+    #[arg(long, value_name = "TEXT")]
+    pub map_author: Option<String>,
+    /// Who checked it, in the signing block (job file: `[map]` `checked_by`).
+    #[arg(long, value_name = "TEXT")]
+    pub map_checked_by: Option<String>,
+    /// A disclaimer printed at the foot of every page (job file: `[map]` `disclaimer`).
+    #[arg(long, value_name = "TEXT")]
+    pub map_disclaimer: Option<String>,
     /// Which outputs to write, comma-separated: paths.csv, runout.csv, profiles.csv, speeds.csv, zones (the per-scenario zone layers), envelope, plots, report, project. [default: all]
     #[arg(long, value_name = "OUTPUT,...", value_delimiter = ',', value_enum)]
     pub outputs: Option<Vec<OutputKind>>,
@@ -247,8 +265,9 @@ impl Settings {
     pub fn from_job_file(path: &Path) -> Result<Settings, FatalError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| fatal(format!("cannot read job file {}: {e}", path.display())))?;
-        let table: toml::Table =
+        let mut table: toml::Table =
             toml::from_str(&text).map_err(|e| fatal(format!("job file {}: {e}", path.display())))?;
+        map_table(&mut table, path)?;
         check_keys(&table, path)?;
         let mut s: Settings = table.clone().try_into().map_err(|e| {
             // Named by its key: the value that cannot be read.
@@ -326,6 +345,12 @@ impl Settings {
             plot_format,
             map_scenario,
             map_scales,
+            map_title,
+            map_project,
+            map_client,
+            map_author,
+            map_checked_by,
+            map_disclaimer,
             outputs,
             vector_format,
             project
@@ -335,6 +360,37 @@ impl Settings {
     pub fn has_inputs(&self) -> bool {
         self.inputs.has_inputs()
     }
+}
+
+/// The keys of a job file's `[map]` table, each the flag `--map-KEY`.
+pub const MAP_KEYS: [&str; 6] = ["title", "project", "client", "author", "checked_by", "disclaimer"];
+
+/// A job file's `[map]` table (the map sheet's title and signing block)
+/// as the `map_*` keys its flags read.
+fn map_table(table: &mut toml::Table, path: &Path) -> Result<(), FatalError> {
+    let Some(map) = table.remove("map") else { return Ok(()) };
+    let toml::Value::Table(map) = map else {
+        return Err(fatal(format!(
+            "job file {}: map must be a table ([map] with {})",
+            path.display(),
+            MAP_KEYS.join(", ")
+        )));
+    };
+    for (k, v) in map {
+        if !MAP_KEYS.contains(&k.as_str()) {
+            return Err(fatal(format!(
+                "job file {}: [map] has no key `{k}`: its keys are {}",
+                path.display(),
+                MAP_KEYS.join(", ")
+            )));
+        }
+        let flat = format!("map_{k}");
+        if table.contains_key(&flat) {
+            return Err(fatal(format!("job file {}: [map] {k} and {flat} both given: give one", path.display())));
+        }
+        table.insert(flat, v);
+    }
+    Ok(())
 }
 
 /// The keys a job file may hold: the flags of `runout run`, `_` for `-`.

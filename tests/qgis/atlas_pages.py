@@ -131,6 +131,35 @@ def _colours(project, mapitem, pid):
     return out
 
 
+def _text_needs(label):
+    """A label's text's widest line and the height of its lines wrapped
+    at the box's width (mm), each line measured by QGIS at the label's font."""
+    import math
+    text, box_w = label.text(), label.sizeWithUnits().width()
+    widest, lines, line_h = 0.0, 0, 0.0
+    for line in label.currentText().split("\n"):
+        label.setText(line or " ")
+        need = label.sizeForText()
+        widest, line_h = max(widest, need.width()), need.height()
+        # sizeForText's width runs up to some 10 % over what Qt draws: a
+        # line that just fits is not counted twice.
+        lines += max(1, math.ceil(need.width() / (box_w * 1.1)))
+    label.setText(text)
+    return [widest, lines * line_h]
+
+
+def _legend_needs(legend):
+    """The size the legend's entries need on this page (mm): QGIS sizes
+    the box to its contents, and the item's own size is put back."""
+    size = legend.sizeWithUnits()
+    legend.setResizeToContents(True)
+    legend.adjustBoxSize()
+    need = legend.sizeWithUnits()
+    legend.setResizeToContents(False)
+    legend.attemptResize(size)
+    return [need.width(), need.height()]
+
+
 def pages(project, layout, folder):
     atlas = layout.atlas()
     mapitem = layout.itemById("runout-map")
@@ -174,6 +203,11 @@ def pages(project, layout, folder):
                 entry = {"exported": _exported(item), "box": _box(item)}
                 if hasattr(item, "currentText"):
                     entry["text"] = item.currentText()
+                    # The size the text needs at its font (mm): its widest
+                    # line, and the height of its lines as they wrap in the box.
+                    entry["needed"] = _text_needs(item)
+                if item.id() == "runout-legend":
+                    entry["needed"] = _legend_needs(item)
                 page["items"][item.id()] = entry
         page["scenarios"] = _table(layout, "runout-table")
         page["overview"] = _table(layout, "runout-overview")

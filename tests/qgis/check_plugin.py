@@ -237,7 +237,7 @@ try:
     bare.setCrs(dem.crs())
     QgsProject.instance().addMapLayer(bare)
     fb = Feedback()
-    result, error = run("runout:runout_run", dict(base, DEM=bare, PATHS=paths, OUTPUT=out("f"), JOB_NAME="no crs", ADD_ATLAS=True, PLOTS=True), fb)
+    result, error = run("runout:runout_run", dict(base, DEM=bare, PATHS=paths, OUTPUT=out("f"), JOB_NAME="no crs", ADD_ATLAS=True, PLOTS=True, MAP_PROJECT="Gartal hazard study", MAP_AUTHOR="A. Muster"), fb)
     report["f"] = {"result": result, "error": error, "log": fb.log}
     if result:
         with open(result["JOB"], encoding="utf-8") as f:
@@ -255,7 +255,7 @@ try:
             report["f"]["pages"] = atlas_pages.pages(project, lay, work)["pages"]
         group = project.layerTreeRoot().findGroup("no crs")
         report["f"]["terrain"] = [
-            [n.layer().name(), n.layer().isValid(), n.layer().renderer().type() if n.layer().renderer() else None, n.layer().blendMode() == QPainter.CompositionMode_Multiply]
+            [n.layer().name(), n.layer().isValid(), n.layer().renderer().type() if n.layer().renderer() else None, n.layer().blendMode() == QPainter.CompositionMode_Multiply, n.layer().crs().authid()]
             for n in group.findGroup("Terrain").findLayers()
         ] if group and group.findGroup("Terrain") else None
 

@@ -141,16 +141,16 @@ impl Layer {
             Layer::RunoutPoints => "run-out points",
             Layer::RunoutBand => "run-out, 95 % interval",
             Layer::BetaPoints => "beta points",
-            Layer::PathExtensions => "path extensions (not drawn)",
+            Layer::PathExtensions => "extensions (not drawn)",
             Layer::Paths => "paths",
-            Layer::PressureEnvelopePolygons => "pressure (envelope)",
-            Layer::SpeedEnvelopePolygons => "speed (envelope)",
-            Layer::PressureEnvelope => "pressure along the path (envelope)",
-            Layer::SpeedEnvelope => "speed along the path (envelope)",
-            Layer::PressureZonePolygons => "pressure zones",
-            Layer::SpeedZonePolygons => "speed zones",
-            Layer::PressureZones => "pressure zones along the path",
-            Layer::SpeedZones => "speed zones along the path",
+            Layer::PressureEnvelopePolygons => "pressure classes (envelope)",
+            Layer::SpeedEnvelopePolygons => "speed classes (envelope)",
+            Layer::PressureEnvelope => "pressure classes along the path (envelope)",
+            Layer::SpeedEnvelope => "speed classes along the path (envelope)",
+            Layer::PressureZonePolygons => "pressure classes per scenario",
+            Layer::SpeedZonePolygons => "speed classes per scenario",
+            Layer::PressureZones => "pressure classes per scenario along the path",
+            Layer::SpeedZones => "speed classes per scenario along the path",
             Layer::Hillshade => "hillshade",
             Layer::Elevation => "DEM",
             Layer::Runout => "scenarios (table)",
@@ -166,7 +166,7 @@ impl Layer {
             Layer::PressureEnvelopePolygons
             | Layer::SpeedEnvelopePolygons
             | Layer::PressureEnvelope
-            | Layer::SpeedEnvelope => "Hazard envelope",
+            | Layer::SpeedEnvelope => "Envelope of the scenarios",
             Layer::PressureZonePolygons | Layer::SpeedZonePolygons | Layer::PressureZones | Layer::SpeedZones => {
                 ZONES_GROUP
             }

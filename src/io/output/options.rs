@@ -45,6 +45,43 @@ pub struct OutputOptions {
     /// The paths are continued past their drawn ends (`--extend-runout`):
     /// the `path_extensions` layer.
     pub extension: bool,
+    /// The map sheet's title and signing block.
+    pub sheet: MapSheet,
+}
+
+/// What the atlas pages say of the map itself: its title, and the
+/// signing block (project, client, author, checked by) and disclaimer.
+/// Empty fields are left off the page.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct MapSheet {
+    pub title: String,
+    pub project: String,
+    pub client: String,
+    pub author: String,
+    pub checked_by: String,
+    pub disclaimer: String,
+}
+
+impl MapSheet {
+    /// The signing block's fields given, as (heading, text).
+    ///
+    /// ```
+    /// use runout::io::output::options::MapSheet;
+    /// let s = MapSheet { project: "Lawinenkataster".into(), checked_by: "A. Muster".into(), ..Default::default() };
+    /// assert_eq!(s.signing(), vec![("Project", "Lawinenkataster"), ("Checked by", "A. Muster")]);
+    /// ```
+    pub fn signing(&self) -> Vec<(&'static str, &str)> {
+        [
+            ("Project", &self.project),
+            ("Client", &self.client),
+            ("Author", &self.author),
+            ("Checked by", &self.checked_by),
+        ]
+        .into_iter()
+        .filter(|(_, v)| !v.is_empty())
+        .map(|(k, v)| (k, v.as_str()))
+        .collect()
+    }
 }
 
 impl OutputOptions {
@@ -75,6 +112,7 @@ impl OutputOptions {
             runout_band: false,
             map_scales: crate::io::output::pages::STANDARD_SCALES.to_vec(),
             extension: false,
+            sheet: MapSheet::default(),
             one_thread: false,
         }
     }

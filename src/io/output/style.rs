@@ -235,7 +235,9 @@ fn by_scenario(scenarios: &[String], geom: Geom, labels: &str, line_width: &str,
 /// runout.csv say it in full.
 pub const RUNOUT_CAVEAT: &str = "CASE WHEN \"standing\" = 'outside-model' THEN ' · outside the model' WHEN \"standing\" = 'no-speeds' THEN ' · no speeds' ELSE '' END || CASE WHEN \"extended_m\" > 0 THEN ' · on the extension' ELSE '' END";
 /// A run-out whose results do not all stand: drawn dashed.
-const NOT_STANDING: &str = "\"standing\" <> 'ok'";
+/// (A legend draws its symbols with the atlas page as the feature, which
+/// has no `standing`: solid there.)
+const NOT_STANDING: &str = "coalesce(attribute($currentfeature, 'standing'), 'ok') <> 'ok'";
 
 /// Label settings: `text` an expression (or a field name), `placement`
 /// QGIS's placement mode (0 around a point, 2 parallel to a line), `flags`
@@ -284,7 +286,7 @@ fn paths() -> Style {
     };
     let rules = [
         rule("ok", "path", "\"status\" = 'ok' AND \"runouts_failed\" = 0", "0"),
-        rule("part", "path with scenarios that do not stand", "\"status\" = 'ok' AND \"runouts_failed\" > 0", "1"),
+        rule("part", "some scenarios do not stand", "\"status\" = 'ok' AND \"runouts_failed\" > 0", "1"),
         rule("failed", "failed path", "\"status\" <> 'ok'", "2"),
     ]
     .concat();

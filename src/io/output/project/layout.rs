@@ -50,8 +50,9 @@ fn item(kind: u32, uuid: &str, (x, y): (f64, f64), (w, h): (f64, f64), z: u32, a
     // No frame unless the item's own attributes ask for one: an attribute
     // twice is not XML.
     let frame = if attrs.contains(" frame=\"") { "" } else { " frame=\"false\"" };
+    let background = if attrs.contains(" background=\"") { "" } else { " background=\"false\"" };
     format!(
-        "      <LayoutItem type=\"{kind}\" uuid=\"{{{uuid}}}\" templateUuid=\"{{{uuid}}}\" id=\"{uuid}\" position=\"{x},{y},mm\" positionOnPage=\"{x},{y},mm\" size=\"{w},{h},mm\" zValue=\"{z}\" visibility=\"1\"{frame} background=\"false\" referencePoint=\"0\" positionLock=\"false\" opacity=\"1\"{attrs}>\n{body}      </LayoutItem>\n"
+        "      <LayoutItem type=\"{kind}\" uuid=\"{{{uuid}}}\" templateUuid=\"{{{uuid}}}\" id=\"{uuid}\" position=\"{x},{y},mm\" positionOnPage=\"{x},{y},mm\" size=\"{w},{h},mm\" zValue=\"{z}\" visibility=\"1\"{frame}{background} referencePoint=\"0\" positionLock=\"false\" opacity=\"1\"{attrs}>\n{body}      </LayoutItem>\n"
     )
 }
 
@@ -163,17 +164,17 @@ fn about(input: &ProjectInput) -> String {
     let opts = input.opts;
     let mut by_rank = opts.levels.clone();
     by_rank.sort_by_key(|l| opts.rank(*l));
-    let mut s = String::from("Scenarios (map, plot and tables share their colours):\n");
+    let mut s = String::from("Scenarios (colours as in the map, the plot and the tables):\n");
     for l in by_rank {
         let _ = writeln!(s, "  {}", l.meaning());
     }
+    let _ = writeln!(s, "Dashed run-out lines do not stand (outside the model, or no speeds): see the table.");
+    if input.layers.contains(&Layer::RunoutBand.name()) {
+        let _ = writeln!(s, "Broad strokes along the path: each run-out's 95 % interval, from the fit's bootstrap.");
+    }
     let _ = writeln!(
         s,
-        "Dashed run-out lines do not stand: outside the model (up a valley's far side) or without speeds (see the table)."
-    );
-    let _ = writeln!(
-        s,
-        "Pressure classes: P = rho u², rho {} kg/m³, the highest of the scenarios that stand; classes, not hazard zones.",
+        "Pressure classes, not hazard zones: P = rho u², rho {} kg/m³, highest of the scenarios that stand.",
         crate::science::numbers::shown(input.zones.rho)
     );
     let f = input.facts;
@@ -193,7 +194,7 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
     let page = item(PAGE, "runout-page", (0.0, 0.0), PAGE_SIZE, 0, "", "");
     let title = "[% CASE WHEN \"kind\" = 'overview' THEN 'Overview: ' || CASE WHEN aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') = 1 THEN '1 path' ELSE aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') || ' paths' END || ', their beta points and pressure envelopes' WHEN \"name\" = \"path_id\" OR \"name\" = '' THEN \"path_id\" || ': run-out and pressure' ELSE \"name\" || ' (' || \"path_id\" || '): run-out and pressure' END %]";
     items += &label("runout-title", (10.0, 6.0), (277.0, 9.0), title, &sans(16.0, true), INK, "");
-    items += &label("runout-subtitle", (10.0, 14.0), (277.0, 5.0), input.title, &sans(9.0, false), INK, "");
+    items += &label("runout-subtitle", (10.0, 14.0), (277.0, 5.0), &subtitle(input), &sans(9.0, false), INK, "");
     // The map zooms to the page's frame with a margin, in the DEM's CRS.
     items += &item(
         MAP,
@@ -206,10 +207,11 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
             // An extent of the frame's shape: QGIS fits the frame to it, and
             // to each page's rectangle, which is the frame at the page's
             // standard scale (pages::framed), with no margin of its own.
-            "        <Extent xmin=\"0\" ymin=\"0\" xmax=\"{}\" ymax=\"{}\"/>\n        <crs>{}</crs>\n        <LayerSet/>\n        <AtlasMap atlasDriven=\"1\" scalingMode=\"2\" margin=\"0\"/>\n",
+            "        <Extent xmin=\"0\" ymin=\"0\" xmax=\"{}\" ymax=\"{}\"/>\n        <crs>{}</crs>\n        <LayerSet/>\n{}        <AtlasMap atlasDriven=\"1\" scalingMode=\"2\" margin=\"0\"/>\n",
             MAP_SIZE.0,
             MAP_SIZE.1,
-            spatialrefsys(input.crs_wkt)
+            spatialrefsys(input.crs_wkt),
+            COORDINATE_GRID
         ),
     );
     items += &item(
@@ -232,7 +234,13 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
         "        <text-style fontFamily=\"DejaVu Sans\" fontSize=\"8\" fontSizeUnit=\"Point\" textColor=\"35,35,35,255\"/>\n",
     );
     let scale = format!("scale 1:[% format_number(map_get(item_variables('{MAP_ID}'), 'map_scale'), 0) %]");
-    items += &label("runout-numeric-scale", (100.0, below_map + 1.0), (70.0, 6.0), &scale, &sans(8.0, false), INK, "");
+    items += &label("runout-numeric-scale", (86.0, below_map + 1.0), (84.0, 5.0), &scale, &sans(8.0, false), INK, "");
+    let disclaimer = &input.opts.sheet.disclaimer;
+    if !disclaimer.is_empty() {
+        items +=
+            &label("runout-disclaimer", (86.0, below_map + 6.0), (84.0, 12.0), disclaimer, &sans(5.5, false), INK, "");
+    }
+    items += &locator(input);
 
     let (cx, cw) = COLUMN;
     // A path's page: its long-profile plot, or why it has none.
@@ -260,7 +268,7 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
     );
     let beta = "[% CASE WHEN \"status\" <> 'ok' THEN '' ELSE 'beta point ' || format_number(\"beta_deg\", 1) || '°' || CASE WHEN \"beta_source\" = 'given' THEN ' (set by hand; by the rule ' || coalesce(format_number(\"beta_rule_deg\", 1) || '°', 'none') || ')' ELSE '' END || ' at x = ' || format_number(\"x_beta_m\", 0) || ' m, z = ' || format_number(\"z_beta_m\", 0) || ' m; ' || \"runouts_ok\" || ' of ' || CASE WHEN \"runouts_ok\" + \"runouts_failed\" = 1 THEN '1 scenario' ELSE (\"runouts_ok\" + \"runouts_failed\") || ' scenarios' END || ' complete' END %]";
     items +=
-        &label("runout-beta", (cx, 82.0), (cw, 6.0), beta, &sans(8.0, false), INK, &excluded_where(NOT_A_PATH_PAGE));
+        &label("runout-beta", (cx, 82.0), (cw, 7.5), beta, &sans(8.0, false), INK, &excluded_where(NOT_A_PATH_PAGE));
     let (scenarios, scenario_frame) = table(
         "runout-table",
         Layer::Runout,
@@ -268,8 +276,8 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
         "\"scenario_rank\"",
         &SCENARIO_COLUMNS,
         30,
-        (cx, 89.0),
-        (cw, 50.0),
+        (cx, 90.5),
+        (cw, 48.5),
         // A failed path has no scenarios: its reason says why.
         &format!("{NOT_A_PATH_PAGE} OR attribute(@atlas_feature, 'status') <> 'ok'"),
     );
@@ -293,7 +301,9 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
     // The legend: the layers shown, as the map filters them.
     let legend_layers: String = list
         .iter()
-        .filter(|l| shown(**l, input) && !l.from_dem() && **l != Layer::Runout)
+        // The band repeats the run-out lines' colours: the about block says
+        // what it is, and the legend keeps to what fits it.
+        .filter(|l| shown(**l, input) && !l.from_dem() && **l != Layer::Runout && **l != Layer::RunoutBand)
         .map(|l| format!("          <layer-tree-layer id=\"{}\" name=\"{}\" providerKey=\"ogr\" checked=\"Qt::Checked\" expanded=\"1\"/>\n", id(l.name()), xml(l.title())))
         .collect();
     let styles = format!(
@@ -307,13 +317,13 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
     items += &item(
         LEGEND,
         "runout-legend",
-        (cx, 141.0),
-        (cw, 36.0),
+        (cx, 140.5),
+        (cw, 30.0),
         5,
-        &format!(" map_uuid=\"{{{MAP_ID}}}\" title=\"\" columnCount=\"2\" splitLayer=\"1\" equalColumnWidth=\"0\" symbolWidth=\"6\" symbolHeight=\"3\" resizeToContents=\"0\" legendFilterByMap=\"1\" legendFilterByAtlas=\"0\" wrapChar=\"\" columnSpace=\"3\""),
+        &format!(" map_uuid=\"{{{MAP_ID}}}\" title=\"\" columnCount=\"3\" splitLayer=\"1\" equalColumnWidth=\"0\" symbolWidth=\"6\" symbolHeight=\"3\" resizeToContents=\"0\" legendFilterByMap=\"1\" legendFilterByAtlas=\"0\" wrapChar=\"\" columnSpace=\"3\""),
         &format!("{styles}        <layer-tree-group>\n{legend_layers}        </layer-tree-group>\n{}", excluded_where(NOT_A_PATH_PAGE)),
     );
-    items += &label("runout-about", (cx, 178.0), (cw, 28.0), &about(input), &sans(6.0, false), INK, "");
+    items += &label("runout-about", (cx, 171.5), (cw, 36.5), &about(input), &sans(6.0, false), INK, "");
 
     let pages = id(Layer::Pages.name());
     let name = Layer::Pages.name();
@@ -323,6 +333,62 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
         xml("'runout_' || \"page\""),
     )
 }
+
+/// The subtitle: the map's title (or the run's), then the signing block's
+/// fields given and the run's date.
+fn subtitle(input: &ProjectInput) -> String {
+    let sheet = &input.opts.sheet;
+    let mut parts = vec![if sheet.title.is_empty() { input.title.to_string() } else { sheet.title.clone() }];
+    parts.extend(sheet.signing().into_iter().map(|(k, v)| format!("{k}: {v}")));
+    parts.push("Date: [% left(@runout_run_time, 10) %]".into());
+    parts.join("  ·  ")
+}
+
+/// The map's coordinate grid in the project CRS: small crosses inside the
+/// map, ticks on its frame and the coordinates inside its edges, at an
+/// interval QGIS picks between 30 and 60 mm on the page whatever the scale.
+const COORDINATE_GRID: &str = "        <ComposerMapGrid name=\"coordinates\" uuid=\"{runout-grid}\" show=\"1\" position=\"3\" blendMode=\"0\" gridStyle=\"1\" crossLength=\"1.5\" unit=\"3\" minimumIntervalWidth=\"30\" maximumIntervalWidth=\"60\" intervalX=\"1000\" intervalY=\"1000\" offsetX=\"0\" offsetY=\"0\" gridFrameStyle=\"2\" gridFrameWidth=\"1.5\" gridFrameMargin=\"0\" gridFramePenThickness=\"0.2\" gridFramePenColor=\"35,35,35,255\" gridFrameSideFlags=\"15\" frameFillColor1=\"255,255,255,255\" frameFillColor2=\"0,0,0,255\" showAnnotation=\"1\" annotationFormat=\"0\" annotationPrecision=\"0\" frameAnnotationDistance=\"1.8\" leftAnnotationDisplay=\"0\" rightAnnotationDisplay=\"3\" topAnnotationDisplay=\"3\" bottomAnnotationDisplay=\"0\" leftAnnotationPosition=\"0\" rightAnnotationPosition=\"0\" topAnnotationPosition=\"0\" bottomAnnotationPosition=\"0\" leftAnnotationDirection=\"1\" rightAnnotationDirection=\"0\" topAnnotationDirection=\"0\" bottomAnnotationDirection=\"0\" leftFrameDivisions=\"0\" rightFrameDivisions=\"0\" topFrameDivisions=\"0\" bottomFrameDivisions=\"0\" rotatedTicksEnabled=\"0\" rotatedAnnotationsEnabled=\"0\" annotationExpression=\"\">\n          <lineStyle><symbol type=\"line\" name=\"\" alpha=\"1\" clip_to_extent=\"1\" force_rhr=\"0\"><layer class=\"SimpleLine\" enabled=\"1\" locked=\"0\" pass=\"0\"><prop k=\"line_color\" v=\"35,35,35,200\"/><prop k=\"line_width\" v=\"0.2\"/></layer></symbol></lineStyle>\n          <markerStyle><symbol type=\"marker\" name=\"\" alpha=\"1\" clip_to_extent=\"1\" force_rhr=\"0\"><layer class=\"SimpleMarker\" enabled=\"1\" locked=\"0\" pass=\"0\"><prop k=\"size\" v=\"1\"/></layer></symbol></markerStyle>\n          <text-style fontFamily=\"DejaVu Sans\" fontSize=\"6\" fontSizeUnit=\"Point\" textColor=\"35,35,35,255\"><text-buffer bufferDraw=\"1\" bufferSize=\"0.6\" bufferSizeUnits=\"MM\" bufferColor=\"255,255,255,255\" bufferOpacity=\"0.8\"/></text-style>\n        </ComposerMapGrid>\n";
+
+/// Where the page lies in the run's region: a small map of every path on
+/// the terrain in the main map's top-left corner, the page's frame drawn
+/// on it; its extent is the overview page's. Not on the overview itself.
+fn locator(input: &ProjectInput) -> String {
+    let layer = |l: Layer, provider: &str| {
+        format!("          <Layer provider=\"{provider}\" name=\"{}\">{}</Layer>\n", l.name(), id(l.name()))
+    };
+    let mut layers = String::new();
+    if input.layers.contains(&Layer::Paths.name()) {
+        layers += &layer(Layer::Paths, "ogr");
+    }
+    layers += &layer(Layer::Hillshade, "gdal");
+    // The overview's frame and as much again around it: the page's frame,
+    // at most the overview's size, stands inside its surroundings.
+    let g = "geometry(get_feature('runout_atlas_pages', 'page', 0))";
+    let (w, h) = (format!("(x_max({g}) - x_min({g}))"), format!("(y_max({g}) - y_min({g}))"));
+    let body = format!(
+        "        <Extent xmin=\"0\" ymin=\"0\" xmax=\"1\" ymax=\"1\"/>\n        <crs>{}</crs>\n        <LayerSet>\n{layers}        </LayerSet>\n        <ComposerMapOverview name=\"page\" uuid=\"{{runout-locator-frame}}\" show=\"1\" frameMap=\"{{{MAP_ID}}}\" position=\"3\" blendMode=\"0\" inverted=\"0\" centered=\"0\">\n          <symbol type=\"fill\" name=\"\" alpha=\"1\" clip_to_extent=\"1\" force_rhr=\"0\"><layer class=\"SimpleFill\" enabled=\"1\" locked=\"0\" pass=\"0\"><prop k=\"color\" v=\"200,0,0,0\"/><prop k=\"outline_color\" v=\"200,0,0,255\"/><prop k=\"outline_width\" v=\"0.4\"/><prop k=\"style\" v=\"solid\"/></layer></symbol>\n        </ComposerMapOverview>\n        <AtlasMap atlasDriven=\"0\" scalingMode=\"2\" margin=\"0\"/>\n{}",
+        spatialrefsys(input.crs_wkt),
+        defined(&[
+            ("dataDefinedMapXMin", format!("x_min({g}) - 0.5 * {w}")),
+            ("dataDefinedMapYMin", format!("y_min({g}) - 0.5 * {h}")),
+            ("dataDefinedMapXMax", format!("x_max({g}) + 0.5 * {w}")),
+            ("dataDefinedMapYMax", format!("y_max({g}) + 0.5 * {h}")),
+            ("dataDefinedExcludeExports", NOT_A_PATH_PAGE.to_string()),
+        ])
+    );
+    item(
+        MAP,
+        "runout-locator",
+        (MAP_AT.0 + 2.0, MAP_AT.1 + 2.0),
+        LOCATOR_SIZE,
+        6,
+        " drawCanvasItems=\"true\" keepLayerSet=\"true\" followPreset=\"false\" mapRotation=\"0\" frame=\"true\" background=\"true\"",
+        &body,
+    )
+}
+
+/// The locator's size on the page (mm).
+const LOCATOR_SIZE: (f64, f64) = (34.0, 34.0);
 
 /// Rows of the overview's table; beyond them, a note says where the
 /// others are.
