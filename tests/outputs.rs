@@ -132,3 +132,52 @@ fn the_terrain_colours_span_the_dems_elevations() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(!r.out.join("runout.qgs").exists());
 }
+
+/// A job file's `[map]` table is the map sheet on every atlas page: its
+/// texts in runout.qgs's subtitle and foot, a flag over its key; a key the
+/// table has not, an overlong text or a key given twice is refused before
+/// anything is written.
+#[test]
+fn the_map_table_signs_the_pages() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The sample's job with its inputs by absolute path, in a folder of the test's.
+    let dir = job().parent().unwrap().to_path_buf();
+    let mut text = std::fs::read_to_string(job()).unwrap();
+    for file in ["dem.tif", "paths.geojson", "split_points.geojson"] {
+        text = text.replace(&format!("\"{file}\""), &format!("{:?}", dir.join(file).display().to_string()));
+    }
+    let write = |name: &str, extra: &str| {
+        let path = tmp.path().join(format!("{name}.toml"));
+        std::fs::write(&path, format!("{text}\n{extra}")).unwrap();
+        path
+    };
+    let good = write(
+        "map",
+        "[map]\ntitle = \"Gartal\"\nproject = \"Hazard study 2027\"\nchecked_by = \"B. Prüfer\"\ndisclaimer = \"Not a zone plan.\"\n",
+    );
+    let r = run(&tmp.path().join("a"), &[s(&good), "--map-author", "A. Muster"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let qgs = std::fs::read_to_string(r.out.join("runout.qgs")).unwrap();
+    let subtitle = "Gartal  ·  Project: Hazard study 2027  ·  Author: A. Muster  ·  Checked by: B. Prüfer  ·  Date: ";
+    assert!(qgs.contains(subtitle), "the signing block, in order, without the client left out");
+    assert!(qgs.contains("labelText=\"Not a zone plan.\""), "the disclaimer");
+    for (name, extra, words) in [
+        (
+            "key",
+            "[map]\nsigned = \"x\"\n",
+            "[map] has no key `signed`: its keys are title, project, client, author, checked_by, disclaimer",
+        ),
+        (
+            "long",
+            &format!("[map]\nauthor = \"{}\"\n", "a".repeat(81)),
+            "--map-author (job file: [map] author) is 81 characters: a page prints at most 80",
+        ),
+        ("twice", "map_title = \"x\"\n[map]\ntitle = \"y\"\n", "[map] title and map_title both given: give one"),
+    ] {
+        let path = write(name, extra);
+        let bad = run(&tmp.path().join(name), &[s(&path)]);
+        assert_eq!(bad.code, 1, "{name}: {}", bad.stderr);
+        assert!(bad.stderr.contains(words), "{name}: {}", bad.stderr);
+        assert!(!bad.out.exists(), "{name}: nothing written");
+    }
+}
