@@ -115,6 +115,35 @@ fn a_beta_line_or_beta_x_m_replaces_the_rules_point() {
     assert!(error("d").contains("lies on a 35.0 degree slope, steeper than 30 degrees"), "{}", error("d"));
     assert!(error("e").starts_with("both beta line Le and the attribute beta_x_m"), "{}", error("e"));
     assert!(error("f").starts_with("beta lines Lf1 and Lf2 both cross this path"), "{}", error("f"));
+
+    // Every beta line as drawn is a layer of runout.gpkg (and of the
+    // project), the one that crosses nothing too: what the expert put in.
+    let gpkg = gdal::Dataset::open(r.out.join("runout.gpkg")).unwrap();
+    let mut layer = gpkg.layer_by_name("beta_lines").unwrap();
+    use gdal::vector::LayerAccess;
+    type Drawn = (String, Vec<(f64, f64, f64)>);
+    let mut drawn: Vec<Drawn> = layer
+        .features()
+        .map(|f| {
+            let id = f.field_as_string(f.field_index("line_id").unwrap()).unwrap().unwrap();
+            let mut pts = Vec::new();
+            f.geometry().unwrap().get_points(&mut pts);
+            (id, pts)
+        })
+        .collect();
+    drawn.sort_by(|a, b| a.0.cmp(&b.0));
+    let mut given: Vec<(String, Vec<(f64, f64)>)> = lines.iter().map(|l| (l.id.clone(), l.parts[0].clone())).collect();
+    given.sort_by(|a, b| a.0.cmp(&b.0));
+    assert_eq!(drawn.len(), given.len());
+    for ((id, pts), (gid, gpts)) in drawn.iter().zip(&given) {
+        assert_eq!(id, gid);
+        assert_eq!(pts.len(), gpts.len(), "{id}");
+        for (p, g) in pts.iter().zip(gpts) {
+            assert!((p.0 - g.0).abs() < 1e-6 && (p.1 - g.1).abs() < 1e-6, "{id}: {p:?} against {g:?}");
+        }
+    }
+    let qgs = std::fs::read_to_string(r.out.join("runout.qgs")).unwrap();
+    assert!(qgs.contains("layername=beta_lines") && qgs.contains("beta lines (given)"), "the project shows them");
 }
 
 /// A given point above the split point is the path's error.

@@ -158,7 +158,10 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     let tip = by_name("paths")["map_tip"].as_str().unwrap().to_string();
     assert!(tip.contains(&format!("src=\"file://{}/[% \"plot\" %]\"", out_a.display())), "{tip}");
     assert_eq!(strings(&by_name("paths")["actions"]), ["Open long-profile plot"]);
-    assert_eq!(strings(&group["subgroups"]), ["Run-out", "Paths", "Envelope of the scenarios", "Zones per scenario"]);
+    assert_eq!(
+        strings(&group["subgroups"]),
+        ["Run-out", "Paths", "Inputs given", "Envelope of the scenarios", "Zones per scenario"]
+    );
     // The job it leaves makes the same run from the command line.
     same_as_command_line(&out_a, &work.join("a-cli"), &[]);
 

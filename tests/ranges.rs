@@ -153,6 +153,23 @@ fn each_path_takes_the_range_of_the_region_its_top_lies_in() {
     let cell = format!("<td class=\"t\" rowspan=\"3\">{fitted}</td>");
     assert!(report.contains(&cell), "the report names c's range and its fit");
     assert!(report.contains("a range per region from"), "the settings name the ranges layer");
+    // The regions as given are a layer of runout.gpkg, each with its range.
+    use gdal::vector::LayerAccess;
+    let gpkg = gdal::Dataset::open(r.out.join("runout.gpkg")).unwrap();
+    let mut regions: Vec<(String, String)> = gpkg
+        .layer_by_name("range_regions")
+        .unwrap()
+        .features()
+        .map(|f| {
+            let text = |name: &str| f.field_as_string(f.field_index(name).unwrap()).unwrap().unwrap();
+            (text("region_id"), text("range"))
+        })
+        .collect();
+    regions.sort();
+    assert_eq!(
+        regions,
+        [("north".to_string(), "western-norway".to_string()), ("south".to_string(), "south/fit.json".to_string())]
+    );
 
     // With the run's own range, the path in no region takes it.
     let r = case.run("out-fallback", &["--range", "western-norway"]);

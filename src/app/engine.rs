@@ -54,7 +54,11 @@ pub struct Prepared {
     pub stages: StageTimes,
     /// The ranges of a run with a range per region or per path.
     pub ranges: Option<crate::app::ranges::Ranges>,
+    /// The split points, beta lines and range regions given, for the map.
+    pub given: GivenInputs,
 }
+
+pub use crate::io::output::layers::GivenInputs;
 
 /// Seconds spent bringing paths onto the terrain (DEM reads and profiles),
 /// finding beta points and run-outs, and on speeds and zones, summed over
@@ -118,6 +122,8 @@ pub struct Opened {
     pub splits: Vec<PathSplits>,
     /// Where each feature's beta line crosses it, by its index.
     pub beta_lines: Vec<PathBetaLine>,
+    /// The beta lines as drawn, for the map.
+    pub beta_line_shapes: Vec<crate::io::input::beta_lines::DrawnBetaLine>,
     /// Later features whose id an earlier one has, with that one's index.
     pub duplicate_of: HashMap<usize, usize>,
     pub warnings: Vec<String>,
@@ -161,7 +167,7 @@ pub fn open_inputs(inputs: &Inputs, cache_mb: usize, to: &str) -> Result<Opened,
         &srs,
         &mut layer_report,
     )?;
-    let beta_lines = beta_lines::read_and_assign(
+    let (beta_lines, beta_line_shapes) = beta_lines::read_and_assign(
         inputs.beta_lines.as_deref(),
         inputs.beta_lines_layer.as_deref(),
         &features,
@@ -169,13 +175,22 @@ pub fn open_inputs(inputs: &Inputs, cache_mb: usize, to: &str) -> Result<Opened,
         &mut layer_report,
     )?;
     let duplicate_of = duplicates(&features);
-    Ok(Opened { dem, ds, features, splits, beta_lines, duplicate_of, warnings: layer_report.warnings })
+    Ok(Opened {
+        dem,
+        ds,
+        features,
+        splits,
+        beta_lines,
+        beta_line_shapes,
+        duplicate_of,
+        warnings: layer_report.warnings,
+    })
 }
 
 /// Opens a run's inputs and keeps its shard's paths; `fingerprint`: the
 /// inputs' fingerprint is wanted (a shard keeps it, merge checks it).
 pub fn prepare(job: &Job, fingerprint: bool) -> Result<Prepared, FatalError> {
-    let Opened { dem, ds, features, splits, beta_lines, duplicate_of, warnings } =
+    let Opened { dem, ds, features, splits, beta_lines, beta_line_shapes, duplicate_of, warnings } =
         open_inputs(&job.inputs, job.cache_mb, "run")?;
     // A shard keeps, and a merge checks, the sums of the DEM's blocks read.
     let dem = if fingerprint { dem.with_block_sums() } else { dem };
@@ -190,6 +205,35 @@ pub fn prepare(job: &Job, fingerprint: bool) -> Result<Prepared, FatalError> {
             dem.cells_hash()?,
         )),
         false => None,
+    };
+    // What the expert drew, for the map: over the whole layer, as the merge
+    // of the shards has it.
+    let given = GivenInputs {
+        split_points: features
+            .iter()
+            .zip(&splits)
+            .flat_map(|(f, s)| s.iter().flatten().map(move |c| (f.id.clone(), *c)))
+            .collect(),
+        beta_lines: beta_line_shapes,
+        regions: ranges.as_ref().and_then(|r| r.areas()).map_or_else(Vec::new, |a| {
+            a.areas
+                .iter()
+                .map(|area| {
+                    let rings = area
+                        .shape
+                        .0
+                        .iter()
+                        .map(|p| {
+                            std::iter::once(p.exterior())
+                                .chain(p.interiors())
+                                .map(|r| r.0.clone())
+                                .collect::<Vec<Vec<geo::Coord<f64>>>>()
+                        })
+                        .collect();
+                    crate::io::output::layers::GivenRegion { id: area.id.clone(), range: area.range.clone(), rings }
+                })
+                .collect()
+        }),
     };
     // Duplicates are found over the whole layer; a shard keeps its share.
     let features = match job.shard {
@@ -207,6 +251,7 @@ pub fn prepare(job: &Job, fingerprint: bool) -> Result<Prepared, FatalError> {
         layer,
         stages: StageTimes::default(),
         ranges,
+        given,
     })
 }
 

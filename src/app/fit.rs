@@ -190,7 +190,7 @@ pub fn fit(
         )));
     }
     let threads = crate::app::checks::threads(settings.threads)?;
-    let Opened { dem, ds, features: paths, splits, beta_lines, duplicate_of, mut warnings } =
+    let Opened { dem, ds, features: paths, splits, beta_lines, duplicate_of, mut warnings, .. } =
         open_inputs(inputs, crate::app::checks::cache_mb(None)?, "fit")?;
     let mut report = LayerReport { warnings: Vec::new() };
     let points = read_points(

@@ -81,6 +81,7 @@ impl<'a> RunOutput<'a> {
                 elevation: None,
                 time_utc,
             },
+            given: prepared.given.clone(),
             polygons: job.outputs.zone_width.is_some()
                 || prepared.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),
         };

@@ -68,15 +68,19 @@ pub fn assign(lines: &[VectorFeature], paths: &[VectorFeature], source: &str) ->
     BetaLineAssignment { per_path, warnings }
 }
 
-/// Reads a beta-line layer (if any) and assigns its lines to the paths.
+/// A beta line as drawn, in the DEM's CRS: its id and vertices.
+pub type DrawnBetaLine = (String, Vec<Coord<f64>>);
+
+/// Reads a beta-line layer (if any) and assigns its lines to the paths;
+/// also the lines themselves that have a geometry, for the map.
 pub fn read_and_assign(
     source: Option<&str>,
     layer: Option<&str>,
     paths: &[VectorFeature],
     srs: &SpatialRef,
     report: &mut LayerReport,
-) -> Result<Vec<PathBetaLine>, InputError> {
-    let Some(source) = source else { return Ok(vec![Ok(None); paths.len()]) };
+) -> Result<(Vec<PathBetaLine>, Vec<DrawnBetaLine>), InputError> {
+    let Some(source) = source else { return Ok((vec![Ok(None); paths.len()], Vec::new())) };
     let spec = LayerSpec {
         input: Input::BetaLines,
         source,
@@ -88,7 +92,8 @@ pub fn read_and_assign(
     let lines = read_paths(&spec, srs, report)?;
     let a = assign(&lines, paths, source);
     report.warnings.extend(a.warnings);
-    Ok(a.per_path)
+    let drawn = lines.into_iter().filter_map(|l| l.coords.ok().map(|c| (l.id, c))).collect();
+    Ok((a.per_path, drawn))
 }
 
 #[cfg(test)]

@@ -20,6 +20,11 @@ pub enum Layer {
     /// (`--extend-runout`): terrain nobody drew, drawn dashed.
     PathExtensions,
     Paths,
+    /// The inputs an expert drew: split points, beta lines (each where
+    /// given) and the range regions of --ranges.
+    SplitPoints,
+    BetaLines,
+    RangeRegions,
     PressureEnvelopePolygons,
     SpeedEnvelopePolygons,
     PressureEnvelope,
@@ -65,6 +70,8 @@ pub enum Styling {
     Path,
     /// A path's extension past its drawn end: dashed, labelled as such.
     Extension,
+    /// What the expert gave: split points, beta lines, range regions.
+    Given,
     /// Beta points, labelled with the path's name.
     BetaPoint,
     /// The DEM's hillshade, multiplied over the elevation.
@@ -84,13 +91,16 @@ pub enum Quantity {
 
 impl Layer {
     /// Every layer, in the layer tree's order.
-    pub const ALL: [Layer; 18] = [
+    pub const ALL: [Layer; 21] = [
         Layer::RunoutLines,
         Layer::RunoutPoints,
         Layer::RunoutBand,
         Layer::BetaPoints,
         Layer::PathExtensions,
         Layer::Paths,
+        Layer::SplitPoints,
+        Layer::BetaLines,
+        Layer::RangeRegions,
         Layer::PressureEnvelopePolygons,
         Layer::SpeedEnvelopePolygons,
         Layer::PressureEnvelope,
@@ -114,6 +124,9 @@ impl Layer {
             Layer::BetaPoints => "beta_points",
             Layer::PathExtensions => "path_extensions",
             Layer::Paths => "paths",
+            Layer::SplitPoints => "split_points",
+            Layer::BetaLines => "beta_lines",
+            Layer::RangeRegions => "range_regions",
             Layer::PressureEnvelopePolygons => "pressure_envelope_polygons",
             Layer::SpeedEnvelopePolygons => "speed_envelope_polygons",
             Layer::PressureEnvelope => "pressure_envelope",
@@ -142,6 +155,9 @@ impl Layer {
             Layer::RunoutBand => "run-out, 95 % interval",
             Layer::BetaPoints => "beta points",
             Layer::PathExtensions => "extensions (not drawn)",
+            Layer::SplitPoints => "split points (given)",
+            Layer::BetaLines => "beta lines (given)",
+            Layer::RangeRegions => "range regions (given)",
             Layer::Paths => "paths",
             Layer::PressureEnvelopePolygons => "pressure classes (envelope)",
             Layer::SpeedEnvelopePolygons => "speed classes (envelope)",
@@ -163,6 +179,7 @@ impl Layer {
         match self {
             Layer::RunoutLines | Layer::RunoutPoints | Layer::RunoutBand => "Run-out",
             Layer::BetaPoints | Layer::PathExtensions | Layer::Paths => "Paths",
+            Layer::SplitPoints | Layer::BetaLines | Layer::RangeRegions => "Inputs given",
             Layer::PressureEnvelopePolygons
             | Layer::SpeedEnvelopePolygons
             | Layer::PressureEnvelope
@@ -177,11 +194,12 @@ impl Layer {
 
     pub fn geometry(self) -> Geometry {
         match self {
-            Layer::RunoutPoints | Layer::BetaPoints => Geometry::Point,
+            Layer::RunoutPoints | Layer::BetaPoints | Layer::SplitPoints => Geometry::Point,
             Layer::RunoutLines
             | Layer::RunoutBand
             | Layer::PathExtensions
             | Layer::Paths
+            | Layer::BetaLines
             | Layer::PressureEnvelope
             | Layer::SpeedEnvelope
             | Layer::PressureZones
@@ -190,6 +208,7 @@ impl Layer {
             | Layer::SpeedEnvelopePolygons
             | Layer::PressureZonePolygons
             | Layer::SpeedZonePolygons
+            | Layer::RangeRegions
             | Layer::Pages => Geometry::Polygon,
             Layer::Hillshade | Layer::Elevation => Geometry::Raster,
             Layer::Runout => Geometry::None,
@@ -202,6 +221,7 @@ impl Layer {
             Layer::BetaPoints => Styling::BetaPoint,
             Layer::Paths => Styling::Path,
             Layer::PathExtensions => Styling::Extension,
+            Layer::SplitPoints | Layer::BetaLines | Layer::RangeRegions => Styling::Given,
             Layer::PressureEnvelopePolygons
             | Layer::SpeedEnvelopePolygons
             | Layer::PressureEnvelope
@@ -225,6 +245,9 @@ impl Layer {
                 | Layer::BetaPoints
                 | Layer::PathExtensions
                 | Layer::Paths
+                | Layer::SplitPoints
+                | Layer::BetaLines
+                | Layer::RangeRegions
                 | Layer::PressureEnvelopePolygons
                 | Layer::PressureEnvelope
                 | Layer::Hillshade
@@ -317,7 +340,7 @@ mod tests {
     #[test]
     fn the_polygon_layers_are_the_ones_named_so() {
         for l in Layer::ALL {
-            let zones = l.geometry() == Geometry::Polygon && l != Layer::Pages;
+            let zones = l.geometry() == Geometry::Polygon && l != Layer::Pages && l != Layer::RangeRegions;
             assert_eq!(zones, l.name().ends_with("polygons"), "{l:?}");
             assert_eq!(l.quantity() == Some(Quantity::Speed), l.name().starts_with("speed"), "{l:?}");
         }

@@ -285,6 +285,62 @@ pub fn extensions(results: &[PathOutcome]) -> Table {
     t
 }
 
+/// What the expert gave, in the DEM's CRS, for the map: each path's split
+/// points (by path id), the beta lines as drawn (by their id) and the range
+/// regions (id, range, the polygons' rings).
+#[derive(Debug, Clone, Default)]
+pub struct GivenInputs {
+    pub split_points: Vec<(String, Coord<f64>)>,
+    pub beta_lines: Vec<(String, Vec<Coord<f64>>)>,
+    pub regions: Vec<GivenRegion>,
+}
+
+/// A polygon of --ranges: its id, the range it names and its rings
+/// (polygons of exterior and interior rings).
+#[derive(Debug, Clone)]
+pub struct GivenRegion {
+    pub id: String,
+    pub range: String,
+    pub rings: Vec<Vec<Vec<Coord<f64>>>>,
+}
+
+impl GivenInputs {
+    /// The layers of what was given: none for an input not given.
+    pub fn tables(&self) -> Vec<Table> {
+        let mut out = Vec::new();
+        if !self.split_points.is_empty() {
+            let columns: Vec<Column<&(String, Coord<f64>)>> =
+                vec![col("path_id", USER, |r: &&(String, Coord<f64>)| r.0.clone().into())];
+            let mut t = Table::of(Layer::SplitPoints.name(), &columns, Some(ShapeKind::Point));
+            for p in &self.split_points {
+                t.push(values(&columns, &p), Some(Shape::Point(p.1)));
+            }
+            out.push(t);
+        }
+        if !self.beta_lines.is_empty() {
+            type Drawn = (String, Vec<Coord<f64>>);
+            let columns: Vec<Column<&Drawn>> = vec![col("line_id", USER, |r: &&Drawn| r.0.clone().into())];
+            let mut t = Table::of(Layer::BetaLines.name(), &columns, Some(ShapeKind::Line));
+            for l in self.beta_lines.iter().filter(|l| l.1.len() >= 2) {
+                t.push(values(&columns, &l), Some(Shape::Line(l.1.clone())));
+            }
+            out.push(t);
+        }
+        if !self.regions.is_empty() {
+            let columns: Vec<Column<&GivenRegion>> = vec![
+                col("region_id", USER, |r: &&GivenRegion| r.id.clone().into()),
+                col("range", USER, |r: &&GivenRegion| r.range.clone().into()),
+            ];
+            let mut t = Table::of(Layer::RangeRegions.name(), &columns, Some(ShapeKind::MultiPolygon));
+            for r in &self.regions {
+                t.push(values(&columns, &r), Some(Shape::MultiPolygon(r.rings.clone())));
+            }
+            out.push(t);
+        }
+        out
+    }
+}
+
 /// The beta point of each analysed path.
 pub struct BetaRow<'a> {
     pub path: &'a PathOutcome,

@@ -236,6 +236,9 @@ pub struct RunStart<'a> {
     pub polygons: bool,
     /// What the project's pages say of the run.
     pub facts: project::RunFacts,
+    /// What the expert gave (split points, beta lines, range regions):
+    /// layers of runout.gpkg and the project.
+    pub given: layers::GivenInputs,
 }
 
 /// Writes a run's outputs into `dir` (its staging folder) as its paths
@@ -265,6 +268,8 @@ pub struct RunWriter<'a> {
     report: Option<report::ReportFile>,
     /// The GeoPackage's layers, for its styles and the project.
     gpkg_names: Vec<&'static str>,
+    /// The layers of what the expert gave, written as the file closes.
+    given: Vec<Table>,
     /// The atlas's pages, gathered chunk by chunk.
     pages: pages::Pages,
     timing: Mutex<Vec<(String, f64)>>,
@@ -286,6 +291,7 @@ impl<'a> RunWriter<'a> {
             move |e: WriteError| OutputError::write(o, e)
         };
         use crate::io::output::options::{OutputKind as K, VectorFormat as F};
+        let given = start.given.tables();
         let empty = ChunkTables::of(&[], &[], opts, zone_cfg);
         let srs =
             crate::io::crs::traditional(gdal::spatial_ref::SpatialRef::from_wkt(&start.crs_wkt).map_err(|e| {
@@ -374,7 +380,9 @@ impl<'a> RunWriter<'a> {
                 .iter()
                 .map(|t| t.name)
                 .chain(opts.project.then_some(Layer::Pages.name()).filter(|_| opts.writes(F::Gpkg)))
+                .chain(given.iter().map(|t| t.name).filter(|_| opts.writes(F::Gpkg)))
                 .collect(),
+            given,
             pages: pages::Pages::default(),
             facts: start.facts,
             timing: Mutex::new(Vec::new()),
@@ -512,6 +520,7 @@ impl<'a> RunWriter<'a> {
             dem_vrt,
             facts,
             gpkg_names,
+            given,
             pages,
             gpkg,
             geojson,
@@ -539,12 +548,11 @@ impl<'a> RunWriter<'a> {
             timing.lock().unwrap().push(("runout.gpkg (inserts, wall time)".into(), inserting.wall));
             timing.lock().unwrap().push(("runout.gpkg (inserts, that thread's CPU time)".into(), inserting.cpu));
             let closing = std::time::Instant::now();
-            if opts.project {
-                let srs = gdal::spatial_ref::SpatialRef::from_wkt(&crs_wkt).map(crate::io::crs::traditional);
-                let srs = srs.map_err(|e| WriteError::Gdal(e.to_string())).map_err(failed("runout.gpkg"))?;
-                gpkg.add_layer(&pages.table(&opts.map_scales), Some(&srs))
-                    .map_err(|e| folder::diagnose(&dir, &e))
-                    .map_err(failed("runout.gpkg"))?;
+            let srs = gdal::spatial_ref::SpatialRef::from_wkt(&crs_wkt).map(crate::io::crs::traditional);
+            let srs = srs.map_err(|e| WriteError::Gdal(e.to_string())).map_err(failed("runout.gpkg"))?;
+            let pages = opts.project.then(|| pages.table(&opts.map_scales));
+            for t in pages.iter().chain(&given) {
+                gpkg.add_layer(t, Some(&srs)).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
             }
             gpkg.add_table(&style_table).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
             gpkg.finish().map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;

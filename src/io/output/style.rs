@@ -263,8 +263,13 @@ fn labels_shown(
         is_expression as u8,
         obstacle as u8,
         every as u8,
-        // A label may run past a short line's ends (run-out lines).
-        overrun = if placement == 2 { 80 } else { 0 },
+        // A label may run past a short line's ends: far for run-out lines
+        // (`every`), a little for the others.
+        overrun = match (every, placement) {
+            (true, _) => 80,
+            (false, 2) => 20,
+            _ => 0,
+        },
         // Other paths' features are not labelled on a path's page.
         shown = data_defined("dd_properties", &[("Show", format!("NOT {OTHER_PATH}"))]),
     )
@@ -301,6 +306,32 @@ fn paths() -> Style {
     );
     let text = "\"name\" || CASE WHEN \"status\" <> 'ok' THEN ' (failed: see paths.csv)' WHEN \"runouts_failed\" = 1 THEN ' (1 scenario does not stand)' WHEN \"runouts_failed\" > 1 THEN ' (' || \"runouts_failed\" || ' scenarios do not stand)' ELSE '' END";
     document(&renderer, &labels(text, true, 2, 10, 1.0, false))
+}
+
+/// What the expert gave: split points as dark crosses, beta lines in the
+/// beta points' blue, labelled, range regions as dashed outlines labelled
+/// with their range along the boundary.
+fn given(layer: Layer) -> Style {
+    match layer.geometry() {
+        Geometry::Point => single(Geom::Marker, (40, 40, 40), &[("name", "cross2"), ("size", "3.2")], ""),
+        Geometry::Line => single(
+            Geom::Line,
+            (0, 90, 200),
+            &[("line_width", "0.8")],
+            &labels("'beta line ' || \"line_id\" || ' (given)'", true, 2, 10, 1.0, false),
+        ),
+        _ => single(
+            Geom::Fill,
+            (120, 60, 160),
+            &[
+                ("color", "0,0,0,0"),
+                ("outline_style", "dash"),
+                ("outline_color", "120,60,160,255"),
+                ("outline_width", "0.5"),
+            ],
+            &labels("'range ' || \"range\"", true, 2, 10, 1.0, false),
+        ),
+    }
 }
 
 /// Text for an XML attribute or element, single quotes too (QGIS
@@ -363,6 +394,7 @@ pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<St
             single(Geom::Marker, (0, 90, 200), &[("name", "triangle")], &labels("name", false, 0, 0, 1.5, true))
         }
         Styling::Path => paths(),
+        Styling::Given => given(layer),
         Styling::Extension => single(
             Geom::Line,
             (90, 90, 90),
