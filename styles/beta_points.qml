@@ -35,7 +35,7 @@
       <text-style fieldName="name" isExpression="0" fontSize="8" fontSizeUnit="Point" textColor="35,35,35,255" textOpacity="1">
         <text-buffer bufferDraw="1" bufferSize="0.8" bufferSizeUnits="MM" bufferColor="255,255,255,255" bufferOpacity="0.85" bufferJoinStyle="128" bufferNoFill="1"/>
       </text-style>
-      <placement placement="0" placementFlags="0" dist="1.5" distUnits="MM" repeatDistance="0" overrunDistance="0" overrunDistanceUnit="MM"/>
+      <placement placement="0" placementFlags="0" dist="1.5" distUnits="MM" repeatDistance="0" repeatDistanceUnits="MM" overrunDistance="0" overrunDistanceUnit="MM"/>
       <rendering obstacle="1" obstacleFactor="1" obstacleType="1" displayAll="0" upsidedownLabels="0" drawLabels="1"/>
           <dd_properties>
             <Option type="Map">

@@ -75,7 +75,7 @@
       <text-style fieldName="&quot;name&quot; || CASE WHEN &quot;status&quot; &lt;&gt; &apos;ok&apos; THEN &apos; (failed: see paths.csv)&apos; WHEN &quot;runouts_failed&quot; = 1 THEN &apos; (1 scenario does not stand)&apos; WHEN &quot;runouts_failed&quot; &gt; 1 THEN &apos; (&apos; || &quot;runouts_failed&quot; || &apos; scenarios do not stand)&apos; ELSE &apos;&apos; END" isExpression="1" fontSize="8" fontSizeUnit="Point" textColor="35,35,35,255" textOpacity="1">
         <text-buffer bufferDraw="1" bufferSize="0.8" bufferSizeUnits="MM" bufferColor="255,255,255,255" bufferOpacity="0.85" bufferJoinStyle="128" bufferNoFill="1"/>
       </text-style>
-      <placement placement="2" placementFlags="10" dist="1" distUnits="MM" repeatDistance="0" overrunDistance="20" overrunDistanceUnit="MM"/>
+      <placement placement="2" placementFlags="10" dist="1" distUnits="MM" repeatDistance="0" repeatDistanceUnits="MM" overrunDistance="20" overrunDistanceUnit="MM"/>
       <rendering obstacle="0" obstacleFactor="1" obstacleType="1" displayAll="0" upsidedownLabels="0" drawLabels="1"/>
           <dd_properties>
             <Option type="Map">

@@ -141,10 +141,10 @@
   </renderer-v2>
   <labeling type="simple">
     <settings calloutType="simple">
-      <text-style fieldName="replace(&quot;scenario&quot;, &apos;=&apos;, &apos; &apos;) || &apos; · α = &apos; || format_number(&quot;alpha_deg&quot;, 1) || &apos;°&apos; || CASE WHEN &quot;standing&quot; = &apos;outside-model&apos; THEN &apos; · outside the model&apos; WHEN &quot;standing&quot; = &apos;no-speeds&apos; THEN &apos; · no speeds&apos; ELSE &apos;&apos; END || CASE WHEN &quot;extended_m&quot; &gt; 0 THEN &apos; · on the extension&apos; ELSE &apos;&apos; END" isExpression="1" fontSize="8" fontSizeUnit="Point" textColor="35,35,35,255" textOpacity="1">
+      <text-style fieldName="CASE WHEN attribute(@atlas_feature, &apos;kind&apos;) = &apos;overview&apos; THEN &quot;path_id&quot; || &apos; · &apos; ELSE &apos;&apos; END || replace(&quot;scenario&quot;, &apos;=&apos;, &apos; &apos;) || &apos; · α = &apos; || format_number(&quot;alpha_deg&quot;, 1) || &apos;°&apos; || CASE WHEN &quot;standing&quot; = &apos;outside-model&apos; THEN &apos; · outside the model&apos; WHEN &quot;standing&quot; = &apos;no-speeds&apos; THEN &apos; · no speeds&apos; ELSE &apos;&apos; END || CASE WHEN &quot;extended_m&quot; &gt; 0 THEN &apos; · on the extension&apos; ELSE &apos;&apos; END" isExpression="1" fontSize="8" fontSizeUnit="Point" textColor="35,35,35,255" textOpacity="1">
         <text-buffer bufferDraw="1" bufferSize="0.8" bufferSizeUnits="MM" bufferColor="255,255,255,255" bufferOpacity="0.85" bufferJoinStyle="128" bufferNoFill="1"/>
       </text-style>
-      <placement placement="2" placementFlags="10" dist="0.3" distUnits="MM" repeatDistance="0" overrunDistance="80" overrunDistanceUnit="MM"/>
+      <placement placement="2" placementFlags="10" dist="0.3" distUnits="MM" repeatDistance="0" repeatDistanceUnits="MM" overrunDistance="80" overrunDistanceUnit="MM"/>
       <rendering obstacle="1" obstacleFactor="1" obstacleType="1" displayAll="1" upsidedownLabels="0" drawLabels="1"/>
           <dd_properties>
             <Option type="Map">

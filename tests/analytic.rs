@@ -363,4 +363,31 @@ fn a_run_out_up_the_valleys_far_side_is_outside_the_model() {
         !governing.is_empty() && governing.iter().all(|g| ["p=0.5", "p=0.8", "p=0.9"].contains(g)),
         "{governing:?}"
     );
+
+    // The map's contours lie on the terrain: every vertex at its line's
+    // elevation (GDAL interpolates between cell centres: exact on the
+    // planes, off by up to half a cell's rise at the breaks of slope).
+    use gdal::vector::LayerAccess;
+    let gpkg = gdal::Dataset::open(r.out.join("runout.gpkg")).unwrap();
+    let mut layer = gpkg.layer_by_name("contours").unwrap();
+    let (mut offs, mut levels) = (Vec::new(), std::collections::BTreeSet::new());
+    for f in layer.features() {
+        let elev = f.field_as_double(f.field_index("elev_m").unwrap()).unwrap().unwrap();
+        levels.insert(elev as i64);
+        let mut pts = Vec::new();
+        f.geometry().unwrap().get_points(&mut pts);
+        for (x, _, _) in pts {
+            offs.push((z(x - X0) - elev).abs());
+        }
+    }
+    offs.sort_by(f64::total_cmp);
+    assert!(
+        !offs.is_empty() && offs[offs.len() - 1] < 0.5 * 5.0 * t30 + 1e-6,
+        "a contour {} m off",
+        offs[offs.len() - 1]
+    );
+    assert!(offs[offs.len() / 2] < 1e-6, "the median vertex {} m off", offs[offs.len() / 2]);
+    // The page is at 1:25 000 (2.4 km of path): 20 m contours, down to the
+    // floor at z(1000) = 1422.6 m and up the far side.
+    assert!(levels.contains(&1440) && levels.contains(&1600) && !levels.contains(&1430), "{levels:?}");
 }

@@ -78,7 +78,10 @@ fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str, dem_
         assert_eq!(l["renderer"], "categorizedSymbol");
         assert_eq!(strings(&l["categories"]), scenarios, "{name}: one category per scenario, by rank");
     }
-    for name in ["paths", "beta_points", "runout_lines"] {
+    // Contours on the terrain, index contours labelled.
+    assert_eq!(layer(&c, "contours")["renderer"], "RuleRenderer");
+    assert!(layer(&c, "contours")["features"].as_u64().unwrap() > 10, "{}", layer(&c, "contours"));
+    for name in ["paths", "beta_points", "runout_lines", "contours"] {
         assert_eq!(layer(&c, name)["labels"], true, "{name} labelled");
         assert!(
             c["labels_placed"][format!("runout_{name}")].as_u64().unwrap_or(0) > 0,
@@ -321,6 +324,10 @@ fn check_pages(atlas: &Value, paths: &[std::collections::HashMap<String, String>
     let (p5, p95) = (t["grey_p5_p95"][0].as_f64().unwrap(), t["grey_p5_p95"][1].as_f64().unwrap());
     assert!(t["grey_std"].as_f64().unwrap() > 15.0 && p95 - p5 > 50.0, "terrain in one flat grey: {t}");
     assert!(t["stripe_peak"].as_f64().unwrap() < 40.0, "terrain striped: {t}");
+    // No seam: no pixel row (or column) of the terrain stands off its
+    // neighbours' mean by more than 4 grey levels (the samples measure 0.5
+    // to 0.7 at 300 dpi).
+    assert!(t["row_seam"].as_f64().unwrap() < 4.0, "a seam across the terrain: {t}");
 }
 
 #[test]

@@ -160,7 +160,7 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     assert_eq!(strings(&by_name("paths")["actions"]), ["Open long-profile plot"]);
     assert_eq!(
         strings(&group["subgroups"]),
-        ["Run-out", "Paths", "Inputs given", "Envelope of the scenarios", "Zones per scenario"]
+        ["Run-out", "Paths", "Inputs given", "Envelope of the scenarios", "Zones per scenario", "Terrain"]
     );
     // The job it leaves makes the same run from the command line.
     same_as_command_line(&out_a, &work.join("a-cli"), &[]);
@@ -226,11 +226,13 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     assert!(strings(&f["layouts"]).iter().any(|l| l.starts_with("Atlas of paths")), "{}", f["layouts"]);
     assert_eq!(f["atlas"]["coverage"], "atlas pages");
     assert_eq!(f["atlas"]["count"], 4, "an overview and three paths");
+    // One Terrain group: the run's contours over the hillshade over the DEM.
     let terrain = f["terrain"].as_array().unwrap();
-    assert_eq!(terrain.len(), 2, "{terrain:?}");
+    let names: Vec<&str> = terrain.iter().map(|t| t[0].as_str().unwrap()).collect();
+    assert_eq!(names, ["contours", "hillshade", "DEM"], "{terrain:?}");
     // Multiplied, and in the CRS QGIS gave the DEM.
-    assert_eq!(terrain[0], serde_json::json!(["hillshade", true, "hillshade", true, "EPSG:31287"]), "multiplied");
-    assert_eq!((terrain[1][2].as_str(), terrain[1][4].as_str()), (Some("singlebandpseudocolor"), Some("EPSG:31287")));
+    assert_eq!(terrain[1], serde_json::json!(["hillshade", true, "hillshade", true, "EPSG:31287"]), "multiplied");
+    assert_eq!((terrain[2][2].as_str(), terrain[2][4].as_str()), (Some("singlebandpseudocolor"), Some("EPSG:31287")));
     for p in f["pages"].as_array().unwrap() {
         let (scale, true_scale) = (p["scale"].as_f64().unwrap(), p["scale_from_extent"].as_f64().unwrap());
         assert!((scale / true_scale - 1.0).abs() < 0.01 && scale > 2000.0, "{scale} against {true_scale}");

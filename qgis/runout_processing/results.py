@@ -122,7 +122,7 @@ def add_atlas(out, name, project, ids=None):
     # gave a DEM file that has none (kept on the terrain drawn from it).
     pages = _layer(gpkg, "atlas_pages", "atlas pages")
     run_crs = pages.crs() if pages is not None else None
-    terrain = group.addGroup("Terrain")
+    terrain = group.findGroup("Terrain") or group.addGroup("Terrain")
     for table, title in (("hillshade", "hillshade"), ("elevation", "DEM")):
         element = _maplayer(qgs, f"runout_{table}")
         source = re.search(r"<datasource>(.*?)</datasource>", element).group(1)

@@ -82,6 +82,7 @@ impl<'a> RunOutput<'a> {
                 time_utc,
             },
             given: prepared.given.clone(),
+            contours: Some(Box::new(DemContours(&prepared.dem))),
             polygons: job.outputs.zone_width.is_some()
                 || prepared.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),
         };
@@ -174,4 +175,17 @@ pub fn settings_json(s: &impl serde::Serialize) -> serde_json::Value {
 /// The run's scenarios by name, for the start event.
 pub fn scenario_names(job: &Job) -> Vec<String> {
     job.outputs.levels.iter().map(|l| l.label()).collect()
+}
+
+/// The DEM's contour lines for the map (io::output asks, io::input reads).
+struct DemContours<'a>(&'a crate::io::input::dem::DemInfo);
+
+impl crate::io::output::contours::ContourSource for DemContours<'_> {
+    fn lines(
+        &self,
+        window: crate::io::output::pages::Frame,
+        interval: f64,
+    ) -> Result<Vec<crate::io::output::contours::ContourLine>, String> {
+        self.0.contours(window, interval, crate::io::output::contours::MAX_CELLS).map_err(|e| e.to_string())
+    }
 }

@@ -88,7 +88,20 @@ def _terrain(project, mapitem, path):
         spectrum = np.abs(np.fft.rfft(mean - mean.mean()))[4:]
         return float(spectrum.max() / np.median(spectrum)) if spectrum.size else 0.0
 
+    def seam(axis):
+        # A row (or column) whose mean grey stands off its two neighbours'
+        # mean: a line across the terrain that the terrain does not have.
+        # Only rows with terrain across most of their width count.
+        full = alpha_ok.mean(axis=1 - axis) > 0.5
+        sums = np.where(alpha_ok, grey, 0).sum(axis=1 - axis)
+        counts = np.maximum(alpha_ok.sum(axis=1 - axis), 1)
+        m = sums / counts
+        off = np.abs(m[1:-1] - (m[:-2] + m[2:]) / 2)
+        ok = full[1:-1] & full[:-2] & full[2:]
+        return float(off[ok].max()) if ok.any() else 0.0
+
     return {
+        "row_seam": max(seam(0), seam(1)),
         "pixels": int(g.size),
         "grey_std": float(g.std()) if g.size else 0.0,
         "grey_p5_p95": [float(np.percentile(g, 5)), float(np.percentile(g, 95))] if g.size else [0, 0],

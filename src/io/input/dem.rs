@@ -393,6 +393,16 @@ impl DemInfo {
         approx_range(&ds.rasterband(1).ok()?, self.scale, self.offset)
     }
 
+    /// What GDAL reads the cells from (the file, or a text grid's copy).
+    pub(super) fn source(&self) -> &str {
+        &self.source
+    }
+
+    /// The band's scale and offset, which the cells take.
+    pub(super) fn scale_offset(&self) -> (f64, f64) {
+        (self.scale, self.offset)
+    }
+
     pub fn srs(&self) -> SpatialRef {
         crs::traditional(SpatialRef::from_wkt(&self.crs_wkt).expect("the DEM's own CRS parses"))
     }

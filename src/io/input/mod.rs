@@ -2,6 +2,7 @@
 //! the split points and beta lines, all brought into the DEM's CRS.
 
 pub mod beta_lines;
+pub mod contours;
 pub mod dem;
 pub mod error;
 pub mod fit_file;

@@ -33,6 +33,8 @@ pub enum Layer {
     SpeedZonePolygons,
     PressureZones,
     SpeedZones,
+    /// The terrain's contour lines at each atlas page's interval.
+    Contours,
     Hillshade,
     Elevation,
     /// The scenarios of every path, failed ones too (runout.csv as a
@@ -74,6 +76,9 @@ pub enum Styling {
     Given,
     /// Beta points, labelled with the path's name.
     BetaPoint,
+    /// Contour lines, index contours heavier and labelled, those of the
+    /// atlas page's interval shown.
+    Contours,
     /// The DEM's hillshade, multiplied over the elevation.
     Hillshade,
     /// The DEM's grey stretch.
@@ -91,7 +96,7 @@ pub enum Quantity {
 
 impl Layer {
     /// Every layer, in the layer tree's order.
-    pub const ALL: [Layer; 21] = [
+    pub const ALL: [Layer; 22] = [
         Layer::RunoutLines,
         Layer::RunoutPoints,
         Layer::RunoutBand,
@@ -109,6 +114,7 @@ impl Layer {
         Layer::SpeedZonePolygons,
         Layer::PressureZones,
         Layer::SpeedZones,
+        Layer::Contours,
         Layer::Hillshade,
         Layer::Elevation,
         Layer::Runout,
@@ -135,6 +141,7 @@ impl Layer {
             Layer::SpeedZonePolygons => "speed_zone_polygons",
             Layer::PressureZones => "pressure_zones",
             Layer::SpeedZones => "speed_zones",
+            Layer::Contours => "contours",
             Layer::Hillshade => "hillshade",
             Layer::Elevation => "elevation",
             Layer::Runout => "runout",
@@ -167,6 +174,7 @@ impl Layer {
             Layer::SpeedZonePolygons => "speed classes per scenario",
             Layer::PressureZones => "pressure classes per scenario along the path",
             Layer::SpeedZones => "speed classes per scenario along the path",
+            Layer::Contours => "contours",
             Layer::Hillshade => "hillshade",
             Layer::Elevation => "DEM",
             Layer::Runout => "scenarios (table)",
@@ -187,7 +195,7 @@ impl Layer {
             Layer::PressureZonePolygons | Layer::SpeedZonePolygons | Layer::PressureZones | Layer::SpeedZones => {
                 ZONES_GROUP
             }
-            Layer::Hillshade | Layer::Elevation => "Terrain",
+            Layer::Contours | Layer::Hillshade | Layer::Elevation => "Terrain",
             Layer::Runout | Layer::Pages => "Tables",
         }
     }
@@ -200,6 +208,7 @@ impl Layer {
             | Layer::PathExtensions
             | Layer::Paths
             | Layer::BetaLines
+            | Layer::Contours
             | Layer::PressureEnvelope
             | Layer::SpeedEnvelope
             | Layer::PressureZones
@@ -229,6 +238,7 @@ impl Layer {
             Layer::PressureZonePolygons | Layer::SpeedZonePolygons | Layer::PressureZones | Layer::SpeedZones => {
                 Styling::ScenarioAndClass
             }
+            Layer::Contours => Styling::Contours,
             Layer::Hillshade => Styling::Hillshade,
             Layer::Elevation => Styling::Elevation,
             Layer::Runout | Layer::Pages => Styling::None,
@@ -250,6 +260,7 @@ impl Layer {
                 | Layer::RangeRegions
                 | Layer::PressureEnvelopePolygons
                 | Layer::PressureEnvelope
+                | Layer::Contours
                 | Layer::Hillshade
                 | Layer::Elevation
                 | Layer::Runout

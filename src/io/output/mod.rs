@@ -3,6 +3,7 @@
 //! project, and the output folder that holds one whole run.
 
 pub mod band;
+pub mod contours;
 pub mod csv;
 pub mod drawn;
 pub mod error;

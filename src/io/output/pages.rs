@@ -158,6 +158,16 @@ impl Pages {
         }
     }
 
+    /// Each page's rectangle and scale, the overview first: what
+    /// `table` writes, for the contours of each page.
+    pub fn frames(&self, scales: &[u32]) -> Vec<(Frame, u32)> {
+        let everything = self.all.unwrap_or((0.0, 0.0, MIN_FRAME_M, MIN_FRAME_M));
+        let overview = framed(everything, scales);
+        std::iter::once(overview)
+            .chain(self.paths.iter().map(|(_, frame)| frame.map_or(overview, |f| framed(f, scales))))
+            .collect()
+    }
+
     /// The `atlas_pages` layer: the overview first, then the paths, each
     /// at the smallest of `scales` (1:N, ascending) that holds it. A path
     /// with no geometry at all is shown on the overview's frame.

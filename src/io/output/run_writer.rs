@@ -239,6 +239,8 @@ pub struct RunStart<'a> {
     /// What the expert gave (split points, beta lines, range regions):
     /// layers of runout.gpkg and the project.
     pub given: layers::GivenInputs,
+    /// The DEM's contour lines, for the project's map (none without one).
+    pub contours: Option<Box<dyn super::contours::ContourSource + Send + 'a>>,
 }
 
 /// Writes a run's outputs into `dir` (its staging folder) as its paths
@@ -270,6 +272,8 @@ pub struct RunWriter<'a> {
     gpkg_names: Vec<&'static str>,
     /// The layers of what the expert gave, written as the file closes.
     given: Vec<Table>,
+    /// The contour lines' source, where the project is written.
+    contours: Option<Box<dyn super::contours::ContourSource + Send + 'a>>,
     /// The atlas's pages, gathered chunk by chunk.
     pages: pages::Pages,
     timing: Mutex<Vec<(String, f64)>>,
@@ -282,7 +286,7 @@ impl<'a> RunWriter<'a> {
         opts: &'a OutputOptions,
         zone_cfg: &'a ZoneConfig,
         settings: &[(String, String)],
-        start: RunStart,
+        start: RunStart<'a>,
         dir: &Path,
         out: &Path,
     ) -> Result<RunWriter<'a>, OutputError> {
@@ -292,6 +296,7 @@ impl<'a> RunWriter<'a> {
         };
         use crate::io::output::options::{OutputKind as K, VectorFormat as F};
         let given = start.given.tables();
+        let contours = start.contours.filter(|_| opts.project && opts.writes(F::Gpkg));
         let empty = ChunkTables::of(&[], &[], opts, zone_cfg);
         let srs =
             crate::io::crs::traditional(gdal::spatial_ref::SpatialRef::from_wkt(&start.crs_wkt).map_err(|e| {
@@ -381,8 +386,10 @@ impl<'a> RunWriter<'a> {
                 .map(|t| t.name)
                 .chain(opts.project.then_some(Layer::Pages.name()).filter(|_| opts.writes(F::Gpkg)))
                 .chain(given.iter().map(|t| t.name).filter(|_| opts.writes(F::Gpkg)))
+                .chain(contours.is_some().then_some(Layer::Contours.name()))
                 .collect(),
             given,
+            contours,
             pages: pages::Pages::default(),
             facts: start.facts,
             timing: Mutex::new(Vec::new()),
@@ -521,6 +528,7 @@ impl<'a> RunWriter<'a> {
             facts,
             gpkg_names,
             given,
+            contours,
             pages,
             gpkg,
             geojson,
@@ -550,8 +558,19 @@ impl<'a> RunWriter<'a> {
             let closing = std::time::Instant::now();
             let srs = gdal::spatial_ref::SpatialRef::from_wkt(&crs_wkt).map(crate::io::crs::traditional);
             let srs = srs.map_err(|e| WriteError::Gdal(e.to_string())).map_err(failed("runout.gpkg"))?;
+            let contour_lines = match &contours {
+                Some(source) => Some(
+                    super::contours::table(
+                        &pages.frames(&opts.map_scales),
+                        super::contours::canvas_scale(&opts.map_scales),
+                        source.as_ref(),
+                    )
+                    .map_err(|e| OutputError::write(out.join("runout.gpkg"), WriteError::Content(e)))?,
+                ),
+                None => None,
+            };
             let pages = opts.project.then(|| pages.table(&opts.map_scales));
-            for t in pages.iter().chain(&given) {
+            for t in pages.iter().chain(&given).chain(&contour_lines) {
                 gpkg.add_layer(t, Some(&srs)).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;
             }
             gpkg.add_table(&style_table).map_err(|e| folder::diagnose(&dir, &e)).map_err(failed("runout.gpkg"))?;

@@ -234,45 +234,77 @@ fn by_scenario(scenarios: &[String], geom: Geom, labels: &str, line_width: &str,
 /// In short, on the label's one line; the table beside the map and
 /// runout.csv say it in full.
 pub const RUNOUT_CAVEAT: &str = "CASE WHEN \"standing\" = 'outside-model' THEN ' · outside the model' WHEN \"standing\" = 'no-speeds' THEN ' · no speeds' ELSE '' END || CASE WHEN \"extended_m\" > 0 THEN ' · on the extension' ELSE '' END";
+/// On the overview, where many paths' run-outs meet, a run-out's label
+/// begins with its path.
+const WHOSE: &str = "CASE WHEN attribute(@atlas_feature, 'kind') = 'overview' THEN \"path_id\" || ' · ' ELSE '' END || ";
+
 /// A run-out whose results do not all stand: drawn dashed.
 /// (A legend draws its symbols with the atlas page as the feature, which
 /// has no `standing`: solid there.)
 const NOT_STANDING: &str = "coalesce(attribute($currentfeature, 'standing'), 'ok') <> 'ok'";
 
-/// Label settings: `text` an expression (or a field name), `placement`
-/// QGIS's placement mode (0 around a point, 2 parallel to a line), `flags`
-/// its line placement flags, `dist` mm from the feature; with a white halo.
-fn labels(text: &str, is_expression: bool, placement: u8, flags: u8, dist: f64, obstacle: bool) -> String {
-    labels_shown(text, is_expression, placement, flags, dist, obstacle, false)
-}
-
-/// `labels`, and with `every` each feature's label drawn even where it
-/// collides with another (a run-out line is never left unnamed).
-fn labels_shown(
-    text: &str,
+/// A layer's labels: `text` an expression (or a field name), `placement`
+/// QGIS's placement mode (0 around a point, 2 parallel to a line, 4
+/// horizontal), `flags` its line placement flags, `dist` mm from the
+/// feature, with a white halo. `every`: drawn even where labels collide;
+/// `show`: the features labelled (by default every feature of the page's
+/// own path); `repeat_mm`: along a line, again every so many mm (0: once).
+struct Labels<'a> {
+    text: &'a str,
     is_expression: bool,
     placement: u8,
     flags: u8,
     dist: f64,
     obstacle: bool,
     every: bool,
-) -> String {
-    format!(
-        "  <labeling type=\"simple\">\n    <settings calloutType=\"simple\">\n      <text-style fieldName=\"{}\" isExpression=\"{}\" fontSize=\"8\" fontSizeUnit=\"Point\" textColor=\"35,35,35,255\" textOpacity=\"1\">\n        <text-buffer bufferDraw=\"1\" bufferSize=\"0.8\" bufferSizeUnits=\"MM\" bufferColor=\"255,255,255,255\" bufferOpacity=\"0.85\" bufferJoinStyle=\"128\" bufferNoFill=\"1\"/>\n      </text-style>\n      <placement placement=\"{placement}\" placementFlags=\"{flags}\" dist=\"{dist}\" distUnits=\"MM\" repeatDistance=\"0\" overrunDistance=\"{overrun}\" overrunDistanceUnit=\"MM\"/>\n      <rendering obstacle=\"{}\" obstacleFactor=\"1\" obstacleType=\"1\" displayAll=\"{}\" upsidedownLabels=\"0\" drawLabels=\"1\"/>\n{shown}    </settings>\n  </labeling>\n",
-        xml(text),
-        is_expression as u8,
-        obstacle as u8,
-        every as u8,
+    show: Option<String>,
+    repeat_mm: f64,
+    size_pt: f64,
+    colour: &'a str,
+}
+
+impl Labels<'_> {
+    fn new(text: &str, is_expression: bool, placement: u8, flags: u8, dist: f64, obstacle: bool) -> Labels<'_> {
+        Labels {
+            text,
+            is_expression,
+            placement,
+            flags,
+            dist,
+            obstacle,
+            every: false,
+            show: None,
+            repeat_mm: 0.0,
+            size_pt: 8.0,
+            colour: "35,35,35,255",
+        }
+    }
+
+    fn xml(&self) -> String {
+        let Labels { text, is_expression, placement, flags, dist, obstacle, every, repeat_mm, size_pt, colour, .. } =
+            self;
         // A label may run past a short line's ends: far for run-out lines
         // (`every`), a little for the others.
-        overrun = match (every, placement) {
+        let overrun = match (every, placement) {
             (true, _) => 80,
             (false, 2) => 20,
             _ => 0,
-        },
+        };
         // Other paths' features are not labelled on a path's page.
-        shown = data_defined("dd_properties", &[("Show", format!("NOT {OTHER_PATH}"))]),
-    )
+        let show = self.show.clone().unwrap_or_else(|| format!("NOT {OTHER_PATH}"));
+        format!(
+            "  <labeling type=\"simple\">\n    <settings calloutType=\"simple\">\n      <text-style fieldName=\"{}\" isExpression=\"{}\" fontSize=\"{size_pt}\" fontSizeUnit=\"Point\" textColor=\"{colour}\" textOpacity=\"1\">\n        <text-buffer bufferDraw=\"1\" bufferSize=\"0.8\" bufferSizeUnits=\"MM\" bufferColor=\"255,255,255,255\" bufferOpacity=\"0.85\" bufferJoinStyle=\"128\" bufferNoFill=\"1\"/>\n      </text-style>\n      <placement placement=\"{placement}\" placementFlags=\"{flags}\" dist=\"{dist}\" distUnits=\"MM\" repeatDistance=\"{repeat_mm}\" repeatDistanceUnits=\"MM\" overrunDistance=\"{overrun}\" overrunDistanceUnit=\"MM\"/>\n      <rendering obstacle=\"{}\" obstacleFactor=\"1\" obstacleType=\"1\" displayAll=\"{}\" upsidedownLabels=\"0\" drawLabels=\"1\"/>\n{}    </settings>\n  </labeling>\n",
+            xml(text),
+            *is_expression as u8,
+            *obstacle as u8,
+            *every as u8,
+            data_defined("dd_properties", &[("Show", show)]),
+        )
+    }
+}
+
+fn labels(text: &str, is_expression: bool, placement: u8, flags: u8, dist: f64, obstacle: bool) -> String {
+    Labels::new(text, is_expression, placement, flags, dist, obstacle).xml()
 }
 
 fn single(geom: Geom, color: (u8, u8, u8), extra: &[(&str, &str)], labels: &str) -> Style {
@@ -306,6 +338,39 @@ fn paths() -> Style {
     );
     let text = "\"name\" || CASE WHEN \"status\" <> 'ok' THEN ' (failed: see paths.csv)' WHEN \"runouts_failed\" = 1 THEN ' (1 scenario does not stand)' WHEN \"runouts_failed\" > 1 THEN ' (' || \"runouts_failed\" || ' scenarios do not stand)' ELSE '' END";
     document(&renderer, &labels(text, true, 2, 10, 1.0, false))
+}
+
+/// Contour lines in brown: those of the atlas page's interval (by its
+/// scale; outside the atlas, the overview's largest standard scale's),
+/// index contours heavier and labelled with their elevation along the line.
+fn contours(opts: &OutputOptions) -> Style {
+    let interval = super::contours::interval_expression(super::contours::canvas_scale(&opts.map_scales));
+    let rule = |key: &str, label: &str, filter: String, symbol: &str| {
+        format!("      <rule key=\"{key}\" symbol=\"{symbol}\" label=\"{label}\" filter=\"{}\"/>\n", xml(&filter))
+    };
+    let rules = [
+        rule("index", "index contour", format!("\"interval_m\" = ({interval}) AND \"index\""), "0"),
+        rule("contour", "contour", format!("\"interval_m\" = ({interval}) AND NOT \"index\""), "1"),
+    ]
+    .concat();
+    let brown = (120, 85, 50);
+    let syms = [
+        symbol("0", Geom::Line, brown, &[("line_width", "0.3"), ("capstyle", "round")]),
+        symbol("1", Geom::Line, brown, &[("line_width", "0.12"), ("capstyle", "round")]),
+    ]
+    .concat();
+    let renderer = format!(
+        "  <renderer-v2 type=\"RuleRenderer\" symbollevels=\"0\" enableorderby=\"0\" forceraster=\"0\">\n    <rules key=\"root\">\n{rules}    </rules>\n    <symbols>\n{syms}    </symbols>\n  </renderer-v2>\n"
+    );
+    let labels = Labels {
+        show: Some(format!("\"index\" AND \"interval_m\" = ({interval})")),
+        repeat_mm: 60.0,
+        size_pt: 6.0,
+        colour: "120,85,50,255",
+        // On the line itself (QGIS's line placement flag 1).
+        ..Labels::new("to_string(round(\"elev_m\"))", true, 2, 1, 0.0, false)
+    };
+    document(&renderer, &labels.xml())
 }
 
 /// What the expert gave: split points as dark crosses, beta lines in the
@@ -368,17 +433,20 @@ pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<St
     // Along the line, above it, running past its ends where it is longer
     // (run-out lines lie side by side, each label by its own); drawn even
     // where labels collide, so that no run-out line goes unnamed.
-    let runout_label = labels_shown(
-        &format!(
-            "replace(\"scenario\", '=', ' ') || ' · α = ' || format_number(\"alpha_deg\", 1) || '°' || {RUNOUT_CAVEAT}"
-        ),
-        true,
-        2,
-        10,
-        0.3,
-        true,
-        true,
-    );
+    let runout_label = Labels {
+        every: true,
+        ..Labels::new(
+            &format!(
+                "{WHOSE}replace(\"scenario\", '=', ' ') || ' · α = ' || format_number(\"alpha_deg\", 1) || '°' || {RUNOUT_CAVEAT}"
+            ),
+            true,
+            2,
+            10,
+            0.3,
+            true,
+        )
+    }
+    .xml();
     let layer = Layer::named(layer)?;
     let pressure = layer.quantity() == Some(Quantity::Pressure);
     let fill_or_line = if layer.geometry() == Geometry::Polygon { Geom::Fill } else { Geom::Line };
@@ -395,6 +463,7 @@ pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<St
         }
         Styling::Path => paths(),
         Styling::Given => given(layer),
+        Styling::Contours => contours(opts),
         Styling::Extension => single(
             Geom::Line,
             (90, 90, 90),

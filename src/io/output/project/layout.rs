@@ -110,7 +110,7 @@ const SCENARIO_COLUMNS: [Column; 7] = [
 /// Every path on the overview, from `atlas_pages`.
 const OVERVIEW_COLUMNS: [Column; 5] = [
     ("\"path_id\"", "path", 15.0),
-    ("CASE WHEN \"name\" = \"path_id\" THEN '' ELSE \"name\" END", "name", 17.0),
+    ("\"name\"", "name", 17.0),
     ("CASE WHEN \"status\" <> 'ok' THEN 'failed' WHEN \"runouts_failed\" > 0 THEN \"runouts_failed\" || ' of ' || (\"runouts_ok\" + \"runouts_failed\") || ' failed' ELSE 'ok' END", "status", 14.0),
     ("format_number(\"beta_deg\", 1)", "beta (°)", 9.0),
     ("aggregate(layer:='runout_runout', aggregate:='concatenate', expression:=\"scenario\" || ' ' || CASE WHEN \"status\" = 'ok' THEN format_number(\"alpha_deg\", 1) || '°, x ' || format_number(\"x_runout_m\", 0) || ' m' ELSE 'failed' END, filter:=\"path_id\" = attribute(@parent, 'path_id'), concatenator:='; ', order_by:=\"scenario_rank\")", "alpha and run-out x per scenario", 44.0),
@@ -169,6 +169,16 @@ fn about(input: &ProjectInput) -> String {
         let _ = writeln!(s, "  {}", l.meaning());
     }
     let _ = writeln!(s, "Dashed run-out lines do not stand (outside the model, or no speeds): see the table.");
+    if input.layers.contains(&Layer::Contours.name()) {
+        let interval = crate::io::output::contours::interval_expression(crate::io::output::contours::canvas_scale(
+            &opts.map_scales,
+        ));
+        let _ = writeln!(
+            s,
+            "Contours every [% {interval} %] m, index contours every [% {} * ({interval}) %] m, labelled; grid in the project CRS.",
+            crate::io::output::contours::INDEX_EVERY
+        );
+    }
     if input.layers.contains(&Layer::RunoutBand.name()) {
         let _ = writeln!(s, "Broad strokes along the path: each run-out's 95 % interval, from the fit's bootstrap.");
     }
@@ -303,7 +313,12 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
         .iter()
         // The band repeats the run-out lines' colours: the about block says
         // what it is, and the legend keeps to what fits it.
-        .filter(|l| shown(**l, input) && !l.from_dem() && **l != Layer::Runout && **l != Layer::RunoutBand)
+        // So do the contours' interval.
+        .filter(|l| {
+            shown(**l, input)
+                && !l.from_dem()
+                && ![Layer::Runout, Layer::RunoutBand, Layer::Contours].contains(l)
+        })
         .map(|l| format!("          <layer-tree-layer id=\"{}\" name=\"{}\" providerKey=\"ogr\" checked=\"Qt::Checked\" expanded=\"1\"/>\n", id(l.name()), xml(l.title())))
         .collect();
     let styles = format!(
