@@ -78,6 +78,17 @@ fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str, dem_
         assert_eq!(l["renderer"], "categorizedSymbol");
         assert_eq!(strings(&l["categories"]), scenarios, "{name}: one category per scenario, by rank");
     }
+    // Every column in words with its unit, as the guide says it.
+    for (id, l) in c["layers"].as_object().unwrap() {
+        for (field, shown) in l["shown_as"].as_object().into_iter().flatten() {
+            if field != "fid" {
+                let want =
+                    runout::io::output::layers::alias(field).unwrap_or_else(|| panic!("{id}: {field} has no alias"));
+                assert_eq!(shown, want, "{id}: {field}");
+            }
+        }
+    }
+    assert_eq!(layer(&c, "runout_lines")["shown_as"]["p"], "non-exceedance probability p");
     // Contours on the terrain, index contours labelled.
     assert_eq!(layer(&c, "contours")["renderer"], "RuleRenderer");
     assert!(layer(&c, "contours")["features"].as_u64().unwrap() > 10, "{}", layer(&c, "contours"));

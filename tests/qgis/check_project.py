@@ -50,6 +50,8 @@ for layer in project.mapLayers().values():
                 [c.label(), c.active(), [g.label() for g in c.children()]] for c in r.rootRule().children()
             ]
         entry["labels"] = bool(layer.labelsEnabled() and layer.labeling())
+        # Each field's name as QGIS shows it (its alias, where it has one).
+        entry["shown_as"] = {f.name(): layer.attributeDisplayName(i) for i, f in enumerate(layer.fields())}
     elif isinstance(layer, QgsRasterLayer):
         entry["renderer"] = layer.renderer().type() if layer.renderer() else None
         entry["multiply"] = layer.blendMode() == QPainter.CompositionMode_Multiply

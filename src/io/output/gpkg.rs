@@ -41,6 +41,36 @@ fn add_timestamp_field(layer: &impl LayerAccess, name: &str) -> Result<(), Write
     Ok(())
 }
 
+/// A field with its alternative name (the GeoPackage's data columns, which
+/// QGIS shows as the field's alias).
+fn add_named_field(
+    layer: &impl LayerAccess,
+    name: &str,
+    ty: OGRFieldType::Type,
+    words: &str,
+) -> Result<(), WriteError> {
+    let c = |s: &str| std::ffi::CString::new(s).map_err(|e| WriteError::Content(e.to_string()));
+    let (name, words) = (c(name)?, c(words)?);
+    // SAFETY: the field definition is created, used and destroyed here; OGR
+    // copies it into the layer, whose handle outlives this call.
+    unsafe {
+        let defn = gdal_sys::OGR_Fld_Create(name.as_ptr(), ty);
+        if defn.is_null() {
+            return Err(WriteError::Gdal("cannot create a field".into()));
+        }
+        gdal_sys::OGR_Fld_SetAlternativeName(defn, words.as_ptr());
+        let rv = gdal_sys::OGR_L_CreateField(layer.c_layer(), defn, 1);
+        gdal_sys::OGR_Fld_Destroy(defn);
+        if rv != gdal_sys::OGRErr::OGRERR_NONE {
+            return Err(with_gdal_message(gdal::errors::GdalError::OgrError {
+                err: rv,
+                method_name: "OGR_L_CreateField",
+            }));
+        }
+    }
+    Ok(())
+}
+
 /// An OGR error with GDAL's own last message on this thread: OGR calls
 /// return only a code ("returned error: '6'"), the cause is in the message
 /// (a full disk: "database or disk is full").
@@ -334,7 +364,10 @@ fn create_layer(ds: &mut gdal::Dataset, table: &Table, srs: Option<&SpatialRef>)
             Kind::Int | Kind::Bool => OGRFieldType::OFTInteger64,
             Kind::Real(_) => OGRFieldType::OFTReal,
         };
-        FieldDefn::new(f.name, t).map_err(err)?.add_to_layer(&layer).map_err(err)?;
+        match crate::io::output::layers::alias(f.name) {
+            Some(words) => add_named_field(&layer, f.name, t, words)?,
+            None => FieldDefn::new(f.name, t).map_err(err)?.add_to_layer(&layer).map_err(err)?,
+        }
     }
     Ok(())
 }

@@ -690,3 +690,142 @@ pub fn class_labels(layer: &str, zones: &ZoneConfig) -> Vec<String> {
     // classes and hazard zones").
     (0..classes.count()).map(|k| classes.label(k, unit)).collect()
 }
+
+/// Every column's alias: its name in words with its unit, for QGIS's
+/// attribute table and forms (runout.qgs and runout.gpkg's field
+/// alternative names); docs/guide.md says the same of each column.
+pub const ALIASES: [(&str, &str); 95] = [
+    ("path_id", "path id"),
+    ("name", "path name"),
+    ("status", "status (ok, or why not)"),
+    ("standing", "what stands (ok, outside-model, no-speeds, no-runout)"),
+    ("runouts_ok", "scenarios with every result"),
+    ("runouts_failed", "scenarios without every result"),
+    ("reversed", "drawn uphill, turned round"),
+    ("length_m", "horizontal length as drawn (m)"),
+    ("drop_m", "fall of the line as drawn (m)"),
+    ("extension_m", "extension past the drawn end (m)"),
+    ("z_top_m", "elevation of the top (m)"),
+    ("x_beta_m", "beta point: horizontal distance from the top (m)"),
+    ("s_beta_m", "beta point: slope distance from the top (m)"),
+    ("z_beta_m", "beta point: elevation (m)"),
+    ("beta_deg", "beta angle (degrees)"),
+    ("beta_source", "beta point set by (rule, given)"),
+    ("x_beta_rule_m", "the rule's beta point: distance from the top (m)"),
+    ("beta_rule_deg", "the rule's beta angle (degrees)"),
+    ("beta_x", "beta point: map x (DEM CRS)"),
+    ("beta_y", "beta point: map y (DEM CRS)"),
+    ("zpp_per_m", "parabola's second derivative z'' (1/m)"),
+    ("h0_m", "parabola's height range H0 (m)"),
+    ("x_split_m", "split point: distance from the top (m)"),
+    ("range", "run-out range (name)"),
+    ("range_model", "the path's run-out model, in words"),
+    ("plot", "long-profile plot (file)"),
+    ("model", "run-out model"),
+    ("scenario", "scenario"),
+    ("scenario_rank", "scenario's rank (1: shortest run-out)"),
+    ("p", "non-exceedance probability p"),
+    ("sd", "standard deviations off the regression (SD)"),
+    ("x_p", "run-out ratio x_p"),
+    ("dx_m", "run-out past the beta point (m)"),
+    ("x_runout_m", "run-out: horizontal distance from the top (m)"),
+    ("x_runout_low_m", "run-out at x_p's 2.5 % bound (m from the top)"),
+    ("x_runout_high_m", "run-out at x_p's 97.5 % bound (m from the top)"),
+    ("s0_m", "run-out: slope distance from the top S0 (m)"),
+    ("extended_m", "run-out past the drawn end, on the extension (m)"),
+    ("alpha_deg", "alpha angle (degrees)"),
+    ("delta_deg", "delta angle, beta point to run-out (degrees)"),
+    ("z_runout_m", "run-out: elevation (m)"),
+    ("rise_m", "run-out above the beta point (m)"),
+    ("runout_x", "run-out point: map x (DEM CRS)"),
+    ("runout_y", "run-out point: map y (DEM CRS)"),
+    ("speed_status", "speed model status"),
+    ("s_release_m", "release point: slope distance from the top (m)"),
+    ("mu_bar", "mean friction mu_bar, no drag"),
+    ("mu_bar_drag", "mean friction mu_bar, maximum drag"),
+    ("mu0", "friction at the top mu0"),
+    ("n", "friction exponent n (eq. 16)"),
+    ("d0_per_m", "drag D0, no-drag bound (1/m)"),
+    ("d0_drag_per_m", "drag D0, maximum-drag bound (1/m)"),
+    ("stop_gap_m", "stop less S0, no drag (m)"),
+    ("stop_gap_drag_m", "stop less S0, maximum drag (m)"),
+    ("umax_ms", "highest design speed (m/s)"),
+    ("umax_drag_ms", "highest speed with maximum drag (m/s)"),
+    ("s_umax_m", "highest design speed at slope distance (m)"),
+    ("umax_x", "highest design speed at map x (DEM CRS)"),
+    ("umax_y", "highest design speed at map y (DEM CRS)"),
+    ("umax_over_sqrt_s0", "u_max over the square root of S0"),
+    ("pmax_kpa", "highest impact pressure (kPa)"),
+    ("governing", "scenario that governs the stretch"),
+    ("governing_rank", "governing scenario's rank"),
+    ("bound", "speed bound mapped"),
+    ("class_index", "class number (0: lowest)"),
+    ("class", "class"),
+    ("zone", "Swiss colour of the pressure class"),
+    ("u_from", "class from speed (m/s)"),
+    ("u_to", "class to speed (m/s)"),
+    ("p_from_kpa", "class from pressure (kPa)"),
+    ("p_to_kpa", "class to pressure (kPa)"),
+    ("s_from_m", "stretch from slope distance (m)"),
+    ("s_to_m", "stretch to slope distance (m)"),
+    ("u_max_ms", "stretch's highest speed (m/s)"),
+    ("p_max_kpa", "stretch's highest pressure (kPa)"),
+    ("i", "profile point"),
+    ("x_m", "horizontal distance from the top (m)"),
+    ("s_m", "slope distance from the top (m)"),
+    ("z_m", "elevation (m)"),
+    ("map_x", "map x (DEM CRS)"),
+    ("map_y", "map y (DEM CRS)"),
+    ("slope_deg", "slope of the step above (degrees)"),
+    ("mu", "friction mu (eq. 16)"),
+    ("u_ms", "design speed, no drag (m/s)"),
+    ("u_drag_ms", "speed, maximum drag (m/s)"),
+    ("p_kpa", "impact pressure, no drag (kPa)"),
+    ("p_drag_kpa", "impact pressure, maximum drag (kPa)"),
+    ("line_id", "beta line id"),
+    ("region_id", "range region id"),
+    ("elev_m", "contour elevation (m)"),
+    ("interval_m", "contour interval (m)"),
+    ("index", "index contour"),
+    ("page", "atlas page"),
+    ("kind", "page kind (overview, path)"),
+    ("scale", "page scale 1:N"),
+];
+
+/// A column's alias (`ALIASES`), where it has one.
+///
+/// ```
+/// use runout::io::output::layers::alias;
+/// assert_eq!(alias("p"), Some("non-exceedance probability p"));
+/// assert_eq!(alias("p_from_kpa"), Some("class from pressure (kPa)"));
+/// assert_eq!(alias("nonsense"), None);
+/// ```
+pub fn alias(column: &str) -> Option<&'static str> {
+    ALIASES.iter().find(|(c, _)| *c == column).map(|(_, a)| *a)
+}
+
+#[cfg(test)]
+mod alias_tests {
+    use super::*;
+
+    /// Every column of every table has its alias, once.
+    #[test]
+    fn every_column_has_one_alias() {
+        let mut names: Vec<&str> = fields(&path_columns()).iter().map(|f| f.name).collect();
+        names.extend(fields(&runout_columns()).iter().map(|f| f.name));
+        names.extend(profile_fields().iter().map(|f| f.name));
+        names.extend(speed_fields().iter().map(|f| f.name));
+        for envelope in [false, true] {
+            names.extend(fields(&speed_zone_columns(envelope)).iter().map(|f| f.name));
+            names.extend(fields(&pressure_zone_columns(envelope)).iter().map(|f| f.name));
+        }
+        for n in &names {
+            assert!(alias(n).is_some(), "{n} has no alias");
+        }
+        let mut columns: Vec<&str> = ALIASES.iter().map(|(c, _)| *c).collect();
+        columns.sort();
+        let before = columns.len();
+        columns.dedup();
+        assert_eq!(before, columns.len(), "a column twice in ALIASES");
+    }
+}

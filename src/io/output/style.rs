@@ -236,7 +236,8 @@ fn by_scenario(scenarios: &[String], geom: Geom, labels: &str, line_width: &str,
 pub const RUNOUT_CAVEAT: &str = "CASE WHEN \"standing\" = 'outside-model' THEN ' · outside the model' WHEN \"standing\" = 'no-speeds' THEN ' · no speeds' ELSE '' END || CASE WHEN \"extended_m\" > 0 THEN ' · on the extension' ELSE '' END";
 /// On the overview, where many paths' run-outs meet, a run-out's label
 /// begins with its path.
-const WHOSE: &str = "CASE WHEN attribute(@atlas_feature, 'kind') = 'overview' THEN \"path_id\" || ' · ' ELSE '' END || ";
+const WHOSE: &str =
+    "CASE WHEN attribute(@atlas_feature, 'kind') = 'overview' THEN \"path_id\" || ' · ' ELSE '' END || ";
 
 /// A run-out whose results do not all stand: drawn dashed.
 /// (A legend draws its symbols with the atlas page as the feature, which

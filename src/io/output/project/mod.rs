@@ -101,6 +101,7 @@ fn map_layer(l: Layer, input: &ProjectInput) -> String {
         Layer::Runout => {
             head("vector", " geometry=\"No geometry\" wkbType=\"NoGeometry\"")
                 + &scenario_cells(input.opts)
+                + &aliases()
                 + "    </maplayer>\n"
         }
         _ => {
@@ -114,9 +115,19 @@ fn map_layer(l: Layer, input: &ProjectInput) -> String {
             head("vector", &extra)
                 + &st.renderer
                 + &st.labeling
+                + &aliases()
                 + &format!("      <layerOpacity>{opacity}</layerOpacity>\n    </maplayer>\n")
         }
     }
+}
+
+/// Every column's alias (QGIS takes those of the layer's fields).
+fn aliases() -> String {
+    let list: String = crate::io::output::layers::ALIASES
+        .iter()
+        .map(|(field, words)| format!("        <alias field=\"{field}\" name=\"{}\"/>\n", xml(words)))
+        .collect();
+    format!("      <aliases>\n{list}      </aliases>\n")
 }
 
 /// Conditional styles of the `runout` table: each scenario's cell in its
