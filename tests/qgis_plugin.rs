@@ -260,7 +260,7 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     assert!(decimals.as_object().unwrap().values().all(|d| d.is_u64()), "every number: {decimals}");
     let labels = &c["labels"];
     assert!(labels["BETA_ANGLE"].as_str().unwrap().starts_with("Slope angle that marks the beta point"), "{labels}");
-    assert_eq!(labels["ZONE_BOUND"], "Speeds the hazard zones map");
+    assert_eq!(labels["ZONE_BOUND"], "Speed bound the classes map");
 
     let missing = c["missing"]["error"].as_str().unwrap();
     assert!(

@@ -28,7 +28,7 @@ from qgis.core import (
 from .base import AvalancheAlgorithm
 from . import binary, inputs, job, models, results, runner
 
-HELP = """Runs runout on the layers of the project: each path's long profile from the DEM, its beta point (where the slope first declines to the beta angle), the extreme run-out of each scenario (Gumbel run-out ratio for the probabilities given, or the alpha-beta regression's 0, -1, -2 and +1 SD), design speeds and impact pressures along the whole path and their hazard envelope.
+HELP = """Runs runout on the layers of the project: each path's long profile from the DEM, its beta point (where the slope first declines to the beta angle), the extreme run-out of each scenario (Gumbel run-out ratio for the probabilities given, or the alpha-beta regression's 0, -1, -2 and +1 SD), design speeds and impact pressures along the whole path, their classes and the envelope of the scenarios that stand (classes of pressure, not hazard zones: a zoning also needs the return period).
 
 The output folder receives the run whole (the previous run stays until the new one is complete; Cancel keeps it): runout.gpkg with every map layer styled, runout.qgs, report.html, the long-profile plots in profiles/, the CSV tables, and job/runout.toml, the job file of this run: `runout run job/runout.toml --out DIR` makes it again from the command line. A layer no file backs (a memory or database layer) or a selection is exported to job/ for the run.
 
@@ -120,9 +120,9 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         self.addParameter(shown_as(QgsProcessingParameterNumber(self.DS, "Spacing of the long profile's points (m; default 10, or the DEM's cell)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01), 1))
         self.addParameter(shown_as(QgsProcessingParameterNumber(self.BETA_ANGLE, "Slope angle that marks the beta point (degrees; the paper's 10)", QgsProcessingParameterNumber.Double, defaultValue=10.0, minValue=0.1, maxValue=89.9), 1))
         self.addParameter(shown_as(QgsProcessingParameterNumber(self.BETA_MIN_RUN, "Beta point: the slope must stay below that angle for at least (m)", QgsProcessingParameterNumber.Double, defaultValue=30.0, minValue=0.0), 0))
-        self.addParameter(shown_as(QgsProcessingParameterNumber(self.ZONE_WIDTH, "Width of the hazard zone polygons (m; a path's width attribute wins)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01), 1))
-        self.addParameter(QgsProcessingParameterString(self.SPEED_BREAKS, "Speed zone breaks (m/s, comma-separated; default 5,10,20,30,40)", optional=True))
-        self.addParameter(QgsProcessingParameterString(self.PRESSURE_BREAKS, "Pressure zone breaks (kPa, comma-separated; default 3,30: the Swiss yellow, blue, red)", optional=True))
+        self.addParameter(shown_as(QgsProcessingParameterNumber(self.ZONE_WIDTH, "Width of the class polygons along each path (m; a path's width attribute wins)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01), 1))
+        self.addParameter(QgsProcessingParameterString(self.SPEED_BREAKS, "Speed class breaks (m/s, comma-separated; default 5,10,20,30,40)", optional=True))
+        self.addParameter(QgsProcessingParameterString(self.PRESSURE_BREAKS, "Pressure class breaks (kPa, comma-separated; default 3,30, the Swiss zones' thresholds)", optional=True))
         self.addParameter(QgsProcessingParameterFolderDestination(self.OUTPUT, "Output folder"))
         self.addParameter(QgsProcessingParameterString(self.JOB_NAME, "Job name (the layer group's; default the output folder's name)", optional=True))
         self.addParameter(QgsProcessingParameterBoolean(self.LOAD, "Add the run's layers to the project", defaultValue=True))
@@ -134,10 +134,10 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             advanced.append(shown_as(QgsProcessingParameterNumber(key, label, QgsProcessingParameterNumber.Double, optional=True), decimals))
         advanced += [QgsProcessingParameterString(key, label, optional=True) for key, (_, label) in self.SHEET.items()]
         advanced += [
-            QgsProcessingParameterString(self.MAP_SCENARIO, "Scenario the zone layers show when opened (e.g. p=0.99 or -1 SD; default: the most extreme)", optional=True),
+            QgsProcessingParameterString(self.MAP_SCENARIO, "Scenario the per-scenario class layers show when opened (e.g. p=0.99 or -1 SD; default: the most extreme)", optional=True),
             QgsProcessingParameterBoolean(self.PLOTS, "Draw each path's long-profile plot", defaultValue=True),
             QgsProcessingParameterEnum(self.PLOT_FORMATS, "Long-profile plot formats", options=[f[0] for f in self.FORMATS], allowMultiple=True, defaultValue=[0]),
-            QgsProcessingParameterEnum(self.ZONE_BOUND, "Speeds the hazard zones map", options=[b[0] for b in self.BOUNDS], defaultValue=0),
+            QgsProcessingParameterEnum(self.ZONE_BOUND, "Speed bound the classes map", options=[b[0] for b in self.BOUNDS], defaultValue=0),
             QgsProcessingParameterNumber(self.THREADS, "Worker threads (0: one per core)", QgsProcessingParameterNumber.Integer, defaultValue=0, minValue=0),
             QgsProcessingParameterString(self.EXTRA, "More flags of runout run, as on the command line (e.g. --zone-bound drag --plot-format svg,png)", optional=True),
         ]
@@ -188,8 +188,8 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         s["beta_min_run"] = self.parameterAsDouble(parameters, self.BETA_MIN_RUN, context)
         if parameters.get(self.ZONE_WIDTH) not in (None, ""):
             s["zone_width"] = self.parameterAsDouble(parameters, self.ZONE_WIDTH, context)
-        s["speed_breaks"] = job.numbers(self.parameterAsString(parameters, self.SPEED_BREAKS, context), "Speed zone breaks")
-        s["pressure_breaks"] = job.numbers(self.parameterAsString(parameters, self.PRESSURE_BREAKS, context), "Pressure zone breaks")
+        s["speed_breaks"] = job.numbers(self.parameterAsString(parameters, self.SPEED_BREAKS, context), "Speed class breaks")
+        s["pressure_breaks"] = job.numbers(self.parameterAsString(parameters, self.PRESSURE_BREAKS, context), "Pressure class breaks")
         for key, (name, _, _) in self.NUMBERS.items():
             if parameters.get(key) not in (None, ""):
                 s[name] = self.parameterAsDouble(parameters, key, context)
