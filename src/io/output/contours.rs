@@ -29,12 +29,6 @@ pub const MAX_PAGES: usize = 200;
 /// The most DEM cells one window is contoured from (read averaged beyond).
 pub const MAX_CELLS: usize = 4_000_000;
 
-/// The scale whose contours the map window shows: the largest of the
-/// run's scales.
-pub fn canvas_scale(scales: &[u32]) -> u32 {
-    scales.iter().copied().max().unwrap_or(50_000)
-}
-
 /// The interval of a page at 1:`scale`.
 ///
 /// ```
@@ -45,38 +39,39 @@ pub fn interval_for(scale: u32) -> f64 {
     INTERVALS.iter().find(|(s, _)| scale <= *s).map_or(100.0, |(_, i)| *i)
 }
 
-/// The same in QGIS's words, from the atlas page's `scale`; outside the
-/// atlas (the map window), `canvas`'s: the largest of the run's scales,
-/// whose contours `windows` adds over the overview's frame.
-pub fn interval_expression(canvas: u32) -> String {
-    let scale = format!("coalesce(attribute(@atlas_feature, 'scale'), {canvas})");
+/// The same in QGIS's words, from the atlas page's `scale`.
+pub fn interval_expression() -> String {
+    let scale = "attribute(@atlas_feature, 'scale')";
     let arms: String =
         INTERVALS[..INTERVALS.len() - 1].iter().map(|(s, i)| format!(" WHEN {scale} <= {s} THEN {i}")).collect();
     format!("CASE{arms} ELSE {} END", INTERVALS[INTERVALS.len() - 1].1)
 }
 
-/// The windows to contour: each page's frame with its interval, and the
-/// overview's (`pages[0]`) again at `canvas`'s for the map window; those
-/// of one interval that overlap merged into the box that holds them; the
-/// path pages only up to `MAX_PAGES`.
-pub fn windows(pages: &[(Frame, u32)], canvas: u32) -> Vec<(Frame, f64)> {
+/// A window to contour: its frame, its interval, and whether it holds the
+/// overview's page, whose contours the map window (outside the atlas)
+/// shows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window {
+    pub frame: Frame,
+    pub interval: f64,
+    pub overview: bool,
+}
+
+/// The windows to contour: each page's frame with its interval, those of
+/// one interval that overlap merged into the box that holds them; the
+/// path pages (after the overview, `pages[0]`) only up to `MAX_PAGES`.
+pub fn windows(pages: &[(Frame, u32)]) -> Vec<Window> {
     let kept = if pages.len() > MAX_PAGES + 1 { &pages[..1] } else { pages };
-    let mut out: Vec<(Frame, f64)> = Vec::new();
-    for &(frame, scale) in kept.iter().chain(pages.first().map(|p| (p.0, canvas)).as_ref()) {
-        let interval = interval_for(scale);
-        let mut f = frame;
+    let mut out: Vec<Window> = Vec::new();
+    for (k, &(frame, scale)) in kept.iter().enumerate() {
+        let mut w = Window { frame, interval: interval_for(scale), overview: k == 0 };
         // Merge with every window of the interval it meets, until none.
-        loop {
-            let meets = out.iter().position(|(g, i)| *i == interval && overlap(*g, f));
-            match meets {
-                Some(k) => {
-                    let (g, _) = out.remove(k);
-                    f = (f.0.min(g.0), f.1.min(g.1), f.2.max(g.2), f.3.max(g.3));
-                }
-                None => break,
-            }
+        while let Some(i) = out.iter().position(|o| o.interval == w.interval && overlap(o.frame, w.frame)) {
+            let (g, f) = (out.remove(i), w.frame);
+            w.frame = (f.0.min(g.frame.0), f.1.min(g.frame.1), f.2.max(g.frame.2), f.3.max(g.frame.3));
+            w.overview |= g.overview;
         }
-        out.push((f, interval));
+        out.push(w);
     }
     out
 }
@@ -85,18 +80,30 @@ fn overlap(a: Frame, b: Frame) -> bool {
     a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
 }
 
-/// The `contours` layer of the pages: `elev_m`, `interval_m` and `index`
-/// (an index contour) for each line.
-pub fn table(pages: &[(Frame, u32)], canvas: u32, source: &dyn ContourSource) -> Result<Table, String> {
-    let fields = [real("elev_m", 1), real("interval_m", 1), boolean("index")];
+/// The `contours` layer of the pages: `elev_m`, `interval_m`, `index` (an
+/// index contour) and `map_window` (the overview's: what the map window
+/// shows outside the atlas) for each line.
+pub fn table(pages: &[(Frame, u32)], source: &dyn ContourSource) -> Result<Table, String> {
+    let fields = [real("elev_m", 1), real("interval_m", 1), boolean("index"), boolean("map_window")];
     let mut t = Table::new(Layer::Contours.name(), &fields, Some(ShapeKind::Line));
-    for (window, interval) in windows(pages, canvas) {
-        for (z, line) in source.lines(window, interval)? {
+    for w in windows(pages) {
+        let interval = w.interval;
+        for (z, line) in source.lines(w.frame, interval)? {
             let index = ((z / (interval * INDEX_EVERY)).round() * interval * INDEX_EVERY - z).abs() < 1e-6;
-            t.push(vec![Value::Real(Some(z)), Value::Real(Some(interval)), index.into()], Some(Shape::Line(line)));
+            let values = vec![Value::Real(Some(z)), Value::Real(Some(interval)), index.into(), w.overview.into()];
+            t.push(values, Some(Shape::Line(line)));
         }
     }
     Ok(t)
+}
+
+/// Which contours a map shows: on an atlas page those of its interval,
+/// in the map window (no atlas page) the overview's.
+pub fn shown_expression() -> String {
+    format!(
+        "CASE WHEN @atlas_feature IS NULL THEN \"map_window\" ELSE \"interval_m\" = ({}) END",
+        interval_expression()
+    )
 }
 
 #[cfg(test)]
@@ -111,19 +118,20 @@ mod tests {
             ((4000.0, 4000.0, 8000.0, 8200.0), 25_000),
             ((9000.0, 0.0, 9400.0, 420.0), 2_500),
         ];
-        // The map window's contours are the overview's (1:50 000): merged.
-        let mut w = windows(&pages, 50_000);
-        w.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let w = windows(&pages);
+        let window = |frame, interval, overview| Window { frame, interval, overview };
         assert_eq!(w.len(), 3);
-        assert_eq!(w[0], ((0.0, 0.0, 8000.0, 8400.0), 50.0));
-        assert_eq!(w[1], ((1000.0, 1000.0, 8000.0, 8200.0), 20.0), "the two 1:25 000 pages overlap");
-        assert_eq!(w[2], ((9000.0, 0.0, 9400.0, 420.0), 2.0));
+        assert_eq!(w[0], window((0.0, 0.0, 8000.0, 8400.0), 50.0, true));
+        assert_eq!(w[1], window((1000.0, 1000.0, 8000.0, 8200.0), 20.0, false), "the two 1:25 000 pages overlap");
+        assert_eq!(w[2], window((9000.0, 0.0, 9400.0, 420.0), 2.0, false));
         // Beyond MAX_PAGES path pages, the overview's window alone.
         let many: Vec<(Frame, u32)> =
             (0..=MAX_PAGES + 1).map(|k| ((k as f64, 0.0, k as f64 + 0.5, 1.0), 2_500)).collect();
-        assert_eq!(windows(&many, 2_500).len(), 1);
-        // A map window at another interval than the overview's: one more.
-        assert_eq!(windows(&pages, 100_000).len(), 4);
+        assert_eq!(windows(&many).len(), 1);
+        // A path page of the overview's interval within it: one window,
+        // the map window's.
+        let same = [((0.0, 0.0, 8000.0, 8400.0), 25_000), ((100.0, 100.0, 4100.0, 4300.0), 25_000)];
+        assert_eq!(windows(&same), vec![window((0.0, 0.0, 8000.0, 8400.0), 20.0, true)]);
     }
 
     #[test]
@@ -135,7 +143,7 @@ mod tests {
                 Ok((1..=10).map(|k| (1200.0 + interval * k as f64, line.clone())).collect())
             }
         }
-        let t = table(&[((0.0, 0.0, 10.0, 10.0), 25_000)], 25_000, &Flat).unwrap();
+        let t = table(&[((0.0, 0.0, 10.0, 10.0), 25_000)], &Flat).unwrap();
         let index: Vec<String> =
             (0..t.rows.len()).filter(|&r| t.text(r, "index") == "true").map(|r| t.text(r, "elev_m")).collect();
         // 20 m contours from 1220 m: the index every 100 m.

@@ -694,7 +694,7 @@ pub fn class_labels(layer: &str, zones: &ZoneConfig) -> Vec<String> {
 /// Every column's alias: its name in words with its unit, for QGIS's
 /// attribute table and forms (runout.qgs and runout.gpkg's field
 /// alternative names); docs/guide.md says the same of each column.
-pub const ALIASES: [(&str, &str); 95] = [
+pub const ALIASES: [(&str, &str); 96] = [
     ("path_id", "path id"),
     ("name", "path name"),
     ("status", "status (ok, or why not)"),
@@ -787,6 +787,7 @@ pub const ALIASES: [(&str, &str); 95] = [
     ("elev_m", "contour elevation (m)"),
     ("interval_m", "contour interval (m)"),
     ("index", "index contour"),
+    ("map_window", "contour the map window shows (the overview's)"),
     ("page", "atlas page"),
     ("kind", "page kind (overview, path)"),
     ("scale", "page scale 1:N"),

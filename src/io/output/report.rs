@@ -86,7 +86,7 @@ impl Part {
 /// extension past the drawn end.
 fn marks(runouts: &Table, j: usize) -> String {
     let mut m = Vec::new();
-    if runouts.text(j, "standing") == "outside-model" {
+    if runouts.text(j, "standing") == crate::science::analysis::Standing::OutsideModel.word() {
         m.push(format!("outside the model: {} m above the beta point", real(runouts, j, "rise_m", 0)));
     }
     if !real(runouts, j, "extended_m", 0).is_empty() {

@@ -560,12 +560,8 @@ impl<'a> RunWriter<'a> {
             let srs = srs.map_err(|e| WriteError::Gdal(e.to_string())).map_err(failed("runout.gpkg"))?;
             let contour_lines = match &contours {
                 Some(source) => Some(
-                    super::contours::table(
-                        &pages.frames(&opts.map_scales),
-                        super::contours::canvas_scale(&opts.map_scales),
-                        source.as_ref(),
-                    )
-                    .map_err(|e| OutputError::write(out.join("runout.gpkg"), WriteError::Content(e)))?,
+                    super::contours::table(&pages.frames(&opts.map_scales), source.as_ref())
+                        .map_err(|e| OutputError::write(out.join("runout.gpkg"), WriteError::Content(e)))?,
                 ),
                 None => None,
             };

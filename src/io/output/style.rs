@@ -233,7 +233,14 @@ fn by_scenario(scenarios: &[String], geom: Geom, labels: &str, line_width: &str,
 /// on the straight extension past the drawn end (`--extend-runout`).
 /// In short, on the label's one line; the table beside the map and
 /// runout.csv say it in full.
-pub const RUNOUT_CAVEAT: &str = "CASE WHEN \"standing\" = 'outside-model' THEN ' · outside the model' WHEN \"standing\" = 'no-speeds' THEN ' · no speeds' ELSE '' END || CASE WHEN \"extended_m\" > 0 THEN ' · on the extension' ELSE '' END";
+fn runout_caveat() -> String {
+    use crate::science::analysis::Standing;
+    format!(
+        "CASE WHEN \"standing\" = '{}' THEN ' · outside the model' WHEN \"standing\" = '{}' THEN ' · no speeds' ELSE '' END || CASE WHEN \"extended_m\" > 0 THEN ' · on the extension' ELSE '' END",
+        Standing::OutsideModel.word(),
+        Standing::NoSpeeds.word()
+    )
+}
 /// On the overview, where many paths' run-outs meet, a run-out's label
 /// begins with its path.
 const WHOSE: &str =
@@ -242,7 +249,10 @@ const WHOSE: &str =
 /// A run-out whose results do not all stand: drawn dashed.
 /// (A legend draws its symbols with the atlas page as the feature, which
 /// has no `standing`: solid there.)
-const NOT_STANDING: &str = "coalesce(attribute($currentfeature, 'standing'), 'ok') <> 'ok'";
+fn not_standing() -> String {
+    let ok = crate::science::analysis::Standing::Ok.word();
+    format!("coalesce(attribute($currentfeature, 'standing'), '{ok}') <> '{ok}'")
+}
 
 /// A layer's labels: `text` an expression (or a field name), `placement`
 /// QGIS's placement mode (0 around a point, 2 parallel to a line, 4
@@ -342,16 +352,16 @@ fn paths() -> Style {
 }
 
 /// Contour lines in brown: those of the atlas page's interval (by its
-/// scale; outside the atlas, the overview's largest standard scale's),
+/// scale; outside the atlas, the overview's),
 /// index contours heavier and labelled with their elevation along the line.
-fn contours(opts: &OutputOptions) -> Style {
-    let interval = super::contours::interval_expression(super::contours::canvas_scale(&opts.map_scales));
+fn contours() -> Style {
+    let shown = super::contours::shown_expression();
     let rule = |key: &str, label: &str, filter: String, symbol: &str| {
         format!("      <rule key=\"{key}\" symbol=\"{symbol}\" label=\"{label}\" filter=\"{}\"/>\n", xml(&filter))
     };
     let rules = [
-        rule("index", "index contour", format!("\"interval_m\" = ({interval}) AND \"index\""), "0"),
-        rule("contour", "contour", format!("\"interval_m\" = ({interval}) AND NOT \"index\""), "1"),
+        rule("index", "index contour", format!("({shown}) AND \"index\""), "0"),
+        rule("contour", "contour", format!("({shown}) AND NOT \"index\""), "1"),
     ]
     .concat();
     let brown = (120, 85, 50);
@@ -364,7 +374,7 @@ fn contours(opts: &OutputOptions) -> Style {
         "  <renderer-v2 type=\"RuleRenderer\" symbollevels=\"0\" enableorderby=\"0\" forceraster=\"0\">\n    <rules key=\"root\">\n{rules}    </rules>\n    <symbols>\n{syms}    </symbols>\n  </renderer-v2>\n"
     );
     let labels = Labels {
-        show: Some(format!("\"index\" AND \"interval_m\" = ({interval})")),
+        show: Some(format!("\"index\" AND ({shown})")),
         repeat_mm: 60.0,
         size_pt: 6.0,
         colour: "120,85,50,255",
@@ -438,7 +448,8 @@ pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<St
         every: true,
         ..Labels::new(
             &format!(
-                "{WHOSE}replace(\"scenario\", '=', ' ') || ' · α = ' || format_number(\"alpha_deg\", 1) || '°' || {RUNOUT_CAVEAT}"
+                "{WHOSE}replace(\"scenario\", '=', ' ') || ' · α = ' || format_number(\"alpha_deg\", 1) || '°' || {}",
+                runout_caveat()
             ),
             true,
             2,
@@ -458,13 +469,13 @@ pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<St
         // The band lies along the path: a broad stroke over the path's line,
         // unlabelled (the run-out line across it carries the label).
         Styling::Scenario if layer == Layer::RunoutBand => by_scenario(&scenarios, Geom::Line, "", "2.4", None),
-        Styling::Scenario => by_scenario(&scenarios, Geom::Line, &runout_label, "0.9", Some(NOT_STANDING)),
+        Styling::Scenario => by_scenario(&scenarios, Geom::Line, &runout_label, "0.9", Some(&not_standing())),
         Styling::BetaPoint => {
             single(Geom::Marker, (0, 90, 200), &[("name", "triangle")], &labels("name", false, 0, 0, 1.5, true))
         }
         Styling::Path => paths(),
         Styling::Given => given(layer),
-        Styling::Contours => contours(opts),
+        Styling::Contours => contours(),
         Styling::Extension => single(
             Geom::Line,
             (90, 90, 90),

@@ -170,9 +170,7 @@ fn about(input: &ProjectInput) -> String {
     }
     let _ = writeln!(s, "Dashed run-out lines do not stand (outside the model, or no speeds): see the table.");
     if input.layers.contains(&Layer::Contours.name()) {
-        let interval = crate::io::output::contours::interval_expression(crate::io::output::contours::canvas_scale(
-            &opts.map_scales,
-        ));
+        let interval = crate::io::output::contours::interval_expression();
         let _ = writeln!(
             s,
             "Contours every [% {interval} %] m, index contours every [% {} * ({interval}) %] m, labelled; grid in the project CRS.",
