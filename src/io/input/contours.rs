@@ -43,7 +43,7 @@ impl DemInfo {
         };
         let ds = gdal::Dataset::open(self.source()).map_err(|e| failed("it cannot be opened again", e))?;
         let band = ds.rasterband(1).map_err(|e| failed("its band cannot be read", e))?;
-        let buffer = band
+        let mut buffer = band
             .read_as::<f64>((c0 as isize, r0 as isize), (w, h), (bw, bh), Some(ResampleAlg::Average))
             .map_err(|e| failed("its cells cannot be read", e))?;
         let (scale, offset) = self.scale_offset();
@@ -52,14 +52,13 @@ impl DemInfo {
         // elevations scaled and offset as the profiles'.
         const NODATA: f64 = -1e30;
         let plausible = crate::science::profile::PLAUSIBLE_Z;
-        let cells: Vec<f64> = buffer
-            .data()
-            .iter()
-            .map(|&v| match v * scale + offset {
-                z if self.nodata != Some(v) && plausible.contains(&z) => z,
+        // In place: no second copy of the cells.
+        for v in buffer.data_mut() {
+            *v = match *v * scale + offset {
+                z if self.nodata != Some(*v) && plausible.contains(&z) => z,
                 _ => NODATA,
-            })
-            .collect();
+            };
+        }
         let mem = DriverManager::get_driver_by_name("MEM").map_err(|e| failed("GDAL has no MEM driver", e))?;
         let mut grid =
             mem.create_with_band_type::<f64, _>("", bw, bh, 1).map_err(|e| failed("no grid in memory", e))?;
@@ -75,8 +74,8 @@ impl DemInfo {
         .map_err(|e| failed("no grid in memory", e))?;
         let mut out_band = grid.rasterband(1).map_err(|e| failed("no grid in memory", e))?;
         out_band.set_no_data_value(Some(NODATA)).map_err(|e| failed("no grid in memory", e))?;
-        let mut data = gdal::raster::Buffer::new((bw, bh), cells);
-        out_band.write((0, 0), (bw, bh), &mut data).map_err(|e| failed("no grid in memory", e))?;
+        out_band.write((0, 0), (bw, bh), &mut buffer).map_err(|e| failed("no grid in memory", e))?;
+        drop(buffer);
         let mut lines = vector_in_memory().map_err(|e| failed("no layer in memory", e))?;
         let mut layer = lines
             .create_layer(LayerOptions {

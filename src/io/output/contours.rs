@@ -26,8 +26,10 @@ pub const INDEX_EVERY: f64 = 5.0;
 /// At most this many of a run's path pages are contoured; beyond, the
 /// overview's contours only (a regional run's atlas is not printed whole).
 pub const MAX_PAGES: usize = 200;
-/// The most DEM cells one window is contoured from (read averaged beyond).
-pub const MAX_CELLS: usize = 4_000_000;
+/// The most DEM cells one window is contoured from (read averaged
+/// beyond): 1 000 x 1 000 draws a 160 mm map at 6 cells a millimetre, and
+/// keeps the three copies the contouring holds near 24 MB.
+pub const MAX_CELLS: usize = 1_000_000;
 
 /// The interval of a page at 1:`scale`.
 ///
