@@ -19,26 +19,11 @@ pub const GPKG_VERSION: &str = "1.2";
 /// `update_time` when it saves a style into `layer_styles`, and its own
 /// table has this default.
 fn add_timestamp_field(layer: &impl LayerAccess, name: &str) -> Result<(), WriteError> {
-    let name = std::ffi::CString::new(name).map_err(|e| WriteError::Content(e.to_string()))?;
-    let now = std::ffi::CString::new("CURRENT_TIMESTAMP").unwrap();
-    // SAFETY: the field definition is created, used and destroyed here; OGR
-    // copies it into the layer, whose handle outlives this call.
-    unsafe {
-        let defn = gdal_sys::OGR_Fld_Create(name.as_ptr(), OGRFieldType::OFTDateTime);
-        if defn.is_null() {
-            return Err(WriteError::Gdal("cannot create a DATETIME field".into()));
-        }
-        gdal_sys::OGR_Fld_SetDefault(defn, now.as_ptr());
-        let rv = gdal_sys::OGR_L_CreateField(layer.c_layer(), defn, 1);
-        gdal_sys::OGR_Fld_Destroy(defn);
-        if rv != gdal_sys::OGRErr::OGRERR_NONE {
-            return Err(with_gdal_message(gdal::errors::GdalError::OgrError {
-                err: rv,
-                method_name: "OGR_L_CreateField",
-            }));
-        }
-    }
-    Ok(())
+    let now = c_text("CURRENT_TIMESTAMP")?;
+    // SAFETY: the definition is alive for the call (see `add_field`).
+    add_field(layer, name, OGRFieldType::OFTDateTime, |defn| unsafe {
+        gdal_sys::OGR_Fld_SetDefault(defn, now.as_ptr())
+    })
 }
 
 /// A field with its alternative name (the GeoPackage's data columns, which
@@ -49,8 +34,24 @@ fn add_named_field(
     ty: OGRFieldType::Type,
     words: &str,
 ) -> Result<(), WriteError> {
-    let c = |s: &str| std::ffi::CString::new(s).map_err(|e| WriteError::Content(e.to_string()));
-    let (name, words) = (c(name)?, c(words)?);
+    let words = c_text(words)?;
+    // SAFETY: the definition is alive for the call (see `add_field`).
+    add_field(layer, name, ty, |defn| unsafe { gdal_sys::OGR_Fld_SetAlternativeName(defn, words.as_ptr()) })
+}
+
+fn c_text(s: &str) -> Result<std::ffi::CString, WriteError> {
+    std::ffi::CString::new(s).map_err(|e| WriteError::Content(e.to_string()))
+}
+
+/// A field made through OGR's C API, `set` given its definition before it
+/// joins the layer (for what the gdal crate does not set).
+fn add_field(
+    layer: &impl LayerAccess,
+    name: &str,
+    ty: OGRFieldType::Type,
+    set: impl FnOnce(gdal_sys::OGRFieldDefnH),
+) -> Result<(), WriteError> {
+    let name = c_text(name)?;
     // SAFETY: the field definition is created, used and destroyed here; OGR
     // copies it into the layer, whose handle outlives this call.
     unsafe {
@@ -58,7 +59,7 @@ fn add_named_field(
         if defn.is_null() {
             return Err(WriteError::Gdal("cannot create a field".into()));
         }
-        gdal_sys::OGR_Fld_SetAlternativeName(defn, words.as_ptr());
+        set(defn);
         let rv = gdal_sys::OGR_L_CreateField(layer.c_layer(), defn, 1);
         gdal_sys::OGR_Fld_Destroy(defn);
         if rv != gdal_sys::OGRErr::OGRERR_NONE {
