@@ -123,7 +123,7 @@ fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str, dem_
     assert_eq!(c["atlas"]["features"], paths.len() + 1);
     assert_eq!(c["atlas"]["export"], 0, "{}", c["atlas"]["error"]);
     assert_eq!(c["atlas"]["pdf_pages"], paths.len() + 1, "an overview and one PDF page per path");
-    check_pages(&c["atlas"], &paths, scenarios);
+    check_pages(&c["atlas"], &paths, &runouts, scenarios);
 
     // Adjacent polygons share their boundaries: one part per path (and
     // per scenario).
@@ -175,7 +175,12 @@ fn check_run(out: &Path, check_dir: &Path, scenarios: &[&str], shown: &str, dem_
 }
 
 /// What each atlas page shows, as QGIS measured it (tests/qgis/atlas_pages.py).
-fn check_pages(atlas: &Value, paths: &[std::collections::HashMap<String, String>], scenarios: &[&str]) {
+fn check_pages(
+    atlas: &Value,
+    paths: &[std::collections::HashMap<String, String>],
+    runouts: &[std::collections::HashMap<String, String>],
+    scenarios: &[&str],
+) {
     let pages = atlas["pages"].as_array().unwrap();
     let (page_w, page_h) = (atlas["page_size_mm"][0].as_f64().unwrap(), atlas["page_size_mm"][1].as_f64().unwrap());
     assert_eq!((page_w, page_h), (297.0, 210.0), "A4 landscape");
@@ -276,6 +281,19 @@ fn check_pages(atlas: &Value, paths: &[std::collections::HashMap<String, String>
             assert!(overview["right_edge_mm"].as_f64().unwrap() <= frame_right(overview) + 0.01, "{name}: {overview}");
             let rows: Vec<&str> = overview["rows"].as_array().unwrap().iter().map(|r| r[0].as_str().unwrap()).collect();
             assert_eq!(rows, expected, "{name}: every path in the table");
+            // And every scenario a row of its own, in runout.csv's order.
+            let table = &p["overview_scenarios"];
+            assert!(table["exported"] == true, "{name}");
+            let cells: Vec<(&str, &str)> = table["rows"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|r| (r[0].as_str().unwrap(), r[1].as_str().unwrap()))
+                .collect();
+            let want: Vec<(&str, &str)> =
+                runouts.iter().map(|r| (r["path_id"].as_str(), r["scenario"].as_str())).collect();
+            assert_eq!(cells, want, "{name}: a row per path and scenario");
+            assert!(table["bottom_edge_mm"].as_f64().unwrap() <= table["frame"][3].as_f64().unwrap() + 0.01, "{name}");
             for l in p["runout_line_colours"].as_array().unwrap() {
                 let c = l[1].as_str().unwrap();
                 assert!(!(c[1..3] == c[3..5] && c[3..5] == c[5..7]), "{name}: every path in colour: {l}");

@@ -224,6 +224,7 @@ def pages(project, layout, folder):
                 page["items"][item.id()] = entry
         page["scenarios"] = _table(layout, "runout-table")
         page["overview"] = _table(layout, "runout-overview")
+        page["overview_scenarios"] = _table(layout, "runout-overview-scenarios")
         page["labels"] = _labels(project, mapitem)
         page["runout_line_colours"] = _colours(project, mapitem, pid)
         if kind == "path" and f["status"] == "ok" and not terrain_done:

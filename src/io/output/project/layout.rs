@@ -93,13 +93,16 @@ const ALARM: &str = "red=\"170\" green=\"0\" blue=\"0\"";
 /// A column of an attribute table: (expression, heading, width in mm).
 type Column = (&'static str, &'static str, f64);
 
+/// A scenario's status in a table cell: the reason alone, without the
+/// scenario's name and the advice, a run-out past the path's end in short.
+const STATUS_CELL: &str = "CASE WHEN \"status\" = 'ok' THEN 'ok' ELSE regexp_replace(regexp_replace(array_get(string_to_array(\"status\", ': '), 1), ' \\\\(.*$', ''), '^run-out lies (\\\\d+) m past the end of the path.*$', '\\\\1 m past the path end') END";
+
 /// The scenarios of a path's page, from the `runout` table.
 const SCENARIO_COLUMNS: [Column; 7] = [
     // A field, not an expression: its cells take the layer's conditional
     // styles (the scenario's colour).
     ("scenario", "scenario", 12.0),
-    // The reason alone, without the scenario's name and the advice.
-    ("CASE WHEN \"status\" = 'ok' THEN 'ok' ELSE regexp_replace(array_get(string_to_array(\"status\", ': '), 1), ' \\\\(.*$', '') END", "status", 28.0),
+    (STATUS_CELL, "status", 28.0),
     ("format_number(\"alpha_deg\", 1)", "alpha (°)", 9.0),
     ("format_number(\"x_runout_m\", 0)", "run-out x (m)", 11.0),
     ("format_number(\"dx_m\", 0)", "past beta (m)", 10.0),
@@ -109,11 +112,25 @@ const SCENARIO_COLUMNS: [Column; 7] = [
 
 /// Every path on the overview, from `atlas_pages`.
 const OVERVIEW_COLUMNS: [Column; 5] = [
+    ("\"path_id\"", "path", 18.0),
+    ("\"name\"", "name", 24.0),
+    ("CASE WHEN \"status\" <> 'ok' THEN 'failed: see its page' WHEN \"runouts_failed\" > 0 THEN \"runouts_failed\" || ' of ' || (\"runouts_ok\" + \"runouts_failed\") || ' do not stand' ELSE 'ok' END", "status", 26.0),
+    ("format_number(\"beta_deg\", 1)", "beta (°)", 10.0),
+    ("\"range\"", "range", 20.0),
+];
+
+/// Every scenario of every path on the overview, a row each, from the
+/// `runout` table in its order (the paths' input order, each path's
+/// scenarios in the model's order).
+const OVERVIEW_SCENARIO_COLUMNS: [Column; 7] = [
     ("\"path_id\"", "path", 15.0),
-    ("\"name\"", "name", 17.0),
-    ("CASE WHEN \"status\" <> 'ok' THEN 'failed' WHEN \"runouts_failed\" > 0 THEN \"runouts_failed\" || ' of ' || (\"runouts_ok\" + \"runouts_failed\") || ' failed' ELSE 'ok' END", "status", 14.0),
-    ("format_number(\"beta_deg\", 1)", "beta (°)", 9.0),
-    ("aggregate(layer:='runout_runout', aggregate:='concatenate', expression:=\"scenario\" || ' ' || CASE WHEN \"status\" = 'ok' THEN format_number(\"alpha_deg\", 1) || '°, x ' || format_number(\"x_runout_m\", 0) || ' m' ELSE 'failed' END, filter:=\"path_id\" = attribute(@parent, 'path_id'), concatenator:='; ', order_by:=\"scenario_rank\")", "alpha and run-out x per scenario", 44.0),
+    // A field: its cells take the scenario's colour.
+    ("scenario", "scenario", 12.0),
+    (STATUS_CELL, "status", 28.0),
+    ("format_number(\"alpha_deg\", 1)", "alpha (°)", 9.0),
+    ("format_number(\"x_runout_m\", 0)", "run-out x (m)", 11.0),
+    ("format_number(\"umax_ms\", 1)", "u max (m/s)", 10.0),
+    ("format_number(\"pmax_kpa\", 0)", "p max (kPa)", 10.0),
 ];
 
 /// A table's width on the page: its columns, their cell margins and the
@@ -298,11 +315,23 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
         &OVERVIEW_COLUMNS,
         OVERVIEW_ROWS,
         (cx, 21.0),
-        (cw, 143.0),
+        (cw, 52.0),
         NOT_THE_OVERVIEW,
     );
     items += &overview_frame;
-    let more = format!("[% CASE WHEN aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') > {OVERVIEW_ROWS} THEN 'The first {OVERVIEW_ROWS} of ' || aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') || ' paths; every path is in paths.csv and runout.csv, and has a page of its own.' ELSE '' END %]");
+    let (overview_scenarios, overview_scenarios_frame) = table(
+        "runout-overview-scenarios",
+        Layer::Runout,
+        "true",
+        "$id",
+        &OVERVIEW_SCENARIO_COLUMNS,
+        OVERVIEW_SCENARIO_ROWS,
+        (cx, 75.0),
+        (cw, 89.0),
+        NOT_THE_OVERVIEW,
+    );
+    items += &overview_scenarios_frame;
+    let more = format!("[% CASE WHEN aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') > {OVERVIEW_ROWS} OR aggregate('runout_runout', 'count', \"scenario_rank\") > {OVERVIEW_SCENARIO_ROWS} THEN 'The first {OVERVIEW_ROWS} of ' || aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') || ' paths and {OVERVIEW_SCENARIO_ROWS} of ' || aggregate('runout_runout', 'count', \"scenario_rank\") || ' scenarios; every one is in paths.csv and runout.csv, and each path has a page of its own.' ELSE '' END %]");
     items +=
         &label("runout-more", (cx, 165.0), (cw, 5.0), &more, &sans(7.0, false), INK, &excluded_where(NOT_THE_OVERVIEW));
 
@@ -341,7 +370,7 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
     let pages = id(Layer::Pages.name());
     let name = Layer::Pages.name();
     format!(
-        "  <Layouts>\n    <Layout name=\"{LAYOUT_NAME}\" units=\"mm\" printResolution=\"300\" worldFileMap=\"\">\n      <PageCollection>\n{page}      </PageCollection>\n{items}{scenarios}{overview}      <Atlas enabled=\"1\" coverageLayer=\"{pages}\" coverageLayerName=\"{name}\" coverageLayerSource=\"./runout.gpkg|layername={name}\" coverageLayerProvider=\"ogr\" hideCoverage=\"1\" pageNameExpression=\"{}\" filenamePattern=\"{}\" sortFeatures=\"1\" sortKey=\"page\" sortAscending=\"1\" filterFeatures=\"0\"/>\n    </Layout>\n  </Layouts>\n",
+        "  <Layouts>\n    <Layout name=\"{LAYOUT_NAME}\" units=\"mm\" printResolution=\"300\" worldFileMap=\"\">\n      <PageCollection>\n{page}      </PageCollection>\n{items}{scenarios}{overview}{overview_scenarios}      <Atlas enabled=\"1\" coverageLayer=\"{pages}\" coverageLayerName=\"{name}\" coverageLayerSource=\"./runout.gpkg|layername={name}\" coverageLayerProvider=\"ogr\" hideCoverage=\"1\" pageNameExpression=\"{}\" filenamePattern=\"{}\" sortFeatures=\"1\" sortKey=\"page\" sortAscending=\"1\" filterFeatures=\"0\"/>\n    </Layout>\n  </Layouts>\n",
         xml("CASE WHEN \"kind\" = 'overview' THEN 'overview' ELSE \"name\" END"),
         xml("'runout_' || \"page\""),
     )
@@ -403,9 +432,10 @@ fn locator(input: &ProjectInput) -> String {
 /// The locator's size on the page (mm).
 const LOCATOR_SIZE: (f64, f64) = (34.0, 34.0);
 
-/// Rows of the overview's table; beyond them, a note says where the
-/// others are.
-const OVERVIEW_ROWS: usize = 30;
+/// Rows of the overview's tables of paths and of scenarios; beyond them, a
+/// note says where the others are.
+const OVERVIEW_ROWS: usize = 12;
+const OVERVIEW_SCENARIO_ROWS: usize = 22;
 
 #[cfg(test)]
 mod tests {
@@ -413,7 +443,7 @@ mod tests {
 
     #[test]
     fn the_tables_fit_the_column_beside_the_map() {
-        for columns in [&SCENARIO_COLUMNS[..], &OVERVIEW_COLUMNS[..]] {
+        for columns in [&SCENARIO_COLUMNS[..], &OVERVIEW_COLUMNS[..], &OVERVIEW_SCENARIO_COLUMNS[..]] {
             let w = table_width(columns);
             assert!(w <= COLUMN.1, "{w} mm in a column of {} mm", COLUMN.1);
         }
