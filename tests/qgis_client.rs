@@ -429,6 +429,36 @@ fn sample_maps_open_in_qgis_with_one_atlas_page_per_path() {
         "p=0.9",
         (1234.01, 2672.22),
     );
+
+    // Two ranges by region: Gar23's top lies east of 11.33 degrees, in the
+    // fitted range's region; Gar's and Gar2345's in western Norway's. Each
+    // page states its own path's model (check_pages).
+    let region = |id: &str, range: &str, (w, e): (f64, f64)| {
+        format!(
+            r#"{{ "type": "Feature", "properties": {{ "id": "{id}", "range": "{range}" }}, "geometry": {{ "type": "Polygon", "coordinates": [[[{w}, 47.0], [{e}, 47.0], [{e}, 47.1], [{w}, 47.1], [{w}, 47.0]]] }} }}"#
+        )
+    };
+    let regions = tmp.path().join("regions.geojson");
+    std::fs::write(
+        &regions,
+        format!(
+            "{{ \"type\": \"FeatureCollection\", \"features\": [{}, {}] }}",
+            region("west", "western-norway", (11.30, 11.33)),
+            region("east", "fit.json", (11.33, 11.36))
+        ),
+    )
+    .unwrap();
+    let two = tmp.path().join("two-ranges");
+    let r = run(&two, &[s(&job), "--map-scenario", "0.9", "--ranges", s(&regions)]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let models: Vec<(String, String)> =
+        r.csv("paths.csv").iter().map(|p| (p["path_id"].clone(), p["range_model"].clone())).collect();
+    let has = |id: &str, words: &[&str]| models.iter().any(|(i, m)| i == id && words.iter().all(|w| m.contains(w)));
+    assert!(
+        has("Gar23", &["range fit.json", "fitted to 30 paths"]) && has("Gar", &["range western-norway"]),
+        "{models:?}"
+    );
+    check_run(&two, &tmp.path().join("check-two"), &["p=0.5", "p=0.8", "p=0.9", "p=0.95"], "p=0.9", (1234.01, 2672.22));
 }
 
 /// `runout atlas` exports a finished run's atlas to one PDF through QGIS's
