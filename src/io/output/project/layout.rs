@@ -122,15 +122,15 @@ const OVERVIEW_COLUMNS: [Column; 5] = [
 /// Every scenario of every path on the overview, a row each, from the
 /// `runout` table in its order (the paths' input order, each path's
 /// scenarios in the model's order).
+/// The page table's columns but the distance past beta, after the path.
 const OVERVIEW_SCENARIO_COLUMNS: [Column; 7] = [
     ("\"path_id\"", "path", 15.0),
-    // A field: its cells take the scenario's colour.
-    ("scenario", "scenario", 12.0),
-    (STATUS_CELL, "status", 28.0),
-    ("format_number(\"alpha_deg\", 1)", "alpha (°)", 9.0),
-    ("format_number(\"x_runout_m\", 0)", "run-out x (m)", 11.0),
-    ("format_number(\"umax_ms\", 1)", "u max (m/s)", 10.0),
-    ("format_number(\"pmax_kpa\", 0)", "p max (kPa)", 10.0),
+    SCENARIO_COLUMNS[0],
+    SCENARIO_COLUMNS[1],
+    SCENARIO_COLUMNS[2],
+    SCENARIO_COLUMNS[3],
+    SCENARIO_COLUMNS[5],
+    SCENARIO_COLUMNS[6],
 ];
 
 /// A table's width on the page: its columns, their cell margins and the
