@@ -276,7 +276,10 @@ fn check_pages(
         let overview = &p["overview"];
         let frame_right = |t: &Value| t["frame"][2].as_f64().unwrap();
         if p["kind"] == "overview" {
-            assert!(exported("runout-map") && !exported("runout-plot") && !exported("runout-legend"), "{name}");
+            assert!(
+                exported("runout-map") && !exported("runout-plot") && exported("runout-legend"),
+                "{name}: a legend on the overview too"
+            );
             assert!(overview["exported"] == true && table["exported"] == false, "{name}");
             assert!(overview["right_edge_mm"].as_f64().unwrap() <= frame_right(overview) + 0.01, "{name}: {overview}");
             let rows: Vec<&str> = overview["rows"].as_array().unwrap().iter().map(|r| r[0].as_str().unwrap()).collect();
@@ -294,6 +297,9 @@ fn check_pages(
                 runouts.iter().map(|r| (r["path_id"].as_str(), r["scenario"].as_str())).collect();
             assert_eq!(cells, want, "{name}: a row per path and scenario");
             assert!(table["bottom_edge_mm"].as_f64().unwrap() <= table["frame"][3].as_f64().unwrap() + 0.01, "{name}");
+            // The legend below the table, clear of it.
+            let legend_top = item("runout-legend")["box"][1].as_f64().unwrap();
+            assert!(table["frame"][3].as_f64().unwrap() <= legend_top, "{name}: the table runs into the legend");
             for l in p["runout_line_colours"].as_array().unwrap() {
                 let c = l[1].as_str().unwrap();
                 assert!(!(c[1..3] == c[3..5] && c[3..5] == c[5..7]), "{name}: every path in colour: {l}");

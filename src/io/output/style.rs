@@ -241,10 +241,10 @@ fn runout_caveat() -> String {
         Standing::NoSpeeds.word()
     )
 }
-/// On the overview, where many paths' run-outs meet, a run-out's label
-/// begins with its path.
-const WHOSE: &str =
-    "CASE WHEN attribute(@atlas_feature, 'kind') = 'overview' THEN \"path_id\" || ' · ' ELSE '' END || ";
+/// On the overview, where many paths' run-outs meet, a run-out's label is
+/// its path and scenario alone ("Gar23 p 0.9"): the line's dash says
+/// whether it stands, the overview's table says the rest.
+const ON_THE_OVERVIEW: &str = "attribute(@atlas_feature, 'kind') = 'overview'";
 
 /// A run-out whose results do not all stand: drawn dashed.
 /// (A legend draws its symbols with the atlas page as the feature, which
@@ -448,7 +448,7 @@ pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<St
         every: true,
         ..Labels::new(
             &format!(
-                "{WHOSE}replace(\"scenario\", '=', ' ') || ' · α = ' || format_number(\"alpha_deg\", 1) || '°' || {}",
+                "CASE WHEN {ON_THE_OVERVIEW} THEN \"path_id\" || ' ' || replace(\"scenario\", '=', ' ') ELSE replace(\"scenario\", '=', ' ') || ' · α = ' || format_number(\"alpha_deg\", 1) || '°' || {} END",
                 runout_caveat()
             ),
             true,

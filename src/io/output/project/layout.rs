@@ -95,7 +95,7 @@ type Column = (&'static str, &'static str, f64);
 
 /// A scenario's status in a table cell: the reason alone, without the
 /// scenario's name and the advice, a run-out past the path's end in short.
-const STATUS_CELL: &str = "CASE WHEN \"status\" = 'ok' THEN 'ok' ELSE regexp_replace(regexp_replace(array_get(string_to_array(\"status\", ': '), 1), ' \\\\(.*$', ''), '^run-out lies (\\\\d+) m past the end of the path.*$', '\\\\1 m past the path end') END";
+const STATUS_CELL: &str = "CASE WHEN \"status\" = 'ok' THEN 'ok' ELSE regexp_replace(regexp_replace(array_get(string_to_array(\"status\", ': '), 1), ' \\\\(.*$', ''), '^run-out lies (\\\\d+) m past the end of the path.*$', '\\\\1 m past the end') END";
 
 /// The scenarios of a path's page, from the `runout` table.
 const SCENARIO_COLUMNS: [Column; 7] = [
@@ -327,13 +327,13 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
         &OVERVIEW_SCENARIO_COLUMNS,
         OVERVIEW_SCENARIO_ROWS,
         (cx, 75.0),
-        (cw, 89.0),
+        (cw, 62.0),
         NOT_THE_OVERVIEW,
     );
     items += &overview_scenarios_frame;
     let more = format!("[% CASE WHEN aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') > {OVERVIEW_ROWS} OR aggregate('runout_runout', 'count', \"scenario_rank\") > {OVERVIEW_SCENARIO_ROWS} THEN 'The first {OVERVIEW_ROWS} of ' || aggregate('runout_atlas_pages', 'count', \"page\", filter:=\"kind\" = 'path') || ' paths and {OVERVIEW_SCENARIO_ROWS} of ' || aggregate('runout_runout', 'count', \"scenario_rank\") || ' scenarios; every one is in paths.csv and runout.csv, and each path has a page of its own.' ELSE '' END %]");
     items +=
-        &label("runout-more", (cx, 165.0), (cw, 5.0), &more, &sans(7.0, false), INK, &excluded_where(NOT_THE_OVERVIEW));
+        &label("runout-more", (cx, 137.5), (cw, 2.5), &more, &sans(7.0, false), INK, &excluded_where(NOT_THE_OVERVIEW));
 
     // The legend: the layers shown, as the map filters them.
     let legend_layers: String = list
@@ -363,7 +363,7 @@ pub fn layout(input: &ProjectInput, list: &[Layer]) -> String {
         (cw, 30.0),
         5,
         &format!(" map_uuid=\"{{{MAP_ID}}}\" title=\"\" columnCount=\"3\" splitLayer=\"1\" equalColumnWidth=\"0\" symbolWidth=\"6\" symbolHeight=\"3\" resizeToContents=\"0\" legendFilterByMap=\"1\" legendFilterByAtlas=\"0\" wrapChar=\"\" columnSpace=\"3\""),
-        &format!("{styles}        <layer-tree-group>\n{legend_layers}        </layer-tree-group>\n{}", excluded_where(NOT_A_PATH_PAGE)),
+        &format!("{styles}        <layer-tree-group>\n{legend_layers}        </layer-tree-group>\n"),
     );
     items += &label("runout-about", (cx, 171.5), (cw, 36.5), &about(input), &sans(6.0, false), INK, "");
 
@@ -435,7 +435,7 @@ const LOCATOR_SIZE: (f64, f64) = (34.0, 34.0);
 /// Rows of the overview's tables of paths and of scenarios; beyond them, a
 /// note says where the others are.
 const OVERVIEW_ROWS: usize = 12;
-const OVERVIEW_SCENARIO_ROWS: usize = 22;
+const OVERVIEW_SCENARIO_ROWS: usize = 12;
 
 #[cfg(test)]
 mod tests {
