@@ -304,6 +304,9 @@ fn check_pages(
                 let c = l[1].as_str().unwrap();
                 assert!(!(c[1..3] == c[3..5] && c[3..5] == c[5..7]), "{name}: every path in colour: {l}");
             }
+            // Every path's every run-out line labelled, on shared tracks too.
+            let labelled = p["labels"].as_array().unwrap().iter().filter(|l| l[0] == "runout_runout_lines").count();
+            assert_eq!(labelled as u64, p["runout_lines"].as_u64().unwrap(), "{name}: a label on every run-out line");
             continue;
         }
         assert!(

@@ -198,7 +198,8 @@ def pages(project, layout, folder):
             "outside": [],
             "items": {},
         }
-        page["runout_lines"] = 0
+        lines = project.mapLayer("runout_runout_lines")
+        page["runout_lines"] = sum(1 for _ in lines.getFeatures()) if lines else 0
         if kind == "path":
             request = QgsFeatureRequest().setFilterExpression('"path_id" = ' + QgsExpression.quotedValue(pid))
             lines = project.mapLayer("runout_runout_lines")
