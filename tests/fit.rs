@@ -381,6 +381,14 @@ fn the_bootstrap_follows_its_seed() {
     assert_eq!(a, interval_of(&["--bootstrap", "300", "--seed", "5"]));
     assert_ne!(a["u"], interval_of(&["--bootstrap", "300", "--seed", "6"])["u"]);
     assert!(interval_of(&["--bootstrap", "0"]).is_null());
+    // From 1 resample the interval would have no width: refused below 100.
+    let r = fit(d, &["--bootstrap", "1"]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("--bootstrap 1 gives no 95 % interval worth the name") && r.stderr.contains("at least 100"),
+        "{}",
+        r.stderr
+    );
     let r = fit(d, &["--bootstrap", "1000000"]);
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(r.stderr.contains("--bootstrap 1000000 is more than the 100000 resamples"), "{}", r.stderr);

@@ -48,7 +48,7 @@ class RunoutFitAlgorithm(AvalancheAlgorithm):
         self.addParameter(QgsProcessingParameterNumber(self.MATCH_MAX_DIST, "Farthest a run-out may lie from its path (m)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01))
         self.addParameter(QgsProcessingParameterBoolean(self.WITH_ZPP, "Regression with z'' (curvature)", defaultValue=False))
         self.addParameter(
-            QgsProcessingParameterNumber(self.BOOTSTRAP, "Bootstrap resamples for the 95 % intervals (0: none)", QgsProcessingParameterNumber.Integer, defaultValue=1000, minValue=0, maxValue=100000)
+            QgsProcessingParameterNumber(self.BOOTSTRAP, "Bootstrap resamples for the 95 % intervals (0: none; else at least 100)", QgsProcessingParameterNumber.Integer, defaultValue=1000, minValue=0, maxValue=100000)
         )
         self.addParameter(QgsProcessingParameterNumber(self.SEED, "Bootstrap seed (the same seed gives the same intervals)", QgsProcessingParameterNumber.Integer, defaultValue=1, minValue=0))
         self.addParameter(QgsProcessingParameterFolderDestination(self.OUTPUT, "Output folder"))

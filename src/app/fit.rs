@@ -47,7 +47,7 @@ pub struct FitSettings {
     /// Worker threads; 0 means one per core. [default: 0]
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
-    /// Bootstrap resamples for the 95 % intervals of u, b and x_p (paths drawn with replacement, each resample refitted); 0 for none, at most 100000.
+    /// Bootstrap resamples for the 95 % intervals of u, b and x_p (paths drawn with replacement, each resample refitted); 0 for none, else 100 to 100000.
     #[arg(long, value_name = "N", default_value_t = 1000)]
     pub bootstrap: usize,
     /// Seed of the bootstrap's resampling: the same seed gives the same intervals.
@@ -57,6 +57,10 @@ pub struct FitSettings {
 
 /// Most bootstrap resamples `runout fit` takes (each refits every path).
 pub const MAX_BOOTSTRAP: usize = 100_000;
+/// Fewest (other than none): a 95 % percentile interval from fewer
+/// resamples rests on a handful of them at each end (from 1, it has no
+/// width at all).
+pub const MIN_BOOTSTRAP: usize = 100;
 
 /// One path's observed extreme run-out.
 #[derive(Debug, Clone)]
@@ -180,6 +184,12 @@ pub fn fit(
     if settings.bootstrap > MAX_BOOTSTRAP {
         return Err(FatalError::Fit(format!(
             "--bootstrap {} is more than the {MAX_BOOTSTRAP} resamples runout fit takes: 1000 give intervals to about 0.01",
+            settings.bootstrap
+        )));
+    }
+    if (1..MIN_BOOTSTRAP).contains(&settings.bootstrap) {
+        return Err(FatalError::Fit(format!(
+            "--bootstrap {} gives no 95 % interval worth the name: its ends rest on a resample or two; give at least {MIN_BOOTSTRAP} (1000 give intervals to about 0.01), or 0 for none",
             settings.bootstrap
         )));
     }

@@ -40,6 +40,9 @@ pub struct Job {
     /// The run's own range in words, with a fit file's N and r: the model
     /// of each path that takes it.
     pub range_words: String,
+    /// What the plan leaves out that the user did not ask to leave out, in
+    /// words: said as warnings when the run starts.
+    pub notes: Vec<String>,
 }
 
 impl Job {
@@ -88,7 +91,14 @@ impl Job {
             Some(path) => with_fit_note(science.model.describe(), path, &science.model)?,
             None => science.model.describe(),
         };
+        let vector_formats = vector_formats(s.vector_format.clone(), &s.outputs, s.project)?;
+        let project = s.project.unwrap_or(true) && wanted(&s.outputs, OutputKind::Project);
+        let mut notes = Vec::new();
+        if project && !vector_formats.contains(&VectorFormat::Gpkg) {
+            notes.push("no QGIS project (runout.qgs) is written: it reads runout.gpkg, which --vector-format leaves out; add gpkg to it for the project, or give --project false to say so".to_string());
+        }
         Ok(Job {
+            notes,
             range_words: range_words.clone(),
             ranges: s.ranges.as_ref().map(|p| (p.to_string_lossy().into_owned(), s.ranges_layer.clone())),
             names_range,
@@ -106,9 +116,9 @@ impl Job {
                 plot_formats: plot_formats(s.plot_format)?,
                 map_scenario: map_scenario(s.map_scenario.as_deref(), &science.model.levels())?,
                 levels: science.model.levels(),
-                project: s.project.unwrap_or(true) && wanted(&s.outputs, OutputKind::Project),
+                project: project && vector_formats.contains(&VectorFormat::Gpkg),
                 outputs: s.outputs.clone().unwrap_or_else(|| OutputKind::value_variants().to_vec()),
-                vector_formats: vector_formats(s.vector_format.clone(), &s.outputs, s.project)?,
+                vector_formats,
                 inapplicable: inapplicable(&science.model, has_split_points),
                 runout_band: has_band(&science.model),
                 one_thread: crate::app::checks::busy_threads(threads) == 1,
@@ -365,14 +375,36 @@ pub fn gumbel_model(
     probabilities: Vec<f64>,
     resampled: Vec<Gumbel>,
 ) -> Result<RunoutModel, FatalError> {
+    use crate::science::numbers::shown;
+    let range = |g: &Gumbel| format!("u = {}, b = {}", shown(g.u), shown(g.b));
+    distribution.plausible().map_err(|why| {
+        fatal(format!("the Gumbel range {} ({name}) is refused: {why}; give a range within it (`runout ranges` lists the presets)", range(&distribution)))
+    })?;
     for &p in &probabilities {
         let x = distribution.quantile(p);
         if !(x > -1.0) {
             return Err(fatal(format!(
-                "the Gumbel range u = {}, b = {} gives x_p = {x:.3} at p = {p}: a run-out at or above the top; u must be larger",
-                distribution.u, distribution.b
+                "the Gumbel range {} gives x_p = {x:.3} at p = {p}: a run-out at or above the top; u must be larger",
+                range(&distribution)
             )));
         }
+    }
+    // The bootstrap's fits make the band: each one a range as plausible.
+    for (k, g) in resampled.iter().enumerate() {
+        let below = probabilities.iter().find(|&&p| !(g.quantile(p) > -1.0));
+        let why = match (g.plausible(), below) {
+            (Err(why), _) => why,
+            (Ok(()), Some(p)) => {
+                format!("it gives x_p = {:.3} at p = {p}, a run-out at or above the top", g.quantile(*p))
+            }
+            (Ok(()), None) => continue,
+        };
+        return Err(fatal(format!(
+            "the bootstrap's fit {} of {} ({}) in {name} is refused: {why}; run `runout fit` again for its bootstrap",
+            k + 1,
+            resampled.len(),
+            range(g)
+        )));
     }
     Ok(RunoutModel::Gumbel { name, distribution, probabilities, resampled })
 }

@@ -40,6 +40,9 @@ pub fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> R
         None => flags,
     };
     let job = Job::from_settings(settings.clone())?;
+    for note in &job.notes {
+        reporter.say("warning", note);
+    }
     // The lock first, so that a second run into the same folder stops at once.
     let folder = RunFolder::begin(&job.inputs.out, "run")?;
     let started = std::time::Instant::now();

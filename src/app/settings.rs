@@ -263,8 +263,9 @@ impl InputSettings {
 impl Settings {
     /// Reads a job file; relative input paths are taken from the file's folder.
     pub fn from_job_file(path: &Path) -> Result<Settings, FatalError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| fatal(format!("cannot read job file {}: {e}", path.display())))?;
+        use crate::io::input::small_file::{read_small, JOB_FILE_LIMIT};
+        let text =
+            read_small(path, JOB_FILE_LIMIT).map_err(|why| fatal(format!("job file {}: {why}", path.display())))?;
         let mut table: toml::Table =
             toml::from_str(&text).map_err(|e| fatal(format!("job file {}: {e}", path.display())))?;
         map_table(&mut table, path)?;

@@ -81,13 +81,7 @@ impl FitFile {
     pub fn read(path: &std::path::Path) -> Result<FitFile, InputError> {
         let name = path.display().to_string();
         let bad = |problem: String| bad_input(Input::FitFile, &name, problem);
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            bad(if e.kind() == std::io::ErrorKind::NotFound {
-                "no such file".into()
-            } else {
-                format!("cannot be read: {}", crate::io::words::io_words(&e))
-            })
-        })?;
+        let text = super::small_file::read_small(path, super::small_file::FIT_FILE_LIMIT).map_err(bad)?;
         let json: serde_json::Value = serde_json::from_str(&text)
             .map_err(|e| bad(format!("is not JSON ({e}): give a fit.json from `runout fit`")))?;
         // An unusable regression is kept for the record: its values are

@@ -9,6 +9,7 @@ pub mod fit_file;
 pub mod mosaic;
 pub mod paths;
 pub mod range_areas;
+pub mod small_file;
 pub mod split;
 
 pub use error::{bad_input, Input, InputError};

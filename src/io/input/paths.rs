@@ -137,12 +137,23 @@ pub fn open_vector(input: Input, source: &str) -> Result<Dataset, InputError> {
 
 /// A number attribute: absent or empty is None; text that is no number is
 /// an error.
-fn number_attribute(feature: &Feature, idx: Option<usize>, name: &'static str) -> Result<Option<f64>, AttributeError> {
-    let Some(i) = idx else { return Ok(None) };
+/// A number attribute: the field's index and whether it is a yes/no field.
+type AttributeField = Option<(usize, bool)>;
+
+fn number_attribute(feature: &Feature, idx: AttributeField, name: &'static str) -> Result<Option<f64>, AttributeError> {
+    let Some((i, boolean)) = idx else { return Ok(None) };
     let text = feature.field_as_string(i).ok().flatten().unwrap_or_default();
     let text = text.trim();
     if text.is_empty() {
         return Ok(None);
+    }
+    if boolean {
+        let value = if text == "0" { "false" } else { "true" };
+        return Err(AttributeError {
+            name: name.into(),
+            value: value.into(),
+            problem: "is yes or no, not a number".into(),
+        });
     }
     match text.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(Some(v)),
@@ -151,7 +162,7 @@ fn number_attribute(feature: &Feature, idx: Option<usize>, name: &'static str) -
 }
 
 /// The attributes checked against their physical sense (docs/science.md section 4).
-fn attributes(feature: &Feature, idx: [Option<usize>; 4]) -> Result<PathAttributes, AttributeError> {
+fn attributes(feature: &Feature, idx: [AttributeField; 4]) -> Result<PathAttributes, AttributeError> {
     let a = PathAttributes {
         mu0: number_attribute(feature, idx[0], "mu0")?,
         n: number_attribute(feature, idx[1], "n")?,
@@ -244,7 +255,15 @@ fn read_layer(
         ));
     }
     let name_idx = find("name").or_else(|| find("Name")).or_else(|| find_ci("name"));
-    let attr_idx = [find_ci("mu0"), find_ci("n"), find_ci("width"), find_ci("beta_x_m")];
+    // A number attribute of a yes/no field (GeoJSON's `true`, which GDAL
+    // reads as 1) is refused, not taken as 1.
+    let boolean = |i: usize| unsafe {
+        let defn = gdal_sys::OGR_L_GetLayerDefn(layer.c_layer());
+        let field = gdal_sys::OGR_FD_GetFieldDefn(defn, i as i32);
+        !field.is_null() && gdal_sys::OGR_Fld_GetSubType(field) == gdal_sys::OGRFieldSubType::OFSTBoolean
+    };
+    let attr_idx =
+        [find_ci("mu0"), find_ci("n"), find_ci("width"), find_ci("beta_x_m")].map(|i| i.map(|i| (i, boolean(i))));
     let range_idx = find_ci("range");
     let geographic = source.is_geographic();
     let source_name = crs::describe(&source);

@@ -16,7 +16,45 @@ pub struct Gumbel {
     pub b: f64,
 }
 
+/// The span of location u a range may have: every published range (u 0.08
+/// to 0.37, b 0.07 to 0.21 in the paper's regions) lies well inside, and a
+/// fit outside it is no run-out-ratio distribution of real avalanches
+/// (docs/guide.md, "Gumbel ranges").
+pub const U_SPAN: (f64, f64) = (-0.1, 1.0);
+/// The span of scale b (above 0).
+pub const B_SPAN: (f64, f64) = (0.0, 0.5);
+
 impl Gumbel {
+    /// Whether u and b lie within `U_SPAN` and `B_SPAN` (b above the
+    /// lower end); if not, which does and by how much, in words.
+    ///
+    /// ```
+    /// use runout::science::runout::gumbel::Gumbel;
+    /// assert!(Gumbel { u: 0.14, b: 0.08 }.plausible().is_ok());
+    /// let e = Gumbel { u: -0.5, b: 0.07 }.plausible().unwrap_err();
+    /// assert_eq!(e, "u = -0.5 lies outside the span -0.1 to 1 a Gumbel range of run-out ratios may have");
+    /// assert!(Gumbel { u: 0.1, b: 0.0 }.plausible().is_err());
+    /// assert!(Gumbel { u: f64::NAN, b: 0.1 }.plausible().is_err());
+    /// ```
+    pub fn plausible(&self) -> Result<(), String> {
+        use crate::science::numbers::shown;
+        let outside = |name: &str, v: f64, (lo, hi): (f64, f64)| {
+            format!(
+                "{name} = {} lies outside the span {} to {} a Gumbel range of run-out ratios may have",
+                shown(v),
+                shown(lo),
+                shown(hi)
+            )
+        };
+        if !(self.u >= U_SPAN.0 && self.u <= U_SPAN.1) {
+            return Err(outside("u", self.u, U_SPAN));
+        }
+        if !(self.b > B_SPAN.0 && self.b <= B_SPAN.1) {
+            return Err(outside("b", self.b, B_SPAN));
+        }
+        Ok(())
+    }
+
     /// F(x) = exp(-exp(-(x - u) / b))  (eq. 2, corrected).
     pub fn cdf(&self, x: f64) -> f64 {
         (-(-(x - self.u) / self.b).exp()).exp()

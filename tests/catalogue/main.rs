@@ -3,7 +3,9 @@
 //! previous run still whole in `--out` afterwards. Also the output folder's
 //! guarantees: one whole run, nothing stale, a lock, leftovers removed.
 
+#[path = "../common/mod.rs"]
 mod common;
+mod trust;
 use common::*;
 use std::path::{Path, PathBuf};
 

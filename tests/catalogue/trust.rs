@@ -1,0 +1,156 @@
+//! The third round of hostile inputs: ranges no avalanche has, small input
+//! files that are not small (or not files), values of the wrong kind, and
+//! what a run leaves out without being asked. Each case asserts its exit
+//! code, its message's words, and, where fatal, the previous run whole.
+
+use super::*;
+
+/// A fit.json of this Gumbel range and bootstrap resamples (u, b), its
+/// regression unusable (a Gumbel run needs none).
+fn fit_json(u: &str, b: &str, resampled: &[(&str, &str)]) -> String {
+    let interval = r#"{ "low": 0.1, "high": 0.2 }"#;
+    let bootstrap = if resampled.is_empty() {
+        String::new()
+    } else {
+        let fits: Vec<String> = resampled.iter().map(|(u, b)| format!(r#"{{ "u": {u}, "b": {b} }}"#)).collect();
+        format!(
+            r#""gumbel_bootstrap": {{ "resamples": {n}, "seed": 1, "fitted": {n}, "u": {interval}, "b": {interval}, "x_p": [], "resampled": [{}] }},"#,
+            fits.join(", "),
+            n = resampled.len()
+        )
+    };
+    format!(
+        r#"{{ "gumbel": {{ "u": {u}, "b": {b}, "n": 30, "r": 0.98, "method": "least squares" }}, {bootstrap}
+  "regression": {{ "k1": null, "k2": null, "k3": null, "k4": null, "sd": null, "r": null, "n": 30, "with_zpp": false, "unusable": "every path has the same beta" }},
+  "inputs": {{}} }}"#
+    )
+}
+
+/// Runs each case into `out` over a good run: exit 1, every word in the
+/// message, the previous run whole, nothing left beside it.
+fn refused(f: &Fixture, cases: &[(Vec<String>, Vec<&str>)]) {
+    let good = f.run_in("out", &f.base());
+    assert_eq!(good.code, 0, "{}", good.stderr);
+    let before = snapshot(&f.p("out"));
+    for (args, words) in cases {
+        let r = f.run_in("out", args);
+        assert_eq!(r.code, 1, "{args:?}: exit 1\n{}", r.stderr);
+        for w in words {
+            assert!(r.stderr.contains(w), "{args:?}: stderr lacks '{w}':\n{}", r.stderr);
+        }
+        assert!(!r.stderr.contains("panicked"), "{}", r.stderr);
+        assert!(!r.stderr.contains(&"0".repeat(20)), "{args:?}: a number of hundreds of digits: {}", r.stderr);
+        assert_eq!(snapshot(&f.p("out")), before, "{args:?}: the previous run is not whole");
+    }
+    no_leftovers(f.dir.path());
+}
+
+#[test]
+fn a_gumbel_range_no_avalanche_has_is_refused_however_it_arrives() {
+    let f = Fixture::new();
+    let write = |name: &str, text: String| {
+        std::fs::write(f.p(name), text).unwrap();
+        f.s(name)
+    };
+    let negative = write("negative_u.json", fit_json("-0.5", "0.07", &[]));
+    let huge_b = write("huge_b.json", fit_json("0.14", "1e300", &[]));
+    let ok = [("0.14", "0.08"); 60];
+    let mut bad_resample = ok.to_vec();
+    bad_resample[17] = ("-3.5", "0.08");
+    let bad_resample = write("bad_resample.json", fit_json("0.14", "0.08", &bad_resample));
+    let mut vast_resample = ok.to_vec();
+    vast_resample[3] = ("0.14", "1e308");
+    let vast_resample = write("vast_resample.json", fit_json("0.14", "0.08", &vast_resample));
+    let digits = format!("1{}", "0".repeat(300));
+    let mut long_resample = ok.to_vec();
+    long_resample[0] = (&digits, "0.08");
+    let long_resample = write("long_resample.json", fit_json("0.14", "0.08", &long_resample));
+    let job =
+        write("job.toml", format!("dem = '{}'\npaths = '{}'\nu = -0.5\nb = 0.07\n", f.s("dem.tif"), f.s("paths.gpkg")));
+    let span = "lies outside the span -0.1 to 1";
+    let cases: Vec<(Vec<String>, Vec<&str>)> = vec![
+        // The paper's regions have u 0.08 to 0.37: -0.5 places the run-outs
+        // hundreds of metres above the beta point.
+        (with(&f.base(), &["--u=-0.5", "--b", "0.07"]), vec!["u = -0.5, b = 0.07", "u = -0.5 ", span]),
+        (vec![job], vec!["u = -0.5 ", span]),
+        (with(&f.base(), &["--u", "0.14", "--b", "0.9"]), vec!["b = 0.9 lies outside the span 0 to 0.5"]),
+        (with(&f.base(), &["--fit", &negative]), vec!["u = -0.5 ", span]),
+        (with(&f.base(), &["--fit", &huge_b]), vec!["b = 1e300 lies outside the span 0 to 0.5"]),
+        // The bootstrap's fits make the band: each is checked, named by its place.
+        (with(&f.base(), &["--fit", &bad_resample]), vec!["the bootstrap's fit 18 of 60", "u = -3.5 ", span]),
+        (with(&f.base(), &["--fit", &vast_resample]), vec!["the bootstrap's fit 4 of 60", "b = 1e308"]),
+        (with(&f.base(), &["--fit", &long_resample]), vec!["the bootstrap's fit 1 of 60", "u = 1e300"]),
+    ];
+    refused(&f, &cases);
+}
+
+#[test]
+fn a_small_input_is_read_only_from_a_file_and_only_so_large() {
+    let f = Fixture::new();
+    // Ten million resamples: far past the 32 MiB a fit.json may hold; the
+    // run refuses it before reading it whole.
+    let big = f.p("big.json");
+    {
+        use std::io::Write;
+        let mut w = std::io::BufWriter::new(std::fs::File::create(&big).unwrap());
+        write!(w, r#"{{ "gumbel": {{ "u": 0.14, "b": 0.08, "n": 30, "r": 0.98, "method": "x" }}, "gumbel_bootstrap": {{ "resampled": ["#).unwrap();
+        for k in 0..1_000_000 {
+            write!(w, r#"{}{{ "u": 0.14000000000001, "b": 0.08000000000001 }}"#, if k == 0 { "" } else { "," })
+                .unwrap();
+        }
+        write!(w, "]}}}}").unwrap();
+    }
+    assert!(std::fs::metadata(&big).unwrap().len() > 32 << 20);
+    let fifo = f.p("fifo.json");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success(), "mkfifo");
+    let fifo_job = f.p("fifo.toml");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo_job).status().unwrap().success(), "mkfifo");
+    let cases: Vec<(Vec<String>, Vec<&str>)> = vec![
+        (
+            with(&f.base(), &["--fit", s(&big)]),
+            vec!["fit file ", "big.json: is larger than the 32 MiB such a file may hold"],
+        ),
+        (with(&f.base(), &["--fit", "/dev/zero"]), vec!["fit file /dev/zero: is a device, not a file"]),
+        // A FIFO would block the run for ever: refused before it is opened.
+        (with(&f.base(), &["--fit", s(&fifo)]), vec!["fifo.json: is a FIFO, not a file"]),
+        (vec![s(&fifo_job).to_string()], vec!["job file ", "fifo.toml: is a FIFO, not a file"]),
+        (vec!["/dev/zero".to_string()], vec!["job file /dev/zero: is a device, not a file"]),
+    ];
+    refused(&f, &cases);
+}
+
+#[test]
+fn a_yes_or_no_attribute_is_no_number() {
+    let f = Fixture::new();
+    let down = [(20.0, 50.0), (2300.0, 50.0)];
+    let layer = f.geojson(
+        "paths.geojson",
+        &[
+            feature("yes", &down, r#""beta_x_m": true"#),
+            feature("plain", &[(20.0, 80.0), (2300.0, 80.0)], r#""beta_x_m": null"#),
+        ],
+    );
+    let r = f.run_in("out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), layer]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let paths = read_csv(&f.p("out/paths.csv"));
+    let status = |id: &str| paths.iter().find(|p| p["path_id"] == id).unwrap()["status"].clone();
+    assert!(status("yes").contains("beta_x_m = true is yes or no, not a number"), "{}", status("yes"));
+    assert_eq!(status("plain"), "ok");
+}
+
+#[test]
+fn a_project_left_out_by_the_vector_formats_is_said() {
+    let f = Fixture::new();
+    let r = f.run_in("out", &with(&f.base(), &["--vector-format", "geojson"]));
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(!f.p("out/runout.qgs").exists());
+    assert!(
+        r.stderr.contains("warning: no QGIS project (runout.qgs) is written: it reads runout.gpkg"),
+        "{}",
+        r.stderr
+    );
+    // Said where it was asked for neither way; not where it was refused.
+    let r = f.run_in("out2", &with(&f.base(), &["--vector-format", "geojson", "--project", "false"]));
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(!r.stderr.contains("runout.qgs"), "{}", r.stderr);
+}
