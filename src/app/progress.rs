@@ -106,6 +106,9 @@ impl Reporter {
                 return;
             }
             crate::io::gdal_env::note_message(message);
+            if matches!(class, CplErrType::Failure | CplErrType::Fatal) {
+                crate::io::gdal_env::note_failure();
+            }
             let message = match class {
                 CplErrType::Warning => format!("GDAL: {}", message.trim()),
                 CplErrType::Failure | CplErrType::Fatal => format!("GDAL error: {}", message.trim()),

@@ -166,6 +166,46 @@ pub fn note_message(message: &str) {
     });
 }
 
+thread_local! {
+    static FAILURES: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// Counts a failure GDAL reported on this thread (called by the error
+/// handler the command installs).
+pub fn note_failure() {
+    FAILURES.with(|f| f.set(f.get() + 1));
+}
+
+/// Runs `work` and tells whether GDAL reported a failure on this thread
+/// meanwhile, with its last words: by the command's error handler, or,
+/// where none is installed, by GDAL's last error. For work whose failure
+/// GDAL reports only through its handler (a GeoTIFF's blocks written when
+/// the dataset is closed, onto a full disk).
+pub fn failure_during<T>(work: impl FnOnce() -> T) -> (T, Option<String>) {
+    forget_messages();
+    let before = FAILURES.with(|f| f.get());
+    unsafe { gdal_sys::CPLErrorReset() };
+    let out = work();
+    let failed = FAILURES.with(|f| f.get()) > before
+        || unsafe { gdal_sys::CPLGetLastErrorType() } >= gdal_sys::CPLErr::CE_Failure;
+    // A known reason among GDAL's recent words (a full disk, said once
+    // before the write errors that follow it), else its last words.
+    let words = || {
+        let last = unsafe { std::ffi::CStr::from_ptr(gdal_sys::CPLGetLastErrorMsg()) }.to_string_lossy().into_owned();
+        let recent: Vec<String> = RECENT.with(|r| r.borrow().iter().cloned().collect());
+        let all = recent.join("; ") + "; " + &last;
+        let plain = crate::io::words::gdal_words(&all);
+        if plain != all.trim() {
+            plain
+        } else if last.trim().is_empty() {
+            recent.last().cloned().unwrap_or_default()
+        } else {
+            last
+        }
+    };
+    (out, failed.then(words))
+}
+
 /// Forgets the messages kept so far on this thread.
 pub fn forget_messages() {
     RECENT.with(|r| r.borrow_mut().clear());

@@ -15,6 +15,31 @@ pub fn io_words(e: &std::io::Error) -> String {
     }
 }
 
+/// GDAL's words on a failure, made plain: an OS error it quotes in words
+/// ("the disk is full"), its message otherwise, trimmed.
+///
+/// ```
+/// use runout::io::words::gdal_words;
+/// assert_eq!(gdal_words("dem.tif: No space left on device"), "the disk is full");
+/// assert_eq!(gdal_words("  Missing data for block 9\n"), "Missing data for block 9");
+/// assert_eq!(gdal_words(""), "no reason given");
+/// ```
+pub fn gdal_words(message: &str) -> String {
+    let m = message.trim();
+    let lower = m.to_ascii_lowercase();
+    if lower.contains("no space left") || lower.contains("disk full") {
+        "the disk is full".into()
+    } else if lower.contains("disk quota exceeded") {
+        "the disk quota is used up".into()
+    } else if lower.contains("permission denied") {
+        "permission denied".into()
+    } else if m.is_empty() {
+        "no reason given".into()
+    } else {
+        m.to_string()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

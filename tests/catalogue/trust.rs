@@ -154,3 +154,104 @@ fn a_project_left_out_by_the_vector_formats_is_said() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(!r.stderr.contains("runout.qgs"), "{}", r.stderr);
 }
+
+/// The fixture's terrain as an ESRI ASCII grid written by hand (500 x 200
+/// cells of 5 m, its corner where the GeoTIFF's is), with `edit` applied
+/// to its text.
+fn ascii_grid(f: &Fixture, name: &str, edit: impl Fn(String) -> String) -> String {
+    use std::fmt::Write;
+    let (cols, rows, cell) = (500, 200, 5.0);
+    let mut text = format!(
+        "ncols {cols}\nnrows {rows}\nxllcorner {X0}\nyllcorner {}\ncellsize {cell}\nNODATA_value -9999\n",
+        Y0 - rows as f64 * cell
+    );
+    for _ in 0..rows {
+        let row: Vec<String> =
+            (0..cols).map(|c| format!("{:.3}", 2000.0 - T30 * ((c as f64 + 0.5) * cell).min(1000.0))).collect();
+        let _ = writeln!(text, "{}", row.join(" "));
+    }
+    std::fs::write(f.p(name), edit(text)).unwrap();
+    f.s(name)
+}
+
+#[test]
+fn a_text_grid_is_read_as_written_or_refused() {
+    let f = Fixture::new();
+    let crs = format!("EPSG:{EPSG}");
+    let grid = |name: &str, edit: &dyn Fn(String) -> String| {
+        vec![
+            "--dem".into(),
+            ascii_grid(&f, name, edit),
+            "--dem-crs".into(),
+            crs.clone(),
+            "--paths".into(),
+            f.s("paths.gpkg"),
+        ]
+    };
+    // The grid as written runs as the GeoTIFF does.
+    let good = f.run_in("asc", &grid("good.asc", &|t| t));
+    assert_eq!(good.code, 0, "{}", good.stderr);
+    let (a, b) = (read_csv(&f.p("asc/runout.csv")), read_csv(&f.run_in("tif", &f.base()).out.join("runout.csv")));
+    assert_eq!(
+        a.iter().map(|r| &r["x_runout_m"]).collect::<Vec<_>>(),
+        b.iter().map(|r| &r["x_runout_m"]).collect::<Vec<_>>()
+    );
+    let cell_of = |t: String, row: usize, col: usize, to: &str| -> String {
+        let mut lines: Vec<String> = t.lines().map(String::from).collect();
+        let mut cells: Vec<String> = lines[6 + row - 1].split(' ').map(String::from).collect();
+        cells[col - 1] = to.into();
+        lines[6 + row - 1] = cells.join(" ");
+        lines.join("\n") + "\n"
+    };
+    let cases: Vec<(Vec<String>, Vec<&str>)> = vec![
+        (grid("zero.asc", &|t| t.replace("cellsize 5\n", "cellsize 0\n")), vec!["zero.asc: has cells 0 m wide", "cellsize"]),
+        (grid("negative.asc", &|t| t.replace("cellsize 5\n", "cellsize -5\n")), vec!["negative.asc: has cells -5 m wide"]),
+        // GDAL would read 1234.5 and 0 here, in silence.
+        (
+            grid("letters.asc", &|t| cell_of(t, 12, 40, "1234.5abc")),
+            vec!["letters.asc: is an ESRI ASCII grid, and the cell of row 12, column 40 reads '1234.5abc', which is no number: mend the file"],
+        ),
+        (grid("word.asc", &|t| cell_of(t, 3, 7, "abc")), vec!["the cell of row 3, column 7 reads 'abc', which is no number"]),
+        (
+            grid("short.asc", &|t| t[..t.len() - 30].to_string()),
+            vec!["short.asc: is an ESRI ASCII grid, and it holds ", "cells where its header gives 500 x 200 = 100000"],
+        ),
+    ];
+    refused(&f, &cases);
+}
+
+/// A text grid is copied into a tiled GeoTIFF in the temporary folder;
+/// where that folder is full, the run stops (exit 1) saying so, and the
+/// previous run stays whole.
+#[test]
+fn a_full_temporary_folder_stops_a_text_grids_copy() {
+    if !as_root("the full temporary folder test (it mounts a small tmpfs)") {
+        return;
+    }
+    let mut f = Fixture::new();
+    let tmp = f.p("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    let mounted = std::process::Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=300k", "tmpfs", s(&tmp)])
+        .status()
+        .is_ok_and(|st| st.success());
+    assert!(mounted, "this test mounts a small tmpfs and needs root");
+    struct Unmount(PathBuf);
+    impl Drop for Unmount {
+        fn drop(&mut self) {
+            let _ = std::process::Command::new("umount").arg(&self.0).status();
+        }
+    }
+    let _guard = Unmount(tmp.clone());
+    let dem = ascii_grid(&f, "dem.asc", |t| t);
+    let args =
+        vec!["--dem".into(), dem, "--dem-crs".into(), format!("EPSG:{EPSG}"), "--paths".into(), f.s("paths.gpkg")];
+    // The copy needs about 1 MB: 2 tiles of 256 x 256 cells of 8 bytes.
+    let tmp_dir: &'static str = Box::leak(s(&tmp).to_string().into_boxed_str());
+    f.env.push(("TMPDIR", tmp_dir));
+    refused(
+        &f,
+        &[(args, vec!["dem.asc: could not be copied into a tiled GeoTIFF in ", "(GDAL: the disk is full)", "TMPDIR"])],
+    );
+    assert_eq!(std::fs::read_dir(&tmp).unwrap().count(), 0, "the copy's folder removed");
+}

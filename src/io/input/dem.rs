@@ -274,6 +274,18 @@ impl DemInfo {
         if gt[2] != 0.0 || gt[4] != 0.0 {
             return Err(bad_input(Input::Dem, path, "is rotated: warp it north-up first (gdalwarp)"));
         }
+        if !(gt[1] > 0.0 && gt[1].is_finite() && gt[5] != 0.0 && gt[5].is_finite()) {
+            use crate::science::numbers::shown;
+            return Err(bad_input(
+                Input::Dem,
+                path,
+                format!(
+                    "has cells {} m wide and {} m high: a DEM's cells have a size above 0 (an .asc's `cellsize` in its header)",
+                    shown(gt[1]),
+                    shown(gt[5].abs())
+                ),
+            ));
+        }
         let (cols, rows) = ds.raster_size();
         if cols < 2 || rows < 2 {
             return Err(bad_input(Input::Dem, path, format!("has only {cols} x {rows} cells")));
@@ -327,6 +339,20 @@ impl DemInfo {
         let (scale, offset) = (band.scale().unwrap_or(1.0), band.offset().unwrap_or(0.0));
         let (source, copy, text_grid_range) = if text_grid {
             let started = std::time::Instant::now();
+            // GDAL reads "1234.5abc" as 1234.5 and "abc" as 0: the file's
+            // own text is checked first, where it is a local ESRI grid.
+            if driver == "AAIGrid" && std::path::Path::new(path).is_file() {
+                let bad = super::text_grid::first_bad_cell(std::path::Path::new(path), cols, rows).map_err(|e| {
+                    bad_input(Input::Dem, path, format!("cannot be read: {}", crate::io::words::io_words(&e)))
+                })?;
+                if let Some(bad) = bad {
+                    return Err(bad_input(
+                        Input::Dem,
+                        path,
+                        format!("is an ESRI ASCII grid, and {bad}: mend the file"),
+                    ));
+                }
+            }
             let (source, copy) = tiled_copy(&ds, path)?;
             let range = approx_range(&band, scale, offset);
             // A CRS given with --dem-crs goes into the converted file too.
@@ -447,7 +473,14 @@ fn tiled_copy(ds: &Dataset, path: &str) -> Result<(String, tempfile::TempDir), I
         format!("BLOCKYSIZE={TILE}"),
         "BIGTIFF=IF_SAFER".to_string(),
     ]);
-    ds.create_copy(&driver, &copy, &options).map_err(|e| failed(super::gdal_reason(&e)))?;
+    // GDAL writes the last blocks when the copy is closed, and reports a
+    // failure then (a full temporary folder) only through its handler.
+    let (made, failure) = crate::io::gdal_env::failure_during(|| ds.create_copy(&driver, &copy, &options).map(drop));
+    made.map_err(|e| failed(super::gdal_reason(&e)))?;
+    if let Some(words) = failure {
+        let words = crate::io::words::gdal_words(&words);
+        return Err(failed(format!(" (GDAL: {words})")));
+    }
     Ok((copy.to_string_lossy().into_owned(), dir))
 }
 
