@@ -247,3 +247,37 @@ fn the_plugin_zip_with_the_binary_runs_in_qgis_with_nothing_else_installed() {
     // The test's QGIS profile is its own: the user's is never touched.
     assert!(work.join("profile").is_dir());
 }
+
+/// `runout dist --out`: the folder written aside and moved into place
+/// whole; a dist folder written before is replaced, a folder of the
+/// user's is refused untouched, and a file is said to be one.
+#[test]
+fn a_dist_folder_is_written_whole_and_never_over_the_users_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dist = |out: &Path| {
+        let o = Command::new(BIN).args(["dist", "--out"]).arg(out).output().unwrap();
+        (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())
+    };
+    let out = tmp.path().join("runout-dist");
+    assert_eq!(dist(&out).0, Some(0));
+    assert!(out.join("runout").is_file() && out.join("share/proj/proj.db").is_file());
+    // Again over it: replaced whole, nothing left beside it.
+    let (code, stderr) = dist(&out);
+    assert_eq!(code, Some(0), "{stderr}");
+    let names: Vec<String> =
+        std::fs::read_dir(tmp.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert_eq!(names, ["runout-dist"], "nothing beside it");
+    // A folder holding the user's files.
+    let mine = tmp.path().join("mine");
+    std::fs::create_dir(&mine).unwrap();
+    std::fs::write(mine.join("notes.txt"), "mine").unwrap();
+    let (code, stderr) = dist(&mine);
+    assert_eq!(code, Some(1));
+    assert!(stderr.contains("holds files that runout did not write there"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(mine.join("notes.txt")).unwrap(), "mine");
+    assert!(!mine.join("runout").exists());
+    // A file.
+    let (code, stderr) = dist(&mine.join("notes.txt"));
+    assert_eq!(code, Some(1));
+    assert!(stderr.contains("notes.txt is a file, not a folder"), "{stderr}");
+}

@@ -170,10 +170,45 @@ fn three_shards_merged_are_the_single_run_byte_for_byte() {
     assert_ne!(std::fs::read_to_string(&infos[0]).unwrap(), originals[0], "the edit took");
     let m = merge(&d.join("m7"), &shards);
     assert_eq!(m.code, 1);
+    assert!(
+        m.stderr.contains("runout-shard.json is not the manifest its shard wrote (its SHA-256 differs"),
+        "{}",
+        m.stderr
+    );
+    // The same edit with each manifest's digest made anew: the settings'
+    // own print still finds it.
+    let digest_anew = |v: &mut serde_json::Value| {
+        use sha2::Digest;
+        v["sha256"] = "".into();
+        let sum: String = sha2::Sha256::digest(v.to_string()).iter().map(|b| format!("{b:02x}")).collect();
+        v["sha256"] = sum.into();
+    };
+    for i in &infos {
+        let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(i).unwrap()).unwrap();
+        digest_anew(&mut v);
+        std::fs::write(i, v.to_string()).unwrap();
+    }
+    let m = merge(&d.join("m7"), &shards);
+    assert_eq!(m.code, 1);
     assert!(m.stderr.contains("holds settings other than the ones its shard ran with"), "{}", m.stderr);
     for (i, text) in infos.iter().zip(&originals) {
         std::fs::write(i, text).unwrap();
     }
+    // A shard's list of DEM blocks emptied (its digest made anew): its
+    // paths read the DEM, so it is refused rather than left unchecked.
+    let mut v: serde_json::Value = serde_json::from_str(&originals[1]).unwrap();
+    assert!(!v["dem_blocks"].as_array().unwrap().is_empty());
+    v["dem_blocks"] = serde_json::json!([]);
+    digest_anew(&mut v);
+    std::fs::write(&infos[1], v.to_string()).unwrap();
+    let m = merge(&d.join("m7"), &shards);
+    assert_eq!(m.code, 1);
+    assert!(
+        m.stderr.contains("its manifest lists no DEM blocks, yet path ") && m.stderr.contains("run the shard again"),
+        "{}",
+        m.stderr
+    );
+    std::fs::write(&infos[1], &originals[1]).unwrap();
     // Into one of the shards' folders.
     let m = merge(&shards[0], &shards);
     assert_eq!(m.code, 1);

@@ -277,7 +277,25 @@ impl Prepared {
             }),
             (Err(e), None) => failed(f, PathError::Dem(e.to_string())),
         };
-        for_each_chunk(&self.features, &self.dem, job.threads, reporter, work, sink)
+        // A DEM that fails part-way (a file cut short or changing, a
+        // transfer broken off) cannot serve the run: it stops, before the
+        // chunk is written, and the previous run is kept.
+        let mut sink = sink;
+        let checked = |chunk: Vec<PathOutcome>, reporter: &Reporter| {
+            let broken = chunk.iter().find_map(|o| match &o.analysis {
+                Err(PathError::Dem(why)) => Some((o.label(), why.clone())),
+                _ => None,
+            });
+            if let Some((path, why)) = broken {
+                return Err(FatalError::Input(crate::io::input::bad_input(
+                    crate::io::input::Input::Dem,
+                    &self.dem.path,
+                    format!("failed part-way through the run, on {path}: {why}; the file may be cut short or changing, or its server broke off the transfer: check it (gdalinfo -checksum) and run again"),
+                )));
+            }
+            sink(chunk, reporter)
+        };
+        for_each_chunk(&self.features, &self.dem, job.threads, reporter, work, checked)
     }
 }
 

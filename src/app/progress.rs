@@ -107,7 +107,7 @@ impl Reporter {
             }
             crate::io::gdal_env::note_message(message);
             if matches!(class, CplErrType::Failure | CplErrType::Fatal) {
-                crate::io::gdal_env::note_failure();
+                crate::io::gdal_env::note_failure(message);
             }
             let message = match class {
                 CplErrType::Warning => format!("GDAL: {}", message.trim()),

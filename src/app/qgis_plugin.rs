@@ -52,7 +52,7 @@ pub fn write_zip(dir: &Path, with_binary: bool) -> Result<std::path::PathBuf, St
                     build with `cargo build --release --features bundled` and run its `runout qgis-plugin --with-binary`"
             .into());
     }
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {}", dir.display(), words(e)))?;
+    crate::io::output::whole::folder_for(dir, "--out")?;
     let platform = gdal_env::platform();
     let name = if with_binary { format!("{FOLDER}-{platform}.zip") } else { format!("{FOLDER}.zip") };
     let path = dir.join(name);
@@ -62,14 +62,22 @@ pub fn write_zip(dir: &Path, with_binary: bool) -> Result<std::path::PathBuf, St
     } else {
         None
     };
-    let file = std::fs::File::create(&path).map_err(|e| format!("cannot write {}: {}", path.display(), words(e)))?;
+    // Written aside and moved into place whole: never through a link
+    // named like the zip, never half a zip where the old one was.
+    crate::io::output::whole::write_whole(&path, |file| pack(file, &path, exe.as_deref(), &platform))
+}
+
+/// The plugin's files (and the binary with its data) zipped into `file`.
+fn pack(file: &mut std::fs::File, path: &Path, exe: Option<&[u8]>, platform: &str) -> Result<(), String> {
+    use crate::io::gdal_env;
+    let words = |e: std::io::Error| crate::io::words::io_words(&e);
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default())
         .unix_permissions(0o644);
     let failed = |e: zip::result::ZipError| format!("cannot write {}: {e}", path.display());
-    let write = |zip: &mut zip::ZipWriter<std::fs::File>, bytes: &[u8]| {
+    let write = |zip: &mut zip::ZipWriter<&mut std::fs::File>, bytes: &[u8]| {
         zip.write_all(bytes).map_err(|e| format!("cannot write {}: {}", path.display(), words(e)))
     };
     zip.add_directory(format!("{FOLDER}/"), options.unix_permissions(0o755)).map_err(failed)?;
@@ -81,16 +89,16 @@ pub fn write_zip(dir: &Path, with_binary: bool) -> Result<std::path::PathBuf, St
         // Level 6: level 9 takes several times as long on a 40 MB binary
         // for a zip a few per cent smaller.
         let big = options.compression_level(Some(6));
-        let bin = format!("{FOLDER}/{}", binary_folder(&platform));
+        let bin = format!("{FOLDER}/{}", binary_folder(platform));
         zip.start_file(format!("{bin}/{}", gdal_env::exe_name()), big.unix_permissions(0o755)).map_err(failed)?;
-        write(&mut zip, &exe)?;
+        write(&mut zip, exe)?;
         for (name, bytes) in gdal_env::DATA {
             zip.start_file(format!("{bin}/share/{name}"), big).map_err(failed)?;
             write(&mut zip, bytes)?;
         }
     }
     zip.finish().map_err(failed)?;
-    Ok(path)
+    Ok(())
 }
 
 #[cfg(test)]

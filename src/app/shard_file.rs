@@ -28,7 +28,7 @@ pub const OUTCOMES: &str = "runout-shard.bin";
 /// What a shard was run with.
 pub const SHARD_INFO: &str = "runout-shard.json";
 /// The layout of `runout-shard.bin`; merge refuses any other.
-const FORMAT: u32 = 7;
+const FORMAT: u32 = 8;
 /// No outcome is larger: a bound on what reading a damaged file allocates
 /// (a path of `terrain::MAX_PROFILE_POINTS` points is far below it).
 const MAX_RECORD: usize = 1 << 30;
@@ -175,13 +175,33 @@ pub struct ShardInfo {
     pub settings_hash: u64,
     /// Paths in this shard.
     pub outcomes: usize,
-    /// CRC-32 of runout-shard.bin: a damaged file is found out.
-    pub outcomes_crc32: u32,
+    /// SHA-256 of runout-shard.bin: a damaged or edited file is found out.
+    pub outcomes_sha256: String,
     /// The DEM's blocks the shard read: (tile column, tile row, CRC-32 of
     /// its cells); merge checks them against the other shards and the DEM.
     /// (Absent from an older shard, which the format check then refuses.)
     #[serde(default)]
     pub dem_blocks: Vec<(usize, usize, u32)>,
+    /// SHA-256 of this manifest itself as JSON, with this field empty: an
+    /// edit (a block list emptied, a checksum replaced) is found out.
+    #[serde(default)]
+    pub sha256: String,
+}
+
+/// A SHA-256 digest in hex.
+fn hex(digest: &[u8]) -> String {
+    digest.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+impl ShardInfo {
+    /// The digest of this manifest with its own `sha256` left empty.
+    fn digest(&self) -> String {
+        use sha2::Digest;
+        // As a JSON value, its keys sorted: the digest of the text any
+        // JSON library writes from the same fields.
+        let bare = serde_json::to_value(ShardInfo { sha256: String::new(), ..self.clone() }).unwrap_or_default();
+        hex(&sha2::Sha256::digest(bare.to_string()))
+    }
 }
 
 /// The settings that make the results, hashed.
@@ -195,7 +215,7 @@ pub struct OutcomeWriter {
     file: BufWriter<File>,
     dir: PathBuf,
     count: usize,
-    crc: crc32fast::Hasher,
+    digest: sha2::Sha256,
 }
 
 impl OutcomeWriter {
@@ -205,7 +225,7 @@ impl OutcomeWriter {
             file: BufWriter::with_capacity(1 << 20, file),
             dir: dir.to_path_buf(),
             count: 0,
-            crc: crc32fast::Hasher::new(),
+            digest: sha2::Digest::new(),
         })
     }
 
@@ -216,8 +236,8 @@ impl OutcomeWriter {
             let len = (bytes.len() as u64).to_le_bytes();
             self.file.write_all(&len)?;
             self.file.write_all(&bytes)?;
-            self.crc.update(&len);
-            self.crc.update(&bytes);
+            sha2::Digest::update(&mut self.digest, len);
+            sha2::Digest::update(&mut self.digest, &bytes);
             self.count += 1;
         }
         Ok(())
@@ -233,7 +253,7 @@ impl OutcomeWriter {
     ) -> Result<(), WriteError> {
         let mut file = self.file.into_inner().map_err(|e| WriteError::from(e.into_error()))?;
         file.flush()?;
-        let info = ShardInfo {
+        let mut info = ShardInfo {
             format: FORMAT,
             version: env!("CARGO_PKG_VERSION").into(),
             shard: shard.to_string(),
@@ -241,9 +261,11 @@ impl OutcomeWriter {
             settings_hash: settings_print(&settings),
             settings,
             outcomes: self.count,
-            outcomes_crc32: self.crc.finalize(),
+            outcomes_sha256: hex(&sha2::Digest::finalize(self.digest)),
             dem_blocks,
+            sha256: String::new(),
         };
+        info.sha256 = info.digest();
         let text = serde_json::to_string_pretty(&info).map_err(|e| WriteError::Content(e.to_string()))?;
         Ok(std::fs::write(self.dir.join(SHARD_INFO), text + "\n")?)
     }
@@ -254,22 +276,26 @@ pub struct OutcomeReader {
     file: BufReader<File>,
     path: PathBuf,
     left: usize,
-    crc: crc32fast::Hasher,
-    /// The CRC-32 the shard wrote, checked once the last outcome is read.
-    expected_crc: u32,
+    digest: sha2::Sha256,
+    /// The SHA-256 the shard wrote, checked once the last outcome is read.
+    expected: String,
+    /// The shard's manifest lists no DEM block: then none of its paths
+    /// may have read the DEM.
+    no_blocks: bool,
 }
 
 impl OutcomeReader {
-    fn open(dir: &Path, count: usize, expected_crc: u32) -> Result<OutcomeReader, FatalError> {
+    fn open(dir: &Path, info: &ShardInfo) -> Result<OutcomeReader, FatalError> {
         let path = dir.join(OUTCOMES);
         let file = File::open(&path)
             .map_err(|e| shard_error(format!("cannot read {}: {}", path.display(), crate::io::words::io_words(&e))))?;
         Ok(OutcomeReader {
             file: BufReader::with_capacity(1 << 20, file),
             path,
-            left: count,
-            crc: crc32fast::Hasher::new(),
-            expected_crc,
+            left: info.outcomes,
+            digest: sha2::Digest::new(),
+            expected: info.outcomes_sha256.clone(),
+            no_blocks: info.dem_blocks.is_empty(),
         })
     }
 
@@ -287,19 +313,29 @@ impl OutcomeReader {
         }
         let mut bytes = vec![0u8; len];
         self.file.read_exact(&mut bytes).map_err(|e| damaged(e.to_string()))?;
-        self.crc.update(&(len as u64).to_le_bytes());
-        self.crc.update(&bytes);
+        sha2::Digest::update(&mut self.digest, (len as u64).to_le_bytes());
+        sha2::Digest::update(&mut self.digest, &bytes);
         self.left -= 1;
         if self.left == 0 {
             // The whole file read: any byte changed since the shard wrote it
             // shows here, before the merged run is put in place.
-            let crc = std::mem::take(&mut self.crc).finalize();
+            let digest = hex(&sha2::Digest::finalize(std::mem::take(&mut self.digest)));
             let mut rest = [0u8; 1];
-            if crc != self.expected_crc || self.file.read(&mut rest).map_err(|e| damaged(e.to_string()))? != 0 {
+            if digest != self.expected || self.file.read(&mut rest).map_err(|e| damaged(e.to_string()))? != 0 {
                 return Err(damaged("its checksum is not the one the shard wrote".into()));
             }
         }
-        postcard::from_bytes(&bytes).map(Some).map_err(|e| damaged(e.to_string()))
+        let outcome: PathOutcome = postcard::from_bytes(&bytes).map_err(|e| damaged(e.to_string()))?;
+        // A path with a profile read the DEM: its blocks must be listed,
+        // for merge to check them against the DEM it reads now.
+        if self.no_blocks && outcome.profile.is_some() {
+            return Err(shard_error(format!(
+                "{}: its manifest lists no DEM blocks, yet {} has a profile read from the DEM: the shard's DEM cannot be checked; run the shard again",
+                self.path.display(),
+                outcome.label()
+            )));
+        }
+        Ok(Some(outcome))
     }
 }
 
@@ -405,7 +441,7 @@ impl Shards {
             dem_blocks.into_iter().map(|((c, r), (crc, _))| (c, r, crc)).collect();
         let mut readers = Vec::with_capacity(found.len());
         for (dir, info) in found.values() {
-            let mut r = OutcomeReader::open(dir, info.outcomes, info.outcomes_crc32)?;
+            let mut r = OutcomeReader::open(dir, info)?;
             let head = r.next_outcome()?;
             readers.push((r, head));
         }
@@ -440,6 +476,12 @@ fn read_info(dir: &Path) -> Result<ShardInfo, FatalError> {
             "{} was written by runout {} in another layout: run the shards and merge with one version",
             path.display(),
             info.version
+        )));
+    }
+    if info.sha256 != info.digest() {
+        return Err(shard_error(format!(
+            "{} is not the manifest its shard wrote (its SHA-256 differs: edited by hand?): run the shard again",
+            path.display()
         )));
     }
     Ok(info)

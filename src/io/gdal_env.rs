@@ -170,10 +170,19 @@ thread_local! {
     static FAILURES: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
 }
 
-/// Counts a failure GDAL reported on this thread (called by the error
-/// handler the command installs).
-pub fn note_failure() {
+/// The last failure GDAL reported, on any thread.
+static LAST_FAILURE: std::sync::Mutex<String> = std::sync::Mutex::new(String::new());
+
+/// Counts a failure GDAL reported on this thread and keeps its words
+/// (called by the error handler the command installs).
+pub fn note_failure(message: &str) {
     FAILURES.with(|f| f.set(f.get() + 1));
+    *LAST_FAILURE.lock().unwrap_or_else(|e| e.into_inner()) = message.trim().to_string();
+}
+
+/// The words of the last failure GDAL reported on any thread, if any.
+pub fn last_failure() -> Option<String> {
+    Some(LAST_FAILURE.lock().unwrap_or_else(|e| e.into_inner()).clone()).filter(|m| !m.is_empty())
 }
 
 /// Runs `work` and tells whether GDAL reported a failure on this thread
@@ -204,6 +213,11 @@ pub fn failure_during<T>(work: impl FnOnce() -> T) -> (T, Option<String>) {
         }
     };
     (out, failed.then(words))
+}
+
+/// The last message GDAL gave on this thread, if any was kept.
+pub fn last_message() -> Option<String> {
+    RECENT.with(|r| r.borrow().back().cloned())
 }
 
 /// Forgets the messages kept so far on this thread.
@@ -246,19 +260,42 @@ pub fn write_dist(dir: &Path) -> Result<PathBuf, String> {
             .into());
     }
     let words = |e: std::io::Error| crate::io::words::io_words(&e);
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {}", dir.display(), words(e)))?;
     let exe = exe_path().ok_or("cannot tell where this runout's executable is")?;
-    let target = dir.join(exe_name());
-    if exe.canonicalize().ok() != target.canonicalize().ok() {
-        std::fs::copy(&exe, &target).map_err(|e| format!("cannot write {}: {}", target.display(), words(e)))?;
+    // Read first: the folder replaced may be the one this runout runs from.
+    let exe_bytes = std::fs::read(&exe).map_err(|e| format!("cannot read {}: {}", exe.display(), words(e)))?;
+    // A dist folder written before is replaced whole; any other folder
+    // with files in it is the user's, and is refused.
+    let is_dist = |d: &Path| {
+        std::fs::read_dir(d).is_ok_and(|entries| {
+            entries.flatten().all(|e| e.file_name() == exe_name().as_str() || e.file_name() == "share")
+        })
+    };
+    crate::io::output::whole::folder_whole(dir, "--out", is_dist, |new| {
+        let target = new.join(exe_name());
+        std::fs::write(&target, &exe_bytes)
+            .and_then(|_| set_executable(&target))
+            .map_err(|e| format!("cannot write {}: {}", dir.join(exe_name()).display(), words(e)))?;
+        for (name, bytes) in DATA {
+            let path = new.join("share").join(name);
+            std::fs::create_dir_all(path.parent().unwrap())
+                .and_then(|_| std::fs::write(&path, bytes))
+                .map_err(|e| format!("cannot write {}: {}", dir.join("share").join(name).display(), words(e)))?;
+        }
+        Ok(())
+    })?;
+    Ok(dir.join(exe_name()))
+}
+
+/// Marks a copied executable as one (Unix; elsewhere nothing to do).
+fn set_executable(path: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o755))?;
     }
-    for (name, bytes) in DATA {
-        let path = dir.join("share").join(name);
-        std::fs::create_dir_all(path.parent().unwrap())
-            .and_then(|_| std::fs::write(&path, bytes))
-            .map_err(|e| format!("cannot write {}: {}", path.display(), words(e)))?;
-    }
-    Ok(target)
+    #[cfg(not(unix))]
+    let _ = path;
+    Ok(())
 }
 
 /// SQLite's option of the same name (`SQLITE_CONFIG_MEMSTATUS`).

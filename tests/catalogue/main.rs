@@ -149,7 +149,7 @@ fn fatal_inputs_exit_1_with_words_and_keep_the_previous_run() {
         (with(&f.base(), &["--line-width", "20000"]), vec!["--line-width 20000 m has no physical sense"]),
         (with(&f.base(), &["--d-air", "1e-320"]), vec!["--d-air 1e-320 underflows", "give 0 for no drag"]),
         (with(&f.base(), &["--n", "1.5"]), vec!["--n must lie between 0 and 1"]),
-        (with(&f.base(), &["--u", "-0.5", "--b", "0.5", "--p", "0.01"]), vec!["a run-out at or above the top"]),
+        (with(&f.base(), &["--u=-0.1", "--b", "0.5", "--p", "0.001"]), vec!["a run-out at or above the top"]),
         (with(&f.base(), &["--range", "western-norway", "--u", "0.1", "--b", "0.1"]), vec!["give one of them"]),
         (with(&f.base(), &["--fit", &f.s("bad_b.json")]), vec!["fit file ", "gumbel.b = -1 is out of range"]),
         (

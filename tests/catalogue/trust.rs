@@ -255,3 +255,73 @@ fn a_full_temporary_folder_stops_a_text_grids_copy() {
     );
     assert_eq!(std::fs::read_dir(&tmp).unwrap().count(), 0, "the copy's folder removed");
 }
+
+/// A DEM whose cells fail part-way through the run (here a file cut short:
+/// its header and first rows whole, the rows under a path gone) cannot
+/// serve it: exit 1 with GDAL's reason in words, not every path's error.
+#[test]
+fn a_dem_that_fails_part_way_is_fatal_and_keeps_the_previous_run() {
+    let f = Fixture::new();
+    // One path over the DEM's first rows, one over its last (600 to 900 m
+    // south of its top edge, rows 120 to 180 of 200).
+    write_lines(
+        &f.p("two.gpkg"),
+        Some(EPSG),
+        &[line("top", &[(20.0, 50.0), (2300.0, 50.0)]), line("bottom", &[(20.0, 850.0), (2300.0, 850.0)])],
+    );
+    let args = |dem: &str| vec!["--dem".to_string(), f.s(dem), "--paths".into(), f.s("two.gpkg")];
+    let good = f.run_in("out", &args("dem.tif"));
+    assert_eq!(good.code, 0, "{}", good.stderr);
+    let before = snapshot(&f.p("out"));
+    let bytes = std::fs::read(f.p("dem.tif")).unwrap();
+    std::fs::write(f.p("cut.tif"), &bytes[..bytes.len() * 55 / 100]).unwrap();
+    let r = f.run_in("out", &args("cut.tif"));
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    for w in
+        ["error: DEM ", "cut.tif: failed part-way through the run, on path ", "could not be read (GDAL: ", "check it"]
+    {
+        assert!(r.stderr.contains(w), "lacks {w:?}: {}", r.stderr);
+    }
+    assert!(
+        !r.stderr.contains("CPL error class") && !r.stderr.contains("no reason given"),
+        "GDAL's reason in words: {}",
+        r.stderr
+    );
+    assert_eq!(snapshot(&f.p("out")), before, "the previous run whole");
+    no_leftovers(f.dir.path());
+}
+
+/// `runout qgis-plugin --out`: the zip written aside and moved into place,
+/// so that a link named like it is replaced, never written through, and an
+/// `--out` that is a file is said in words.
+#[test]
+fn the_plugins_zip_is_never_written_through_a_link() {
+    let dir = tempfile::tempdir().unwrap();
+    let plugin = |out: &Path| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
+            .args(["qgis-plugin", "--out"])
+            .arg(out)
+            .output()
+            .unwrap();
+        (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())
+    };
+    let theirs = dir.path().join("theirs.txt");
+    std::fs::write(&theirs, "the user's own file").unwrap();
+    let zip = dir.path().join("runout_processing.zip");
+    std::os::unix::fs::symlink(&theirs, &zip).unwrap();
+    let (code, stderr) = plugin(dir.path());
+    assert_eq!(code, Some(0), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&theirs).unwrap(), "the user's own file", "the link's target untouched");
+    let zip_meta = std::fs::symlink_metadata(&zip).unwrap();
+    assert!(zip_meta.is_file() && zip_meta.len() > 1000, "the link replaced by the zip");
+    assert_eq!(&std::fs::read(&zip).unwrap()[..2], b"PK");
+    // Nothing left beside it.
+    let names: Vec<String> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert!(names.iter().all(|n| !n.contains("runout-new")), "{names:?}");
+    // --out a file.
+    let (code, stderr) = plugin(&theirs);
+    assert_eq!(code, Some(1));
+    assert!(stderr.contains("--out ") && stderr.contains("theirs.txt is a file, not a folder"), "{stderr}");
+    assert!(!stderr.contains("os error"), "{stderr}");
+}

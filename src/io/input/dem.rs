@@ -631,7 +631,9 @@ impl DemReader {
     fn read_tile(&self, grid: &TiledGrid, key: (usize, usize)) -> Result<Cells, String> {
         let band = self.ds.rasterband(1).map_err(|e| e.to_string())?;
         let (c0, r0, w, h) = grid.tile_window(key);
-        let failed = |e: gdal::errors::GdalError| format!("cannot read DEM {} at cells {c0},{r0}: {e}", self.info.path);
+        let failed = |e: gdal::errors::GdalError| {
+            format!("its cells at {c0},{r0} could not be read (GDAL: {})", super::gdal_failure_words(&e))
+        };
         let window = ((c0 as isize, r0 as isize), (w, h), (w, h));
         Ok(if self.info.f32_exact {
             let buf = band.read_as::<f32>(window.0, window.1, window.2, None).map_err(failed)?;

@@ -41,6 +41,22 @@ pub fn gdal_reason(e: &gdal::errors::GdalError) -> String {
     }
 }
 
+/// GDAL's reason for a failure, in words: its message, or where it gave
+/// none with the error, the last it said on this thread (curl's, say), or
+/// the last failure it reported on any.
+pub fn gdal_failure_words(e: &gdal::errors::GdalError) -> String {
+    let msg = match e {
+        gdal::errors::GdalError::CplError { msg, .. } => msg.clone(),
+        other => other.to_string(),
+    };
+    let said = if msg.trim().is_empty() {
+        crate::io::gdal_env::last_message().or_else(crate::io::gdal_env::last_failure).unwrap_or_default()
+    } else {
+        msg
+    };
+    crate::io::words::gdal_words(&said)
+}
+
 /// GDAL's network file systems.
 const NETWORK_FILE_SYSTEMS: [&str; 8] =
     ["/vsicurl", "/vsis3", "/vsigs", "/vsiaz", "/vsiadls", "/vsioss", "/vsiswift", "/vsiwebhdfs"];

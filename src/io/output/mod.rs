@@ -24,3 +24,4 @@ pub mod run_writer;
 pub mod style;
 pub mod svg;
 pub mod table;
+pub mod whole;
