@@ -81,6 +81,24 @@ fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
     files_in(dir, &[])
 }
 
+/// Nothing of runout's beside `--out` within `secs` seconds: an
+/// interrupted run's partial folder is removed by a process of its own
+/// after the run has ended.
+fn no_leftovers_within(parent: &Path, secs: u64) {
+    let started = std::time::Instant::now();
+    let stray = || -> Vec<String> {
+        std::fs::read_dir(parent)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.contains(".runout-") && !n.ends_with(".runout-lock"))
+            .collect()
+    };
+    while !stray().is_empty() && started.elapsed().as_secs() < secs {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert!(stray().is_empty(), "left beside --out after {secs} s: {:?}", stray());
+}
+
 /// Nothing of runout's but `--out` itself and its lock beside it.
 fn no_leftovers(parent: &Path) {
     let hidden: Vec<String> = std::fs::read_dir(parent)
@@ -406,7 +424,7 @@ fn sigterm_removes_the_partial_run_and_keeps_the_previous() {
     assert_eq!(o.status.code(), Some(1), "signal {:?}: {stderr}", o.status.signal());
     assert!(stderr.contains("interrupted: the partial output was removed"), "{stderr}");
     assert_eq!(snapshot(&f.p("out")), before);
-    no_leftovers(f.dir.path());
+    no_leftovers_within(f.dir.path(), 30);
 }
 
 #[test]
@@ -802,12 +820,8 @@ fn a_late_sigterm_leaves_nothing_and_says_interrupted() {
     assert_eq!(lines.len(), 1, "only the last word: {stderr}");
     assert!(lines[0].starts_with("error: interrupted: the partial output was removed"), "{stderr}");
     assert_eq!(snapshot(&f.p("out")), before);
-    let stray: Vec<String> = std::fs::read_dir(f.dir.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.contains(".runout-"))
-        .collect();
-    assert!(stray.is_empty(), "left beside --out: {stray:?}");
+    no_leftovers_within(f.dir.path(), 30);
+    assert!(!f.p(".out.runout-lock").exists(), "the lock removed");
 }
 
 /// `--out` at a mount point (a container's volume at /out) cannot be

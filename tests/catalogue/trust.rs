@@ -325,3 +325,56 @@ fn the_plugins_zip_is_never_written_through_a_link() {
     assert!(stderr.contains("--out ") && stderr.contains("theirs.txt is a file, not a folder"), "{stderr}");
     assert!(!stderr.contains("os error"), "{stderr}");
 }
+
+/// SIGTERM (the QGIS plugin's Cancel) ends a run of many paths within a
+/// few seconds wherever it is, with the previous run whole; the partial
+/// output, gigabytes on a regional run, is gone soon after.
+#[test]
+fn sigterm_ends_a_run_of_many_paths_within_seconds() {
+    let f = Fixture::new();
+    let first = f.run_in("out", &f.base());
+    assert_eq!(first.code, 0, "{}", first.stderr);
+    let before = snapshot(&f.p("out"));
+    // 20 000 paths of 1.3 km side by side, 4 cm apart.
+    let feats: Vec<LineFeature> = (0..20_000)
+        .map(|i| {
+            let v = 10.0 + 0.04 * i as f64;
+            line(&format!("p{i}"), &[(20.0, v), (1300.0, v)])
+        })
+        .collect();
+    write_lines(&f.p("many.gpkg"), Some(EPSG), &feats);
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
+        .args(["run", "--dem", &f.s("dem.tif"), "--paths", &f.s("many.gpkg"), "--out", &f.s("out")])
+        .env("CI", "1")
+        .stdout(std::process::Stdio::null())
+        // To a file: a pipe nobody reads would stop the run at its 64 KiB.
+        .stderr(std::fs::File::create(f.p("stderr.txt")).unwrap())
+        .spawn()
+        .unwrap();
+    // Signalled once the run has written a good part of its output.
+    let staging = f.p(&format!(".out.runout-new-{}", child.id()));
+    let size = || {
+        std::fs::read_dir(&staging)
+            .map_or(0, |d| d.flatten().filter_map(|e| e.metadata().ok()).map(|m| m.len()).sum::<u64>())
+    };
+    let started = std::time::Instant::now();
+    while size() < 100 << 20 && started.elapsed().as_secs() < 120 {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("the run ended ({status}) before it was signalled");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(size() >= 100 << 20, "the run wrote less than 100 MB in 2 minutes");
+    let signalled = std::time::Instant::now();
+    // SAFETY: sending a signal to our own child.
+    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
+    let status = child.wait().unwrap();
+    let took = signalled.elapsed().as_secs_f64();
+    let stderr = std::fs::read_to_string(f.p("stderr.txt")).unwrap();
+    let stderr: Vec<&str> = stderr.lines().rev().take(3).collect();
+    assert_eq!(status.code(), Some(1), "{stderr:?}");
+    assert!(took < 5.0, "the run ended {took:.1} s after SIGTERM");
+    assert!(stderr[0].contains("interrupted: the partial output was removed"), "{stderr:?}");
+    assert_eq!(snapshot(&f.p("out")), before, "the previous run whole");
+    super::no_leftovers_within(f.dir.path(), 60);
+}

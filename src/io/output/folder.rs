@@ -84,13 +84,20 @@ pub fn remove_partial_on_signal(json: bool) {
             let mut aside = staging.clone().into_os_string();
             aside.push("-removing");
             let doomed = if fs::rename(&staging, &aside).is_ok() { PathBuf::from(aside) } else { staging };
-            // Writers still running may hold files open in it; keep at it
-            // until it is gone (a leftover is removed by the next run).
-            for attempt in 0..50 {
-                if fs::remove_dir_all(&doomed).is_ok() || !doomed.exists() {
-                    break;
+            // Removing gigabytes of partial output takes the file system
+            // many seconds (12 s for 5.7 GB here), longer while the writers
+            // still write: a process of its own removes it once this one
+            // has ended, so that a cancel ends the run at once. Where none
+            // can be started, this process removes it before it ends.
+            if !removed_by_a_process_of_its_own(&doomed) {
+                // Writers still running may hold files open in it; keep at
+                // it until it is gone (a leftover is removed by the next run).
+                for attempt in 0..50 {
+                    if fs::remove_dir_all(&doomed).is_ok() || !doomed.exists() {
+                        break;
+                    }
+                    std::thread::sleep(std::time::Duration::from_millis(20 * attempt.min(10)));
                 }
-                std::thread::sleep(std::time::Duration::from_millis(20 * attempt.min(10)));
             }
             // Still held by this process, which ends now.
             let _ = fs::remove_file(&lock);
@@ -100,6 +107,32 @@ pub fn remove_partial_on_signal(json: bool) {
         }
         end_now(1);
     });
+}
+
+/// Starts `rm -rf` on `doomed`, which goes on after this process ends
+/// (Unix); false where it could not be started (elsewhere, always).
+fn removed_by_a_process_of_its_own(doomed: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::process::{Command, Stdio};
+        if portable_fallbacks_forced() {
+            return false;
+        }
+        Command::new("rm")
+            .arg("-rf")
+            .arg("--")
+            .arg(doomed)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .is_ok()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = doomed;
+        false
+    }
 }
 
 /// Ends the process at once with `code`. Not `exit`: its atexit handlers
