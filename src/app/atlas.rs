@@ -112,6 +112,80 @@ fn with_qgis_python(cmd: &mut Command, exe: &Path) {
     }
 }
 
+/// Seconds `runout atlas` lets QGIS take by default: the atlas of a
+/// regional run of 200 pages exports in a few minutes.
+pub const TIMEOUT_S: u64 = 1800;
+/// Seconds each of QGIS's network requests (its own, and GDAL's for
+/// `/vsicurl/` layers) may take: a server that accepts and never answers
+/// ends the export with QGIS's words rather than hanging it.
+const NETWORK_TIMEOUT_S: u64 = 30;
+
+/// QGIS's settings for the export, in the settings folder of its own: its
+/// network requests time out (QGIS's default is 60 s a request, retried).
+fn write_qgis_settings(folder: &Path) -> std::io::Result<()> {
+    let dir = folder.join("QGIS");
+    std::fs::create_dir_all(&dir)?;
+    std::fs::write(
+        dir.join("QGIS3.ini"),
+        format!("[qgis]\nnetworkAndProxy\\networkTimeout={}\n", NETWORK_TIMEOUT_S * 1000),
+    )
+}
+
+/// GDAL's network limits for QGIS's process, where the user set none.
+fn with_network_limits(cmd: &mut Command) {
+    for (key, value) in [
+        ("GDAL_HTTP_TIMEOUT", NETWORK_TIMEOUT_S.to_string()),
+        ("GDAL_HTTP_CONNECTTIMEOUT", "10".to_string()),
+        ("GDAL_HTTP_MAX_RETRY", "1".to_string()),
+    ] {
+        if std::env::var_os(key).is_none() {
+            cmd.env(key, value);
+        }
+    }
+}
+
+/// Runs `cmd` to its end or for at most `timeout_s` seconds, its output
+/// read as it comes; on SIGTERM to runout, the child is ended too and
+/// `temporary` removed. None where it ran out of time (and was killed).
+fn run_bounded(
+    cmd: &mut Command,
+    timeout_s: u64,
+    temporary: &[PathBuf],
+) -> std::io::Result<Option<(std::process::ExitStatus, String)>> {
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut child = cmd.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn()?;
+    crate::io::output::folder::on_interrupt_also(Some(child.id()), temporary);
+    // Read both pipes as QGIS writes them: a full pipe would stop it.
+    let drain = |pipe: Option<Box<dyn Read + Send>>| {
+        std::thread::spawn(move || {
+            let mut text = String::new();
+            if let Some(mut p) = pipe {
+                let _ = p.read_to_string(&mut text);
+            }
+            text
+        })
+    };
+    let out = drain(child.stdout.take().map(|p| Box::new(p) as Box<dyn Read + Send>));
+    let err = drain(child.stderr.take().map(|p| Box::new(p) as Box<dyn Read + Send>));
+    let started = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait()? {
+            break Some(status);
+        }
+        if started.elapsed().as_secs() >= timeout_s {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    crate::io::output::folder::on_interrupt_forget();
+    let _ = out.join();
+    let said = err.join().unwrap_or_default();
+    Ok(status.map(|s| (s, said)))
+}
+
 /// The pages of a PDF as Qt writes it (one `/Type /Page` object each).
 pub fn pdf_pages(bytes: &[u8]) -> usize {
     let needle = b"/Type";
@@ -129,7 +203,10 @@ pub fn pdf_pages(bytes: &[u8]) -> usize {
 }
 
 /// Exports the atlas of the run in `run` to the PDF `pdf`.
-pub fn export(run: &Path, pdf: &Path, qgis_process: Option<&Path>) -> Result<u8, FatalError> {
+pub fn export(run: &Path, pdf: &Path, qgis_process: Option<&Path>, timeout_s: u64) -> Result<u8, FatalError> {
+    if !(10..=86_400).contains(&timeout_s) {
+        return Err(atlas_error(format!("--timeout {timeout_s}: give from 10 to 86 400 seconds")));
+    }
     let project = run.join(PROJECT_FILE);
     if !project.is_file() {
         return Err(atlas_error(format!(
@@ -160,6 +237,8 @@ pub fn export(run: &Path, pdf: &Path, qgis_process: Option<&Path>) -> Result<u8,
         .prefix("runout-qgis-")
         .tempdir()
         .map_err(|e| atlas_error(format!("no temporary folder for QGIS's settings ({e})")))?;
+    write_qgis_settings(settings.path())
+        .map_err(|e| atlas_error(format!("cannot write QGIS's settings in {} ({e})", settings.path().display())))?;
     let mut cmd = Command::new(&exe);
     cmd.args(["run", "native:atlaslayouttopdf"])
         .arg(format!("--PROJECT_PATH={}", std::fs::canonicalize(&project).unwrap_or(project.clone()).display()))
@@ -172,19 +251,34 @@ pub fn export(run: &Path, pdf: &Path, qgis_process: Option<&Path>) -> Result<u8,
     if cfg!(unix) && std::env::var_os("XDG_RUNTIME_DIR").is_none() {
         cmd.env("XDG_RUNTIME_DIR", settings.path());
     }
+    // QGIS's own temporary files in the same folder: removed with it, also
+    // where QGIS is stopped before it can remove them.
+    let qgis_tmp = settings.path().join("tmp");
+    if std::fs::create_dir(&qgis_tmp).is_ok() {
+        cmd.env(if cfg!(windows) { "TEMP" } else { "TMPDIR" }, &qgis_tmp);
+    }
     with_qgis_python(&mut cmd, &exe);
-    let done = cmd.output().map_err(|e| atlas_error(format!("{} could not be started ({e})", exe.display())))?;
-    let written = std::fs::read(&part).unwrap_or_default();
-    if !done.status.success() || written.is_empty() {
+    with_network_limits(&mut cmd);
+    let done = run_bounded(&mut cmd, timeout_s, &[settings.path().to_path_buf(), part.clone()])
+        .map_err(|e| atlas_error(format!("{} could not be started ({e})", exe.display())))?;
+    let Some((status, said)) = done else {
         let _ = std::fs::remove_file(&part);
-        let said = String::from_utf8_lossy(&done.stderr);
+        return Err(atlas_error(format!(
+            "{} had not exported the atlas of {} after {timeout_s} s and was stopped: a layer on a server that does not answer? Check the project's layer sources, or give a longer --timeout",
+            exe.display(),
+            project.display()
+        )));
+    };
+    let written = std::fs::read(&part).unwrap_or_default();
+    if !status.success() || written.is_empty() {
+        let _ = std::fs::remove_file(&part);
         let last: Vec<&str> = said.lines().filter(|l| !l.trim().is_empty()).collect();
         let tail = last[last.len().saturating_sub(3)..].join(" / ");
         return Err(atlas_error(format!(
             "{} did not export the atlas of {} ({}{}{tail})",
             exe.display(),
             project.display(),
-            done.status,
+            status,
             if tail.is_empty() { "" } else { ": " }
         )));
     }

@@ -98,11 +98,16 @@ pub struct AtlasArgs {
     /// QGIS installs it.
     #[arg(long, value_name = "PATH")]
     pub qgis_process: Option<PathBuf>,
+    /// Seconds QGIS may take over the whole export before it is stopped
+    /// (a layer on a server that never answers); each of QGIS's network
+    /// requests gets 30 s. From 10 to 86 400.
+    #[arg(long, value_name = "SECONDS", default_value_t = crate::app::atlas::TIMEOUT_S)]
+    pub timeout: u64,
 }
 
 /// `runout atlas`.
 pub fn atlas(args: AtlasArgs) -> Result<u8, FatalError> {
-    crate::app::atlas::export(&args.run, &args.pdf, args.qgis_process.as_deref())
+    crate::app::atlas::export(&args.run, &args.pdf, args.qgis_process.as_deref(), args.timeout)
 }
 
 /// Lists the Gumbel range presets and the alpha-beta regression sets,

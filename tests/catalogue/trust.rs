@@ -378,3 +378,76 @@ fn sigterm_ends_a_run_of_many_paths_within_seconds() {
     assert_eq!(snapshot(&f.p("out")), before, "the previous run whole");
     super::no_leftovers_within(f.dir.path(), 60);
 }
+
+/// `runout atlas` on a project whose layers lie on a server that accepts
+/// and never answers: stopped after `--timeout`, in words; on SIGTERM it
+/// ends at once with QGIS's process, and leaves nothing in the temporary
+/// folder (QGIS's settings folder and its own temporary files).
+#[test]
+fn an_atlas_that_cannot_load_its_layers_stops_and_leaves_nothing() {
+    if !qgis_present() {
+        return;
+    }
+    let f = Fixture::new();
+    let good = f.run_in("out", &with(&f.base(), &["--p", "0.5"]));
+    assert_eq!(good.code, 0, "{}", good.stderr);
+    // A server that accepts every connection and never says a word.
+    let server = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = server.local_addr().unwrap().port();
+    std::thread::spawn(move || {
+        let mut held = Vec::new();
+        for c in server.incoming() {
+            held.push(c);
+        }
+    });
+    // The run's project with its layers on that server (a copy of the
+    // run beside it: the run itself stays whole).
+    let remote = f.p("remote");
+    std::fs::create_dir(&remote).unwrap();
+    for e in std::fs::read_dir(f.p("out")).unwrap() {
+        let e = e.unwrap();
+        if e.file_type().unwrap().is_file() {
+            std::fs::copy(e.path(), remote.join(e.file_name())).unwrap();
+        }
+    }
+    let qgs = std::fs::read_to_string(remote.join("runout.qgs")).unwrap();
+    let moved = qgs.replace("./runout.gpkg", &format!("/vsicurl/http://127.0.0.1:{port}/runout.gpkg"));
+    assert_ne!(moved, qgs);
+    std::fs::write(remote.join("runout.qgs"), moved).unwrap();
+    let tmp = f.p("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    let atlas = |timeout: &str| {
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_runout"));
+        cmd.args(["atlas", &f.s("remote"), "--pdf", &f.s("atlas.pdf"), "--timeout", timeout])
+            .env("TMPDIR", &tmp)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped());
+        cmd
+    };
+    let left = || std::fs::read_dir(&tmp).unwrap().map(|e| e.unwrap().file_name()).collect::<Vec<_>>();
+    let started = std::time::Instant::now();
+    let o = atlas("12").output().unwrap();
+    let took = started.elapsed().as_secs_f64();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("had not exported the atlas of ") && stderr.contains("after 12 s and was stopped"),
+        "{stderr}"
+    );
+    assert!(took < 30.0, "stopped {took:.0} s after it started");
+    assert!(!f.p("atlas.pdf").exists());
+    assert_eq!(left(), Vec::<std::ffi::OsString>::new(), "left in the temporary folder");
+    // SIGTERM while QGIS waits on the server.
+    let mut child = atlas("600").spawn().unwrap();
+    std::thread::sleep(std::time::Duration::from_secs(4));
+    let signalled = std::time::Instant::now();
+    // SAFETY: a signal to our own child.
+    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(1));
+    assert!(signalled.elapsed().as_secs_f64() < 5.0, "ended {:.1} s after SIGTERM", signalled.elapsed().as_secs_f64());
+    // QGIS's process ended with it: nothing writes in the folder any more.
+    std::thread::sleep(std::time::Duration::from_secs(1));
+    assert_eq!(left(), Vec::<std::ffi::OsString>::new(), "left in the temporary folder after SIGTERM");
+    assert!(!f.p("atlas.pdf").exists());
+}

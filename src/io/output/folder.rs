@@ -42,6 +42,45 @@ struct Active {
     lock: PathBuf,
 }
 
+/// What else a signal ends: the processes runout started and waits for
+/// (QGIS's, for `runout atlas`), and the temporary files and folders they
+/// write in.
+static ALSO: Mutex<Also> = Mutex::new(Also { children: Vec::new(), paths: Vec::new() });
+
+struct Also {
+    children: Vec<u32>,
+    paths: Vec<PathBuf>,
+}
+
+/// On SIGINT or SIGTERM, also end the process `child` (Unix: SIGTERM to
+/// it) and remove `paths` (files or folders) before this process ends.
+pub fn on_interrupt_also(child: Option<u32>, paths: &[PathBuf]) {
+    let mut also = ALSO.lock().unwrap_or_else(|e| e.into_inner());
+    also.children.extend(child);
+    also.paths.extend(paths.iter().cloned());
+}
+
+/// Forgets what `on_interrupt_also` was given: the child has ended and its
+/// files are dealt with.
+pub fn on_interrupt_forget() {
+    let mut also = ALSO.lock().unwrap_or_else(|e| e.into_inner());
+    also.children.clear();
+    also.paths.clear();
+}
+
+/// Ends the children and removes the paths `on_interrupt_also` was given.
+fn end_the_rest() {
+    let also = ALSO.lock().unwrap_or_else(|e| e.into_inner());
+    #[cfg(unix)]
+    for &pid in &also.children {
+        // SAFETY: a signal to a process this one started and still waits for.
+        unsafe { libc::kill(pid as libc::pid_t, libc::SIGTERM) };
+    }
+    for p in &also.paths {
+        let _ = fs::remove_dir_all(p).or_else(|_| fs::remove_file(p));
+    }
+}
+
 /// Set once SIGINT or SIGTERM has come: the handler is removing the
 /// partial folder and will end the process.
 static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
@@ -75,6 +114,7 @@ pub fn remove_partial_on_signal(json: bool) {
                 eprintln!("error: {message}");
             }
         };
+        end_the_rest();
         let active = ACTIVE.lock().map(|a| a.clone()).unwrap_or(None);
         if let Some(Active { staging, out, lock }) = active {
             // Writers may still be adding files. Moved aside first, the
