@@ -282,10 +282,17 @@ impl Prepared {
         // chunk is written, and the previous run is kept.
         let mut sink = sink;
         let checked = |chunk: Vec<PathOutcome>, reporter: &Reporter| {
-            let broken = chunk.iter().find_map(|o| match &o.analysis {
-                Err(PathError::Dem(why)) => Some((o.label(), why.clone())),
-                _ => None,
-            });
+            // The first with GDAL's reason, where one has it (a second
+            // read of a broken block may fail without one).
+            let broken: Vec<(String, String)> = chunk
+                .iter()
+                .filter_map(|o| match &o.analysis {
+                    Err(PathError::Dem(why)) => Some((o.label(), why.clone())),
+                    _ => None,
+                })
+                .collect();
+            let given = |(_, why): &&(String, String)| !why.contains(crate::io::words::NO_REASON);
+            let broken = broken.iter().find(given).or(broken.first()).cloned();
             if let Some((path, why)) = broken {
                 return Err(FatalError::Input(crate::io::input::bad_input(
                     crate::io::input::Input::Dem,

@@ -10,8 +10,16 @@ pub struct CrsError(pub String);
 
 /// Parses "EPSG:N", WKT, PROJ strings or anything `SetFromUserInput` takes.
 pub fn parse(definition: &str) -> Result<SpatialRef, CrsError> {
-    let srs = SpatialRef::from_definition(definition)
-        .map_err(|e| CrsError(format!("cannot understand the CRS '{definition}': {e}; give it as EPSG:N")))?;
+    let srs = SpatialRef::from_definition(definition).map_err(|e| {
+        // GDAL's OGR error codes say nothing a user can act on.
+        let why = match &e {
+            gdal::errors::GdalError::CplError { msg, .. } if !msg.trim().is_empty() => msg.trim().to_string(),
+            _ => "PROJ knows no such CRS".to_string(),
+        };
+        CrsError(format!(
+            "cannot understand the CRS '{definition}' ({why}): give it as EPSG:N, with N a code PROJ knows"
+        ))
+    })?;
     Ok(traditional(srs))
 }
 
@@ -65,9 +73,15 @@ pub struct Area {
 const AREA_MARGIN_DEG: f64 = 5.0;
 
 impl Area {
-    /// The area of use of `srs`, where GDAL knows one.
+    /// The area of use of `srs`, where GDAL knows one: its own, else its
+    /// EPSG code's (a CRS read from a file's WKT carries no area, though
+    /// its code names one).
     pub fn of(srs: &SpatialRef) -> Option<Area> {
-        let a = srs.area_of_use()?;
+        let by_code = || {
+            let code = srs.auth_code().ok().filter(|_| srs.auth_name().as_deref() == Some("EPSG"))?;
+            SpatialRef::from_epsg(u32::try_from(code).ok()?).ok()?.area_of_use()
+        };
+        let a = srs.area_of_use().or_else(by_code)?;
         let to_lonlat = CoordTransform::new(srs, &wgs84()).ok()?;
         Some(Area {
             west: a.west_lon_degree,

@@ -79,6 +79,13 @@ fn set_network_defaults() {
             let _ = gdal::config::set_config_option(name, value);
         }
     }
+    // No CRS lookup reaches a host (PROJ's grids on its CDN): a run reads
+    // over the network only the DEM and layers the user names as remote.
+    // PROJ_NETWORK=ON in the environment keeps PROJ's own choice.
+    if !std::env::var("PROJ_NETWORK").is_ok_and(|v| v.eq_ignore_ascii_case("on")) {
+        // SAFETY: a plain setting of PROJ's context, before any transformation.
+        unsafe { gdal_sys::OSRSetPROJEnableNetwork(0) };
+    }
 }
 
 /// The folder of the running executable: from the system (`/proc` on
@@ -177,7 +184,9 @@ static LAST_FAILURE: std::sync::Mutex<String> = std::sync::Mutex::new(String::ne
 /// (called by the error handler the command installs).
 pub fn note_failure(message: &str) {
     FAILURES.with(|f| f.set(f.get() + 1));
-    *LAST_FAILURE.lock().unwrap_or_else(|e| e.into_inner()) = message.trim().to_string();
+    if !message.trim().is_empty() {
+        *LAST_FAILURE.lock().unwrap_or_else(|e| e.into_inner()) = message.trim().to_string();
+    }
 }
 
 /// The words of the last failure GDAL reported on any thread, if any.
@@ -215,9 +224,14 @@ pub fn failure_during<T>(work: impl FnOnce() -> T) -> (T, Option<String>) {
     (out, failed.then(words))
 }
 
+/// The messages GDAL gave on this thread that are kept (the last few).
+pub fn recent_messages() -> Vec<String> {
+    RECENT.with(|r| r.borrow().iter().cloned().collect())
+}
+
 /// The last message GDAL gave on this thread, if any was kept.
 pub fn last_message() -> Option<String> {
-    RECENT.with(|r| r.borrow().back().cloned())
+    RECENT.with(|r| r.borrow().iter().rev().find(|m| !m.trim().is_empty()).cloned())
 }
 
 /// Forgets the messages kept so far on this thread.

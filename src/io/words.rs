@@ -15,6 +15,9 @@ pub fn io_words(e: &std::io::Error) -> String {
     }
 }
 
+/// What `gdal_words` says where GDAL said nothing.
+pub const NO_REASON: &str = "no reason given";
+
 /// GDAL's words on a failure, made plain: an OS error it quotes in words
 /// ("the disk is full"), its message otherwise, trimmed.
 ///
@@ -34,7 +37,7 @@ pub fn gdal_words(message: &str) -> String {
     } else if lower.contains("permission denied") {
         "permission denied".into()
     } else if m.is_empty() {
-        "no reason given".into()
+        NO_REASON.into()
     } else {
         m.to_string()
     }

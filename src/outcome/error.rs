@@ -21,9 +21,9 @@ pub enum GeometryError {
     TooManyVertices { vertices: usize, max: usize },
     #[error("geometry has non-finite coordinates")]
     NonFinite,
-    #[error("coordinates ({x:.1}, {y:.1}) cannot be longitude/latitude, yet the layer says {crs}: assign the layer its true CRS (ogr2ogr -a_srs EPSG:N)")]
+    #[error("coordinates ({}, {}) cannot be longitude/latitude, yet the layer says {crs}: assign the layer its true CRS (ogr2ogr -a_srs EPSG:N)", at(*x, 1), at(*y, 1))]
     NotLonLat { x: f64, y: f64, crs: String },
-    #[error("vertex ({x:.6}, {y:.6}) lies outside the area where {crs} is valid (longitude {west:.1} to {east:.1}, latitude {south:.1} to {north:.1}): check the layer's CRS")]
+    #[error("vertex ({}, {}) lies outside the area where {crs} is valid (longitude {west:.1} to {east:.1}, latitude {south:.1} to {north:.1}): check the layer's CRS", at(*x, 6), at(*y, 6))]
     OutsideArea { x: f64, y: f64, crs: String, west: f64, east: f64, south: f64, north: f64 },
     #[error("cannot bring the geometry into the DEM's CRS: {0}")]
     Transform(String),
@@ -75,7 +75,7 @@ pub enum PathError {
     SplitTwice { first: String, first_x: f64, first_y: f64, second: String, second_x: f64, second_y: f64 },
     #[error("line has fewer than two distinct vertices")]
     TooFewVertices,
-    #[error("path leaves the DEM at ({x:.1}, {y:.1}): use a DEM that covers the whole path, or check the path's CRS")]
+    #[error("path leaves the DEM at ({}, {}): use a DEM that covers the whole path, or check the path's CRS", at(*x, 1), at(*y, 1))]
     OffDem { x: f64, y: f64 },
     #[error("path is {length_m:.0} m long, which at a {ds} m step makes {points:.0} profile points (at most {max}): check its coordinates and --ds")]
     TooLong { length_m: f64, ds: f64, points: f64, max: usize },
@@ -85,7 +85,7 @@ pub enum PathError {
     Winding { length_m: f64, straight_m: f64 },
     #[error("cannot read the DEM: {0}")]
     Dem(String),
-    #[error("no tile of the DEM {tiles} covers ({x:.1}, {y:.1}), {x_m:.0} m along the path: a tile is missing there")]
+    #[error("no tile of the DEM {tiles} covers ({}, {}), {x_m:.0} m along the path: a tile is missing there", at(*x, 1), at(*y, 1))]
     MissingTile { tiles: String, x: f64, y: f64, x_m: f64 },
     #[error(transparent)]
     Profile(#[from] ProfileError),
@@ -93,7 +93,7 @@ pub enum PathError {
     Beta(#[from] BetaError),
     #[error(transparent)]
     BetaLine(#[from] BetaLineError),
-    #[error("its top ({x:.1}, {y:.1}) lies in no polygon of the ranges layer {layer}, and the run names no range for such paths: draw a polygon over it, give the path a range attribute, or give --range (or --fit) for the paths outside")]
+    #[error("its top ({}, {}) lies in no polygon of the ranges layer {layer}, and the run names no range for such paths: draw a polygon over it, give the path a range attribute, or give --range (or --fit) for the paths outside", at(*x, 1), at(*y, 1))]
     NoRange { x: f64, y: f64, layer: String },
     #[error("its range attribute '{name}' {why}")]
     UnknownRange { name: String, why: String },
@@ -101,4 +101,21 @@ pub enum PathError {
     TwoRanges(Box<RangeOverlap>),
     #[error("internal error: {0}; please report it with the path's geometry")]
     Internal(String),
+}
+
+/// A coordinate for a message: to `digits` decimals where it is of a
+/// plausible size, in scientific notation where it would run to hundreds
+/// of digits (a vertex of 1e300).
+///
+/// ```
+/// use runout::outcome::error::at;
+/// assert_eq!(at(500123.456, 1), "500123.5");
+/// assert_eq!(at(1e300, 1), "1e300");
+/// ```
+pub fn at(v: f64, digits: usize) -> String {
+    if v.is_finite() && v.abs() < 1e12 {
+        format!("{v:.digits$}")
+    } else {
+        crate::science::numbers::shown(v)
+    }
 }

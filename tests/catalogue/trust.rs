@@ -277,9 +277,7 @@ fn a_dem_that_fails_part_way_is_fatal_and_keeps_the_previous_run() {
     std::fs::write(f.p("cut.tif"), &bytes[..bytes.len() * 55 / 100]).unwrap();
     let r = f.run_in("out", &args("cut.tif"));
     assert_eq!(r.code, 1, "{}", r.stderr);
-    for w in
-        ["error: DEM ", "cut.tif: failed part-way through the run, on path ", "could not be read (GDAL: ", "check it"]
-    {
+    for w in ["error: DEM ", "cut.tif: failed part-way through the run, on path ", "could not be read", "check it"] {
         assert!(r.stderr.contains(w), "lacks {w:?}: {}", r.stderr);
     }
     assert!(
@@ -450,4 +448,241 @@ fn an_atlas_that_cannot_load_its_layers_stops_and_leaves_nothing() {
     std::thread::sleep(std::time::Duration::from_secs(1));
     assert_eq!(left(), Vec::<std::ffi::OsString>::new(), "left in the temporary folder after SIGTERM");
     assert!(!f.p("atlas.pdf").exists());
+}
+
+/// A ranges layer of one region (GeoJSON in the fixture's CRS) whose
+/// polygon's geometry is `geometry` (its JSON) and range `range`.
+fn region(f: &Fixture, name: &str, geometry: &str, range: &str) -> String {
+    let text = format!(
+        r#"{{"type":"FeatureCollection","crs":{{"type":"name","properties":{{"name":"urn:ogc:def:crs:EPSG::32632"}}}},"features":[{{"type":"Feature","properties":{{"id":"r1","range":"{range}"}},"geometry":{geometry}}}]}}"#
+    );
+    std::fs::write(f.p(name), text).unwrap();
+    f.s(name)
+}
+
+/// A polygon's JSON geometry of these map coordinates, closed.
+fn polygon_json(pts: &[(f64, f64)]) -> String {
+    let mut ring: Vec<String> = pts.iter().map(|(x, y)| format!("[{x},{y}]")).collect();
+    ring.push(ring[0].clone());
+    format!(r#"{{"type":"Polygon","coordinates":[[{}]]}}"#, ring.join(","))
+}
+
+#[test]
+fn a_ranges_layer_is_checked_as_a_paths_layer_is() {
+    let f = Fixture::new();
+    let (x0, y0) = map(0.0, 0.0);
+    let square = polygon_json(&[
+        (x0 - 100.0, y0 + 100.0),
+        (x0 + 3000.0, y0 + 100.0),
+        (x0 + 3000.0, y0 - 1100.0),
+        (x0 - 100.0, y0 - 1100.0),
+    ]);
+    let bow_tie = polygon_json(&[(x0, y0), (x0 + 1000.0, y0 - 1000.0), (x0 + 1000.0, y0), (x0, y0 - 1000.0)]);
+    let vast = polygon_json(&[(-1e308, -1e308), (1e308, -1e308), (1e308, 1e308), (-1e308, 1e308)]);
+    let many: Vec<(f64, f64)> = (0..150_000)
+        .map(|k| {
+            let t = k as f64 / 150_000.0 * std::f64::consts::TAU;
+            (x0 + 1000.0 + 900.0 * t.cos(), y0 - 500.0 + 400.0 * t.sin())
+        })
+        .collect();
+    // A world rectangle in longitude and latitude (GeoJSON's own CRS).
+    let world = r#"{"type":"FeatureCollection","features":[{"type":"Feature","properties":{"id":"world","range":"western-norway"},"geometry":{"type":"Polygon","coordinates":[[[-180,-90],[180,-90],[180,90],[-180,90],[-180,-90]]]}}]}"#;
+    std::fs::write(f.p("world.geojson"), world).unwrap();
+    // A layer without a CRS: a CSV whose WKT column GDAL reads as geometry.
+    std::fs::write(
+        f.p("no_crs.csv"),
+        format!(
+            "WKT,range\n\"POLYGON (({} {}, {} {}, {} {}, {} {}))\",western-norway\n",
+            x0 - 100.0,
+            y0 + 100.0,
+            x0 + 3000.0,
+            y0 + 100.0,
+            x0 + 3000.0,
+            y0 - 1100.0,
+            x0 - 100.0,
+            y0 + 100.0
+        ),
+    )
+    .unwrap();
+    let fifo = f.p("fifo.json");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success(), "mkfifo");
+    let ranges = |layer: String| with(&f.base(), &["--ranges", &layer]);
+    let cases: Vec<(Vec<String>, Vec<&str>)> = vec![
+        (
+            ranges(region(&f, "null.geojson", "null", "western-norway")),
+            vec!["ranges layer ", "polygon r1 has no geometry"],
+        ),
+        (
+            ranges(region(&f, "empty.geojson", r#"{"type":"Polygon","coordinates":[]}"#, "western-norway")),
+            // GDAL reads a polygon of no rings as no geometry at all.
+            vec!["polygon r1 has ", " geometry: draw it, or delete the feature"],
+        ),
+        (
+            ranges(region(
+                &f,
+                "line.geojson",
+                r#"{"type":"LineString","coordinates":[[0,0],[1,1]]}"#,
+                "western-norway",
+            )),
+            vec!["polygon r1 is a linestring, not a polygon"],
+        ),
+        (ranges(f.s("no_crs.csv")), vec!["no_crs.csv: has no CRS", "-a_srs"]),
+        (
+            ranges(region(&f, "bow_tie.geojson", &bow_tie, "western-norway")),
+            vec!["polygon r1 is not a valid polygon (", "Fix Geometries"],
+        ),
+        (
+            ranges(region(&f, "vast.geojson", &vast, "western-norway")),
+            vec!["polygon r1's vertex (", "lies outside the area where EPSG:32632"],
+        ),
+        (ranges(f.s("world.geojson")), vec!["polygon world reaches far beyond the DEM's CRS"]),
+        (
+            ranges(region(&f, "many.geojson", &polygon_json(&many), "western-norway")),
+            vec!["has more than the 100000 vertices a polygon may have"],
+        ),
+        (ranges(region(&f, "fifo_range.geojson", &square, "fifo.json")), vec!["fifo.json: is a FIFO, not a file"]),
+    ];
+    for (args, _) in &cases {
+        assert!(args.len() == 6);
+    }
+    refused_or_each_path(&f, &cases);
+}
+
+/// As `refused`, for ranges whose fault may be each path's own (a region's
+/// range file): exit 1 with the words, or exit 2 with them in paths.csv.
+fn refused_or_each_path(f: &Fixture, cases: &[(Vec<String>, Vec<&str>)]) {
+    let good = f.run_in("out", &f.base());
+    assert_eq!(good.code, 0, "{}", good.stderr);
+    let before = snapshot(&f.p("out"));
+    for (args, words) in cases {
+        let r = f.run_in("out", args);
+        for w in words {
+            assert!(r.stderr.contains(w), "{args:?}: exit {}, stderr lacks '{w}':\n{}", r.code, r.stderr);
+        }
+        assert!(
+            !r.stderr.contains("hGeom") && !r.stderr.contains("Invalid coordinate") && !r.stderr.contains("panicked"),
+            "{}",
+            r.stderr
+        );
+        assert!(!r.stderr.contains(&"0".repeat(20)), "a number of hundreds of digits: {}", r.stderr);
+        if r.code == 1 {
+            assert_eq!(snapshot(&f.p("out")), before, "{args:?}: the previous run is not whole");
+        } else {
+            assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        }
+    }
+    no_leftovers(f.dir.path());
+}
+
+/// A server on loopback that answers every connection with `reply` (none:
+/// it holds the connection and says nothing); counts the connections.
+fn server(reply: Option<&'static [u8]>) -> (u16, std::sync::Arc<std::sync::atomic::AtomicUsize>) {
+    use std::io::{Read, Write};
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = listener.local_addr().unwrap().port();
+    let count = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let seen = count.clone();
+    std::thread::spawn(move || {
+        let mut held = Vec::new();
+        for mut c in listener.incoming().flatten() {
+            seen.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            if let Some(reply) = reply {
+                let mut buf = [0u8; 4096];
+                let _ = c.read(&mut buf);
+                let _ = c.write_all(reply);
+            }
+            held.push(c);
+        }
+    });
+    (port, count)
+}
+
+#[test]
+fn messages_name_the_fault_in_words_and_reach_no_host_unasked() {
+    let f = Fixture::new();
+    let (x, y) = map(20.0, 50.0);
+    let (x1, y1) = map(2300.0, 50.0);
+    let line = format!(
+        r#"{{"type":"Feature","properties":{{"id":"a"}},"geometry":{{"type":"LineString","coordinates":[[{x},{y}],[{x1},{y1}]]}}}}"#
+    );
+    let write = |name: &str, text: String| {
+        std::fs::write(f.p(name), text).unwrap();
+        f.s(name)
+    };
+    let unknown = write(
+        "unknown_crs.geojson",
+        format!(
+            r#"{{"type":"FeatureCollection","crs":{{"type":"name","properties":{{"name":"urn:ogc:def:crs:EPSG::99999999"}}}},"features":[{line}]}}"#
+        ),
+    );
+    let (port, connections) = server(None);
+    let link = write(
+        "link_crs.geojson",
+        format!(
+            r#"{{"type":"FeatureCollection","crs":{{"type":"link","properties":{{"href":"http://127.0.0.1:{port}/crs.wkt","type":"ogcwkt"}}}},"features":[{line}]}}"#
+        ),
+    );
+    let (garbage_port, _) = server(Some(b"this is no HTTP at all\r\n\r\n"));
+    let garbage_dem = format!("/vsicurl/http://127.0.0.1:{garbage_port}/dem.tif");
+    let cases: Vec<(Vec<String>, Vec<&str>)> = vec![
+        (
+            vec!["--dem".into(), f.s("dem.tif"), "--paths".into(), unknown],
+            vec!["unknown_crs.geojson: names a CRS that PROJ does not know", "-a_srs"],
+        ),
+        (
+            vec!["--dem".into(), f.s("dem.tif"), "--paths".into(), link],
+            vec!["link_crs.geojson: gives its CRS as a link", "by name instead"],
+        ),
+        (
+            with(&f.base(), &["--dem-crs", "EPSG:999999"]),
+            vec!["cannot understand the CRS 'EPSG:999999' (", "give it as EPSG:N"],
+        ),
+        (
+            vec!["--dem".into(), garbage_dem, "--paths".into(), f.s("paths.gpkg")],
+            vec!["dem.tif: gave no answer over HTTP, none at all or one that is not HTTP (GDAL: ", "check the address"],
+        ),
+    ];
+    refused(&f, &cases);
+    assert_eq!(connections.load(std::sync::atomic::Ordering::SeqCst), 0, "the CRS's link was fetched");
+    let r = f.run_in("out", &with(&f.base(), &["--dem-crs", "EPSG:999999"]));
+    assert!(!r.stderr.contains("OGR method") && !r.stderr.contains("returned error"), "{}", r.stderr);
+}
+
+#[test]
+fn a_gumbel_run_takes_a_fit_file_without_a_regression() {
+    let f = Fixture::new();
+    std::fs::write(
+        f.p("gumbel_only.json"),
+        r#"{"gumbel": {"u": 0.14, "b": 0.08, "n": 30, "r": 0.98, "method": "least squares"}}"#,
+    )
+    .unwrap();
+    let r = f.run_in("out", &with(&f.base(), &["--fit", &f.s("gumbel_only.json"), "--p", "0.5"]));
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let rows = read_csv(&f.p("out/runout.csv"));
+    // x_p at p = 0.5: u - b ln(-ln 0.5) = 0.14 + 0.08 x 0.3665.
+    assert!((num(&rows[0], "x_p") - (0.14 - 0.08 * (-(0.5f64.ln())).ln())).abs() < 1e-4, "{:?}", rows[0]);
+    let r = f.run_in("out2", &with(&f.base(), &["--fit", &f.s("gumbel_only.json"), "--model", "ab-fit"]));
+    assert_eq!(r.code, 1);
+    assert!(r.stderr.contains("its alpha-beta regression is unusable (the file holds no regression)"), "{}", r.stderr);
+}
+
+#[test]
+fn a_vast_number_is_shown_short_in_a_paths_status() {
+    let f = Fixture::new();
+    let layer = f.geojson(
+        "paths.geojson",
+        &[
+            feature("vast_beta", &[(20.0, 50.0), (2300.0, 50.0)], r#""beta_x_m": -1e308"#),
+            feature("vast_vertex", &[(20.0, 80.0), (1e300, 80.0)], ""),
+        ],
+    );
+    let r = f.run_in("out", &["--dem".into(), f.s("dem.tif"), "--paths".into(), layer]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let paths = read_csv(&f.p("out/paths.csv"));
+    for p in &paths {
+        assert!(!p["status"].contains(&"0".repeat(20)), "{}: {}", p["path_id"], p["status"]);
+        assert!(p["status"] != "ok", "{}", p["path_id"]);
+    }
+    assert!(paths[0]["status"].contains("beta_x_m = -1e308 must be more than 0 m"), "{}", paths[0]["status"]);
+    assert!(!r.stderr.contains(&"0".repeat(20)), "{}", r.stderr);
 }

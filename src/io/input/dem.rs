@@ -526,6 +526,7 @@ fn open_dataset(path: &str) -> Result<Dataset, InputError> {
     if direct {
         let _ = gdal::config::set_thread_local_config_option(DIRECT_IO, "YES");
     }
+    crate::io::gdal_env::forget_messages();
     let opened = Dataset::open_ex(path, options);
     if direct {
         let _ = gdal::config::clear_thread_local_config_option(DIRECT_IO);
@@ -534,11 +535,8 @@ fn open_dataset(path: &str) -> Result<Dataset, InputError> {
         let reason = super::gdal_reason(&e);
         let what = if std::path::Path::new(path).is_dir() {
             "is a folder, not a raster file".to_string()
-        } else if super::unreachable(path, &reason) {
-            format!(
-                "cannot be reached{reason}: check the address and the network (GDAL_HTTP_TIMEOUT sets how long runout waits, {} s by default)",
-                crate::io::gdal_env::NETWORK_DEFAULTS[1].1
-            )
+        } else if let Some(why) = super::network_failure(path, &super::said_with(&reason)) {
+            why
         } else {
             format!("not a raster format GDAL reads{reason}")
         };
@@ -631,15 +629,32 @@ impl DemReader {
     fn read_tile(&self, grid: &TiledGrid, key: (usize, usize)) -> Result<Cells, String> {
         let band = self.ds.rasterband(1).map_err(|e| e.to_string())?;
         let (c0, r0, w, h) = grid.tile_window(key);
-        let failed = |e: gdal::errors::GdalError| {
-            format!("its cells at {c0},{r0} could not be read (GDAL: {})", super::gdal_failure_words(&e))
+        // GDAL's words said during the read (its error may carry none).
+        let failed = |(e, said): (gdal::errors::GdalError, Option<String>)| {
+            let words = super::gdal_failure_words(&e);
+            let words = match said {
+                Some(said) if words == crate::io::words::NO_REASON && !said.trim().is_empty() => {
+                    crate::io::words::gdal_words(&said)
+                }
+                _ => words,
+            };
+            // A second read of a broken block may fail without a word.
+            if words == crate::io::words::NO_REASON {
+                format!("its cells at {c0},{r0} could not be read")
+            } else {
+                format!("its cells at {c0},{r0} could not be read (GDAL: {words})")
+            }
         };
         let window = ((c0 as isize, r0 as isize), (w, h), (w, h));
         Ok(if self.info.f32_exact {
-            let buf = band.read_as::<f32>(window.0, window.1, window.2, None).map_err(failed)?;
+            let (r, said) =
+                crate::io::gdal_env::failure_during(|| band.read_as::<f32>(window.0, window.1, window.2, None));
+            let buf = r.map_err(|e| (e, said)).map_err(failed)?;
             Cells::F32(buf.into_shape_and_vec().1)
         } else {
-            let buf = band.read_as::<f64>(window.0, window.1, window.2, None).map_err(failed)?;
+            let (r, said) =
+                crate::io::gdal_env::failure_during(|| band.read_as::<f64>(window.0, window.1, window.2, None));
+            let buf = r.map_err(|e| (e, said)).map_err(failed)?;
             let (_, data) = buf.into_shape_and_vec();
             let (scale, offset) = (self.info.scale, self.info.offset);
             Cells::F64(if scale != 1.0 || offset != 0.0 {

@@ -82,8 +82,19 @@ impl FitFile {
         let name = path.display().to_string();
         let bad = |problem: String| bad_input(Input::FitFile, &name, problem);
         let text = super::small_file::read_small(path, super::small_file::FIT_FILE_LIMIT).map_err(bad)?;
-        let json: serde_json::Value = serde_json::from_str(&text)
+        let mut json: serde_json::Value = serde_json::from_str(&text)
             .map_err(|e| bad(format!("is not JSON ({e}): give a fit.json from `runout fit`")))?;
+        // A file with a Gumbel range and no regression serves a Gumbel run;
+        // a regression run is told it has none.
+        if let Some(o) = json.as_object_mut().filter(|o| !o.contains_key("regression")) {
+            o.insert(
+                "regression".into(),
+                serde_json::json!({"k1": null, "k2": null, "k3": null, "k4": null, "sd": null, "r": null, "n": 0, "with_zpp": false, "unusable": "the file holds no regression"}),
+            );
+        }
+        if let Some(o) = json.as_object_mut().filter(|o| !o.contains_key("inputs")) {
+            o.insert("inputs".into(), serde_json::json!({}));
+        }
         // An unusable regression is kept for the record: its values are
         // checked only where it is used (`--model ab-fit`, `usable`).
         let regression_unusable = json.pointer("/regression/unusable").is_some_and(|v| v.is_string());

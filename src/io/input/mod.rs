@@ -77,6 +77,64 @@ pub fn on_network(source: &str) -> bool {
         || ["http://", "https://", "ftp://"].iter().any(|p| source.starts_with(p))
 }
 
+/// What went wrong with a network source that GDAL could not open, in
+/// words, from GDAL's error and what it said on this thread meanwhile
+/// (curl's words come as messages, not with the error); None where it is
+/// no network source or nothing points at the network.
+///
+/// ```
+/// use runout::io::input::network_failure;
+/// let url = "/vsicurl/http://127.0.0.1:9/dem.tif";
+/// assert!(network_failure(url, "Operation timed out after 2000 milliseconds").unwrap().starts_with("did not answer in time"));
+/// assert!(network_failure(url, "Couldn't connect to server").unwrap().starts_with("cannot be reached"));
+/// assert!(network_failure(url, "HTTP response code on http://127.0.0.1:9/dem.tif: 0").unwrap().starts_with("gave no answer over HTTP"));
+/// assert!(network_failure(url, "Received HTTP/0.9 when not allowed").unwrap().starts_with("answered with something other than HTTP"));
+/// assert_eq!(network_failure("/data/dem.tif", "timed out"), None);
+/// ```
+pub fn network_failure(source: &str, gdal_words: &str) -> Option<String> {
+    if !on_network(source) {
+        return None;
+    }
+    let words = gdal_words.to_ascii_lowercase();
+    // GDAL's last words, which name what failed last.
+    let last = gdal_words.rsplit("; ").find(|w| !w.trim().is_empty()).unwrap_or(gdal_words);
+    let quoted = last.trim().chars().take(200).collect::<String>();
+    let wait = crate::io::gdal_env::NETWORK_DEFAULTS[1].1;
+    if ["http/0.9", "weird server reply", "received http", "malformed", "unsupported protocol"]
+        .iter()
+        .any(|w| words.contains(w))
+    {
+        return Some(format!(
+            "answered with something other than HTTP (GDAL: {quoted}): check the address and the port"
+        ));
+    }
+    if words.contains("timed out") || words.contains("timeout") {
+        return Some(format!(
+            "did not answer in time (GDAL: {quoted}): check the address and the network (GDAL_HTTP_TIMEOUT sets how long runout waits, {wait} s by default)"
+        ));
+    }
+    if ["couldn't connect", "could not connect", "resolve host", "connection refused"].iter().any(|w| words.contains(w)) {
+        return Some(format!("cannot be reached (GDAL: {quoted}): check the address and the network"));
+    }
+    // HTTP code 0: curl got no HTTP answer, be it none at all or bytes that
+    // are no HTTP (GDAL does not tell the two apart).
+    unreachable(source, gdal_words).then(|| {
+        format!(
+            "gave no answer over HTTP, none at all or one that is not HTTP (GDAL: {quoted}): check the address, the port and the network (GDAL_HTTP_TIMEOUT sets how long runout waits, {wait} s by default)"
+        )
+    })
+}
+
+/// GDAL's messages said on this thread since they were last forgotten,
+/// with `reason` (its error's own words), for `network_failure`.
+pub fn said_with(reason: &str) -> String {
+    let mut all = crate::io::gdal_env::recent_messages();
+    all.push(reason.trim().trim_start_matches("(GDAL: ").trim_end_matches(')').to_string());
+    all.retain(|m| !m.trim().is_empty());
+    all.dedup();
+    all.join("; ")
+}
+
 /// A network source (`/vsicurl/`, `/vsis3/`, ...) whose server could not
 /// be reached or did not answer, by GDAL's words.
 pub fn unreachable(source: &str, gdal_words: &str) -> bool {

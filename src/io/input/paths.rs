@@ -115,9 +115,26 @@ fn json_nul(path: &str) -> Option<u64> {
 /// Opens a vector source, or says in words why it cannot be.
 pub fn open_vector(input: Input, source: &str) -> Result<Dataset, InputError> {
     super::check_file(input, source)?;
+    if crs_by_link(source) {
+        return Err(bad_input(
+            input,
+            source,
+            "gives its CRS as a link (a GeoJSON crs member of type link), which GDAL would fetch from the network: give it by name instead (\"crs\": {\"type\": \"name\", \"properties\": {\"name\": \"urn:ogc:def:crs:EPSG::N\"}}), or write the layer again with ogr2ogr -a_srs EPSG:N",
+        ));
+    }
     let options = DatasetOptions { open_flags: GdalOpenFlags::GDAL_OF_VECTOR, ..Default::default() };
     crate::io::gdal_env::forget_messages();
-    Dataset::open_ex(source, options).map_err(|e| {
+    let opened = Dataset::open_ex(source, options);
+    // A CRS the file names that PROJ does not know: GDAL warns and goes on
+    // with WGS84, which would blame the coordinates for the file's CRS.
+    if opened.is_ok() && crate::io::gdal_env::said("crs not found") {
+        return Err(bad_input(
+            input,
+            source,
+            "names a CRS that PROJ does not know (GDAL: crs not found): assign the layer its true CRS (ogr2ogr -a_srs EPSG:N)",
+        ));
+    }
+    opened.map_err(|e| {
         let reason = super::gdal_reason(&e);
         let what = if crate::io::gdal_env::said("GeoJSON object too complex/large") {
             "holds a feature larger than GDAL's GeoJSON reader takes (its limit OGR_GEOJSON_MAX_OBJ_SIZE, 200 MB by default): \
@@ -126,13 +143,30 @@ pub fn open_vector(input: Input, source: &str) -> Result<Dataset, InputError> {
                 .to_string()
         } else if std::path::Path::new(source).is_dir() {
             "is a folder that holds no vector layer GDAL reads".to_string()
-        } else if super::unreachable(source, &reason) {
-            format!("cannot be reached{reason}: check the address and the network")
+        } else if let Some(why) = super::network_failure(source, &super::said_with(&reason)) {
+            why
         } else {
             format!("not a vector format GDAL reads{reason}")
         };
         bad_input(input, source, what)
     })
+}
+
+/// Whether a local GeoJSON file gives its CRS as a link (GeoJSON 2008's
+/// `"crs": {"type": "link", ...}`): looked for in its first MiB, where a
+/// writer puts the member, before the features.
+fn crs_by_link(source: &str) -> bool {
+    use std::io::Read;
+    let Ok(file) = std::fs::File::open(source) else { return false };
+    let mut head = Vec::new();
+    if file.take(1 << 20).read_to_end(&mut head).is_err() {
+        return false;
+    }
+    let text = String::from_utf8_lossy(&head);
+    let compact: String = text.chars().filter(|c| !c.is_whitespace()).collect();
+    compact
+        .find("\"crs\":{")
+        .is_some_and(|i| compact[i..].chars().take(60).collect::<String>().contains("\"type\":\"link\""))
 }
 
 /// A number attribute: absent or empty is None; text that is no number is
@@ -170,7 +204,7 @@ fn attributes(feature: &Feature, idx: [AttributeField; 4]) -> Result<PathAttribu
         beta_x: number_attribute(feature, idx[3], "beta_x_m")?,
     };
     let bad = |name: &str, v: f64, problem: &str| {
-        Err(AttributeError { name: name.into(), value: v.to_string(), problem: problem.into() })
+        Err(AttributeError { name: name.into(), value: crate::science::numbers::shown(v), problem: problem.into() })
     };
     if let Some(v) = a.mu0.filter(|v| !(0.0..1.0).contains(v)) {
         return bad("mu0", v, "must lie from 0 up to (not including) 1");

@@ -12,8 +12,10 @@ use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::RTree;
 
 /// Most vertices the polygons of a ranges layer may have together: a
-/// bound on what the layer can make the run hold.
-pub const MAX_VERTICES: usize = 10_000_000;
+/// bound on what the layer can make the run hold (about 100 MB).
+pub const MAX_VERTICES: usize = 1_000_000;
+/// Most vertices one polygon may have, as one path may.
+pub const MAX_POLYGON_VERTICES: usize = 100_000;
 
 /// One polygon of the layer, in the DEM's CRS.
 #[derive(Debug, Clone)]
@@ -71,8 +73,14 @@ pub fn read(source: &str, layer: Option<&str>, dem_srs: &SpatialRef) -> Result<R
             .map_err(|_| bad(format!("has no layer '{want}'; its layers are {}", names.join(", "))))?,
         None => ds.layer(0).map_err(|e| bad(format!("holds no layer to read: {e}")))?,
     };
-    let from = lyr.spatial_ref().map(crs::traditional).unwrap_or_else(|| dem_srs.clone());
+    let from = lyr.spatial_ref().map(crs::traditional).ok_or_else(|| {
+        bad("has no CRS: assign it the CRS its polygons are drawn in (ogr2ogr -a_srs EPSG:N), so that they are brought into the DEM's".into())
+    })?;
     let to_dem = crs::transform(&from, dem_srs)?;
+    // Each vertex where the layer's CRS is valid, and, brought into the
+    // DEM's CRS, where that one is: a polygon of 1e308 or a rectangle
+    // round the world would contain nothing it seems to.
+    let areas_of_use = (crs::Area::of(&from), crs::Area::of(dem_srs), crs::describe(&from), crs::describe(dem_srs));
     let fields: Vec<String> = lyr.defn().fields().map(|f| f.name()).collect();
     let field = |want: &str| fields.iter().position(|n| n.eq_ignore_ascii_case(want));
     let range_idx = field("range").ok_or_else(|| {
@@ -100,8 +108,16 @@ pub fn read(source: &str, layer: Option<&str>, dem_srs: &SpatialRef) -> Result<R
             .ok_or_else(|| {
                 bad(format!("polygon {id} has no range: give its 'range' a preset (runout ranges) or a fit.json"))
             })?;
-        let geom = feature.geometry().ok_or_else(|| bad(format!("polygon {id} has no geometry")))?;
-        let shape = polygons(geom, &to_dem, &mut vertices).map_err(|why| bad(format!("polygon {id}: {why}")))?;
+        let geom = feature
+            .geometry()
+            .ok_or_else(|| bad(format!("polygon {id} has no geometry: draw it, or delete the feature")))?;
+        let shape =
+            polygons(geom, &to_dem, &areas_of_use, &mut vertices).map_err(|why| bad(format!("polygon {id}{why}")))?;
+        if let Err(why) = geo::Validation::check_validation(&shape) {
+            return Err(bad(format!(
+                "polygon {id} is not a valid polygon ({why}): mend it (QGIS: Vector > Geometry Tools > Check Validity, then Fix Geometries)"
+            )));
+        }
         areas.push(RangeArea { id, range, shape });
     }
     if areas.is_empty() {
@@ -110,33 +126,69 @@ pub fn read(source: &str, layer: Option<&str>, dem_srs: &SpatialRef) -> Result<R
     Ok(RangeAreas::new(source, areas))
 }
 
-/// A Polygon or MultiPolygon, brought into the DEM's CRS.
+/// The layer's CRS's and the DEM's areas of use, and their names.
+type AreasOfUse = (Option<crs::Area>, Option<crs::Area>, String, String);
+
+/// A Polygon or MultiPolygon, brought into the DEM's CRS; else what is
+/// wrong with it, in words that follow "polygon ID" (" has ...", "'s vertex ...").
 fn polygons(
     geom: &Geometry,
     to_dem: &gdal::spatial_ref::CoordTransform,
+    (layer_area, dem_area, layer_crs, dem_crs): &AreasOfUse,
     vertices: &mut usize,
 ) -> Result<MultiPolygon<f64>, String> {
+    // GDAL hands a feature without geometry (GeoJSON's null) as a null one.
+    // SAFETY: the handle is only compared with null.
+    if unsafe { geom.c_geometry() }.is_null() {
+        return Err(" has no geometry: draw it, or delete the feature".into());
+    }
+    if geom.is_empty() {
+        return Err(" has an empty geometry: draw it, or delete the feature".into());
+    }
     let parts: Vec<Geometry> = match geom.geometry_name().as_str() {
         "POLYGON" => vec![geom.clone()],
         "MULTIPOLYGON" => (0..geom.geometry_count()).map(|i| geom.get_geometry(i).clone()).collect(),
-        other => return Err(format!("is a {other}, not a polygon")),
+        "" => return Err(" has a geometry of no type GDAL knows: draw it as a polygon".into()),
+        other => return Err(format!(" is a {}, not a polygon", other.to_ascii_lowercase())),
     };
     let mut out = Vec::with_capacity(parts.len());
+    let mut own = 0;
     for part in parts {
         let mut rings = Vec::new();
         for r in 0..part.geometry_count() {
             let ring = part.get_geometry(r);
-            *vertices += ring.point_count();
+            let n = ring.point_count();
+            (*vertices, own) = (*vertices + n, own + n);
+            if own > MAX_POLYGON_VERTICES {
+                return Err(format!(
+                    " has more than the {MAX_POLYGON_VERTICES} vertices a polygon may have: simplify it (ogr2ogr -simplify 10)"
+                ));
+            }
             if *vertices > MAX_VERTICES {
                 return Err(format!(
-                    "more than {MAX_VERTICES} vertices in the layer: simplify it (ogr2ogr -simplify 10)"
+                    " brings the layer past the {MAX_VERTICES} vertices it may have: simplify it (ogr2ogr -simplify 10)"
                 ));
             }
             let mut pts = Vec::new();
             ring.get_points(&mut pts);
-            let (mut xs, mut ys): (Vec<f64>, Vec<f64>) = pts.into_iter().map(|(x, y, _)| (x, y)).unzip();
-            crs::apply(to_dem, &mut xs, &mut ys)?;
-            rings.push(LineString::from(xs.into_iter().zip(ys).map(|(x, y)| Coord { x, y }).collect::<Vec<_>>()));
+            let coords: Vec<Coord<f64>> = pts.into_iter().map(|(x, y, _)| Coord { x, y }).collect();
+            if coords.iter().any(|c| !c.x.is_finite() || !c.y.is_finite()) {
+                return Err(" has coordinates that are no numbers".into());
+            }
+            if let Some(area) = layer_area {
+                area.check(&coords, layer_crs).map_err(|e| format!("'s {e}"))?;
+            }
+            let (mut xs, mut ys): (Vec<f64>, Vec<f64>) = coords.iter().map(|c| (c.x, c.y)).unzip();
+            crs::apply(to_dem, &mut xs, &mut ys).map_err(|_| {
+                format!(" cannot be brought from {layer_crs} into the DEM's {dem_crs}: check the layer's CRS")
+            })?;
+            let moved: Vec<Coord<f64>> = xs.into_iter().zip(ys).map(|(x, y)| Coord { x, y }).collect();
+            if let Some(area) = dem_area {
+                area.check(&moved, dem_crs).map_err(|e| {
+                    format!(" reaches far beyond the DEM's CRS: its {e}; clip it to the region it is for")
+                })?;
+            }
+            rings.push(LineString::from(moved));
         }
         if rings.is_empty() {
             continue;
@@ -145,7 +197,7 @@ fn polygons(
         out.push(Polygon::new(exterior, rings));
     }
     if out.is_empty() {
-        return Err("is empty".into());
+        return Err(" has an empty geometry: draw it, or delete the feature".into());
     }
     Ok(MultiPolygon(out))
 }
