@@ -157,7 +157,10 @@ fn a_server_that_never_answers_is_an_error_naming_it() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{stderr}");
     assert!(took < 30.0, "gave up after {took:.0} s");
-    assert!(stderr.contains(&format!("DEM {url}: gave no answer over HTTP, none at all or one that is not HTTP (GDAL: ")), "{stderr}");
+    assert!(
+        stderr.contains(&format!("DEM {url}: gave no answer over HTTP, none at all or one that is not HTTP (GDAL: ")),
+        "{stderr}"
+    );
     // Only JSON lines, GDAL's own words among them as warnings.
     for line in stderr.lines() {
         let v: serde_json::Value = serde_json::from_str(line).unwrap_or_else(|_| panic!("not JSON: {line}"));

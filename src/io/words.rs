@@ -15,6 +15,18 @@ pub fn io_words(e: &std::io::Error) -> String {
     }
 }
 
+/// Why writing in `dir` fails, in words, found by writing a little there
+/// (a full disk, no permission); None where a write succeeds. For a
+/// writer whose own words do not say (libtiff may print "No space left"
+/// past GDAL, straight to stderr).
+pub fn why_writing_fails(dir: &std::path::Path) -> Option<String> {
+    use std::io::Write;
+    let probe = dir.join(format!(".runout-probe-{}", std::process::id()));
+    let written = std::fs::File::create(&probe).and_then(|mut f| f.write_all(&[0u8; 65536]).and_then(|_| f.sync_all()));
+    let _ = std::fs::remove_file(&probe);
+    written.err().map(|e| io_words(&e))
+}
+
 /// What `gdal_words` says where GDAL said nothing.
 pub const NO_REASON: &str = "no reason given";
 

@@ -488,11 +488,19 @@ fn a_ranges_layer_is_checked_as_a_paths_layer_is() {
     // A world rectangle in longitude and latitude (GeoJSON's own CRS).
     let world = r#"{"type":"FeatureCollection","features":[{"type":"Feature","properties":{"id":"world","range":"western-norway"},"geometry":{"type":"Polygon","coordinates":[[[-180,-90],[180,-90],[180,90],[-180,90],[-180,-90]]]}}]}"#;
     std::fs::write(f.p("world.geojson"), world).unwrap();
-    // A layer without a CRS: a CSV whose WKT column GDAL reads as geometry.
-    std::fs::write(
-        f.p("no_crs.csv"),
-        format!(
-            "WKT,range\n\"POLYGON (({} {}, {} {}, {} {}, {} {}))\",western-norway\n",
+    // A layer without a CRS: a Shapefile without its .prj.
+    {
+        use gdal::vector::{FieldDefn, Geometry, LayerAccess, LayerOptions, OGRFieldType, OGRwkbGeometryType};
+        let mut ds = gdal::DriverManager::get_driver_by_name("ESRI Shapefile")
+            .unwrap()
+            .create_vector_only(f.p("no_crs.shp"))
+            .unwrap();
+        let layer = ds
+            .create_layer(LayerOptions { name: "no_crs", srs: None, ty: OGRwkbGeometryType::wkbPolygon, options: None })
+            .unwrap();
+        FieldDefn::new("range", OGRFieldType::OFTString).unwrap().add_to_layer(&layer).unwrap();
+        let wkt = format!(
+            "POLYGON (({} {}, {} {}, {} {}, {} {}))",
             x0 - 100.0,
             y0 + 100.0,
             x0 + 3000.0,
@@ -501,9 +509,13 @@ fn a_ranges_layer_is_checked_as_a_paths_layer_is() {
             y0 - 1100.0,
             x0 - 100.0,
             y0 + 100.0
-        ),
-    )
-    .unwrap();
+        );
+        let mut feature = gdal::vector::Feature::new(layer.defn()).unwrap();
+        feature.set_field_string(0, "western-norway").unwrap();
+        feature.set_geometry(Geometry::from_wkt(&wkt).unwrap()).unwrap();
+        feature.create(&layer).unwrap();
+    }
+    assert!(!f.p("no_crs.prj").exists());
     let fifo = f.p("fifo.json");
     assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success(), "mkfifo");
     let ranges = |layer: String| with(&f.base(), &["--ranges", &layer]);
@@ -526,7 +538,7 @@ fn a_ranges_layer_is_checked_as_a_paths_layer_is() {
             )),
             vec!["polygon r1 is a linestring, not a polygon"],
         ),
-        (ranges(f.s("no_crs.csv")), vec!["no_crs.csv: has no CRS", "-a_srs"]),
+        (ranges(f.s("no_crs.shp")), vec!["no_crs.shp: has no CRS", "-a_srs"]),
         (
             ranges(region(&f, "bow_tie.geojson", &bow_tie, "western-norway")),
             vec!["polygon r1 is not a valid polygon (", "Fix Geometries"],

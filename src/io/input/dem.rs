@@ -478,7 +478,9 @@ fn tiled_copy(ds: &Dataset, path: &str) -> Result<(String, tempfile::TempDir), I
     let (made, failure) = crate::io::gdal_env::failure_during(|| ds.create_copy(&driver, &copy, &options).map(drop));
     made.map_err(|e| failed(super::gdal_reason(&e)))?;
     if let Some(words) = failure {
-        let words = crate::io::words::gdal_words(&words);
+        // The folder's own state first: GDAL's words may miss a full disk.
+        let words =
+            crate::io::words::why_writing_fails(dir.path()).unwrap_or_else(|| crate::io::words::gdal_words(&words));
         return Err(failed(format!(" (GDAL: {words})")));
     }
     Ok((copy.to_string_lossy().into_owned(), dir))

@@ -113,7 +113,8 @@ pub fn network_failure(source: &str, gdal_words: &str) -> Option<String> {
             "did not answer in time (GDAL: {quoted}): check the address and the network (GDAL_HTTP_TIMEOUT sets how long runout waits, {wait} s by default)"
         ));
     }
-    if ["couldn't connect", "could not connect", "resolve host", "connection refused"].iter().any(|w| words.contains(w)) {
+    if ["couldn't connect", "could not connect", "resolve host", "connection refused"].iter().any(|w| words.contains(w))
+    {
         return Some(format!("cannot be reached (GDAL: {quoted}): check the address and the network"));
     }
     // HTTP code 0: curl got no HTTP answer, be it none at all or bytes that
