@@ -43,8 +43,11 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     let dir = tempfile::tempdir().unwrap();
     let work = dir.path().join("work");
     std::fs::create_dir_all(&work).unwrap();
-    let zip =
-        Command::new(env!("CARGO_BIN_EXE_runout")).args(["qgis-plugin", "--out"]).arg(dir.path()).output().unwrap();
+    let zip = Command::new(env!("CARGO_BIN_EXE_runout"))
+        .args(["qgis-plugin", "--local", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
     assert!(zip.status.success(), "{}", String::from_utf8_lossy(&zip.stderr));
     let fit_case = dir.path().join("fit-case");
     std::fs::create_dir_all(&fit_case).unwrap();
@@ -289,4 +292,103 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     assert!(old.starts_with("the runout set in the Processing options ("), "{old}");
     assert!(missing.contains("runout_processing-PLATFORM.zip"), "{missing}");
     assert!(!work.join("e").exists(), "nothing was run");
+}
+
+/// Whether `tool` (a Debian package's command: bandit, flake8) is here; a
+/// skip naming the setup command where it is not (a failure under CI).
+fn tool_present(tool: &str) -> bool {
+    Command::new(tool).arg("--version").output().is_ok_and(|o| o.status.success())
+        || skip(&format!("{tool} is not installed (bash .ci/setup --tests installs it)"))
+}
+
+/// The zip as the official QGIS plugin repository checks an upload: at
+/// most 25 MB, no compiled Python, VCS or macOS folders, no executable
+/// file; a LICENSE; metadata.txt with every required key (the version
+/// Cargo.toml's, an icon that is in the zip, `experimental` for 0.x);
+/// Bandit and flake8 clean at their default settings; runout started
+/// through QProcess, never a shell or Python's subprocess.
+#[test]
+fn the_plugin_zip_passes_the_repositorys_checks() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_runout"))
+        .args(["qgis-plugin", "--local", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("not the repository's form"));
+    let zip_path = dir.path().join("runout_processing.zip");
+    assert!(std::fs::metadata(&zip_path).unwrap().len() < 25 << 20, "at most 25 MB");
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(&zip_path).unwrap()).unwrap();
+    let unpacked = dir.path().join("unpacked");
+    let mut names = Vec::new();
+    for i in 0..archive.len() {
+        let entry = archive.by_index(i).unwrap();
+        let name = entry.name().unwrap().to_string();
+        for banned in [".pyc", "__pycache__", ".git", "__MACOSX"] {
+            assert!(!name.contains(banned), "{name} in the zip");
+        }
+        if entry.is_file() {
+            let mode = entry.unix_mode().unwrap_or(0o644);
+            assert_eq!(mode & 0o111, 0, "{name} is executable ({mode:o})");
+        }
+        names.push(name);
+    }
+    archive.extract(&unpacked).unwrap();
+    let plugin = unpacked.join("runout_processing");
+    let license = std::fs::read_to_string(plugin.join("LICENSE")).unwrap();
+    assert!(license.starts_with("MIT License") && plugin.join("LICENSE-APACHE").is_file());
+    // metadata.txt: every key the repository requires, and the ones it
+    // takes from Cargo.toml where Cargo.toml has them.
+    let metadata = std::fs::read_to_string(plugin.join("metadata.txt")).unwrap();
+    let value = |key: &str| {
+        metadata.lines().find_map(|l| l.strip_prefix(&format!("{key}="))).map(str::trim).unwrap_or("").to_string()
+    };
+    for key in ["name", "description", "about", "qgisMinimumVersion", "author", "changelog", "category"] {
+        assert!(!value(key).is_empty(), "metadata.txt lacks {key}: {metadata}");
+    }
+    assert_eq!(value("version"), env!("CARGO_PKG_VERSION"));
+    assert!(value("changelog").starts_with(&format!("{}:", env!("CARGO_PKG_VERSION"))), "{}", value("changelog"));
+    assert_eq!(value("experimental"), if env!("CARGO_PKG_VERSION").starts_with("0.") { "True" } else { "False" });
+    assert!(plugin.join(value("icon")).is_file(), "icon={}", value("icon"));
+    let package = runout::app::plugin_metadata::Package::of_this_build();
+    if package.placeholders().is_empty() {
+        for key in ["email", "homepage", "repository", "tracker"] {
+            assert!(!value(key).is_empty(), "metadata.txt lacks {key}");
+        }
+    } else {
+        // The repository's form is refused while they are not the project's.
+        let o = Command::new(env!("CARGO_BIN_EXE_runout"))
+            .args(["qgis-plugin", "--out"])
+            .arg(dir.path().join("repo"))
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1));
+        let said = String::from_utf8_lossy(&o.stderr);
+        for p in package.placeholders() {
+            assert!(said.contains(&p), "{p}: {said}");
+        }
+        assert!(!dir.path().join("repo/runout_processing.zip").exists());
+    }
+    // No shell and no subprocess: QProcess with an argument list.
+    for name in names.iter().filter(|n| n.ends_with(".py")) {
+        let text = std::fs::read_to_string(unpacked.join(name)).unwrap();
+        assert!(
+            !text.contains("import subprocess") && !text.contains("shell=True") && !text.contains("os.system"),
+            "{name}"
+        );
+    }
+    for tool in ["bandit", "flake8"] {
+        if !tool_present(tool) {
+            continue;
+        }
+        let args: &[&str] = if tool == "bandit" { &["-q", "-r", "runout_processing"] } else { &["runout_processing"] };
+        let o = Command::new(tool).args(args).current_dir(&unpacked).output().unwrap();
+        assert!(
+            o.status.success(),
+            "{tool}: {}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
 }

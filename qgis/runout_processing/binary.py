@@ -1,13 +1,15 @@
-"""Finding the runout executable and checking that it is recent enough."""
+"""Finding the runout executable, checking that it is recent enough, and
+running it: always through QProcess with an argument list, never a shell
+(the QGIS plugin repository's security rules)."""
 
 import os
 import platform
 import re
 import shutil
 import stat
-import subprocess
 
 from qgis.core import QgsProcessingException
+from qgis.PyQt.QtCore import QProcess
 
 from processing.core.ProcessingConfig import ProcessingConfig
 
@@ -15,26 +17,52 @@ SETTING = "RUNOUT_BINARY"
 # --progress json and `ranges --json` came with 0.1.0.
 MIN_VERSION = (0, 1, 0)
 INSTALL = (
-    "install the plugin's zip that carries the binary (runout_processing-PLATFORM.zip, "
-    "made by `runout qgis-plugin --with-binary`), or install runout with "
-    "`cargo install --path .` in its source folder (or put the runout binary on PATH), "
-    "or set its path in Processing > Options > Providers > runout"
+    "install runout (its bundled build's `runout dist`, or "
+    "`cargo install --path .` in its source folder) and put it on PATH, "
+    "or set its path in Processing > Options > Providers > runout; where "
+    "nothing may be installed, use the plugin's zip that carries the "
+    "binary (runout_processing-PLATFORM.zip, made by "
+    "`runout qgis-plugin --with-binary`)"
 )
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
+def output(args, timeout_s=60):
+    """Runs `args` (a list: the program, then its arguments) to its end.
+    Returns (exit code, stdout, stderr) as text; OSError where it cannot
+    be started or does not end within `timeout_s` seconds."""
+    proc = QProcess()
+    proc.setProgram(args[0])
+    proc.setArguments(list(args[1:]))
+    proc.start()
+    if not proc.waitForStarted(30000):
+        raise OSError(proc.errorString())
+    if not proc.waitForFinished(int(timeout_s * 1000)):
+        proc.kill()
+        proc.waitForFinished(5000)
+        raise OSError(f"no answer within {timeout_s} s")
+    out = bytes(proc.readAllStandardOutput()).decode("utf-8", "replace")
+    err = bytes(proc.readAllStandardError()).decode("utf-8", "replace")
+    return proc.exitCode(), out, err
+
+
 def platform_name():
     """This machine's platform as runout names it (`runout qgis-plugin
-    --with-binary` packs bin/PLATFORM/): linux-x86_64, macos-aarch64, ..."""
-    system = {"darwin": "macos"}.get(platform.system().lower(), platform.system().lower())
+    --with-binary` packs bin/PLATFORM/): linux-x86_64, macos-aarch64,
+    ..."""
+    system = platform.system().lower()
+    system = {"darwin": "macos"}.get(system, system)
     machine = platform.machine().lower()
-    machine = {"amd64": "x86_64", "x64": "x86_64", "arm64": "aarch64"}.get(machine, machine)
+    machine = {"amd64": "x86_64", "x64": "x86_64", "arm64": "aarch64"}.get(
+        machine, machine
+    )
     return f"{system}-{machine}"
 
 
 def packed():
     """The runout binary packed into this plugin for this platform, made
-    executable (QGIS unpacks zips without file modes); None if there is none."""
+    executable (QGIS unpacks zips without file modes); None if there is
+    none."""
     name = "runout.exe" if platform.system() == "Windows" else "runout"
     path = os.path.join(HERE, "bin", platform_name(), name)
     if not os.path.isfile(path):
@@ -48,9 +76,10 @@ def packed():
 
 def describe(path):
     """Which runout `path` is, in words, for messages."""
-    if configured() and os.path.abspath(configured()) == os.path.abspath(path):
+    same = os.path.abspath(path)
+    if configured() and os.path.abspath(configured()) == same:
         return f"the runout set in the Processing options ({path})"
-    if packed() and os.path.abspath(packed()) == os.path.abspath(path):
+    if packed() and os.path.abspath(packed()) == same:
         return f"the plugin's own runout ({path})"
     return f"runout from PATH ({path})"
 
@@ -66,16 +95,26 @@ def find():
     saying what to do when there is none or it is too old."""
     path = configured() or packed() or shutil.which("runout")
     if not path:
-        raise QgsProcessingException(f"runout was not found on PATH: {INSTALL}")
+        raise QgsProcessingException(
+            f"runout was not found on PATH: {INSTALL}"
+        )
     try:
-        done = subprocess.run([path, "--version"], capture_output=True, text=True, timeout=60)
+        code, said, _ = output([path, "--version"])
     except OSError as e:
-        raise QgsProcessingException(f"cannot run {describe(path)}: {e}; {INSTALL}")
-    match = re.search(r"runout (\d+)\.(\d+)\.(\d+)", done.stdout)
-    if done.returncode != 0 or not match:
-        raise QgsProcessingException(f"{describe(path)} is not runout (`{path} --version` says {done.stdout.strip()!r}): {INSTALL}")
+        raise QgsProcessingException(
+            f"cannot run {describe(path)}: {e}; {INSTALL}"
+        )
+    match = re.search(r"runout (\d+)\.(\d+)\.(\d+)", said)
+    if code != 0 or not match:
+        raise QgsProcessingException(
+            f"{describe(path)} is not runout (`{path} --version` says "
+            f"{said.strip()!r}): {INSTALL}"
+        )
     version = tuple(int(g) for g in match.groups())
     if version < MIN_VERSION:
         want = ".".join(map(str, MIN_VERSION))
-        raise QgsProcessingException(f"{describe(path)} is runout {match.group(0)[7:]}; this plugin needs {want} or later: {INSTALL}")
+        raise QgsProcessingException(
+            f"{describe(path)} is runout {match.group(0)[7:]}; this plugin "
+            f"needs {want} or later: {INSTALL}"
+        )
     return path

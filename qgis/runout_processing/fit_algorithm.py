@@ -21,13 +21,27 @@ from qgis.core import (
 from .base import AvalancheAlgorithm
 from . import binary, inputs, runner
 
-HELP = """Fits a mountain range's Gumbel run-out-ratio distribution (u, b) and its alpha-beta regression from observed extreme run-outs: one point per path, where the largest avalanche on record stopped.
-
-The output folder receives fit.json (give it as FIT to "Avalanche run-out and speeds" to map the range's own scenarios: Gumbel from the fit, or the fitted regression with ab-fit), fit_paths.csv and the Gumbel plot fit_gumbel.svg. BOOTSTRAP resamples of the paths (1000 by default, seeded by SEED) give the 95 % intervals of u, b and of the run-out ratio x_p at p = 0.5 to 0.99: in fit.json, in the outputs U_LOW to B_HIGH, and shaded on the Gumbel plot. Paths whose run-out lies above their beta point or off the path are left out and listed in the log; a fit needs at least 5 paths."""
+HELP = (
+    "Fits a mountain range's Gumbel run-out-ratio distribution (u, b) and its "
+    "alpha-beta regression from observed extreme run-outs: one point per "
+    "path, where the largest avalanche on record stopped.\n\n"
+    "The output folder receives fit.json (give it as FIT to "
+    '"Avalanche run-out and speeds" '
+    "to map the range's own scenarios: Gumbel from the fit, or the fitted "
+    "regression with ab-fit), fit_paths.csv and the Gumbel plot "
+    "fit_gumbel.svg. BOOTSTRAP resamples of the paths (1000 by default, "
+    "seeded by SEED) give the 95 % intervals of u, b and of the run-out ratio "
+    "x_p at p = 0.5 to 0.99: in fit.json, in the outputs U_LOW to B_HIGH, and "
+    "shaded on the Gumbel plot. Paths whose run-out lies above their beta "
+    "point or off the path are left out and listed in the log; a fit needs at "
+    "least 5 paths."
+)
 
 
 class RunoutFitAlgorithm(AvalancheAlgorithm):
-    DEM, PATHS, RUNOUTS, ID_FIELD, SPLIT_POINTS = "DEM", "PATHS", "RUNOUTS", "ID_FIELD", "SPLIT_POINTS"
+    DEM, PATHS, RUNOUTS, ID_FIELD, SPLIT_POINTS = (
+        "DEM", "PATHS", "RUNOUTS", "ID_FIELD", "SPLIT_POINTS"
+    )
     BETA_LINES = "BETA_LINES"
     MATCH_MAX_DIST, WITH_ZPP, OUTPUT = "MATCH_MAX_DIST", "WITH_ZPP", "OUTPUT"
     BOOTSTRAP, SEED = "BOOTSTRAP", "SEED"
@@ -37,49 +51,163 @@ class RunoutFitAlgorithm(AvalancheAlgorithm):
     HELP = HELP
 
     def initAlgorithm(self, config=None):  # noqa: N802
-        self.addParameter(QgsProcessingParameterRasterLayer(self.DEM, "DEM (projected CRS in metres)"))
-        self.addParameter(QgsProcessingParameterFeatureSource(self.PATHS, "Avalanche paths", [QgsProcessing.TypeVectorLine]))
-        self.addParameter(QgsProcessingParameterFeatureSource(self.RUNOUTS, "Observed extreme run-outs", [QgsProcessing.TypeVectorPoint]))
         self.addParameter(
-            QgsProcessingParameterField(self.ID_FIELD, "Id field of paths and run-outs (default: id; a run-out without one goes to the nearest path)", parentLayerParameterName=self.PATHS, optional=True)
+            QgsProcessingParameterRasterLayer(
+                self.DEM, "DEM (projected CRS in metres)"
+            )
         )
-        self.addParameter(QgsProcessingParameterFeatureSource(self.SPLIT_POINTS, "Split points", [QgsProcessing.TypeVectorPoint], optional=True))
-        self.addParameter(QgsProcessingParameterFeatureSource(self.BETA_LINES, "Beta lines (drawn across paths: each crossing is that path's beta point)", [QgsProcessing.TypeVectorLine], optional=True))
-        self.addParameter(QgsProcessingParameterNumber(self.MATCH_MAX_DIST, "Farthest a run-out may lie from its path (m)", QgsProcessingParameterNumber.Double, optional=True, minValue=0.01))
-        self.addParameter(QgsProcessingParameterBoolean(self.WITH_ZPP, "Regression with z'' (curvature)", defaultValue=False))
         self.addParameter(
-            QgsProcessingParameterNumber(self.BOOTSTRAP, "Bootstrap resamples for the 95 % intervals (0: none; else at least 100)", QgsProcessingParameterNumber.Integer, defaultValue=1000, minValue=0, maxValue=100000)
+            QgsProcessingParameterFeatureSource(
+                self.PATHS, "Avalanche paths", [QgsProcessing.TypeVectorLine]
+            )
         )
-        self.addParameter(QgsProcessingParameterNumber(self.SEED, "Bootstrap seed (the same seed gives the same intervals)", QgsProcessingParameterNumber.Integer, defaultValue=1, minValue=0))
-        self.addParameter(QgsProcessingParameterFolderDestination(self.OUTPUT, "Output folder"))
+        self.addParameter(
+            QgsProcessingParameterFeatureSource(
+                self.RUNOUTS,
+                "Observed extreme run-outs",
+                [QgsProcessing.TypeVectorPoint],
+            )
+        )
+        self.addParameter(
+            QgsProcessingParameterField(
+                self.ID_FIELD,
+                "Id field of paths and run-outs (default: id; a run-out "
+                "without one goes to the nearest path)",
+                parentLayerParameterName=self.PATHS,
+                optional=True,
+            )
+        )
+        self.addParameter(
+            QgsProcessingParameterFeatureSource(
+                self.SPLIT_POINTS,
+                "Split points",
+                [QgsProcessing.TypeVectorPoint],
+                optional=True,
+            )
+        )
+        self.addParameter(
+            QgsProcessingParameterFeatureSource(
+                self.BETA_LINES,
+                "Beta lines (drawn across paths: each crossing is that path's "
+                "beta point)",
+                [QgsProcessing.TypeVectorLine],
+                optional=True,
+            )
+        )
+        self.addParameter(
+            QgsProcessingParameterNumber(
+                self.MATCH_MAX_DIST,
+                "Farthest a run-out may lie from its path (m)",
+                QgsProcessingParameterNumber.Double,
+                optional=True,
+                minValue=0.01,
+            )
+        )
+        self.addParameter(
+            QgsProcessingParameterBoolean(
+                self.WITH_ZPP,
+                "Regression with z'' (curvature)",
+                defaultValue=False,
+            )
+        )
+        self.addParameter(
+            QgsProcessingParameterNumber(
+                self.BOOTSTRAP,
+                "Bootstrap resamples for the 95 % intervals (0: none; else at "
+                "least 100)",
+                QgsProcessingParameterNumber.Integer,
+                defaultValue=1000,
+                minValue=0,
+                maxValue=100000,
+            )
+        )
+        self.addParameter(
+            QgsProcessingParameterNumber(
+                self.SEED,
+                "Bootstrap seed (the same seed gives the same intervals)",
+                QgsProcessingParameterNumber.Integer,
+                defaultValue=1,
+                minValue=0,
+            )
+        )
+        self.addParameter(
+            QgsProcessingParameterFolderDestination(
+                self.OUTPUT, "Output folder"
+            )
+        )
         self.addOutput(QgsProcessingOutputFile("FIT", "Fit file (fit.json)"))
-        self.addOutput(QgsProcessingOutputFile("GUMBEL_PLOT", "Gumbel plot (fit_gumbel.svg)"))
+        self.addOutput(
+            QgsProcessingOutputFile(
+                "GUMBEL_PLOT", "Gumbel plot (fit_gumbel.svg)"
+            )
+        )
         self.addOutput(QgsProcessingOutputNumber("U", "Gumbel u"))
         self.addOutput(QgsProcessingOutputNumber("B", "Gumbel b"))
-        self.addOutput(QgsProcessingOutputNumber("PATHS_FITTED", "Paths fitted"))
-        for name, title in [("U_LOW", "u, 95 % interval's low end"), ("U_HIGH", "u, 95 % interval's high end"), ("B_LOW", "b, 95 % interval's low end"), ("B_HIGH", "b, 95 % interval's high end")]:
+        self.addOutput(
+            QgsProcessingOutputNumber("PATHS_FITTED", "Paths fitted")
+        )
+        for name, title in [
+            ("U_LOW", "u, 95 % interval's low end"),
+            ("U_HIGH", "u, 95 % interval's high end"),
+            ("B_LOW", "b, 95 % interval's low end"),
+            ("B_HIGH", "b, 95 % interval's high end"),
+        ]:
             self.addOutput(QgsProcessingOutputNumber(name, title))
 
     def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
         exe = binary.find()
-        out = os.path.abspath(self.parameterAsString(parameters, self.OUTPUT, context))
+        out = os.path.abspath(
+            self.parameterAsString(parameters, self.OUTPUT, context)
+        )
         staging = tempfile.mkdtemp(prefix="runout-fit-")
         try:
-            args = [exe, "fit", "--dem", inputs.raster_file(self.parameterAsRasterLayer(parameters, self.DEM, context), "DEM")]
-            for name, flag, stem in [(self.PATHS, "--paths", "paths"), (self.RUNOUTS, "--runouts", "runouts"), (self.SPLIT_POINTS, "--split-points", "split_points"), (self.BETA_LINES, "--beta-lines", "beta_lines")]:
-                found = inputs.vector_file(self, parameters, name, context, staging, stem)
+            args = [
+                exe,
+                "fit",
+                "--dem",
+                inputs.raster_file(
+                    self.parameterAsRasterLayer(parameters, self.DEM, context),
+                    "DEM",
+                ),
+            ]
+            for name, flag, stem in [
+                (self.PATHS, "--paths", "paths"),
+                (self.RUNOUTS, "--runouts", "runouts"),
+                (self.SPLIT_POINTS, "--split-points", "split_points"),
+                (self.BETA_LINES, "--beta-lines", "beta_lines"),
+            ]:
+                found = inputs.vector_file(
+                    self, parameters, name, context, staging, stem
+                )
                 if found:
                     path, layer = found
-                    args += [flag, path] + ([f"{flag}-layer", layer] if layer else [])
-            id_field = self.parameterAsString(parameters, self.ID_FIELD, context)
+                    args += [flag, path] + (
+                        [f"{flag}-layer", layer] if layer else []
+                    )
+            id_field = self.parameterAsString(
+                parameters, self.ID_FIELD, context
+            )
             if id_field:
                 args += ["--id-field", id_field]
             if parameters.get(self.MATCH_MAX_DIST) not in (None, ""):
-                args += ["--match-max-dist", str(self.parameterAsDouble(parameters, self.MATCH_MAX_DIST, context))]
+                args += [
+                    "--match-max-dist",
+                    str(
+                        self.parameterAsDouble(
+                            parameters, self.MATCH_MAX_DIST, context
+                        )
+                    ),
+                ]
             if self.parameterAsBool(parameters, self.WITH_ZPP, context):
                 args.append("--with-zpp")
-            args += ["--bootstrap", str(self.parameterAsInt(parameters, self.BOOTSTRAP, context))]
-            args += ["--seed", str(self.parameterAsInt(parameters, self.SEED, context))]
+            args += [
+                "--bootstrap",
+                str(self.parameterAsInt(parameters, self.BOOTSTRAP, context)),
+            ]
+            args += [
+                "--seed",
+                str(self.parameterAsInt(parameters, self.SEED, context)),
+            ]
             args += ["--out", out, "--progress", "json"]
             _, end, _ = runner.run(args, feedback)
         finally:
@@ -94,7 +222,9 @@ class RunoutFitAlgorithm(AvalancheAlgorithm):
             "GUMBEL_PLOT": os.path.join(out, "fit_gumbel.svg"),
             "U": gumbel.get("u"),
             "B": gumbel.get("b"),
-            "PATHS_FITTED": (end or {}).get("paths_fitted", gumbel.get("n")),
+            "PATHS_FITTED": (end or {}).get(
+                "paths_fitted", gumbel.get("n")
+            ),
             "U_LOW": interval.get("u", {}).get("low"),
             "U_HIGH": interval.get("u", {}).get("high"),
             "B_LOW": interval.get("b", {}).get("low"),

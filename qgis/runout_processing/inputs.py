@@ -17,7 +17,10 @@ from qgis.core import (
 def raster_file(layer, what):
     """The file (or GDAL path: /vsicurl/..., a VRT) behind a raster layer."""
     if not isinstance(layer, QgsRasterLayer) or layer.providerType() != "gdal":
-        raise QgsProcessingException(f"the {what} must be a raster layer GDAL reads (a GeoTIFF, a VRT, ...): save it as a GeoTIFF first")
+        raise QgsProcessingException(
+            f"the {what} must be a raster layer GDAL reads (a GeoTIFF, a "
+            "VRT, ...): save it as a GeoTIFF first"
+        )
     parts = QgsProviderRegistry.instance().decodeUri("gdal", layer.source())
     path = parts.get("path") or layer.source()
     # A local file made absolute (the job file is written elsewhere); a
@@ -47,7 +50,10 @@ def dem_crs(layer, path):
 
 def _selected_only(parameters, name):
     value = parameters.get(name)
-    return isinstance(value, QgsProcessingFeatureSourceDefinition) and value.selectedFeaturesOnly
+    return (
+        isinstance(value, QgsProcessingFeatureSourceDefinition)
+        and value.selectedFeaturesOnly
+    )
 
 
 def vector_file(alg, parameters, name, context, folder, stem):
@@ -57,7 +63,11 @@ def vector_file(alg, parameters, name, context, folder, stem):
     if parameters.get(name) in (None, ""):
         return None
     layer = alg.parameterAsVectorLayer(parameters, name, context)
-    if layer is not None and layer.providerType() == "ogr" and not _selected_only(parameters, name):
+    if (
+        layer is not None
+        and layer.providerType() == "ogr"
+        and not _selected_only(parameters, name)
+    ):
         parts = QgsProviderRegistry.instance().decodeUri("ogr", layer.source())
         # Absolute: the job file is written elsewhere (a layer loaded by a
         # script from a relative path keeps it relative).
@@ -72,10 +82,17 @@ def vector_file(alg, parameters, name, context, folder, stem):
     options.driverName = "GPKG"
     options.layerName = stem
     writer = QgsVectorFileWriter.create(
-        path, source.fields(), source.wkbType(), source.sourceCrs(), context.transformContext(), options
+        path,
+        source.fields(),
+        source.wkbType(),
+        source.sourceCrs(),
+        context.transformContext(),
+        options,
     )
     if writer.hasError() != QgsVectorFileWriter.NoError:
-        raise QgsProcessingException(f"cannot write {path}: {writer.errorMessage()}")
+        raise QgsProcessingException(
+            f"cannot write {path}: {writer.errorMessage()}"
+        )
     for feature in source.getFeatures():
         writer.addFeature(feature)
     del writer

@@ -19,7 +19,11 @@ def toml(settings, comment):
     """The job file's text: `settings` (key -> value, None left out) in
     the order given."""
     lines = [f"# {line}" for line in comment.splitlines()]
-    lines += [f"{key} = {_value(v)}" for key, v in settings.items() if v is not None and v != ""]
+    lines += [
+        f"{key} = {_value(v)}"
+        for key, v in settings.items()
+        if v is not None and v != ""
+    ]
     return "\n".join(lines) + "\n"
 
 
@@ -29,6 +33,10 @@ def numbers(text, what):
     if not text:
         return None
     try:
-        return [float(x) for x in text.replace(";", ",").split(",") if x.strip()]
+        return [
+            float(x) for x in text.replace(";", ",").split(",") if x.strip()
+        ]
     except ValueError:
-        raise QgsProcessingException(f"{what}: give numbers separated by commas, not {text!r}")
+        raise QgsProcessingException(
+            f"{what}: give numbers separated by commas, not {text!r}"
+        )

@@ -6,11 +6,18 @@ import html
 import json
 import os
 import re
-import subprocess
 
-from qgis.core import QgsAction, QgsPrintLayout, QgsRasterLayer, QgsReadWriteContext, QgsVectorLayer
+from qgis.core import (
+    QgsAction,
+    QgsPrintLayout,
+    QgsRasterLayer,
+    QgsReadWriteContext,
+    QgsVectorLayer,
+)
 from qgis.PyQt.QtCore import QUrl
 from qgis.PyQt.QtXml import QDomDocument
+
+from . import binary
 
 # The group runout.qgs hides when it opens.
 ZONES_GROUP = "Zones per scenario"
@@ -23,14 +30,19 @@ def tree(exe):
     the scenarios' table and the atlas's pages (layers runout does not
     draw) stay in runout.qgs."""
     try:
-        done = subprocess.run([exe, "layers", "--json"], capture_output=True, text=True, timeout=60)
-        listed = json.loads(done.stdout)
-    except (OSError, ValueError, subprocess.SubprocessError) as e:
-        raise RuntimeError(f"{exe} layers --json did not list the layers ({e}): is runout {exe} a runout of this plugin's version?")
+        _, said, _ = binary.output([exe, "layers", "--json"])
+        listed = json.loads(said)
+    except (OSError, ValueError) as e:
+        raise RuntimeError(
+            f"{exe} layers --json did not list the layers ({e}): is runout "
+            f"{exe} a runout of this plugin's version?"
+        )
     return [
-        (l["name"], l["title"], l["group"], l["shown"])
-        for l in listed
-        if l["source"] == "gpkg" and l["geometry"] in ("point", "line", "polygon") and l["style"] != "none"
+        (entry["name"], entry["title"], entry["group"], entry["shown"])
+        for entry in listed
+        if entry["source"] == "gpkg"
+        and entry["geometry"] in ("point", "line", "polygon")
+        and entry["style"] != "none"
     ]
 
 
@@ -42,8 +54,19 @@ def _layer(gpkg, table, title):
 def _link_plots(layer, out):
     """A path's long-profile plot as its map tip and an action."""
     folder = QUrl.fromLocalFile(out).toString()
-    layer.setMapTipTemplate(f'<b>[% "path_id" %]</b> [% "status" %]<br><img src="{folder}/[% "plot" %]" width="640">')
-    action = QgsAction(QgsAction.OpenUrl, "Open long-profile plot", f'{folder}/[% "plot" %]', "", False, "Plot", {"Field", "Feature", "Canvas"})
+    layer.setMapTipTemplate(
+        '<b>[% "path_id" %]</b> [% "status" %]<br>'
+        f'<img src="{folder}/[% "plot" %]" width="640">'
+    )
+    action = QgsAction(
+        QgsAction.OpenUrl,
+        "Open long-profile plot",
+        f'{folder}/[% "plot" %]',
+        "",
+        False,
+        "Plot",
+        {"Field", "Feature", "Canvas"},
+    )
     layer.actions().addAction(action)
 
 
@@ -56,7 +79,10 @@ def add_to_project(out, name, project, exe):
     gpkg = os.path.join(out, "runout.gpkg")
     listed = tree(exe)
     group = project.layerTreeRoot().insertGroup(0, name)
-    found = [(t, title, sub, shown, _layer(gpkg, t, title)) for t, title, sub, shown in listed]
+    found = [
+        (t, title, sub, shown, _layer(gpkg, t, title))
+        for t, title, sub, shown in listed
+    ]
     found = [f for f in found if f[4] is not None]
     polygons = any(t == "pressure_envelope_polygons" for t, *_ in found)
     added, subgroups = {}, {}
@@ -68,13 +94,21 @@ def add_to_project(out, name, project, exe):
             subgroups[sub].setItemVisibilityChecked(sub != ZONES_GROUP)
         project.addMapLayer(layer, False)
         node = subgroups[sub].addLayer(layer)
-        node.setItemVisibilityChecked(shown and not (table == "pressure_envelope" and polygons))
+        node.setItemVisibilityChecked(
+            shown and not (table == "pressure_envelope" and polygons)
+        )
         added[table] = layer
     return added
 
 
 def _xml(text):
-    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace('"', "&quot;").replace("'", "&apos;")
+    return (
+        text.replace("&", "&amp;")
+        .replace("<", "&lt;")
+        .replace(">", "&gt;")
+        .replace('"', "&quot;")
+        .replace("'", "&apos;")
+    )
 
 
 def _maplayer(qgs, layer_id):
@@ -89,7 +123,11 @@ def _styled(layer, maplayer_xml):
     """The layer styled as runout.qgs styles it (its renderer, pipe, blend
     mode and conditional styles)."""
     doc = QDomDocument()
-    doc.setContent("<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'><qgis>" + maplayer_xml + "</qgis>")
+    doc.setContent(
+        "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'><qgis>"
+        + maplayer_xml
+        + "</qgis>"
+    )
     element = doc.documentElement().firstChildElement("maplayer")
     layer.readSymbology(element, "", QgsReadWriteContext())
     return layer
@@ -97,12 +135,23 @@ def _styled(layer, maplayer_xml):
 
 def _variables(qgs):
     """runout.qgs's project variables (name -> value)."""
-    names = re.search(r'<variableNames type="QStringList">(.*?)</variableNames>', qgs, re.S)
-    values = re.search(r'<variableValues type="QStringList">(.*?)</variableValues>', qgs, re.S)
+    names = re.search(
+        r'<variableNames type="QStringList">(.*?)</variableNames>', qgs, re.S
+    )
+    values = re.search(
+        r'<variableValues type="QStringList">(.*?)</variableValues>',
+        qgs,
+        re.S,
+    )
     if not names or not values:
         return {}
     value = re.compile(r"<value>(.*?)</value>", re.S)
-    return {html.unescape(n): html.unescape(v) for n, v in zip(value.findall(names.group(1)), value.findall(values.group(1)))}
+    return {
+        html.unescape(n): html.unescape(v)
+        for n, v in zip(
+            value.findall(names.group(1)), value.findall(values.group(1))
+        )
+    }
 
 
 def add_atlas(out, name, project, ids=None):
@@ -130,14 +179,21 @@ def add_atlas(out, name, project, ids=None):
         if not source.startswith("/vsi") and not os.path.isabs(source):
             source = os.path.normpath(os.path.join(out, source))
         layer = _styled(QgsRasterLayer(source, title, "gdal"), element)
-        if run_crs is not None and run_crs.isValid() and not layer.crs().isValid():
+        if (
+            run_crs is not None
+            and run_crs.isValid()
+            and not layer.crs().isValid()
+        ):
             layer.setCrs(run_crs)
         project.addMapLayer(layer, False)
         terrain.addLayer(layer)
         ids[table] = layer.id()
     tables = group.addGroup("Tables")
     tables.setItemVisibilityChecked(False)
-    for table, title in (("runout", "scenarios (table)"), ("atlas_pages", "atlas pages")):
+    for table, title in (
+        ("runout", "scenarios (table)"),
+        ("atlas_pages", "atlas pages"),
+    ):
         layer = _layer(gpkg, table, title)
         if layer is None:
             continue
@@ -149,15 +205,23 @@ def add_atlas(out, name, project, ids=None):
         ids[table] = layer.id()
     text = re.search(r"<Layout .*?</Layout>", qgs, re.S).group(0)
     text = text.replace("./runout.gpkg|layername=", _xml(gpkg) + "|layername=")
-    text = text.replace("@project_folder", "&apos;" + _xml(out.replace("'", "''")) + "&apos;")
+    text = text.replace(
+        "@project_folder", "&apos;" + _xml(out.replace("'", "''")) + "&apos;"
+    )
     # Longest first: runout_runout is the start of runout_runout_lines.
     for table in sorted(ids, key=len, reverse=True):
         for before, after in (('"', '"'), ("&apos;", "&apos;"), (">", "<")):
-            text = text.replace(f"{before}runout_{table}{after}", f"{before}{ids[table]}{after}")
+            text = text.replace(
+                f"{before}runout_{table}{after}",
+                f"{before}{ids[table]}{after}",
+            )
     # The run's time and runout's version are variables of runout.qgs, not
     # of this project: the pages get their values.
     for variable, value in _variables(qgs).items():
-        text = text.replace("@" + variable, "&apos;" + _xml(value.replace("'", "''")) + "&apos;")
+        text = text.replace(
+            "@" + variable,
+            "&apos;" + _xml(value.replace("'", "''")) + "&apos;",
+        )
     doc = QDomDocument()
     doc.setContent(text)
     layout = QgsPrintLayout(project)
@@ -168,4 +232,3 @@ def add_atlas(out, name, project, ids=None):
     layout.setName(title)
     project.layoutManager().addLayout(layout)
     return title
-

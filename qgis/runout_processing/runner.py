@@ -1,17 +1,19 @@
-"""Runs the runout binary with `--progress json` and turns its JSON lines
-into the Processing dialog's progress bar and log."""
+"""Runs the runout binary with `--progress json` (through QProcess, with
+an argument list) and turns its JSON lines into the Processing dialog's
+progress bar and log."""
 
 import json
 import os
 import shlex
-import signal
-import subprocess
-import threading
-import time
 
 from qgis.core import QgsProcessingException
+from qgis.PyQt.QtCore import QProcess
 
 from . import binary
+
+# Milliseconds between looks at the process, the dialog's Cancel and the
+# lines runout wrote.
+TICK_MS = 50
 
 
 def label(event):
@@ -22,75 +24,120 @@ def label(event):
 def run(args, feedback):
     """Runs `args` (a runout command with --progress json). Returns (exit
     code, end event or None, stdout). Cancel in the dialog stops the run
-    with SIGTERM: runout removes its partial folder, --out keeps the previous
-    run, and QgsProcessingException says so."""
+    with SIGTERM: runout removes its partial folder, --out keeps the
+    previous run, and QgsProcessingException says so."""
     feedback.pushCommandInfo(" ".join(shlex.quote(a) for a in args))
-    # On Windows a process of its own group, so that Cancel can send it
-    # CTRL_BREAK (terminate() there would kill it before it tidies up).
-    group = {"creationflags": subprocess.CREATE_NEW_PROCESS_GROUP} if os.name == "nt" else {}
-    with subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, bufsize=1, **group) as proc:
-        return _follow(proc, feedback)
+    proc = QProcess()
+    proc.setProgram(args[0])
+    proc.setArguments(list(args[1:]))
+    proc.start()
+    if not proc.waitForStarted(30000):
+        raise QgsProcessingException(
+            f"cannot start {binary.describe(args[0])}: {proc.errorString()}"
+        )
+    return _follow(proc, args[0], feedback)
 
 
 def _stop(proc):
-    """Asks runout to stop: SIGTERM on Unix, CTRL_BREAK on Windows; runout
-    removes its partial folder either way."""
+    """Asks runout to stop: SIGTERM on Unix, where runout removes its
+    partial folder before it ends. Windows has no such signal for
+    QProcess to send: runout is ended there, and its next run into the
+    same folder removes what this one left beside it (--out keeps the
+    previous run either way)."""
     if os.name == "nt":
-        proc.send_signal(signal.CTRL_BREAK_EVENT)
+        proc.kill()
     else:
         proc.terminate()
 
 
-def _follow(proc, feedback):
-    stopped = threading.Event()
+class _Lines:
+    """Bytes as they come, handed on a whole line at a time."""
 
-    def watch():
-        while proc.poll() is None:
-            if feedback.isCanceled():
-                stopped.set()
-                _stop(proc)
-                return
-            time.sleep(0.05)
+    def __init__(self):
+        self.pending = b""
 
-    threading.Thread(target=watch, daemon=True).start()
-    end, error = None, None
-    for line in proc.stderr:
-        line = line.rstrip("\n")
-        try:
-            event = json.loads(line)
-        except ValueError:
-            if line:
-                feedback.pushInfo(line)
-            continue
-        kind = event.get("event")
-        if kind == "start":
-            scenarios = ", ".join(event.get("scenarios", []))
-            feedback.pushInfo(f"{event['paths']} paths" + (f"; scenarios {scenarios}" if scenarios else ""))
-        elif kind == "progress":
-            total = max(event.get("total", 0), 1)
-            feedback.setProgress(100.0 * event.get("done", 0) / total)
-            feedback.setProgressText(f"{event.get('done')}/{event.get('total')} paths, {event.get('paths_per_second')} paths/s")
-        elif kind == "warning":
-            feedback.pushWarning(event.get("message", ""))
-        elif kind == "note":
-            where = f"{label(event)}: " if "path_id" in event else ""
-            feedback.pushInfo(where + event.get("message", ""))
-        elif kind == "path_error":
-            feedback.reportError(f"{label(event)}: {event.get('message', '')}", False)
-        elif kind == "error":
-            error = event.get("message", "")
-        elif kind == "end":
-            end = event
-        else:
-            feedback.pushInfo(f"{kind}: {event.get('message', '')}")
-    stdout = proc.stdout.read()
-    code = proc.wait()
-    which = binary.describe(proc.args[0])
-    if stopped.is_set():
-        raise QgsProcessingException("cancelled: the run stopped and its partial output was removed; the output folder keeps the previous run")
+    def feed(self, data):
+        self.pending += data
+        *lines, self.pending = self.pending.split(b"\n")
+        return [line.decode("utf-8", "replace") for line in lines]
+
+    def rest(self):
+        last, self.pending = self.pending, b""
+        return [last.decode("utf-8", "replace")] if last else []
+
+
+def _follow(proc, exe, feedback):
+    lines, stdout, stopped = _Lines(), b"", False
+    state = {"end": None, "error": None}
+    while True:
+        running = not proc.waitForFinished(TICK_MS)
+        running = running and proc.state() != QProcess.NotRunning
+        stdout += bytes(proc.readAllStandardOutput())
+        for line in lines.feed(bytes(proc.readAllStandardError())):
+            _event(line, feedback, state)
+        if running and not stopped and feedback.isCanceled():
+            stopped = True
+            _stop(proc)
+        if not running:
+            break
+    for line in lines.rest():
+        _event(line, feedback, state)
+    stdout = stdout.decode("utf-8", "replace")
+    code = proc.exitCode()
+    if proc.exitStatus() == QProcess.CrashExit and not stopped:
+        code = 1
+    which = binary.describe(exe)
+    if stopped:
+        raise QgsProcessingException(
+            "cancelled: the run stopped and its partial output was "
+            "removed; the output folder keeps the previous run"
+        )
     if code == 1:
-        raise QgsProcessingException(f"{error or 'runout failed (exit code 1)'} [ran {which}]" + (f": {stdout.strip()}" if not error and stdout.strip() else ""))
+        error = state["error"]
+        raise QgsProcessingException(
+            f"{error or 'runout failed (exit code 1)'} [ran {which}]"
+            + (f": {stdout.strip()}" if not error and stdout.strip() else "")
+        )
     if stdout.strip():
         feedback.pushInfo(stdout.strip())
-    return code, end, stdout
+    return code, state["end"], stdout
 
+
+def _event(line, feedback, state):
+    """One line of runout's stderr: a JSON event, or text said as is."""
+    line = line.rstrip("\r")
+    try:
+        event = json.loads(line)
+    except ValueError:
+        if line:
+            feedback.pushInfo(line)
+        return
+    kind = event.get("event")
+    if kind == "start":
+        scenarios = ", ".join(event.get("scenarios", []))
+        feedback.pushInfo(
+            f"{event['paths']} paths"
+            + (f"; scenarios {scenarios}" if scenarios else "")
+        )
+    elif kind == "progress":
+        total = max(event.get("total", 0), 1)
+        feedback.setProgress(100.0 * event.get("done", 0) / total)
+        feedback.setProgressText(
+            f"{event.get('done')}/{event.get('total')} paths, "
+            f"{event.get('paths_per_second')} paths/s"
+        )
+    elif kind == "warning":
+        feedback.pushWarning(event.get("message", ""))
+    elif kind == "note":
+        where = f"{label(event)}: " if "path_id" in event else ""
+        feedback.pushInfo(where + event.get("message", ""))
+    elif kind == "path_error":
+        feedback.reportError(
+            f"{label(event)}: {event.get('message', '')}", False
+        )
+    elif kind == "error":
+        state["error"] = event.get("message", "")
+    elif kind == "end":
+        state["end"] = event
+    else:
+        feedback.pushInfo(f"{kind}: {event.get('message', '')}")

@@ -139,8 +139,13 @@ pub struct QgisPluginArgs {
     /// Pack this runout executable and its data folder into the zip
     /// (bundled build only), as runout_processing-PLATFORM.zip: the
     /// plugin then runs it with nothing else installed.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "local")]
     pub with_binary: bool,
+    /// A zip to install from ZIP on one's own machines, also while
+    /// Cargo.toml's addresses (homepage, repository, the author's email)
+    /// are not yet the project's: not the official repository's form.
+    #[arg(long)]
+    pub local: bool,
 }
 
 /// Writes a folder that runs anywhere on this platform with nothing
@@ -176,9 +181,20 @@ pub fn dist(args: DistArgs) -> Result<u8, FatalError> {
 
 /// `runout qgis-plugin`.
 pub fn qgis_plugin(args: QgisPluginArgs) -> Result<u8, FatalError> {
-    let path = crate::app::qgis_plugin::write_zip(&args.out, args.with_binary).map_err(FatalError::Package)?;
+    use crate::app::qgis_plugin::Form;
+    let form = match (args.with_binary, args.local) {
+        (true, _) => Form::WithBinary,
+        (false, true) => Form::Local,
+        (false, false) => Form::Repository,
+    };
+    let path = crate::app::qgis_plugin::write_zip(&args.out, form).map_err(FatalError::Package)?;
+    let which = match form {
+        Form::Repository => "the official plugin repository's form (pure Python; runout installed apart)",
+        Form::Local => "pure Python, to install from ZIP (not the repository's form: its metadata's addresses are Cargo.toml's as they are)",
+        Form::WithBinary => "with this runout inside, to install from ZIP where nothing else may be installed (not the repository's form, which refuses binaries)",
+    };
     println!(
-        "wrote {}: in QGIS, Plugins > Manage and Install Plugins > Install from ZIP; the algorithms are in the Processing Toolbox under runout",
+        "wrote {} ({which}): in QGIS, Plugins > Manage and Install Plugins > Install from ZIP; the algorithms are in the Processing Toolbox under runout",
         path.display()
     );
     Ok(exit::COMPLETE)

@@ -11,6 +11,7 @@ pub mod fit;
 pub mod inputs;
 pub mod job;
 pub mod merge;
+pub mod plugin_metadata;
 pub mod progress;
 pub mod qgis_plugin;
 pub mod ranges;

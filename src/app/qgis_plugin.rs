@@ -39,14 +39,43 @@ pub fn binary_folder(platform: &str) -> String {
     format!("bin/{platform}")
 }
 
+/// The project's licence texts, packed as the plugin's LICENSE files (the
+/// official repository requires one).
+const LICENSES: [(&str, &[u8]); 2] =
+    [("LICENSE", include_bytes!("../../LICENSE-MIT")), ("LICENSE-APACHE", include_bytes!("../../LICENSE-APACHE"))];
+
+/// Which zip to write.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Form {
+    /// The official plugin repository's form: pure Python, its metadata
+    /// complete; refused while Cargo.toml's fields are placeholders.
+    Repository,
+    /// The same zip for Install from ZIP on one's own machines, whatever
+    /// the metadata's fields.
+    Local,
+    /// With this runout and its data inside (bundled build only), for
+    /// machines where nothing may be installed: not the repository's form,
+    /// which refuses binaries.
+    WithBinary,
+}
+
 /// Writes `runout_processing.zip` into `dir` (made if missing) and returns
-/// its path. The same binary writes the same bytes (fixed times). With
-/// `with_binary` (bundled build only) the zip is
+/// its path. The same binary writes the same bytes (fixed times). In the
+/// form `WithBinary` (bundled build only) the zip is
 /// `runout_processing-PLATFORM.zip` and also holds this executable and its
 /// data folder, which the plugin runs when its setting names no other.
-pub fn write_zip(dir: &Path, with_binary: bool) -> Result<std::path::PathBuf, String> {
+pub fn write_zip(dir: &Path, form: Form) -> Result<std::path::PathBuf, String> {
     use crate::io::gdal_env;
     let words = |e: std::io::Error| crate::io::words::io_words(&e);
+    let with_binary = form == Form::WithBinary;
+    let package = crate::app::plugin_metadata::Package::of_this_build();
+    let placeholders = package.placeholders();
+    if form == Form::Repository && !placeholders.is_empty() {
+        return Err(format!(
+            "the official QGIS plugin repository's form needs working addresses, and {}: set them in Cargo.toml's [package] and build again, or give --local for a zip to install from ZIP on your own machines",
+            placeholders.join(", ")
+        ));
+    }
     if with_binary && !gdal_env::BUNDLED {
         return Err("--with-binary packs a binary that runs with nothing else installed, and this runout links the system's GDAL: \
                     build with `cargo build --release --features bundled` and run its `runout qgis-plugin --with-binary`"
@@ -64,11 +93,24 @@ pub fn write_zip(dir: &Path, with_binary: bool) -> Result<std::path::PathBuf, St
     };
     // Written aside and moved into place whole: never through a link
     // named like the zip, never half a zip where the old one was.
-    crate::io::output::whole::write_whole(&path, |file| pack(file, &path, exe.as_deref(), &platform))
+    let metadata = package.metadata(&String::from_utf8_lossy(metadata_template()));
+    crate::io::output::whole::write_whole(&path, |file| pack(file, &path, &metadata, exe.as_deref(), &platform))
 }
 
-/// The plugin's files (and the binary with its data) zipped into `file`.
-fn pack(file: &mut std::fs::File, path: &Path, exe: Option<&[u8]>, platform: &str) -> Result<(), String> {
+/// qgis/runout_processing/metadata.txt: the plugin's own keys.
+fn metadata_template() -> &'static [u8] {
+    FILES.iter().find(|(n, _)| *n == "metadata.txt").map_or(&[][..], |(_, b)| b)
+}
+
+/// The plugin's files, its metadata and licences (and the binary with its
+/// data) zipped into `file`.
+fn pack(
+    file: &mut std::fs::File,
+    path: &Path,
+    metadata: &str,
+    exe: Option<&[u8]>,
+    platform: &str,
+) -> Result<(), String> {
     use crate::io::gdal_env;
     let words = |e: std::io::Error| crate::io::words::io_words(&e);
     let mut zip = zip::ZipWriter::new(file);
@@ -82,6 +124,10 @@ fn pack(file: &mut std::fs::File, path: &Path, exe: Option<&[u8]>, platform: &st
     };
     zip.add_directory(format!("{FOLDER}/"), options.unix_permissions(0o755)).map_err(failed)?;
     for (name, bytes) in FILES {
+        zip.start_file(format!("{FOLDER}/{name}"), options).map_err(failed)?;
+        write(&mut zip, if *name == "metadata.txt" { metadata.as_bytes() } else { bytes })?;
+    }
+    for (name, bytes) in LICENSES {
         zip.start_file(format!("{FOLDER}/{name}"), options).map_err(failed)?;
         write(&mut zip, bytes)?;
     }
@@ -121,20 +167,35 @@ mod tests {
         let mut packed: Vec<String> = FILES.iter().map(|(n, _)| n.to_string()).collect();
         packed.sort();
         assert_eq!(packed, on_disk);
-        let metadata = std::str::from_utf8(FILES.iter().find(|(n, _)| *n == "metadata.txt").unwrap().1).unwrap();
-        assert!(metadata.contains(&format!("version={}", env!("CARGO_PKG_VERSION"))), "{metadata}");
         let dir = tempfile::tempdir().unwrap();
-        let a = std::fs::read(write_zip(dir.path(), false).unwrap()).unwrap();
-        let b = std::fs::read(write_zip(&dir.path().join("again"), false).unwrap()).unwrap();
+        let a = std::fs::read(write_zip(dir.path(), Form::Local).unwrap()).unwrap();
+        let b = std::fs::read(write_zip(&dir.path().join("again"), Form::Local).unwrap()).unwrap();
         assert!(a == b, "the same bytes each time");
         let mut archive = zip::ZipArchive::new(std::io::Cursor::new(a)).unwrap();
-        assert_eq!(archive.len(), FILES.len() + 1);
-        let mut text = String::new();
-        std::io::Read::read_to_string(&mut archive.by_name("runout_processing/runner.py").unwrap(), &mut text).unwrap();
-        assert!(text.contains("--progress json"));
+        // The files, the licences and the folder.
+        assert_eq!(archive.len(), FILES.len() + LICENSES.len() + 1);
+        let read = |archive: &mut zip::ZipArchive<std::io::Cursor<Vec<u8>>>, name: &str| {
+            let mut text = String::new();
+            std::io::Read::read_to_string(&mut archive.by_name(&format!("{FOLDER}/{name}")).unwrap(), &mut text)
+                .unwrap();
+            text
+        };
+        assert!(read(&mut archive, "runner.py").contains("--progress json"));
+        assert!(read(&mut archive, "LICENSE").starts_with("MIT License"));
+        // The metadata's version is Cargo.toml's, written once.
+        let metadata = read(&mut archive, "metadata.txt");
+        assert_eq!(metadata.matches(&format!("\nversion={}\n", env!("CARGO_PKG_VERSION"))).count(), 1, "{metadata}");
+        assert!(metadata.contains("\nicon=icon.svg\n") && metadata.contains("\nexperimental=True\n"), "{metadata}");
+        // While Cargo.toml's addresses are placeholders, the repository's
+        // form is refused, naming them.
+        let package = crate::app::plugin_metadata::Package::of_this_build();
+        if !package.placeholders().is_empty() {
+            let e = write_zip(dir.path(), Form::Repository).unwrap_err();
+            assert!(e.contains("package.repository") && e.contains("--local"), "{e}");
+        }
         // Only the bundled build packs itself.
         if !crate::io::gdal_env::BUNDLED {
-            let e = write_zip(dir.path(), true).unwrap_err();
+            let e = write_zip(dir.path(), Form::WithBinary).unwrap_err();
             assert!(e.contains("--features bundled"), "{e}");
         }
     }

@@ -297,7 +297,7 @@ fn the_plugins_zip_is_never_written_through_a_link() {
     let dir = tempfile::tempdir().unwrap();
     let plugin = |out: &Path| {
         let o = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
-            .args(["qgis-plugin", "--out"])
+            .args(["qgis-plugin", "--local", "--out"])
             .arg(out)
             .output()
             .unwrap();
