@@ -27,6 +27,27 @@ pub fn why_writing_fails(dir: &std::path::Path) -> Option<String> {
     written.err().map(|e| io_words(&e))
 }
 
+/// The bytes free to an unprivileged writer in the file system of `dir`
+/// (Unix: statvfs); None where it cannot tell (elsewhere, or on error).
+pub fn free_bytes(dir: &std::path::Path) -> Option<u64> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::ffi::OsStrExt;
+        let c = std::ffi::CString::new(dir.as_os_str().as_bytes()).ok()?;
+        let mut st: libc::statvfs = unsafe { std::mem::zeroed() };
+        // SAFETY: a valid C string and a zeroed struct for the call to fill.
+        if unsafe { libc::statvfs(c.as_ptr(), &mut st) } != 0 {
+            return None;
+        }
+        Some(st.f_bavail as u64 * st.f_frsize as u64)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = dir;
+        None
+    }
+}
+
 /// What `gdal_words` says where GDAL said nothing.
 pub const NO_REASON: &str = "no reason given";
 

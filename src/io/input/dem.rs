@@ -466,6 +466,19 @@ fn tiled_copy(ds: &Dataset, path: &str) -> Result<(String, tempfile::TempDir), I
     };
     let dir = tempfile::Builder::new().prefix("runout-dem-").tempdir().map_err(|e| failed(format!(" ({e})")))?;
     let copy = dir.path().join("dem.tif");
+    // The room the copy needs, checked first: a write error is not always
+    // said in words (the bundled build's libtiff prints its "No space
+    // left" past GDAL).
+    let (cols, rows) = ds.raster_size();
+    let cell_bytes = ds.rasterband(1).map_or(8, |b| b.band_type().bytes().max(1));
+    let needed = (cols.div_ceil(TILE) * rows.div_ceil(TILE) * TILE * TILE) as u64 * cell_bytes as u64;
+    if let Some(free) = crate::io::words::free_bytes(dir.path()).filter(|&free| free < needed) {
+        return Err(failed(format!(
+            " (the disk is full: the copy needs {:.1} MB and the folder has {:.1} MB free)",
+            needed as f64 / 1e6,
+            free as f64 / 1e6
+        )));
+    }
     let driver = gdal::DriverManager::get_driver_by_name("GTiff").map_err(|e| failed(super::gdal_reason(&e)))?;
     let options = gdal::raster::RasterCreationOptions::from_iter([
         "TILED=YES".to_string(),
