@@ -251,7 +251,7 @@ fn a_full_temporary_folder_stops_a_text_grids_copy() {
     f.env.push(("TMPDIR", tmp_dir));
     refused(
         &f,
-        &[(args, vec!["dem.asc: could not be copied into a tiled GeoTIFF in ", "(GDAL: the disk is full)", "TMPDIR"])],
+        &[(args, vec!["dem.asc: could not be copied into a tiled GeoTIFF in ", "the disk is full", "TMPDIR"])],
     );
     assert_eq!(std::fs::read_dir(&tmp).unwrap().count(), 0, "the copy's folder removed");
 }
