@@ -5,7 +5,7 @@
 use crate::io::input::dem::{DemInfo, DemReader};
 use crate::io::input::paths::VectorFeature;
 use crate::outcome::PathError;
-use crate::science::profile::{stations, Elevation, Profile, ProfileError};
+use crate::science::profile::{stations, Elevation, Profile, ProfileError, SampleError};
 use geo::Coord;
 
 /// Most profile points a path may have: a bound on what one path can
@@ -136,10 +136,16 @@ pub fn on_terrain(f: &VectorFeature, reader: &DemReader, ds: f64, extend_m: f64)
     let grid =
         reader.grid_for(needed_points(&line, &forward, ds, extend_m)).map_err(PathError::Dem).map_err(on_the_line)?;
     let length = crate::science::profile::length(&line);
-    let z_end = |at: Coord<f64>, x_m: f64| {
-        grid.elevation(at).map_err(|error| PathError::from(ProfileError::Sample { error, at, x_m }))
+    // An end on a hole is named as the end it is: a distance "along the
+    // path" would be from an end that may not be its top.
+    let z_end = |at: Coord<f64>, x_m: f64, end: &str| {
+        grid.elevation(at).map_err(|error| match error {
+            SampleError::NoData => PathError::EndInHole { end: end.into(), x: at.x, y: at.y },
+            error => PathError::from(ProfileError::Sample { error, at, x_m }),
+        })
     };
-    let ends = z_end(line[0], 0.0).and_then(|first| Ok((first, z_end(*line.last().unwrap(), length)?)));
+    let ends =
+        z_end(line[0], 0.0, "first").and_then(|first| Ok((first, z_end(*line.last().unwrap(), length, "last")?)));
     let (z_first, z_last) = ends.map_err(on_the_line)?;
     let reversed = z_first < z_last;
     if reversed {

@@ -85,6 +85,10 @@ pub enum PathError {
     Winding { length_m: f64, straight_m: f64 },
     #[error("cannot read the DEM: {0}")]
     Dem(String),
+    /// An end of the line, as drawn, on a hole of the DEM: which end is
+    /// the top is not known yet, so no distance from it can be given.
+    #[error("DEM has nodata under the path's {end} vertex as drawn, at ({}, {}): fill the DEM's holes or redraw the path", at(*x, 1), at(*y, 1))]
+    EndInHole { end: String, x: f64, y: f64 },
     #[error("no tile of the DEM {tiles} covers ({}, {}), {x_m:.0} m along the path: a tile is missing there", at(*x, 1), at(*y, 1))]
     MissingTile { tiles: String, x: f64, y: f64, x_m: f64 },
     #[error(transparent)]

@@ -249,10 +249,7 @@ fn a_full_temporary_folder_stops_a_text_grids_copy() {
     // The copy needs about 1 MB: 2 tiles of 256 x 256 cells of 8 bytes.
     let tmp_dir: &'static str = Box::leak(s(&tmp).to_string().into_boxed_str());
     f.env.push(("TMPDIR", tmp_dir));
-    refused(
-        &f,
-        &[(args, vec!["dem.asc: could not be copied into a tiled GeoTIFF in ", "the disk is full", "TMPDIR"])],
-    );
+    refused(&f, &[(args, vec!["dem.asc: could not be copied into a tiled GeoTIFF in ", "the disk is full", "TMPDIR"])]);
     assert_eq!(std::fs::read_dir(&tmp).unwrap().count(), 0, "the copy's folder removed");
 }
 
@@ -697,4 +694,28 @@ fn a_vast_number_is_shown_short_in_a_paths_status() {
     }
     assert!(paths[0]["status"].contains("beta_x_m = -1e308 must be more than 0 m"), "{}", paths[0]["status"]);
     assert!(!r.stderr.contains(&"0".repeat(20)), "{}", r.stderr);
+}
+
+/// A path whose drawn end lies on a DEM hole: which end is its top is not
+/// known then, so the message names the end, not a distance "along the
+/// path" from an end that may be its foot (a path drawn uphill, 2.3 km,
+/// its top on the hole, was said to have nodata "2280 m along" it).
+#[test]
+fn a_hole_at_a_paths_end_is_named_by_the_end() {
+    let f = Fixture::new();
+    // The fixture's slope with a hole of 30 m round (40, 60) near its top.
+    write_dem(&f.p("holed.tif"), &DemSpec { rows: 200, ..DemSpec::default() }, |u, v| {
+        if (u - 40.0).abs() < 15.0 && (v - 60.0).abs() < 15.0 {
+            -9999.0
+        } else {
+            2000.0 - T30 * u.min(1000.0)
+        }
+    });
+    // Drawn uphill, from the foot to the hole at the top.
+    write_lines(&f.p("uphill.gpkg"), Some(EPSG), &[line("up", &[(2300.0, 60.0), (40.0, 60.0)])]);
+    let r = f.run_in("out", &["--dem".into(), f.s("holed.tif"), "--paths".into(), f.s("uphill.gpkg")]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let status = read_csv(&f.p("out/paths.csv"))[0]["status"].clone();
+    assert!(status.starts_with("DEM has nodata under the path's last vertex as drawn, at ("), "{status}");
+    assert!(!status.contains("m along"), "{status}");
 }
