@@ -96,7 +96,11 @@ fn no_leftovers_within(parent: &Path, secs: u64) {
     while !stray().is_empty() && started.elapsed().as_secs() < secs {
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
-    assert!(stray().is_empty(), "left beside --out after {secs} s: {:?}", stray());
+    let inside: Vec<String> = stray()
+        .iter()
+        .flat_map(|d| files_in(&parent.join(d), &[]).into_iter().map(move |(n, _)| format!("{d}/{n}")))
+        .collect();
+    assert!(stray().is_empty(), "left beside --out after {secs} s: {:?}, holding {inside:?}", stray());
 }
 
 /// Nothing of runout's but `--out` itself and its lock beside it.

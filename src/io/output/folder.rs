@@ -158,15 +158,30 @@ fn removed_by_a_process_of_its_own(doomed: &Path) -> bool {
         if portable_fallbacks_forced() {
             return false;
         }
-        Command::new("rm")
-            .arg("-rf")
-            .arg("--")
-            .arg(doomed)
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .is_ok()
+        let rm = || {
+            Command::new("rm")
+                .arg("-rf")
+                .arg("--")
+                .arg(doomed)
+                .stdin(Stdio::null())
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+        };
+        let Ok(mut first) = rm() else { return false };
+        // Most partial folders are gone in a moment: waited for that long.
+        // An rm that failed because a writer still added a file is run
+        // again, to finish once this process (and its writers) has ended.
+        let started = std::time::Instant::now();
+        while started.elapsed() < std::time::Duration::from_secs(1) {
+            match first.try_wait() {
+                Ok(Some(status)) if status.success() && !doomed.exists() => return true,
+                Ok(Some(_)) => return rm().is_ok(),
+                Ok(None) => std::thread::sleep(std::time::Duration::from_millis(10)),
+                Err(_) => return true,
+            }
+        }
+        true
     }
     #[cfg(not(unix))]
     {
