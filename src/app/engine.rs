@@ -442,7 +442,20 @@ fn in_a_gap(error: PathError, dem: &DemInfo) -> PathError {
         (PathError::Profile(ProfileError::Sample { error: SampleError::NoData, at, x_m }), Some(tiles))
             if !tiles.covers(*at) =>
         {
-            PathError::MissingTile { tiles: tiles.source.clone(), x: at.x, y: at.y, x_m: *x_m }
+            PathError::MissingTile {
+                tiles: tiles.source.clone(),
+                x: at.x,
+                y: at.y,
+                along: format!("{x_m:.0} m along the path"),
+            }
+        }
+        (PathError::EndInHole { end, x, y }, Some(tiles)) if !tiles.covers(Coord { x: *x, y: *y }) => {
+            PathError::MissingTile {
+                tiles: tiles.source.clone(),
+                x: *x,
+                y: *y,
+                along: format!("the path's {end} vertex as drawn"),
+            }
         }
         _ => error,
     }

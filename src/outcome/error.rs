@@ -89,8 +89,10 @@ pub enum PathError {
     /// the top is not known yet, so no distance from it can be given.
     #[error("DEM has nodata under the path's {end} vertex as drawn, at ({}, {}): fill the DEM's holes or redraw the path", at(*x, 1), at(*y, 1))]
     EndInHole { end: String, x: f64, y: f64 },
-    #[error("no tile of the DEM {tiles} covers ({}, {}), {x_m:.0} m along the path: a tile is missing there", at(*x, 1), at(*y, 1))]
-    MissingTile { tiles: String, x: f64, y: f64, x_m: f64 },
+    /// `along`: where on the path, in words ("140 m along the path", "the
+    /// path's first vertex as drawn").
+    #[error("no tile of the DEM {tiles} covers ({}, {}), {along}: a tile is missing there", at(*x, 1), at(*y, 1))]
+    MissingTile { tiles: String, x: f64, y: f64, along: String },
     #[error(transparent)]
     Profile(#[from] ProfileError),
     #[error(transparent)]

@@ -103,6 +103,28 @@ fn no_leftovers_within(parent: &Path, secs: u64) {
     assert!(stray().is_empty(), "left beside --out after {secs} s: {:?}, holding {inside:?}", stray());
 }
 
+/// A tmpfs of `size` (mount's "1200k", "64m") mounted at the new folder
+/// `dir`, unmounted when the guard goes (the tests run as root, as CI does).
+struct Tmpfs(PathBuf);
+
+impl Tmpfs {
+    fn mount(dir: &Path, size: &str) -> Tmpfs {
+        std::fs::create_dir(dir).unwrap();
+        let mounted = std::process::Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs", s(dir)])
+            .status()
+            .is_ok_and(|st| st.success());
+        assert!(mounted, "this test mounts a small tmpfs and needs root");
+        Tmpfs(dir.to_path_buf())
+    }
+}
+
+impl Drop for Tmpfs {
+    fn drop(&mut self) {
+        let _ = std::process::Command::new("umount").arg(&self.0).status();
+    }
+}
+
 /// Nothing of runout's but `--out` itself and its lock beside it.
 fn no_leftovers(parent: &Path) {
     let hidden: Vec<String> = std::fs::read_dir(parent)
@@ -522,20 +544,7 @@ fn a_full_disk_is_said_in_words_and_keeps_the_previous_run() {
     }
     let f = Fixture::new();
     let disk = f.p("disk");
-    std::fs::create_dir(&disk).unwrap();
-    let mounted = std::process::Command::new("mount")
-        .args(["-t", "tmpfs", "-o", "size=1200k", "tmpfs", s(&disk)])
-        .status()
-        .map(|st| st.success())
-        .unwrap_or(false);
-    assert!(mounted, "this test mounts a small tmpfs and needs root");
-    struct Unmount(PathBuf);
-    impl Drop for Unmount {
-        fn drop(&mut self) {
-            let _ = std::process::Command::new("umount").arg(&self.0).status();
-        }
-    }
-    let _guard = Unmount(disk.clone());
+    let _guard = Tmpfs::mount(&disk, "1200k");
     let small = f.run_in("disk/out", &with(&f.base(), &["--p", "0.5", "--plots", "false"]));
     assert_eq!(small.code, 0, "{}", small.stderr);
     let before = snapshot(&disk.join("out"));
@@ -838,19 +847,7 @@ fn an_out_at_a_mount_point_is_refused_with_the_sub_folder_to_use() {
     }
     let f = Fixture::new();
     let volume = f.p("volume");
-    std::fs::create_dir(&volume).unwrap();
-    let mounted = std::process::Command::new("mount")
-        .args(["-t", "tmpfs", "-o", "size=64m", "tmpfs", s(&volume)])
-        .status()
-        .is_ok_and(|st| st.success());
-    assert!(mounted, "mount a tmpfs");
-    struct Unmount(PathBuf);
-    impl Drop for Unmount {
-        fn drop(&mut self) {
-            let _ = std::process::Command::new("umount").arg(&self.0).status();
-        }
-    }
-    let _guard = Unmount(volume.clone());
+    let _guard = Tmpfs::mount(&volume, "64m");
     let r = f.run_in("volume", &f.base());
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(r.stderr.contains("is a mount point") && r.stderr.contains("volume/run"), "{}", r.stderr);

@@ -29,18 +29,32 @@ fn fit_json(u: &str, b: &str, resampled: &[(&str, &str)]) -> String {
 /// Runs each case into `out` over a good run: exit 1, every word in the
 /// message, the previous run whole, nothing left beside it.
 fn refused(f: &Fixture, cases: &[(Vec<String>, Vec<&str>)]) {
+    checked(f, cases, false)
+}
+
+/// As `refused`, for ranges whose fault may be each path's own (a region's
+/// range file): exit 1 with the words, or exit 2 with them in paths.csv.
+fn refused_or_each_path(f: &Fixture, cases: &[(Vec<String>, Vec<&str>)]) {
+    checked(f, cases, true)
+}
+
+fn checked(f: &Fixture, cases: &[(Vec<String>, Vec<&str>)], or_each_path: bool) {
     let good = f.run_in("out", &f.base());
     assert_eq!(good.code, 0, "{}", good.stderr);
     let before = snapshot(&f.p("out"));
     for (args, words) in cases {
         let r = f.run_in("out", args);
-        assert_eq!(r.code, 1, "{args:?}: exit 1\n{}", r.stderr);
+        assert!(r.code == 1 || or_each_path && r.code == 2, "{args:?}: exit 1\n{}", r.stderr);
         for w in words {
-            assert!(r.stderr.contains(w), "{args:?}: stderr lacks '{w}':\n{}", r.stderr);
+            assert!(r.stderr.contains(w), "{args:?}: exit {}, stderr lacks '{w}':\n{}", r.code, r.stderr);
         }
-        assert!(!r.stderr.contains("panicked"), "{}", r.stderr);
+        for raw in ["panicked", "hGeom", "Invalid coordinate", "CPL error class"] {
+            assert!(!r.stderr.contains(raw), "{args:?}: {raw}: {}", r.stderr);
+        }
         assert!(!r.stderr.contains(&"0".repeat(20)), "{args:?}: a number of hundreds of digits: {}", r.stderr);
-        assert_eq!(snapshot(&f.p("out")), before, "{args:?}: the previous run is not whole");
+        if r.code == 1 {
+            assert_eq!(snapshot(&f.p("out")), before, "{args:?}: the previous run is not whole");
+        }
     }
     no_leftovers(f.dir.path());
 }
@@ -230,19 +244,7 @@ fn a_full_temporary_folder_stops_a_text_grids_copy() {
     }
     let mut f = Fixture::new();
     let tmp = f.p("tmp");
-    std::fs::create_dir(&tmp).unwrap();
-    let mounted = std::process::Command::new("mount")
-        .args(["-t", "tmpfs", "-o", "size=300k", "tmpfs", s(&tmp)])
-        .status()
-        .is_ok_and(|st| st.success());
-    assert!(mounted, "this test mounts a small tmpfs and needs root");
-    struct Unmount(PathBuf);
-    impl Drop for Unmount {
-        fn drop(&mut self) {
-            let _ = std::process::Command::new("umount").arg(&self.0).status();
-        }
-    }
-    let _guard = Unmount(tmp.clone());
+    let _guard = super::Tmpfs::mount(&tmp, "300k");
     let dem = ascii_grid(&f, "dem.asc", |t| t);
     let args =
         vec!["--dem".into(), dem, "--dem-crs".into(), format!("EPSG:{EPSG}"), "--paths".into(), f.s("paths.gpkg")];
@@ -555,32 +557,6 @@ fn a_ranges_layer_is_checked_as_a_paths_layer_is() {
         assert!(args.len() == 6);
     }
     refused_or_each_path(&f, &cases);
-}
-
-/// As `refused`, for ranges whose fault may be each path's own (a region's
-/// range file): exit 1 with the words, or exit 2 with them in paths.csv.
-fn refused_or_each_path(f: &Fixture, cases: &[(Vec<String>, Vec<&str>)]) {
-    let good = f.run_in("out", &f.base());
-    assert_eq!(good.code, 0, "{}", good.stderr);
-    let before = snapshot(&f.p("out"));
-    for (args, words) in cases {
-        let r = f.run_in("out", args);
-        for w in words {
-            assert!(r.stderr.contains(w), "{args:?}: exit {}, stderr lacks '{w}':\n{}", r.code, r.stderr);
-        }
-        assert!(
-            !r.stderr.contains("hGeom") && !r.stderr.contains("Invalid coordinate") && !r.stderr.contains("panicked"),
-            "{}",
-            r.stderr
-        );
-        assert!(!r.stderr.contains(&"0".repeat(20)), "a number of hundreds of digits: {}", r.stderr);
-        if r.code == 1 {
-            assert_eq!(snapshot(&f.p("out")), before, "{args:?}: the previous run is not whole");
-        } else {
-            assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
-        }
-    }
-    no_leftovers(f.dir.path());
 }
 
 /// A server on loopback that answers every connection with `reply` (none:
