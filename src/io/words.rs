@@ -20,11 +20,17 @@ pub fn io_words(e: &std::io::Error) -> String {
 /// writer whose own words do not say (libtiff may print "No space left"
 /// past GDAL, straight to stderr).
 pub fn why_writing_fails(dir: &std::path::Path) -> Option<String> {
+    probe_write(dir).err().map(|e| io_words(&e))
+}
+
+/// Writes 64 KiB into a probe file in `dir`, synced, and removes it: the
+/// error, where writing there fails.
+pub fn probe_write(dir: &std::path::Path) -> std::io::Result<()> {
     use std::io::Write;
     let probe = dir.join(format!(".runout-probe-{}", std::process::id()));
     let written = std::fs::File::create(&probe).and_then(|mut f| f.write_all(&[0u8; 65536]).and_then(|_| f.sync_all()));
     let _ = std::fs::remove_file(&probe);
-    written.err().map(|e| io_words(&e))
+    written
 }
 
 /// The bytes free to an unprivileged writer in the file system of `dir`

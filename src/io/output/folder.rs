@@ -221,10 +221,7 @@ pub fn diagnose(dir: &Path, what: &WriteError) -> WriteError {
     if text.contains("disk is full") || text.contains("No space left") {
         return WriteError::Disk("the disk is full".into());
     }
-    let probe = dir.join(".runout-probe");
-    let written = File::create(&probe).and_then(|mut f| f.write_all(&[0u8; 65536]).and_then(|_| f.sync_all()));
-    let _ = fs::remove_file(&probe);
-    match written {
+    match crate::io::words::probe_write(dir) {
         Err(e) => e.into(),
         Ok(()) => what.clone(),
     }
