@@ -62,6 +62,9 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
         .arg(&work)
         .env("QT_QPA_PLATFORM", "offscreen")
         .env("XDG_RUNTIME_DIR", &work)
+        // A user folder of QGIS's Python of the test's own: no runout
+        // package the machine's user installed is found there.
+        .env("PYTHONUSERBASE", work.join("user"))
         .output()
         .unwrap();
     let text = std::fs::read_to_string(work.join("check.json"))
@@ -267,7 +270,8 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
 
     let missing = c["missing"]["error"].as_str().unwrap();
     assert!(
-        missing.contains("runout was not found on PATH")
+        missing.contains("runout was not found (not set in the Processing options, not in QGIS's Python, not on PATH)")
+            && missing.contains("Plugins > runout > Install runout...")
             && missing.contains("Processing > Options > Providers > runout"),
         "{missing}"
     );
@@ -285,7 +289,7 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     assert!(job.contains("ranges = ") && job.contains("ranges_layer = \"ranges\""), "{job}");
     let old = c["old"]["error"].as_str().unwrap();
     assert!(
-        old.contains("is runout 0.0.9; this plugin needs 0.1.0 or later") && old.contains("cargo install"),
+        old.contains("is runout 0.0.9; this plugin needs 0.1.0 or later") && old.contains("pip install runout"),
         "{old}"
     );
     // The message names which binary it ran, and where it came from.

@@ -13,16 +13,19 @@ from qgis.PyQt.QtCore import QProcess
 
 from processing.core.ProcessingConfig import ProcessingConfig
 
+from . import install
+
 SETTING = "RUNOUT_BINARY"
 # --progress json and `ranges --json` came with 0.1.0.
 MIN_VERSION = (0, 1, 0)
 INSTALL = (
-    "install runout (its bundled build's `runout dist`, or "
-    "`cargo install --path .` in its source folder) and put it on PATH, "
-    "or set its path in Processing > Options > Providers > runout; where "
-    "nothing may be installed, use the plugin's zip that carries the "
-    "binary (runout_processing-PLATFORM.zip, made by "
-    "`runout qgis-plugin --with-binary`)"
+    "install it into QGIS's Python with Plugins > runout > Install "
+    "runout... (pip, from PyPI or from a folder of wheels), or install it "
+    "yourself (`pip install runout`, or its bundled build's `runout "
+    "dist`) and put it on PATH or set its path in Processing > Options > "
+    "Providers > runout; where nothing may be installed, use the "
+    "plugin's zip that carries the binary (runout_processing-PLATFORM.zip,"
+    " made by `runout qgis-plugin --with-binary`)"
 )
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -81,6 +84,8 @@ def describe(path):
         return f"the runout set in the Processing options ({path})"
     if packed() and os.path.abspath(packed()) == same:
         return f"the plugin's own runout ({path})"
+    if install.installed() and os.path.abspath(install.installed()) == same:
+        return f"the runout package in QGIS's Python ({path})"
     return f"runout from PATH ({path})"
 
 
@@ -89,14 +94,24 @@ def configured():
     return value.strip() if isinstance(value, str) else ""
 
 
+def locate():
+    """The runout executable to run, unchecked, or None: the one the
+    setting names, else the plugin's own (the zip with a binary), else
+    the one the runout package installed into QGIS's Python, else the
+    one on PATH."""
+    return (configured() or packed() or install.installed()
+            or shutil.which("runout"))
+
+
 def find():
-    """The runout executable to run, checked: the one the setting names,
-    else the plugin's own, else the one on PATH. QgsProcessingException
-    saying what to do when there is none or it is too old."""
-    path = configured() or packed() or shutil.which("runout")
+    """The runout executable to run (`locate`), checked.
+    QgsProcessingException saying what to do when there is none or it is
+    too old."""
+    path = locate()
     if not path:
         raise QgsProcessingException(
-            f"runout was not found on PATH: {INSTALL}"
+            "runout was not found (not set in the Processing options, not "
+            f"in QGIS's Python, not on PATH): {INSTALL}"
         )
     try:
         code, said, _ = output([path, "--version"])

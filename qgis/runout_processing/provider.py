@@ -1,5 +1,5 @@
-"""The runout Processing provider: its algorithms and its one setting, the
-runout executable."""
+"""The runout Processing provider: its algorithms and its settings, the
+runout executable and the folder of wheels to install it from."""
 
 import os
 
@@ -8,7 +8,7 @@ from qgis.PyQt.QtGui import QIcon
 
 from processing.core.ProcessingConfig import ProcessingConfig, Setting
 
-from . import binary
+from . import binary, install
 from .fit_algorithm import RunoutFitAlgorithm
 from .run_algorithm import RunoutRunAlgorithm
 
@@ -37,12 +37,22 @@ class RunoutProvider(QgsProcessingProvider):
                 valuetype=Setting.FILE,
             )
         )
+        ProcessingConfig.addSetting(
+            Setting(
+                self.name(),
+                install.WHEELS_SETTING,
+                "Folder of runout wheels to install from (empty: PyPI)",
+                "",
+                valuetype=Setting.FOLDER,
+            )
+        )
         ProcessingConfig.readSettings()
         self.refreshAlgorithms()
         return True
 
     def unload(self):
         ProcessingConfig.removeSetting(binary.SETTING)
+        ProcessingConfig.removeSetting(install.WHEELS_SETTING)
 
     def loadAlgorithms(self):  # noqa: N802
         self.addAlgorithm(RunoutRunAlgorithm())

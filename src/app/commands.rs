@@ -156,6 +156,18 @@ pub struct DistArgs {
     /// Folder to write into (made if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// `folder`: the executable with its data beside it, to copy anywhere;
+    /// `wheel-data`: only the data, as a Python wheel's `data/` folder
+    /// (`data/share/runout/`), for `bash .ci/wheel`.
+    #[arg(long, value_enum, default_value_t = Layout::Folder)]
+    pub layout: Layout,
+}
+
+/// `runout dist --layout`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum Layout {
+    Folder,
+    WheelData,
 }
 
 /// `runout ranges`.
@@ -170,12 +182,23 @@ pub fn ranges(args: RangesArgs) -> Result<u8, FatalError> {
 
 /// `runout dist`.
 pub fn dist(args: DistArgs) -> Result<u8, FatalError> {
-    let exe = crate::io::gdal_env::write_dist(&args.out).map_err(FatalError::Package)?;
-    println!(
-        "wrote {} and its data folder: copy the folder {} anywhere and run it from there",
-        exe.display(),
-        args.out.display()
-    );
+    use crate::io::gdal_env::DistLayout;
+    let layout = match args.layout {
+        Layout::Folder => DistLayout::Folder,
+        Layout::WheelData => DistLayout::WheelData,
+    };
+    let wrote = crate::io::gdal_env::write_dist(&args.out, layout).map_err(FatalError::Package)?;
+    match layout {
+        DistLayout::Folder => println!(
+            "wrote {} and its data folder: copy the folder {} anywhere and run it from there",
+            wrote.display(),
+            args.out.display()
+        ),
+        DistLayout::WheelData => println!(
+            "wrote {}: a wheel's data, installed as PREFIX/share/runout beside the wheel's PREFIX/bin/runout",
+            wrote.display()
+        ),
+    }
     Ok(exit::COMPLETE)
 }
 

@@ -23,6 +23,8 @@ pub const FILES: &[(&str, &[u8])] = plugin_files![
     "plugin.py",
     "provider.py",
     "binary.py",
+    "install.py",
+    "install_dialog.py",
     "runner.py",
     "inputs.py",
     "job.py",

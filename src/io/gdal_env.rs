@@ -12,8 +12,18 @@
 //! share/gdal/       GDAL's data files (tile matrix sets, schemas)
 //! ```
 //!
-//! (`bin/runout` with `share/` beside `bin/` works too.) `runout dist`
-//! writes that folder. A binary run where cargo built it also finds the
+//! `runout dist` writes that folder. An installed runout (a Python wheel's,
+//! or any `PREFIX/bin/runout`) finds its data in a folder of its own name
+//! under the prefix, where no other program's PROJ database lies:
+//!
+//! ```text
+//! PREFIX/bin/runout            (PREFIX\Scripts\runout.exe on Windows)
+//! PREFIX/share/runout/proj/    proj.db, proj.ini
+//! PREFIX/share/runout/gdal/
+//! ```
+//!
+//! `runout dist --layout wheel-data` writes that `share/runout/` folder
+//! for a wheel. A binary run where cargo built it also finds the
 //! database in cargo's build folder. `PROJ_DATA` (or the older `PROJ_LIB`)
 //! set by the user wins over both.
 
@@ -31,6 +41,10 @@ include!(concat!(env!("OUT_DIR"), "/bundled_data.rs"));
 /// files in `share/proj`, GDAL's in `share/gdal`.
 pub const PROJ_DATA_REL: &str = "share/proj";
 pub const GDAL_DATA_REL: &str = "share/gdal";
+
+/// An installed runout's data folder, relative to its prefix (the folder
+/// above the executable's): `share/runout/proj`, `share/runout/gdal`.
+pub const PREFIX_DATA_REL: &str = "share/runout";
 
 /// Tells GDAL and PROJ where their data is. Called once, before any other
 /// GDAL call. Returns a warning to show where the bundled build's PROJ
@@ -50,10 +64,12 @@ pub fn init() -> Option<String> {
                 Some(dir) => set_proj_search_path(&dir),
                 None => {
                     return Some(format!(
-                        "PROJ's database is not beside this runout (looked for {} next to {}): CRS codes cannot be resolved; \
-                         run `runout dist --out DIR` and use DIR/runout, or set PROJ_DATA to a folder holding proj.db",
+                        "PROJ's database is not beside this runout (looked for {} next to {} and {}/proj one folder up): \
+                         CRS codes cannot be resolved; run `runout dist --out DIR` and use DIR/runout, \
+                         or set PROJ_DATA to a folder holding proj.db",
                         PROJ_DATA_REL,
-                        exe_dir().map(|d| d.display().to_string()).unwrap_or_else(|| "the executable".into())
+                        exe_dir().map(|d| d.display().to_string()).unwrap_or_else(|| "the executable".into()),
+                        PREFIX_DATA_REL
                     ));
                 }
             }
@@ -110,14 +126,15 @@ fn exe_from_argv0() -> Option<PathBuf> {
     std::env::split_paths(&std::env::var_os("PATH")?).map(|d| d.join(&arg0)).find(|p| p.is_file())
 }
 
-/// Where a data folder (`rel`, holding `probe`) is: beside the executable,
-/// one folder up (a `bin/` layout), or where cargo built it (`built`).
+/// Where a data folder (`rel`, holding `probe`) is: beside the executable
+/// (a dist folder), under the prefix's `share/runout/` (an install), or
+/// where cargo built it (`built`).
 fn data_dir(rel: &str, built: Option<&str>, probe: &str) -> Option<PathBuf> {
     let mut candidates = Vec::new();
     if let Some(dir) = exe_dir() {
         candidates.push(dir.join(rel));
-        if let Some(up) = dir.parent() {
-            candidates.push(up.join(rel));
+        if let (Some(up), Some(leaf)) = (dir.parent(), Path::new(rel).file_name()) {
+            candidates.push(up.join(PREFIX_DATA_REL).join(leaf));
         }
     }
     candidates.extend(built.map(PathBuf::from));
@@ -264,40 +281,83 @@ pub fn exe_name() -> String {
     format!("runout{}", std::env::consts::EXE_SUFFIX)
 }
 
-/// Writes a folder that runs anywhere on this platform with nothing else
-/// installed: the executable and its data (`share/proj/`, `share/gdal/`).
-/// The system build refuses: its binary needs the system's GDAL.
-pub fn write_dist(dir: &Path) -> Result<PathBuf, String> {
+/// What `runout dist` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DistLayout {
+    /// A folder that runs anywhere on this platform: the executable and
+    /// its data beside it (`share/proj/`, `share/gdal/`).
+    Folder,
+    /// The data folder of a Python wheel of the runout command (maturin's
+    /// `data`): `data/share/runout/{proj,gdal}/`, which pip installs as
+    /// `PREFIX/share/runout/`, where the wheel's executable in
+    /// `PREFIX/bin` finds it. No executable: the wheel carries its own.
+    WheelData,
+}
+
+impl DistLayout {
+    /// The top-level names of a folder this layout wrote: a folder holding
+    /// only these is replaced whole, any other is the user's.
+    fn top_level(self) -> Vec<String> {
+        match self {
+            DistLayout::Folder => vec![exe_name(), "share".into()],
+            DistLayout::WheelData => vec!["data".into()],
+        }
+    }
+
+    /// Where a data file (`proj/proj.db`) goes, relative to the folder.
+    fn data_path(self, name: &str) -> PathBuf {
+        match self {
+            DistLayout::Folder => Path::new("share").join(name),
+            DistLayout::WheelData => Path::new("data").join(PREFIX_DATA_REL).join(name),
+        }
+    }
+}
+
+/// Writes `dir` in `layout`. Returns the executable written (`Folder`) or
+/// the data folder (`WheelData`). The system build refuses: its binary
+/// needs the system's GDAL, and it has no data of its own.
+pub fn write_dist(dir: &Path, layout: DistLayout) -> Result<PathBuf, String> {
     if !BUNDLED {
         return Err("this runout links the system's GDAL, so a copy of it needs GDAL installed wherever it runs: \
              build with `cargo build --release --features bundled` for a folder that runs anywhere"
             .into());
     }
     let words = |e: std::io::Error| crate::io::words::io_words(&e);
-    let exe = exe_path().ok_or("cannot tell where this runout's executable is")?;
-    // Read first: the folder replaced may be the one this runout runs from.
-    let exe_bytes = std::fs::read(&exe).map_err(|e| format!("cannot read {}: {}", exe.display(), words(e)))?;
-    // A dist folder written before is replaced whole; any other folder
-    // with files in it is the user's, and is refused.
+    let exe_bytes = match layout {
+        DistLayout::Folder => {
+            let exe = exe_path().ok_or("cannot tell where this runout's executable is")?;
+            // Read first: the folder replaced may be the one this runout runs from.
+            Some(std::fs::read(&exe).map_err(|e| format!("cannot read {}: {}", exe.display(), words(e)))?)
+        }
+        DistLayout::WheelData => None,
+    };
+    // A folder written before is replaced whole; any other folder with
+    // files in it is the user's, and is refused.
+    let ours = layout.top_level();
     let is_dist = |d: &Path| {
-        std::fs::read_dir(d).is_ok_and(|entries| {
-            entries.flatten().all(|e| e.file_name() == exe_name().as_str() || e.file_name() == "share")
-        })
+        std::fs::read_dir(d)
+            .is_ok_and(|entries| entries.flatten().all(|e| ours.iter().any(|n| e.file_name() == n.as_str())))
     };
     crate::io::output::whole::folder_whole(dir, "--out", is_dist, |new| {
-        let target = new.join(exe_name());
-        std::fs::write(&target, &exe_bytes)
-            .and_then(|_| set_executable(&target))
-            .map_err(|e| format!("cannot write {}: {}", dir.join(exe_name()).display(), words(e)))?;
+        if let Some(bytes) = &exe_bytes {
+            let target = new.join(exe_name());
+            std::fs::write(&target, bytes)
+                .and_then(|_| set_executable(&target))
+                .map_err(|e| format!("cannot write {}: {}", dir.join(exe_name()).display(), words(e)))?;
+        }
         for (name, bytes) in DATA {
-            let path = new.join("share").join(name);
+            let rel = layout.data_path(name);
+            let path = new.join(&rel);
             std::fs::create_dir_all(path.parent().unwrap())
                 .and_then(|_| std::fs::write(&path, bytes))
-                .map_err(|e| format!("cannot write {}: {}", dir.join("share").join(name).display(), words(e)))?;
+                .map_err(|e| format!("cannot write {}: {}", dir.join(&rel).display(), words(e)))?;
         }
         Ok(())
     })?;
-    Ok(dir.join(exe_name()))
+    Ok(match layout {
+        DistLayout::Folder => dir.join(exe_name()),
+        DistLayout::WheelData => dir.join("data").join(PREFIX_DATA_REL),
+    })
 }
 
 /// Marks a copied executable as one (Unix; elsewhere nothing to do).
@@ -388,11 +448,30 @@ mod tests {
     #[test]
     fn only_the_bundled_build_writes_a_dist_folder() {
         let dir = tempfile::tempdir().unwrap();
-        match write_dist(dir.path()) {
+        match write_dist(dir.path(), DistLayout::Folder) {
             Ok(exe) => {
                 assert!(BUNDLED && exe.is_file());
                 assert!(dir.path().join(PROJ_DATA_REL).join("proj.db").is_file());
                 assert!(dir.path().join(GDAL_DATA_REL).join("gdalvrt.xsd").is_file());
+            }
+            Err(e) => assert!(!BUNDLED && e.contains("--features bundled"), "{e}"),
+        }
+    }
+
+    /// A wheel's data folder installs as PREFIX/share/runout/, which the
+    /// installed executable (PREFIX/bin) looks for: the two layouts agree.
+    #[test]
+    fn the_wheel_data_is_where_an_installed_runout_looks() {
+        let dir = tempfile::tempdir().unwrap();
+        let written = write_dist(dir.path(), DistLayout::WheelData);
+        assert_eq!(written.is_ok(), BUNDLED, "{written:?}");
+        match written {
+            Ok(data) => {
+                assert_eq!(data, dir.path().join("data/share/runout"));
+                assert!(data.join("proj/proj.db").is_file() && data.join("gdal/gdalvrt.xsd").is_file());
+                assert!(!dir.path().join(exe_name()).exists(), "the wheel carries its own executable");
+                let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().map(|e| e.file_name()).collect();
+                assert_eq!(names, ["data"]);
             }
             Err(e) => assert!(!BUNDLED && e.contains("--features bundled"), "{e}"),
         }

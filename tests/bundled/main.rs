@@ -13,7 +13,9 @@
 
 #![cfg(feature = "bundled")]
 
+#[path = "../common/mod.rs"]
 mod common;
+mod wheel;
 
 use common::{as_root, cut_tiles, qgis_present, s, QGIS_PYTHON};
 use std::path::{Path, PathBuf};
