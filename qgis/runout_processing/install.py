@@ -124,10 +124,10 @@ def refusal():
     (the user's own, which an install would overwrite)."""
     have = installed()
     if have:
+        py = python() or "python"
         return (f"the runout package is already in QGIS's Python "
                 f"({have}): the plugin uses it; to upgrade it, run "
-                f"`python -m pip install --user --upgrade runout` with "
-                f"QGIS's Python")
+                f"`{py} -m pip install --user --upgrade runout`")
     target = os.path.join(user_scripts(), exe_name())
     if os.path.exists(target):
         return (f"{target} exists and is not from the runout package: "

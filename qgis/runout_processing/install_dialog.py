@@ -22,7 +22,7 @@ def offer(parent=None):
     it. Returns the runout installed (or already there), or None."""
     why = install.refusal()
     if why:
-        QMessageBox.information(parent, TITLE, why)
+        QMessageBox.information(parent, TITLE, why[0].upper() + why[1:])
         return install.installed()
     wheels = configured_wheels()
     py = install.python() or "python"
@@ -60,7 +60,7 @@ def offer(parent=None):
             wheels or None, tick=QCoreApplication.processEvents)
     except install.InstallError as e:
         progress.close()
-        QMessageBox.warning(parent, TITLE, f"runout was not installed: {e}")
+        QMessageBox.warning(parent, TITLE, f"runout was not installed: {e}.")
         return None
     progress.close()
     QMessageBox.information(

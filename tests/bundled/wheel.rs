@@ -155,10 +155,8 @@ fn the_wheels_runout_runs_on_debian_11() {
     let inside = tempfile::tempdir_in(root.join("opt")).unwrap();
     let prefix = inside.path();
     let at = |p: &Path| format!("/{}", p.strip_prefix(&root).unwrap().display());
-    for (from, to) in [("bin/runout", "bin/runout")] {
-        std::fs::create_dir_all(prefix.join(to).parent().unwrap()).unwrap();
-        std::fs::copy(venv.join(from), prefix.join(to)).unwrap();
-    }
+    std::fs::create_dir_all(prefix.join("bin")).unwrap();
+    std::fs::copy(venv.join("bin/runout"), prefix.join("bin/runout")).unwrap();
     copy_tree(&venv.join("share/runout"), &prefix.join("share/runout"));
     copy_tree(&repo().join("samples/avakot"), &prefix.join("avakot"));
     let chroot = ["/usr/sbin/chroot", "/usr/bin/chroot"].into_iter().find(|p| Path::new(p).is_file()).unwrap();
@@ -282,5 +280,6 @@ fn the_plugin_installs_runout_from_a_folder_of_wheels_in_qgis() {
     let again = &c["again"];
     assert_eq!(again["offered"].as_str(), Some(s(&exe)));
     let said = again["dialogs"][0]["text"].as_str().unwrap();
-    assert!(said.starts_with(&format!("the runout package is already in QGIS's Python ({})", exe.display())), "{said}");
+    assert!(said.starts_with(&format!("The runout package is already in QGIS's Python ({})", exe.display())), "{said}");
+    assert!(said.ends_with("-m pip install --user --upgrade runout`"), "{said}");
 }
