@@ -161,9 +161,13 @@ def install(wheels=None, tick=None):
     code, out, err = _output(args, PIP_TIMEOUT_S, tick)
     if code != 0:
         said = (err.strip() or out.strip()).splitlines()[-12:]
+        hint = ""
+        if "No module named pip" in err:
+            hint = ("; QGIS's Python has no pip: install it (Debian and "
+                    "Ubuntu: the python3-pip package)")
         raise InstallError(
             f"`{' '.join(args)}` failed (exit code {code}): "
-            + " / ".join(said))
+            + " / ".join(said) + hint)
     path = installed()
     if not path:
         raise InstallError(
