@@ -2,7 +2,9 @@
 //! function for the command. Everything else is in the library (`runout::app`).
 
 use clap::{Parser, Subcommand};
-use runout::app::commands::{AtlasArgs, DistArgs, FitArgs, LayersArgs, MergeArgs, QgisPluginArgs, RangesArgs, RunArgs};
+use runout::app::commands::{
+    AtlasArgs, DefaultsArgs, DistArgs, FitArgs, LayersArgs, MergeArgs, QgisPluginArgs, RangesArgs, RunArgs,
+};
 use runout::app::exit;
 use runout::app::progress::{ProgressMode, Reporter};
 use std::process::ExitCode;
@@ -27,6 +29,7 @@ enum Command {
     Run(RunArgs),
     Ranges(RangesArgs),
     Layers(LayersArgs),
+    Defaults(DefaultsArgs),
     Fit(FitArgs),
     QgisPlugin(QgisPluginArgs),
     Dist(DistArgs),
@@ -80,6 +83,7 @@ fn main() -> ExitCode {
         Command::Merge(a) => runout::app::merge::merge(a.dirs, a.out, a.threads, &reporter),
         Command::Ranges(a) => runout::app::commands::ranges(a),
         Command::Layers(a) => runout::app::commands::layers(a),
+        Command::Defaults(a) => runout::app::commands::defaults(a),
         Command::Dist(a) => runout::app::commands::dist(a),
         Command::QgisPlugin(a) => runout::app::commands::qgis_plugin(a),
         Command::Atlas(a) => runout::app::commands::atlas(a),

@@ -267,6 +267,27 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
     let labels = &c["labels"];
     assert!(labels["BETA_ANGLE"].as_str().unwrap().starts_with("Slope angle that marks the beta point"), "{labels}");
     assert_eq!(labels["ZONE_BOUND"], "Speed bound the classes map");
+    // The parameters' defaults and their labels' words are the binary's
+    // (`runout defaults --json`), the plugin holding none of its own.
+    let listed = Command::new(env!("CARGO_BIN_EXE_runout")).args(["defaults", "--json"]).output().unwrap();
+    let listed: Value = serde_json::from_slice(&listed.stdout).unwrap();
+    let default = |key: &str| listed.as_array().unwrap().iter().find(|d| d["key"] == key).unwrap().clone();
+    let (run_defaults, fit_defaults) = (&c["defaults"], &c["fit_defaults"]);
+    for (param, key) in [("BETA_ANGLE", "beta_angle"), ("BETA_MIN_RUN", "beta_min_run"), ("THREADS", "threads")] {
+        assert_eq!(run_defaults[param].as_f64(), default(key)["value"].as_f64(), "{param}: {run_defaults}");
+    }
+    assert_eq!(run_defaults["PROBABILITIES"], default("p")["text"]);
+    assert_eq!((fit_defaults["BOOTSTRAP"].as_u64(), fit_defaults["SEED"].as_u64()), (Some(1000), Some(1)));
+    let model = run_defaults["MODEL"].as_u64().unwrap() as usize;
+    assert!(models[model].starts_with("Gumbel run-out ratio, range western-norway"), "{}", models[model]);
+    assert_eq!(run_defaults["ZONE_BOUND"], 0, "no-drag");
+    for (param, key) in [("DS", "ds"), ("RHO", "rho"), ("SPEED_BREAKS", "speed_breaks"), ("BETA_ANGLE", "beta_angle")] {
+        let d = default(key);
+        let rule = d["rule"].as_str().map(|r| format!(", {r}")).unwrap_or_default();
+        let words = format!("default {}{rule}", d["text"].as_str().unwrap());
+        assert!(labels[param].as_str().unwrap().contains(&words), "{param}: {} lacks {words}", labels[param]);
+    }
+    assert!(c["fit_labels"]["MATCH_MAX_DIST"].as_str().unwrap().contains("default 100"), "{}", c["fit_labels"]);
 
     let missing = c["missing"]["error"].as_str().unwrap();
     assert!(

@@ -19,7 +19,7 @@ from qgis.core import (
 )
 
 from .base import AvalancheAlgorithm
-from . import binary, inputs, runner
+from . import binary, defaults, inputs, runner
 
 HELP = (
     "Fits a mountain range's Gumbel run-out-ratio distribution (u, b) and its "
@@ -29,9 +29,10 @@ HELP = (
     '"Avalanche run-out and speeds" '
     "to map the range's own scenarios: Gumbel from the fit, or the fitted "
     "regression with ab-fit), fit_paths.csv and the Gumbel plot "
-    "fit_gumbel.svg. BOOTSTRAP resamples of the paths (1000 by default, "
-    "seeded by SEED) give the 95 % intervals of u, b and of the run-out ratio "
-    "x_p at p = 0.5 to 0.99: in fit.json, in the outputs U_LOW to B_HIGH, and "
+    "fit_gumbel.svg. BOOTSTRAP resamples of the paths (runout's default "
+    "where left empty, seeded by SEED) give the 95 % intervals of u, b and "
+    "of the run-out ratio x_p at p = 0.5 to 0.99: in fit.json, in the "
+    "outputs U_LOW to B_HIGH, and "
     "shaded on the Gumbel plot. Paths whose run-out lies above their beta "
     "point or off the path are left out and listed in the log; a fit needs at "
     "least 5 paths."
@@ -97,7 +98,8 @@ class RunoutFitAlgorithm(AvalancheAlgorithm):
         self.addParameter(
             QgsProcessingParameterNumber(
                 self.MATCH_MAX_DIST,
-                "Farthest a run-out may lie from its path (m)",
+                "Farthest a run-out may lie from its path "
+                f"(m; {defaults.words('match_max_dist')})",
                 QgsProcessingParameterNumber.Double,
                 optional=True,
                 minValue=0.01,
@@ -114,9 +116,10 @@ class RunoutFitAlgorithm(AvalancheAlgorithm):
             QgsProcessingParameterNumber(
                 self.BOOTSTRAP,
                 "Bootstrap resamples for the 95 % intervals (0: none; else at "
-                "least 100)",
+                f"least 100; {defaults.words('bootstrap')})",
                 QgsProcessingParameterNumber.Integer,
-                defaultValue=1000,
+                defaultValue=defaults.value("bootstrap"),
+                optional=True,
                 minValue=0,
                 maxValue=100000,
             )
@@ -124,9 +127,11 @@ class RunoutFitAlgorithm(AvalancheAlgorithm):
         self.addParameter(
             QgsProcessingParameterNumber(
                 self.SEED,
-                "Bootstrap seed (the same seed gives the same intervals)",
+                "Bootstrap seed (the same seed gives the same intervals; "
+                f"{defaults.words('seed')})",
                 QgsProcessingParameterNumber.Integer,
-                defaultValue=1,
+                defaultValue=defaults.value("seed"),
+                optional=True,
                 minValue=0,
             )
         )
@@ -200,14 +205,11 @@ class RunoutFitAlgorithm(AvalancheAlgorithm):
                 ]
             if self.parameterAsBool(parameters, self.WITH_ZPP, context):
                 args.append("--with-zpp")
-            args += [
-                "--bootstrap",
-                str(self.parameterAsInt(parameters, self.BOOTSTRAP, context)),
-            ]
-            args += [
-                "--seed",
-                str(self.parameterAsInt(parameters, self.SEED, context)),
-            ]
+            for key, flag in ((self.BOOTSTRAP, "--bootstrap"),
+                              (self.SEED, "--seed")):
+                if parameters.get(key) not in (None, ""):
+                    value = self.parameterAsInt(parameters, key, context)
+                    args += [flag, str(value)]
             args += ["--out", out, "--progress", "json"]
             _, end, _ = runner.run(args, feedback)
         finally:

@@ -2,6 +2,7 @@
 and doing it (install.py), from the Plugins menu or the message QGIS
 shows at start when no runout is found."""
 
+from qgis.core import QgsApplication
 from qgis.PyQt.QtCore import QCoreApplication, Qt
 from qgis.PyQt.QtWidgets import QFileDialog, QMessageBox, QProgressDialog
 
@@ -63,6 +64,11 @@ def offer(parent=None):
         QMessageBox.warning(parent, TITLE, f"runout was not installed: {e}.")
         return None
     progress.close()
+    # The algorithms' parameters take their defaults and choices from the
+    # runout now installed.
+    provider = QgsApplication.processingRegistry().providerById("runout")
+    if provider is not None:
+        provider.refreshAlgorithms()
     QMessageBox.information(
         parent, TITLE,
         f"Installed {version} at {path}. The runout algorithms in the "

@@ -26,7 +26,7 @@ from qgis.core import (
 )
 
 from .base import AvalancheAlgorithm
-from . import binary, inputs, job, models, results, runner
+from . import binary, defaults, inputs, job, models, results, runner
 
 HELP = (
     "Runs runout on the layers of the project: each path's long profile from "
@@ -75,13 +75,13 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         "EXTEND_RUNOUT": (
             "extend_runout",
             "Continue each path straight on past its end, into the run-out "
-            "zone, by (m)",
+            "zone, by (m; {extend_runout})",
             0,
         ),
         "MU0": (
             "mu0",
             "Friction of the snow at the top of the path (mu0 of eq. 16; "
-            "default 0.2, Table I; a path's mu0 attribute wins)",
+            "{mu0}, Table I; a path's mu0 attribute wins)",
             3,
         ),
         "N": (
@@ -93,18 +93,19 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         "RHO": (
             "rho",
             "Density of the flowing snow, for the impact pressure "
-            "(kg/m3, default 300)",
+            "(kg/m3, {rho})",
             0,
         ),
         "LINE_WIDTH": (
             "line_width",
             "Length of the run-out lines drawn across the path "
-            "(m, default 200)",
+            "(m, {line_width})",
             0,
         ),
         "SPLIT_MAX_DIST": (
             "split_max_dist",
-            "Farthest a split point may lie from its path (m, default 100)",
+            "Farthest a split point may lie from its path "
+            "(m, {split_max_dist})",
             0,
         ),
     }
@@ -153,6 +154,16 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
                 path = None
             self._choices = models.choices(path)
         return self._choices
+
+    def default_model(self):
+        """The index of runout's default model among the choices (the
+        Gumbel ratio with its default range), or None."""
+        want = {"model": defaults.value("model"),
+                "range": defaults.value("range")}
+        for i, (_, settings) in enumerate(self.choices()):
+            if settings == want:
+                return i
+        return None
 
     def initAlgorithm(self, config=None):  # noqa: N802
         self.addParameter(
@@ -208,15 +219,15 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
                 self.MODEL,
                 "Run-out model",
                 options=[c[0] for c in self.choices()],
-                defaultValue=0,
+                defaultValue=self.default_model(),
             )
         )
         self.addParameter(
             QgsProcessingParameterString(
                 self.PROBABILITIES,
                 "Gumbel model: non-exceedance probabilities of the run-out "
-                "(p, comma-separated)",
-                defaultValue="0.5,0.8,0.9,0.95,0.99",
+                f"(p, comma-separated; {defaults.words('p')})",
+                defaultValue=defaults.text("p"),
                 optional=True,
             )
         )
@@ -232,8 +243,8 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             shown_as(
                 QgsProcessingParameterNumber(
                     self.DS,
-                    "Spacing of the long profile's points (m; default 10, or "
-                    "the DEM's cell)",
+                    "Spacing of the long profile's points "
+                    f"(m; {defaults.words('ds')})",
                     QgsProcessingParameterNumber.Double,
                     optional=True,
                     minValue=0.01,
@@ -245,10 +256,11 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             shown_as(
                 QgsProcessingParameterNumber(
                     self.BETA_ANGLE,
-                    "Slope angle that marks the beta point (degrees; the "
-                    "paper's 10)",
+                    "Slope angle that marks the beta point (degrees; "
+                    f"{defaults.words('beta_angle')})",
                     QgsProcessingParameterNumber.Double,
-                    defaultValue=10.0,
+                    defaultValue=defaults.value("beta_angle"),
+                    optional=True,
                     minValue=0.1,
                     maxValue=89.9,
                 ),
@@ -260,9 +272,10 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
                 QgsProcessingParameterNumber(
                     self.BETA_MIN_RUN,
                     "Beta point: the slope must stay below that angle for at "
-                    "least (m)",
+                    f"least (m; {defaults.words('beta_min_run')})",
                     QgsProcessingParameterNumber.Double,
-                    defaultValue=30.0,
+                    defaultValue=defaults.value("beta_min_run"),
+                    optional=True,
                     minValue=0.0,
                 ),
                 0,
@@ -285,15 +298,16 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             QgsProcessingParameterString(
                 self.SPEED_BREAKS,
                 "Speed class breaks "
-                "(m/s, comma-separated; default 5,10,20,30,40)",
+                f"(m/s, comma-separated; {defaults.words('speed_breaks')})",
                 optional=True,
             )
         )
         self.addParameter(
             QgsProcessingParameterString(
                 self.PRESSURE_BREAKS,
-                "Pressure class breaks (kPa, comma-separated; default 3,30, "
-                "the Swiss zones' thresholds)",
+                "Pressure class breaks (kPa, comma-separated; "
+                f"{defaults.words('pressure_breaks')}: the Swiss zones' "
+                "thresholds)",
                 optional=True,
             )
         )
@@ -326,12 +340,12 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             )
         )
         advanced = []
-        for key, (_, label, decimals) in self.NUMBERS.items():
+        for key, (name, label, decimals) in self.NUMBERS.items():
             advanced.append(
                 shown_as(
                     QgsProcessingParameterNumber(
                         key,
-                        label,
+                        label.format(**{name: defaults.words(name)}),
                         QgsProcessingParameterNumber.Double,
                         optional=True,
                     ),
@@ -365,13 +379,18 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
                 self.ZONE_BOUND,
                 "Speed bound the classes map",
                 options=[b[0] for b in self.BOUNDS],
-                defaultValue=0,
+                defaultValue=next(
+                    (i for i, b in enumerate(self.BOUNDS)
+                     if b[1] == defaults.value("zone_bound")), None),
+                optional=True,
             ),
             QgsProcessingParameterNumber(
                 self.THREADS,
-                "Worker threads (0: one per core)",
+                "Worker threads (0: one per core; "
+                f"{defaults.words('threads')})",
                 QgsProcessingParameterNumber.Integer,
-                defaultValue=0,
+                defaultValue=defaults.value("threads"),
+                optional=True,
                 minValue=0,
             ),
             QgsProcessingParameterString(
@@ -460,7 +479,8 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
         )
         if s["fit"]:
             s["range"] = None
-        if s["model"] == "gumbel":
+        given = parameters.get(self.PROBABILITIES) not in (None, "")
+        if s["model"] == "gumbel" and given:
             s["p"] = job.numbers(
                 self.parameterAsString(
                     parameters, self.PROBABILITIES, context
@@ -469,12 +489,10 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             )
         if parameters.get(self.DS) not in (None, ""):
             s["ds"] = self.parameterAsDouble(parameters, self.DS, context)
-        s["beta_angle"] = self.parameterAsDouble(
-            parameters, self.BETA_ANGLE, context
-        )
-        s["beta_min_run"] = self.parameterAsDouble(
-            parameters, self.BETA_MIN_RUN, context
-        )
+        for key, name in ((self.BETA_ANGLE, "beta_angle"),
+                          (self.BETA_MIN_RUN, "beta_min_run")):
+            if parameters.get(key) not in (None, ""):
+                s[name] = self.parameterAsDouble(parameters, key, context)
         if parameters.get(self.ZONE_WIDTH) not in (None, ""):
             s["zone_width"] = self.parameterAsDouble(
                 parameters, self.ZONE_WIDTH, context
@@ -504,9 +522,10 @@ class RunoutRunAlgorithm(AvalancheAlgorithm):
             or [0]
         )
         s["plot_format"] = [self.FORMATS[i][1] for i in sorted(formats)]
-        s["zone_bound"] = self.BOUNDS[
-            self.parameterAsEnum(parameters, self.ZONE_BOUND, context)
-        ][1]
+        if parameters.get(self.ZONE_BOUND) not in (None, ""):
+            s["zone_bound"] = self.BOUNDS[
+                self.parameterAsEnum(parameters, self.ZONE_BOUND, context)
+            ][1]
         return s
 
     def processAlgorithm(self, parameters, context, feedback):  # noqa: N802

@@ -62,7 +62,7 @@ pub const MAX_THREADS: usize = 1024;
 
 /// --threads: 0 (one per core) up to `MAX_THREADS`.
 pub fn threads(n: Option<usize>) -> Result<usize, FatalError> {
-    match n.unwrap_or(0) {
+    match n.unwrap_or(crate::app::defaults::THREADS) {
         n @ 0..=MAX_THREADS => Ok(n),
         n => Err(fatal(format!(
             "--threads {n} is more than runout starts: give at most {MAX_THREADS}, or 0 for one per core"
@@ -80,7 +80,7 @@ pub fn busy_threads(n: usize) -> usize {
 
 /// --cache-mb: 16 to 65 536 MB, 256 by default.
 pub fn cache_mb(mb: Option<usize>) -> Result<usize, FatalError> {
-    match mb.unwrap_or(256) {
+    match mb.unwrap_or(crate::app::defaults::CACHE_MB) {
         mb @ 16..=65_536 => Ok(mb),
         mb => Err(fatal(format!("--cache-mb must lie between 16 and 65 536 MB, not {mb}"))),
     }

@@ -119,6 +119,25 @@ pub struct RangesArgs {
     pub json: bool,
 }
 
+/// Lists the defaults of `runout run` and `runout fit`: each flag's value
+/// where it is not given, as the help and the job file write it.
+#[derive(Debug, Args)]
+pub struct DefaultsArgs {
+    /// As JSON: one object per default (key, flag, command, value, text, unit, rule).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `runout defaults`.
+pub fn defaults(args: DefaultsArgs) -> Result<u8, FatalError> {
+    if args.json {
+        println!("{}", crate::app::defaults::json());
+    } else {
+        print!("{}", crate::app::defaults::text());
+    }
+    Ok(exit::COMPLETE)
+}
+
 /// Lists the map layers a run can write: name, title, geometry, group and
 /// style, as the GeoPackage, the project and the QGIS plugin name them.
 #[derive(Debug, Args)]

@@ -105,7 +105,7 @@ pub fn profile_step(job_ds: Option<f64>, cell: f64, warnings: &mut Vec<String>) 
             }
             Ok(ds)
         }
-        None => Ok(10f64.max(cell)),
+        None => Ok(crate::app::defaults::PROFILE_STEP_M.max(cell)),
     }
 }
 

@@ -39,7 +39,7 @@ pub struct FitSettings {
     #[arg(long, value_name = "NAME")]
     pub runouts_layer: Option<String>,
     /// Farthest an observed run-out may lie from its path (m); points are snapped to the nearest path within it when the layers share no id.
-    #[arg(long, value_name = "M", default_value_t = 100.0, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", default_value_t = crate::app::defaults::FIT_MATCH_MAX_DIST_M, allow_negative_numbers = true)]
     pub match_max_dist: f64,
     /// Also fit z'' in the regression: alpha = k1 beta + k2 z'' + k4.
     #[arg(long)]
@@ -48,10 +48,10 @@ pub struct FitSettings {
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
     /// Bootstrap resamples for the 95 % intervals of u, b and x_p (paths drawn with replacement, each resample refitted); 0 for none, else 100 to 100000.
-    #[arg(long, value_name = "N", default_value_t = 1000)]
+    #[arg(long, value_name = "N", default_value_t = crate::app::defaults::FIT_BOOTSTRAP)]
     pub bootstrap: usize,
     /// Seed of the bootstrap's resampling: the same seed gives the same intervals.
-    #[arg(long, value_name = "N", default_value_t = 1)]
+    #[arg(long, value_name = "N", default_value_t = crate::app::defaults::FIT_SEED)]
     pub seed: u64,
 }
 

@@ -3,6 +3,7 @@
 //! folder.
 
 use crate::app::checks::positive;
+use crate::app::defaults;
 use crate::app::error::{fatal, FatalError};
 use crate::app::settings::InputSettings;
 use crate::science::beta::BetaParams;
@@ -47,11 +48,11 @@ impl Inputs {
                 if command == "run" { " or paths = \"...\" in the job file" } else { "" }
             ))
         })?;
-        let beta_angle = s.beta_angle.unwrap_or(10.0);
+        let beta_angle = s.beta_angle.unwrap_or(crate::science::beta::BETA_ANGLE_DEG);
         if !(beta_angle > 0.0 && beta_angle < 90.0) {
             return Err(fatal(format!("--beta-angle must lie between 0 and 90 degrees, not {beta_angle}")));
         }
-        let min_run = s.beta_min_run.unwrap_or(30.0);
+        let min_run = s.beta_min_run.unwrap_or(crate::science::beta::BETA_MIN_RUN_M);
         if !(min_run >= 0.0 && min_run.is_finite()) {
             return Err(fatal(format!("--beta-min-run must be 0 or more metres, not {min_run}")));
         }
@@ -61,13 +62,13 @@ impl Inputs {
             paths,
             paths_layer: s.paths_layer,
             id_field_given: s.id_field.is_some(),
-            id_field: s.id_field.unwrap_or_else(|| "id".into()),
+            id_field: s.id_field.unwrap_or_else(|| defaults::ID_FIELD.into()),
             split_points: s.split_points.map(path_str),
             split_points_layer: s.split_points_layer,
             beta_lines: s.beta_lines.map(path_str),
             beta_lines_layer: s.beta_lines_layer,
-            split_max_dist: positive("split-max-dist", s.split_max_dist.unwrap_or(100.0))?,
-            out: s.out.unwrap_or_else(|| PathBuf::from("out")),
+            split_max_dist: positive("split-max-dist", s.split_max_dist.unwrap_or(defaults::SPLIT_MAX_DIST_M))?,
+            out: s.out.unwrap_or_else(|| PathBuf::from(defaults::OUT_DIR)),
             ds_asked: s.ds.map(|v| positive("ds", v)).transpose()?,
             beta: BetaParams { angle_deg: beta_angle, min_run_m: min_run },
         })

@@ -4,6 +4,7 @@
 //! opened (`engine::prepare`).
 
 use crate::app::checks::{bounded, breaks, check_mu0, check_n, non_negative, positive};
+use crate::app::defaults;
 use crate::app::error::{fatal, FatalError};
 use crate::app::inputs::Inputs;
 use crate::app::settings::{ModelName, Settings, ZoneBound};
@@ -13,7 +14,7 @@ use crate::science::ranges;
 use crate::science::runout::gumbel::Gumbel;
 use crate::science::runout::regression::Regression;
 use crate::science::runout::Level;
-use crate::science::zones::Classes;
+use crate::science::zones::{self, Classes};
 use clap::ValueEnum;
 
 /// A run's settings checked and with their defaults in place.
@@ -51,9 +52,10 @@ impl Job {
         let sheet = sheet(&s)?;
         let d_air = d_air(&s)?;
         let model = model(&s)?;
-        let rho = bounded("rho", s.rho.unwrap_or(300.0), 1000.0, "kg/m3")?;
-        let speed_breaks = breaks("speed-breaks", s.speed_breaks.unwrap_or_else(|| vec![5.0, 10.0, 20.0, 30.0, 40.0]))?;
-        let pressure_breaks = breaks("pressure-breaks", s.pressure_breaks.unwrap_or_else(|| vec![3.0, 30.0]))?;
+        let rho = bounded("rho", s.rho.unwrap_or(zones::SNOW_DENSITY_KG_M3), 1000.0, "kg/m3")?;
+        let speed_breaks = breaks("speed-breaks", s.speed_breaks.unwrap_or_else(|| zones::SPEED_BREAKS_MS.to_vec()))?;
+        let pressure_breaks =
+            breaks("pressure-breaks", s.pressure_breaks.unwrap_or_else(|| zones::PRESSURE_BREAKS_KPA.to_vec()))?;
         let zone_bound = s.zone_bound.unwrap_or(ZoneBound::NoDrag);
         let mu0 = s.mu0.map(check_mu0).transpose()?;
         let science = Config {
@@ -76,7 +78,7 @@ impl Job {
             },
             rise_tolerance_m: rise_tolerance(s.rise_tolerance)?,
         };
-        let extend_runout = s.extend_runout.unwrap_or(0.0);
+        let extend_runout = s.extend_runout.unwrap_or(defaults::EXTEND_RUNOUT_M);
         if !(0.0..=100_000.0).contains(&extend_runout) {
             return Err(fatal(format!("--extend-runout must lie between 0 and 100 000 m, not {extend_runout}")));
         }
@@ -110,7 +112,7 @@ impl Job {
             outputs: OutputOptions {
                 model: science.model.name().to_string(),
                 model_words: range_words,
-                line_width: bounded("line-width", s.line_width.unwrap_or(200.0), 10_000.0, "m")?,
+                line_width: bounded("line-width", s.line_width.unwrap_or(defaults::LINE_WIDTH_M), 10_000.0, "m")?,
                 zone_width: s.zone_width.map(|w| bounded("zone-width", w, 10_000.0, "m")).transpose()?,
                 plots: s.plots.unwrap_or(true) && wanted(&s.outputs, OutputKind::Plots),
                 plot_formats: plot_formats(s.plot_format)?,
@@ -430,7 +432,7 @@ fn d_air(s: &Settings) -> Result<f64, FatalError> {
                 ));
             }
             let (h, r, k) = (positive("flow-depth", h)?, positive("density-ratio", r)?, positive("roughness", k)?);
-            let l0 = positive("flow-length", s.flow_length.unwrap_or(100.0))?;
+            let l0 = positive("flow-length", s.flow_length.unwrap_or(defaults::FLOW_LENGTH_M))?;
             if l0 <= 4.0 * k {
                 return Err(fatal(format!("--flow-length {l0} m must exceed 4 x --roughness ({k} m) for eq. 10")));
             }
@@ -454,7 +456,7 @@ fn gumbel_parameters(range: Option<&str>, u: Option<f64>, b: Option<f64>) -> Res
         }
         (Some(_), None) | (None, Some(_)) => Err(fatal("--u and --b go together: give both, or a --range preset")),
         (None, None) => {
-            let name = range.unwrap_or("western-norway");
+            let name = range.unwrap_or(crate::science::ranges::DEFAULT_RANGE);
             let preset = ranges::range(name).ok_or_else(|| {
                 let known: Vec<&str> = ranges::RANGES.iter().map(|r| r.name).collect();
                 fatal(format!(

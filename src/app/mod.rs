@@ -4,6 +4,7 @@
 pub mod atlas;
 pub mod checks;
 pub mod commands;
+pub mod defaults;
 pub mod engine;
 pub mod error;
 pub mod exit;

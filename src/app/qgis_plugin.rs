@@ -23,6 +23,7 @@ pub const FILES: &[(&str, &[u8])] = plugin_files![
     "plugin.py",
     "provider.py",
     "binary.py",
+    "defaults.py",
     "install.py",
     "install_dialog.py",
     "runner.py",

@@ -10,7 +10,7 @@ use crate::science::runout::gumbel::Gumbel;
 use crate::science::runout::regression::{Regression, SD_LEVELS};
 use crate::science::runout::{Band, Level, OutsideModel, Runout, RunoutError, RISE_TOLERANCE_M};
 use crate::science::speed::{self, Drag, Run, SpeedError, Track};
-use crate::science::zones::{envelope, stretches_from, Classes, EnvelopeStretch, Stretch};
+use crate::science::zones::{self, envelope, stretches_from, Classes, EnvelopeStretch, Stretch};
 
 /// The speed model's settings for a run (docs/science.md section 4); None takes
 /// Table I's value for the path's beta.
@@ -61,9 +61,9 @@ pub struct ZoneConfig {
 impl Default for ZoneConfig {
     fn default() -> Self {
         ZoneConfig {
-            speed: Classes::speed(&[5.0, 10.0, 20.0, 30.0, 40.0]),
-            pressure: Classes::pressure(&[3.0, 30.0], 300.0),
-            rho: 300.0,
+            speed: Classes::speed(&zones::SPEED_BREAKS_MS),
+            pressure: Classes::pressure(&zones::PRESSURE_BREAKS_KPA, zones::SNOW_DENSITY_KG_M3),
+            rho: zones::SNOW_DENSITY_KG_M3,
             bound: Bound::Design,
         }
     }

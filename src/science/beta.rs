@@ -12,9 +12,15 @@ pub struct BetaParams {
     pub min_run_m: f64,
 }
 
+/// The paper's threshold slope of the beta point (degrees).
+pub const BETA_ANGLE_DEG: f64 = 10.0;
+/// The shortest unbroken run below the threshold (m): longer than a bench
+/// in a track, shorter than a run-out zone.
+pub const BETA_MIN_RUN_M: f64 = 30.0;
+
 impl Default for BetaParams {
     fn default() -> Self {
-        BetaParams { angle_deg: 10.0, min_run_m: 30.0 }
+        BetaParams { angle_deg: BETA_ANGLE_DEG, min_run_m: BETA_MIN_RUN_M }
     }
 }
 

@@ -17,6 +17,9 @@ pub struct RegressionSet {
     pub source: &'static str,
 }
 
+/// The Gumbel range a run takes where none is named: the paper's.
+pub const DEFAULT_RANGE: &str = "western-norway";
+
 pub const RANGES: &[RangePreset] = &[RangePreset {
     name: "western-norway",
     gumbel: Gumbel { u: 0.14, b: 0.08 },

@@ -3,6 +3,13 @@
 
 use crate::science::speed::{reach_length, segment_u2, Run, Track};
 
+/// The speed classes' breaks a map shows unless told (m/s).
+pub const SPEED_BREAKS_MS: [f64; 5] = [5.0, 10.0, 20.0, 30.0, 40.0];
+/// The pressure classes' breaks (kPa): the Swiss hazard zones' 3 and 30.
+pub const PRESSURE_BREAKS_KPA: [f64; 2] = [3.0, 30.0];
+/// The flowing snow's density for P = rho u^2 (kg/m3).
+pub const SNOW_DENSITY_KG_M3: f64 = 300.0;
+
 /// Class breaks of a quantity that is a function of u^2, expressed as the
 /// u^2 at each break (ascending).
 #[derive(Debug, Clone, PartialEq)]

@@ -233,6 +233,17 @@ fn the_plugin_installs_runout_from_a_folder_of_wheels_in_qgis() {
         "{missing}"
     );
 
+    // Before runout is there, the parameters hold no defaults of the
+    // plugin's own; after its install, the installed runout's.
+    let (before, after) = (&c["before"], &c["after"]);
+    assert!(before["BETA_ANGLE"]["default"].is_null(), "{}", before["BETA_ANGLE"]);
+    assert!(before["BETA_ANGLE"]["label"].as_str().unwrap().contains("empty: runout's default"), "{before}");
+    assert_eq!(after["BETA_ANGLE"]["default"].as_f64(), Some(10.0), "{}", after["BETA_ANGLE"]);
+    assert!(
+        after["DS"]["label"].as_str().unwrap().contains("default 10, or the DEM cell size where larger"),
+        "{after}"
+    );
+
     // A runout of the user's own where pip would write: not replaced.
     let own = &c["own"];
     assert!(own["offered"].is_null() && own["kept"] == true, "{own}");

@@ -97,6 +97,15 @@ try:
               "PROBABILITIES": "0.5,0.9", "OUTPUT": os.path.join(work, "run"),
               "LOAD": False, "PLOTS": False}
 
+    def parameters_of(alg_id):
+        from qgis.core import QgsApplication
+
+        alg = QgsApplication.processingRegistry().algorithmById(alg_id)
+        return {p.name(): {"default": p.defaultValue(),
+                           "label": p.description()}
+                for p in alg.parameterDefinitions()}
+
+    report["before"] = parameters_of("runout:runout_run")
     report["user_scripts"] = install.user_scripts()
     report["located"] = binary.locate()
     report["missing"] = run(params)[1]
@@ -118,6 +127,7 @@ try:
     report["install"] = {"offered": install_dialog.offer(),
                          "dialogs": list(report["dialogs"])}
     report["dialogs"].clear()
+    report["after"] = parameters_of("runout:runout_run")
     found = binary.find()
     report["found"] = {"path": found, "described": binary.describe(found),
                        "version": binary.output([found, "--version"])[1]}

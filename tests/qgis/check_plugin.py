@@ -135,6 +135,9 @@ try:
     meta.read(os.path.join(plugins, "runout_processing", "metadata.txt"))
     report["metadata"] = dict(meta["general"])
     ProcessingConfig.setSettingValue("RUNOUT_BINARY", runout_bin)
+    # As Processing's options dialog does on OK: the algorithms made anew,
+    # their defaults and choices from the runout now set.
+    QgsApplication.processingRegistry().providerById("runout").refreshAlgorithms()
     registry = QgsApplication.processingRegistry()
     report["provider"] = registry.providerById("runout") is not None
     report["algorithms"] = sorted(a.id() for a in registry.providerById("runout").algorithms())
@@ -145,6 +148,10 @@ try:
         if p.type() == "number" and p.dataType() == QgsProcessingParameterNumber.Double
     }
     report["labels"] = {p.name(): p.description() for p in alg.parameterDefinitions()}
+    report["defaults"] = {p.name(): p.defaultValue() for p in alg.parameterDefinitions()}
+    fit_alg = registry.algorithmById("runout:runout_fit")
+    report["fit_labels"] = {p.name(): p.description() for p in fit_alg.parameterDefinitions()}
+    report["fit_defaults"] = {p.name(): p.defaultValue() for p in fit_alg.parameterDefinitions()}
 
     gar = os.path.join(repo, "samples", "avagar")
     dem = QgsRasterLayer(os.path.join(gar, "dem.tif"), "dem")
