@@ -67,10 +67,7 @@ fn the_plugin_runs_both_algorithms_in_qgis() {
         .env("PYTHONUSERBASE", work.join("user"))
         .output()
         .unwrap();
-    let text = std::fs::read_to_string(work.join("check.json"))
-        .unwrap_or_else(|_| panic!("the QGIS script wrote nothing: {}", String::from_utf8_lossy(&o.stderr)));
-    let c: Value = serde_json::from_str(&text).unwrap();
-    assert_eq!(c["errors"], serde_json::json!([]), "{}", c["errors"]);
+    let c = qgis_report(&work, &o);
     assert_eq!(c["plugin_started"], true, "QGIS starts the plugin from the zip");
     assert_eq!(c["metadata"]["hasprocessingprovider"], "yes");
     assert_eq!(c["metadata"]["qgisminimumversion"], "3.22");

@@ -234,10 +234,7 @@ fn the_plugin_zip_with_the_binary_runs_in_qgis_with_nothing_else_installed() {
         .env("PATH", "/usr/bin:/bin")
         .output()
         .unwrap();
-    let text = std::fs::read_to_string(work.join("check.json"))
-        .unwrap_or_else(|_| panic!("the QGIS script wrote nothing: {}", String::from_utf8_lossy(&o.stderr)));
-    let c: serde_json::Value = serde_json::from_str(&text).unwrap();
-    assert_eq!(c["errors"], serde_json::json!([]), "{}", c["errors"]);
+    let c = common::qgis_report(&work, &o);
     assert_eq!(c["runout_on_path"], false, "the test's PATH has no runout");
     assert!(c["binary"].as_str().unwrap().contains("the plugin's own runout"), "{}", c["binary"]);
     assert!(c["version"].as_str().unwrap().contains("GDAL 3.12."), "{}", c["version"]);

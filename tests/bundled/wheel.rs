@@ -13,8 +13,7 @@
 //! it with debootstrap). Without them the tests say so and pass, and under
 //! `CI=true` fail.
 
-use crate::common::{as_root, qgis_present, s, skip, QGIS_PYTHON};
-use serde_json::Value;
+use crate::common::{as_root, qgis_present, qgis_report, s, skip, QGIS_PYTHON};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -217,10 +216,7 @@ fn the_plugin_installs_runout_from_a_folder_of_wheels_in_qgis() {
         .env("PIP_INDEX_URL", "http://127.0.0.1:9/simple")
         .output()
         .unwrap();
-    let text = std::fs::read_to_string(work.join("check.json"))
-        .unwrap_or_else(|_| panic!("the QGIS script wrote nothing: {}", String::from_utf8_lossy(&o.stderr)));
-    let c: Value = serde_json::from_str(&text).unwrap();
-    assert_eq!(c["errors"], serde_json::json!([]), "{}", c["errors"]);
+    let c = qgis_report(&work, &o);
     assert_eq!(c["plugin_started"], true);
     let scripts = PathBuf::from(c["user_scripts"].as_str().unwrap());
     assert_eq!(scripts, user.join("bin"), "pip --user writes programs under PYTHONUSERBASE");

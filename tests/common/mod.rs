@@ -321,6 +321,17 @@ pub fn qgis_present() -> bool {
     true
 }
 
+/// The report a `tests/qgis/` script wrote as WORK/check.json (harness.py's
+/// `finish`), with no error of the script's own; `o` is the script's
+/// process, whose stderr says why where it wrote none.
+pub fn qgis_report(work: &Path, o: &std::process::Output) -> serde_json::Value {
+    let text = std::fs::read_to_string(work.join("check.json"))
+        .unwrap_or_else(|_| panic!("the QGIS script wrote nothing: {}", String::from_utf8_lossy(&o.stderr)));
+    let c: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(c["errors"], serde_json::json!([]), "{}", c["errors"]);
+    c
+}
+
 /// Cuts the DEM into `n` x `n` GeoTIFF tiles in `dir`, named by row and column.
 pub fn cut_tiles(dem: &Path, dir: &Path, n: usize) {
     std::fs::create_dir_all(dir).unwrap();

@@ -20,16 +20,11 @@ import hashlib
 import os
 import sys
 import traceback
-import zipfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import harness  # noqa: E402
 plugin_zip, runout_bin, repo, fit_case, work = sys.argv[1:6]
-plugins = os.path.join(work, "plugins")
-with zipfile.ZipFile(plugin_zip) as z:
-    z.extractall(plugins)
-sys.path.insert(0, plugins)
-sys.path.append("/usr/share/qgis/python/plugins")
+plugins = harness.unpack_plugin(plugin_zip, work)
 
 from qgis.core import (  # noqa: E402
     QgsApplication,

@@ -11,16 +11,11 @@ import os
 import shutil
 import sys
 import traceback
-import zipfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import harness  # noqa: E402
 plugin_zip, sample, work = sys.argv[1:4]
-plugins = os.path.join(work, "plugins")
-with zipfile.ZipFile(plugin_zip) as z:
-    z.extractall(plugins)
-sys.path.insert(0, plugins)
-sys.path.append("/usr/share/qgis/python/plugins")
+plugins = harness.unpack_plugin(plugin_zip, work)
 
 from qgis.core import QgsApplication, QgsProcessingException, QgsProcessingFeedback, QgsProject, QgsRasterLayer, QgsVectorLayer  # noqa: E402
 

@@ -5,8 +5,20 @@ writes the report and leaves before QGIS 3.22 can crash in exitQgis()."""
 import json
 import os
 import sys
+import zipfile
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+
+def unpack_plugin(plugin_zip, folder):
+    """The plugin's zip unpacked into FOLDER/plugins, as QGIS installs it,
+    importable, with QGIS's own plugins (Processing); the plugins folder."""
+    plugins = os.path.join(folder, "plugins")
+    with zipfile.ZipFile(plugin_zip) as z:
+        z.extractall(plugins)
+    sys.path.insert(0, plugins)
+    sys.path.append("/usr/share/qgis/python/plugins")
+    return plugins
 
 
 def start_qgis(folder):
