@@ -29,9 +29,6 @@ plugins = harness.unpack_plugin(plugin_zip, work)
 from qgis.core import (  # noqa: E402
     QgsProcessingException,
     QgsProcessingFeedback,
-    QgsProject,
-    QgsRasterLayer,
-    QgsVectorLayer,
 )
 from qgis.PyQt.QtCore import QTimer  # noqa: E402
 from qgis.PyQt.QtWidgets import QApplication, QMessageBox  # noqa: E402
@@ -82,12 +79,7 @@ try:
         and qgis.utils.startProcessingPlugin("runout_processing"))
     from runout_processing import binary, install, install_dialog
 
-    gar = os.path.join(repo, "samples", "avagar")
-    dem = QgsRasterLayer(os.path.join(gar, "dem.tif"), "dem")
-    paths = QgsVectorLayer(os.path.join(gar, "paths.geojson"), "paths", "ogr")
-    split = QgsVectorLayer(os.path.join(gar, "split_points.geojson"), "split", "ogr")
-    for layer in (dem, paths, split):
-        QgsProject.instance().addMapLayer(layer)
+    dem, paths, split = harness.sample_layers(repo)
     params = {"DEM": dem, "PATHS": paths, "SPLIT_POINTS": split, "MODEL": 0,
               "PROBABILITIES": "0.5,0.9", "OUTPUT": os.path.join(work, "run"),
               "LOAD": False, "PLOTS": False}

@@ -149,11 +149,7 @@ try:
     report["fit_defaults"] = {p.name(): p.defaultValue() for p in fit_alg.parameterDefinitions()}
 
     gar = os.path.join(repo, "samples", "avagar")
-    dem = QgsRasterLayer(os.path.join(gar, "dem.tif"), "dem")
-    paths = QgsVectorLayer(os.path.join(gar, "paths.geojson"), "paths", "ogr")
-    split = QgsVectorLayer(os.path.join(gar, "split_points.geojson"), "split", "ogr")
-    for layer in (dem, paths, split):
-        QgsProject.instance().addMapLayer(layer)
+    dem, paths, split = harness.sample_layers(repo)
     base = {"DEM": dem, "SPLIT_POINTS": split, "MODEL": 0, "PROBABILITIES": "0.5,0.8,0.9,0.95"}
 
     # A: layers from files.

@@ -21,6 +21,21 @@ def unpack_plugin(plugin_zip, folder):
     return plugins
 
 
+def sample_layers(repo):
+    """The avaGar sample's DEM, paths and split points, added to the
+    project as a user adds them from their files."""
+    from qgis.core import QgsProject, QgsRasterLayer, QgsVectorLayer
+
+    gar = os.path.join(repo, "samples", "avagar")
+    dem = QgsRasterLayer(os.path.join(gar, "dem.tif"), "dem")
+    paths = QgsVectorLayer(os.path.join(gar, "paths.geojson"), "paths", "ogr")
+    split = QgsVectorLayer(
+        os.path.join(gar, "split_points.geojson"), "split", "ogr")
+    for layer in (dem, paths, split):
+        QgsProject.instance().addMapLayer(layer)
+    return dem, paths, split
+
+
 def start_qgis(folder):
     """A headless QgsApplication whose settings live in FOLDER/profile."""
     from qgis.core import QgsApplication
