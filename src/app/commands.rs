@@ -192,9 +192,9 @@ pub enum Layout {
 /// `runout ranges`.
 pub fn ranges(args: RangesArgs) -> Result<u8, FatalError> {
     if args.json {
-        println!("{}", crate::science::ranges::describe_json());
+        println!("{}", crate::app::ranges_listing::json());
     } else {
-        print!("{}", crate::science::ranges::describe());
+        print!("{}", crate::app::ranges_listing::text());
     }
     Ok(exit::COMPLETE)
 }

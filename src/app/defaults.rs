@@ -19,7 +19,7 @@ pub const ID_FIELD: &str = "id";
 pub const PROFILE_STEP_M: f64 = 10.0;
 pub const PROFILE_STEP_RULE: &str = "or the DEM cell size where larger";
 /// The run-out model.
-pub const MODEL: &str = "gumbel";
+pub const MODEL: &str = ranges::GUMBEL_MODEL;
 /// The length of each run-out line across the path (m).
 pub const LINE_WIDTH_M: f64 = 200.0;
 /// How far a path is continued past its drawn end (m).

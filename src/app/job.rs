@@ -326,15 +326,13 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
             };
             gumbel_model(name, distribution, probabilities, resampled)?
         }
-        ModelName::AbFit => {
-            let path = s
-                .fit
-                .as_deref()
-                .ok_or_else(|| fatal("--model ab-fit needs --fit FILE, a fit.json from `runout fit`"))?;
-            RunoutModel::Regression { name: "ab-fit".into(), coefficients: fitted_regression(path)? }
+        ModelName::FittedRegression => {
+            let path = s.fit.as_deref().ok_or_else(|| {
+                fatal(format!("--model {} needs --fit FILE, a fit.json from `runout fit`", ranges::FITTED_REGRESSION))
+            })?;
+            RunoutModel::Regression { name: ranges::FITTED_REGRESSION.into(), coefficients: fitted_regression(path)? }
         }
-        other => {
-            let set = ranges::regression(other.key()).expect("every regression model has a set");
+        ModelName::Regression(set) => {
             RunoutModel::Regression { name: set.name.to_string(), coefficients: set.coefficients }
         }
     })
@@ -345,7 +343,7 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
 pub fn fitted_gumbel(path: &std::path::Path) -> Result<(String, Gumbel, Vec<Gumbel>), FatalError> {
     let file = crate::io::input::fit_file::FitFile::read(path)?;
     let resampled = file.gumbel_bootstrap.as_ref().map_or_else(Vec::new, |b| b.resampled.clone());
-    Ok(("fitted".to_string(), file.gumbel_distribution(), resampled))
+    Ok((ranges::FITTED_RANGE.to_string(), file.gumbel_distribution(), resampled))
 }
 
 /// A fitted model's words with where the fit comes from: the fit file, its
@@ -452,7 +450,7 @@ fn gumbel_parameters(range: Option<&str>, u: Option<f64>, b: Option<f64>) -> Res
             if !u.is_finite() {
                 return Err(fatal(format!("--u must be a number, not {u}")));
             }
-            Ok(("custom".into(), Gumbel { u, b }))
+            Ok((ranges::GIVEN_RANGE.into(), Gumbel { u, b }))
         }
         (Some(_), None) | (None, Some(_)) => Err(fatal("--u and --b go together: give both, or a --range preset")),
         (None, None) => {

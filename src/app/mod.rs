@@ -16,6 +16,7 @@ pub mod plugin_metadata;
 pub mod progress;
 pub mod qgis_plugin;
 pub mod ranges;
+pub mod ranges_listing;
 pub mod run;
 pub mod run_output;
 pub mod settings;

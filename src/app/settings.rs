@@ -7,30 +7,34 @@ use clap::{Args, ValueEnum};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Deserialize, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ModelName {
-    /// Gumbel run-out ratio (the paper's method), per probability p.
-    Gumbel,
-    /// Norwegian alpha-beta regression (Lied and Bakkehoi 1980).
-    AbNorway,
-    /// Austrian standard alpha-beta regression (AvaFrame com2AB).
-    AbAustria,
-    /// Austrian regression for small avalanches.
-    AbAustriaSmall,
-    /// The regression fitted by `runout fit`, from the file given with --fit.
-    AbFit,
+/// `--model`: the science's models (`science::ranges::ModelChoice`), whose
+/// names are the flag's values and the job file's.
+pub use crate::science::ranges::ModelChoice as ModelName;
+
+impl ValueEnum for ModelName {
+    fn value_variants<'a>() -> &'a [Self] {
+        static ALL: std::sync::LazyLock<Vec<ModelName>> = std::sync::LazyLock::new(ModelName::all);
+        &ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.name()).help(self.words()))
+    }
 }
 
-impl ModelName {
-    pub fn key(self) -> &'static str {
-        match self {
-            ModelName::Gumbel => "gumbel",
-            ModelName::AbNorway => "ab-norway",
-            ModelName::AbAustria => "ab-austria",
-            ModelName::AbAustriaSmall => "ab-austria-small",
-            ModelName::AbFit => "ab-fit",
-        }
+impl Serialize for ModelName {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for ModelName {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(deserializer)?;
+        ModelName::named(&name).ok_or_else(|| {
+            let names: Vec<&str> = ModelName::all().into_iter().map(ModelName::name).collect();
+            serde::de::Error::custom(format!("unknown model '{name}': one of {}", names.join(", ")))
+        })
     }
 }
 

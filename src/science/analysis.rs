@@ -319,7 +319,7 @@ pub enum RunoutModel {
 impl RunoutModel {
     pub fn name(&self) -> &str {
         match self {
-            RunoutModel::Gumbel { .. } => "gumbel",
+            RunoutModel::Gumbel { .. } => crate::science::ranges::GUMBEL_MODEL,
             RunoutModel::Regression { name, .. } => name,
         }
     }

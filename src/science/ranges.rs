@@ -10,6 +10,7 @@ pub struct RangePreset {
     pub source: &'static str,
 }
 
+#[derive(Debug)]
 pub struct RegressionSet {
     /// The `--model` value that selects it.
     pub name: &'static str,
@@ -52,43 +53,74 @@ pub fn regression(name: &str) -> Option<&'static RegressionSet> {
     REGRESSIONS.iter().find(|r| r.name == name)
 }
 
-/// The `runout ranges` listing.
-pub fn describe() -> String {
-    let mut s = String::from("Gumbel run-out-ratio ranges (--model gumbel --range NAME), x_p = u - b ln(-ln p):\n");
-    for r in RANGES {
-        s += &format!("  {:<18} u = {:<6} b = {:<6} {}\n", r.name, r.gumbel.u, r.gumbel.b, r.source);
-    }
-    s += "\nAlpha-beta regressions (--model NAME), alpha = k1 beta + k2 z'' + k3 H0 + k4 (+ j SD), degrees:\n";
-    for r in REGRESSIONS {
-        let c = r.coefficients;
-        s += &format!(
-            "  {:<18} k1 = {:<6} k2 = {:<6} k3 = {:<7} k4 = {:<6} SD = {:<5} {}\n",
-            r.name, c.k1, c.k2, c.k3, c.k4, c.sd, r.source
-        );
-    }
-    s += "\nEach name here, or a fit.json of `runout fit`, may be the `range` of a region (--ranges) or of a path.\n";
-    s
+/// The run-out models a run may name (`--model`): the Gumbel run-out
+/// ratio, each alpha-beta regression set above, and the regression a fit
+/// file holds. Their names are [`ModelChoice::name`]; the command line's
+/// `--model` values and the job file's `model` are read from here.
+#[derive(Debug, Clone, Copy)]
+pub enum ModelChoice {
+    /// The Gumbel run-out ratio of a range (the paper's method), per p.
+    Gumbel,
+    /// A published regression set.
+    Regression(&'static RegressionSet),
+    /// The regression `runout fit` wrote into a fit file.
+    FittedRegression,
 }
 
-/// The presets and sets as JSON (`runout ranges --json`), for programs
-/// that offer them as choices (the QGIS plugin): each with its `model`
-/// and, for a Gumbel range, its `range`.
-pub fn describe_json() -> serde_json::Value {
-    let mut v: Vec<serde_json::Value> = RANGES
-        .iter()
-        .map(|r| {
-            serde_json::json!({
-                "kind": "gumbel", "model": "gumbel", "range": r.name, "u": r.gumbel.u, "b": r.gumbel.b,
-                "source": r.source,
-            })
-        })
-        .collect();
-    v.extend(REGRESSIONS.iter().map(|r| {
-        let c = r.coefficients;
-        serde_json::json!({
-            "kind": "regression", "model": r.name, "k1": c.k1, "k2": c.k2, "k3": c.k3, "k4": c.k4, "sd": c.sd,
-            "source": r.source,
-        })
-    }));
-    serde_json::Value::Array(v)
+/// The name of the Gumbel model.
+pub const GUMBEL_MODEL: &str = "gumbel";
+/// The name of the fitted regression (`--model ab-fit --fit FILE`).
+pub const FITTED_REGRESSION: &str = "ab-fit";
+/// The range's name where u and b are given rather than a preset.
+pub const GIVEN_RANGE: &str = "custom";
+/// The range's name where a fit file gives u and b.
+pub const FITTED_RANGE: &str = "fitted";
+
+impl ModelChoice {
+    /// Every model, in the order `--help` lists them.
+    pub fn all() -> Vec<ModelChoice> {
+        let mut all = vec![ModelChoice::Gumbel];
+        all.extend(REGRESSIONS.iter().map(ModelChoice::Regression));
+        all.push(ModelChoice::FittedRegression);
+        all
+    }
+
+    /// `gumbel`, `ab-norway`, ..., `ab-fit`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelChoice::Gumbel => GUMBEL_MODEL,
+            ModelChoice::Regression(set) => set.name,
+            ModelChoice::FittedRegression => FITTED_REGRESSION,
+        }
+    }
+
+    /// The model of that name.
+    ///
+    /// ```
+    /// use runout::science::ranges::ModelChoice;
+    /// assert_eq!(ModelChoice::named("ab-austria").unwrap().name(), "ab-austria");
+    /// assert!(ModelChoice::named("ab-swiss").is_none());
+    /// ```
+    pub fn named(name: &str) -> Option<ModelChoice> {
+        ModelChoice::all().into_iter().find(|m| m.name() == name)
+    }
+
+    /// What the model is, in words.
+    pub fn words(self) -> String {
+        match self {
+            ModelChoice::Gumbel => "Gumbel run-out ratio (the paper's method), per probability p".into(),
+            ModelChoice::Regression(set) => format!("alpha-beta regression: {}", set.source),
+            ModelChoice::FittedRegression => {
+                "the regression fitted by `runout fit`, from the file given with --fit".into()
+            }
+        }
+    }
 }
+
+impl PartialEq for ModelChoice {
+    fn eq(&self, other: &ModelChoice) -> bool {
+        self.name() == other.name()
+    }
+}
+
+impl Eq for ModelChoice {}
