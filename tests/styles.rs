@@ -6,7 +6,7 @@ use runout::app::{
     job::Job,
     settings::{InputSettings, Settings},
 };
-use runout::io::output::{layers, style};
+use runout::io::output::{layer::Layer, layers, style};
 use std::path::PathBuf;
 
 const LAYERS: [&str; 12] = [
@@ -32,7 +32,7 @@ fn shipped_styles_match_the_default_styles() {
     let job = Job::from_settings(settings).unwrap();
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("styles");
     for layer in LAYERS {
-        let qml = style::qml(layer, &job.outputs, &job.science.zones).unwrap();
+        let qml = style::qml(Layer::named(layer).unwrap(), &job.outputs, &job.science.zones).unwrap();
         assert!(qml.starts_with("<!DOCTYPE qgis") && qml.trim_end().ends_with("</qgis>"));
         // Balanced elements: every opened tag is closed.
         let opens = qml.matches("<symbol ").count() + qml.matches("<layer ").count();
@@ -53,7 +53,7 @@ fn shipped_styles_match_the_default_styles() {
         let shipped = std::fs::read_to_string(&path).unwrap_or_else(|_| panic!("{} missing", path.display()));
         assert_eq!(shipped, qml, "{layer}: styles/ is out of date; RUNOUT_BLESS=1 cargo test --test styles");
     }
-    let zones = layers::class_labels("pressure_zones", &job.science.zones);
+    let zones = layers::class_labels(Layer::PressureZones, &job.science.zones);
     assert_eq!(zones, ["0-3 kPa", "3-30 kPa", "30+ kPa"]);
-    assert_eq!(layers::class_labels("speed_zones", &job.science.zones).len(), 6);
+    assert_eq!(layers::class_labels(Layer::SpeedZones, &job.science.zones).len(), 6);
 }

@@ -268,6 +268,18 @@ impl Layer {
     }
 
     /// Speed or pressure, for the zone and envelope layers.
+    /// The layer's opacity in the project: the class and envelope
+    /// polygons let the terrain show through; every other layer is opaque.
+    pub fn opacity(self) -> f64 {
+        match self {
+            Layer::PressureEnvelopePolygons
+            | Layer::SpeedEnvelopePolygons
+            | Layer::PressureZonePolygons
+            | Layer::SpeedZonePolygons => 0.7,
+            _ => 1.0,
+        }
+    }
+
     pub fn quantity(self) -> Option<Quantity> {
         match self {
             Layer::SpeedEnvelopePolygons | Layer::SpeedEnvelope | Layer::SpeedZonePolygons | Layer::SpeedZones => {
@@ -353,6 +365,7 @@ mod tests {
         for l in Layer::ALL {
             let zones = l.geometry() == Geometry::Polygon && l != Layer::Pages && l != Layer::RangeRegions;
             assert_eq!(zones, l.name().ends_with("polygons"), "{l:?}");
+            assert_eq!(zones, l.opacity() < 1.0, "{l:?}: the class polygons alone let the terrain through");
             assert_eq!(l.quantity() == Some(Quantity::Speed), l.name().starts_with("speed"), "{l:?}");
         }
     }

@@ -679,8 +679,8 @@ pub fn zones(results: &[PathOutcome], opts: &OutputOptions, zone_cfg: &ZoneConfi
 }
 
 /// The class names of a zone layer, in class order; empty for other layers.
-pub fn class_labels(layer: &str, zones: &ZoneConfig) -> Vec<String> {
-    let (classes, unit) = match Layer::named(layer).and_then(Layer::quantity) {
+pub fn class_labels(layer: Layer, zones: &ZoneConfig) -> Vec<String> {
+    let (classes, unit) = match layer.quantity() {
         Some(Quantity::Speed) => (&zones.speed, "m/s"),
         Some(Quantity::Pressure) => (&zones.pressure, "kPa"),
         None => return Vec::new(),

@@ -547,8 +547,10 @@ impl<'a> RunWriter<'a> {
             move |e: WriteError| OutputError::write(o, e)
         };
         // QGIS styles: inside the GeoPackage, and beside each GeoJSON layer.
-        let styles: Vec<(&str, String)> =
-            gpkg_names.iter().filter_map(|name| style::qml(name, opts, zone_cfg).map(|q| (*name, q))).collect();
+        let styles: Vec<(&str, String)> = gpkg_names
+            .iter()
+            .filter_map(|name| Layer::named(name).and_then(|l| style::qml(l, opts, zone_cfg)).map(|q| (*name, q)))
+            .collect();
         let style_table = style::layer_styles(&styles);
         let has_gpkg = gpkg.is_some();
         if let Some(g) = gpkg {

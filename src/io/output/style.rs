@@ -418,12 +418,12 @@ pub(super) fn xml(s: &str) -> String {
 
 /// The QML of a map layer of the run with these options; None for a layer
 /// without a style.
-pub fn qml(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<String> {
+pub fn qml(layer: Layer, opts: &OutputOptions, zones: &ZoneConfig) -> Option<String> {
     style(layer, opts, zones).map(|s| s.qml())
 }
 
 /// The style of a map layer of the run with these options.
-pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<Style> {
+pub fn style(layer: Layer, opts: &OutputOptions, zones: &ZoneConfig) -> Option<Style> {
     let class_labels = crate::io::output::layers::class_labels(layer, zones);
     let n = class_labels.len();
     let zone_colors = |swiss: bool| -> Vec<(u8, u8, u8)> {
@@ -459,7 +459,6 @@ pub fn style(layer: &str, opts: &OutputOptions, zones: &ZoneConfig) -> Option<St
         )
     }
     .xml();
-    let layer = Layer::named(layer)?;
     let pressure = layer.quantity() == Some(Quantity::Pressure);
     let fill_or_line = if layer.geometry() == Geometry::Polygon { Geom::Fill } else { Geom::Line };
     Some(match layer.styling() {

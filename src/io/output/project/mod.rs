@@ -105,13 +105,12 @@ fn map_layer(l: Layer, input: &ProjectInput) -> String {
                 + "    </maplayer>\n"
         }
         _ => {
-            let name = l.name();
             let (geometry, wkb) = geometry_of(l);
-            let st: Style = style::style(name, input.opts, input.zones)
+            let st: Style = style::style(l, input.opts, input.zones)
                 .unwrap_or(Style { renderer: String::new(), labeling: String::new() });
             let extra =
                 format!(" geometry=\"{geometry}\" wkbType=\"{wkb}\" labelsEnabled=\"{}\"", st.labels_enabled() as u8);
-            let opacity = if name.ends_with("polygons") { "0.7" } else { "1" };
+            let opacity = l.opacity();
             head("vector", &extra)
                 + &st.renderer
                 + &st.labeling
