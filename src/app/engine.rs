@@ -189,12 +189,16 @@ pub fn open_inputs(inputs: &Inputs, cache_mb: usize, to: &str) -> Result<Opened,
 
 /// Opens a run's inputs and keeps its shard's paths; `fingerprint`: the
 /// inputs' fingerprint is wanted (a shard keeps it, merge checks it).
-pub fn prepare(job: &Job, fingerprint: bool) -> Result<Prepared, FatalError> {
+/// Returns the finished plan with them: the job with what its ranges add
+/// to the outputs (a range per region or per path may bring a band and its
+/// words), so that no caller patches it afterwards, and the inputs opened
+/// (the profile step fixed from the DEM, each path's range resolved).
+pub fn prepare(job: Job, fingerprint: bool) -> Result<(Job, Prepared), FatalError> {
     let Opened { dem, ds, features, splits, beta_lines, beta_line_shapes, duplicate_of, warnings } =
         open_inputs(&job.inputs, job.cache_mb, "run")?;
     // A shard keeps, and a merge checks, the sums of the DEM's blocks read.
     let dem = if fingerprint { dem.with_block_sums() } else { dem };
-    let ranges = crate::app::ranges::Ranges::read(job, &features, &dem.srs())?;
+    let ranges = crate::app::ranges::Ranges::read(&job, &features, &dem.srs())?;
     let layer = match fingerprint {
         true => Some(crate::app::shard_file::LayerPrint::of(
             &features,
@@ -240,7 +244,8 @@ pub fn prepare(job: &Job, fingerprint: bool) -> Result<Prepared, FatalError> {
         Some(shard) => features.into_iter().filter(|f| shard.contains(&f.id)).collect(),
         None => features,
     };
-    Ok(Prepared {
+    let job = job.with_ranges(ranges.as_ref());
+    let prepared = Prepared {
         dem,
         ds,
         features,
@@ -252,7 +257,8 @@ pub fn prepare(job: &Job, fingerprint: bool) -> Result<Prepared, FatalError> {
         stages: StageTimes::default(),
         ranges,
         given,
-    })
+    };
+    Ok((job, prepared))
 }
 
 impl Prepared {

@@ -35,8 +35,7 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
     let job = Job::from_settings(settings.clone())?;
     let folder = RunFolder::begin(&job.inputs.out, "run")?;
     let started = std::time::Instant::now();
-    let prepared = crate::app::engine::prepare(&job, true)?;
-    let job = job.with_ranges(prepared.ranges.as_ref());
+    let (job, prepared) = crate::app::engine::prepare(job, true)?;
     let now = prepared.layer.expect("asked for");
     if now != shards.layer {
         return Err(FatalError::Shard(format!(

@@ -194,7 +194,8 @@ impl Job {
 
     /// This job as its ranges make it: a run-out band where some range
     /// has the bootstrap's fits, and the ranges named in the model's words.
-    pub fn with_ranges(mut self, ranges: Option<&Ranges>) -> Job {
+    /// Called once, by `engine::prepare`, which hands out the finished plan.
+    pub(crate) fn with_ranges(mut self, ranges: Option<&Ranges>) -> Job {
         if let Some(r) = ranges {
             if r.any_band() {
                 self.outputs.runout_band = true;

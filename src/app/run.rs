@@ -46,8 +46,8 @@ pub fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> R
     // The lock first, so that a second run into the same folder stops at once.
     let folder = RunFolder::begin(&job.inputs.out, "run")?;
     let started = std::time::Instant::now();
-    let prepared = crate::app::engine::prepare(&job, job.shard.is_some())?;
-    let job = job.with_ranges(prepared.ranges.as_ref());
+    let fingerprint = job.shard.is_some();
+    let (job, prepared) = crate::app::engine::prepare(job, fingerprint)?;
     let read = started.elapsed().as_secs_f64();
     reporter.start("run", prepared.features.len(), &scenario_names(&job), &job.inputs.out);
     let mut output = RunOutput::create(&job, &prepared, &folder, reporter)?;
