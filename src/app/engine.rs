@@ -353,6 +353,17 @@ fn timed<R>(total: &std::sync::Mutex<f64>, f: impl FnOnce() -> R) -> R {
     r
 }
 
+/// The pool of `threads` workers (0: one per core) a run or a merge
+/// computes in; the one place that starts them, and says why it could not.
+pub fn worker_pool(threads: usize) -> Result<rayon::ThreadPool, FatalError> {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| {
+        fatal(format!(
+            "cannot start {} worker threads: {e}; give fewer with --threads",
+            crate::app::checks::busy_threads(threads)
+        ))
+    })
+}
+
 /// As `for_each_path`, handing the results to `sink` `CHUNK` at a time, in
 /// input order; the sink runs in the worker pool, so it may use it too.
 /// Returns the wall seconds spent computing.
@@ -365,10 +376,7 @@ pub fn for_each_chunk<T: Send>(
     mut sink: impl FnMut(Vec<T>, &Reporter) -> Result<(), FatalError> + Send,
 ) -> Result<f64, FatalError> {
     let computing = std::sync::Mutex::new(0.0);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| fatal(format!("cannot start {threads} worker threads: {e}")))?;
+    let pool = worker_pool(threads)?;
     // Each chunk is computed while the one before it is written.
     let done = pool.install(|| {
         let compute = |chunk: &[VectorFeature]| -> Vec<T> {

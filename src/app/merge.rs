@@ -46,10 +46,7 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
     check_dem_blocks(&prepared.dem, &shards.dem_blocks)?;
     reporter.start("merge", prepared.features.len(), &scenario_names(&job), &job.inputs.out);
     let mut output = RunOutput::create(&job, &prepared, &folder, reporter)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(job.threads)
-        .build()
-        .map_err(|e| FatalError::Settings(format!("cannot start {} worker threads: {e}", job.threads)))?;
+    let pool = crate::app::engine::worker_pool(job.threads)?;
     pool.install(|| -> Result<(), FatalError> {
         for chunk in crate::app::engine::chunks(&prepared.features) {
             let mut outcomes = Vec::with_capacity(chunk.len());
