@@ -9,11 +9,11 @@ import shutil
 import stat
 
 from qgis.core import QgsProcessingException
-from qgis.PyQt.QtCore import QProcess
 
 from processing.core.ProcessingConfig import ProcessingConfig
 
 from . import install
+from .process import output  # noqa: F401 (runout's small commands)
 
 SETTING = "RUNOUT_BINARY"
 # --progress json and `ranges --json` came with 0.1.0.
@@ -28,25 +28,6 @@ INSTALL = (
     " made by `runout qgis-plugin --with-binary`)"
 )
 HERE = os.path.dirname(os.path.abspath(__file__))
-
-
-def output(args, timeout_s=60):
-    """Runs `args` (a list: the program, then its arguments) to its end.
-    Returns (exit code, stdout, stderr) as text; OSError where it cannot
-    be started or does not end within `timeout_s` seconds."""
-    proc = QProcess()
-    proc.setProgram(args[0])
-    proc.setArguments(list(args[1:]))
-    proc.start()
-    if not proc.waitForStarted(30000):
-        raise OSError(proc.errorString())
-    if not proc.waitForFinished(int(timeout_s * 1000)):
-        proc.kill()
-        proc.waitForFinished(5000)
-        raise OSError(f"no answer within {timeout_s} s")
-    out = bytes(proc.readAllStandardOutput()).decode("utf-8", "replace")
-    err = bytes(proc.readAllStandardError()).decode("utf-8", "replace")
-    return proc.exitCode(), out, err
 
 
 def platform_name():
@@ -84,7 +65,8 @@ def describe(path):
         return f"the runout set in the Processing options ({path})"
     if packed() and os.path.abspath(packed()) == same:
         return f"the plugin's own runout ({path})"
-    if install.installed() and os.path.abspath(install.installed()) == same:
+    from_pip = install.installed()
+    if from_pip and os.path.abspath(from_pip) == same:
         return f"the runout package in QGIS's Python ({path})"
     return f"runout from PATH ({path})"
 

@@ -16,6 +16,11 @@ _listed = {}
 def listed():
     """{key: default} of the runout the plugin runs, or {} where there is
     none yet, or it is too old to list them."""
+    # Asked once per runout: an algorithm's labels read it a dozen times,
+    # and checking the binary runs it.
+    path = binary.locate()
+    if path in _listed:
+        return _listed[path]
     try:
         path = binary.find()
     except QgsProcessingException:

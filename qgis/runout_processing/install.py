@@ -10,7 +10,7 @@ import site
 import sys
 import sysconfig
 
-from qgis.PyQt.QtCore import QCoreApplication, QProcess
+from . import process
 
 PACKAGE = "runout"
 # The Processing setting that names a folder of wheels to install from
@@ -182,28 +182,9 @@ def install(wheels=None, tick=None):
 
 
 def _output(args, timeout_s, tick=None):
-    """(exit code, stdout, stderr) of `args` run to its end through
-    QProcess; (-1, "", words) where it cannot start or does not end in
-    time."""
-    proc = QProcess()
-    proc.setProgram(args[0])
-    proc.setArguments(list(args[1:]))
-    proc.start()
-    if not proc.waitForStarted(30000):
-        return -1, "", f"cannot start {args[0]}: {proc.errorString()}"
-    waited = 0
-    while not proc.waitForFinished(100):
-        if proc.state() == QProcess.NotRunning:
-            break
-        waited += 100
-        if tick:
-            tick()
-        else:
-            QCoreApplication.processEvents()
-        if waited > timeout_s * 1000:
-            proc.kill()
-            proc.waitForFinished(5000)
-            return -1, "", f"{args[0]} did not end within {timeout_s} s"
-    out = bytes(proc.readAllStandardOutput()).decode("utf-8", "replace")
-    err = bytes(proc.readAllStandardError()).decode("utf-8", "replace")
-    return proc.exitCode(), out, err
+    """(exit code, stdout, stderr) of `args`; (-1, "", words) where it
+    cannot start or does not end in time."""
+    try:
+        return process.output(args, timeout_s, tick)
+    except OSError as e:
+        return -1, "", str(e)

@@ -26,6 +26,7 @@ pub const FILES: &[(&str, &[u8])] = plugin_files![
     "defaults.py",
     "install.py",
     "install_dialog.py",
+    "process.py",
     "runner.py",
     "inputs.py",
     "job.py",
