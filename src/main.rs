@@ -20,6 +20,11 @@ static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 #[derive(Parser)]
 #[command(name = "runout", version, about, long_about = None)]
 struct Cli {
+    /// Cancel the run when standard input closes, as Ctrl+C does (its
+    /// partial output removed, exit 1): for a program that starts runout
+    /// and cannot send it a signal, as the QGIS plugin on Windows.
+    #[arg(long, global = true)]
+    cancel_on_stdin_close: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -77,6 +82,9 @@ fn main() -> ExitCode {
         reporter.say("warning", &w);
     }
     runout::io::output::folder::remove_partial_on_signal(reporter.is_json());
+    if cli.cancel_on_stdin_close {
+        runout::io::output::folder::cancel_when_stdin_closes(reporter.is_json());
+    }
     let result = match cli.command {
         Command::Run(a) => runout::app::run::run(a.job, *a.settings, &reporter),
         Command::Fit(a) => runout::app::fit::command(a.job, *a.settings, &reporter),

@@ -140,8 +140,10 @@ fn the_terrain_colours_span_the_dems_elevations() {
 #[test]
 fn the_map_table_signs_the_pages() {
     let tmp = tempfile::tempdir().unwrap();
-    // The sample's job with its inputs by absolute path, in a folder of the test's.
-    let dir = job().parent().unwrap().to_path_buf();
+    // The sample's job with its inputs by absolute path, in a folder of the
+    // test's (canonical: on Windows with its drive, not a path from the root
+    // of whichever drive the job file is on).
+    let dir = dunce::canonicalize(job().parent().unwrap()).unwrap();
     let mut text = std::fs::read_to_string(job()).unwrap();
     for file in ["dem.tif", "paths.geojson", "split_points.geojson"] {
         text = text.replace(&format!("\"{file}\""), &format!("{:?}", dir.join(file).display().to_string()));

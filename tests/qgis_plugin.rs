@@ -6,6 +6,11 @@
 //!
 //! Without QGIS the test fails, naming the setup command (set
 //! RUNOUT_SKIP_QGIS=1 to skip it on a machine without QGIS).
+//!
+//! Unix only: it drives Debian's QGIS through Debian's /usr/bin/python3;
+//! the Windows build's tests (under Wine, `.ci/windows --test`) have no
+//! QGIS for Windows to drive.
+#![cfg(unix)]
 
 mod common;
 

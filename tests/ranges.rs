@@ -94,7 +94,8 @@ impl Case {
 
     fn run(&self, out: &str, extra: &[&str]) -> Run {
         let d = self.dir.path();
-        let (dem, paths, ranges) = (d.join("dem.tif"), d.join("paths.geojson"), d.join("regions/ranges.geojson"));
+        let (dem, paths, ranges) =
+            (d.join("dem.tif"), d.join("paths.geojson"), d.join("regions").join("ranges.geojson"));
         let mut args = vec!["--dem", s(&dem), "--paths", s(&paths)];
         args.extend(["--ranges", s(&ranges), "--p", "0.5,0.9,0.99"]);
         args.extend(extra);
@@ -144,7 +145,7 @@ fn each_path_takes_the_range_of_the_region_its_top_lies_in() {
     // file gives it, in paths.csv, runout.csv and the report.
     let fitted = format!(
         "Gumbel run-out ratio, range south/fit.json (u = 0.3, b = 0.1); fitted to 40 paths (r = 0.990) in {}",
-        case.dir.path().join("regions/south/fit.json").display()
+        case.dir.path().join("regions").join("south").join("fit.json").display()
     );
     assert_eq!(r.path("c")["range_model"], fitted);
     assert_eq!(r.path("a")["range_model"], "Gumbel run-out ratio, range western-norway (u = 0.14, b = 0.08)");

@@ -3,8 +3,8 @@ an argument list) and turns its JSON lines into the Processing dialog's
 progress bar and log."""
 
 import json
-import os
 import shlex
+import time
 
 from qgis.core import QgsProcessingException
 from qgis.PyQt.QtCore import QProcess
@@ -23,13 +23,16 @@ def label(event):
 
 def run(args, feedback):
     """Runs `args` (a runout command with --progress json). Returns (exit
-    code, end event or None, stdout). Cancel in the dialog stops the run
-    with SIGTERM: runout removes its partial folder, --out keeps the
-    previous run, and QgsProcessingException says so."""
+    code, end event or None, stdout). Cancel in the dialog closes runout's
+    standard input (it runs with --cancel-on-stdin-close), which ends it as
+    Ctrl+C does on every system, Windows included, where QProcess has no
+    signal to send a console program: runout removes its partial folder,
+    --out keeps the previous run, and QgsProcessingException says so."""
+    args = list(args) + ["--cancel-on-stdin-close"]
     feedback.pushCommandInfo(" ".join(shlex.quote(a) for a in args))
     proc = QProcess()
     proc.setProgram(args[0])
-    proc.setArguments(list(args[1:]))
+    proc.setArguments(args[1:])
     proc.start()
     if not proc.waitForStarted(30000):
         raise QgsProcessingException(
@@ -38,16 +41,14 @@ def run(args, feedback):
     return _follow(proc, args[0], feedback)
 
 
+# Seconds a cancelled runout has to remove its partial folder and end
+# before it is killed (its next run then removes what it left).
+STOP_GRACE_S = 30
+
+
 def _stop(proc):
-    """Asks runout to stop: SIGTERM on Unix, where runout removes its
-    partial folder before it ends. Windows has no such signal for
-    QProcess to send: runout is ended there, and its next run into the
-    same folder removes what this one left beside it (--out keeps the
-    previous run either way)."""
-    if os.name == "nt":
-        proc.kill()
-    else:
-        proc.terminate()
+    """Asks runout to stop: its standard input closed."""
+    proc.closeWriteChannel()
 
 
 class _Lines:
@@ -67,7 +68,7 @@ class _Lines:
 
 
 def _follow(proc, exe, feedback):
-    lines, stdout, stopped = _Lines(), b"", False
+    lines, stdout, stopped = _Lines(), b"", None
     state = {"end": None, "error": None}
     while True:
         running = not proc.waitForFinished(TICK_MS)
@@ -75,19 +76,21 @@ def _follow(proc, exe, feedback):
         stdout += bytes(proc.readAllStandardOutput())
         for line in lines.feed(bytes(proc.readAllStandardError())):
             _event(line, feedback, state)
-        if running and not stopped and feedback.isCanceled():
-            stopped = True
+        if running and stopped is None and feedback.isCanceled():
+            stopped = time.monotonic()
             _stop(proc)
+        elif running and stopped and time.monotonic() - stopped > STOP_GRACE_S:
+            proc.kill()
         if not running:
             break
     for line in lines.rest():
         _event(line, feedback, state)
     stdout = stdout.decode("utf-8", "replace")
     code = proc.exitCode()
-    if proc.exitStatus() == QProcess.CrashExit and not stopped:
+    if proc.exitStatus() == QProcess.CrashExit and stopped is None:
         code = 1
     which = binary.describe(exe)
-    if stopped:
+    if stopped is not None:
         raise QgsProcessingException(
             "cancelled: the run stopped and its partial output was "
             "removed; the output folder keeps the previous run"

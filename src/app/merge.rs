@@ -14,7 +14,7 @@ use std::path::PathBuf;
 /// Joins the shards in `dirs` into `out`. Returns the exit code.
 pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter: &Reporter) -> Result<u8, FatalError> {
     // Merging into a shard's own folder would replace it before it is read.
-    let same = |a: &std::path::Path, b: &std::path::Path| match (a.canonicalize(), b.canonicalize()) {
+    let same = |a: &std::path::Path, b: &std::path::Path| match (dunce::canonicalize(a), dunce::canonicalize(b)) {
         (Ok(a), Ok(b)) => a == b,
         _ => false,
     };

@@ -246,8 +246,8 @@ impl Reporter {
         if !self.is_json() {
             return;
         }
-        let mut files = Vec::new();
-        list_files(out, std::path::Path::new(""), &mut files);
+        let mut files: Vec<String> =
+            crate::io::output::folder::list_files(out, std::path::Path::new("")).into_iter().map(|f| f.name).collect();
         files.sort();
         let mut v = json!({"event": "end", "exit_code": exit_code});
         if let (Some(m), Some(c)) = (v.as_object_mut(), counts.as_object()) {
@@ -257,17 +257,5 @@ impl Reporter {
             m.insert("seconds".into(), json!((self.started.elapsed().as_secs_f64() * 100.0).round() / 100.0));
         }
         self.json(v);
-    }
-}
-
-fn list_files(root: &std::path::Path, rel: &std::path::Path, out: &mut Vec<String>) {
-    let Ok(entries) = std::fs::read_dir(root.join(rel)) else { return };
-    for e in entries.flatten() {
-        let rel = rel.join(e.file_name());
-        if e.file_type().is_ok_and(|t| t.is_dir()) {
-            list_files(root, &rel, out);
-        } else {
-            out.push(rel.display().to_string());
-        }
     }
 }

@@ -45,7 +45,8 @@ pub fn resolve(name: &str, base: &Path, run: &RunoutModel) -> Result<RunoutModel
                     .map_err(words);
             }
             if is_file {
-                let (_, distribution, resampled) = fitted_gumbel(&base.join(name)).map_err(words)?;
+                let (_, distribution, resampled) =
+                    fitted_gumbel(&crate::io::input::in_folder(base, Path::new(name))).map_err(words)?;
                 return gumbel_model(name.into(), distribution, probabilities.clone(), resampled).map_err(words);
             }
             if ranges::regression(name).is_some() {
@@ -61,7 +62,8 @@ pub fn resolve(name: &str, base: &Path, run: &RunoutModel) -> Result<RunoutModel
                 return Ok(RunoutModel::Regression { name: set.name.into(), coefficients: set.coefficients });
             }
             if is_file {
-                let coefficients = fitted_regression(&base.join(name)).map_err(words)?;
+                let coefficients =
+                    fitted_regression(&crate::io::input::in_folder(base, Path::new(name))).map_err(words)?;
                 return Ok(RunoutModel::Regression { name: name.into(), coefficients });
             }
             let sets: Vec<&str> = ranges::REGRESSIONS.iter().map(|r| r.name).collect();
@@ -98,7 +100,12 @@ impl Ranges {
         // A fit file's range says its N and r.
         let named = |name: &str, base: &Path, model: RunoutModel| -> Result<Named, String> {
             let words = if name.to_ascii_lowercase().ends_with(".json") {
-                crate::app::job::with_fit_note(model.describe(), &base.join(name), &model).map_err(|e| e.to_string())?
+                crate::app::job::with_fit_note(
+                    model.describe(),
+                    &crate::io::input::in_folder(base, Path::new(name)),
+                    &model,
+                )
+                .map_err(|e| e.to_string())?
             } else {
                 model.describe()
             };

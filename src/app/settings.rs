@@ -299,7 +299,7 @@ impl Settings {
         .flatten()
         {
             if p.is_relative() && !p.to_string_lossy().starts_with("/vsi") {
-                *p = base.join(&*p);
+                *p = crate::io::input::in_folder(base, p);
             }
         }
         Ok(s)

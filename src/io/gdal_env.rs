@@ -109,7 +109,7 @@ fn set_network_defaults() {
 /// `/proc`).
 pub fn exe_dir() -> Option<PathBuf> {
     let exe = exe_path()?;
-    let exe = exe.canonicalize().unwrap_or(exe);
+    let exe = dunce::canonicalize(&exe).unwrap_or(exe);
     exe.parent().map(Path::to_path_buf)
 }
 

@@ -2,6 +2,11 @@
 
 use std::io::ErrorKind;
 
+/// The environment variables that name the temporary folder (std's
+/// `temp_dir`, which GDAL's and runout's temporary files use), for the
+/// messages that tell the user to check it.
+pub const TEMP_FOLDER_VARIABLES: &str = if cfg!(windows) { "TMP or TEMP" } else { "TMPDIR" };
+
 /// An I/O error in words: "the disk is full" rather than an OS code.
 pub fn io_words(e: &std::io::Error) -> String {
     match e.kind() {

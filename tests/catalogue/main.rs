@@ -105,8 +105,10 @@ fn no_leftovers_within(parent: &Path, secs: u64) {
 
 /// A tmpfs of `size` (mount's "1200k", "64m") mounted at the new folder
 /// `dir`, unmounted when the guard goes (the tests run as root, as CI does).
+#[cfg(unix)]
 struct Tmpfs(PathBuf);
 
+#[cfg(unix)]
 impl Tmpfs {
     fn mount(dir: &Path, size: &str) -> Tmpfs {
         std::fs::create_dir(dir).unwrap();
@@ -119,6 +121,7 @@ impl Tmpfs {
     }
 }
 
+#[cfg(unix)]
 impl Drop for Tmpfs {
     fn drop(&mut self) {
         let _ = std::process::Command::new("umount").arg(&self.0).status();
@@ -378,11 +381,17 @@ fn one_whole_run(f: Fixture) {
     assert_eq!(refused.code, 1);
     assert!(refused.stderr.contains("holds files that runout did not write (thesis.tex)"), "{}", refused.stderr);
     assert_eq!(std::fs::read_to_string(f.p("home/thesis.tex")).unwrap(), "years of work");
-    // A name too long for the file system: exit 1 in words.
-    let long = "x".repeat(300);
-    let r = f.run_in(&long, &f.base());
-    assert_eq!(r.code, 1);
-    assert!(r.stderr.contains("the file name is too long"), "{}", r.stderr);
+    // A name too long for the file system, or for runout's hidden folders
+    // beside it: exit 1 in words, nothing left.
+    for long in ["x".repeat(300), "y".repeat(224)] {
+        let r = f.run_in(&long, &f.base());
+        assert_eq!(r.code, 1);
+        assert!(r.stderr.contains("the folder name is too long for runout's working folders"), "{}", r.stderr);
+        assert!(!f.p(&long).exists());
+    }
+    // One that leaves them room is taken.
+    let r = f.run_in(&"z".repeat(223), &f.base());
+    assert_eq!(r.code, 0, "{}", r.stderr);
 }
 
 #[test]
@@ -402,7 +411,8 @@ fn a_second_run_into_a_locked_folder_stops_at_once() {
 
 /// A run into `out` that finished, its files, and a run of 1500 paths
 /// started into it on `threads` threads: long enough to be signalled
-/// while it works.
+/// while it works (by SIGTERM: Unix).
+#[cfg(unix)]
 fn a_long_run_over_a_good_one(threads: &str) -> (Fixture, Vec<(String, Vec<u8>)>, std::process::Child) {
     let f = Fixture::new();
     let first = f.run_in("out", &f.base());
@@ -431,6 +441,7 @@ fn a_long_run_over_a_good_one(threads: &str) -> (Fixture, Vec<(String, Vec<u8>)>
     (f, before, child)
 }
 
+#[cfg(unix)]
 #[test]
 fn sigterm_removes_the_partial_run_and_keeps_the_previous() {
     let (f, before, child) = a_long_run_over_a_good_one("1");
@@ -537,6 +548,7 @@ fn a_path_keeps_its_result_when_one_scenario_fails() {
 /// A full disk: exit 1 naming the file and the cause in words, and the
 /// previous run whole. The disk is a small tmpfs (the tests run as root,
 /// as CI does).
+#[cfg(unix)]
 #[test]
 fn a_full_disk_is_said_in_words_and_keeps_the_previous_run() {
     if !as_root("the full-disk test (it mounts a small tmpfs)") {
@@ -800,12 +812,14 @@ fn a_dem_that_cannot_serve_is_fatal_before_anything_is_written() {
     dem.create_copy(&asc, f.p("dem.asc"), &gdal::raster::RasterCreationOptions::new()).unwrap();
     let missing = f.p("no-such-tmp");
     let mut env = f.env.clone();
-    env.push(("TMPDIR", missing.to_str().unwrap()));
+    // The variable std's temp_dir reads first.
+    env.push((if cfg!(windows) { "TMP" } else { "TMPDIR" }, missing.to_str().unwrap()));
     let r = run_env(&f.p("out"), &["--dem", &f.s("dem.asc"), "--paths", &f.s("paths.gpkg")], &env);
     assert_eq!(r.code, 1, "{}", r.stderr);
     let words =
         format!("error: DEM {}: could not be copied into a tiled GeoTIFF in {}", f.s("dem.asc"), missing.display());
-    assert!(r.stderr.contains(&words) && r.stderr.contains("(TMPDIR)"), "{}", r.stderr);
+    let variable = if cfg!(windows) { "(TMP or TEMP)" } else { "(TMPDIR)" };
+    assert!(r.stderr.contains(&words) && r.stderr.contains(variable), "{}", r.stderr);
     assert_eq!(snapshot(&f.p("out")), before);
     no_leftovers(f.dir.path());
 }
@@ -813,6 +827,7 @@ fn a_dem_that_cannot_serve_is_fatal_before_anything_is_written() {
 /// SIGTERM late in a run, while plots and the GeoPackage are written: the
 /// partial folder goes whole (no `...-removing` left), the last words are
 /// "interrupted", and no writer's failure is said before them.
+#[cfg(unix)]
 #[test]
 fn a_late_sigterm_leaves_nothing_and_says_interrupted() {
     let (f, before, child) = a_long_run_over_a_good_one("2");
@@ -840,6 +855,7 @@ fn a_late_sigterm_leaves_nothing_and_says_interrupted() {
 /// `--out` at a mount point (a container's volume at /out) cannot be
 /// swapped whole: refused with the sub-folder to use, before anything is
 /// written; the sub-folder works.
+#[cfg(unix)]
 #[test]
 fn an_out_at_a_mount_point_is_refused_with_the_sub_folder_to_use() {
     if !as_root("the mount-point test (it mounts a tmpfs)") {
@@ -1005,7 +1021,8 @@ fn ids_beyond_64_bits_and_nul_characters_are_refused_not_altered() {
     assert!(r.stderr.contains("store them as text"), "{}", r.stderr);
     assert!(!f.p("big-out").exists(), "nothing written");
 
-    let nul = f.geojson("nul.geojson", &[feature("Gar\\u0000two", &[(20.0, 50.0), (2300.0, 50.0)], "")]);
+    // Not "nul.geojson": Windows keeps NUL (with any extension) for a device.
+    let nul = f.geojson("nul-id.geojson", &[feature("Gar\\u0000two", &[(20.0, 50.0), (2300.0, 50.0)], "")]);
     let r = f.run_in("nul-out", &with(&[], &["--dem", &f.s("dem.tif"), "--paths", &nul]));
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(r.stderr.contains("holds a NUL character (\\u0000) at byte "), "{}", r.stderr);

@@ -98,6 +98,7 @@ fn a_gumbel_range_no_avalanche_has_is_refused_however_it_arrives() {
     refused(&f, &cases);
 }
 
+#[cfg(unix)]
 #[test]
 fn a_small_input_is_read_only_from_a_file_and_only_so_large() {
     let f = Fixture::new();
@@ -237,6 +238,7 @@ fn a_text_grid_is_read_as_written_or_refused() {
 /// A text grid is copied into a tiled GeoTIFF in the temporary folder;
 /// where that folder is full, the run stops (exit 1) saying so, and the
 /// previous run stays whole.
+#[cfg(unix)]
 #[test]
 fn a_full_temporary_folder_stops_a_text_grids_copy() {
     if !as_root("the full temporary folder test (it mounts a small tmpfs)") {
@@ -291,6 +293,7 @@ fn a_dem_that_fails_part_way_is_fatal_and_keeps_the_previous_run() {
 /// `runout qgis-plugin --out`: the zip written aside and moved into place,
 /// so that a link named like it is replaced, never written through, and an
 /// `--out` that is a file is said in words.
+#[cfg(unix)]
 #[test]
 fn the_plugins_zip_is_never_written_through_a_link() {
     let dir = tempfile::tempdir().unwrap();
@@ -326,6 +329,7 @@ fn the_plugins_zip_is_never_written_through_a_link() {
 /// SIGTERM (the QGIS plugin's Cancel) ends a run of many paths within a
 /// few seconds wherever it is, with the previous run whole; the partial
 /// output, gigabytes on a regional run, is gone soon after.
+#[cfg(unix)]
 #[test]
 fn sigterm_ends_a_run_of_many_paths_within_seconds() {
     let f = Fixture::new();
@@ -376,10 +380,61 @@ fn sigterm_ends_a_run_of_many_paths_within_seconds() {
     super::no_leftovers_within(f.dir.path(), 60);
 }
 
+/// `--cancel-on-stdin-close` (the QGIS plugin's Cancel, which on Windows
+/// has no signal to send): standard input closing mid-run ends it as
+/// SIGTERM does, within seconds, the partial output removed and the
+/// previous run whole; while standard input stays open the run goes on.
+#[test]
+fn closing_stdin_cancels_a_run_that_asked_for_it() {
+    use std::io::Write;
+    let f = Fixture::new();
+    let first = f.run_in("out", &f.base());
+    assert_eq!(first.code, 0, "{}", first.stderr);
+    let before = snapshot(&f.p("out"));
+    let feats: Vec<LineFeature> = (0..20_000)
+        .map(|i| {
+            let v = 10.0 + 0.04 * i as f64;
+            line(&format!("p{i}"), &[(20.0, v), (1300.0, v)])
+        })
+        .collect();
+    write_lines(&f.p("many.gpkg"), Some(EPSG), &feats);
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
+        .args(["run", "--dem", &f.s("dem.tif"), "--paths", &f.s("many.gpkg"), "--out", &f.s("out")])
+        .args(["--progress", "json", "--cancel-on-stdin-close"])
+        .env("CI", "1")
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::fs::File::create(f.p("stderr.txt")).unwrap())
+        .spawn()
+        .unwrap();
+    // Bytes written to its standard input are read and ignored.
+    child.stdin.as_mut().unwrap().write_all(b"anything\n").unwrap();
+    let progressed = || std::fs::read_to_string(f.p("stderr.txt")).unwrap().contains(r#""event":"progress""#);
+    let started = std::time::Instant::now();
+    while !progressed() && started.elapsed().as_secs() < 120 {
+        assert!(child.try_wait().unwrap().is_none(), "the run ended before its standard input closed");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    assert!(progressed(), "no progress in 2 minutes");
+    let closed = std::time::Instant::now();
+    drop(child.stdin.take());
+    let status = child.wait().unwrap();
+    let took = closed.elapsed().as_secs_f64();
+    let stderr = std::fs::read_to_string(f.p("stderr.txt")).unwrap();
+    let last: Vec<&str> = stderr.lines().rev().take(2).collect();
+    assert_eq!(status.code(), Some(1), "{last:?}");
+    assert!(took < 5.0, "the run ended {took:.1} s after its standard input closed");
+    assert_eq!(last[0], r#"{"event":"end","exit_code":1}"#, "{last:?}");
+    assert!(last[1].contains("interrupted: the partial output was removed"), "{last:?}");
+    assert_eq!(snapshot(&f.p("out")), before, "the previous run whole");
+    super::no_leftovers_within(f.dir.path(), 60);
+}
+
 /// `runout atlas` on a project whose layers lie on a server that accepts
 /// and never answers: stopped after `--timeout`, in words; on SIGTERM it
 /// ends at once with QGIS's process, and leaves nothing in the temporary
 /// folder (QGIS's settings folder and its own temporary files).
+#[cfg(unix)]
 #[test]
 fn an_atlas_that_cannot_load_its_layers_stops_and_leaves_nothing() {
     if !qgis_present() {
@@ -515,10 +570,8 @@ fn a_ranges_layer_is_checked_as_a_paths_layer_is() {
         feature.create(&layer).unwrap();
     }
     assert!(!f.p("no_crs.prj").exists());
-    let fifo = f.p("fifo.json");
-    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success(), "mkfifo");
     let ranges = |layer: String| with(&f.base(), &["--ranges", &layer]);
-    let cases: Vec<(Vec<String>, Vec<&str>)> = vec![
+    let mut cases: Vec<(Vec<String>, Vec<&str>)> = vec![
         (
             ranges(region(&f, "null.geojson", "null", "western-norway")),
             vec!["ranges layer ", "polygon r1 has no geometry"],
@@ -551,8 +604,16 @@ fn a_ranges_layer_is_checked_as_a_paths_layer_is() {
             ranges(region(&f, "many.geojson", &polygon_json(&many), "western-norway")),
             vec!["has more than the 100000 vertices a polygon may have"],
         ),
-        (ranges(region(&f, "fifo_range.geojson", &square, "fifo.json")), vec!["fifo.json: is a FIFO, not a file"]),
     ];
+    // A FIFO (Unix: Windows has none in its file system).
+    if cfg!(unix) {
+        let fifo = f.p("fifo.json");
+        assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success(), "mkfifo");
+        cases.push((
+            ranges(region(&f, "fifo_range.geojson", &square, "fifo.json")),
+            vec!["fifo.json: is a FIFO, not a file"],
+        ));
+    }
     for (args, _) in &cases {
         assert!(args.len() == 6);
     }

@@ -304,6 +304,7 @@ pub fn skip(why: &str) -> bool {
 
 /// Whether this test, which needs root (`mount`, `chroot`), can run: it
 /// is skipped, saying so, where it cannot.
+#[cfg(unix)]
 pub fn as_root(what: &str) -> bool {
     // SAFETY: getuid has no preconditions.
     let root = unsafe { libc::getuid() == 0 };

@@ -459,8 +459,9 @@ fn tiled_copy(ds: &Dataset, path: &str) -> Result<(String, tempfile::TempDir), I
             Input::Dem,
             path,
             format!(
-                "could not be copied into a tiled GeoTIFF in {}{what}: check the file, and the room in the temporary folder (TMPDIR)",
-                std::env::temp_dir().display()
+                "could not be copied into a tiled GeoTIFF in {}{what}: check the file, and the room in the temporary folder ({})",
+                std::env::temp_dir().display(),
+                crate::io::words::TEMP_FOLDER_VARIABLES
             ),
         )
     };

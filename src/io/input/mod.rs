@@ -17,9 +17,11 @@ pub use error::{bad_input, Input, InputError};
 
 /// Checks that a local input exists and holds something, so that the
 /// message says so in words rather than GDAL's. GDAL's virtual file systems
-/// (`/vsicurl/...`) and connection strings are left to GDAL.
+/// (`/vsicurl/...`) and connection strings (`PG:dbname=...`) are left to
+/// GDAL; a Windows path (`C:\data\dem.tif`) is a path.
 pub fn check_file(input: Input, source: &str) -> Result<(), InputError> {
-    if source.starts_with("/vsi") || source.contains(':') && !std::path::Path::new(source).exists() {
+    let connection = source.contains(':') && !is_drive_path(source);
+    if source.starts_with("/vsi") || connection && !std::path::Path::new(source).exists() {
         return Ok(());
     }
     match std::fs::metadata(source) {
@@ -28,6 +30,32 @@ pub fn check_file(input: Input, source: &str) -> Result<(), InputError> {
         Ok(m) if m.is_file() && m.len() == 0 => Err(bad_input(input, source, "is empty (0 bytes)")),
         Ok(_) => Ok(()),
     }
+}
+
+/// A relative input path (a job file's `dem`, a ranges layer's fit.json)
+/// as a path in `folder`. On Windows its `/` become `\`, as the system
+/// writes a path, so that one file has one spelling in the messages and the
+/// outputs however the job file wrote it; elsewhere a plain join.
+pub fn in_folder(folder: &std::path::Path, relative: &std::path::Path) -> std::path::PathBuf {
+    if cfg!(windows) {
+        folder.join(relative.components().collect::<std::path::PathBuf>())
+    } else {
+        folder.join(relative)
+    }
+}
+
+/// A path that starts with a drive letter (`C:\`, `d:/`): on Windows a
+/// file's path, not a connection string, whose prefixes are longer (`PG:`,
+/// `WMS:`).
+///
+/// ```
+/// use runout::io::input::is_drive_path;
+/// assert!(is_drive_path(r"C:\Users\ana\dem.tif") && is_drive_path("d:/dem.tif"));
+/// assert!(!is_drive_path("PG:dbname=gis") && !is_drive_path("C:") && !is_drive_path("/vsicurl/https://x/dem.tif"));
+/// ```
+pub fn is_drive_path(source: &str) -> bool {
+    let b = source.as_bytes();
+    b.len() > 2 && b[0].is_ascii_alphabetic() && b[1] == b':' && matches!(b[2], b'\\' | b'/')
 }
 
 /// GDAL's own words on a failed open, where it has any.

@@ -24,7 +24,9 @@ pub const JOB_FILE_LIMIT: u64 = 1 << 20;
 /// std::fs::write(&f, "x".repeat(17)).unwrap();
 /// assert_eq!(read_small(&f, 16).unwrap_err(), "is larger than the 16 bytes such a file may hold");
 /// assert_eq!(read_small(dir.path(), 16).unwrap_err(), "is a folder, not a file");
-/// assert_eq!(read_small(Path::new("/dev/zero"), 16).unwrap_err(), "is a device, not a file");
+/// if cfg!(unix) {
+///     assert_eq!(read_small(Path::new("/dev/zero"), 16).unwrap_err(), "is a device, not a file");
+/// }
 /// # use std::path::Path;
 /// ```
 pub fn read_small(path: &Path, limit: u64) -> Result<String, String> {

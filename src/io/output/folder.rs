@@ -53,7 +53,8 @@ struct Also {
 }
 
 /// On SIGINT or SIGTERM, also end the process `child` (Unix: SIGTERM to
-/// it) and remove `paths` (files or folders) before this process ends.
+/// it; Windows: it and the processes it started) and remove `paths` (files
+/// or folders) before this process ends.
 pub fn on_interrupt_also(child: Option<u32>, paths: &[PathBuf]) {
     let mut also = ALSO.lock().unwrap_or_else(|e| e.into_inner());
     also.children.extend(child);
@@ -75,6 +76,18 @@ fn end_the_rest() {
     for &pid in &also.children {
         // SAFETY: a signal to a process this one started and still waits for.
         unsafe { libc::kill(pid as libc::pid_t, libc::SIGTERM) };
+    }
+    // Windows has no SIGTERM; QGIS's qgis_process there is a batch file
+    // that starts the program, so the whole tree goes (taskkill is in
+    // every Windows' System32).
+    #[cfg(windows)]
+    for &pid in &also.children {
+        let _ = std::process::Command::new("taskkill")
+            .args(["/PID", &pid.to_string(), "/T", "/F"])
+            .stdin(std::process::Stdio::null())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .status();
     }
     for p in &also.paths {
         let _ = fs::remove_dir_all(p).or_else(|_| fs::remove_file(p));
@@ -100,53 +113,81 @@ pub fn await_the_signal_handler() -> ! {
     }
 }
 
-/// Installs the SIGINT/SIGTERM handler: the partial folder is removed
-/// before the process exits (exit 1). `json`: the words go out as
-/// `--progress json`'s error and end events.
+/// Installs the SIGINT/SIGTERM handler (Ctrl+C, Ctrl+Break and the
+/// console's close on Windows): the partial folder is removed before the
+/// process exits (exit 1). `json`: the words go out as `--progress json`'s
+/// error and end events.
 pub fn remove_partial_on_signal(json: bool) {
-    let _ = ctrlc::set_handler(move || {
-        INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst);
-        let say = |message: String| {
-            if json {
-                eprintln!("{}", serde_json::json!({"event": "error", "message": message}));
-                eprintln!("{}", serde_json::json!({"event": "end", "exit_code": 1}));
-            } else {
-                eprintln!("error: {message}");
-            }
-        };
-        end_the_rest();
-        let active = ACTIVE.lock().map(|a| a.clone()).unwrap_or(None);
-        if let Some(Active { staging, out, lock }) = active {
-            // Writers may still be adding files. Moved aside first, the
-            // folder gets no new ones (they are made by its old path), so
-            // its removal is not outrun; a leftover of either name is
-            // removed by the next run.
-            let mut aside = staging.clone().into_os_string();
-            aside.push("-removing");
-            let doomed = if fs::rename(&staging, &aside).is_ok() { PathBuf::from(aside) } else { staging };
-            // Removing gigabytes of partial output takes the file system
-            // many seconds (12 s for 5.7 GB here), longer while the writers
-            // still write: a process of its own removes it once this one
-            // has ended, so that a cancel ends the run at once. Where none
-            // can be started, this process removes it before it ends.
-            if !removed_by_a_process_of_its_own(&doomed) {
-                // Writers still running may hold files open in it; keep at
-                // it until it is gone (a leftover is removed by the next run).
-                for attempt in 0..50 {
-                    if fs::remove_dir_all(&doomed).is_ok() || !doomed.exists() {
-                        break;
-                    }
-                    std::thread::sleep(std::time::Duration::from_millis(20 * attempt.min(10)));
-                }
-            }
-            // Still held by this process, which ends now.
-            let _ = fs::remove_file(&lock);
-            say(FolderError::Interrupted { out }.to_string());
-        } else {
-            say("interrupted".into());
-        }
-        end_now(1);
+    let _ = ctrlc::set_handler(move || interrupt(json));
+}
+
+/// `--cancel-on-stdin-close`: standard input closing (or ending) is a
+/// cancel, as SIGTERM is. A program that starts runout on Windows has no
+/// signal to send it (QProcess's terminate() posts a window message, which
+/// a console program never receives): it closes runout's standard input
+/// instead, and the partial folder is removed just the same.
+pub fn cancel_when_stdin_closes(json: bool) {
+    let watcher = std::thread::Builder::new().name("stdin-cancel".into()).spawn(move || {
+        use std::io::Read;
+        let mut stdin = std::io::stdin().lock();
+        let mut sink = [0u8; 512];
+        while matches!(stdin.read(&mut sink), Ok(n) if n > 0) {}
+        interrupt(json);
     });
+    if watcher.is_err() {
+        // Without the watcher a cancel still ends the run (the caller's
+        // kill); its leftovers are removed by the next run.
+        eprintln!("warning: --cancel-on-stdin-close: no thread could be started to watch standard input");
+    }
+}
+
+/// A cancel (a signal, or standard input closing): removes the partial
+/// folder, says so and ends the process with exit 1. The first cancel
+/// does it; one that comes meanwhile waits for it.
+fn interrupt(json: bool) {
+    if INTERRUPTED.swap(true, std::sync::atomic::Ordering::SeqCst) {
+        await_the_signal_handler();
+    }
+    let say = |message: String| {
+        if json {
+            eprintln!("{}", serde_json::json!({"event": "error", "message": message}));
+            eprintln!("{}", serde_json::json!({"event": "end", "exit_code": 1}));
+        } else {
+            eprintln!("error: {message}");
+        }
+    };
+    end_the_rest();
+    let active = ACTIVE.lock().map(|a| a.clone()).unwrap_or(None);
+    if let Some(Active { staging, out, lock }) = active {
+        // Writers may still be adding files. Moved aside first, the
+        // folder gets no new ones (they are made by its old path), so
+        // its removal is not outrun; a leftover of either name is
+        // removed by the next run.
+        let mut aside = staging.clone().into_os_string();
+        aside.push("-removing");
+        let doomed = if fs::rename(&staging, &aside).is_ok() { PathBuf::from(aside) } else { staging };
+        // Removing gigabytes of partial output takes the file system
+        // many seconds (12 s for 5.7 GB here), longer while the writers
+        // still write: a process of its own removes it once this one
+        // has ended, so that a cancel ends the run at once. Where none
+        // can be started, this process removes it before it ends.
+        if !removed_by_a_process_of_its_own(&doomed) {
+            // Writers still running may hold files open in it; keep at
+            // it until it is gone (a leftover is removed by the next run).
+            for attempt in 0..50 {
+                if fs::remove_dir_all(&doomed).is_ok() || !doomed.exists() {
+                    break;
+                }
+                std::thread::sleep(std::time::Duration::from_millis(20 * attempt.min(10)));
+            }
+        }
+        // Still held by this process, which ends now.
+        let _ = fs::remove_file(&lock);
+        say(FolderError::Interrupted { out }.to_string());
+    } else {
+        say("interrupted".into());
+    }
+    end_now(1);
 }
 
 /// Starts `rm -rf` on `doomed`, which goes on after this process ends
@@ -330,6 +371,23 @@ pub struct RunFolder {
     kind: &'static str,
 }
 
+/// The longest name a file system gives a file or folder (ext4, NTFS,
+/// APFS: 255 bytes, or UTF-16 units on Windows).
+const NAME_MAX: usize = 255;
+
+/// What the longest of the hidden names beside `--out` adds to its name:
+/// `.NAME.runout-new-PID-removing`, PID up to 10 digits.
+const HIDDEN_EXTRA: usize = ".".len() + ".runout-new-".len() + 10 + "-removing".len();
+
+/// A name's length as its file system counts it.
+fn name_length(name: &str) -> usize {
+    if cfg!(windows) {
+        name.encode_utf16().count()
+    } else {
+        name.len()
+    }
+}
+
 fn hidden(parent: &Path, name: &str, what: &str) -> PathBuf {
     parent.join(format!(".{name}.runout-{what}"))
 }
@@ -353,6 +411,12 @@ impl RunFolder {
             .filter(|n| *n != "..")
             .ok_or_else(|| fail(format!("--out {} names no folder: give a folder name", given.display())))?
             .to_string();
+        if name_length(&name) + HIDDEN_EXTRA > NAME_MAX {
+            return Err(fail(format!(
+                "--out {}: the folder name is too long for runout's working folders beside it, whose names add {HIDDEN_EXTRA} characters to it, past the {NAME_MAX} a name may have: give a shorter name",
+                given.display()
+            )));
+        }
         let parent = match out.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
@@ -448,13 +512,20 @@ impl RunFolder {
                 let parent = self.staging.parent().unwrap_or(Path::new("."));
                 let name = self.out.file_name().unwrap().to_string_lossy().into_owned();
                 let old = hidden(parent, &name, &format!("old-{}", std::process::id()));
-                if self.out.exists() {
-                    fs::rename(&self.out, &old).map_err(|e| {
-                        fail(format!("cannot move the previous run {} aside: {}", self.out.display(), io_words(&e)))
+                let had_one = self.out.exists();
+                if had_one {
+                    rename_held(&self.out, &old).map_err(|e| {
+                        fail(format!("cannot move the previous run {} aside: {}", self.out.display(), held_words(&e)))
                     })?;
                 }
-                fs::rename(&self.staging, &self.out)
-                    .map_err(|e| fail(format!("cannot move the run into {}: {}", self.out.display(), io_words(&e))))?;
+                if let Err(e) = rename_held(&self.staging, &self.out) {
+                    // The previous run back in place at once, not only by
+                    // the next run's begin.
+                    if had_one {
+                        let _ = fs::rename(&old, &self.out);
+                    }
+                    return Err(fail(format!("cannot move the run into {}: {}", self.out.display(), held_words(&e))));
+                }
                 let _ = fs::remove_dir_all(&old);
             }
         }
@@ -474,6 +545,43 @@ impl Drop for RunFolder {
                 *a = None;
             }
         }
+    }
+}
+
+/// `fs::rename`, tried again for a while where Windows refuses it because
+/// a file in the folder is open: a virus scanner or the search indexer
+/// lets go within moments; a program the user has the folder open in
+/// (QGIS with its layers loaded) does not, and the error says so.
+fn rename_held(from: &Path, to: &Path) -> std::io::Result<()> {
+    let mut attempt = 0;
+    loop {
+        match fs::rename(from, to) {
+            Err(e) if cfg!(windows) && held_open(&e) && attempt < 20 => {
+                attempt += 1;
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+            done => return done,
+        }
+    }
+}
+
+/// Windows' "access is denied" (5) and "being used by another process"
+/// (32): what renaming a folder gives while a program holds a file in it
+/// open.
+fn held_open(e: &std::io::Error) -> bool {
+    matches!(e.raw_os_error(), Some(5) | Some(32))
+}
+
+/// The words for a rename that failed; on Windows, for one refused while a
+/// file is held open, what the user can do.
+fn held_words(e: &std::io::Error) -> String {
+    if cfg!(windows) && held_open(e) {
+        format!(
+            "{}: a program has a file of it open (QGIS with its layers loaded, a file's preview in Explorer): close the project or the layers there and run again",
+            io_words(e)
+        )
+    } else {
+        io_words(e)
     }
 }
 
@@ -570,15 +678,19 @@ pub struct FileEntry {
     pub bytes: u64,
 }
 
-fn list_files(root: &Path, rel: &Path) -> Vec<FileEntry> {
+/// Every file under `root`'s folder `rel` with its size, named relative to
+/// `root` (unsorted).
+pub fn list_files(root: &Path, rel: &Path) -> Vec<FileEntry> {
     let mut out = Vec::new();
     let Ok(dir) = fs::read_dir(root.join(rel)) else { return out };
     for e in dir.flatten() {
         let rel_path = rel.join(e.file_name());
         match e.file_type() {
             Ok(t) if t.is_dir() => out.extend(list_files(root, &rel_path)),
+            // Separated by `/` on every system: the manifest and the
+            // progress events name files alike on Windows and elsewhere.
             Ok(_) => out.push(FileEntry {
-                name: rel_path.to_string_lossy().into_owned(),
+                name: rel_path.iter().map(|c| c.to_string_lossy()).collect::<Vec<_>>().join("/"),
                 bytes: e.metadata().map(|m| m.len()).unwrap_or(0),
             }),
             Err(_) => {}

@@ -81,7 +81,8 @@ pub fn folder_whole(
         }
     }
     // A link to a folder: the folder it names is replaced, the link kept.
-    let target = if existing.is_some() { dir.canonicalize().unwrap_or(dir.to_path_buf()) } else { dir.to_path_buf() };
+    let target =
+        if existing.is_some() { dunce::canonicalize(dir).unwrap_or(dir.to_path_buf()) } else { dir.to_path_buf() };
     let parent = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     std::fs::create_dir_all(parent).map_err(|e| format!("cannot create {}: {}", parent.display(), words(&e)))?;
     let name = target.file_name().map_or("out".into(), |n| n.to_string_lossy().into_owned());

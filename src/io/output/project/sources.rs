@@ -2,7 +2,7 @@
 //! that the folder can be moved with its DEM.
 
 use crate::io::output::style::xml;
-use std::path::{Component, Path, PathBuf};
+use std::path::{Component, Path};
 
 /// A VRT's text with each absolute `SourceFilename` made relative to the
 /// folder `base` it will be in (as `relative_source` does), so that the run
@@ -31,22 +31,24 @@ fn unescape(s: &str) -> String {
 }
 
 /// `target` as seen from the folder `base`: relative where both are on the
-/// same file system tree, else `target` unchanged (a /vsi path, say).
+/// same file system tree, else `target` unchanged (a /vsi path, say) or
+/// absolute (on another drive, on Windows). Separated by `/` on every
+/// system, as QGIS writes its own relative paths: a project made on
+/// Windows opens elsewhere, and the two are the same bytes.
 pub fn relative_source(target: &str, base: &Path) -> String {
     if target.starts_with("/vsi") {
         return target.to_string();
     }
-    let (Ok(t), Ok(b)) = (std::fs::canonicalize(target), std::fs::canonicalize(base)) else {
+    let (Ok(t), Ok(b)) = (dunce::canonicalize(target), dunce::canonicalize(base)) else {
         return target.to_string();
     };
     let (tc, bc): (Vec<Component>, Vec<Component>) = (t.components().collect(), b.components().collect());
     let common = tc.iter().zip(&bc).take_while(|(a, b)| a == b).count();
-    let mut rel = PathBuf::from(".");
-    for _ in common..bc.len() {
-        rel.push("..");
+    if common == 0 {
+        // Nothing in common: another drive (Unix paths share their root).
+        return t.to_string_lossy().into_owned();
     }
-    for c in &tc[common..] {
-        rel.push(c);
-    }
-    rel.to_string_lossy().into_owned()
+    let up = (common..bc.len()).map(|_| "..".to_string());
+    let down = tc[common..].iter().map(|c| c.as_os_str().to_string_lossy().into_owned());
+    std::iter::once(".".to_string()).chain(up).chain(down).collect::<Vec<_>>().join("/")
 }
