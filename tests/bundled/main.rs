@@ -11,11 +11,12 @@
 //! README's test command builds it first). The root needs chroot, so root:
 //! as another user the tests say so and pass, and under `CI=true` fail.
 
-#![cfg(feature = "bundled")]
+#![cfg(all(feature = "bundled", unix))]
 
 #[path = "../common/mod.rs"]
 mod common;
 mod wheel;
+mod windows;
 
 use common::{as_root, cut_tiles, qgis_present, s, QGIS_PYTHON};
 use std::path::{Path, PathBuf};

@@ -26,11 +26,13 @@ fn repo() -> PathBuf {
 /// The runout wheel `bash .ci/wheel` left, or None (a skip, said).
 fn wheel() -> Option<PathBuf> {
     let folder = std::env::var_os("RUNOUT_WHEELS").map(PathBuf::from).unwrap_or_else(|| repo().join("target/wheels"));
+    // The Linux one: the Windows wheel (.ci/windows) may lie beside it.
     let name = format!("runout-{}-", env!("CARGO_PKG_VERSION"));
     let found = std::fs::read_dir(&folder).ok().and_then(|entries| {
         entries.flatten().map(|e| e.path()).find(|p| {
             p.file_name()
-                .is_some_and(|n| n.to_string_lossy().starts_with(&name) && n.to_string_lossy().ends_with(".whl"))
+                .map(|n| n.to_string_lossy().into_owned())
+                .is_some_and(|n| n.starts_with(&name) && n.contains("-manylinux_") && n.ends_with(".whl"))
         })
     });
     if found.is_none() {
