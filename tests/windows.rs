@@ -42,6 +42,14 @@ fn runout(args: &[&str]) -> std::process::Output {
     Command::new(BIN).args(args).env("CI", "1").output().expect("runout.exe runs")
 }
 
+/// The sample job run into `out` (exit 0); the files it wrote.
+fn sample_run(out: &Path) -> Vec<(String, Vec<u8>)> {
+    let job = sample().join("runout.toml");
+    let o = runout(&["run", s(&job), "--out", s(out), "--progress", "off"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    files_in(out, &[])
+}
+
 /// The CSV files of a run folder, by name.
 fn csvs(dir: &Path) -> Vec<(String, Vec<u8>)> {
     files_in(dir, &[]).into_iter().filter(|(n, _)| n.ends_with(".csv")).collect()
@@ -58,8 +66,7 @@ fn a_job_with_windows_paths_crlf_and_a_long_folder_runs_as_the_sample_does() {
     let tmp = tempfile::tempdir().unwrap();
     let reference = tmp.path().join("reference");
     let job = sample().join("runout.toml");
-    let o = runout(&["run", s(&job), "--out", s(&reference), "--progress", "off"]);
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    sample_run(&reference);
 
     let mut deep = tmp.path().join("Lawinenbahnen Übersicht – été 2026");
     while deep.display().to_string().len() < 250 {
@@ -103,9 +110,7 @@ fn a_folder_another_program_holds_keeps_the_previous_run_and_says_what_to_close(
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("out");
     let job = sample().join("runout.toml");
-    let o = runout(&["run", s(&job), "--out", s(&out), "--progress", "off"]);
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
-    let before = files_in(&out, &[]);
+    let before = sample_run(&out);
 
     let held = std::fs::OpenOptions::new()
         .read(true)
@@ -158,10 +163,7 @@ fn a_held_lock_names_the_run_that_holds_it() {
 fn closing_stdin_cancels_a_run_on_windows() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("out");
-    let job = sample().join("runout.toml");
-    let o = runout(&["run", s(&job), "--out", s(&out), "--progress", "off"]);
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
-    let before = files_in(&out, &[]);
+    let before = sample_run(&out);
 
     let dem = tmp.path().join("dem.tif");
     // 30 degrees for 1 km, then flat: each path's beta point at 1 km.

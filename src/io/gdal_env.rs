@@ -132,9 +132,9 @@ fn exe_from_argv0() -> Option<PathBuf> {
 fn data_dir(rel: &str, built: Option<&str>, probe: &str) -> Option<PathBuf> {
     let mut candidates = Vec::new();
     if let Some(dir) = exe_dir() {
-        candidates.push(dir.join(rel));
+        candidates.push(dir.join(native(rel)));
         if let (Some(up), Some(leaf)) = (dir.parent(), Path::new(rel).file_name()) {
-            candidates.push(up.join(PREFIX_DATA_REL).join(leaf));
+            candidates.push(up.join(native(PREFIX_DATA_REL)).join(leaf));
         }
     }
     candidates.extend(built.map(PathBuf::from));
@@ -307,8 +307,8 @@ impl DistLayout {
     /// Where a data file (`proj/proj.db`) goes, relative to the folder.
     fn data_path(self, name: &str) -> PathBuf {
         match self {
-            DistLayout::Folder => Path::new("share").join(name),
-            DistLayout::WheelData => Path::new("data").join(PREFIX_DATA_REL).join(name),
+            DistLayout::Folder => Path::new("share").join(native(name)),
+            DistLayout::WheelData => Path::new("data").join(native(PREFIX_DATA_REL)).join(native(name)),
         }
     }
 }
@@ -356,8 +356,14 @@ pub fn write_dist(dir: &Path, layout: DistLayout) -> Result<PathBuf, String> {
     })?;
     Ok(match layout {
         DistLayout::Folder => dir.join(exe_name()),
-        DistLayout::WheelData => dir.join("data").join(PREFIX_DATA_REL),
+        DistLayout::WheelData => dir.join("data").join(native(PREFIX_DATA_REL)),
     })
+}
+
+/// A relative path written with `/` (`share/proj`), with the system's
+/// separator: one spelling in messages on Windows too.
+fn native(rel: &str) -> PathBuf {
+    rel.split('/').collect()
 }
 
 /// Marks a copied executable as one (Unix; elsewhere nothing to do).

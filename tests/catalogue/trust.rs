@@ -326,17 +326,13 @@ fn the_plugins_zip_is_never_written_through_a_link() {
     assert!(!stderr.contains("os error"), "{stderr}");
 }
 
-/// SIGTERM (the QGIS plugin's Cancel) ends a run of many paths within a
-/// few seconds wherever it is, with the previous run whole; the partial
-/// output, gigabytes on a regional run, is gone soon after.
-#[cfg(unix)]
-#[test]
-fn sigterm_ends_a_run_of_many_paths_within_seconds() {
+/// A good run in `out` and its files, and many.gpkg: 20 000 paths of
+/// 1.3 km side by side, 4 cm apart, for a run long enough to be cancelled.
+fn a_good_run_and_many_paths() -> (Fixture, Vec<(String, Vec<u8>)>) {
     let f = Fixture::new();
     let first = f.run_in("out", &f.base());
     assert_eq!(first.code, 0, "{}", first.stderr);
     let before = snapshot(&f.p("out"));
-    // 20 000 paths of 1.3 km side by side, 4 cm apart.
     let feats: Vec<LineFeature> = (0..20_000)
         .map(|i| {
             let v = 10.0 + 0.04 * i as f64;
@@ -344,6 +340,16 @@ fn sigterm_ends_a_run_of_many_paths_within_seconds() {
         })
         .collect();
     write_lines(&f.p("many.gpkg"), Some(EPSG), &feats);
+    (f, before)
+}
+
+/// SIGTERM (the QGIS plugin's Cancel) ends a run of many paths within a
+/// few seconds wherever it is, with the previous run whole; the partial
+/// output, gigabytes on a regional run, is gone soon after.
+#[cfg(unix)]
+#[test]
+fn sigterm_ends_a_run_of_many_paths_within_seconds() {
+    let (f, before) = a_good_run_and_many_paths();
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
         .args(["run", "--dem", &f.s("dem.tif"), "--paths", &f.s("many.gpkg"), "--out", &f.s("out")])
         .env("CI", "1")
@@ -387,17 +393,7 @@ fn sigterm_ends_a_run_of_many_paths_within_seconds() {
 #[test]
 fn closing_stdin_cancels_a_run_that_asked_for_it() {
     use std::io::Write;
-    let f = Fixture::new();
-    let first = f.run_in("out", &f.base());
-    assert_eq!(first.code, 0, "{}", first.stderr);
-    let before = snapshot(&f.p("out"));
-    let feats: Vec<LineFeature> = (0..20_000)
-        .map(|i| {
-            let v = 10.0 + 0.04 * i as f64;
-            line(&format!("p{i}"), &[(20.0, v), (1300.0, v)])
-        })
-        .collect();
-    write_lines(&f.p("many.gpkg"), Some(EPSG), &feats);
+    let (f, before) = a_good_run_and_many_paths();
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_runout"))
         .args(["run", "--dem", &f.s("dem.tif"), "--paths", &f.s("many.gpkg"), "--out", &f.s("out")])
         .args(["--progress", "json", "--cancel-on-stdin-close"])
