@@ -49,7 +49,7 @@ pub struct Prepared {
     pub warnings: Vec<String>,
     /// The fingerprint of the inputs (the whole layer, every shard's),
     /// where it was asked for: for `runout merge`.
-    pub layer: Option<crate::app::shard_file::LayerPrint>,
+    pub layer: Option<crate::io::shard_file::LayerPrint>,
     /// Time spent in each stage of the science, summed over the threads.
     pub stages: StageTimes,
     /// The ranges of a run with a range per region or per path.
@@ -136,11 +136,9 @@ pub fn open_inputs(inputs: &Inputs, cache_mb: usize, to: &str) -> Result<Opened,
     // --cache-mb is shared: three quarters GDAL's cache of the file's
     // blocks, a quarter the workers' decoded tiles (each tile held is a
     // tile not decoded again; on the regional bench a run's peak memory
-    // grows by what they hold, GDAL's by far less). GDAL reads a number
-    // below 100 000 as megabytes.
+    // grows by what they hold, GDAL's by far less).
     let gdal_mb = (cache_mb - cache_mb / 4).max(1);
-    gdal::config::set_config_option("GDAL_CACHEMAX", &gdal_mb.to_string())
-        .map_err(|e| fatal(format!("cannot set GDAL's cache: {e}")))?;
+    crate::io::gdal_env::set_block_cache_mb(gdal_mb).map_err(fatal)?;
     let dem = DemInfo::open(&inputs.dem, inputs.dem_crs.as_deref())?.with_tile_cache((cache_mb - gdal_mb) << 20);
     let srs = dem.srs();
     let mut layer_report = LayerReport { warnings: dem.warnings.clone() };
@@ -198,9 +196,9 @@ pub fn prepare(job: Job, fingerprint: bool) -> Result<(Job, Prepared), FatalErro
         open_inputs(&job.inputs, job.cache_mb, "run")?;
     // A shard keeps, and a merge checks, the sums of the DEM's blocks read.
     let dem = if fingerprint { dem.with_block_sums() } else { dem };
-    let ranges = crate::app::ranges::Ranges::read(&job, &features, &dem.srs())?;
+    let ranges = crate::app::ranges::Ranges::read(&job, &features, &dem)?;
     let layer = match fingerprint {
-        true => Some(crate::app::shard_file::LayerPrint::of(
+        true => Some(crate::io::shard_file::LayerPrint::of(
             &features,
             &splits,
             &beta_lines,

@@ -42,6 +42,18 @@ impl From<crate::io::crs::CrsError> for FatalError {
     }
 }
 
+impl From<crate::io::shard_file::ShardError> for FatalError {
+    fn from(e: crate::io::shard_file::ShardError) -> Self {
+        FatalError::Shard(e.to_string())
+    }
+}
+
+impl From<crate::io::qgis_process::AtlasError> for FatalError {
+    fn from(e: crate::io::qgis_process::AtlasError) -> Self {
+        FatalError::Atlas(e.to_string())
+    }
+}
+
 /// A setting that cannot be used.
 pub fn fatal(msg: impl Into<String>) -> FatalError {
     FatalError::Settings(msg.into())

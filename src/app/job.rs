@@ -9,6 +9,7 @@ use crate::app::error::{fatal, FatalError};
 use crate::app::inputs::Inputs;
 use crate::app::settings::{ModelName, Settings, ZoneBound};
 use crate::io::output::options::{OutputKind, OutputOptions, PlotFormat, VectorFormat};
+use crate::io::output::table::RunColumns;
 use crate::science::analysis::{Bound, Config, RunoutModel, SpeedConfig, ZoneConfig};
 use crate::science::ranges;
 use crate::science::runout::gumbel::Gumbel;
@@ -31,7 +32,7 @@ pub struct Job {
     /// The most of the DEM held at once (MB).
     pub cache_mb: usize,
     /// Only this shard of the paths.
-    pub shard: Option<crate::app::shard::Shard>,
+    pub shard: Option<crate::outcome::shard::Shard>,
     pub outputs: OutputOptions,
     /// --ranges and its layer: a range per region.
     pub ranges: Option<(String, Option<String>)>,
@@ -121,8 +122,11 @@ impl Job {
                 project: project && vector_formats.contains(&VectorFormat::Gpkg),
                 outputs: s.outputs.clone().unwrap_or_else(|| OutputKind::value_variants().to_vec()),
                 vector_formats,
-                inapplicable: inapplicable(&science.model, has_split_points),
-                runout_band: has_band(&science.model),
+                columns: Some(RunColumns {
+                    regression: matches!(science.model, RunoutModel::Regression { .. }),
+                    split_points: has_split_points,
+                    band: has_band(&science.model),
+                }),
                 one_thread: crate::app::checks::busy_threads(threads) == 1,
                 map_scales: map_scales(s.map_scales.clone())?,
                 extension: extend_runout > 0.0,
@@ -208,25 +212,6 @@ fn vector_formats(
     }
     Ok(f)
 }
-
-/// Columns without a value in any row of this run: left out of GeoJSON.
-/// (`extended_m` is always there: the run-out lines' labels read it.)
-fn inapplicable(model: &RunoutModel, split_points: bool) -> Vec<&'static str> {
-    let mut v = vec![match model {
-        RunoutModel::Gumbel { .. } => "sd",
-        RunoutModel::Regression { .. } => "p",
-    }];
-    if !split_points {
-        v.push("x_split_m");
-    }
-    if !has_band(model) {
-        v.extend(BAND_COLUMNS);
-    }
-    v
-}
-
-/// The run-out tables' columns of the band, empty without one.
-pub const BAND_COLUMNS: [&str; 2] = ["x_runout_low_m", "x_runout_high_m"];
 
 /// A fitted Gumbel range with its bootstrap: run-outs have an interval.
 pub fn has_band(model: &RunoutModel) -> bool {
@@ -341,7 +326,7 @@ fn model(s: &Settings) -> Result<RunoutModel, FatalError> {
 /// The Gumbel range of a fit file, with its bootstrap's fits (none where
 /// it was not bootstrapped).
 pub fn fitted_gumbel(path: &std::path::Path) -> Result<(String, Gumbel, Vec<Gumbel>), FatalError> {
-    let file = crate::io::input::fit_file::FitFile::read(path)?;
+    let file = crate::io::fit_file::FitFile::read(path)?;
     let resampled = file.gumbel_bootstrap.as_ref().map_or_else(Vec::new, |b| b.resampled.clone());
     Ok((ranges::FITTED_RANGE.to_string(), file.gumbel_distribution(), resampled))
 }
@@ -350,7 +335,7 @@ pub fn fitted_gumbel(path: &std::path::Path) -> Result<(String, Gumbel, Vec<Gumb
 /// number of paths and its correlation (the Gumbel fit's, or the
 /// regression's for a regression run).
 pub fn with_fit_note(words: String, path: &std::path::Path, model: &RunoutModel) -> Result<String, FatalError> {
-    let file = crate::io::input::fit_file::FitFile::read(path)?;
+    let file = crate::io::fit_file::FitFile::read(path)?;
     let (n, r) = match model {
         RunoutModel::Gumbel { .. } => (file.gumbel.n, file.gumbel.r),
         RunoutModel::Regression { .. } => (file.regression.n, file.regression.r),
@@ -360,7 +345,7 @@ pub fn with_fit_note(words: String, path: &std::path::Path, model: &RunoutModel)
 
 /// The alpha-beta regression of a fit file, where it is usable.
 pub fn fitted_regression(path: &std::path::Path) -> Result<Regression, FatalError> {
-    let file = crate::io::input::fit_file::FitFile::read(path)?;
+    let file = crate::io::fit_file::FitFile::read(path)?;
     let r = file.usable_regression().map_err(|why| {
         crate::io::input::bad_input(crate::io::input::Input::FitFile, &path.display().to_string(), why)
     })?;

@@ -6,9 +6,9 @@
 use crate::app::error::FatalError;
 use crate::app::progress::Reporter;
 use crate::app::run_output::{scenario_names, settings_json, RunOutput};
-use crate::app::shard_file::Shards;
 use crate::app::{job::Job, settings::Settings};
 use crate::io::output::folder::{Manifest, RunFolder};
+use crate::io::shard_file::Shards;
 use std::path::PathBuf;
 
 /// Joins the shards in `dirs` into `out`. Returns the exit code.

@@ -20,6 +20,4 @@ pub mod ranges_listing;
 pub mod run;
 pub mod run_output;
 pub mod settings;
-pub mod shard;
-pub mod shard_file;
 pub mod terrain;

@@ -100,20 +100,7 @@ impl Reporter {
     /// once an interrupted run is being removed.
     pub fn route_gdal_messages(&self) {
         let (json, bar) = (self.shown == Shown::Json, self.bar.clone());
-        gdal::config::set_error_handler(move |class, _number, message| {
-            use gdal::errors::CplErrType;
-            if crate::io::output::folder::interrupted() {
-                return;
-            }
-            crate::io::gdal_env::note_message(message);
-            if matches!(class, CplErrType::Failure | CplErrType::Fatal) {
-                crate::io::gdal_env::note_failure(message);
-            }
-            let message = match class {
-                CplErrType::Warning => format!("GDAL: {}", message.trim()),
-                CplErrType::Failure | CplErrType::Fatal => format!("GDAL error: {}", message.trim()),
-                CplErrType::None | CplErrType::Debug => return,
-            };
+        crate::io::gdal_env::route_messages(move |message| {
             if json {
                 let line = format!("{}\n", json!({"event": "warning", "message": message}));
                 let _ = std::io::stderr().lock().write_all(line.as_bytes());

@@ -1,52 +1,9 @@
-//! The QGIS plugin (`qgis/runout_processing/`, a Processing provider that
-//! runs this binary), packed into the zip QGIS installs (Plugins > Manage
-//! and Install Plugins > Install from ZIP): `runout qgis-plugin --out DIR`.
-//! The files are built into the binary, so the plugin always matches it.
+//! `runout qgis-plugin`: which of the plugin's zips to write, and its
+//! metadata from Cargo.toml (`plugin_metadata`); the zip itself is
+//! `io::output::plugin_zip`'s.
 
-use std::io::Write;
+use crate::io::output::plugin_zip::{self, Binary};
 use std::path::Path;
-
-/// The plugin's folder in the zip: QGIS's name for the plugin.
-pub const FOLDER: &str = "runout_processing";
-
-macro_rules! plugin_files {
-    ($($name:literal),* $(,)?) => {
-        &[$(($name, include_bytes!(concat!("../../qgis/runout_processing/", $name)) as &[u8])),*]
-    };
-}
-
-/// Every file of the plugin, by name.
-pub const FILES: &[(&str, &[u8])] = plugin_files![
-    "metadata.txt",
-    "__init__.py",
-    "base.py",
-    "plugin.py",
-    "provider.py",
-    "binary.py",
-    "defaults.py",
-    "install.py",
-    "install_dialog.py",
-    "process.py",
-    "runner.py",
-    "inputs.py",
-    "job.py",
-    "models.py",
-    "results.py",
-    "run_algorithm.py",
-    "fit_algorithm.py",
-    "icon.svg",
-];
-
-/// Where the plugin keeps a packed binary, relative to its folder:
-/// `bin/PLATFORM/runout` with `bin/PLATFORM/share/proj/proj.db`.
-pub fn binary_folder(platform: &str) -> String {
-    format!("bin/{platform}")
-}
-
-/// The project's licence texts, packed as the plugin's LICENSE files (the
-/// official repository requires one).
-const LICENSES: [(&str, &[u8]); 2] =
-    [("LICENSE", include_bytes!("../../LICENSE-MIT")), ("LICENSE-APACHE", include_bytes!("../../LICENSE-APACHE"))];
 
 /// Which zip to write.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -87,73 +44,21 @@ pub fn write_zip(dir: &Path, form: Form) -> Result<std::path::PathBuf, String> {
     }
     crate::io::output::whole::folder_for(dir, "--out")?;
     let platform = gdal_env::platform();
-    let name = if with_binary { format!("{FOLDER}-{platform}.zip") } else { format!("{FOLDER}.zip") };
-    let path = dir.join(name);
+    let path = dir.join(plugin_zip::zip_name(with_binary.then_some(platform.as_str())));
     let exe = if with_binary {
         let exe = gdal_env::exe_path().ok_or("cannot tell where this runout's executable is")?;
         Some(std::fs::read(&exe).map_err(|e| format!("cannot read {}: {}", exe.display(), words(e)))?)
     } else {
         None
     };
-    // Written aside and moved into place whole: never through a link
-    // named like the zip, never half a zip where the old one was.
-    let metadata = package.metadata(&String::from_utf8_lossy(metadata_template()));
-    crate::io::output::whole::write_whole(&path, |file| pack(file, &path, &metadata, exe.as_deref(), &platform))
-}
-
-/// qgis/runout_processing/metadata.txt: the plugin's own keys.
-fn metadata_template() -> &'static [u8] {
-    FILES.iter().find(|(n, _)| *n == "metadata.txt").map_or(&[][..], |(_, b)| b)
-}
-
-/// The plugin's files, its metadata and licences (and the binary with its
-/// data) zipped into `file`.
-fn pack(
-    file: &mut std::fs::File,
-    path: &Path,
-    metadata: &str,
-    exe: Option<&[u8]>,
-    platform: &str,
-) -> Result<(), String> {
-    use crate::io::gdal_env;
-    let words = |e: std::io::Error| crate::io::words::io_words(&e);
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .last_modified_time(zip::DateTime::default())
-        .unix_permissions(0o644);
-    let failed = |e: zip::result::ZipError| format!("cannot write {}: {e}", path.display());
-    let write = |zip: &mut zip::ZipWriter<&mut std::fs::File>, bytes: &[u8]| {
-        zip.write_all(bytes).map_err(|e| format!("cannot write {}: {}", path.display(), words(e)))
-    };
-    zip.add_directory(format!("{FOLDER}/"), options.unix_permissions(0o755)).map_err(failed)?;
-    for (name, bytes) in FILES {
-        zip.start_file(format!("{FOLDER}/{name}"), options).map_err(failed)?;
-        write(&mut zip, if *name == "metadata.txt" { metadata.as_bytes() } else { bytes })?;
-    }
-    for (name, bytes) in LICENSES {
-        zip.start_file(format!("{FOLDER}/{name}"), options).map_err(failed)?;
-        write(&mut zip, bytes)?;
-    }
-    if let Some(exe) = exe {
-        // Level 6: level 9 takes several times as long on a 40 MB binary
-        // for a zip a few per cent smaller.
-        let big = options.compression_level(Some(6));
-        let bin = format!("{FOLDER}/{}", binary_folder(platform));
-        zip.start_file(format!("{bin}/{}", gdal_env::exe_name()), big.unix_permissions(0o755)).map_err(failed)?;
-        write(&mut zip, exe)?;
-        for (name, bytes) in gdal_env::DATA {
-            zip.start_file(format!("{bin}/share/{name}"), big).map_err(failed)?;
-            write(&mut zip, bytes)?;
-        }
-    }
-    zip.finish().map_err(failed)?;
-    Ok(())
+    let metadata = package.metadata(&String::from_utf8_lossy(plugin_zip::metadata_template()));
+    plugin_zip::write(&path, &metadata, exe.as_deref().map(|exe| Binary { exe, platform: &platform }))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::io::output::plugin_zip::{FILES, FOLDER, LICENSES};
 
     /// Every file in qgis/runout_processing/ is packed (none forgotten when
     /// one is added), and metadata.txt names the binary's version.

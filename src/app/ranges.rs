@@ -4,7 +4,7 @@
 //! per region").
 
 use crate::app::error::{fatal, FatalError};
-use crate::app::job::{fitted_gumbel, fitted_regression, gumbel_model, has_band, Job, BAND_COLUMNS};
+use crate::app::job::{fitted_gumbel, fitted_regression, gumbel_model, has_band, Job};
 use crate::io::input::paths::VectorFeature;
 use crate::io::input::range_areas::{self, RangeAreas};
 use crate::outcome::{error::RangeOverlap, PathError};
@@ -31,12 +31,41 @@ struct Named {
     words: String,
 }
 
+/// What a range's name names: one of the ranges and regression sets
+/// runout knows (`runout ranges`), or a fit.json file of `runout fit`,
+/// named relative to the folder of the layer that names it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RangeSource<'a> {
+    Known(&'a str),
+    FitFile(std::path::PathBuf),
+}
+
+impl<'a> RangeSource<'a> {
+    /// `name` as a layer in `base` gives it: a name ending in `.json` is a file.
+    ///
+    /// ```
+    /// use runout::app::ranges::RangeSource;
+    /// use std::path::Path;
+    /// let data = Path::new("data");
+    /// assert_eq!(RangeSource::of("western-norway", data), RangeSource::Known("western-norway"));
+    /// let file = data.join("south").join("Fit.JSON");
+    /// assert_eq!(RangeSource::of("south/Fit.JSON", data), RangeSource::FitFile(file));
+    /// ```
+    pub fn of(name: &'a str, base: &Path) -> RangeSource<'a> {
+        if name.to_ascii_lowercase().ends_with(".json") {
+            RangeSource::FitFile(crate::io::input::in_folder(base, Path::new(name)))
+        } else {
+            RangeSource::Known(name)
+        }
+    }
+}
+
 /// A range name, resolved in the kind of the run's model: for a Gumbel run
 /// a preset or a fit.json's Gumbel range (with its bootstrap), for a
 /// regression run a regression set or a fit.json's regression. A fit file
 /// is named relative to `base`.
 pub fn resolve(name: &str, base: &Path, run: &RunoutModel) -> Result<RunoutModel, String> {
-    let is_file = name.to_ascii_lowercase().ends_with(".json");
+    let source = RangeSource::of(name, base);
     let words = |e: FatalError| e.to_string();
     match run {
         RunoutModel::Gumbel { probabilities, .. } => {
@@ -44,9 +73,8 @@ pub fn resolve(name: &str, base: &Path, run: &RunoutModel) -> Result<RunoutModel
                 return gumbel_model(preset.name.into(), preset.gumbel, probabilities.clone(), Vec::new())
                     .map_err(words);
             }
-            if is_file {
-                let (_, distribution, resampled) =
-                    fitted_gumbel(&crate::io::input::in_folder(base, Path::new(name))).map_err(words)?;
+            if let RangeSource::FitFile(file) = &source {
+                let (_, distribution, resampled) = fitted_gumbel(file).map_err(words)?;
                 return gumbel_model(name.into(), distribution, probabilities.clone(), resampled).map_err(words);
             }
             if ranges::regression(name).is_some() {
@@ -61,9 +89,8 @@ pub fn resolve(name: &str, base: &Path, run: &RunoutModel) -> Result<RunoutModel
             if let Some(set) = ranges::regression(name) {
                 return Ok(RunoutModel::Regression { name: set.name.into(), coefficients: set.coefficients });
             }
-            if is_file {
-                let coefficients =
-                    fitted_regression(&crate::io::input::in_folder(base, Path::new(name))).map_err(words)?;
+            if let RangeSource::FitFile(file) = &source {
+                let coefficients = fitted_regression(file).map_err(words)?;
                 return Ok(RunoutModel::Regression { name: name.into(), coefficients });
             }
             let sets: Vec<&str> = ranges::REGRESSIONS.iter().map(|r| r.name).collect();
@@ -88,10 +115,10 @@ impl Ranges {
     pub fn read(
         job: &Job,
         features: &[VectorFeature],
-        srs: &gdal::spatial_ref::SpatialRef,
+        dem: &crate::io::input::dem::DemInfo,
     ) -> Result<Option<Ranges>, FatalError> {
         let areas = match &job.ranges {
-            Some((source, layer)) => Some(range_areas::read(source, layer.as_deref(), srs)?),
+            Some((source, layer)) => Some(range_areas::read(source, layer.as_deref(), &dem.srs())?),
             None => None,
         };
         if areas.is_none() && features.iter().all(|f| f.range.is_none()) {
@@ -99,15 +126,11 @@ impl Ranges {
         }
         // A fit file's range says its N and r.
         let named = |name: &str, base: &Path, model: RunoutModel| -> Result<Named, String> {
-            let words = if name.to_ascii_lowercase().ends_with(".json") {
-                crate::app::job::with_fit_note(
-                    model.describe(),
-                    &crate::io::input::in_folder(base, Path::new(name)),
-                    &model,
-                )
-                .map_err(|e| e.to_string())?
-            } else {
-                model.describe()
+            let words = match RangeSource::of(name, base) {
+                RangeSource::FitFile(file) => {
+                    crate::app::job::with_fit_note(model.describe(), &file, &model).map_err(|e| e.to_string())?
+                }
+                RangeSource::Known(_) => model.describe(),
             };
             Ok(Named { config: Config { model, ..job.science.clone() }, words })
         };
@@ -205,8 +228,9 @@ impl Job {
     pub(crate) fn with_ranges(mut self, ranges: Option<&Ranges>) -> Job {
         if let Some(r) = ranges {
             if r.any_band() {
-                self.outputs.runout_band = true;
-                self.outputs.inapplicable.retain(|c| !BAND_COLUMNS.contains(c));
+                if let Some(c) = &mut self.outputs.columns {
+                    c.band = true;
+                }
             }
             self.outputs.model_words = format!("{}; {}", self.outputs.model_words, r.describe());
         }

@@ -3,10 +3,10 @@
 use crate::app::error::{fatal, FatalError};
 use crate::app::progress::Reporter;
 use crate::app::run_output::{scenario_names, settings_json, RunOutput};
-use crate::app::shard_file::{OutcomeWriter, OUTCOMES};
 use crate::app::{job::Job, settings::Settings};
 use crate::io::output::error::{OutputError, WriteError};
 use crate::io::output::folder::{Manifest, RunFolder};
+use crate::io::shard_file::{OutcomeWriter, OUTCOMES};
 use std::path::{Path, PathBuf};
 
 /// The sample job shipped in samples/, found from where runout runs (the

@@ -178,6 +178,36 @@ thread_local! {
         const { std::cell::RefCell::new(std::collections::VecDeque::new()) };
 }
 
+/// GDAL's own messages, from any thread, handed to `say` in words
+/// ("GDAL: ..." for a warning, "GDAL error: ..." for a failure), never raw
+/// on stderr; each is kept for the words of a later error
+/// ([`last_failure`]). GDAL's debug lines are left out, and so is
+/// everything once an interrupted run is being removed.
+pub fn route_messages(say: impl Fn(&str) + Send + Sync + 'static) {
+    gdal::config::set_error_handler(move |class, _number, message| {
+        use gdal::errors::CplErrType;
+        if crate::io::output::folder::interrupted() {
+            return;
+        }
+        note_message(message);
+        if matches!(class, CplErrType::Failure | CplErrType::Fatal) {
+            note_failure(message);
+        }
+        match class {
+            CplErrType::Warning => say(&format!("GDAL: {}", message.trim())),
+            CplErrType::Failure | CplErrType::Fatal => say(&format!("GDAL error: {}", message.trim())),
+            CplErrType::None | CplErrType::Debug => {}
+        }
+    });
+}
+
+/// The most GDAL's own cache of a file's blocks may hold (MB; GDAL reads
+/// a number below 100 000 as megabytes).
+pub fn set_block_cache_mb(mb: usize) -> Result<(), String> {
+    gdal::config::set_config_option("GDAL_CACHEMAX", &mb.to_string())
+        .map_err(|e| format!("cannot set GDAL's cache: {e}"))
+}
+
 /// Keeps a message GDAL gave (called by the error handler the command
 /// installs).
 pub fn note_message(message: &str) {

@@ -4,7 +4,10 @@
 
 pub mod clock;
 pub mod crs;
+pub mod fit_file;
 pub mod gdal_env;
 pub mod input;
 pub mod output;
+pub mod qgis_process;
+pub mod shard_file;
 pub mod words;

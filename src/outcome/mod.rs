@@ -1,7 +1,9 @@
 //! The typed result of one path, as the engine makes it and every writer
-//! reads it: plain data over the science's results, no files.
+//! reads it: plain data over the science's results, no files; and the
+//! share of the paths a shard takes ([`shard`]).
 
 pub mod error;
+pub mod shard;
 
 pub use error::{AttributeError, BetaLineError, GeometryError, PathError};
 

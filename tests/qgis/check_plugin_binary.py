@@ -2,7 +2,7 @@
 --with-binary`, unpacked as QGIS's installer unpacks it (no file modes),
 runs the avaKot sample with its own binary: none on PATH, none set.
 
-Run by tests/bundled.rs with Debian's /usr/bin/python3:
+Run by tests/integration/bundled/ with Debian's /usr/bin/python3:
     check_plugin_binary.py ZIP SAMPLE_DIR WORK
 Writes WORK/check.json. QGIS's settings live in WORK/profile.
 """

@@ -5,7 +5,6 @@ pub mod beta_lines;
 pub mod contours;
 pub mod dem;
 pub mod error;
-pub mod fit_file;
 pub mod mosaic;
 pub mod paths;
 pub mod range_areas;

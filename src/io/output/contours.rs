@@ -87,7 +87,7 @@ fn overlap(a: Frame, b: Frame) -> bool {
 /// shows outside the atlas) for each line.
 pub fn table(pages: &[(Frame, u32)], source: &dyn ContourSource) -> Result<Table, String> {
     let fields = [real("elev_m", 1), real("interval_m", 1), boolean("index"), boolean("map_window")];
-    let mut t = Table::new(Layer::Contours.name(), &fields, Some(ShapeKind::Line));
+    let mut t = Table::for_layer(Layer::Contours, &fields, Some(ShapeKind::Line));
     for w in windows(pages) {
         let interval = w.interval;
         for (z, line) in source.lines(w.frame, interval)? {

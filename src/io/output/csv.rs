@@ -211,7 +211,7 @@ mod tests {
     use crate::io::output::table::Kind;
 
     fn field(name: &'static str, kind: Kind) -> Field {
-        Field { name, kind }
+        Field { name, kind, applies: crate::io::output::table::Applies::Always }
     }
 
     /// The text is the `csv` crate's, byte for byte: quoting, doubled

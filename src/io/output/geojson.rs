@@ -333,7 +333,7 @@ impl GeoJsonFile {
     pub fn create(
         name: &str,
         fields: &[super::table::Field],
-        omit: &[&str],
+        run: Option<super::table::RunColumns>,
         path: &Path,
     ) -> Result<GeoJsonFile, WriteError> {
         let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
@@ -341,7 +341,7 @@ impl GeoJsonFile {
         let keys = fields
             .iter()
             .map(|f| {
-                (!omit.contains(&f.name)).then(|| {
+                run.is_none_or(|run| f.applies.to(run)).then(|| {
                     let mut k = Vec::new();
                     push_string(&mut k, f.name);
                     k.push(b':');

@@ -149,11 +149,6 @@ impl Layer {
         }
     }
 
-    /// The layer whose table is `name`.
-    pub fn named(name: &str) -> Option<Layer> {
-        Layer::ALL.into_iter().find(|l| l.name() == name)
-    }
-
     /// Its name in QGIS's layer tree.
     pub fn title(self) -> &'static str {
         match self {
@@ -350,11 +345,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_layer_has_its_own_name_and_is_found_by_it() {
+    fn every_layer_has_its_own_name() {
         let mut names: Vec<&str> = Layer::ALL.iter().map(|l| l.name()).collect();
-        for l in Layer::ALL {
-            assert_eq!(Layer::named(l.name()), Some(l));
-        }
         names.sort();
         names.dedup();
         assert_eq!(names.len(), Layer::ALL.len());

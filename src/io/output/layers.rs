@@ -3,7 +3,9 @@
 //! GeoPackage alike.
 
 use super::csv::Rows;
-use super::table::{col, fields, values, values_into, Column, Field, Kind, Shape, ShapeKind, Table, Value};
+use super::table::{
+    col, col_in, fields, values, values_into, Applies, Column, Field, Kind, Shape, ShapeKind, Table, Value,
+};
 use crate::io::output::layer::{Layer, Quantity};
 use crate::io::output::options::OutputOptions;
 use crate::outcome::PathOutcome;
@@ -71,7 +73,7 @@ pub fn path_columns<'a>() -> Vec<Column<PathRow<'a>>> {
         col("beta_y", real(3), |r| analysed(r).map(|(p, a)| p.map[a.beta.index].y).into()),
         col("zpp_per_m", real(8), |r| r.analysis.as_ref().ok().map(|a| a.zpp).into()),
         col("h0_m", real(2), |r| r.analysis.as_ref().ok().map(|a| a.h0).into()),
-        col("x_split_m", real(2), |r| r.split_x.into()),
+        col_in("x_split_m", real(2), Applies::WithSplitPoints, |r| r.split_x.into()),
         col("range", TEXT, |r| r.range.as_deref().unwrap_or("").into()),
         col("range_model", TEXT, |r| r.range_model.as_deref().unwrap_or("").into()),
         col("plot", TEXT, |r| r.plot.clone().into()),
@@ -82,7 +84,7 @@ pub fn path_columns<'a>() -> Vec<Column<PathRow<'a>>> {
 /// where none is written.
 pub fn paths(results: &[PathOutcome], plots: &[String]) -> Table {
     let columns = path_columns();
-    let mut t = Table::of(Layer::Paths.name(), &columns, Some(ShapeKind::Line));
+    let mut t = Table::layer_of(Layer::Paths, &columns, Some(ShapeKind::Line));
     for (r, plot) in results.iter().zip(plots) {
         t.push(values(&columns, &PathRow { path: r, plot: plot.clone() }), r.line.clone().map(Shape::Line));
     }
@@ -155,15 +157,19 @@ pub fn runout_columns<'a>() -> Vec<Column<ScenarioRow<'a>>> {
         col("range_model", TEXT, |r| r.path.range_model.as_deref().unwrap_or("").into()),
         col("scenario", TEXT, |r| r.scenario.level.label().into()),
         col("scenario_rank", INT, |r| r.rank().into()),
-        col("p", real(4), |r| level_p(r.scenario.level)),
-        col("sd", INT, |r| level_sd(r.scenario.level)),
+        col_in("p", real(4), Applies::GumbelRuns, |r| level_p(r.scenario.level)),
+        col_in("sd", INT, Applies::RegressionRuns, |r| level_sd(r.scenario.level)),
         col("status", TEXT, |r| r.scenario.status().into()),
         col("standing", TEXT, |r| r.scenario.standing().word().into()),
         col("x_p", real(5), |r| r.placed().map(|p| p.runout.ratio).into()),
         col("dx_m", real(2), |r| r.placed().map(|p| p.runout.dx_m).into()),
         col("x_runout_m", real(2), |r| r.placed().map(|p| p.runout.x_m).into()),
-        col("x_runout_low_m", real(2), |r| r.placed().and_then(|p| p.runout.band).map(|b| b.x_low_m).into()),
-        col("x_runout_high_m", real(2), |r| r.placed().and_then(|p| p.runout.band).map(|b| b.x_high_m).into()),
+        col_in("x_runout_low_m", real(2), Applies::WithBand, |r| {
+            r.placed().and_then(|p| p.runout.band).map(|b| b.x_low_m).into()
+        }),
+        col_in("x_runout_high_m", real(2), Applies::WithBand, |r| {
+            r.placed().and_then(|p| p.runout.band).map(|b| b.x_high_m).into()
+        }),
         col("s0_m", real(2), |r| r.placed().map(|p| p.runout.s0_m).into()),
         col("extended_m", real(2), |r| {
             r.placed().map(|p| (p.runout.x_m - r.profile.x_drawn_end).max(0.0)).filter(|e| *e > 0.0).into()
@@ -231,10 +237,10 @@ pub struct RunoutTables {
 pub fn runouts(results: &[PathOutcome], opts: &OutputOptions, zones: &ZoneConfig) -> RunoutTables {
     let columns = runout_columns();
     let mut t = RunoutTables {
-        csv: Table::of(Layer::Runout.name(), &columns, None),
-        points: Table::of(Layer::RunoutPoints.name(), &columns, Some(ShapeKind::Point)),
-        lines: Table::of(Layer::RunoutLines.name(), &columns, Some(ShapeKind::Line)),
-        band: Table::of(Layer::RunoutBand.name(), &columns, Some(ShapeKind::Line)),
+        csv: Table::layer_of(Layer::Runout, &columns, None),
+        points: Table::layer_of(Layer::RunoutPoints, &columns, Some(ShapeKind::Point)),
+        lines: Table::layer_of(Layer::RunoutLines, &columns, Some(ShapeKind::Line)),
+        band: Table::layer_of(Layer::RunoutBand, &columns, Some(ShapeKind::Line)),
     };
     // The centreline as drawn, made once a path.
     let mut drawn: Option<(&PathOutcome, Drawn)> = None;
@@ -272,7 +278,7 @@ pub fn extensions(results: &[PathOutcome]) -> Table {
         col("name", USER, |r: &&PathOutcome| r.name.clone().into()),
         col("extension_m", real(2), |r: &&PathOutcome| r.profile.as_ref().map(|p| p.x_end() - p.x_drawn_end).into()),
     ];
-    let mut t = Table::of(Layer::PathExtensions.name(), &columns, Some(ShapeKind::Line));
+    let mut t = Table::layer_of(Layer::PathExtensions, &columns, Some(ShapeKind::Line));
     for r in results {
         let Some(p) = r.profile.as_ref().filter(|p| p.x_end() > p.x_drawn_end + 1e-6) else { continue };
         let Some(start) = p.map_at(p.x_drawn_end) else { continue };
@@ -311,7 +317,7 @@ impl GivenInputs {
         if !self.split_points.is_empty() {
             let columns: Vec<Column<&(String, Coord<f64>)>> =
                 vec![col("path_id", USER, |r: &&(String, Coord<f64>)| r.0.clone().into())];
-            let mut t = Table::of(Layer::SplitPoints.name(), &columns, Some(ShapeKind::Point));
+            let mut t = Table::layer_of(Layer::SplitPoints, &columns, Some(ShapeKind::Point));
             for p in &self.split_points {
                 t.push(values(&columns, &p), Some(Shape::Point(p.1)));
             }
@@ -320,7 +326,7 @@ impl GivenInputs {
         if !self.beta_lines.is_empty() {
             type Drawn = (String, Vec<Coord<f64>>);
             let columns: Vec<Column<&Drawn>> = vec![col("line_id", USER, |r: &&Drawn| r.0.clone().into())];
-            let mut t = Table::of(Layer::BetaLines.name(), &columns, Some(ShapeKind::Line));
+            let mut t = Table::layer_of(Layer::BetaLines, &columns, Some(ShapeKind::Line));
             for l in self.beta_lines.iter().filter(|l| l.1.len() >= 2) {
                 t.push(values(&columns, &l), Some(Shape::Line(l.1.clone())));
             }
@@ -331,7 +337,7 @@ impl GivenInputs {
                 col("region_id", USER, |r: &&GivenRegion| r.id.clone().into()),
                 col("range", USER, |r: &&GivenRegion| r.range.clone().into()),
             ];
-            let mut t = Table::of(Layer::RangeRegions.name(), &columns, Some(ShapeKind::MultiPolygon));
+            let mut t = Table::layer_of(Layer::RangeRegions, &columns, Some(ShapeKind::MultiPolygon));
             for r in &self.regions {
                 t.push(values(&columns, &r), Some(Shape::MultiPolygon(r.rings.clone())));
             }
@@ -359,7 +365,7 @@ pub fn beta_points(results: &[PathOutcome]) -> Table {
         col("zpp_per_m", real(8), |r| r.analysis.zpp.into()),
         col("h0_m", real(2), |r| r.analysis.h0.into()),
     ];
-    let mut t = Table::of(Layer::BetaPoints.name(), &columns, Some(ShapeKind::Point));
+    let mut t = Table::layer_of(Layer::BetaPoints, &columns, Some(ShapeKind::Point));
     for r in results {
         if let Some((p, a)) = analysed(r) {
             let row = BetaRow { path: r, analysis: a };
@@ -433,8 +439,8 @@ fn speed_head<'a>() -> Vec<Column<ScenarioRow<'a>>> {
         col("path_id", USER, |r: &ScenarioRow| r.path.id.clone().into()),
         col("model", TEXT, |r: &ScenarioRow| r.opts.model.clone().into()),
         col("scenario", TEXT, |r: &ScenarioRow| r.scenario.level.label().into()),
-        col("p", real(4), |r: &ScenarioRow| level_p(r.scenario.level)),
-        col("sd", INT, |r: &ScenarioRow| level_sd(r.scenario.level)),
+        col_in("p", real(4), Applies::GumbelRuns, |r: &ScenarioRow| level_p(r.scenario.level)),
+        col_in("sd", INT, Applies::RegressionRuns, |r: &ScenarioRow| level_sd(r.scenario.level)),
         col("standing", TEXT, |r: &ScenarioRow| r.scenario.standing().word().into()),
     ]
 }
@@ -533,8 +539,8 @@ fn zone_head<'a>(envelope: bool) -> Vec<Column<ZoneRow<'a>>> {
         c.extend([
             col("scenario", TEXT, |r: &ZoneRow| r.scenario.scenario.level.label().into()),
             col("scenario_rank", INT, |r: &ZoneRow| r.scenario.rank().into()),
-            col("p", real(4), |r: &ZoneRow| level_p(r.scenario.scenario.level)),
-            col("sd", INT, |r: &ZoneRow| level_sd(r.scenario.scenario.level)),
+            col_in("p", real(4), Applies::GumbelRuns, |r: &ZoneRow| level_p(r.scenario.scenario.level)),
+            col_in("sd", INT, Applies::RegressionRuns, |r: &ZoneRow| level_sd(r.scenario.scenario.level)),
         ]);
     }
     c.extend([
@@ -606,8 +612,8 @@ struct ZoneLayer<'a> {
 impl<'a> ZoneLayer<'a> {
     fn new(lines: Layer, polygons: Layer, columns: Vec<Column<ZoneRow<'a>>>, classes: &'a Classes) -> Self {
         ZoneLayer {
-            lines: Table::of(lines.name(), &columns, Some(ShapeKind::Line)),
-            polygons: Table::of(polygons.name(), &columns, Some(ShapeKind::MultiPolygon)),
+            lines: Table::layer_of(lines, &columns, Some(ShapeKind::Line)),
+            polygons: Table::layer_of(polygons, &columns, Some(ShapeKind::MultiPolygon)),
             columns,
             classes,
         }

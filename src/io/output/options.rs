@@ -1,6 +1,7 @@
 //! What the writers need of a run's settings, and the choices of outputs
 //! and formats (`--outputs`, `--vector-format`, `--plot-format`).
 
+use crate::io::output::table::RunColumns;
 use clap::ValueEnum;
 use serde::{Deserialize, Serialize};
 
@@ -28,12 +29,11 @@ pub struct OutputOptions {
     pub outputs: Vec<OutputKind>,
     /// The map layers' formats (`--vector-format`).
     pub vector_formats: Vec<VectorFormat>,
-    /// Columns that do not apply to this run (`p` of a regression run,
-    /// `sd` of a Gumbel run), left out of the GeoJSON files.
-    pub inapplicable: Vec<&'static str>,
-    /// The model is a fitted range with a bootstrap: each run-out has its
-    /// interval, and the map its `runout_band` layer.
-    pub runout_band: bool,
+    /// What the run has that some columns apply to (`p` to a Gumbel run,
+    /// `sd` to a regression run, the band's to a range with the
+    /// bootstrap's fits): the GeoJSON files leave out the columns that do
+    /// not apply (`table::Applies`). None: every column is written.
+    pub columns: Option<RunColumns>,
     /// The run is kept to one thread (`--threads 1`): runout.gpkg is
     /// written between the other files rather than on a thread of its own.
     /// (GDAL still builds the file's first spatial index on a thread of its
@@ -93,6 +93,12 @@ impl OutputOptions {
         self.vector_formats.contains(&format)
     }
 
+    /// The run-outs have intervals (a fitted range with the bootstrap's
+    /// fits): the map has its `runout_band` layer.
+    pub fn runout_band(&self) -> bool {
+        self.columns.is_some_and(|c| c.band)
+    }
+
     /// Options of a run of `levels` with every output, for tests.
     #[cfg(test)]
     pub fn for_levels(levels: Vec<crate::science::runout::Level>) -> OutputOptions {
@@ -108,8 +114,7 @@ impl OutputOptions {
             project: true,
             outputs: OutputKind::value_variants().to_vec(),
             vector_formats: vec![VectorFormat::Gpkg],
-            inapplicable: Vec::new(),
-            runout_band: false,
+            columns: None,
             map_scales: crate::io::output::pages::STANDARD_SCALES.to_vec(),
             extension: false,
             sheet: MapSheet::default(),

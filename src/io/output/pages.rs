@@ -174,7 +174,7 @@ impl Pages {
     pub fn table(self, scales: &[u32]) -> Table {
         let mut fields = vec![int("page"), text("kind"), int("scale")];
         fields.extend(self.fields.iter().cloned());
-        let mut t = Table::new(Layer::Pages.name(), &fields, Some(ShapeKind::MultiPolygon));
+        let mut t = Table::for_layer(Layer::Pages, &fields, Some(ShapeKind::MultiPolygon));
         let everything = self.all.unwrap_or((0.0, 0.0, MIN_FRAME_M, MIN_FRAME_M));
         let (overview_frame, overview_scale) = framed(everything, scales);
         let mut overview = vec![Value::Int(0), "overview".into(), Value::Int(overview_scale as i64)];

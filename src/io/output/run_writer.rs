@@ -261,15 +261,15 @@ pub struct RunWriter<'a> {
     next: usize,
     gpkg: Option<GpkgWriter>,
     geojson: Vec<(String, geojson::GeoJsonFile)>,
-    /// FlatGeobuf files, one per layer, with the layer's name.
-    fgb: Vec<(String, &'static str, gpkg::GeoPackage)>,
+    /// FlatGeobuf files, one per layer, with its layer.
+    fgb: Vec<(String, Option<Layer>, gpkg::GeoPackage)>,
     paths_csv: Option<csv::CsvFile>,
     runout_csv: Option<csv::CsvFile>,
     profiles_csv: Option<csv::CsvFile>,
     speeds_csv: Option<csv::CsvFile>,
     report: Option<report::ReportFile>,
-    /// The GeoPackage's layers, for its styles and the project.
-    gpkg_names: Vec<&'static str>,
+    /// The GeoPackage's map layers, for its styles and the project.
+    gpkg_map_layers: Vec<Layer>,
     /// The layers of what the expert gave, written as the file closes.
     given: Vec<Table>,
     /// The contour lines' source, where the project is written.
@@ -306,7 +306,7 @@ impl<'a> RunWriter<'a> {
             polygons: start.polygons,
             zones: opts.wants(K::Zones),
             envelope: opts.wants(K::Envelope),
-            band: opts.runout_band,
+            band: opts.runout_band(),
             extension: opts.extension,
         };
         let gpkg_layers = empty.gpkg_layers(wanted);
@@ -323,7 +323,7 @@ impl<'a> RunWriter<'a> {
         for t in empty.file_layers(wanted) {
             if opts.writes(F::Geojson) {
                 let name = format!("{}.geojson", t.name);
-                let f = geojson::GeoJsonFile::create(t.name, &t.fields, &opts.inapplicable, &dir.join(&name))
+                let f = geojson::GeoJsonFile::create(t.name, &t.fields, opts.columns, &dir.join(&name))
                     .map_err(failed(&name))?;
                 geojson.push((name, f));
             }
@@ -332,7 +332,7 @@ impl<'a> RunWriter<'a> {
                 let f = gpkg::GeoPackage::create_with("FlatGeobuf", &dir.join(&name), &srs, &[t])
                     .map_err(|e| folder::diagnose(dir, &e))
                     .map_err(failed(&name))?;
-                fgb.push((name, t.name, f));
+                fgb.push((name, t.layer, f));
             }
         }
         let csv_file = |kind: K, name: &str, fields: &[table::Field]| -> Result<Option<csv::CsvFile>, OutputError> {
@@ -381,12 +381,12 @@ impl<'a> RunWriter<'a> {
             profiles_csv,
             speeds_csv,
             report,
-            gpkg_names: gpkg_layers
+            gpkg_map_layers: gpkg_layers
                 .iter()
-                .map(|t| t.name)
-                .chain(opts.project.then_some(Layer::Pages.name()).filter(|_| opts.writes(F::Gpkg)))
-                .chain(given.iter().map(|t| t.name).filter(|_| opts.writes(F::Gpkg)))
-                .chain(contours.is_some().then_some(Layer::Contours.name()))
+                .filter_map(|t| t.layer)
+                .chain(opts.project.then_some(Layer::Pages).filter(|_| opts.writes(F::Gpkg)))
+                .chain(given.iter().filter_map(|t| t.layer).filter(|_| opts.writes(F::Gpkg)))
+                .chain(contours.is_some().then_some(Layer::Contours))
                 .collect(),
             given,
             contours,
@@ -485,7 +485,7 @@ impl<'a> RunWriter<'a> {
                 s.spawn(move |_| run(name, &mut || file.append(table, lonlat)));
             }
             for (name, layer, file) in fgb.iter_mut() {
-                let table = layers.iter().find(|t| t.name == *layer).copied();
+                let table = layers.iter().find(|t| t.layer == *layer).copied();
                 s.spawn(move |_| run(name, &mut || table.map_or(Ok(()), |t| file.append(&[t]))));
             }
             if opts.plots {
@@ -526,7 +526,7 @@ impl<'a> RunWriter<'a> {
             dem_path,
             dem_vrt,
             facts,
-            gpkg_names,
+            gpkg_map_layers,
             given,
             contours,
             pages,
@@ -547,10 +547,8 @@ impl<'a> RunWriter<'a> {
             move |e: WriteError| OutputError::write(o, e)
         };
         // QGIS styles: inside the GeoPackage, and beside each GeoJSON layer.
-        let styles: Vec<(&str, String)> = gpkg_names
-            .iter()
-            .filter_map(|name| Layer::named(name).and_then(|l| style::qml(l, opts, zone_cfg)).map(|q| (*name, q)))
-            .collect();
+        let styles: Vec<(Layer, String)> =
+            gpkg_map_layers.iter().filter_map(|&l| style::qml(l, opts, zone_cfg).map(|q| (l, q))).collect();
         let style_table = style::layer_styles(&styles);
         let has_gpkg = gpkg.is_some();
         if let Some(g) = gpkg {
@@ -586,8 +584,8 @@ impl<'a> RunWriter<'a> {
             f.finish().map_err(|e| folder::diagnose(&dir, &e)).map_err(failed(&name))?;
         }
         // Beside each layer file, QGIS finds NAME.qml and loads it with it.
-        for (name, qml) in styles.iter().filter(|(n, _)| *n != Layer::Paths.name() && sidecars) {
-            let file = format!("{name}.qml");
+        for (layer, qml) in styles.iter().filter(|(l, _)| *l != Layer::Paths && sidecars) {
+            let file = format!("{}.qml", layer.name());
             std::fs::write(dir.join(&file), qml).map_err(WriteError::from).map_err(failed(&file))?;
         }
         let close = |f: Option<csv::CsvFile>, name: &str| f.map_or(Ok(()), |f| f.finish().map_err(failed(name)));
@@ -613,7 +611,7 @@ impl<'a> RunWriter<'a> {
             let input = project::ProjectInput {
                 dem_source,
                 crs_wkt: &crs_wkt,
-                layers: &gpkg_names,
+                layers: &gpkg_map_layers,
                 opts,
                 zones: zone_cfg,
                 title: &title,

@@ -486,7 +486,7 @@ pub fn style(layer: Layer, opts: &OutputOptions, zones: &ZoneConfig) -> Option<S
 }
 
 /// The `layer_styles` table QGIS reads default styles from.
-pub fn layer_styles(styles: &[(&str, String)]) -> Table {
+pub fn layer_styles(styles: &[(Layer, String)]) -> Table {
     let fields = [
         text("f_table_catalog"),
         text("f_table_schema"),
@@ -508,9 +508,9 @@ pub fn layer_styles(styles: &[(&str, String)]) -> Table {
             vec![
                 "".into(),
                 "".into(),
-                (*layer).into(),
+                layer.name().into(),
                 "geom".into(),
-                (*layer).into(),
+                layer.name().into(),
                 qml.clone().into(),
                 "".into(),
                 true.into(),

@@ -2,6 +2,7 @@
 //! GeoJSON and GeoPackage writers all take, so that a layer's columns are
 //! defined once.
 
+use crate::io::output::layer::Layer;
 use geo::Coord;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,25 +26,73 @@ pub enum Kind {
 pub struct Field {
     pub name: &'static str,
     pub kind: Kind,
+    /// The runs it has values in.
+    pub applies: Applies,
+}
+
+/// The runs a column has values in: in the others every row of it is
+/// empty, and GeoJSON leaves it out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Applies {
+    Always,
+    /// Runs of a Gumbel range (a scenario's `p`).
+    GumbelRuns,
+    /// Runs of an alpha-beta regression (a scenario's `sd`).
+    RegressionRuns,
+    /// Runs with split points (`x_split_m`).
+    WithSplitPoints,
+    /// Runs whose range carries the bootstrap's fits (the run-out band's
+    /// columns).
+    WithBand,
+}
+
+/// What a run has that some columns apply to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RunColumns {
+    /// The model is an alpha-beta regression, not a Gumbel range.
+    pub regression: bool,
+    pub split_points: bool,
+    /// Some range carries the bootstrap's fits: run-outs have a band.
+    pub band: bool,
+}
+
+impl Applies {
+    /// Does a column of this kind have values in such a run?
+    pub fn to(self, run: RunColumns) -> bool {
+        match self {
+            Applies::Always => true,
+            Applies::GumbelRuns => !run.regression,
+            Applies::RegressionRuns => run.regression,
+            Applies::WithSplitPoints => run.split_points,
+            Applies::WithBand => run.band,
+        }
+    }
+}
+
+impl Field {
+    /// This field, with values only in the runs `applies` names.
+    pub const fn only(self, applies: Applies) -> Field {
+        Field { applies, ..self }
+    }
 }
 
 pub const fn text(name: &'static str) -> Field {
-    Field { name, kind: Kind::Text }
+    Field { name, kind: Kind::Text, applies: Applies::Always }
 }
 pub const fn user_text(name: &'static str) -> Field {
-    Field { name, kind: Kind::UserText }
+    Field { name, kind: Kind::UserText, applies: Applies::Always }
 }
 pub const fn int(name: &'static str) -> Field {
-    Field { name, kind: Kind::Int }
+    Field { name, kind: Kind::Int, applies: Applies::Always }
 }
 pub const fn boolean(name: &'static str) -> Field {
-    Field { name, kind: Kind::Bool }
+    Field { name, kind: Kind::Bool, applies: Applies::Always }
 }
 pub const fn timestamp(name: &'static str) -> Field {
-    Field { name, kind: Kind::Timestamp }
+    Field { name, kind: Kind::Timestamp, applies: Applies::Always }
 }
 pub const fn real(name: &'static str, decimals: usize) -> Field {
-    Field { name, kind: Kind::Real(decimals) }
+    Field { name, kind: Kind::Real(decimals), applies: Applies::Always }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -112,16 +161,23 @@ pub struct Column<R> {
     pub name: &'static str,
     pub kind: Kind,
     pub get: fn(&R) -> Value,
+    /// The runs it has values in.
+    pub applies: Applies,
 }
 
 impl<R> Column<R> {
     pub fn field(&self) -> Field {
-        Field { name: self.name, kind: self.kind }
+        Field { name: self.name, kind: self.kind, applies: self.applies }
     }
 }
 
 pub fn col<R>(name: &'static str, kind: Kind, get: fn(&R) -> Value) -> Column<R> {
-    Column { name, kind, get }
+    Column { name, kind, get, applies: Applies::Always }
+}
+
+/// A column with values only in the runs `applies` names.
+pub fn col_in<R>(name: &'static str, kind: Kind, applies: Applies, get: fn(&R) -> Value) -> Column<R> {
+    Column { name, kind, get, applies }
 }
 
 /// The values of one row, in column order.
@@ -141,7 +197,10 @@ pub fn fields<R>(columns: &[Column<R>]) -> Vec<Field> {
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
+    /// The table's name in a GeoPackage, and its file's name beside it.
     pub name: &'static str,
+    /// The map layer it is, where it is one (its name is then the layer's).
+    pub layer: Option<Layer>,
     pub fields: Vec<Field>,
     /// The geometry type of the layer, when it has one.
     pub shape: Option<ShapeKind>,
@@ -150,12 +209,22 @@ pub struct Table {
 
 impl Table {
     pub fn new(name: &'static str, fields: &[Field], shape: Option<ShapeKind>) -> Table {
-        Table { name, fields: fields.to_vec(), shape, rows: Vec::new() }
+        Table { name, layer: None, fields: fields.to_vec(), shape, rows: Vec::new() }
     }
 
     /// A table of these columns.
     pub fn of<R>(name: &'static str, columns: &[Column<R>], shape: Option<ShapeKind>) -> Table {
-        Table { name, fields: fields(columns), shape, rows: Vec::new() }
+        Table { name, layer: None, fields: fields(columns), shape, rows: Vec::new() }
+    }
+
+    /// The map layer `layer`, of these fields.
+    pub fn for_layer(layer: Layer, fields: &[Field], shape: Option<ShapeKind>) -> Table {
+        Table { layer: Some(layer), ..Table::new(layer.name(), fields, shape) }
+    }
+
+    /// The map layer `layer`, of these columns.
+    pub fn layer_of<R>(layer: Layer, columns: &[Column<R>], shape: Option<ShapeKind>) -> Table {
+        Table { layer: Some(layer), ..Table::of(layer.name(), columns, shape) }
     }
 
     /// The value of column `name` in row `row`; None where there is no

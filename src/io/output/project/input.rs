@@ -29,7 +29,7 @@ pub struct ProjectInput<'a> {
     pub dem_source: String,
     pub crs_wkt: &'a str,
     /// Layers of runout.gpkg that exist in this run, by name.
-    pub layers: &'a [&'a str],
+    pub layers: &'a [Layer],
     pub opts: &'a OutputOptions,
     pub zones: &'a ZoneConfig,
     /// The run's title: the job's name or the model.
@@ -46,7 +46,7 @@ pub fn id(name: &str) -> String {
 /// Is `layer` shown when the project opens: the envelope's lines only
 /// where it has no polygons.
 pub fn shown(layer: Layer, input: &ProjectInput) -> bool {
-    let polygons = input.layers.contains(&Layer::PressureEnvelopePolygons.name());
+    let polygons = input.layers.contains(&Layer::PressureEnvelopePolygons);
     match layer {
         Layer::PressureEnvelope => !polygons,
         _ => layer.shown(),

@@ -186,7 +186,7 @@ fn about(input: &ProjectInput) -> String {
         let _ = writeln!(s, "  {}", l.meaning());
     }
     let _ = writeln!(s, "Dashed run-out lines do not stand (outside the model, or no speeds): see the table.");
-    if input.layers.contains(&Layer::Contours.name()) {
+    if input.layers.contains(&Layer::Contours) {
         let interval = crate::io::output::contours::interval_expression();
         let _ = writeln!(
             s,
@@ -194,7 +194,7 @@ fn about(input: &ProjectInput) -> String {
             crate::io::output::contours::INDEX_EVERY
         );
     }
-    if input.layers.contains(&Layer::RunoutBand.name()) {
+    if input.layers.contains(&Layer::RunoutBand) {
         let _ = writeln!(s, "Broad strokes along the path: each run-out's 95 % interval, from the fit's bootstrap.");
     }
     let _ = writeln!(
@@ -399,7 +399,7 @@ fn locator(input: &ProjectInput) -> String {
         format!("          <Layer provider=\"{provider}\" name=\"{}\">{}</Layer>\n", l.name(), id(l.name()))
     };
     let mut layers = String::new();
-    if input.layers.contains(&Layer::Paths.name()) {
+    if input.layers.contains(&Layer::Paths) {
         layers += &layer(Layer::Paths, "ogr");
     }
     layers += &layer(Layer::Hillshade, "gdal");

@@ -25,7 +25,7 @@ use std::fmt::Write;
 
 /// The layers this run has, in tree order.
 fn layers(input: &ProjectInput) -> Vec<Layer> {
-    Layer::ALL.into_iter().filter(|l| l.from_dem() || input.layers.contains(&l.name())).collect()
+    Layer::ALL.into_iter().filter(|l| l.from_dem() || input.layers.contains(l)).collect()
 }
 
 fn checked(on: bool) -> &'static str {
