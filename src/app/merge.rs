@@ -5,9 +5,9 @@
 
 use crate::app::error::FatalError;
 use crate::app::progress::Reporter;
-use crate::app::run_output::{scenario_names, settings_json, RunOutput};
+use crate::app::run_output::settings_json;
+use crate::app::session::{Session, Source};
 use crate::app::{job::Job, settings::Settings};
-use crate::io::output::folder::{Manifest, RunFolder};
 use crate::io::shard_file::Shards;
 use std::path::PathBuf;
 
@@ -33,61 +33,20 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
     settings.inputs.out = Some(out);
     settings.threads = threads;
     let job = Job::from_settings(settings.clone())?;
-    let folder = RunFolder::begin(&job.inputs.out, "run")?;
-    let started = std::time::Instant::now();
-    let (job, prepared) = crate::app::engine::prepare(job, true)?;
-    let now = prepared.layer.expect("asked for");
+    let session = Session::begin(job, true)?;
+    let now = session.prepared.layer.expect("asked for");
     if now != shards.layer {
         return Err(FatalError::Shard(format!(
             "the inputs are not the ones the shards ran on ({} changed): merge before they change, or run the shards again",
             shards.layer.differences(&now).join(", ")
         )));
     }
-    check_dem_blocks(&prepared.dem, &shards.dem_blocks)?;
-    reporter.start("merge", prepared.features.len(), &scenario_names(&job), &job.inputs.out);
-    let mut output = RunOutput::create(&job, &prepared, &folder, reporter)?;
-    let pool = crate::app::engine::worker_pool(job.threads)?;
-    pool.install(|| -> Result<(), FatalError> {
-        for chunk in crate::app::engine::chunks(&prepared.features) {
-            let mut outcomes = Vec::with_capacity(chunk.len());
-            for f in chunk {
-                match shards.next_outcome()? {
-                    Some(r) if r.index == f.index && r.id == f.id => outcomes.push(r),
-                    found => {
-                        return Err(FatalError::Shard(format!(
-                            "the shards lack {} (feature {}){}: run every shard of the job again",
-                            crate::outcome::label(&f.id, &f.name),
-                            f.index,
-                            found.map_or(String::new(), |r| format!(", and give {} in its place", r.label()))
-                        )))
-                    }
-                }
-            }
-            output.write_chunk(outcomes, reporter)?;
-            reporter.paths_done(chunk.len());
-        }
-        reporter.finish_paths();
-        Ok(())
-    })?;
-    if let Some(extra) = shards.next_outcome()? {
-        return Err(FatalError::Shard(format!(
-            "the shards hold {} beyond the paths of {}: run every shard of the job again",
-            extra.label(),
-            job.inputs.paths
-        )));
-    }
-    let mut inputs = job.inputs.files();
-    inputs.extend(dirs.iter().map(|d| d.display().to_string()));
-    let done = output.finish(folder, Manifest::new(settings_json(&settings), inputs, 0))?;
-    reporter.end(done.code, done.tally_json(), &job.inputs.out);
-    println!(
-        "{}; merged {} shards into {} in {:.2} s",
-        done.counts,
-        dirs.len(),
-        job.inputs.out.display(),
-        started.elapsed().as_secs_f64()
-    );
-    Ok(done.code)
+    check_dem_blocks(&session.prepared.dem, &shards.dem_blocks)?;
+    let out = session.job.inputs.out.clone();
+    let inputs = dirs.iter().map(|d| d.display().to_string()).collect();
+    let end = session.write("merge", Source::Replay(&mut shards), settings_json(&settings), inputs, reporter)?;
+    println!("{}; merged {} shards into {} in {:.2} s", end.done.counts, dirs.len(), out.display(), end.total);
+    Ok(end.done.code)
 }
 
 /// Every DEM block the shards read is the same in the DEM now: read again,

@@ -19,5 +19,6 @@ pub mod ranges;
 pub mod ranges_listing;
 pub mod run;
 pub mod run_output;
+pub mod session;
 pub mod settings;
 pub mod terrain;

@@ -1,10 +1,10 @@
-//! Terrain cells held in memory as square tiles, loaded only where a path
-//! needs them, with bilinear interpolation between cell centres.
+//! Terrain cells and bilinear interpolation between cell centres: the
+//! raster's geometry, a cell's value checked for use, and the terrain of
+//! one plain grid of cells ([`Grid`]). Which cells are held, and for how
+//! long, is the reader's (`io::input::tiles`).
 
 use crate::science::profile::{Elevation, SampleError};
 use geo::Coord;
-use rustc_hash::FxHashMap;
-use std::sync::Arc;
 
 /// North-up raster geometry: origin at the outer corner of cell (0, 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,16 +19,31 @@ pub struct GridGeometry {
     pub rows: usize,
 }
 
-/// The four cells around a position, and the weights of the far ones.
-struct Stencil {
-    col: usize,
-    row: usize,
-    tx: f64,
-    ty: f64,
+/// The four cells around a position: (col, row) to (col + 1, row + 1),
+/// and the weights of the far ones.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stencil {
+    pub col: usize,
+    pub row: usize,
+    pub tx: f64,
+    pub ty: f64,
+}
+
+impl Stencil {
+    /// The value at the stencil's position from its four cells' values:
+    /// (col, row), (col + 1, row), (col, row + 1), (col + 1, row + 1).
+    #[inline]
+    pub fn bilinear(&self, z00: f64, z10: f64, z01: f64, z11: f64) -> f64 {
+        let top = z00 + self.tx * (z10 - z00);
+        let bottom = z01 + self.tx * (z11 - z01);
+        top + self.ty * (bottom - top)
+    }
 }
 
 impl GridGeometry {
-    fn stencil(&self, at: Coord<f64>) -> Option<Stencil> {
+    /// The stencil of a position; None off the grid.
+    #[inline]
+    pub fn stencil(&self, at: Coord<f64>) -> Option<Stencil> {
         let fc = (at.x - self.origin_x) / self.cell_x;
         let fr = (at.y - self.origin_y) / self.cell_y;
         if !(0.0..=self.cols as f64).contains(&fc) || !(0.0..=self.rows as f64).contains(&fr) {
@@ -99,115 +114,66 @@ pub fn is_nodata(v: f64, nodata: Option<f64>) -> bool {
     v.is_nan() || nodata.is_some_and(|nd| v == nd || (nd.abs() > 1e30 && (v - nd).abs() <= nd.abs() * 1e-6))
 }
 
-/// Tiles of cells keyed by tile column and row.
-#[derive(Debug, Clone)]
-pub struct TiledGrid {
-    pub geometry: GridGeometry,
-    pub nodata: Option<f64>,
-    pub tile: usize,
-    /// Keyed with Fx's hash, not SipHash: a profile point looks up its
-    /// tile, and the keys are the grid's own.
-    tiles: FxHashMap<(usize, usize), Arc<Cells>>,
+/// A cell's value where it can be used as terrain, or why not: the DEM's
+/// nodata, or an elevation no terrain has (`profile::plausible_elevation`).
+#[inline]
+pub fn usable_cell(
+    v: f64,
+    nodata: Option<f64>,
+    geometry: &GridGeometry,
+    col: usize,
+    row: usize,
+) -> Result<f64, SampleError> {
+    if is_nodata(v, nodata) {
+        Err(SampleError::NoData)
+    } else if !crate::science::profile::plausible_elevation(v) {
+        Err(SampleError::Implausible { value: v, cell: geometry.cell_centre(col, row) })
+    } else {
+        Ok(v)
+    }
 }
 
-impl TiledGrid {
-    pub fn new(geometry: GridGeometry, nodata: Option<f64>, tile: usize) -> TiledGrid {
+/// A whole grid of cells, row-major: the terrain of a small raster, and of
+/// the tests.
+///
+/// ```
+/// use geo::Coord;
+/// use runout::science::grid::{Grid, GridGeometry};
+/// use runout::science::profile::Elevation;
+/// // 2 x 2 cells of 10 m: 100 and 110 in the top row, 120 and 130 below.
+/// let g = GridGeometry { origin_x: 0.0, origin_y: 20.0, cell_x: 10.0, cell_y: -10.0, cols: 2, rows: 2 };
+/// let grid = Grid::new(g, None, vec![100.0, 110.0, 120.0, 130.0]);
+/// // Half way between the four cell centres: their mean.
+/// assert_eq!(grid.elevation(Coord { x: 10.0, y: 10.0 }), Ok(115.0));
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    pub geometry: GridGeometry,
+    pub nodata: Option<f64>,
+    cells: Cells,
+}
+
+impl Grid {
+    pub fn new(geometry: GridGeometry, nodata: Option<f64>, cells: Vec<f64>) -> Grid {
         assert!(geometry.cols >= 2 && geometry.rows >= 2, "a terrain grid needs at least 2 x 2 cells");
-        TiledGrid { geometry, nodata, tile, tiles: FxHashMap::default() }
-    }
-
-    /// Tiles that interpolation at these positions reads, in order, each
-    /// once; positions off the grid need none.
-    pub fn tiles_needed(&self, points: impl IntoIterator<Item = Coord<f64>>) -> Vec<(usize, usize)> {
-        let mut keys = Vec::new();
-        for p in points {
-            if let Some(st) = self.geometry.stencil(p) {
-                for (c, r) in [(st.col, st.row), (st.col + 1, st.row), (st.col, st.row + 1), (st.col + 1, st.row + 1)] {
-                    keys.push((c / self.tile, r / self.tile));
-                }
-            }
-        }
-        keys.sort_unstable();
-        keys.dedup();
-        keys
-    }
-
-    /// The cell window (col, row, width, height) of a tile, clipped to the grid.
-    pub fn tile_window(&self, key: (usize, usize)) -> (usize, usize, usize, usize) {
-        let (c0, r0) = (key.0 * self.tile, key.1 * self.tile);
-        let w = self.tile.min(self.geometry.cols - c0);
-        let h = self.tile.min(self.geometry.rows - r0);
-        (c0, r0, w, h)
-    }
-
-    pub fn has_tile(&self, key: (usize, usize)) -> bool {
-        self.tiles.contains_key(&key)
-    }
-
-    /// Stores a tile's cells, row-major over its window.
-    pub fn insert_tile(&mut self, key: (usize, usize), cells: Vec<f64>) {
-        self.insert_shared(key, Arc::new(Cells::F64(cells)));
-    }
-
-    /// As `insert_tile`, a tile other grids may hold too.
-    pub fn insert_shared(&mut self, key: (usize, usize), cells: Arc<Cells>) {
-        let (_, _, w, h) = self.tile_window(key);
-        assert_eq!(cells.len(), w * h, "tile {key:?} has the wrong number of cells");
-        self.tiles.insert(key, cells);
-    }
-
-    /// A grid held whole in one tile set, for tests and small rasters.
-    pub fn from_cells(geometry: GridGeometry, nodata: Option<f64>, cells: &[f64]) -> TiledGrid {
-        assert_eq!(cells.len(), geometry.cols * geometry.rows);
-        let tile = geometry.cols.max(geometry.rows);
-        let mut g = TiledGrid::new(geometry, nodata, tile);
-        g.insert_tile((0, 0), cells.to_vec());
-        g
+        assert_eq!(cells.len(), geometry.cols * geometry.rows, "a grid's cells are its cols x rows");
+        Grid { geometry, nodata, cells: Cells::F64(cells) }
     }
 
     fn cell(&self, col: usize, row: usize) -> Result<f64, SampleError> {
-        self.in_tile((col / self.tile, row / self.tile))(col, row)
-    }
-
-    /// The cells of tile `key`, looked up once, as `cell` reads them.
-    fn in_tile(&self, key: (usize, usize)) -> impl Fn(usize, usize) -> Result<f64, SampleError> + '_ {
-        let (c0, r0, w, _) = self.tile_window(key);
-        let tile = self.tiles.get(&key).expect("tile was loaded before sampling");
-        move |col, row| self.checked(tile.get((row - r0) * w + (col - c0)), col, row)
-    }
-
-    /// A cell's value, or why it cannot be used.
-    fn checked(&self, v: f64, col: usize, row: usize) -> Result<f64, SampleError> {
-        if is_nodata(v, self.nodata) {
-            Err(SampleError::NoData)
-        } else if !crate::science::profile::plausible_elevation(v) {
-            Err(SampleError::Implausible { value: v, cell: self.geometry.cell_centre(col, row) })
-        } else {
-            Ok(v)
-        }
+        usable_cell(self.cells.get(row * self.geometry.cols + col), self.nodata, &self.geometry, col, row)
     }
 }
 
-impl Elevation for TiledGrid {
+impl Elevation for Grid {
     fn elevation(&self, at: Coord<f64>) -> Result<f64, SampleError> {
         let st = self.geometry.stencil(at).ok_or(SampleError::OffTerrain)?;
-        let key = (st.col / self.tile, st.row / self.tile);
-        let (z00, z10, z01, z11) = if ((st.col + 1) / self.tile, (st.row + 1) / self.tile) == key {
-            // The four cells in one tile (all but a tile's last row and
-            // column): the tile is looked up once.
-            let at = self.in_tile(key);
-            (at(st.col, st.row)?, at(st.col + 1, st.row)?, at(st.col, st.row + 1)?, at(st.col + 1, st.row + 1)?)
-        } else {
-            (
-                self.cell(st.col, st.row)?,
-                self.cell(st.col + 1, st.row)?,
-                self.cell(st.col, st.row + 1)?,
-                self.cell(st.col + 1, st.row + 1)?,
-            )
-        };
-        let top = z00 + st.tx * (z10 - z00);
-        let bottom = z01 + st.tx * (z11 - z01);
-        Ok(top + st.ty * (bottom - top))
+        Ok(st.bilinear(
+            self.cell(st.col, st.row)?,
+            self.cell(st.col + 1, st.row)?,
+            self.cell(st.col, st.row + 1)?,
+            self.cell(st.col + 1, st.row + 1)?,
+        ))
     }
 }
 
@@ -231,7 +197,7 @@ mod tests {
                 cells.push(2.0 * x + 3.0 * y);
             }
         }
-        let grid = TiledGrid::from_cells(g, None, &cells);
+        let grid = Grid::new(g, None, cells);
         let z = grid.elevation(Coord { x: 123.0, y: 181.0 }).unwrap();
         assert!((z - (2.0 * 123.0 + 3.0 * 181.0)).abs() < 1e-9);
         assert_eq!(grid.elevation(Coord { x: 99.0, y: 181.0 }), Err(SampleError::OffTerrain));
@@ -241,17 +207,8 @@ mod tests {
     fn nodata_next_to_a_position_is_reported() {
         let mut cells = vec![1.0; 12];
         cells[5] = -9999.0;
-        let grid = TiledGrid::from_cells(geom(), Some(-9999.0), &cells);
+        let grid = Grid::new(geom(), Some(-9999.0), cells);
         assert_eq!(grid.elevation(Coord { x: 118.0, y: 182.0 }), Err(SampleError::NoData));
         assert_eq!(grid.elevation(Coord { x: 136.0, y: 172.0 }).ok(), Some(1.0));
-    }
-
-    #[test]
-    fn tiles_needed_cover_the_stencil() {
-        let g = GridGeometry { cols: 10, rows: 10, ..geom() };
-        let grid = TiledGrid::new(g, None, 4);
-        // Cell-centre position between cols 3 and 4: tiles 0 and 1.
-        let need = grid.tiles_needed([Coord { x: 100.0 + 40.0, y: 200.0 - 5.0 }]);
-        assert_eq!(need.into_iter().collect::<Vec<_>>(), vec![(0, 0), (1, 0)]);
     }
 }

@@ -133,7 +133,7 @@ proptest! {
         cell in prop::sample::select(vec![5.0, 10.0, 25.0]),
     ) {
         use geo::Coord;
-        use runout::science::grid::{GridGeometry, TiledGrid};
+        use runout::science::grid::{Grid, GridGeometry};
         // A plane falling along x; the path runs along the middle row, its
         // stations on cell centres.
         let (cols, rows) = (200usize, 9usize);
@@ -149,7 +149,7 @@ proptest! {
             Artefact::Value(v) => v,
             Artefact::Spike(h) => *bad + h,
         };
-        let grid = TiledGrid::from_cells(g, Some(nodata), &cells);
+        let grid = Grid::new(g, Some(nodata), cells);
         let y = g.origin_y - (row as f64 + 0.5) * cell;
         let line = [Coord { x: 0.5 * cell, y }, Coord { x: (cols as f64 - 1.5) * cell, y }];
         let e = Profile::extract(&line, cell, &grid);

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 /// "#rrggbb" of "r,g,b,a".
 fn hex(rgba: &str) -> String {
-    let v: Vec<u8> = rgba.split(',').take(3).map(|x| x.trim().parse().unwrap()).collect();
+    let v: Vec<u8> = rgba.split(',').take(3).map(|x| x.trim().parse::<u8>().unwrap()).collect();
     format!("#{:02x}{:02x}{:02x}", v[0], v[1], v[2])
 }
 

@@ -3,7 +3,8 @@
 
 use super::{bad_input, Input, InputError};
 use crate::io::crs;
-use crate::science::grid::{Cells, GridGeometry, TiledGrid};
+use crate::io::input::tiles::TiledGrid;
+use crate::science::grid::{Cells, GridGeometry};
 use gdal::spatial_ref::SpatialRef;
 use gdal::Dataset;
 use geo::Coord;

@@ -11,6 +11,7 @@ pub mod range_areas;
 pub mod small_file;
 pub mod split;
 pub mod text_grid;
+pub mod tiles;
 
 pub use error::{bad_input, Input, InputError};
 
