@@ -12,6 +12,10 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
+# Sources compiled in batches, one compiler run for many (a unity build,
+# which GDAL since 3.9 and PROJ since 9.4 support): the first build takes
+# far less time (docs/build.md, "Windows").
+set(CMAKE_UNITY_BUILD ON)
 # gdal-src names PROJ's static library proj.lib for every Windows target,
 # as MSVC names it; MinGW's PROJ build installs libproj.a beside it.
 if(DEFINED PROJ_LIBRARY AND PROJ_LIBRARY MATCHES "/proj\\.lib$" AND NOT EXISTS "${PROJ_LIBRARY}")
