@@ -46,7 +46,7 @@ pub const SHARD_INFO: &str = "runout-shard.json";
 /// The layout of `runout-shard.bin`; merge refuses any other.
 const FORMAT: u32 = 8;
 /// No outcome is larger: a bound on what reading a damaged file allocates
-/// (a path of `terrain::MAX_PROFILE_POINTS` points is far below it).
+/// (a path of `line_checks::MAX_PROFILE_POINTS` points is far below it).
 const MAX_RECORD: usize = 1 << 30;
 
 /// What the inputs were when the shard ran: merge checks that it reads

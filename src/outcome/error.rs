@@ -125,3 +125,18 @@ pub fn at(v: f64, digits: usize) -> String {
         crate::science::numbers::shown(v)
     }
 }
+
+impl From<crate::science::line_checks::LineError> for PathError {
+    fn from(e: crate::science::line_checks::LineError) -> PathError {
+        use crate::science::line_checks::LineError;
+        use crate::science::profile::SampleError;
+        match e {
+            LineError::OffTerrain { at, x_m } => {
+                ProfileError::Sample { error: SampleError::OffTerrain, at, x_m }.into()
+            }
+            LineError::TooLong { length_m, ds, points, max } => PathError::TooLong { length_m, ds, points, max },
+            LineError::Winding { length_m, straight_m } => PathError::Winding { length_m, straight_m },
+            LineError::TurnsBack { x_m, angle_deg } => PathError::TurnsBack { x_m, angle_deg },
+        }
+    }
+}

@@ -5,6 +5,7 @@ pub mod analysis;
 pub mod beta;
 pub mod calibration;
 pub mod grid;
+pub mod line_checks;
 pub mod numbers;
 pub mod parabola;
 pub mod profile;
