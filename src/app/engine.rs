@@ -36,17 +36,13 @@ fn failed(f: &VectorFeature, error: PathError) -> PathOutcome {
     }
 }
 
-/// What a run found before its paths: the DEM, the profile step, the
-/// paths and their split points, and what is worth a warning.
+/// What a run found before its paths: its inputs opened (the DEM, the
+/// profile step, this run's paths and what was given with them), and what
+/// the plan adds to them.
 pub struct Prepared {
-    pub dem: DemInfo,
-    /// The profile step used (m).
-    pub ds: f64,
-    pub features: Vec<VectorFeature>,
-    splits: Vec<PathSplits>,
-    beta_lines: Vec<PathBetaLine>,
-    duplicate_of: HashMap<usize, usize>,
-    pub warnings: Vec<String>,
+    /// As `open_inputs` opened them, the paths kept to a shard's share;
+    /// the beta lines as drawn are in `given`.
+    pub inputs: Opened,
     /// The fingerprint of the inputs (the whole layer, every shard's),
     /// where it was asked for: for `runout merge`.
     pub layer: Option<crate::io::shard_file::LayerPrint>,
@@ -192,31 +188,33 @@ pub fn open_inputs(inputs: &Inputs, cache_mb: usize, to: &str) -> Result<Opened,
 /// words), so that no caller patches it afterwards, and the inputs opened
 /// (the profile step fixed from the DEM, each path's range resolved).
 pub fn prepare(job: Job, fingerprint: bool) -> Result<(Job, Prepared), FatalError> {
-    let Opened { dem, ds, features, splits, beta_lines, beta_line_shapes, duplicate_of, warnings } =
-        open_inputs(&job.inputs, job.cache_mb, "run")?;
+    let mut inputs = open_inputs(&job.inputs, job.cache_mb, "run")?;
     // A shard keeps, and a merge checks, the sums of the DEM's blocks read.
-    let dem = if fingerprint { dem.with_block_sums() } else { dem };
-    let ranges = crate::app::ranges::Ranges::read(&job, &features, &dem)?;
+    if fingerprint {
+        inputs.dem = inputs.dem.with_block_sums();
+    }
+    let ranges = crate::app::ranges::Ranges::read(&job, &inputs.features, &inputs.dem)?;
     let layer = match fingerprint {
         true => Some(crate::io::shard_file::LayerPrint::of(
-            &features,
-            &splits,
-            &beta_lines,
+            &inputs.features,
+            &inputs.splits,
+            &inputs.beta_lines,
             ranges.as_ref().and_then(|r| r.areas()),
-            &dem,
-            dem.cells_hash()?,
+            &inputs.dem,
+            inputs.dem.cells_hash()?,
         )),
         false => None,
     };
     // What the expert drew, for the map: over the whole layer, as the merge
     // of the shards has it.
     let given = GivenInputs {
-        split_points: features
+        split_points: inputs
+            .features
             .iter()
-            .zip(&splits)
+            .zip(&inputs.splits)
             .flat_map(|(f, s)| s.iter().flatten().map(move |c| (f.id.clone(), *c)))
             .collect(),
-        beta_lines: beta_line_shapes,
+        beta_lines: std::mem::take(&mut inputs.beta_line_shapes),
         regions: ranges.as_ref().and_then(|r| r.areas()).map_or_else(Vec::new, |a| {
             a.areas
                 .iter()
@@ -238,24 +236,11 @@ pub fn prepare(job: Job, fingerprint: bool) -> Result<(Job, Prepared), FatalErro
         }),
     };
     // Duplicates are found over the whole layer; a shard keeps its share.
-    let features = match job.shard {
-        Some(shard) => features.into_iter().filter(|f| shard.contains(&f.id)).collect(),
-        None => features,
-    };
+    if let Some(shard) = job.shard {
+        inputs.features.retain(|f| shard.contains(&f.id));
+    }
     let job = job.with_ranges(ranges.as_ref());
-    let prepared = Prepared {
-        dem,
-        ds,
-        features,
-        splits,
-        beta_lines,
-        duplicate_of,
-        warnings,
-        layer,
-        stages: StageTimes::default(),
-        ranges,
-        given,
-    };
+    let prepared = Prepared { inputs, layer, stages: StageTimes::default(), ranges, given };
     Ok((job, prepared))
 }
 
@@ -272,12 +257,12 @@ impl Prepared {
     ) -> Result<f64, FatalError> {
         let work = |f: &VectorFeature, reader: Result<&DemReader, &InputError>| match (
             reader,
-            self.duplicate_of.get(&f.index),
+            self.inputs.duplicate_of.get(&f.index),
         ) {
             (_, Some(&first)) => failed(f, PathError::DuplicateId { id: f.id.clone(), first }),
             (Ok(reader), None) => guarded(f, || {
-                let given = (&self.splits[f.index], &self.beta_lines[f.index]);
-                process(f, given, reader, self.ds, (job, self.ranges.as_ref()), &self.stages)
+                let given = (&self.inputs.splits[f.index], &self.inputs.beta_lines[f.index]);
+                process(f, given, reader, self.inputs.ds, (job, self.ranges.as_ref()), &self.stages)
             }),
             (Err(e), None) => failed(f, PathError::Dem(e.to_string())),
         };
@@ -300,13 +285,13 @@ impl Prepared {
             if let Some((path, why)) = broken {
                 return Err(FatalError::Input(crate::io::input::bad_input(
                     crate::io::input::Input::Dem,
-                    &self.dem.path,
+                    &self.inputs.dem.path,
                     format!("failed part-way through the run, on {path}: {why}; the file may be cut short or changing, or its server broke off the transfer: check it (gdalinfo -checksum) and run again"),
                 )));
             }
             sink(chunk, reporter)
         };
-        for_each_chunk(&self.features, &self.dem, job.threads, reporter, work, checked)
+        for_each_chunk(&self.inputs.features, &self.inputs.dem, job.threads, reporter, work, checked)
     }
 }
 

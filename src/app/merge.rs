@@ -41,7 +41,7 @@ pub fn merge(dirs: Vec<PathBuf>, out: PathBuf, threads: Option<usize>, reporter:
             shards.layer.differences(&now).join(", ")
         )));
     }
-    check_dem_blocks(&session.prepared.dem, &shards.dem_blocks)?;
+    check_dem_blocks(&session.prepared.inputs.dem, &shards.dem_blocks)?;
     let out = session.job.inputs.out.clone();
     let inputs = dirs.iter().map(|d| d.display().to_string()).collect();
     let end = session.write("merge", Source::Replay(&mut shards), settings_json(&settings), inputs, reporter)?;

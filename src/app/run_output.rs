@@ -45,26 +45,26 @@ impl<'a> RunOutput<'a> {
         folder: &RunFolder,
         reporter: &Reporter,
     ) -> Result<RunOutput<'a>, FatalError> {
-        for w in &prepared.warnings {
+        for w in &prepared.inputs.warnings {
             reporter.warning(w);
         }
         let time_utc = crate::io::output::folder::utc_now();
-        let mut summary = job.summary(prepared.ds);
+        let mut summary = job.summary(prepared.inputs.ds);
         let origin = if job.inputs.dem_crs.is_some() { "given by --dem-crs" } else { "the DEM's own" };
         summary.splice(
             0..0,
             [
                 ("run at (UTC)".to_string(), time_utc.clone()),
                 ("runout".to_string(), format!("{} ({})", env!("CARGO_PKG_VERSION"), crate::io::gdal_env::versions())),
-                ("CRS".to_string(), format!("{} ({origin})", prepared.dem.crs_name)),
+                ("CRS".to_string(), format!("{} ({origin})", prepared.inputs.dem.crs_name)),
             ],
         );
         let start = RunStart {
-            crs_wkt: prepared.dem.crs_wkt.clone(),
-            dem_path: &prepared.dem.path,
-            ids: prepared.features.iter().map(|f| f.id.as_str()).collect(),
+            crs_wkt: prepared.inputs.dem.crs_wkt.clone(),
+            dem_path: &prepared.inputs.dem.path,
+            ids: prepared.inputs.features.iter().map(|f| f.id.as_str()).collect(),
             // Only the project reads it.
-            dem_vrt: match prepared.dem.tiles.as_ref().filter(|_| job.outputs.project) {
+            dem_vrt: match prepared.inputs.dem.tiles.as_ref().filter(|_| job.outputs.project) {
                 Some(index) => Some(crate::io::input::mosaic::vrt_bytes(index).map_err(|e| {
                     OutputError::write(
                         folder.out().join("dem.vrt"),
@@ -75,26 +75,26 @@ impl<'a> RunOutput<'a> {
             },
             facts: crate::io::output::project::RunFacts {
                 dem: job.inputs.dem.clone(),
-                dem_cell_m: prepared.dem.geometry.cell_x.abs(),
-                dem_crs: prepared.dem.crs_name.clone(),
+                dem_cell_m: prepared.inputs.dem.geometry.cell_x.abs(),
+                dem_crs: prepared.inputs.dem.crs_name.clone(),
                 // Set at the end, from `elevation` below.
                 elevation: None,
                 time_utc,
             },
             given: prepared.given.clone(),
-            contours: Some(Box::new(DemContours(&prepared.dem))),
+            contours: Some(Box::new(DemContours(&prepared.inputs.dem))),
             polygons: job.outputs.zone_width.is_some()
-                || prepared.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),
+                || prepared.inputs.features.iter().any(|f| f.attributes.as_ref().is_ok_and(|a| a.width.is_some())),
         };
         let writer = RunWriter::create(&job.outputs, &job.science.zones, &summary, start, folder.path(), folder.out())?;
         let elevation = job.outputs.project.then(|| {
-            let dem = prepared.dem.clone();
+            let dem = prepared.inputs.dem.clone();
             std::thread::spawn(move || dem.elevation_range())
         });
         Ok(RunOutput {
             writer,
             tally: Tally::default(),
-            ds: prepared.ds,
+            ds: prepared.inputs.ds,
             model: job.science.model.name(),
             writing: 0.0,
             elevation,

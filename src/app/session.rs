@@ -78,7 +78,7 @@ impl Session {
     ) -> Result<Finished, FatalError> {
         let Session { job, prepared, folder, started } = self;
         let reading = started.elapsed().as_secs_f64();
-        reporter.start(command, prepared.features.len(), &scenario_names(&job), &job.inputs.out);
+        reporter.start(command, prepared.inputs.features.len(), &scenario_names(&job), &job.inputs.out);
         let mut output = RunOutput::create(&job, &prepared, &folder, reporter)?;
         let computing = match source {
             Source::Compute { settings } => compute(&job, &prepared, &folder, &mut output, settings, reporter)?,
@@ -114,11 +114,11 @@ fn compute(
         }
         output.write_chunk(chunk, messages)
     })?;
-    if let Some(w) = prepared.dem.artefact_warning() {
+    if let Some(w) = prepared.inputs.dem.artefact_warning() {
         reporter.say("warning", &w);
     }
     if let (Some(o), Some(shard), Some(layer)) = (outcomes, job.shard, prepared.layer) {
-        o.finish(shard, layer, settings.clone(), prepared.dem.block_sums()).map_err(shard_file)?;
+        o.finish(shard, layer, settings.clone(), prepared.inputs.dem.block_sums()).map_err(shard_file)?;
     }
     Ok(computing)
 }
@@ -135,7 +135,7 @@ fn replay(
     let started = Instant::now();
     let pool = engine::worker_pool(job.threads)?;
     pool.install(|| -> Result<(), FatalError> {
-        for chunk in engine::chunks(&prepared.features) {
+        for chunk in engine::chunks(&prepared.inputs.features) {
             let mut outcomes = Vec::with_capacity(chunk.len());
             for f in chunk {
                 match shards.next_outcome()? {
