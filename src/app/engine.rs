@@ -50,6 +50,9 @@ pub struct Prepared {
     pub stages: StageTimes,
     /// The ranges of a run with a range per region or per path.
     pub ranges: Option<crate::app::ranges::Ranges>,
+    /// Each path's range for either end as its top (`Ranges::plan`), by
+    /// feature index; empty without `ranges`.
+    pub path_ranges: HashMap<usize, crate::app::ranges::PathRange>,
     /// The split points, beta lines and range regions given, for the map.
     pub given: GivenInputs,
 }
@@ -239,8 +242,9 @@ pub fn prepare(job: Job, fingerprint: bool) -> Result<(Job, Prepared), FatalErro
     if let Some(shard) = job.shard {
         inputs.features.retain(|f| shard.contains(&f.id));
     }
+    let path_ranges = ranges.as_ref().map_or_else(HashMap::new, |r| r.plan(&inputs.features));
     let job = job.with_ranges(ranges.as_ref());
-    let prepared = Prepared { inputs, layer, stages: StageTimes::default(), ranges, given };
+    let prepared = Prepared { inputs, layer, stages: StageTimes::default(), ranges, path_ranges, given };
     Ok((job, prepared))
 }
 
@@ -262,7 +266,8 @@ impl Prepared {
             (_, Some(&first)) => failed(f, PathError::DuplicateId { id: f.id.clone(), first }),
             (Ok(reader), None) => guarded(f, || {
                 let given = (&self.inputs.splits[f.index], &self.inputs.beta_lines[f.index]);
-                process(f, given, reader, self.inputs.ds, (job, self.ranges.as_ref()), &self.stages)
+                let ranges = self.ranges.as_ref().map(|r| (r, self.path_ranges.get(&f.index)));
+                process(f, given, reader, self.inputs.ds, (job, ranges), &self.stages)
             }),
             (Err(e), None) => failed(f, PathError::Dem(e.to_string())),
         };
@@ -508,7 +513,7 @@ fn process(
     (splits, beta_line): (&PathSplits, &PathBetaLine),
     reader: &DemReader,
     ds: f64,
-    (job, ranges): (&Job, Option<&crate::app::ranges::Ranges>),
+    (job, ranges): (&Job, Option<(&crate::app::ranges::Ranges, Option<&crate::app::ranges::PathRange>)>),
     stages: &StageTimes,
 ) -> PathOutcome {
     let attributes = match &f.attributes {
@@ -539,7 +544,10 @@ fn process(
     };
     let chosen = match ranges {
         None => Ok(job.own_range()),
-        Some(r) => r.for_path(job, f.range.as_deref(), line[0]),
+        Some((r, planned)) => planned
+            .ok_or_else(|| PathError::Internal("no range was planned for the path".into()))
+            .and_then(|p| p.with_top(reversed).clone())
+            .and_then(|choice| r.resolve(job, &choice)),
     };
     let (range, science, range_model) = match chosen {
         Ok(c) => c,

@@ -11,7 +11,7 @@ use crate::outcome::{error::RangeOverlap, PathError};
 use crate::science::analysis::{Config, RunoutModel};
 use crate::science::ranges;
 use geo::Coord;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
 /// The ranges of a run, each resolved once into its science settings.
@@ -23,6 +23,34 @@ pub struct Ranges {
     by_name: BTreeMap<String, Result<Named, String>>,
     /// Paths in no polygon take the run's range.
     fallback: bool,
+}
+
+/// Where a path's range comes from, chosen in the plan.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RangeChoice {
+    /// The run's own range.
+    Run,
+    /// A range by name: the path's own `range`, or its region's.
+    Named(String),
+}
+
+/// A path's range with either end of its line as its top.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathRange {
+    pub first: Result<RangeChoice, PathError>,
+    pub last: Result<RangeChoice, PathError>,
+}
+
+impl PathRange {
+    /// The range of the path turned to run downhill: its last vertex as
+    /// drawn is its top where it was `reversed`.
+    pub fn with_top(&self, reversed: bool) -> &Result<RangeChoice, PathError> {
+        if reversed {
+            &self.last
+        } else {
+            &self.first
+        }
+    }
 }
 
 /// A range resolved: its settings and its model in words.
@@ -162,24 +190,19 @@ impl Ranges {
         Ok(Some(Ranges { areas, by_name, fallback: job.names_range }))
     }
 
-    /// The range a path takes, by name, its settings and its words: its
-    /// own `range`, else that of the polygon its top lies in, else the run's.
-    pub fn for_path<'a>(
-        &'a self,
-        job: &'a Job,
-        own: Option<&str>,
-        top: Coord<f64>,
-    ) -> Result<(String, &'a Config, &'a str), PathError> {
+    /// Where a path's range comes from: its own `range`, else the polygon
+    /// its top lies in, else the run's.
+    pub fn choose(&self, own: Option<&str>, top: Coord<f64>) -> Result<RangeChoice, PathError> {
         if let Some(name) = own {
             return match &self.by_name[name] {
-                Ok(c) => Ok((name.to_string(), &c.config, c.words.as_str())),
+                Ok(_) => Ok(RangeChoice::Named(name.to_string())),
                 Err(why) => Err(PathError::UnknownRange { name: name.to_string(), why: why.clone() }),
             };
         }
-        let Some(areas) = &self.areas else { return Ok(job.own_range()) };
+        let Some(areas) = &self.areas else { return Ok(RangeChoice::Run) };
         let holding = areas.holding(top);
         match holding.as_slice() {
-            [] if self.fallback => Ok(job.own_range()),
+            [] if self.fallback => Ok(RangeChoice::Run),
             [] => Err(PathError::NoRange { x: top.x, y: top.y, layer: areas.source.clone() }),
             [first, rest @ ..] => {
                 if let Some(other) = rest.iter().find(|a| a.range != first.range) {
@@ -190,9 +213,38 @@ impl Ranges {
                         second_range: other.range.clone(),
                     })));
                 }
-                let named = self.by_name[&first.range].as_ref().expect("a polygon's range resolves");
-                Ok((first.range.clone(), &named.config, named.words.as_str()))
+                Ok(RangeChoice::Named(first.range.clone()))
             }
+        }
+    }
+
+    /// Each path's range for either end of its line as its top, chosen
+    /// once in the plan: which end is the top the DEM says in the path's
+    /// own stage. Paths without a line have none.
+    pub fn plan(&self, features: &[VectorFeature]) -> HashMap<usize, PathRange> {
+        features
+            .iter()
+            .filter_map(|f| {
+                let line = f.coords.as_ref().ok().filter(|c| !c.is_empty())?;
+                let own = f.range.as_deref();
+                let (first, last) = (self.choose(own, line[0]), self.choose(own, line[line.len() - 1]));
+                Some((f.index, PathRange { first, last }))
+            })
+            .collect()
+    }
+
+    /// A chosen range by name, its settings and its words.
+    pub fn resolve<'a>(
+        &'a self,
+        job: &'a Job,
+        choice: &RangeChoice,
+    ) -> Result<(String, &'a Config, &'a str), PathError> {
+        match choice {
+            RangeChoice::Run => Ok(job.own_range()),
+            RangeChoice::Named(name) => match self.by_name.get(name) {
+                Some(Ok(c)) => Ok((name.clone(), &c.config, c.words.as_str())),
+                _ => Err(PathError::Internal(format!("the range '{name}' was chosen but not resolved"))),
+            },
         }
     }
 
