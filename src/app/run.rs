@@ -44,10 +44,8 @@ pub fn run(job_file: Option<PathBuf>, flags: Settings, reporter: &Reporter) -> R
     let fingerprint = job.shard.is_some();
     let session = Session::begin(job, fingerprint)?;
     let out = session.job.inputs.out.clone();
-    let settings = settings_json(&settings);
-    let source = Source::Compute { settings: &settings };
     let inputs = job_file.map(|p| p.display().to_string()).into_iter().collect();
-    let end = session.write("run", source, settings.clone(), inputs, reporter)?;
+    let end = session.write("run", Source::Compute, settings_json(&settings), inputs, reporter)?;
     let (profiles, runouts, speeds) = end.stages;
     println!(
         "{}; wrote {} in {:.2} s (reading {:.2} s; computing {:.2} s, of thread time {profiles:.2} s on profiles, {runouts:.2} s on beta points and run-outs, {speeds:.2} s on speeds and zones; writing {:.2} s beside it)",

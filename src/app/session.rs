@@ -30,9 +30,8 @@ pub struct Session {
 /// Where a session's outcomes come from.
 pub enum Source<'a> {
     /// The science, path by path (`runout run`). A shard's session also
-    /// keeps its outcomes for the merge, with `settings`, the run's
-    /// settings as given.
-    Compute { settings: &'a serde_json::Value },
+    /// keeps its outcomes for the merge, with the run's settings.
+    Compute,
     /// The outcomes of the shards of one run, read back in input order
     /// (`runout merge`): the science is not run again.
     Replay(&'a mut Shards),
@@ -81,7 +80,7 @@ impl Session {
         reporter.start(command, prepared.inputs.features.len(), &scenario_names(&job), &job.inputs.out);
         let mut output = RunOutput::create(&job, &prepared, &folder, reporter)?;
         let computing = match source {
-            Source::Compute { settings } => compute(&job, &prepared, &folder, &mut output, settings, reporter)?,
+            Source::Compute => compute(&job, &prepared, &folder, &mut output, &settings, reporter)?,
             Source::Replay(shards) => replay(&job, &prepared, &mut output, shards, reporter)?,
         };
         let mut files = job.inputs.files();
